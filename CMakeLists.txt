@@ -1,0 +1,55 @@
+cmake_minimum_required(VERSION 3.22)
+project(stereoped VERSION 0.1.0 LANGUAGES CXX)
+
+# The real data lives outside the repository (research-only licences); tests and
+# benchmarks read it from here. The environment variable of the same name wins at run time.
+set(STEREOPED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Root of the shared real data (eth_bahnhof/, opencv_samples/, ...)")
+option(STEREOPED_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(STEREOPED_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(STEREOPED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d objdetect)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres 2 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Warnings and sanitizers go through one interface target, never through global flags.
+add_library(stereoped_build_flags INTERFACE)
+target_compile_options(stereoped_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(STEREOPED_SANITIZE)
+  target_compile_options(stereoped_build_flags INTERFACE
+      -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(stereoped_build_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+include(cmake/StereopedHelpers.cmake)
+
+# Stages, bottom to top; each folder is one library and may only use those above it here.
+add_subdirectory(calib)
+add_subdirectory(stereo)
+add_subdirectory(groundplane)
+add_subdirectory(detector)
+add_subdirectory(verifier)
+add_subdirectory(app)
+
+if(STEREOPED_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(STEREOPED_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmarks)
+endif()

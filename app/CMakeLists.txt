@@ -1,0 +1,18 @@
+stereoped_add_library(stereoped_app
+  SOURCES
+    config_fields.cc
+    pipeline_config.cc
+    timing.cc
+    sequence.cc
+    output_files.cc
+    frame_pipeline.cc
+    visualization.cc
+    logging.cc
+    dispatcher.cc
+    run_command.cc
+  PUBLIC_DEPS stereoped_stereo stereoped_calib opencv_core
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json
+               CLI11::CLI11 spdlog::spdlog)
+
+add_executable(stereoped main.cc)
+target_link_libraries(stereoped PRIVATE stereoped_app stereoped_build_flags)

@@ -1,0 +1,20 @@
+#pragma once
+// The subcommands of `stereoped`, each a function of its own arguments so that tests can call
+// them. Exit codes are documented in the README and --help.
+
+namespace stereoped::app {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitError = 1,         // bad input, calibration, config or output folder; nothing usable
+  kExitUsage = 2,         // bad command line
+  kExitFramesSkipped = 3, // the run finished but some frames were unreadable and skipped
+};
+
+// argv[0] is the subcommand's name.
+int RunRun(int argc, char** argv);
+
+// The top-level dispatcher: `stereoped <command> ...`.
+int Main(int argc, char** argv);
+
+}  // namespace stereoped::app

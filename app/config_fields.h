@@ -1,0 +1,27 @@
+#pragma once
+// One list of (section, key, field) bindings serves loading, validating and saving a config,
+// so a new option is added in exactly one place.
+
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace stereoped::app {
+
+struct ConfigField {
+  std::string section;
+  std::string key;
+  std::variant<int*, double*, bool*, std::string*, std::vector<double>*> target;
+  std::string help;  // unit and meaning, written as a comment into config.yaml
+};
+
+using ConfigFields = std::vector<ConfigField>;
+
+// Applies the YAML text to the bound fields. Throws std::invalid_argument naming `source`, the
+// field (section.key) and the expected form for unknown fields, wrong types or bad YAML.
+void ApplyYaml(const std::string& yaml_text, const std::string& source, const ConfigFields& fields);
+
+// The bound fields' current values as YAML, one mapping per section, with help comments.
+std::string FieldsToYaml(const ConfigFields& fields);
+
+}  // namespace stereoped::app

@@ -1,0 +1,56 @@
+#include <cstring>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+
+namespace stereoped::app {
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  std::function<int(int, char**)> run;
+};
+
+const std::vector<Command>& Commands() {
+  static const std::vector<Command> kCommands = {
+      {"run", "detect pedestrians in a stereo sequence (rectify, SGBM, ground, detector)", RunRun},
+  };
+  return kCommands;
+}
+
+void PrintUsage(std::ostream& out) {
+  out << "stereoped: real-time pedestrian detection for moving stereo rigs\n\n"
+         "usage: stereoped <command> [options]     (stereoped <command> --help for its options)\n\n"
+         "commands:\n";
+  for (const Command& c : Commands()) {
+    out << "  " << c.name << std::string(18 - std::strlen(c.name), ' ') << c.summary << "\n";
+  }
+  out << "\nexit codes: 0 ok, 1 bad input/calibration/config/output, 2 bad command line,\n"
+         "            3 finished but some frames were skipped\n";
+}
+
+}  // namespace
+
+int Main(int argc, char** argv) {
+  if (argc < 2) {
+    PrintUsage(std::cerr);
+    return kExitUsage;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    PrintUsage(std::cout);
+    return kExitOk;
+  }
+  for (const Command& c : Commands()) {
+    if (name == c.name) return c.run(argc - 1, argv + 1);
+  }
+  std::cerr << "stereoped: unknown command '" << name << "'\n\n";
+  PrintUsage(std::cerr);
+  return kExitUsage;
+}
+
+}  // namespace stereoped::app

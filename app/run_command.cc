@@ -1,0 +1,165 @@
+// `stereoped run`: the frame loop over a sequence, writing detections, timing and pictures.
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/commands.h"
+#include "app/frame_pipeline.h"
+#include "app/logging.h"
+#include "app/output_files.h"
+#include "app/pipeline_config.h"
+#include "app/sequence.h"
+#include "app/timing.h"
+#include "app/visualization.h"
+#include "calib/rig_io.h"
+
+namespace stereoped::app {
+namespace fs = std::filesystem;
+namespace {
+
+struct RunArgs {
+  std::string sequence;
+  std::string calib;
+  std::string out;
+  std::string config;
+  int first = 0;
+  int last = -1;
+  bool save_depth = false;
+  std::string log_level = "info";
+  int threads = 1;
+};
+
+std::string FramePngName(const FramePaths& frame, const char* kind) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "%s_%08d.png", kind, frame.index);
+  return name;
+}
+
+int RunFrames(const RunArgs& args) {
+  PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  calib::StereoRig rig = calib::ReadStereoRig(args.calib);
+  const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
+  PrepareOutputDir(args.out);
+  spdlog::info("sequence {}: {} frames ({}..{}), calibration {}", args.sequence, frames.size(),
+               frames.front().index, frames.back().index, args.calib);
+
+  std::unique_ptr<FramePipeline> pipeline;
+  TimingRecorder timing(FramePipeline::StageNames());
+  std::ostringstream jsonl;
+  int skipped = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const FramePaths& frame = frames[i];
+    StereoImages images;
+    try {
+      images = ReadStereoImages(frame);
+    } catch (const std::invalid_argument& e) {
+      spdlog::error("frame {} skipped: {}", frame.index, e.what());
+      ++skipped;
+      continue;
+    }
+    if (!pipeline) {
+      // The rig learns its image size from the first readable frame when the file lacks it.
+      calib::CheckImageSize(rig, images.left.size(), frame.left);
+      if (rig.image_size.empty()) rig.image_size = images.left.size();
+      pipeline = std::make_unique<FramePipeline>(config, rig);
+      spdlog::info("rectified: f = {:.1f} px, baseline = {:.3f} m, {}x{}",
+                   pipeline->rectifier().geometry().f_px,
+                   pipeline->rectifier().geometry().baseline_m, rig.image_size.width,
+                   rig.image_size.height);
+    } else if (images.left.size() != rig.image_size) {
+      spdlog::error("frame {} skipped: {}: image is {}x{}, the sequence is {}x{}", frame.index,
+                    frame.left, images.left.cols, images.left.rows, rig.image_size.width,
+                    rig.image_size.height);
+      ++skipped;
+      continue;
+    }
+    timing.BeginFrame(frame.annotation_name);
+    const FrameOutput& out = pipeline->Process(images, &timing);
+    timing.EndFrame();
+
+    const double valid_fraction =
+        static_cast<double>(out.depth.valid_count) / out.depth.depth_m.total();
+    nlohmann::json record = {{"frame", frame.annotation_name},
+                             {"index", frame.index},
+                             {"valid_depth_fraction", valid_fraction}};
+    jsonl << record.dump() << "\n";
+    if (args.save_depth) {
+      WritePngAtomically((fs::path(args.out) / FramePngName(frame, "disparity")).string(),
+                         ColorizeDisparity(out.disparity.disparity_px,
+                                           config.disparity.num_disparities_px));
+    }
+    spdlog::info("[{}/{}] frame {}: {:.1f} ms, {:.0f}% valid depth", i + 1, frames.size(),
+                 frame.index, timing.LastFrameTotalMs(), 100.0 * valid_fraction);
+  }
+  if (!pipeline) {
+    spdlog::error("no frame of {} could be read; nothing written", args.sequence);
+    return kExitError;
+  }
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const fs::path out_dir(args.out);
+  WriteFileAtomically((out_dir / "config.yaml").string(), PipelineConfigToYaml(config));
+  WriteFileAtomically((out_dir / "detections.jsonl").string(), jsonl.str());
+  WriteFileAtomically((out_dir / "timing.csv").string(), timing.Csv());
+  WriteFileAtomically((out_dir / "timing.json").string(), timing.Json());
+  std::cout << timing.Table();
+  std::cout << "processed " << timing.frame_count() << " frames in " << wall_s << " s";
+  if (skipped > 0) std::cout << ", skipped " << skipped << " unreadable frame(s)";
+  std::cout << "\noutputs in " << fs::absolute(out_dir).string()
+            << ": detections.jsonl timing.csv timing.json config.yaml"
+            << (args.save_depth ? " disparity_*.png" : "") << "\n";
+  return skipped > 0 ? kExitFramesSkipped : kExitOk;
+}
+
+}  // namespace
+
+int RunRun(int argc, char** argv) {
+  CLI::App cli{
+      "Detect pedestrians in a stereo sequence.\n"
+      "Reads raw ETH-style pairs (image_%08d_0.png left, image_%08d_1.png right, in one folder\n"
+      "or in left/ and right/), rectifies them with the rig calibration, computes SGBM disparity\n"
+      "and depth, and writes into --out: detections.jsonl, timing.csv, timing.json (per stage\n"
+      "mean/median/p95/max ms) and config.yaml (the effective configuration).",
+      "stereoped run"};
+  RunArgs args;
+  cli.add_option("--sequence", args.sequence, "folder of the stereo pairs")->required();
+  cli.add_option("--calib", args.calib,
+                 "rig calibration: OpenCV .yaml (from `stereoped calibrate`), ETH .proto.txt, or "
+                 "ETH cam1.cal (with cam2.cal beside it)")
+      ->required();
+  cli.add_option("--out", args.out, "output folder (created if missing)")->required();
+  cli.add_option("--config", args.config, "YAML configuration; see config.yaml of any run");
+  cli.add_option("--first", args.first, "first frame index")->check(CLI::NonNegativeNumber);
+  cli.add_option("--last", args.last, "last frame index (default: all)");
+  cli.add_flag("--save-depth", args.save_depth, "write a colour-mapped disparity PNG per frame");
+  cli.add_option("--threads", args.threads,
+                 "OpenCV worker threads (default 1: the real-time budget is one core)")
+      ->check(CLI::Range(1, 64));
+  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  SetUpLogging(args.log_level);
+  cv::setNumThreads(args.threads);
+  try {
+    return RunFrames(args);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+}
+
+}  // namespace stereoped::app

@@ -1,0 +1,8 @@
+# Speed is measured here, never asserted in tests. Run single-threaded: the budget is one core.
+function(stereoped_add_benchmark name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE ${ARGN} benchmark::benchmark stereoped_build_flags)
+  target_compile_definitions(${name} PRIVATE STEREOPED_DATA_DIR_COMPILED="${STEREOPED_DATA_DIR}")
+endfunction()
+
+stereoped_add_benchmark(stereo_benchmark stereoped_stereo opencv_imgcodecs opencv_imgproc)

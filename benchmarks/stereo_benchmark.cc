@@ -1,0 +1,74 @@
+// Rectify + SGBM + depth + point cloud on a 640x480 Bahnhof pair, one core.
+// Budget (issue 2): <= 12 ms per frame with >= 60 % valid depth in the lower half.
+
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "benchmarks/bench_data.h"
+#include "calib/rig_io.h"
+#include "stereo/depth_projector.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/rectifier.h"
+
+namespace stereoped::stereo {
+namespace {
+
+void BM_StereoFrontEnd(benchmark::State& state) {
+  cv::setNumThreads(1);
+  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  rig.image_size = cv::Size(640, 480);
+  DisparityOptions options;
+  options.processing_scale = state.range(0) / 100.0;
+  const Rectifier rectifier(rig, RectifierOptions{});
+  const DisparityEstimator sgbm(options);
+  const DepthProjector projector(rectifier.geometry(), DepthOptions{});
+  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0));
+  const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1));
+  double lower_valid = 0;
+  for (auto _ : state) {
+    cv::Mat lg, rg;
+    cv::cvtColor(left, lg, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(right, rg, cv::COLOR_BGR2GRAY);
+    const RectifiedPair pair = rectifier.Rectify(lg, rg);
+    const DisparityResult d = sgbm.Compute(pair.left, pair.right);
+    const DepthResult depth = projector.Project(d.disparity_px);
+    benchmark::DoNotOptimize(depth.points.data);
+    const cv::Mat lower = depth.depth_m(cv::Rect(0, 240, 640, 240));
+    lower_valid = static_cast<double>(cv::countNonZero(lower)) / lower.total();
+  }
+  state.counters["lower_half_valid_pct"] = 100.0 * lower_valid;
+}
+BENCHMARK(BM_StereoFrontEnd)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
+
+void BM_Rectify(benchmark::State& state) {
+  cv::setNumThreads(1);
+  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  rig.image_size = cv::Size(640, 480);
+  const Rectifier rectifier(rig, RectifierOptions{});
+  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);
+  const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1), cv::IMREAD_GRAYSCALE);
+  for (auto _ : state) benchmark::DoNotOptimize(rectifier.Rectify(left, right).left.data);
+}
+BENCHMARK(BM_Rectify)->Unit(benchmark::kMillisecond);
+
+void BM_Depth(benchmark::State& state) {
+  cv::setNumThreads(1);
+  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  rig.image_size = cv::Size(640, 480);
+  const Rectifier rectifier(rig, RectifierOptions{});
+  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);
+  const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1), cv::IMREAD_GRAYSCALE);
+  const RectifiedPair pair = rectifier.Rectify(left, right);
+  const cv::Mat disparity = DisparityEstimator(DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
+  const DepthProjector projector(rectifier.geometry(), DepthOptions{});
+  for (auto _ : state) benchmark::DoNotOptimize(projector.Project(disparity).points.data);
+}
+BENCHMARK(BM_Depth)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace stereoped::stereo
+
+BENCHMARK_MAIN();

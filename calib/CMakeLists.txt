@@ -1,0 +1,10 @@
+stereoped_add_library(stereoped_calib
+  SOURCES
+    stereo_rig.cc
+    text_proto.cc
+    eth_proto_rig.cc
+    eth_cal_rig.cc
+    opencv_yaml_rig.cc
+    rig_reader.cc
+  PUBLIC_DEPS opencv_core
+  PRIVATE_DEPS opencv_calib3d)

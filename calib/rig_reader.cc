@@ -1,0 +1,42 @@
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "calib/rig_io.h"
+
+namespace stereoped::calib {
+namespace fs = std::filesystem;
+
+std::string ReadTextFile(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) {
+    throw std::invalid_argument(path + ": " + (fs::exists(path, ec) ? "not a regular file"
+                                                                    : "no such file"));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument(path + ": cannot be opened for reading");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+StereoRig ReadStereoRig(const std::string& path) {
+  const fs::path p(path);
+  std::error_code ec;
+  if (fs::is_directory(p, ec)) {
+    return ReadEthCalRig((p / "cam1.cal").string(), (p / "cam2.cal").string());
+  }
+  const std::string ext = p.extension().string();
+  if (ext == ".yaml" || ext == ".yml" || ext == ".xml") return ReadOpenCvYamlRig(path);
+  if (ext == ".cal") {
+    const fs::path dir = p.parent_path();
+    return ReadEthCalRig((dir / "cam1.cal").string(), (dir / "cam2.cal").string());
+  }
+  const std::string text = ReadTextFile(path);
+  if (text.find("left_camera") != std::string::npos) return ReadEthProtoRig(path);
+  throw std::invalid_argument(path + ": unknown calibration format (expected an OpenCV .yaml, "
+                              "an ETH cam1.cal/cam2.cal pair or an ETH .proto.txt file)");
+}
+
+}  // namespace stereoped::calib

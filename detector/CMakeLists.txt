@@ -1,0 +1,1 @@
+# The detector stage library is added by its issue.

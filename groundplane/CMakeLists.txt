@@ -1,0 +1,1 @@
+# The groundplane stage library is added by its issue.

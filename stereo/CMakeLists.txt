@@ -1,0 +1,7 @@
+stereoped_add_library(stereoped_stereo
+  SOURCES
+    rectifier.cc
+    disparity_estimator.cc
+    depth_projector.cc
+  PUBLIC_DEPS stereoped_calib opencv_core opencv_calib3d
+  PRIVATE_DEPS opencv_imgproc)

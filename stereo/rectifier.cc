@@ -1,0 +1,140 @@
+#include "stereo/rectifier.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace stereoped::stereo {
+
+void RectifierOptions::Check() const {
+  if (!(alpha == -1.0 || (alpha >= 0.0 && alpha <= 1.0))) {
+    throw std::invalid_argument("RectifierOptions::alpha = " + std::to_string(alpha) +
+                                ". Violated constraint: -1 (OpenCV default) or in [0, 1]");
+  }
+  if (interpolation != cv::INTER_NEAREST && interpolation != cv::INTER_LINEAR &&
+      interpolation != cv::INTER_CUBIC) {
+    throw std::invalid_argument("RectifierOptions::interpolation = " +
+                                std::to_string(interpolation) +
+                                ". Violated constraint: nearest (0), linear (1) or cubic (2)");
+  }
+}
+
+Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& options)
+    : rig_(rig), options_(options) {
+  options_.Check();
+  calib::CheckRig(rig_);
+  if (rig_.image_size.empty()) {
+    throw std::invalid_argument(rig_.source + ": the rig's image size is unknown");
+  }
+  cv::Mat R1, R2, P1, P2, Q;
+  cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size,
+                    rig_.R, rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
+                    rig_.image_size);
+  geometry_.size = rig_.image_size;
+  geometry_.R1 = cv::Matx33d(R1);
+  R2_ = cv::Matx33d(R2);
+  geometry_.P1 = cv::Matx34d(P1);
+  geometry_.P2 = cv::Matx34d(P2);
+  geometry_.Q = cv::Matx44d(Q);
+  geometry_.f_px = geometry_.P1(0, 0);
+  geometry_.cx_px = geometry_.P1(0, 2);
+  geometry_.cy_px = geometry_.P1(1, 2);
+  // P2(0,3) = -f * B for a horizontal rig.
+  geometry_.baseline_m = -geometry_.P2(0, 3) / geometry_.P2(0, 0);
+  if (!(geometry_.baseline_m > 0.0)) {
+    throw std::invalid_argument(rig_.source + ": the right camera is not to the right of the left "
+                                "one after rectification (baseline " +
+                                std::to_string(geometry_.baseline_m) + " m); swap the cameras");
+  }
+  cv::initUndistortRectifyMap(rig_.left.K, rig_.left.D, R1, P1, rig_.image_size, CV_16SC2,
+                              left_map1_, left_map2_);
+  cv::initUndistortRectifyMap(rig_.right.K, rig_.right.D, R2, P2, rig_.image_size, CV_16SC2,
+                              right_map1_, right_map2_);
+}
+
+RectifiedPair Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw) const {
+  RectifiedPair pair;
+  Rectify(left_raw, right_raw, &pair);
+  return pair;
+}
+
+void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
+                        RectifiedPair* pair) const {
+  if (left_raw.size() != rig_.image_size || right_raw.size() != rig_.image_size) {
+    throw std::invalid_argument("Rectifier: images must be " +
+                                std::to_string(rig_.image_size.width) + "x" +
+                                std::to_string(rig_.image_size.height));
+  }
+  cv::remap(left_raw, pair->left, left_map1_, left_map2_, options_.interpolation);
+  cv::remap(right_raw, pair->right, right_map1_, right_map2_, options_.interpolation);
+}
+
+cv::Mat Rectifier::RectifyLeft(const cv::Mat& left_raw) const {
+  cv::Mat out;
+  cv::remap(left_raw, out, left_map1_, left_map2_, options_.interpolation);
+  return out;
+}
+
+cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {
+  std::vector<cv::Point2d> in{raw_left_px}, out;
+  // The default 5 iterations leave pixel-level errors at the corners of a wide-angle lens.
+  cv::undistortPoints(in, out, rig_.left.K, rig_.left.D, geometry_.R1, geometry_.P1,
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-9));
+  return out[0];
+}
+
+cv::Point2d Rectifier::RectifiedToRaw(const cv::Point2d& rectified_left_px) const {
+  const RectifiedGeometry& g = geometry_;
+  // Ray in the rectified frame, rotated back into the raw left camera, then projected with
+  // the lens model.
+  const cv::Vec3d ray_rect((rectified_left_px.x - g.cx_px) / g.f_px,
+                           (rectified_left_px.y - g.cy_px) / g.f_px, 1.0);
+  const cv::Vec3d ray_raw = g.R1.t() * ray_rect;
+  std::vector<cv::Point3d> points{cv::Point3d(ray_raw[0], ray_raw[1], ray_raw[2])};
+  std::vector<cv::Point2d> projected;
+  cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), rig_.left.K, rig_.left.D,
+                    projected);
+  return projected[0];
+}
+
+namespace {
+
+template <typename MapFn>
+cv::Rect2d MapBoxByEdgeMidpoints(const cv::Rect2d& box, MapFn map) {
+  const double cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+  const double left = map(cv::Point2d(box.x, cy)).x;
+  const double right = map(cv::Point2d(box.x + box.width, cy)).x;
+  const double top = map(cv::Point2d(cx, box.y)).y;
+  const double bottom = map(cv::Point2d(cx, box.y + box.height)).y;
+  return cv::Rect2d(left, top, right - left, bottom - top);
+}
+
+}  // namespace
+
+cv::Rect2d Rectifier::BoxRawToRectified(const cv::Rect2d& raw_box) const {
+  return MapBoxByEdgeMidpoints(raw_box,
+                               [this](const cv::Point2d& p) { return RawToRectified(p); });
+}
+
+cv::Rect2d Rectifier::BoxRectifiedToRaw(const cv::Rect2d& rectified_box) const {
+  // The exact inverse of BoxRawToRectified, found by fixed-point iteration (the mapping is
+  // close to the identity, so the Jacobian is close to I): boxes then survive the round trip.
+  cv::Rect2d raw = MapBoxByEdgeMidpoints(
+      rectified_box, [this](const cv::Point2d& p) { return RectifiedToRaw(p); });
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    const cv::Rect2d mapped = BoxRawToRectified(raw);
+    const double dx1 = rectified_box.x - mapped.x, dy1 = rectified_box.y - mapped.y;
+    const double dx2 = rectified_box.br().x - mapped.br().x;
+    const double dy2 = rectified_box.br().y - mapped.br().y;
+    raw = cv::Rect2d(raw.x + dx1, raw.y + dy1, raw.width + dx2 - dx1, raw.height + dy2 - dy1);
+    if (std::max({std::abs(dx1), std::abs(dy1), std::abs(dx2), std::abs(dy2)}) < 1e-3) break;
+  }
+  return raw;
+}
+
+}  // namespace stereoped::stereo

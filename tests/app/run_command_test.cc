@@ -1,0 +1,183 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "app/commands.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::app {
+namespace {
+namespace fs = std::filesystem;
+using stereoped::testing::DataPath;
+using stereoped::testing::MakeTempDir;
+
+const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+const char* kPairs = "eth_bahnhof/stereo_pairs";
+
+struct RunOutcome {
+  int code;
+  std::string log;
+};
+
+RunOutcome RunCli(std::vector<std::string> args) {
+  args.insert(args.begin(), "run");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const int code = RunRun(static_cast<int>(argv.size()), argv.data());
+  ::testing::internal::GetCapturedStdout();
+  return {code, ::testing::internal::GetCapturedStderr()};
+}
+
+std::string FrameFile(int index, int camera) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "image_%08d_%d.png", index, camera);
+  return name;
+}
+
+// A sequence folder with copies of Bahnhof frames `frames`.
+std::string MakeSequence(const std::vector<int>& frames) {
+  const std::string dir = MakeTempDir("seq");
+  for (int f : frames) {
+    for (int cam : {0, 1}) fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(f, cam)),
+                                         dir + "/" + FrameFile(f, cam));
+  }
+  return dir;
+}
+
+std::vector<std::string> Files(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  return names;
+}
+
+int LineCount(const std::string& path) {
+  std::ifstream in(path);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty();
+  return n;
+}
+
+class RunCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!stereoped::testing::DataExists(kCalib)) {
+      if (stereoped::testing::RunningInCi()) FAIL() << "missing " << DataPath(kCalib);
+      GTEST_SKIP() << "missing test data " << DataPath(kCalib);
+    }
+    out_ = MakeTempDir("out");
+  }
+  std::string calib() const { return DataPath(kCalib); }
+  std::string out_;
+};
+
+TEST_F(RunCommand, WritesOutputsForEveryFrame) {
+  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
+                            "--first", "1", "--last", "2", "--save-depth"});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  for (const char* f : {"timing.csv", "timing.json", "config.yaml", "detections.jsonl",
+                        "disparity_00000001.png", "disparity_00000002.png"}) {
+    EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
+  }
+  EXPECT_EQ(LineCount(out_ + "/timing.csv"), 3);
+  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
+  std::ifstream json_in(out_ + "/timing.json");
+  const auto timing = nlohmann::json::parse(json_in);
+  EXPECT_EQ(timing["frames"], 2);
+  EXPECT_GT(timing["stages"]["disparity"]["mean_ms"].get<double>(), 0.0);
+  for (const auto& name : Files(out_)) EXPECT_EQ(name.find(".part"), std::string::npos) << name;
+  // The saved config reproduces the run.
+  const RunOutcome again = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out",
+                                MakeTempDir("out"), "--first", "1", "--last", "1", "--config",
+                                out_ + "/config.yaml"});
+  EXPECT_EQ(again.code, kExitOk) << again.log;
+}
+
+TEST_F(RunCommand, MissingRightImageAloneIsAnError) {
+  const std::string seq = MakeSequence({1});
+  fs::remove(seq + "/" + FrameFile(1, 1));
+  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find(FrameFile(1, 1) + ": no such file"), std::string::npos) << r.log;
+  EXPECT_TRUE(Files(out_).empty()) << "nothing may be written when nothing was processed";
+}
+
+TEST_F(RunCommand, BrokenFrameInTheMiddleIsSkippedAndCounted) {
+  const std::string seq = MakeSequence({1, 2, 3});
+  // Truncate frame 2's right image to half its bytes.
+  const std::string victim = seq + "/" + FrameFile(2, 1);
+  const auto size = fs::file_size(victim);
+  fs::resize_file(victim, size / 2);
+  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  EXPECT_EQ(r.code, kExitFramesSkipped) << r.log;
+  EXPECT_NE(r.log.find(victim + ": cannot be decoded"), std::string::npos) << r.log;
+  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
+}
+
+TEST_F(RunCommand, ZeroByteAndSizeMismatch) {
+  const std::string seq = MakeSequence({1, 2});
+  { std::ofstream(seq + "/" + FrameFile(1, 0), std::ios::trunc); }
+  const cv::Mat right = cv::imread(seq + "/" + FrameFile(2, 1));
+  cv::imwrite(seq + "/" + FrameFile(2, 1), right(cv::Rect(0, 0, 320, 240)));
+  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("empty file (0 bytes)"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("right image is 320x240 but the left image"), std::string::npos) << r.log;
+  EXPECT_TRUE(Files(out_).empty());
+}
+
+TEST_F(RunCommand, ImageSizeOtherThanCalibration) {
+  const std::string seq = MakeTempDir("seq");
+  for (int cam : {0, 1}) {
+    const cv::Mat img = cv::imread(DataPath(std::string(kPairs) + "/" + FrameFile(1, cam)));
+    cv::Mat small;
+    cv::resize(img, small, cv::Size(200, 150));
+    cv::imwrite(seq + "/" + FrameFile(1, cam), small);
+  }
+  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("calibration is for another image size"), std::string::npos) << r.log;
+  EXPECT_TRUE(Files(out_).empty());
+}
+
+TEST_F(RunCommand, BrokenCalibrationAndEmptySequence) {
+  const std::string bad = MakeTempDir("calib") + "/rig.yaml";
+  stereoped::testing::WriteText(bad, "%YAML:1.0\nimage_width: 640\n");
+  RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", bad, "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find(bad + ": missing field image_height"), std::string::npos) << r.log;
+
+  const std::string empty = MakeTempDir("empty");
+  r = RunCli({"--sequence", empty, "--calib", calib(), "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("no left images"), std::string::npos) << r.log;
+  EXPECT_TRUE(Files(out_).empty());
+}
+
+TEST_F(RunCommand, BadCommandLineIsAUsageError) {
+  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs)}).code, kExitUsage);
+  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--first",
+                 "-3"}).code,
+            kExitUsage);
+}
+
+TEST_F(RunCommand, UnwritableOutputFolder) {
+  const std::string file = MakeTempDir("notdir") + "/file";
+  stereoped::testing::WriteText(file, "x");
+  const RunOutcome r =
+      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", file + "/sub"});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("output folder cannot be created"), std::string::npos) << r.log;
+}
+
+}  // namespace
+}  // namespace stereoped::app

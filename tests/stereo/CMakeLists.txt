@@ -1,0 +1,6 @@
+stereoped_add_test(stereo rectifier SOURCES rectifier_test.cc
+    DEPS stereoped_stereo opencv_features2d opencv_imgcodecs opencv_imgproc)
+stereoped_add_test(stereo disparity SOURCES disparity_test.cc
+    DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)
+stereoped_add_test(stereo depth SOURCES depth_test.cc
+    DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)

@@ -1,0 +1,87 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "stereo/depth_projector.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/rectifier.h"
+#include "tests/stereo/bahnhof_fixture.h"
+
+namespace stereoped::stereo {
+namespace {
+
+using stereoped::testing::BahnhofImage;
+using stereoped::testing::BahnhofRig;
+
+TEST(DepthProjector, KnownDisparityGivesKnownPoint) {
+  RectifiedGeometry g;
+  g.f_px = 500;
+  g.cx_px = 320;
+  g.cy_px = 240;
+  g.baseline_m = 0.4;
+  cv::Mat disparity(480, 640, CV_32F, cv::Scalar(0));
+  disparity.at<float>(340, 420) = 50.0f;  // Z = 500 * 0.4 / 50 = 4 m
+  disparity.at<float>(10, 10) = 0.5f;     // below min_disparity: invalid
+  disparity.at<float>(11, 10) = std::numeric_limits<float>::quiet_NaN();
+  const DepthResult r = DepthProjector(g, DepthOptions{}).Project(disparity);
+  EXPECT_EQ(r.valid_count, 1);
+  EXPECT_FLOAT_EQ(r.depth_m.at<float>(340, 420), 4.0f);
+  const cv::Vec3f p = r.points.at<cv::Vec3f>(340, 420);
+  EXPECT_FLOAT_EQ(p[0], 100 * 4.0f / 500);
+  EXPECT_FLOAT_EQ(p[1], 100 * 4.0f / 500);
+  EXPECT_EQ(r.depth_m.at<float>(10, 10), 0.0f);
+  EXPECT_EQ(r.depth_m.at<float>(11, 10), 0.0f) << "NaN disparity must become invalid, not NaN";
+  EXPECT_EQ(cv::countNonZero(r.depth_m != r.depth_m), 0);
+}
+
+TEST(DepthProjector, AllInvalidDisparityIsAFailedResult) {
+  RectifiedGeometry g;
+  g.f_px = 500;
+  g.baseline_m = 0.4;
+  const DepthResult r =
+      DepthProjector(g, DepthOptions{}).Project(cv::Mat(48, 64, CV_32F, cv::Scalar(-1)));
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.valid_count, 0);
+}
+
+// The pavement in front of the platform lies ~0.96 m below the camera along the reference
+// ground normal (published with the RWTH tracker for this sequence).
+TEST(DepthProjector, BahnhofPavementLiesBelowCamera) {
+  STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
+  const Rectifier rectifier(BahnhofRig(), RectifierOptions{});
+  const DisparityEstimator sgbm{DisparityOptions{}};
+  const DepthProjector projector(rectifier.geometry(), DepthOptions{});
+  const cv::Vec3f n(0.00897f, -0.99953f, -0.02929f);
+  for (int frame = 0; frame <= 5; ++frame) {
+    const RectifiedPair pair = rectifier.Rectify(cv::imread(BahnhofImage(frame, 0), cv::IMREAD_GRAYSCALE),
+                                                 cv::imread(BahnhofImage(frame, 1), cv::IMREAD_GRAYSCALE));
+    const DepthResult depth = projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
+    // Lower centre of the image: open pavement between the platform and the people.
+    std::vector<float> below;
+    for (int v = 400; v < 470; ++v) {
+      for (int u = 240; u < 420; ++u) {
+        const cv::Vec3f p = depth.points.at<cv::Vec3f>(v, u);
+        if (p[2] > 0) below.push_back(-n.dot(p));
+      }
+    }
+    ASSERT_GT(below.size(), 3000u) << "frame " << frame;
+    std::nth_element(below.begin(), below.begin() + below.size() / 2, below.end());
+    const float median = below[below.size() / 2];
+    EXPECT_GT(median, 0.90f) << "frame " << frame;
+    EXPECT_LT(median, 1.05f) << "frame " << frame;
+
+    // Lower half of the image: share of valid depth (pavement and people).
+    const cv::Mat lower = depth.depth_m(cv::Rect(0, 240, 640, 240));
+    const double valid = static_cast<double>(cv::countNonZero(lower)) / lower.total();
+    RecordProperty("lower_half_valid_frame" + std::to_string(frame), std::to_string(valid));
+    std::printf("frame %d: pavement %.3f m below camera, lower half %.1f %% valid\n", frame,
+                median, 100 * valid);
+    EXPECT_GT(valid, 0.60) << "frame " << frame;
+  }
+}
+
+}  // namespace
+}  // namespace stereoped::stereo

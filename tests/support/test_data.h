@@ -1,0 +1,30 @@
+#pragma once
+// Access to the shared real data (../shared/data) from tests. A test whose data is missing
+// fails under CI=true and skips elsewhere, naming the missing path.
+
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace stereoped::testing {
+
+// STEREOPED_DATA_DIR from the environment, else the CMake cache variable of that name.
+std::string DataRoot();
+std::string DataPath(const std::string& relative);
+bool DataExists(const std::string& relative);
+bool RunningInCi();
+// A fresh empty folder under the system temp dir, unique per call.
+std::string MakeTempDir(const std::string& tag);
+void WriteText(const std::string& path, const std::string& text);
+
+}  // namespace stereoped::testing
+
+#define STEREOPED_REQUIRE_DATA(relative)                                                   \
+  do {                                                                                     \
+    if (!::stereoped::testing::DataExists(relative)) {                                     \
+      if (::stereoped::testing::RunningInCi()) {                                           \
+        FAIL() << "missing test data " << ::stereoped::testing::DataPath(relative);        \
+      }                                                                                    \
+      GTEST_SKIP() << "missing test data " << ::stereoped::testing::DataPath(relative);    \
+    }                                                                                      \
+  } while (0)

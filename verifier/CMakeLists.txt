@@ -1,0 +1,1 @@
+# The verifier stage library is added by its issue.
