@@ -4,6 +4,7 @@ stereoped_add_library(stereoped_app
     pipeline_config.cc
     timing.cc
     sequence.cc
+    idl.cc
     output_files.cc
     frame_pipeline.cc
     visualization.cc

@@ -6,4 +6,7 @@ target_link_libraries(stereoped_test_support PUBLIC GTest::gtest stereoped_build
 
 add_subdirectory(calib)
 add_subdirectory(stereo)
+add_subdirectory(groundplane)
+add_subdirectory(detector)
+add_subdirectory(verifier)
 add_subdirectory(app)
