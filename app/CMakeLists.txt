@@ -5,6 +5,8 @@ stereoped_add_library(stereoped_app
     timing.cc
     sequence.cc
     idl.cc
+    evaluation.cc
+    plot.cc
     output_files.cc
     frame_pipeline.cc
     visualization.cc
