@@ -6,5 +6,7 @@ stereoped_add_library(stereoped_calib
     eth_cal_rig.cc
     opencv_yaml_rig.cc
     rig_reader.cc
+    board_detection.cc
+    stereo_calibration.cc
   PUBLIC_DEPS opencv_core
-  PRIVATE_DEPS opencv_calib3d)
+  PRIVATE_DEPS opencv_calib3d opencv_imgproc)

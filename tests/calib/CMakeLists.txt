@@ -1,1 +1,2 @@
 stereoped_add_test(calib rig_io SOURCES rig_io_test.cc DEPS stereoped_calib opencv_calib3d)
+stereoped_add_test(calib stereo_calibration SOURCES stereo_calibration_test.cc DEPS stereoped_calib stereoped_stereo opencv_imgcodecs)
