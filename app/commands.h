@@ -13,6 +13,8 @@ enum ExitCode : int {
 
 // argv[0] is the subcommand's name.
 int RunRun(int argc, char** argv);
+// Scores detection .idl files against annotations: curves, summaries, plots.
+int RunEval(int argc, char** argv);
 
 // The top-level dispatcher: `stereoped <command> ...`.
 int Main(int argc, char** argv);

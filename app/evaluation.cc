@@ -235,8 +235,8 @@ std::string FppiKey(double fppi) {
   return k.str();
 }
 
-nlohmann::json RecallAtSummaryFppi(const EvaluationResult& result) {
-  nlohmann::json recall = nlohmann::json::object();
+nlohmann::ordered_json RecallAtSummaryFppi(const EvaluationResult& result) {
+  nlohmann::ordered_json recall = nlohmann::ordered_json::object();
   for (double f : SummaryFppi()) recall[FppiKey(f)] = result.RecallAtFppi(f);
   return recall;
 }
@@ -247,7 +247,8 @@ std::string SummaryJson(const EvaluationResult& result, const std::string& label
                         const std::string& annotations_path, const std::string& detections_path,
                         const EvaluationResult* other_setting) {
   const EvaluationOptions& o = result.options;
-  nlohmann::json j;
+  // Ordered: the file reads top-down as label, inputs, setting, counts, results.
+  nlohmann::ordered_json j;
   j["label"] = label;
   j["annotations"] = annotations_path;
   j["detections"] = detections_path;
@@ -265,7 +266,7 @@ std::string SummaryJson(const EvaluationResult& result, const std::string& label
                  {"false_positives", result.false_positives},
                  {"ignored_detections", result.ignored_detections}};
   j["recall_at_fppi"] = RecallAtSummaryFppi(result);
-  nlohmann::json ref = nlohmann::json::array();
+  nlohmann::ordered_json ref = nlohmann::ordered_json::array();
   for (size_t i = 0; i < result.reference_fppi.size(); ++i) {
     ref.push_back({{"fppi", result.reference_fppi[i]}, {"recall", result.reference_recall[i]}});
   }

@@ -125,6 +125,7 @@ cv::Point2d ToPixel(const Chart& c, double xv, double yv) {
 // positives, then up by its true positives), clipped to the plot area.
 void DrawCurve(cv::Mat* img, const Chart& chart, const cv::Rect& area,
                const std::vector<cv::Point2d>& points, const cv::Scalar& color, int thickness) {
+  if (points.empty()) return;  // a zero curve: nothing to draw (the legend still names it)
   std::vector<cv::Point2d> stairs;
   for (size_t i = 0; i < points.size(); ++i) {
     if (i > 0) stairs.push_back({points[i].x, points[i - 1].y});
@@ -142,11 +143,26 @@ void DrawCurve(cv::Mat* img, const Chart& chart, const cv::Rect& area,
     if (area16.contains(p)) cv::circle(*img, p, 3 * 16, color, cv::FILLED, cv::LINE_AA, kShift);
     return;
   }
+  // Clipped segments that join are drawn as one polyline: separate anti-aliased segments would
+  // leave darker dots at every joint.
+  std::vector<std::vector<cv::Point>> runs;
   for (size_t i = 1; i < stairs.size(); ++i) {
     cv::Point a = fixed(stairs[i - 1]);
     cv::Point b = fixed(stairs[i]);
-    if (cv::clipLine(area16, a, b)) cv::line(*img, a, b, color, thickness, cv::LINE_AA, kShift);
+    if (!cv::clipLine(area16, a, b)) continue;
+    if (runs.empty() || runs.back().back() != a) runs.push_back({a});
+    if (b == a) continue;
+    std::vector<cv::Point>& run = runs.back();
+    // A joint in the middle of a straight stretch would show as a dot: extend the stretch.
+    const size_t n = run.size();
+    if (n >= 2 && ((run[n - 2].x == run[n - 1].x && run[n - 1].x == b.x) ||
+                   (run[n - 2].y == run[n - 1].y && run[n - 1].y == b.y))) {
+      run[n - 1] = b;
+    } else {
+      run.push_back(b);
+    }
   }
+  cv::polylines(*img, runs, false, color, thickness, cv::LINE_AA, kShift);
   // The curve's last point (every detection kept) is marked: where the run ends.
   cv::Point end = fixed(stairs.back());
   if (area16.contains(end)) cv::circle(*img, end, 4 * 16, color, cv::FILLED, cv::LINE_AA, kShift);

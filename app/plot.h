@@ -29,10 +29,11 @@ struct PlotOptions {
   // 10^1 shows the curve's tail beyond its last reference point (10^0).
   double fppi_min = 0.01;
   double fppi_max = 10.0;
-  // Recall plot: FPPI on a log axis (true) or linear from 0 to linear_fppi_max (false). Log by
-  // default: the same axis as the miss-rate plot and the log-average miss rate, and on long
-  // sequences the interesting part (< 1 FPPI) is not squeezed into the left edge.
-  bool recall_log_fppi = true;
+  // Recall plot: FPPI linear from 0 to linear_fppi_max (false, default) or on the log axis above
+  // (true). Linear by default: the seed paper's axes, and with few frames (5 frames: FPPI moves
+  // in steps of 0.2) a log axis leaves its left half empty and piles FPPI 0 onto the edge; the
+  // miss-rate plot gives the log view. 2.5 shows the 2 FPPI point with some tail.
+  bool recall_log_fppi = false;
   double linear_fppi_max = 2.5;
   // Miss-rate plot: the lowest miss rate shown (log axis up to 1); 0.05 as in the Caltech plots.
   double miss_rate_min = 0.05;

@@ -5,3 +5,5 @@ stereoped_add_test(app run_command SOURCES run_command_test.cc
     DEPS stereoped_app opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 stereoped_add_test(app evaluation SOURCES evaluation_test.cc
     DEPS stereoped_app nlohmann_json::nlohmann_json)
+stereoped_add_test(app eval_command SOURCES eval_command_test.cc
+    DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)

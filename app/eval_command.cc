@@ -1,0 +1,226 @@
+// `stereoped eval`: scores detection files against ETH annotations and plots them together.
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/commands.h"
+#include "app/evaluation.h"
+#include "app/idl.h"
+#include "app/logging.h"
+#include "app/output_files.h"
+#include "app/plot.h"
+
+namespace stereoped::app {
+namespace fs = std::filesystem;
+namespace {
+
+struct EvalArgs {
+  std::string annotations;
+  std::vector<std::string> detections;
+  std::vector<std::string> labels;
+  double min_height_px = 50.0;
+  bool aspect_ratio_resize = false;
+  std::string recall_axis = "linear";
+  std::string out;
+  std::string log_level = "info";
+};
+
+// A run's default label: the file's stem, or its folder's name for ".../NAME/detections.idl"
+// (what `stereoped run` and `hog-detect` write).
+std::string DefaultLabel(const std::string& path) {
+  const fs::path p(path);
+  const std::string stem = p.stem().string();
+  if (stem == "detections" && p.has_parent_path() && !p.parent_path().filename().empty()) {
+    return p.parent_path().filename().string();
+  }
+  return stem;
+}
+
+// The label made safe as a file name.
+std::string FileStem(const std::string& label) {
+  std::string s;
+  for (char c : label) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
+                             c == '.') ? c : '_';
+  return s.empty() ? "run" : s;
+}
+
+std::string Percent(double v) {
+  char s[16];
+  std::snprintf(s, sizeof(s), "%5.1f", 100.0 * v);
+  return s;
+}
+
+struct Run {
+  std::string label;
+  std::string stem;
+  std::string path;
+  EvaluationResult result;  // with the requested aspect-ratio setting
+  EvaluationResult other;   // with the other one (EVALUATION.md: report both)
+};
+
+std::string Table(const std::vector<Run>& runs, const EvaluationOptions& options) {
+  size_t w = 5;
+  for (const Run& r : runs) w = std::max(w, r.label.size());
+  std::ostringstream out;
+  out << "matching: ground truth below " << options.min_height_px
+      << " px is ignore, IoU >= " << options.iou_threshold << ", aspect-ratio resize "
+      << (options.resize_to_aspect_ratio ? "on (w/h 0.41)" : "off") << "; recall and LAMR in %\n";
+  char row[256];
+  std::snprintf(row, sizeof(row), "%-*s %6s %5s %5s %5s %5s %6s %6s %6s %6s %6s   %s\n",
+                static_cast<int>(w), "run", "frames", "GT", "ign", "TP", "FP", "R@0.1", "R@0.5",
+                "R@1", "R@2", "LAMR",
+                options.resize_to_aspect_ratio ? "resize off: R@1 LAMR" : "resize on: R@1 LAMR");
+  out << row;
+  for (const Run& r : runs) {
+    const EvaluationResult& e = r.result;
+    std::snprintf(row, sizeof(row), "%-*s %6d %5d %5d %5d %5d %6s %6s %6s %6s %6s   %s %s\n",
+                  static_cast<int>(w), r.label.c_str(), e.frames, e.ground_truth,
+                  e.ignored_ground_truth, e.true_positives, e.false_positives,
+                  Percent(e.RecallAtFppi(0.1)).c_str(), Percent(e.RecallAtFppi(0.5)).c_str(),
+                  Percent(e.RecallAtFppi(1.0)).c_str(), Percent(e.RecallAtFppi(2.0)).c_str(),
+                  Percent(e.log_average_miss_rate).c_str(),
+                  Percent(r.other.RecallAtFppi(1.0)).c_str(),
+                  Percent(r.other.log_average_miss_rate).c_str());
+    out << row;
+  }
+  return out.str();
+}
+
+int EvaluateRuns(const EvalArgs& args) {
+  EvaluationOptions options;
+  options.min_height_px = args.min_height_px;
+  options.resize_to_aspect_ratio = args.aspect_ratio_resize;
+  options.Check();
+  EvaluationOptions other_options = options;
+  other_options.resize_to_aspect_ratio = !options.resize_to_aspect_ratio;
+
+  const std::vector<IdlFrame> annotations = ReadIdlFile(args.annotations);
+  spdlog::info("annotations {}: {} frames", args.annotations, annotations.size());
+
+  std::vector<Run> runs;
+  std::set<std::string> stems;
+  for (size_t i = 0; i < args.detections.size(); ++i) {
+    Run run;
+    run.path = args.detections[i];
+    run.label = args.labels.empty() ? DefaultLabel(run.path) : args.labels[i];
+    run.stem = FileStem(run.label);
+    for (int k = 2; stems.count(run.stem) > 0; ++k) run.stem = FileStem(run.label) + "_" + std::to_string(k);
+    stems.insert(run.stem);
+    const std::vector<IdlFrame> detections = ReadIdlFile(run.path);
+    int unscored = 0;
+    for (const IdlFrame& f : detections) {
+      for (const IdlBox& b : f.boxes) unscored += b.has_score ? 0 : 1;
+    }
+    if (unscored > 0) {
+      spdlog::warn("{}: {} box(es) without a score, taken as 1: they cannot be ranked", run.path,
+                   unscored);
+    }
+    run.result = Evaluate(annotations, detections, options, args.annotations, run.path);
+    run.other = Evaluate(annotations, detections, other_options, args.annotations, run.path);
+    if (run.result.frames == 0) spdlog::warn("{}: lists no frame; its curve is zero", run.path);
+    else if (run.result.ground_truth == 0) {
+      spdlog::warn("{}: its {} frame(s) hold no ground truth of >= {} px: recall is 0", run.path,
+                   run.result.frames, options.min_height_px);
+    }
+    spdlog::info("{} ({}): {} frames, {} detections, LAMR {:.1f} %", run.label, run.path,
+                 run.result.frames, run.result.detections, 100.0 * run.result.log_average_miss_rate);
+    runs.push_back(std::move(run));
+  }
+
+  // Everything is read and scored before anything is written.
+  PrepareOutputDir(args.out);
+  const fs::path out(args.out);
+  std::vector<PlotSeries> series;
+  for (const Run& r : runs) {
+    WriteFileAtomically((out / (r.stem + ".curve.csv")).string(), CurveCsv(r.result));
+    WriteFileAtomically((out / (r.stem + ".summary.json")).string(),
+                        SummaryJson(r.result, r.label, args.annotations, r.path, &r.other));
+    series.push_back(MakePlotSeries(r.label, r.result));
+  }
+  PlotOptions plot;
+  plot.recall_log_fppi = args.recall_axis == "log";
+  char subtitle[512];
+  std::snprintf(subtitle, sizeof(subtitle), "%s, %d frames, people >= %g px, aspect-ratio resize %s",
+                fs::path(args.annotations).filename().string().c_str(), runs.front().result.frames,
+                options.min_height_px, options.resize_to_aspect_ratio ? "on" : "off");
+  WritePngAtomically((out / "recall_fppi.png").string(), PlotRecallVsFppi(series, subtitle, plot));
+  WritePngAtomically((out / "miss_rate_fppi.png").string(),
+                     PlotMissRateVsFppi(series, subtitle, plot));
+
+  std::cout << Table(runs, options);
+  std::cout << "outputs in " << fs::absolute(out).string()
+            << ": <run>.curve.csv <run>.summary.json recall_fppi.png miss_rate_fppi.png\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunEval(int argc, char** argv) {
+  CLI::App cli{
+      "Score detections against ETH/Caltech .idl annotations.\n"
+      "Matching follows Dollar et al.'s toolbox (bbGt evalRes): ground truth lower than\n"
+      "--min-height becomes ignore; detections, highest score first, each take the unmatched\n"
+      "real box of highest IoU >= 0.5, else an ignore box covering >= 0.5 of the detection\n"
+      "(dropped: neither true nor false positive). Only frames listed in a detections file are\n"
+      "scored. Writes into --out, per run: <label>.curve.csv (recall and FPPI per score\n"
+      "threshold) and <label>.summary.json (recall at 0.1/0.5/1/2 FPPI, log-average miss rate\n"
+      "over 10^-2..10^0 FPPI, counts, and the same with the other aspect-ratio setting); and\n"
+      "recall_fppi.png and miss_rate_fppi.png with every run.",
+      "stereoped eval"};
+  EvalArgs args;
+  cli.add_option("--annotations", args.annotations, "ground truth .idl (e.g. bahnhof-annot.idl)")
+      ->required();
+  cli.add_option("--detections", args.detections,
+                 "detections .idl with a score per box; repeat for several runs")
+      ->required();
+  cli.add_option("--label", args.labels,
+                 "a name per --detections, in order (default: the file's stem, or its folder's "
+                 "name for .../NAME/detections.idl)");
+  cli.add_option("--min-height", args.min_height_px,
+                 "ground truth lower than this (px) is ignore (default 50: the 'reasonable' set)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_flag("--aspect-ratio-resize", args.aspect_ratio_resize,
+               "resize every box to w/h = 0.41 about its centre and height before matching (the "
+               "toolbox's Caltech setting); the summary also reports the other setting");
+  cli.add_option("--recall-axis", args.recall_axis,
+                 "FPPI axis of the recall plot: linear (0..2.5, default; the paper's axes) or log "
+                 "(10^-2..10^1)")
+      ->check(CLI::IsMember({"log", "linear"}));
+  cli.add_option("--out", args.out, "output folder (created if missing)")->required();
+  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  try {
+    cli.parse(argc, argv);
+    if (!args.labels.empty() && args.labels.size() != args.detections.size()) {
+      throw CLI::ValidationError("--label", "give one --label per --detections (" +
+                                                std::to_string(args.detections.size()) +
+                                                "), or none; got " +
+                                                std::to_string(args.labels.size()));
+    }
+    std::set<std::string> unique(args.labels.begin(), args.labels.end());
+    if (unique.size() != args.labels.size()) {
+      throw CLI::ValidationError("--label", "labels must differ from each other");
+    }
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  SetUpLogging(args.log_level);
+  try {
+    return EvaluateRuns(args);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+}
+
+}  // namespace stereoped::app

@@ -1,0 +1,212 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/commands.h"
+#include "app/plot.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::app {
+namespace {
+namespace fs = std::filesystem;
+using stereoped::testing::MakeTempDir;
+using stereoped::testing::WriteText;
+
+struct Outcome {
+  int code;
+  std::string out;
+  std::string log;
+};
+
+Outcome Eval(std::vector<std::string> args) {
+  args.insert(args.begin(), "eval");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const int code = RunEval(static_cast<int>(argv.size()), argv.data());
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  return {code, out, ::testing::internal::GetCapturedStderr()};
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+int CountColor(const cv::Mat& img, const cv::Scalar& bgr) {
+  int n = 0;
+  for (int y = 0; y < img.rows; ++y) {
+    for (int x = 0; x < img.cols; ++x) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      n += p[0] == bgr[0] && p[1] == bgr[1] && p[2] == bgr[2];
+    }
+  }
+  return n;
+}
+
+class EvalCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = MakeTempDir("eval");
+    // 4 frames; frame 2 has nobody, frame 4 is not in the detections (not scored). Frame 1 also
+    // holds a 30 px person (ignore at --min-height 50, real at --min-height 20).
+    WriteText(dir_ + "/gt.idl",
+              "\"left/image_00000001_0.png\": (10, 10, 50, 110), (200, 10, 212, 40);\n"
+              "\"left/image_00000002_0.png\";\n"
+              "\"left/image_00000003_0.png\": (100, 20, 140, 120), (300, 0, 340, 100);\n"
+              "\"left/image_00000004_0.png\": (10, 10, 50, 110).\n");
+    // Run "good": 0.9 TP (frame 1), 0.8 on the ignore person (dropped), 0.7 TP and 0.6 TP
+    // (frame 3), 0.2 FP (frame 2). 3 frames, 3 real people: recall 1 at FPPI 0, FP at 1/3.
+    WriteText(dir_ + "/good.idl",
+              "\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9, (200, 10, 212, 40):0.8;\n"
+              "\"left/image_00000002_0.png\": (400, 0, 440, 100):0.2;\n"
+              "\"left/image_00000003_0.png\": (100, 20, 140, 118):0.7, (300, 2, 340, 100):0.6.\n");
+    // Run "poor": one FP at 0.9 (frame 2), then one TP at 0.5 (frame 3): recall 1/3 at 1/3 FPPI.
+    WriteText(dir_ + "/poor.idl",
+              "\"left/image_00000001_0.png\";\n"
+              "\"left/image_00000002_0.png\": (400, 0, 440, 100):0.9;\n"
+              "\"left/image_00000003_0.png\": (100, 20, 140, 120):0.5.\n");
+    out_ = dir_ + "/out";
+  }
+  std::string dir_, out_;
+};
+
+TEST_F(EvalCommand, WritesCurvesSummariesAndPlots) {
+  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
+                          "--detections", dir_ + "/poor.idl", "--label", "good run", "--label",
+                          "poor", "--out", out_});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  for (const char* f : {"good_run.curve.csv", "good_run.summary.json", "poor.curve.csv",
+                        "poor.summary.json", "recall_fppi.png", "miss_rate_fppi.png"}) {
+    EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
+  }
+  for (const auto& e : fs::directory_iterator(out_)) {
+    EXPECT_NE(e.path().extension(), ".part") << "no temporary file may stay behind";
+  }
+
+  const nlohmann::json good = ReadJson(out_ + "/good_run.summary.json");
+  EXPECT_EQ(good["label"], "good run");
+  EXPECT_EQ(good["counts"]["frames"], 3);
+  EXPECT_EQ(good["counts"]["ground_truth"], 3);
+  EXPECT_EQ(good["counts"]["ignored_ground_truth"], 1);
+  EXPECT_EQ(good["counts"]["true_positives"], 3);
+  EXPECT_EQ(good["counts"]["false_positives"], 1);
+  EXPECT_EQ(good["counts"]["ignored_detections"], 1);
+  EXPECT_DOUBLE_EQ(good["recall_at_fppi"]["0.1"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(good["recall_at_fppi"]["1"].get<double>(), 1.0);
+  // Recall 1 at every reference point: the miss rate is floored at 1e-10.
+  EXPECT_NEAR(good["log_average_miss_rate"].get<double>(), 1e-10, 1e-15);
+  EXPECT_EQ(good["matching"]["aspect_ratio_resize"], false);
+  EXPECT_EQ(good["other_aspect_ratio_setting"]["aspect_ratio_resize"], true);
+
+  const nlohmann::json poor = ReadJson(out_ + "/poor.summary.json");
+  EXPECT_EQ(poor["counts"]["true_positives"], 1);
+  EXPECT_EQ(poor["counts"]["false_positives"], 1);
+  EXPECT_DOUBLE_EQ(poor["recall_at_fppi"]["0.1"].get<double>(), 0.0);
+  EXPECT_NEAR(poor["recall_at_fppi"]["0.5"].get<double>(), 1.0 / 3.0, 1e-12);
+  // Reference points 0.01 .. 0.316 (7) lie below the first point (FPPI 1/3): recall 0, miss 1;
+  // 0.562 and 1: recall 1/3, miss 2/3. LAMR = exp(2/9 ln(2/3)) = (2/3)^(2/9) = 0.914.
+  EXPECT_NEAR(poor["log_average_miss_rate"].get<double>(), std::pow(2.0 / 3.0, 2.0 / 9.0), 1e-12);
+
+  std::ifstream csv(out_ + "/poor.curve.csv");
+  std::vector<std::string> rows;
+  for (std::string line; std::getline(csv, line);) rows.push_back(line);
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(rows[0], "score_threshold,true_positives,false_positives,fppi,recall,miss_rate");
+  EXPECT_EQ(rows[1], "0.9,0,1,0.333333,0,1");
+  EXPECT_EQ(rows[2], "0.5,1,1,0.333333,0.333333,0.666667");
+
+  for (const char* png : {"recall_fppi.png", "miss_rate_fppi.png"}) {
+    const cv::Mat img = cv::imread(out_ + "/" + png, cv::IMREAD_COLOR);
+    ASSERT_FALSE(img.empty()) << png;
+    EXPECT_EQ(img.size(), cv::Size(PlotOptions{}.width_px, PlotOptions{}.height_px));
+    // Both runs are drawn (and in the legend) in their own colours.
+    EXPECT_GT(CountColor(img, SeriesColor(0)), 100) << png;
+    EXPECT_GT(CountColor(img, SeriesColor(1)), 100) << png;
+  }
+  EXPECT_NE(r.out.find("good run"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("aspect-ratio resize off"), std::string::npos) << r.out;
+}
+
+TEST_F(EvalCommand, MinHeightAndAspectRatioResize) {
+  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
+                          "--min-height", "20", "--aspect-ratio-resize", "--out", out_});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  const nlohmann::json good = ReadJson(out_ + "/good.summary.json");  // label from the file name
+  EXPECT_EQ(good["counts"]["ground_truth"], 4) << "the 30 px person is real at 20 px";
+  EXPECT_EQ(good["counts"]["true_positives"], 4);
+  EXPECT_EQ(good["matching"]["aspect_ratio_resize"], true);
+  EXPECT_DOUBLE_EQ(good["matching"]["min_height_px"].get<double>(), 20.0);
+}
+
+TEST_F(EvalCommand, MalformedDetectionLineIsAnErrorNamingFileAndLine) {
+  WriteText(dir_ + "/bad.idl",
+            "\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9;\n"
+            "\"left/image_00000002_0.png\": (400, 0, 440):0.2;\n");
+  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/bad.idl",
+                          "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find(dir_ + "/bad.idl:2"), std::string::npos) << r.log;
+  EXPECT_FALSE(fs::exists(out_)) << "nothing is written when an input is bad";
+}
+
+TEST_F(EvalCommand, MalformedAnnotationAndMissingFilesAreErrors) {
+  WriteText(dir_ + "/badgt.idl", "\"left/image_00000001_0.png\": (10, 10, 50, 110)\n");
+  Outcome r = Eval({"--annotations", dir_ + "/badgt.idl", "--detections", dir_ + "/good.idl",
+                    "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find(dir_ + "/badgt.idl:1"), std::string::npos) << r.log;
+  r = Eval({"--annotations", dir_ + "/nope.idl", "--detections", dir_ + "/good.idl", "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("nope.idl"), std::string::npos) << r.log;
+}
+
+TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsAnError) {
+  WriteText(dir_ + "/extra.idl", "\"left/image_00000077_0.png\": (10, 12, 50, 110):0.9.\n");
+  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl",
+                          "--out", out_});
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;
+  EXPECT_FALSE(fs::exists(out_));
+}
+
+TEST_F(EvalCommand, EmptyDetectionsGiveAZeroCurve) {
+  WriteText(dir_ + "/empty.idl", "");
+  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/empty.idl",
+                          "--out", out_});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  const nlohmann::json s = ReadJson(out_ + "/empty.summary.json");
+  EXPECT_EQ(s["counts"]["frames"], 0);
+  EXPECT_DOUBLE_EQ(s["recall_at_fppi"]["1"].get<double>(), 0.0);
+  EXPECT_DOUBLE_EQ(s["log_average_miss_rate"].get<double>(), 1.0);
+  EXPECT_FALSE(cv::imread(out_ + "/recall_fppi.png").empty());
+}
+
+TEST_F(EvalCommand, BadCommandLinesAreUsageErrors) {
+  EXPECT_EQ(Eval({"--annotations", dir_ + "/gt.idl", "--out", out_}).code, kExitUsage);
+  EXPECT_EQ(Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
+                  "--detections", dir_ + "/poor.idl", "--label", "one", "--out", out_})
+                .code,
+            kExitUsage);
+  EXPECT_EQ(Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
+                  "--detections", dir_ + "/poor.idl", "--label", "x", "--label", "x", "--out",
+                  out_})
+                .code,
+            kExitUsage);
+  EXPECT_EQ(Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
+                  "--min-height", "-5", "--out", out_})
+                .code,
+            kExitUsage);
+  EXPECT_FALSE(fs::exists(out_));
+  EXPECT_EQ(Eval({"--help"}).code, kExitOk);
+}
+
+}  // namespace
+}  // namespace stereoped::app
