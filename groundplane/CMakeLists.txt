@@ -1,1 +1,8 @@
-# The groundplane stage library is added by its issue.
+stereoped_add_library(stereoped_groundplane
+  SOURCES
+    ground_plane.cc
+    ransac_plane.cc
+    ground_plane_estimator.cc
+    structure_labeler.cc
+  PUBLIC_DEPS opencv_core Eigen3::Eigen
+  PRIVATE_DEPS Ceres::ceres opencv_imgproc)

@@ -1,1 +1,6 @@
-# Tests of the groundplane stage.
+stereoped_add_test(groundplane ground_plane SOURCES ground_plane_test.cc DEPS stereoped_groundplane)
+stereoped_add_test(groundplane plane_cost SOURCES plane_cost_test.cc DEPS stereoped_groundplane Ceres::ceres)
+stereoped_add_test(groundplane estimator SOURCES estimator_test.cc DEPS stereoped_groundplane)
+stereoped_add_test(groundplane structure_labeler SOURCES structure_labeler_test.cc DEPS stereoped_groundplane)
+stereoped_add_test(groundplane bahnhof_ground SOURCES bahnhof_ground_test.cc
+    DEPS stereoped_groundplane stereoped_stereo opencv_imgcodecs)

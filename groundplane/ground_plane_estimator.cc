@@ -1,0 +1,233 @@
+#include "groundplane/ground_plane_estimator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <ceres/ceres.h>
+
+#include "groundplane/plane_refinement_cost.h"
+#include "groundplane/ransac_plane.h"
+
+namespace stereoped::groundplane {
+namespace {
+
+void Violated(const std::string& field, double value, const std::string& constraint) {
+  throw std::invalid_argument("GroundPlaneOptions::" + field + " = " + std::to_string(value) +
+                              ". Violated constraint: " + constraint);
+}
+
+}  // namespace
+
+void GroundPlaneOptions::Check() const {
+  if (mode != "fixed" && mode != "estimated") {
+    throw std::invalid_argument("GroundPlaneOptions::mode = '" + mode +
+                                "'. Violated constraint: fixed or estimated");
+  }
+  if (!(camera_height_m > 0 && camera_height_m < 10)) Violated("camera_height_m", camera_height_m, "in (0, 10)");
+  if (!(std::abs(pitch_deg) < 60)) Violated("pitch_deg", pitch_deg, "|pitch| < 60");
+  if (!(std::abs(roll_deg) < 60)) Violated("roll_deg", roll_deg, "|roll| < 60");
+  if (!normal.empty()) {
+    if (normal.size() != 3) Violated("normal (size)", normal.size(), "empty or 3 numbers");
+    const Eigen::Vector3d n(normal[0], normal[1], normal[2]);
+    if (!(n.norm() > 1e-6)) Violated("normal (length)", n.norm(), "> 0");
+    if (!(n.normalized().y() < -0.5)) {
+      Violated("normal (y of unit normal)", n.normalized().y(),
+               "< -0.5: up is -y in the camera frame (within 60 degrees)");
+    }
+  }
+  if (point_stride_px < 1) Violated("point_stride_px", point_stride_px, ">= 1");
+  if (!(candidate_band_m > 0)) Violated("candidate_band_m", candidate_band_m, "> 0");
+  if (!(max_range_m > 0)) Violated("max_range_m", max_range_m, "> 0");
+  if (!(occupancy_cell_m > 0)) Violated("occupancy_cell_m", occupancy_cell_m, "> 0");
+  if (!(max_cell_density > 0)) Violated("max_cell_density", max_cell_density, "> 0");
+  if (ransac_iterations < 1) Violated("ransac_iterations", ransac_iterations, ">= 1");
+  if (!(ransac_threshold_m > 0)) Violated("ransac_threshold_m", ransac_threshold_m, "> 0");
+  if (!(max_tilt_from_prior_deg > 0 && max_tilt_from_prior_deg <= 90)) {
+    Violated("max_tilt_from_prior_deg", max_tilt_from_prior_deg, "in (0, 90]");
+  }
+  if (!(robust_loss_scale_m > 0)) Violated("robust_loss_scale_m", robust_loss_scale_m, "> 0");
+  if (!(depth_noise_per_m2 >= 0)) Violated("depth_noise_per_m2", depth_noise_per_m2, ">= 0");
+  if (max_refinement_points < 3) Violated("max_refinement_points", max_refinement_points, ">= 3");
+  if (max_refinement_iterations < 0) {
+    Violated("max_refinement_iterations", max_refinement_iterations, ">= 0");
+  }
+  if (!(prior_sigma_normal > 0)) Violated("prior_sigma_normal", prior_sigma_normal, "> 0");
+  if (!(prior_sigma_height_m > 0)) Violated("prior_sigma_height_m", prior_sigma_height_m, "> 0");
+  if (min_inliers < 3) Violated("min_inliers", min_inliers, ">= 3");
+  if (!(max_tilt_change_deg > 0)) Violated("max_tilt_change_deg", max_tilt_change_deg, "> 0");
+  if (!(min_camera_height_m >= 0 && max_camera_height_m > min_camera_height_m)) {
+    Violated("max_camera_height_m", max_camera_height_m, "> min_camera_height_m >= 0");
+  }
+}
+
+GroundPlane GroundPlaneOptions::ConfiguredPlane() const {
+  if (normal.size() == 3) {
+    return GroundPlane::FromNormalAndHeight(Eigen::Vector3d(normal[0], normal[1], normal[2]),
+                                            camera_height_m);
+  }
+  return GroundPlane::FromHeightPitchRoll(camera_height_m, pitch_deg, roll_deg);
+}
+
+GroundPlaneEstimator::GroundPlaneEstimator(const GroundPlaneOptions& options) : options_(options) {
+  options_.Check();
+  Reset();
+}
+
+void GroundPlaneEstimator::Reset() {
+  prior_ = options_.ConfiguredPlane();
+  have_previous_ = false;
+  frame_ = 0;
+}
+
+GroundPlaneResult GroundPlaneEstimator::Fallback(const std::string& why,
+                                                 const GroundPlaneResult& partial) const {
+  GroundPlaneResult result = partial;
+  result.plane = prior_;
+  result.status = "fallback: " + why + (have_previous_ ? " (previous plane kept)"
+                                                       : " (configured plane used)");
+  result.estimated = false;
+  return result;
+}
+
+GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) {
+  GroundPlaneResult result;
+  if (options_.mode == "fixed") {
+    result.plane = prior_;
+    result.status = "fixed";
+    return result;
+  }
+  ++frame_;
+  if (input.points.empty() || input.points.type() != CV_32FC3) {
+    return Fallback("no point cloud", result);
+  }
+  const double f = input.f_px > 0 ? input.f_px : 500.0;
+  const int stride = options_.point_stride_px;
+  const double pixel_area_scale = stride * stride / (f * f);
+
+  // Occupancy on the prior plane: weight = fronto-parallel area covered by the sample.
+  struct Sample {
+    Eigen::Vector3d point;
+    std::int64_t cell;
+    double height;
+  };
+  std::vector<Sample> samples;
+  samples.reserve(input.points.total() / (stride * stride) + 1);
+  std::unordered_map<std::int64_t, double> occupancy;
+  const double inv_cell = 1.0 / options_.occupancy_cell_m;
+  for (int v = 0; v < input.points.rows; v += stride) {
+    const cv::Vec3f* row = input.points.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < input.points.cols; u += stride) {
+      const cv::Vec3f& p = row[u];
+      if (!(p[2] > 0.0f) || p[2] > options_.max_range_m) continue;
+      const Eigen::Vector3d point(p[0], p[1], p[2]);
+      const double height = prior_.HeightOf(point);
+      if (height < -1.0 || height > 3.0) continue;
+      const Eigen::Vector2d g = prior_.GroundCoordinates(point);
+      const std::int64_t cell = (static_cast<std::int64_t>(std::floor(g.y() * inv_cell)) << 32) +
+                                static_cast<std::int64_t>(std::floor(g.x() * inv_cell) + (1 << 30));
+      occupancy[cell] += point.z() * point.z() * pixel_area_scale;
+      samples.push_back({point, cell, height});
+    }
+  }
+  const double max_cell_weight =
+      options_.max_cell_density * options_.occupancy_cell_m * options_.occupancy_cell_m;
+  std::vector<Eigen::Vector3d> candidates;
+  for (const Sample& s : samples) {
+    if (std::abs(s.height) < options_.candidate_band_m && occupancy[s.cell] <= max_cell_weight) {
+      candidates.push_back(s.point);
+    }
+  }
+  result.candidate_count = static_cast<int>(candidates.size());
+  if (result.candidate_count < options_.min_inliers) {
+    return Fallback("only " + std::to_string(result.candidate_count) +
+                        " ground candidates (ground not visible?)",
+                    result);
+  }
+
+  RansacPlaneOptions ransac;
+  ransac.iterations = options_.ransac_iterations;
+  ransac.inlier_threshold_m = options_.ransac_threshold_m;
+  ransac.max_angle_to_reference_deg = options_.max_tilt_from_prior_deg;
+  ransac.reference_normal = prior_.normal;
+  ransac.seed = options_.seed + static_cast<std::uint32_t>(frame_);
+  const RansacPlaneReport report = FitPlaneRansac(candidates, ransac);
+  result.ransac_trials = report.trials;
+  result.inlier_count = report.inlier_count;
+  if (!report.success || report.inlier_count < options_.min_inliers) {
+    return Fallback("RANSAC found " + std::to_string(report.inlier_count) + " inliers", result);
+  }
+
+  // Refinement on the RANSAC inliers, evenly thinned (the cost is linear in their number, the
+  // gain is not). Each point's residual is in units of its expected noise, which grows as z^2.
+  const auto PointSigma = [this](const Eigen::Vector3d& p) {
+    const double depth_sigma = options_.depth_noise_per_m2 * p.z() * p.z();
+    return std::sqrt(options_.robust_loss_scale_m * options_.robust_loss_scale_m +
+                     depth_sigma * depth_sigma);
+  };
+  std::vector<const Eigen::Vector3d*> inliers;
+  for (size_t i = 0; i < candidates.size(); ++i) {
+    if (report.inlier_mask[i]) inliers.push_back(&candidates[i]);
+  }
+  const size_t step = std::max<size_t>(1, inliers.size() / options_.max_refinement_points);
+  double normal[3] = {report.plane.normal.x(), report.plane.normal.y(), report.plane.normal.z()};
+  double d = report.plane.d;
+  ceres::Problem problem;
+  // Residuals are whitened by robust_loss_scale_m, so the Cauchy loss bends at 1 sigma: points
+  // farther off are down-weighted. The problem owns the loss (shared, deleted once).
+  ceres::LossFunction* loss = new ceres::CauchyLoss(1.0);
+  int used = 0;
+  for (size_t i = 0; i < inliers.size(); i += step) {
+    problem.AddResidualBlock(PointToPlaneCost::Create(inliers[i]->data(), PointSigma(*inliers[i])),
+                             loss, normal, &d);
+    ++used;
+  }
+  const double prior_normal[3] = {prior_.normal.x(), prior_.normal.y(), prior_.normal.z()};
+  if (options_.use_temporal_prior && have_previous_) {
+    // One block, scaled by its sigmas: a soft pull towards the previous frame's plane.
+    problem.AddResidualBlock(
+        PlanePriorCost::Create(prior_normal, prior_.d, options_.prior_sigma_normal,
+                               options_.prior_sigma_height_m),
+        nullptr, normal, &d);
+  }
+  problem.SetManifold(normal, new ceres::SphereManifold<3>());
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options_.max_refinement_iterations;
+  solver.num_threads = 1;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary summary;
+  if (options_.max_refinement_iterations > 0) ceres::Solve(solver, &problem, &summary);
+  result.refinement_iterations = static_cast<int>(summary.iterations.size());
+
+  GroundPlane plane;
+  plane.normal = Eigen::Vector3d(normal[0], normal[1], normal[2]).normalized();
+  plane.d = d;
+  if (plane.normal.y() > 0) {  // keep "up" up
+    plane.normal = -plane.normal;
+    plane.d = -plane.d;
+  }
+  double sum_sq = 0.0;
+  for (size_t i = 0; i < inliers.size(); i += step) sum_sq += std::pow(plane.HeightOf(*inliers[i]), 2);
+  result.rms_m = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
+  if (!plane.IsFinite()) return Fallback("refinement diverged", result);
+
+  const double tilt_change = plane.AngleToDeg(prior_);
+  if (have_previous_ && tilt_change > options_.max_tilt_change_deg) {
+    return Fallback("tilt changed by " + std::to_string(tilt_change) + " deg", result);
+  }
+  if (plane.d < options_.min_camera_height_m || plane.d > options_.max_camera_height_m) {
+    return Fallback("camera height " + std::to_string(plane.d) + " m out of bounds", result);
+  }
+  result.plane = plane;
+  result.status = "estimated";
+  result.estimated = true;
+  prior_ = plane;
+  have_previous_ = true;
+  return result;
+}
+
+}  // namespace stereoped::groundplane

@@ -1,0 +1,108 @@
+#pragma once
+// Ground plane per frame: fixed (a robot, 3-DoF) or estimated (a helmet, 6-DoF) by occupancy
+// selection of ground candidates, RANSAC, and a robust Ceres refinement tied to the previous
+// frame's plane. A failed or implausible estimate keeps the previous plane and says so.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "groundplane/ground_plane.h"
+
+namespace stereoped::groundplane {
+
+struct GroundPlaneOptions {
+  // "fixed": the configured plane every frame (robot); "estimated": fitted every frame (helmet).
+  std::string mode = "estimated";
+  // The configured plane: the fixed plane, and the estimator's first prior. Either a normal
+  // (3 numbers, any length, pointing up) or, when `normal` is empty, pitch and roll.
+  double camera_height_m = 1.0;
+  double pitch_deg = 0.0;
+  double roll_deg = 0.0;
+  std::vector<double> normal;
+
+  // Candidate selection. Every point_stride_px-th pixel in each direction is used: ground is
+  // smooth, so 1/16 of the points lose nothing and keep the stage well under a millisecond.
+  int point_stride_px = 4;
+  // Points within this distance of the prior plane are candidates; it must cover the prior's
+  // error at max_range_m (1 degree at 12 m is 0.21 m).
+  double candidate_band_m = 0.3;
+  double max_range_m = 12.0;  // stereo depth noise grows with z^2; far ground only adds noise
+  // Occupancy map on the prior plane: a cell whose points cover more than max_cell_density times
+  // its area (each point weighted by the fronto-parallel area of its pixel, z^2 / f^2) holds a
+  // vertical structure (person, wall, pole), not ground. Ground covers at most h / z of it.
+  double occupancy_cell_m = 0.1;
+  double max_cell_density = 1.5;
+
+  // RANSAC: 3-point planes whose normal is within max_tilt_from_prior_deg of the prior's.
+  int ransac_iterations = 100;
+  double ransac_threshold_m = 0.05;
+  double max_tilt_from_prior_deg = 12.0;
+  std::uint32_t seed = 1;
+
+  // Ceres refinement over at most max_refinement_points inliers: point-to-plane distances in
+  // units of robust_loss_scale_m (the pavement's depth noise at a few metres) under a Cauchy
+  // loss that bends at one such unit.
+  double robust_loss_scale_m = 0.03;
+  // Stereo depth noise grows as z^2: sigma_z = k z^2 with k = sigma_disparity / (f B), about
+  // 0.25 px / 200 px m on the ETH rig. Each point's unit is sqrt(scale^2 + (k z^2)^2), so far
+  // pavement counts for what it is worth.
+  double depth_noise_per_m2 = 0.00125;
+  int max_refinement_points = 3000;
+  int max_refinement_iterations = 15;
+  // Temporal prior on the previous frame's plane (estimated mode, from the second frame on).
+  bool use_temporal_prior = true;
+  double prior_sigma_normal = 0.02;  // ~1.1 degrees of tilt per frame
+  double prior_sigma_height_m = 0.05;
+
+  // Gates: a plane outside these is rejected and the previous one kept.
+  int min_inliers = 150;
+  double max_tilt_change_deg = 8.0;  // between consecutive frames
+  double min_camera_height_m = 0.2;
+  double max_camera_height_m = 3.0;
+
+  void Check() const;
+  GroundPlane ConfiguredPlane() const;
+};
+
+struct GroundPlaneInput {
+  cv::Mat points;  // CV_32FC3 organised cloud, (0,0,0) invalid; rectified left camera frame
+  double f_px = 0.0;  // rectified focal length, for the depth-compensating weights
+};
+
+struct GroundPlaneResult {
+  GroundPlane plane;
+  // "fixed", "estimated", or "fallback: <why>" (the previous or configured plane is reported).
+  std::string status;
+  bool estimated = false;
+  int candidate_count = 0;
+  int inlier_count = 0;
+  int ransac_trials = 0;
+  int refinement_iterations = 0;
+  double rms_m = 0.0;  // of the refinement points, metres
+};
+
+class GroundPlaneEstimator {
+ public:
+  explicit GroundPlaneEstimator(const GroundPlaneOptions& options);
+
+  // Fixed mode returns the configured plane. Estimated mode fits a plane with the previous
+  // frame's (or the configured one) as prior and keeps it as the next prior on success.
+  GroundPlaneResult Estimate(const GroundPlaneInput& input);
+  // Forget the previous frame (a new sequence).
+  void Reset();
+  const GroundPlane& prior() const { return prior_; }
+
+ private:
+  GroundPlaneResult Fallback(const std::string& why, const GroundPlaneResult& partial) const;
+
+  GroundPlaneOptions options_;
+  GroundPlane prior_;
+  bool have_previous_ = false;
+  std::uint64_t frame_ = 0;
+};
+
+}  // namespace stereoped::groundplane

@@ -1,0 +1,170 @@
+#include "groundplane/structure_labeler.h"
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+namespace stereoped::groundplane {
+namespace {
+
+void Violated(const std::string& field, double value, const std::string& constraint) {
+  throw std::invalid_argument("StructureLabelerOptions::" + field + " = " +
+                              std::to_string(value) + ". Violated constraint: " + constraint);
+}
+
+enum Band { kGroundBand = 0, kObjectBand = 1, kFreeBand = 2, kElevatedBand = 3, kNoBand = 4 };
+
+}  // namespace
+
+void StructureLabelerOptions::Check() const {
+  if (!(cell_m > 0)) Violated("cell_m", cell_m, "> 0");
+  if (!(grid_half_width_m > 0)) Violated("grid_half_width_m", grid_half_width_m, "> 0");
+  if (!(grid_depth_m > 0)) Violated("grid_depth_m", grid_depth_m, "> 0");
+  if ((grid_half_width_m * 2 / cell_m) * (grid_depth_m / cell_m) > 4e7) {
+    Violated("cell_m", cell_m, "a grid of at most 4e7 cells");
+  }
+  if (!(ground_max_m > 0 && object_max_m > ground_max_m && free_space_max_m > object_max_m &&
+        elevated_max_m > free_space_max_m)) {
+    Violated("object_max_m", object_max_m,
+             "0 < ground_max_m < object_max_m < free_space_max_m < elevated_max_m");
+  }
+  if (!(min_band_area_m2 > 0)) Violated("min_band_area_m2", min_band_area_m2, "> 0");
+  if (point_stride_px < 1) Violated("point_stride_px", point_stride_px, ">= 1");
+}
+
+StructureLabeler::StructureLabeler(const StructureLabelerOptions& options) : options_(options) {
+  options_.Check();
+  cells_x_ = static_cast<int>(std::ceil(2 * options_.grid_half_width_m / options_.cell_m));
+  cells_z_ = static_cast<int>(std::ceil(options_.grid_depth_m / options_.cell_m));
+}
+
+StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& input) const {
+  StructureLabelingResult result;
+  const int stride = options_.point_stride_px;
+  result.stride = stride;
+  if (input.points.empty() || input.points.type() != CV_32FC3) return result;
+  const int rows = (input.points.rows + stride - 1) / stride;
+  const int cols = (input.points.cols + stride - 1) / stride;
+  result.pixel_labels = cv::Mat::zeros(rows, cols, CV_8U);
+  // Per sampled pixel: its band and cell (-1 outside); then per cell the band areas.
+  cv::Mat band_of = cv::Mat(rows, cols, CV_8U, cv::Scalar(kNoBand));
+  cv::Mat cell_of = cv::Mat(rows, cols, CV_32S, cv::Scalar(-1));
+  std::vector<std::array<float, 4>> area(static_cast<size_t>(cells_x_) * cells_z_, {0, 0, 0, 0});
+  const double f = input.f_px > 0 ? input.f_px : 500.0;
+  const float area_scale = static_cast<float>(stride * stride / (f * f));
+  const GroundPlane& plane = input.plane;
+  const Eigen::Vector3f n = plane.normal.cast<float>();
+  const float d = static_cast<float>(plane.d);
+  const Eigen::Vector3f ex = (Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal)
+                                 .normalized().cast<float>();
+  const Eigen::Vector3f ez = n.cross(ex);
+  const float inv_cell = static_cast<float>(1.0 / options_.cell_m);
+  const float x0 = static_cast<float>(options_.grid_half_width_m);
+  const float limits[4] = {static_cast<float>(options_.ground_max_m),
+                           static_cast<float>(options_.object_max_m),
+                           static_cast<float>(options_.free_space_max_m),
+                           static_cast<float>(options_.elevated_max_m)};
+  int on_grid = 0;
+  for (int r = 0; r < rows; ++r) {
+    const cv::Vec3f* row = input.points.ptr<cv::Vec3f>(r * stride);
+    uchar* band_row = band_of.ptr<uchar>(r);
+    int* cell_row = cell_of.ptr<int>(r);
+    for (int c = 0; c < cols; ++c) {
+      const cv::Vec3f& p = row[c * stride];
+      if (!(p[2] > 0.0f)) continue;
+      const Eigen::Vector3f point(p[0], p[1], p[2]);
+      const float h = n.dot(point) + d;
+      if (h > limits[3]) continue;
+      const int band = h < limits[0] ? kGroundBand : h < limits[1] ? kObjectBand
+                       : h < limits[2] ? kFreeBand : kElevatedBand;
+      const int cx = static_cast<int>(std::floor((ex.dot(point) + x0) * inv_cell));
+      const int cz = static_cast<int>(std::floor(ez.dot(point) * inv_cell));
+      if (cx < 0 || cx >= cells_x_ || cz < 0 || cz >= cells_z_) continue;
+      const int cell = cz * cells_x_ + cx;
+      band_row[c] = static_cast<uchar>(band);
+      cell_row[c] = cell;
+      area[cell][band] += p[2] * p[2] * area_scale;
+      ++on_grid;
+    }
+  }
+  result.success = on_grid > 0;
+
+  // Cell labels from the band occupancy. The free-space and elevated bands are dilated by one
+  // cell: depth noise smears a wall over neighbouring cells, thinning each one's share, while a
+  // person beside a wall is several cells away from it.
+  cv::Mat occupied[4];
+  for (int band = 0; band < 4; ++band) occupied[band] = cv::Mat::zeros(cells_z_, cells_x_, CV_8U);
+  const float min_area = static_cast<float>(options_.min_band_area_m2);
+  for (int cell = 0; cell < cells_x_ * cells_z_; ++cell) {
+    const auto& a = area[cell];
+    const int r = cell / cells_x_, c = cell % cells_x_;
+    occupied[kGroundBand].at<uchar>(r, c) = a[kGroundBand] > 0;
+    for (int band = kObjectBand; band <= kElevatedBand; ++band) {
+      occupied[band].at<uchar>(r, c) = a[band] >= min_area;
+    }
+  }
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  cv::dilate(occupied[kFreeBand], occupied[kFreeBand], kernel);
+  cv::dilate(occupied[kElevatedBand], occupied[kElevatedBand], kernel);
+  result.cell_labels = cv::Mat::zeros(cells_z_, cells_x_, CV_8U);
+  for (int r = 0; r < cells_z_; ++r) {
+    for (int c = 0; c < cells_x_; ++c) {
+      const bool ground = occupied[kGroundBand].at<uchar>(r, c);
+      const bool object = occupied[kObjectBand].at<uchar>(r, c);
+      const bool free_space = occupied[kFreeBand].at<uchar>(r, c);
+      const bool elevated = occupied[kElevatedBand].at<uchar>(r, c);
+      StructureLabel label = StructureLabel::kUnknown;
+      if (object && free_space && elevated) {
+        label = StructureLabel::kElevated;  // continuous from the object band up: a wall, a tree
+      } else if (object) {
+        label = StructureLabel::kObject;
+      } else if (elevated || free_space) {
+        label = StructureLabel::kElevated;  // only overhead structure (awning, branches)
+      } else if (ground) {
+        label = StructureLabel::kGround;
+      }
+      result.cell_labels.at<uchar>(r, c) = static_cast<uchar>(label);
+      result.elevated_cells += label == StructureLabel::kElevated;
+      result.object_cells += label == StructureLabel::kObject;
+    }
+  }
+
+  // Pixel labels: the point's own band, except that everything in an elevated cell is elevated.
+  for (int r = 0; r < rows; ++r) {
+    const uchar* band_row = band_of.ptr<uchar>(r);
+    const int* cell_row = cell_of.ptr<int>(r);
+    uchar* out = result.pixel_labels.ptr<uchar>(r);
+    for (int c = 0; c < cols; ++c) {
+      const int cell = cell_row[c];
+      if (cell < 0) continue;
+      const auto cell_label =
+          static_cast<StructureLabel>(result.cell_labels.at<uchar>(cell / cells_x_, cell % cells_x_));
+      StructureLabel label;
+      if (cell_label == StructureLabel::kElevated) {
+        label = band_row[c] == kGroundBand ? StructureLabel::kGround : StructureLabel::kElevated;
+      } else {
+        switch (band_row[c]) {
+          case kGroundBand: label = StructureLabel::kGround; break;
+          case kObjectBand: label = cell_label == StructureLabel::kObject ? StructureLabel::kObject
+                                                                           : StructureLabel::kFreeSpace;
+            break;
+          case kFreeBand: label = StructureLabel::kFreeSpace; break;
+          default: label = StructureLabel::kElevated; break;
+        }
+      }
+      out[c] = static_cast<uchar>(label);
+      if (label == StructureLabel::kObject) {
+        const cv::Vec3f& p = input.points.at<cv::Vec3f>(r * stride, c * stride);
+        const Eigen::Vector3f point(p[0], p[1], p[2]);
+        result.object_points.push_back({point, Eigen::Vector2f(ex.dot(point), ez.dot(point)),
+                                        n.dot(point) + d, c * stride, r * stride});
+      }
+    }
+  }
+  return result;
+}
+
+}  // namespace stereoped::groundplane

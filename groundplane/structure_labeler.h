@@ -1,0 +1,80 @@
+#pragma once
+// The paper's structure labeling: a 2D grid on the ground plane, a height histogram per cell
+// with four bands (ground, object, free space, elevated structure), and a label per cell and
+// per (sampled) pixel. Cells whose points run from the object band through the free-space band
+// up into the elevated band (walls, trees, poles, buildings) are elevated structure and are
+// removed; an object under an empty free-space band (a person under an awning or a sign) stays
+// an object.
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "groundplane/ground_plane.h"
+
+namespace stereoped::groundplane {
+
+enum class StructureLabel : std::uint8_t {
+  kUnknown = 0,   // no valid depth, or outside the grid
+  kGround = 1,
+  kObject = 2,
+  kFreeSpace = 3,
+  kElevated = 4,
+};
+
+struct StructureLabelerOptions {
+  double cell_m = 0.1;           // grid cell side on the plane
+  double grid_half_width_m = 10.0;  // grid covers x in [-w, w]
+  double grid_depth_m = 20.0;       // and z in [0, depth]
+  // Band limits (height above the plane, metres). Ground absorbs pavement noise (~0.1 m at
+  // 10 m on a 0.4 m baseline); object covers a tall person's head top; free space is the gap
+  // under awnings and signs; anything above starts the elevated band.
+  double ground_max_m = 0.2;
+  double object_max_m = 2.1;
+  double free_space_max_m = 2.5;
+  double elevated_max_m = 8.0;
+  // A band is occupied when its points cover this fronto-parallel area in a cell (each point
+  // weighted z^2 / f^2 * stride^2): 10 % of a 0.1 m x 0.4 m band face. Depth-independent.
+  double min_band_area_m2 = 0.004;
+  int point_stride_px = 2;  // labels are computed on every stride-th pixel
+
+  void Check() const;
+};
+
+struct ObjectPoint {
+  Eigen::Vector3f point;   // camera frame, metres
+  Eigen::Vector2f ground;  // GroundPlane::GroundCoordinates, metres
+  float height_m;          // above the plane
+  int u, v;                // pixel in the rectified left image
+};
+
+struct StructureLabelingInput {
+  cv::Mat points;  // CV_32FC3 organised cloud, (0,0,0) invalid
+  double f_px = 0.0;
+  GroundPlane plane;
+};
+
+struct StructureLabelingResult {
+  cv::Mat pixel_labels;  // CV_8U StructureLabel, size ceil(rows / stride) x ceil(cols / stride)
+  int stride = 1;
+  cv::Mat cell_labels;   // CV_8U StructureLabel, rows = z cells (near first), cols = x cells
+  std::vector<ObjectPoint> object_points;  // object-band points of object cells
+  int elevated_cells = 0;
+  int object_cells = 0;
+  bool success = false;  // false when no valid point fell on the grid
+};
+
+class StructureLabeler {
+ public:
+  explicit StructureLabeler(const StructureLabelerOptions& options);
+  StructureLabelingResult Label(const StructureLabelingInput& input) const;
+  const StructureLabelerOptions& options() const { return options_; }
+
+ private:
+  StructureLabelerOptions options_;
+  int cells_x_ = 0, cells_z_ = 0;
+};
+
+}  // namespace stereoped::groundplane

@@ -1,0 +1,51 @@
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "calib/rig_io.h"
+#include "groundplane/ground_plane_estimator.h"
+#include "stereo/depth_projector.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/rectifier.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::groundplane {
+namespace {
+
+const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+
+// Estimated mode on every Bahnhof frame with no prior but a rough guess (1 m high, level):
+// within 2 degrees and 6 cm of the sequence's published reference plane.
+TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
+  STEREOPED_REQUIRE_DATA(kCalib);
+  calib::StereoRig rig = calib::ReadStereoRig(stereoped::testing::DataPath(kCalib));
+  rig.image_size = cv::Size(640, 480);
+  const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
+  const stereo::DisparityEstimator sgbm{stereo::DisparityOptions{}};
+  const stereo::DepthProjector projector(rectifier.geometry(), stereo::DepthOptions{});
+  const GroundPlane reference =
+      GroundPlane::FromNormalAndHeight(Eigen::Vector3d(0.00897, -0.99953, -0.02929), 0.964);
+  for (int frame = 0; frame <= 5; ++frame) {
+    char name[96];
+    std::snprintf(name, sizeof(name), "eth_bahnhof/stereo_pairs/image_%08d_", frame);
+    const std::string base = stereoped::testing::DataPath(name);
+    const stereo::RectifiedPair pair =
+        rectifier.Rectify(cv::imread(base + "0.png", cv::IMREAD_GRAYSCALE),
+                          cv::imread(base + "1.png", cv::IMREAD_GRAYSCALE));
+    const stereo::DepthResult depth =
+        projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
+    GroundPlaneEstimator estimator{GroundPlaneOptions{}};  // fresh: no previous frame
+    const GroundPlaneResult r = estimator.Estimate({depth.points, rectifier.geometry().f_px});
+    ASSERT_TRUE(r.estimated) << "frame " << frame << ": " << r.status;
+    const double angle = r.plane.AngleToDeg(reference);
+    std::printf("frame %d: height %.3f m pitch %.2f roll %.2f deg, %.2f deg from reference, "
+                "%d inliers of %d candidates, rms %.3f m\n",
+                frame, r.plane.d, r.plane.pitch_deg(), r.plane.roll_deg(), angle, r.inlier_count,
+                r.candidate_count, r.rms_m);
+    EXPECT_LT(angle, 2.0) << "frame " << frame;
+    EXPECT_NEAR(r.plane.d, reference.d, 0.06) << "frame " << frame;
+  }
+}
+
+}  // namespace
+}  // namespace stereoped::groundplane

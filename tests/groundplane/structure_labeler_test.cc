@@ -1,0 +1,72 @@
+#include <gtest/gtest.h>
+
+#include "groundplane/structure_labeler.h"
+#include "tests/groundplane/synthetic_scene.h"
+
+namespace stereoped::groundplane {
+namespace {
+
+using stereoped::testing::GroundFrame;
+using stereoped::testing::RenderCloud;
+using stereoped::testing::SyntheticScene;
+
+// The label of the sampled pixel that sees the ground-frame point (x, h, z).
+StructureLabel LabelAt(const StructureLabelingResult& r, const SyntheticScene& s, double x,
+                       double h, double z) {
+  const Eigen::Vector3d p = GroundFrame(s.plane).ToCamera(x, h, z);
+  const int u = static_cast<int>(std::lround(s.f_px * p.x() / p.z() + s.cx)) / r.stride;
+  const int v = static_cast<int>(std::lround(s.f_px * p.y() / p.z() + s.cy)) / r.stride;
+  EXPECT_TRUE(u >= 0 && v >= 0 && u < r.pixel_labels.cols && v < r.pixel_labels.rows)
+      << "(" << x << ", " << h << ", " << z << ") is outside the image";
+  if (u < 0 || v < 0 || u >= r.pixel_labels.cols || v >= r.pixel_labels.rows) {
+    return StructureLabel::kUnknown;
+  }
+  return static_cast<StructureLabel>(r.pixel_labels.at<uchar>(v, u));
+}
+
+TEST(StructureLabeler, WallAwningAndPeople) {
+  SyntheticScene s;
+  s.plane = GroundPlane::FromHeightPitchRoll(1.0, 3.0, 0.0);
+  s.verticals = {
+      {-4, 5, -4, 15, 0, 6},          // building wall on the left (side-on)
+      {-3.4, 8, -2.9, 8, 0, 1.75},    // a person walking 0.6 m beside the wall
+      {1.0, 7, 1.5, 7, 0, 1.8},       // a person under an awning
+      {-0.5, 6, 0.0, 6, 0, 1.7},      // a person in the open
+  };
+  s.plates = {{0.5, 6.5, 2.0, 8.0, 2.8}};  // awning over the second person
+  s.depth_noise_per_m2 = 0.0005;
+  const StructureLabeler labeler{StructureLabelerOptions{}};
+  const StructureLabelingResult r = labeler.Label({RenderCloud(s), s.f_px, s.plane});
+  ASSERT_TRUE(r.success);
+  EXPECT_EQ(LabelAt(r, s, -4.0, 1.0, 12.0), StructureLabel::kElevated) << "wall";
+  EXPECT_EQ(LabelAt(r, s, -4.0, 0.8, 9.0), StructureLabel::kElevated) << "wall, nearer";
+  EXPECT_EQ(LabelAt(r, s, -4.0, 4.0, 12.0), StructureLabel::kElevated) << "wall, high up";
+  EXPECT_EQ(LabelAt(r, s, -3.15, 1.2, 8.0), StructureLabel::kObject) << "person beside the wall";
+  EXPECT_EQ(LabelAt(r, s, 1.25, 1.2, 7.0), StructureLabel::kObject) << "person under the awning";
+  EXPECT_EQ(LabelAt(r, s, -0.25, 1.0, 6.0), StructureLabel::kObject) << "person in the open";
+  EXPECT_EQ(LabelAt(r, s, 0.0, 0.0, 3.0), StructureLabel::kGround) << "ground";
+  EXPECT_EQ(LabelAt(r, s, 2.5, 0.0, 4.0), StructureLabel::kGround) << "ground";
+  EXPECT_EQ(LabelAt(r, s, 1.25, 2.8, 6.6), StructureLabel::kElevated) << "awning";
+  // The object points are the people: every one lies within a person's footprint.
+  ASSERT_GT(r.object_points.size(), 500u);
+  for (const ObjectPoint& p : r.object_points) {
+    ASSERT_TRUE(p.height_m >= 0.2f && p.height_m < 2.1f);
+  }
+}
+
+TEST(StructureLabeler, EmptyCloudIsAFailedResult) {
+  const StructureLabeler labeler{StructureLabelerOptions{}};
+  const StructureLabelingResult r =
+      labeler.Label({cv::Mat(48, 64, CV_32FC3, cv::Scalar(0, 0, 0)), 500, GroundPlane{}});
+  EXPECT_FALSE(r.success);
+  EXPECT_TRUE(r.object_points.empty());
+}
+
+TEST(StructureLabelerOptions, BandsMustBeOrdered) {
+  StructureLabelerOptions o;
+  o.free_space_max_m = 1.0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stereoped::groundplane
