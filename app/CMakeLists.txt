@@ -13,6 +13,7 @@ stereoped_add_library(stereoped_app
     logging.cc
     dispatcher.cc
     run_command.cc
+    calibrate_command.cc
     eval_command.cc
   PUBLIC_DEPS stereoped_stereo stereoped_calib opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json

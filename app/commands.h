@@ -13,6 +13,8 @@ enum ExitCode : int {
 
 // argv[0] is the subcommand's name.
 int RunRun(int argc, char** argv);
+// Calibrates a stereo rig from chessboard pairs: the rig file and a quality report.
+int RunCalibrate(int argc, char** argv);
 // Scores detection .idl files against annotations: curves, summaries, plots.
 int RunEval(int argc, char** argv);
 

@@ -18,6 +18,8 @@ struct Command {
 const std::vector<Command>& Commands() {
   static const std::vector<Command> kCommands = {
       {"run", "detect pedestrians in a stereo sequence (rectify, SGBM, ground, detector)", RunRun},
+      {"calibrate", "calibrate a stereo rig from chessboard pairs: rig file and quality report",
+       RunCalibrate},
       {"eval", "score detections against .idl annotations: recall/FPPI, log-average miss rate, plots",
        RunEval},
   };

@@ -1,0 +1,438 @@
+// `stereoped calibrate`: a stereo rig file from chessboard pairs, with a report on its quality.
+
+#include <glob.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/commands.h"
+#include "app/logging.h"
+#include "app/output_files.h"
+#include "calib/board_detection.h"
+#include "calib/rig_io.h"
+#include "calib/stereo_calibration.h"
+#include "stereo/rectifier.h"
+
+namespace stereoped::app {
+namespace fs = std::filesystem;
+namespace {
+
+struct CalibrateArgs {
+  std::string left;
+  std::string right;
+  std::string board = "9x6";
+  double square_m = 0.025;
+  std::string out;
+  std::string report;
+  bool drop_outliers = false;
+  std::string log_level = "info";
+};
+
+// Pairs with the larger-grid probe: enough to outvote one spurious find, few enough to stay
+// well under a second (a failed search costs ~0.1 s per image).
+constexpr int kLargerBoardProbeImages = 3;
+
+std::vector<std::string> ExpandGlob(const std::string& pattern, const char* option) {
+  glob_t matches{};
+  const int status = glob(pattern.c_str(), GLOB_ERR, nullptr, &matches);
+  std::vector<std::string> files;
+  if (status == 0) {
+    for (size_t i = 0; i < matches.gl_pathc; ++i) {
+      std::error_code ec;
+      if (fs::is_regular_file(matches.gl_pathv[i], ec)) files.emplace_back(matches.gl_pathv[i]);
+    }
+  }
+  globfree(&matches);
+  if (status != 0 && status != GLOB_NOMATCH) {
+    throw std::invalid_argument(std::string(option) + " '" + pattern + "': cannot be searched");
+  }
+  if (files.empty()) {
+    throw std::invalid_argument(std::string(option) + " '" + pattern +
+                                "': no image file matches (quote the pattern so that the shell "
+                                "does not expand it, e.g. --left 'left*.jpg')");
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::string Name(const std::string& path) { return fs::path(path).filename().string(); }
+
+cv::Mat ReadGray(const std::string& path) {
+  cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
+  if (image.empty()) throw std::invalid_argument(path + ": not a readable image");
+  return image;
+}
+
+std::string ListFiles(const std::vector<std::string>& files, size_t from) {
+  std::string list;
+  for (size_t i = from; i < files.size() && i < from + 5; ++i) list += " " + Name(files[i]);
+  if (files.size() > from + 5) list += " ...";
+  return list;
+}
+
+// The rig file: what ReadOpenCvYamlRig reads, then the rectification and the figures that
+// say how good it is (readers ignore the extra keys).
+std::string RigFileText(const calib::StereoCalibrationResult& r, const CalibrateArgs& args) {
+  std::string text = calib::OpenCvYamlRigText(r.rig);
+  cv::FileStorage storage(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
+  storage.writeComment("rectification (cv::stereoRectify, CALIB_ZERO_DISPARITY, alpha 0) and quality");
+  storage << "R1" << cv::Mat(r.R1) << "R2" << cv::Mat(r.R2) << "P1" << cv::Mat(r.P1) << "P2"
+          << cv::Mat(r.P2) << "Q" << cv::Mat(r.Q);
+  storage << "rms_px" << r.rms_px << "median_abs_dy_px" << r.median_abs_dy_px << "baseline_m"
+          << r.baseline_m << "pairs_used" << r.used_pairs << "board" << args.board << "square_m"
+          << args.square_m;
+  std::string extra = storage.releaseAndGetString();
+  const size_t body = extra.find("---\n");
+  if (body != std::string::npos) extra = extra.substr(body + 4);
+  if (!text.empty() && text.back() != '\n') text += "\n";
+  return text + extra;
+}
+
+nlohmann::json MatJson(const cv::Mat& m) {
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  nlohmann::json rows = nlohmann::json::array();
+  for (int y = 0; y < d.rows; ++y) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int x = 0; x < d.cols; ++x) row.push_back(d.at<double>(y, x));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+nlohmann::json ReportJson(const calib::StereoCalibrationResult& r, const CalibrateArgs& args,
+                          const calib::StereoCalibrationOptions& options) {
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const calib::PairReport& p : r.pairs) {
+    pairs.push_back({{"left", p.left_name},
+                     {"right", p.right_name},
+                     {"used", p.used},
+                     {"skip_reason", p.skip_reason},
+                     {"rms_left_px", p.rms_left_px},
+                     {"rms_right_px", p.rms_right_px},
+                     {"rms_px", p.rms_px},
+                     {"median_abs_dy_px", p.median_abs_dy_px},
+                     {"max_abs_dy_px", p.max_abs_dy_px},
+                     {"outlier", p.outlier}});
+  }
+  return {
+      {"board_inner_corners", args.board},
+      {"square_m", args.square_m},
+      {"image_width", r.rig.image_size.width},
+      {"image_height", r.rig.image_size.height},
+      {"pairs_given", r.pairs.size()},
+      {"pairs_used", r.used_pairs},
+      {"rms_px", r.rms_px},
+      {"mono_rms_left_px", r.mono_rms_left_px},
+      {"mono_rms_right_px", r.mono_rms_right_px},
+      {"median_abs_dy_px", r.median_abs_dy_px},
+      {"max_abs_dy_px", r.max_abs_dy_px},
+      {"baseline_m", r.baseline_m},
+      {"focal_px", r.focal_px},
+      {"fx_left_px", r.rig.left.fx()},
+      {"fy_left_px", r.rig.left.fy()},
+      {"fx_right_px", r.rig.right.fx()},
+      {"fy_right_px", r.rig.right.fy()},
+      {"fov_horizontal_deg", r.fov_horizontal_deg},
+      {"fov_vertical_deg", r.fov_vertical_deg},
+      {"coverage_left", r.coverage_left},
+      {"coverage_right", r.coverage_right},
+      {"outlier_rule", "rms_px > max(" + std::to_string(options.outlier_rms_factor) +
+                           " x median of the pairs, " + std::to_string(options.outlier_min_px) +
+                           " px)"},
+      {"outlier_threshold_px", r.outlier_threshold_px},
+      {"good", r.good},
+      {"warnings", r.warnings},
+      {"K1", MatJson(cv::Mat(r.rig.left.K))},
+      {"D1", MatJson(r.rig.left.D)},
+      {"K2", MatJson(cv::Mat(r.rig.right.K))},
+      {"D2", MatJson(r.rig.right.D)},
+      {"R", MatJson(cv::Mat(r.rig.R))},
+      {"T", MatJson(cv::Mat(r.rig.t))},
+      {"P1", MatJson(cv::Mat(r.P1))},
+      {"P2", MatJson(cv::Mat(r.P2))},
+      {"pairs", pairs},
+  };
+}
+
+// One rectified pair side by side, with horizontal lines every 32 px and the rectified board
+// corners: a corner and its partner must sit on the same row.
+cv::Mat RectifiedPairPicture(const calib::StereoCalibrationResult& r, const cv::Mat& left_raw,
+                             const cv::Mat& right_raw, const calib::BoardPair& pair) {
+  const stereo::Rectifier rectifier(r.rig, stereo::RectifierOptions{});
+  const stereo::RectifiedPair rectified = rectifier.Rectify(left_raw, right_raw);
+  const int w = rectified.left.cols, h = rectified.left.rows;
+  cv::Mat canvas(h, 2 * w, CV_8UC3);
+  cv::cvtColor(rectified.left, canvas(cv::Rect(0, 0, w, h)), cv::COLOR_GRAY2BGR);
+  cv::cvtColor(rectified.right, canvas(cv::Rect(w, 0, w, h)), cv::COLOR_GRAY2BGR);
+  for (int y = 16; y < h; y += 32) {
+    cv::line(canvas, {0, y}, {2 * w - 1, y}, cv::Scalar(0, 200, 0), 1, cv::LINE_AA);
+  }
+  std::vector<cv::Point2f> left, right;
+  cv::undistortPoints(pair.left.corners, left, r.rig.left.K, r.rig.left.D, r.R1, r.P1);
+  cv::undistortPoints(pair.right.corners, right, r.rig.right.K, r.rig.right.D, r.R2, r.P2);
+  for (size_t i = 0; i < left.size(); ++i) {
+    cv::circle(canvas, left[i], 3, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+    cv::circle(canvas, right[i] + cv::Point2f(static_cast<float>(w), 0.f), 3,
+               cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+  }
+  std::ostringstream label;
+  label.precision(3);
+  label << pair.left_name << " / " << pair.right_name << " rectified: median |dy| "
+        << r.median_abs_dy_px << " px over all pairs";
+  cv::putText(canvas, label.str(), {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 3,
+              cv::LINE_AA);
+  cv::putText(canvas, label.str(), {8, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55,
+              cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  return canvas;
+}
+
+// Per-pair RMS reprojection error as bars: blue used, red standing out, grey skipped; the
+// median and the outlier threshold as horizontal lines.
+cv::Mat PairErrorChart(const calib::StereoCalibrationResult& r) {
+  const int n = static_cast<int>(r.pairs.size());
+  const int left_margin = 60, bottom_margin = 110, top_margin = 40;
+  const int bar = 36, gap = 12;
+  const int width = left_margin + n * (bar + gap) + gap + 20, height = 420;
+  const int plot_h = height - top_margin - bottom_margin;
+  cv::Mat chart(height, std::max(width, 420), CV_8UC3, cv::Scalar(255, 255, 255));
+  double top = r.outlier_threshold_px * 1.25;
+  for (const calib::PairReport& p : r.pairs) top = std::max(top, p.rms_px * 1.1);
+  const auto y_of = [&](double v) {
+    return top_margin + plot_h - static_cast<int>(std::lround(plot_h * v / top));
+  };
+  const int x_end = left_margin + n * (bar + gap) + gap;
+  const double step = top > 2.0 ? 0.5 : (top > 0.8 ? 0.2 : 0.1);
+  for (double v = 0.0; v <= top + 1e-9; v += step) {
+    cv::line(chart, {left_margin, y_of(v)}, {x_end, y_of(v)}, cv::Scalar(225, 225, 225), 1);
+    std::ostringstream t;
+    t.precision(2);
+    t << v;
+    cv::putText(chart, t.str(), {8, y_of(v) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  }
+  cv::line(chart, {left_margin, top_margin}, {left_margin, top_margin + plot_h},
+           cv::Scalar(0, 0, 0), 1);
+  cv::line(chart, {left_margin, top_margin + plot_h}, {x_end, top_margin + plot_h},
+           cv::Scalar(0, 0, 0), 1);
+  std::vector<double> used;
+  for (int i = 0; i < n; ++i) {
+    const calib::PairReport& p = r.pairs[i];
+    const int x = left_margin + gap + i * (bar + gap);
+    const bool measured = p.rms_px > 0.0;
+    const cv::Scalar colour = !measured   ? cv::Scalar(170, 170, 170)
+                              : p.outlier ? cv::Scalar(40, 40, 220)
+                                          : cv::Scalar(200, 120, 40);
+    if (measured) {
+      cv::rectangle(chart, cv::Rect(x, y_of(p.rms_px), bar, top_margin + plot_h - y_of(p.rms_px)),
+                    colour, cv::FILLED);
+      if (p.used) used.push_back(p.rms_px);
+    } else {
+      cv::putText(chart, "n/a", {x + 4, top_margin + plot_h - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                  colour, 1, cv::LINE_AA);
+    }
+    // Labels run downwards under the bars, rotated by drawing into a strip and transposing.
+    cv::Mat strip(bar, bottom_margin - 10, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(strip, fs::path(p.left_name).stem().string(), {2, bar / 2 + 5},
+                cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::Mat rotated;
+    cv::rotate(strip, rotated, cv::ROTATE_90_CLOCKWISE);
+    rotated.copyTo(chart(cv::Rect(x, top_margin + plot_h + 6, rotated.cols, rotated.rows)));
+  }
+  if (!used.empty()) {
+    std::nth_element(used.begin(), used.begin() + used.size() / 2, used.end());
+    const int y = y_of(used[used.size() / 2]);
+    cv::line(chart, {left_margin, y}, {x_end, y}, cv::Scalar(0, 150, 0), 1, cv::LINE_AA);
+  }
+  const int y_thr = y_of(r.outlier_threshold_px);
+  for (int x = left_margin; x < x_end; x += 12) {
+    cv::line(chart, {x, y_thr}, {std::min(x + 6, x_end), y_thr}, cv::Scalar(40, 40, 220), 1);
+  }
+  std::ostringstream title;
+  title.precision(3);
+  title << "RMS reprojection error per pair (px); green: median, red dashes: stands out above "
+        << r.outlier_threshold_px;
+  cv::putText(chart, title.str(), {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  return chart;
+}
+
+int Calibrate(const CalibrateArgs& args) {
+  calib::StereoCalibrationOptions options;
+  options.board.inner_corners = calib::ParseBoardSize(args.board);
+  options.board.square_m = args.square_m;
+  options.drop_outliers = args.drop_outliers;
+  options.Check();
+
+  const std::vector<std::string> left_files = ExpandGlob(args.left, "--left");
+  const std::vector<std::string> right_files = ExpandGlob(args.right, "--right");
+  if (left_files.size() != right_files.size()) {
+    const bool more_left = left_files.size() > right_files.size();
+    const std::vector<std::string>& longer = more_left ? left_files : right_files;
+    std::ostringstream msg;
+    msg << "--left '" << args.left << "' matches " << left_files.size() << " files but --right '"
+        << args.right << "' matches " << right_files.size()
+        << "; pairs are matched in sorted order, so the counts must agree. Unmatched "
+        << (more_left ? "left" : "right") << " files (by order):"
+        << ListFiles(longer, std::min(left_files.size(), right_files.size()));
+    throw std::invalid_argument(msg.str());
+  }
+  spdlog::info("{} pairs: {} ... {} / {} ... {}", left_files.size(), Name(left_files.front()),
+               Name(left_files.back()), Name(right_files.front()), Name(right_files.back()));
+
+  std::vector<calib::BoardPair> pairs;
+  cv::Size image_size;
+  std::string size_source;
+  std::vector<cv::Mat> probe;  // left images where the board was found, for FindLargerBoard
+  cv::Mat first_left, first_right;
+  size_t first_used = left_files.size();
+  for (size_t i = 0; i < left_files.size(); ++i) {
+    const cv::Mat left = ReadGray(left_files[i]);
+    const cv::Mat right = ReadGray(right_files[i]);
+    if (image_size.empty()) {
+      image_size = left.size();
+      size_source = left_files[i];
+    }
+    for (const auto* image : {&left, &right}) {
+      if (image->size() != image_size) {
+        const std::string& file = image == &left ? left_files[i] : right_files[i];
+        throw std::invalid_argument(file + ": image is " + std::to_string(image->cols) + "x" +
+                                    std::to_string(image->rows) + " but " + Name(size_source) +
+                                    " is " + std::to_string(image_size.width) + "x" +
+                                    std::to_string(image_size.height) +
+                                    "; all images of a calibration must have one size");
+      }
+    }
+    calib::BoardPair pair;
+    pair.left_name = Name(left_files[i]);
+    pair.right_name = Name(right_files[i]);
+    pair.left = calib::DetectChessboard(left, options.board);
+    pair.right = calib::DetectChessboard(right, options.board);
+    spdlog::debug("{} / {}: board {} / {}", pair.left_name, pair.right_name,
+                  pair.left.found ? "found" : "not found", pair.right.found ? "found" : "not found");
+    if (!pair.left.found || !pair.right.found) {
+      spdlog::warn("{} / {}: skipped, the {} board is not found in {}", pair.left_name,
+                   pair.right_name, args.board,
+                   !pair.left.found && !pair.right.found ? "either image"
+                   : !pair.left.found                    ? "the left image"
+                                                         : "the right image");
+    } else {
+      if (static_cast<int>(probe.size()) < kLargerBoardProbeImages) probe.push_back(left);
+      if (first_used == left_files.size()) {
+        first_used = i;
+        first_left = left;
+        first_right = right;
+      }
+    }
+    pairs.push_back(std::move(pair));
+  }
+  const cv::Size larger = calib::FindLargerBoard(probe, options.board);
+  if (!larger.empty()) {
+    throw std::invalid_argument(
+        "the board has more inner corners than --board " + args.board + ": a " +
+        std::to_string(larger.width) + "x" + std::to_string(larger.height) +
+        " grid is found in most of the images probed (first: " + pairs[first_used].left_name +
+        "); a smaller --board matches a sub-grid that may differ between the left and right "
+        "images. Pass --board " + std::to_string(larger.width) + "x" +
+        std::to_string(larger.height) + " (count inner corners, not squares)");
+  }
+
+  const calib::StereoCalibrationResult result =
+      calib::CalibrateStereo(pairs, image_size, options);
+  std::cout << result.Summary();
+  for (const std::string& warning : result.warnings) spdlog::warn("{}", warning);
+
+  // Everything that can fail runs before the first file is written.
+  const std::string rig_text = RigFileText(result, args);
+  std::string report_json;
+  cv::Mat pair_picture, chart;
+  if (!args.report.empty()) {
+    report_json = ReportJson(result, args, options).dump(2) + "\n";
+    pair_picture = RectifiedPairPicture(result, first_left, first_right, pairs[first_used]);
+    chart = PairErrorChart(result);
+    PrepareOutputDir(args.report);
+  }
+  const fs::path out_parent = fs::path(args.out).parent_path();
+  if (!out_parent.empty()) {
+    std::error_code ec;
+    fs::create_directories(out_parent, ec);
+  }
+  WriteFileAtomically(args.out, rig_text);
+  spdlog::info("rig written to {}", args.out);
+  if (!args.report.empty()) {
+    const fs::path dir(args.report);
+    WriteFileAtomically((dir / "report.json").string(), report_json);
+    WritePngAtomically((dir / "rectified_pair.png").string(), pair_picture);
+    WritePngAtomically((dir / "pair_errors.png").string(), chart);
+    spdlog::info("report in {}: report.json rectified_pair.png pair_errors.png",
+                 fs::absolute(dir).string());
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunCalibrate(int argc, char** argv) {
+  CLI::App cli{
+      "Calibrate a stereo rig from chessboard pairs.\n"
+      "Finds the board in every pair (sub-pixel corners), skips and names the pairs where it is\n"
+      "not found in both images, calibrates each camera and then the pair (cv::stereoCalibrate),\n"
+      "rectifies (cv::stereoRectify) and writes the rig file that `stereoped run --calib` reads\n"
+      "(OpenCV YAML: K1 D1 K2 D2 R T image size, then R1 R2 P1 P2 Q and the RMS). Prints the\n"
+      "quality report: RMS reprojection error overall and per pair, rectified |dy| of the corners,\n"
+      "baseline, focal length, field of view, pairs that stand out, coverage warnings.\n"
+      "Quote the patterns: --left 'calib/left*.jpg'. Pairs are matched in sorted order.\n"
+      "Nothing is written when calibration fails (exit 1); bad command line: exit 2.",
+      "stereoped calibrate"};
+  CalibrateArgs args;
+  cli.add_option("--left", args.left, "glob of the left images, quoted, e.g. 'left*.jpg'")
+      ->required();
+  cli.add_option("--right", args.right, "glob of the right images, quoted, e.g. 'right*.jpg'")
+      ->required();
+  cli.add_option("--board", args.board,
+                 "inner corners COLSxROWS (a board of 10x7 squares is 9x6)")
+      ->capture_default_str();
+  cli.add_option("--square", args.square_m, "side of one square, metres")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--out", args.out, "rig file to write (OpenCV YAML, e.g. rig.yaml)")->required();
+  cli.add_option("--report", args.report,
+                 "folder for report.json, rectified_pair.png and pair_errors.png");
+  cli.add_flag("--drop-outliers", args.drop_outliers,
+               "calibrate once more without the pairs whose error stands out");
+  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  SetUpLogging(args.log_level);
+  try {
+    calib::ParseBoardSize(args.board);
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("--board: {}", e.what());
+    return kExitUsage;
+  }
+  try {
+    return Calibrate(args);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+}
+
+}  // namespace stereoped::app
