@@ -1,0 +1,50 @@
+#include "verifier/candidate_boxes.h"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace stereoped::verifier {
+namespace {
+
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  throw std::invalid_argument("CandidateOptions::" + field + " = " + std::to_string(value) +
+                              ". Violated constraint: " + constraint);
+}
+
+}  // namespace
+
+void CandidateOptions::Check() const {
+  if (scales.empty()) Violated("scales.size()", 0, ">= 1");
+  if (shifts_y.empty()) Violated("shifts_y.size()", 0, ">= 1");
+  if (shifts_x.empty()) Violated("shifts_x.size()", 0, ">= 1");
+  for (double s : scales) {
+    if (!(s >= 0.25 && s <= 4.0)) Violated("scales[]", s, "in [0.25, 4]");
+  }
+  for (double s : shifts_y) {
+    if (!(std::abs(s) <= 1.0)) Violated("shifts_y[]", s, "in [-1, 1]");
+  }
+  for (double s : shifts_x) {
+    if (!(std::abs(s) <= 1.0)) Violated("shifts_x[]", s, "in [-1, 1]");
+  }
+  if (!(aspect >= 0.5 && aspect <= 10.0)) Violated("aspect", aspect, "in [0.5, 10]");
+  if (count() > 64) Violated("count()", count(), "<= 64 candidates");
+}
+
+std::vector<cv::Rect2d> CandidateBoxes(const cv::Rect2d& box, const CandidateOptions& o) {
+  const double cx = box.x + box.width / 2, cy = box.y + box.height / 2;
+  std::vector<cv::Rect2d> out;
+  out.reserve(o.count());
+  for (double scale : o.scales) {
+    const double h = box.height * scale, w = h / o.aspect;
+    for (double sy : o.shifts_y) {
+      for (double sx : o.shifts_x) {
+        const double x = cx + sx * w, y = cy + sy * h;
+        out.emplace_back(x - w / 2, y - h / 2, w, h);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace stereoped::verifier

@@ -1,0 +1,35 @@
+#pragma once
+// The boxes a verifier scores around one detection: the full-body box the depth detector implies
+// may miss the head or the feet, so a few shifted and scaled boxes at the 84x28 (3:1) aspect.
+
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+namespace stereoped::verifier {
+
+struct CandidateOptions {
+  // Candidate heights relative to the full-body box's height. 1.0 and 1.1: a depth box more often
+  // misses part of the head or feet than it overshoots (bigger than the body by 10 %).
+  std::vector<double> scales = {1.0, 1.1};
+  // Vertical offsets of the candidate centre, fractions of the candidate's height (negative =
+  // up). 0 and -0.05: the upper body is found reliably, the feet less so.
+  std::vector<double> shifts_y = {0.0, -0.05};
+  // Horizontal offsets, fractions of the candidate's width.
+  std::vector<double> shifts_x = {0.0};
+  // Height / width of every candidate: the network's window is 84x28.
+  double aspect = 3.0;
+
+  int count() const {
+    return static_cast<int>(scales.size() * shifts_y.size() * shifts_x.size());
+  }
+  // Throws std::invalid_argument("CandidateOptions::field = v. Violated constraint: ...").
+  void Check() const;
+};
+
+// The candidates, centred on the box's centre plus the shifts; the first one is the box itself
+// at the candidate aspect when the options contain scale 1 and shifts 0 first.
+std::vector<cv::Rect2d> CandidateBoxes(const cv::Rect2d& full_body_box,
+                                       const CandidateOptions& options);
+
+}  // namespace stereoped::verifier

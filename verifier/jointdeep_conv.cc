@@ -1,0 +1,57 @@
+#include "verifier/jointdeep_conv.h"
+
+#include <cstring>
+
+#include <Eigen/Core>
+
+namespace stereoped::verifier {
+namespace {
+using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+}  // namespace
+
+void Im2Col(const ConvGeometry& g, const float* input, float* cols_out) {
+  const int out_rows = g.out_rows(), out_cols = g.out_cols();
+  const size_t n = static_cast<size_t>(g.positions());
+  // Each row of the column matrix is the input shifted by (ky, kx): out_rows runs of out_cols
+  // contiguous floats, so the copy is a few memcpy per row.
+  for (int c = 0; c < g.channels; ++c) {
+    const float* plane = input + static_cast<size_t>(c) * g.rows * g.cols;
+    for (int ky = 0; ky < g.kernel; ++ky) {
+      for (int kx = 0; kx < g.kernel; ++kx) {
+        float* dst = cols_out + ((static_cast<size_t>(c) * g.kernel + ky) * g.kernel + kx) * n;
+        for (int y = 0; y < out_rows; ++y) {
+          std::memcpy(dst + static_cast<size_t>(y) * out_cols, plane + (y + ky) * g.cols + kx,
+                      sizeof(float) * out_cols);
+        }
+      }
+    }
+  }
+}
+
+void ConvTanhForward(const ConvGeometry& g, const float* cols, const float* w, const float* b,
+                     float* t, float* a) {
+  const Eigen::Map<const RowMatrix> cm(cols, g.patch(), g.positions());
+  const Eigen::Map<const RowMatrix> wm(w, g.maps, g.patch());
+  const Eigen::Map<const Eigen::VectorXf> bv(b, g.maps);
+  Eigen::Map<RowMatrix> tm(t, g.maps, g.positions());
+  Eigen::Map<RowMatrix> am(a, g.maps, g.positions());
+  tm.noalias() = wm * cm;
+  tm.colwise() += bv;
+  tm = tm.array().tanh();
+  am = tm.array().abs();
+}
+
+void ConvTanhBackward(const ConvGeometry& g, const float* cols, const float* t, float* d_a,
+                      float* d_w, float* d_b) {
+  const Eigen::Map<const RowMatrix> cm(cols, g.patch(), g.positions());
+  const Eigen::Map<const RowMatrix> tm(t, g.maps, g.positions());
+  Eigen::Map<RowMatrix> dm(d_a, g.maps, g.positions());
+  // d|tanh u|/du = sign(t) (1 - t^2); at t = 0 the subgradient 0 is used.
+  dm = dm.array() * tm.array().sign() * (1.0f - tm.array().square());
+  Eigen::Map<RowMatrix> dw(d_w, g.maps, g.patch());
+  Eigen::Map<Eigen::VectorXf> db(d_b, g.maps);
+  dw.noalias() += dm * cm.transpose();
+  db += dm.rowwise().sum();
+}
+
+}  // namespace stereoped::verifier

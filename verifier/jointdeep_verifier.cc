@@ -1,0 +1,35 @@
+#include "verifier/jointdeep_verifier.h"
+
+#include "verifier/jointdeep_input.h"
+
+namespace stereoped::verifier {
+
+JointDeepVerifier::JointDeepVerifier(const JointDeepWeights& weights,
+                                     const CandidateOptions& candidates)
+    : network_(weights.arch, weights.params), input_(weights.input), candidates_(candidates) {
+  input_.Check();
+  candidates_.Check();
+  input_buffer_.resize(JointDeepInputSize(input_));
+}
+
+double JointDeepVerifier::ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const {
+  MakeJointDeepInput(image_bgr, box, input_, false, input_buffer_.data());
+  return network_.Forward(input_buffer_.data(), &activations_);
+}
+
+VerifierScore JointDeepVerifier::Score(const cv::Mat& image_bgr,
+                                       const cv::Rect2d& full_body_box) const {
+  VerifierScore best;
+  best.score = -1;
+  for (const cv::Rect2d& box : CandidateBoxes(full_body_box, candidates_)) {
+    const double s = ScoreBox(image_bgr, box);
+    ++best.candidates;
+    if (s > best.score) {
+      best.score = s;
+      best.best_box = box;
+    }
+  }
+  return best;
+}
+
+}  // namespace stereoped::verifier

@@ -1,0 +1,33 @@
+#pragma once
+// The jointDeep verifier: the best network probability over the candidate boxes.
+
+#include <string>
+#include <vector>
+
+#include "verifier/jointdeep_network.h"
+#include "verifier/jointdeep_weights.h"
+#include "verifier/verifier.h"
+
+namespace stereoped::verifier {
+
+class JointDeepVerifier : public Verifier {
+ public:
+  JointDeepVerifier(const JointDeepWeights& weights, const CandidateOptions& candidates);
+
+  std::string name() const override { return "jointdeep"; }
+  VerifierScore Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box) const override;
+  // The network's probability for exactly this box (its own aspect, no candidates).
+  double ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const;
+
+  const JointDeepNetwork& network() const { return network_; }
+  const JointDeepInputOptions& input_options() const { return input_; }
+
+ private:
+  JointDeepNetwork network_;
+  JointDeepInputOptions input_;
+  CandidateOptions candidates_;
+  mutable std::vector<float> input_buffer_;
+  mutable JointDeepActivations activations_;
+};
+
+}  // namespace stereoped::verifier

@@ -1,0 +1,62 @@
+#include "verifier/window_crop.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+namespace stereoped::verifier {
+
+cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size) {
+  if (image.empty()) throw std::invalid_argument("CropWindow: empty image");
+  if (image.depth() != CV_8U ||
+      (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
+    throw std::invalid_argument("CropWindow: image type " + cv::typeToString(image.type()) +
+                                ", expected 8-bit gray, BGR or BGRA");
+  }
+  if (!std::isfinite(region.x) || !std::isfinite(region.y) || !std::isfinite(region.width) ||
+      !std::isfinite(region.height)) {
+    throw std::invalid_argument("CropWindow: region is not finite");
+  }
+  if (size.width < 1 || size.height < 1) throw std::invalid_argument("CropWindow: empty size");
+  const double w = std::max(region.width, 1.0), h = std::max(region.height, 1.0);
+  const double sx = w / size.width, sy = h / size.height;  // image px per window px
+  const double left = region.x + region.width / 2 - w / 2;
+  const double top = region.y + region.height / 2 - h / 2;
+  // The pixels the window reads (+1 for interpolation), clamped to the image; a region wholly
+  // outside reads the nearest border pixels.
+  auto clampi = [](double v, int lo, int hi) {
+    return static_cast<int>(std::clamp(v, static_cast<double>(lo), static_cast<double>(hi)));
+  };
+  const int x0 = clampi(std::floor(left) - 1, 0, image.cols - 1);
+  const int y0 = clampi(std::floor(top) - 1, 0, image.rows - 1);
+  const int x1 = std::max(x0 + 1, clampi(std::ceil(left + w) + 1, 1, image.cols));
+  const int y1 = std::max(y0 + 1, clampi(std::ceil(top + h) + 1, 1, image.rows));
+  const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
+  cv::Mat src = image(roi);
+  if (src.channels() == 1) {
+    cv::cvtColor(src, src, cv::COLOR_GRAY2BGR);
+  } else if (src.channels() == 4) {
+    cv::cvtColor(src, src, cv::COLOR_BGRA2BGR);
+  }
+  double fx = 1.0, fy = 1.0;
+  if (sx > 2.0 || sy > 2.0) {
+    const int sw = std::max(1, static_cast<int>(std::lround(src.cols / std::max(sx, 1.0))));
+    const int sh = std::max(1, static_cast<int>(std::lround(src.rows / std::max(sy, 1.0))));
+    fx = static_cast<double>(sw) / src.cols;
+    fy = static_cast<double>(sh) / src.rows;
+    cv::resize(src, src, cv::Size(sw, sh), 0, 0, cv::INTER_AREA);
+  }
+  // Window pixel u (centre u + 0.5) reads image x = left + (u + 0.5) sx, that is source pixel
+  // (x - roi.x) fx - 0.5 of the (possibly shrunk) crop.
+  const cv::Matx23d inverse(sx * fx, 0, (left + 0.5 * sx - roi.x) * fx - 0.5,  //
+                            0, sy * fy, (top + 0.5 * sy - roi.y) * fy - 0.5);
+  cv::Mat out;
+  cv::warpAffine(src, out, inverse, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+                 cv::BORDER_REPLICATE);
+  return out;
+}
+
+}  // namespace stereoped::verifier

@@ -1,0 +1,15 @@
+#pragma once
+// Cutting a resized window out of an image, for the verifiers: any region, also partly or wholly
+// outside the image (the image border is repeated) and tiny (sides below 1 px are raised to 1 px).
+
+#include <opencv2/core.hpp>
+
+namespace stereoped::verifier {
+
+// region: in image pixels, (x, y) its top-left corner, continuous coordinates (pixel i covers
+// [i, i + 1)). image: 8-bit gray, BGR or BGRA. Returns 8-bit BGR of `size`. Shrinking by more than
+// 2x averages areas first so the bilinear resampling does not alias. Throws
+// std::invalid_argument for an empty image, another pixel type or a non-finite region.
+cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size);
+
+}  // namespace stereoped::verifier
