@@ -9,13 +9,14 @@ stereoped_add_library(stereoped_app
     plot.cc
     output_files.cc
     frame_pipeline.cc
+    frame_record.cc
     visualization.cc
     logging.cc
     dispatcher.cc
     run_command.cc
     calibrate_command.cc
     eval_command.cc
-  PUBLIC_DEPS stereoped_stereo stereoped_calib opencv_core
+  PUBLIC_DEPS stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
 

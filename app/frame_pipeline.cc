@@ -8,9 +8,12 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
     : config_(config),
       rectifier_(rig, config.rectifier),
       disparity_(config.disparity),
-      depth_(rectifier_.geometry(), config.depth) {}
+      depth_(rectifier_.geometry(), config.depth),
+      ground_(config.ground),
+      labeler_(config.labeling) {}
 
-std::vector<std::string> FramePipeline::StageNames() { return {"rectify", "disparity", "depth"}; }
+std::vector<std::string> FramePipeline::StageNames() { return {"rectify", "disparity", "depth", "ground", "labeling"};
+}
 
 const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingRecorder* timing) {
   {
@@ -27,6 +30,15 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
   {
     ScopedStageTimer t(timing, "depth");
     depth_.Project(out_.disparity.disparity_px, &out_.depth);
+  }
+  const double f_px = rectifier_.geometry().f_px;
+  {
+    ScopedStageTimer t(timing, "ground");
+    out_.ground = ground_.Estimate({out_.depth.points, f_px});
+  }
+  {
+    ScopedStageTimer t(timing, "labeling");
+    out_.labels = labeler_.Label({out_.depth.points, f_px, out_.ground.plane});
   }
   return out_;
 }

@@ -9,6 +9,8 @@
 #include "app/sequence.h"
 #include "app/timing.h"
 #include "calib/stereo_rig.h"
+#include "groundplane/ground_plane_estimator.h"
+#include "groundplane/structure_labeler.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
@@ -19,6 +21,8 @@ struct FrameOutput {
   stereo::RectifiedPair rectified;  // 8-bit gray
   stereo::DisparityResult disparity;
   stereo::DepthResult depth;
+  groundplane::GroundPlaneResult ground;
+  groundplane::StructureLabelingResult labels;
 };
 
 class FramePipeline {
@@ -40,6 +44,8 @@ class FramePipeline {
   stereo::Rectifier rectifier_;
   stereo::DisparityEstimator disparity_;
   stereo::DepthProjector depth_;
+  groundplane::GroundPlaneEstimator ground_;
+  groundplane::StructureLabeler labeler_;
   FrameOutput out_;
   cv::Mat gray_[2];
 };

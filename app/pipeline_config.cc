@@ -10,6 +10,8 @@ void PipelineConfig::Check() const {
   rectifier.Check();
   disparity.Check();
   depth.Check();
+  ground.Check();
+  labeling.Check();
 }
 
 ConfigFields BindFields(PipelineConfig* c) {
@@ -30,6 +32,39 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"disparity", "processing_scale", &c->disparity.processing_scale, "SGBM image scale"},
       {"depth", "min_disparity_px", &c->depth.min_disparity_px, "smaller disparities are invalid"},
       {"depth", "max_depth_m", &c->depth.max_depth_m, "farther points are dropped"},
+      {"ground", "mode", &c->ground.mode, "fixed (robot) | estimated (helmet, every frame)"},
+      {"ground", "camera_height_m", &c->ground.camera_height_m, "fixed plane / first prior"},
+      {"ground", "pitch_deg", &c->ground.pitch_deg, "> 0 looks down; used when normal is empty"},
+      {"ground", "roll_deg", &c->ground.roll_deg, ""},
+      {"ground", "normal", &c->ground.normal, "[] or 3 numbers, camera frame, pointing up (-y)"},
+      {"ground", "point_stride_px", &c->ground.point_stride_px, ""},
+      {"ground", "candidate_band_m", &c->ground.candidate_band_m, "|height over prior| of candidates"},
+      {"ground", "max_range_m", &c->ground.max_range_m, ""},
+      {"ground", "occupancy_cell_m", &c->ground.occupancy_cell_m, ""},
+      {"ground", "max_cell_density", &c->ground.max_cell_density, "covered area / cell area"},
+      {"ground", "ransac_iterations", &c->ground.ransac_iterations, ""},
+      {"ground", "ransac_threshold_m", &c->ground.ransac_threshold_m, ""},
+      {"ground", "max_tilt_from_prior_deg", &c->ground.max_tilt_from_prior_deg, ""},
+      {"ground", "robust_loss_scale_m", &c->ground.robust_loss_scale_m, "Cauchy scale"},
+      {"ground", "depth_noise_per_m2", &c->ground.depth_noise_per_m2, "sigma_z = k z^2"},
+      {"ground", "max_refinement_points", &c->ground.max_refinement_points, ""},
+      {"ground", "max_refinement_iterations", &c->ground.max_refinement_iterations, ""},
+      {"ground", "use_temporal_prior", &c->ground.use_temporal_prior, ""},
+      {"ground", "prior_sigma_normal", &c->ground.prior_sigma_normal, ""},
+      {"ground", "prior_sigma_height_m", &c->ground.prior_sigma_height_m, ""},
+      {"ground", "min_inliers", &c->ground.min_inliers, ""},
+      {"ground", "max_tilt_change_deg", &c->ground.max_tilt_change_deg, "gate between frames"},
+      {"ground", "min_camera_height_m", &c->ground.min_camera_height_m, "gate"},
+      {"ground", "max_camera_height_m", &c->ground.max_camera_height_m, "gate"},
+      {"labeling", "cell_m", &c->labeling.cell_m, "grid cell on the plane"},
+      {"labeling", "grid_half_width_m", &c->labeling.grid_half_width_m, ""},
+      {"labeling", "grid_depth_m", &c->labeling.grid_depth_m, ""},
+      {"labeling", "ground_max_m", &c->labeling.ground_max_m, "band limits above the plane"},
+      {"labeling", "object_max_m", &c->labeling.object_max_m, ""},
+      {"labeling", "free_space_max_m", &c->labeling.free_space_max_m, ""},
+      {"labeling", "elevated_max_m", &c->labeling.elevated_max_m, ""},
+      {"labeling", "min_band_area_m2", &c->labeling.min_band_area_m2, "band occupied above this"},
+      {"labeling", "point_stride_px", &c->labeling.point_stride_px, ""},
   };
 }
 

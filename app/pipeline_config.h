@@ -5,6 +5,8 @@
 #include <string>
 
 #include "app/config_fields.h"
+#include "groundplane/ground_plane_estimator.h"
+#include "groundplane/structure_labeler.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
@@ -15,6 +17,8 @@ struct PipelineConfig {
   stereo::RectifierOptions rectifier;
   stereo::DisparityOptions disparity;
   stereo::DepthOptions depth;
+  groundplane::GroundPlaneOptions ground;
+  groundplane::StructureLabelerOptions labeling;
 
   // Runs every stage's Check(); throws std::invalid_argument naming the option.
   void Check() const;

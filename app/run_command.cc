@@ -14,6 +14,7 @@
 
 #include "app/commands.h"
 #include "app/frame_pipeline.h"
+#include "app/frame_record.h"
 #include "app/logging.h"
 #include "app/output_files.h"
 #include "app/pipeline_config.h"
@@ -34,6 +35,8 @@ struct RunArgs {
   int first = 0;
   int last = -1;
   bool save_depth = false;
+  bool save_labels = false;
+  std::string ground;  // overrides the config's ground.mode when set
   std::string log_level = "info";
   int threads = 1;
 };
@@ -46,6 +49,7 @@ std::string FramePngName(const FramePaths& frame, const char* kind) {
 
 int RunFrames(const RunArgs& args) {
   PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  if (!args.ground.empty()) config.ground.mode = args.ground;
   calib::StereoRig rig = calib::ReadStereoRig(args.calib);
   const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
   PrepareOutputDir(args.out);
@@ -87,19 +91,23 @@ int RunFrames(const RunArgs& args) {
     const FrameOutput& out = pipeline->Process(images, &timing);
     timing.EndFrame();
 
-    const double valid_fraction =
-        static_cast<double>(out.depth.valid_count) / out.depth.depth_m.total();
-    nlohmann::json record = {{"frame", frame.annotation_name},
-                             {"index", frame.index},
-                             {"valid_depth_fraction", valid_fraction}};
+    const nlohmann::json record = FrameRecord(frame, out);
     jsonl << record.dump() << "\n";
     if (args.save_depth) {
       WritePngAtomically((fs::path(args.out) / FramePngName(frame, "disparity")).string(),
                          ColorizeDisparity(out.disparity.disparity_px,
                                            config.disparity.num_disparities_px));
     }
-    spdlog::info("[{}/{}] frame {}: {:.1f} ms, {:.0f}% valid depth", i + 1, frames.size(),
-                 frame.index, timing.LastFrameTotalMs(), 100.0 * valid_fraction);
+    if (args.save_labels) {
+      WritePngAtomically((fs::path(args.out) / FramePngName(frame, "labels")).string(),
+                         DrawStructureLabels(out.rectified.left, out.labels.pixel_labels,
+                                             out.labels.stride));
+    }
+    spdlog::info("[{}/{}] frame {}: {:.1f} ms, {:.0f}% valid depth, ground {} ({:.2f} m, pitch "
+                 "{:.1f}, roll {:.1f} deg)",
+                 i + 1, frames.size(), frame.index, timing.LastFrameTotalMs(),
+                 100.0 * record["valid_depth_fraction"].get<double>(), out.ground.status,
+                 out.ground.plane.d, out.ground.plane.pitch_deg(), out.ground.plane.roll_deg());
   }
   if (!pipeline) {
     spdlog::error("no frame of {} could be read; nothing written", args.sequence);
@@ -117,7 +125,8 @@ int RunFrames(const RunArgs& args) {
   if (skipped > 0) std::cout << ", skipped " << skipped << " unreadable frame(s)";
   std::cout << "\noutputs in " << fs::absolute(out_dir).string()
             << ": detections.jsonl timing.csv timing.json config.yaml"
-            << (args.save_depth ? " disparity_*.png" : "") << "\n";
+            << (args.save_depth ? " disparity_*.png" : "") << (args.save_labels ? " labels_*.png" : "")
+            << "\n";
   return skipped > 0 ? kExitFramesSkipped : kExitOk;
 }
 
@@ -142,6 +151,12 @@ int RunRun(int argc, char** argv) {
   cli.add_option("--first", args.first, "first frame index")->check(CLI::NonNegativeNumber);
   cli.add_option("--last", args.last, "last frame index (default: all)");
   cli.add_flag("--save-depth", args.save_depth, "write a colour-mapped disparity PNG per frame");
+  cli.add_flag("--save-labels", args.save_labels,
+               "write the structure labels over the rectified left image, a PNG per frame");
+  cli.add_option("--ground", args.ground,
+                 "ground plane: fixed (robot; the config's plane) or estimated (helmet; RANSAC + "
+                 "Ceres every frame); overrides the config")
+      ->check(CLI::IsMember({"fixed", "estimated"}));
   cli.add_option("--threads", args.threads,
                  "OpenCV worker threads (default 1: the real-time budget is one core)")
       ->check(CLI::Range(1, 64));

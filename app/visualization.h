@@ -9,4 +9,9 @@ namespace stereoped::app {
 // [0, max_disparity_px], invalid pixels black.
 cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px);
 
+// The structure labels (CV_8U groundplane::StructureLabel on a grid of `stride` px) blended over
+// the rectified left image: ground green, object red, free space blue, elevated yellow, with a
+// legend.
+cv::Mat DrawStructureLabels(const cv::Mat& rectified_left, const cv::Mat& labels, int stride);
+
 }  // namespace stereoped::app

@@ -6,3 +6,5 @@ function(stereoped_add_benchmark name)
 endfunction()
 
 stereoped_add_benchmark(stereo_benchmark stereoped_stereo opencv_imgcodecs opencv_imgproc)
+stereoped_add_benchmark(groundplane_benchmark stereoped_groundplane stereoped_stereo opencv_imgcodecs)
+stereoped_add_benchmark(verifier_benchmark stereoped_verifier opencv_imgcodecs)

@@ -171,7 +171,7 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   for (size_t i = 0; i < candidates.size(); ++i) {
     if (report.inlier_mask[i]) inliers.push_back(&candidates[i]);
   }
-  const size_t step = std::max<size_t>(1, inliers.size() / options_.max_refinement_points);
+  const size_t step = (inliers.size() + options_.max_refinement_points - 1) / options_.max_refinement_points;
   double normal[3] = {report.plane.normal.x(), report.plane.normal.y(), report.plane.normal.z()};
   double d = report.plane.d;
   ceres::Problem problem;
@@ -194,7 +194,7 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   }
   problem.SetManifold(normal, new ceres::SphereManifold<3>());
   ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 4 parameters: normal equations are tiny
   solver.max_num_iterations = options_.max_refinement_iterations;
   solver.num_threads = 1;
   solver.logging_type = ceres::SILENT;

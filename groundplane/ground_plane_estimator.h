@@ -51,8 +51,9 @@ struct GroundPlaneOptions {
   // 0.25 px / 200 px m on the ETH rig. Each point's unit is sqrt(scale^2 + (k z^2)^2), so far
   // pavement counts for what it is worth.
   double depth_noise_per_m2 = 0.00125;
-  int max_refinement_points = 3000;
-  int max_refinement_iterations = 15;
+  // 1000 points pin a plane to well under a millimetre of noise; more only cost time.
+  int max_refinement_points = 1000;
+  int max_refinement_iterations = 10;
   // Temporal prior on the previous frame's plane (estimated mode, from the second frame on).
   bool use_temporal_prior = true;
   double prior_sigma_normal = 0.02;  // ~1.1 degrees of tilt per frame

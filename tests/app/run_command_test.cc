@@ -82,14 +82,22 @@ class RunCommand : public ::testing::Test {
 
 TEST_F(RunCommand, WritesOutputsForEveryFrame) {
   const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
-                            "--first", "1", "--last", "2", "--save-depth"});
+                            "--first", "1", "--last", "2", "--save-depth", "--save-labels"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   for (const char* f : {"timing.csv", "timing.json", "config.yaml", "detections.jsonl",
-                        "disparity_00000001.png", "disparity_00000002.png"}) {
+                        "disparity_00000001.png", "disparity_00000002.png", "labels_00000002.png"}) {
     EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
   }
   EXPECT_EQ(LineCount(out_ + "/timing.csv"), 3);
   EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
+  std::ifstream jsonl_in(out_ + "/detections.jsonl");
+  std::string line;
+  std::getline(jsonl_in, line);
+  const auto record = nlohmann::json::parse(line);
+  EXPECT_EQ(record["frame"], "left/image_00000001_0.png");
+  EXPECT_EQ(record["ground"]["status"], "estimated");
+  EXPECT_NEAR(record["ground"]["plane"]["height_m"].get<double>(), 0.964, 0.06);
+  EXPECT_GT(record["labeling"]["object_points"].get<int>(), 100);
   std::ifstream json_in(out_ + "/timing.json");
   const auto timing = nlohmann::json::parse(json_in);
   EXPECT_EQ(timing["frames"], 2);
@@ -100,6 +108,25 @@ TEST_F(RunCommand, WritesOutputsForEveryFrame) {
                                 MakeTempDir("out"), "--first", "1", "--last", "1", "--config",
                                 out_ + "/config.yaml"});
   EXPECT_EQ(again.code, kExitOk) << again.log;
+}
+
+TEST_F(RunCommand, FixedGroundComesFromTheConfig) {
+  const std::string config = MakeTempDir("config") + "/config.yaml";
+  stereoped::testing::WriteText(config, "ground:\n  camera_height_m: 1.25\n  pitch_deg: 2.0\n");
+  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
+                               "--first", "1", "--last", "1", "--config", config, "--ground",
+                               "fixed"});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  std::ifstream in(out_ + "/detections.jsonl");
+  std::string line;
+  std::getline(in, line);
+  const auto record = nlohmann::json::parse(line);
+  EXPECT_EQ(record["ground"]["status"], "fixed");
+  EXPECT_DOUBLE_EQ(record["ground"]["plane"]["height_m"].get<double>(), 1.25);
+  EXPECT_NEAR(record["ground"]["plane"]["pitch_deg"].get<double>(), 2.0, 1e-9);
+  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--ground",
+                    "flying"}).code,
+            kExitUsage);
 }
 
 TEST_F(RunCommand, MissingRightImageAloneIsAnError) {

@@ -1,0 +1,76 @@
+// Ground plane estimation + structure labeling on a 640x480 Bahnhof frame, one core.
+// Budget (issue 3): both together <= 3 ms per frame.
+
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "benchmarks/bench_data.h"
+#include "calib/rig_io.h"
+#include "groundplane/ground_plane_estimator.h"
+#include "groundplane/structure_labeler.h"
+#include "stereo/depth_projector.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/rectifier.h"
+
+namespace stereoped::groundplane {
+namespace {
+
+struct Frame {
+  cv::Mat points;
+  double f_px;
+};
+
+const Frame& BahnhofFrame() {
+  static const Frame frame = [] {
+    cv::setNumThreads(1);
+    calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+    rig.image_size = cv::Size(640, 480);
+    const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
+    const stereo::RectifiedPair pair =
+        rectifier.Rectify(cv::imread(bench::BahnhofImage(3, 0), cv::IMREAD_GRAYSCALE),
+                          cv::imread(bench::BahnhofImage(3, 1), cv::IMREAD_GRAYSCALE));
+    const cv::Mat disparity =
+        stereo::DisparityEstimator(stereo::DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
+    return Frame{stereo::DepthProjector(rectifier.geometry(), stereo::DepthOptions{})
+                     .Project(disparity)
+                     .points,
+                 rectifier.geometry().f_px};
+  }();
+  return frame;
+}
+
+void BM_GroundPlaneEstimated(benchmark::State& state) {
+  const Frame& f = BahnhofFrame();
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  for (auto _ : state) {
+    estimator.Reset();  // every frame from the rough guess: the slow path
+    benchmark::DoNotOptimize(estimator.Estimate({f.points, f.f_px}).plane.d);
+  }
+}
+BENCHMARK(BM_GroundPlaneEstimated)->Unit(benchmark::kMillisecond);
+
+void BM_GroundPlaneTracked(benchmark::State& state) {
+  const Frame& f = BahnhofFrame();
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  estimator.Estimate({f.points, f.f_px});
+  for (auto _ : state) benchmark::DoNotOptimize(estimator.Estimate({f.points, f.f_px}).plane.d);
+}
+BENCHMARK(BM_GroundPlaneTracked)->Unit(benchmark::kMillisecond);
+
+void BM_StructureLabeling(benchmark::State& state) {
+  const Frame& f = BahnhofFrame();
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  const GroundPlane plane = estimator.Estimate({f.points, f.f_px}).plane;
+  const StructureLabeler labeler{StructureLabelerOptions{}};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(labeler.Label({f.points, f.f_px, plane}).object_points.size());
+  }
+}
+BENCHMARK(BM_StructureLabeling)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace stereoped::groundplane
+
+BENCHMARK_MAIN();
