@@ -204,9 +204,9 @@ cv::Mat RectifiedPairPicture(const calib::StereoCalibrationResult& r, const cv::
 // median and the outlier threshold as horizontal lines.
 cv::Mat PairErrorChart(const calib::StereoCalibrationResult& r) {
   const int n = static_cast<int>(r.pairs.size());
-  const int left_margin = 60, bottom_margin = 110, top_margin = 40;
+  const int left_margin = 60, bottom_margin = 80, top_margin = 40;
   const int bar = 36, gap = 12;
-  const int width = left_margin + n * (bar + gap) + gap + 20, height = 420;
+  const int width = left_margin + n * (bar + gap) + gap + 20, height = 400;
   const int plot_h = height - top_margin - bottom_margin;
   cv::Mat chart(height, std::max(width, 420), CV_8UC3, cv::Scalar(255, 255, 255));
   double top = r.outlier_threshold_px * 1.25;
@@ -241,7 +241,7 @@ cv::Mat PairErrorChart(const calib::StereoCalibrationResult& r) {
                     colour, cv::FILLED);
       if (p.used) used.push_back(p.rms_px);
     } else {
-      cv::putText(chart, "n/a", {x + 4, top_margin + plot_h - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+      cv::putText(chart, "skip", {x + 3, top_margin + plot_h - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
                   colour, 1, cv::LINE_AA);
     }
     // Labels run downwards under the bars, rotated by drawing into a strip and transposing.

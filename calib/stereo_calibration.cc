@@ -310,6 +310,12 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
 
   std::ostringstream w;
   w << std::fixed << std::setprecision(2);
+  const auto push_warning = [&]() {
+    std::string text = w.str();
+    if (!text.empty() && text.back() == ';') text.pop_back();
+    result.warnings.push_back(text);
+    w.str("");
+  };
   const int skipped = static_cast<int>(pairs.size() - usable.size());
   if (skipped > 0) {
     w << skipped << " of " << pairs.size() << " pairs skipped (board not found in both images):";
@@ -319,14 +325,12 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
           << ");";
       }
     }
-    result.warnings.push_back(w.str());
-    w.str("");
+    push_warning();
   }
   if (result.used_pairs < options.min_pairs) {
     w << "only " << result.used_pairs << " pairs calibrated the rig; " << options.min_pairs
       << " or more are recommended, with the board at different distances and tilts";
-    result.warnings.push_back(w.str());
-    w.str("");
+    push_warning();
   }
   for (const auto& [name, coverage] :
        {std::pair<const char*, double>{"left", result.coverage_left},
@@ -335,8 +339,7 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
       w << "the boards cover only " << 100.0 * coverage << " % of the " << name
         << " image (union of the corner outlines; " << 100.0 * options.min_coverage
         << " % wanted): add pairs with the board near the image edges and corners";
-      result.warnings.push_back(w.str());
-      w.str("");
+      push_warning();
     }
   }
   int outliers = 0;
@@ -351,14 +354,13 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
           << " px" << (report.used ? "" : ", dropped") << ");";
       }
     }
-    result.warnings.push_back(w.str());
-    w.str("");
+    push_warning();
   }
   if (!result.good) {
     w << "poor calibration: RMS " << result.rms_px << " px (want <= " << options.max_good_rms_px
       << "), median rectified |dy| " << result.median_abs_dy_px << " px (want <= "
       << options.max_good_median_dy_px << ")";
-    result.warnings.push_back(w.str());
+    push_warning();
   }
   return result;
 }
