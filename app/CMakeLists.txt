@@ -16,8 +16,10 @@ stereoped_add_library(stereoped_app
     run_command.cc
     calibrate_command.cc
     eval_command.cc
+    hog_people.cc
+    hog_detect_command.cc
   PUBLIC_DEPS stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_objdetect yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
 
 add_executable(stereoped main.cc)

@@ -17,6 +17,8 @@ int RunRun(int argc, char** argv);
 int RunCalibrate(int argc, char** argv);
 // Scores detection .idl files against annotations: curves, summaries, plots.
 int RunEval(int argc, char** argv);
+// OpenCV's stock HOG people detector on the raw left images: the appearance-only peer.
+int RunHogDetect(int argc, char** argv);
 
 // The top-level dispatcher: `stereoped <command> ...`.
 int Main(int argc, char** argv);

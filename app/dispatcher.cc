@@ -22,6 +22,8 @@ const std::vector<Command>& Commands() {
        RunCalibrate},
       {"eval", "score detections against .idl annotations: recall/FPPI, log-average miss rate, plots",
        RunEval},
+      {"hog-detect", "OpenCV's stock HOG people detector on the raw left images (the peer)",
+       RunHogDetect},
   };
   return kCommands;
 }

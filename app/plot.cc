@@ -105,7 +105,7 @@ void PutVertical(cv::Mat* img, const std::string& text, cv::Point center, double
   if ((roi & cv::Rect(0, 0, img->cols, img->rows)) == roi) rotated.copyTo((*img)(roi));
 }
 
-enum class LegendCorner { kTopLeft, kBottomLeft };
+enum class LegendCorner { kTopLeft, kBottomLeft, kTopRight, kBottomRight };
 
 struct Chart {
   std::string title;
@@ -114,7 +114,7 @@ struct Chart {
   std::string y_label;
   Axis x, y;
   std::vector<Tick> x_ticks, y_ticks;
-  LegendCorner legend = LegendCorner::kTopLeft;
+  LegendCorner legend = LegendCorner::kTopLeft;  // preferred; another if curves lie under it
 };
 
 cv::Point2d ToPixel(const Chart& c, double xv, double yv) {
@@ -209,9 +209,13 @@ cv::Mat Render(const Chart& base, const std::vector<PlotSeries>& series,
   PutCentred(&img, c.title, o.width_px / 2, 30, 0.75, 2);
   if (!c.subtitle.empty()) PutCentred(&img, c.subtitle, o.width_px / 2, 55, 0.5, 1);
 
+  // The curves are also drawn into a mask, so that the legend can go where it hides least.
+  cv::Mat curve_mask(img.size(), CV_8UC3, cv::Scalar::all(0));
   for (size_t i = 0; i < series.size(); ++i) {
     DrawCurve(&img, c, area, points[i], SeriesColor(i), o.line_thickness_px);
+    DrawCurve(&curve_mask, c, area, points[i], kWhite, o.line_thickness_px);
   }
+  cv::cvtColor(curve_mask, curve_mask, cv::COLOR_BGR2GRAY);
 
   // Legend: one line per run, "label (LAMR xx.x %)", in a boxed corner of the plot area.
   if (!series.empty()) {
@@ -225,9 +229,22 @@ cv::Mat Render(const Chart& base, const std::vector<PlotSeries>& series,
     }
     const int row_h = 22, swatch = 28, pad = 10;
     const cv::Size box(pad + swatch + 8 + text_w + pad, pad + row_h * static_cast<int>(lines.size()) + 2);
-    const cv::Point origin = c.legend == LegendCorner::kTopLeft
-                                 ? cv::Point(area.x + 12, area.y + 12)
-                                 : cv::Point(area.x + 12, area.y + area.height - 12 - box.height);
+    const auto corner_origin = [&](LegendCorner corner) {
+      const bool left_side = corner == LegendCorner::kTopLeft || corner == LegendCorner::kBottomLeft;
+      const bool top_side = corner == LegendCorner::kTopLeft || corner == LegendCorner::kTopRight;
+      return cv::Point(left_side ? area.x + 12 : area.x + area.width - 12 - box.width,
+                       top_side ? area.y + 12 : area.y + area.height - 12 - box.height);
+    };
+    const cv::Rect inside(0, 0, img.cols, img.rows);
+    const auto hidden = [&](LegendCorner corner) {
+      return cv::countNonZero(curve_mask(cv::Rect(corner_origin(corner), box) & inside));
+    };
+    LegendCorner best = c.legend;
+    for (LegendCorner corner : {LegendCorner::kTopLeft, LegendCorner::kBottomLeft,
+                                LegendCorner::kTopRight, LegendCorner::kBottomRight}) {
+      if (hidden(corner) < hidden(best)) best = corner;
+    }
+    const cv::Point origin = corner_origin(best);
     const cv::Rect legend(origin, box);
     cv::Mat roi = img(legend & cv::Rect(0, 0, img.cols, img.rows));
     cv::addWeighted(roi, 0.15, cv::Mat(roi.size(), roi.type(), kWhite), 0.85, 0.0, roi);

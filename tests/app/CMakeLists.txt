@@ -9,3 +9,4 @@ stereoped_add_test(app eval_command SOURCES eval_command_test.cc
     DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)
 stereoped_add_test(app calibrate_command SOURCES calibrate_command_test.cc
     DEPS stereoped_app stereoped_calib stereoped_stereo opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+stereoped_add_test(app hog_detect SOURCES hog_detect_test.cc DEPS stereoped_app)
