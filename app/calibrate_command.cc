@@ -1,22 +1,21 @@
 // `stereoped calibrate`: a stereo rig file from chessboard pairs, with a report on its quality.
 
 #include <glob.h>
+#include <spdlog/spdlog.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
-#include <sstream>
-#include <stdexcept>
-#include <string>
-#include <vector>
-
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <spdlog/spdlog.h>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/logging.h"
@@ -88,7 +87,8 @@ std::string ListFiles(const std::vector<std::string>& files, size_t from) {
 std::string RigFileText(const calib::StereoCalibrationResult& r, const CalibrateArgs& args) {
   std::string text = calib::OpenCvYamlRigText(r.rig);
   cv::FileStorage storage(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  storage.writeComment("rectification (cv::stereoRectify, CALIB_ZERO_DISPARITY, alpha 0) and quality");
+  storage.writeComment(
+      "rectification (cv::stereoRectify, CALIB_ZERO_DISPARITY, alpha 0) and quality");
   storage << "R1" << cv::Mat(r.R1) << "R2" << cv::Mat(r.R2) << "P1" << cv::Mat(r.P1) << "P2"
           << cv::Mat(r.P2) << "Q" << cv::Mat(r.Q);
   storage << "rms_px" << r.rms_px << "median_abs_dy_px" << r.median_abs_dy_px << "baseline_m"
@@ -186,8 +186,8 @@ cv::Mat RectifiedPairPicture(const calib::StereoCalibrationResult& r, const cv::
   cv::undistortPoints(pair.right.corners, right, r.rig.right.K, r.rig.right.D, r.R2, r.P2);
   for (size_t i = 0; i < left.size(); ++i) {
     cv::circle(canvas, left[i], 3, cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
-    cv::circle(canvas, right[i] + cv::Point2f(static_cast<float>(w), 0.f), 3,
-               cv::Scalar(0, 0, 255), 1, cv::LINE_AA);
+    cv::circle(canvas, right[i] + cv::Point2f(static_cast<float>(w), 0.f), 3, cv::Scalar(0, 0, 255),
+               1, cv::LINE_AA);
   }
   std::ostringstream label;
   label.precision(3);
@@ -309,11 +309,10 @@ int Calibrate(const CalibrateArgs& args) {
     for (const auto* image : {&left, &right}) {
       if (image->size() != image_size) {
         const std::string& file = image == &left ? left_files[i] : right_files[i];
-        throw std::invalid_argument(file + ": image is " + std::to_string(image->cols) + "x" +
-                                    std::to_string(image->rows) + " but " + Name(size_source) +
-                                    " is " + std::to_string(image_size.width) + "x" +
-                                    std::to_string(image_size.height) +
-                                    "; all images of a calibration must have one size");
+        throw std::invalid_argument(
+            file + ": image is " + std::to_string(image->cols) + "x" + std::to_string(image->rows) +
+            " but " + Name(size_source) + " is " + std::to_string(image_size.width) + "x" +
+            std::to_string(image_size.height) + "; all images of a calibration must have one size");
       }
     }
     calib::BoardPair pair;
@@ -322,7 +321,8 @@ int Calibrate(const CalibrateArgs& args) {
     pair.left = calib::DetectChessboard(left, options.board);
     pair.right = calib::DetectChessboard(right, options.board);
     spdlog::debug("{} / {}: board {} / {}", pair.left_name, pair.right_name,
-                  pair.left.found ? "found" : "not found", pair.right.found ? "found" : "not found");
+                  pair.left.found ? "found" : "not found",
+                  pair.right.found ? "found" : "not found");
     if (!pair.left.found || !pair.right.found) {
       spdlog::warn("{} / {}: skipped, the {} board is not found in {}", pair.left_name,
                    pair.right_name, args.board,
@@ -346,12 +346,12 @@ int Calibrate(const CalibrateArgs& args) {
         std::to_string(larger.width) + "x" + std::to_string(larger.height) +
         " grid is found in most of the images probed (first: " + pairs[first_used].left_name +
         "); a smaller --board matches a sub-grid that may differ between the left and right "
-        "images. Pass --board " + std::to_string(larger.width) + "x" +
-        std::to_string(larger.height) + " (count inner corners, not squares)");
+        "images. Pass --board " +
+        std::to_string(larger.width) + "x" + std::to_string(larger.height) +
+        " (count inner corners, not squares)");
   }
 
-  const calib::StereoCalibrationResult result =
-      calib::CalibrateStereo(pairs, image_size, options);
+  const calib::StereoCalibrationResult result = calib::CalibrateStereo(pairs, image_size, options);
   std::cout << result.Summary();
   for (const std::string& warning : result.warnings) spdlog::warn("{}", warning);
 
@@ -392,7 +392,8 @@ int RunCalibrate(int argc, char** argv) {
       "not found in both images, calibrates each camera and then the pair (cv::stereoCalibrate),\n"
       "rectifies (cv::stereoRectify) and writes the rig file that `stereoped run --calib` reads\n"
       "(OpenCV YAML: K1 D1 K2 D2 R T image size, then R1 R2 P1 P2 Q and the RMS). Prints the\n"
-      "quality report: RMS reprojection error overall and per pair, rectified |dy| of the corners,\n"
+      "quality report: RMS reprojection error overall and per pair, rectified |dy| of the "
+      "corners,\n"
       "baseline, focal length, field of view, pairs that stand out, coverage warnings.\n"
       "Quote the patterns: --left 'calib/left*.jpg'. Pairs are matched in sorted order.\n"
       "Nothing is written when calibration fails (exit 1); bad command line: exit 2.",
@@ -402,8 +403,7 @@ int RunCalibrate(int argc, char** argv) {
       ->required();
   cli.add_option("--right", args.right, "glob of the right images, quoted, e.g. 'right*.jpg'")
       ->required();
-  cli.add_option("--board", args.board,
-                 "inner corners COLSxROWS (a board of 10x7 squares is 9x6)")
+  cli.add_option("--board", args.board, "inner corners COLSxROWS (a board of 10x7 squares is 9x6)")
       ->capture_default_str();
   cli.add_option("--square", args.square_m, "side of one square, metres")
       ->capture_default_str()

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 namespace stereoped::calib {
 namespace {
@@ -47,10 +46,10 @@ void ChessboardOptions::Check() const {
          "in (0, 0.5): the window must not reach the neighbouring corners");
   }
   if (subpix_min_half_window_px < 1 || subpix_max_half_window_px < subpix_min_half_window_px) {
-    Fail("subpix_min_half_window_px/subpix_max_half_window_px",
-         std::to_string(subpix_min_half_window_px) + "/" +
-             std::to_string(subpix_max_half_window_px),
-         "1 <= min <= max");
+    Fail(
+        "subpix_min_half_window_px/subpix_max_half_window_px",
+        std::to_string(subpix_min_half_window_px) + "/" + std::to_string(subpix_max_half_window_px),
+        "1 <= min <= max");
   }
 }
 
@@ -70,9 +69,10 @@ BoardDetection DetectChessboard(const cv::Mat& image, const ChessboardOptions& o
     return detection;
   }
   detection.min_corner_spacing_px = MinCornerSpacingPx(corners, options.inner_corners);
-  const int half_window = std::clamp(
-      static_cast<int>(std::lround(options.subpix_window_fraction * detection.min_corner_spacing_px)),
-      options.subpix_min_half_window_px, options.subpix_max_half_window_px);
+  const int half_window =
+      std::clamp(static_cast<int>(
+                     std::lround(options.subpix_window_fraction * detection.min_corner_spacing_px)),
+                 options.subpix_min_half_window_px, options.subpix_max_half_window_px);
   cv::cornerSubPix(gray, corners, cv::Size(half_window, half_window), cv::Size(-1, -1),
                    cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 30, 0.01));
   detection.found = true;

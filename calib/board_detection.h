@@ -1,10 +1,9 @@
 #pragma once
 // Chessboard detection with sub-pixel corners, one image at a time, for rig calibration.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoped::calib {
 

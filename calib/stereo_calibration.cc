@@ -3,11 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
-#include <sstream>
-#include <stdexcept>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
 
 namespace stereoped::calib {
 namespace {
@@ -67,8 +66,8 @@ Fit FitRig(const std::vector<const BoardPair*>& pairs, const cv::Size& image_siz
   cv::Mat K1 = cv::Mat::eye(3, 3, CV_64F), K2 = cv::Mat::eye(3, 3, CV_64F);
   cv::Mat D1 = cv::Mat::zeros(1, 5, CV_64F), D2 = cv::Mat::zeros(1, 5, CV_64F);
   std::vector<cv::Mat> rvecs, tvecs;
-  fit.mono_rms_left_px = cv::calibrateCamera(object_points, left_points, image_size, K1, D1,
-                                             rvecs, tvecs, distortion_flags, criteria);
+  fit.mono_rms_left_px = cv::calibrateCamera(object_points, left_points, image_size, K1, D1, rvecs,
+                                             tvecs, distortion_flags, criteria);
   fit.mono_rms_right_px = cv::calibrateCamera(object_points, right_points, image_size, K2, D2,
                                               rvecs, tvecs, distortion_flags, criteria);
   const int stereo_flags = options.fix_intrinsics
@@ -76,8 +75,7 @@ Fit FitRig(const std::vector<const BoardPair*>& pairs, const cv::Size& image_siz
                                : (cv::CALIB_USE_INTRINSIC_GUESS | distortion_flags);
   cv::Mat R, T, E, F;
   fit.rms_px = cv::stereoCalibrate(object_points, left_points, right_points, K1, D1, K2, D2,
-                                   image_size, R, T, E, F, stereo_flags,
-                                   criteria);
+                                   image_size, R, T, E, F, stereo_flags, criteria);
   fit.left.K = cv::Matx33d(K1);
   fit.left.D = D1.reshape(1, 1).clone();
   fit.right.K = cv::Matx33d(K2);
@@ -104,7 +102,6 @@ std::string SkipReason(const BoardPair& pair) {
   if (!pair.left.found) return "board not found in the left image";
   return "board not found in the right image";
 }
-
 
 struct PairErrors {
   double left_px = 0.0, right_px = 0.0, both_px = 0.0;
@@ -174,11 +171,10 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
   for (const BoardPair& pair : pairs) {
     for (const BoardDetection* view : {&pair.left, &pair.right}) {
       if (view->found && view->corners.size() != corner_count) {
-        throw std::invalid_argument("CalibrateStereo: " + pair.left_name + " / " +
-                                    pair.right_name + " has " +
-                                    std::to_string(view->corners.size()) + " corners, the " +
-                                    BoardText(options.board.inner_corners) + " board has " +
-                                    std::to_string(corner_count));
+        throw std::invalid_argument("CalibrateStereo: " + pair.left_name + " / " + pair.right_name +
+                                    " has " + std::to_string(view->corners.size()) +
+                                    " corners, the " + BoardText(options.board.inner_corners) +
+                                    " board has " + std::to_string(corner_count));
       }
     }
     found_left += pair.left.found;
@@ -191,7 +187,8 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
         << " chessboard (inner corners) was found in no pair: left images " << found_left << " of "
         << pairs.size() << ", right images " << found_right << " of " << pairs.size()
         << ". Check the board size (inner corners, COLSxROWS: a board of 10x7 squares is 9x6)";
-    if (!pairs.empty()) msg << "; first pair: " << pairs[0].left_name << " / " << pairs[0].right_name;
+    if (!pairs.empty())
+      msg << "; first pair: " << pairs[0].left_name << " / " << pairs[0].right_name;
     throw std::invalid_argument(msg.str());
   }
   if (usable.size() < 3) {
@@ -211,7 +208,8 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
     for (size_t i = 0; i < used.size(); ++i) rms[i] = MeasurePair(fit, board, *used[i]).both_px;
     const double threshold = OutlierThresholdPx(rms, options);
     std::vector<const BoardPair*> kept;
-    for (size_t i = 0; i < used.size(); ++i) (rms[i] > threshold ? dropped : kept).push_back(used[i]);
+    for (size_t i = 0; i < used.size(); ++i)
+      (rms[i] > threshold ? dropped : kept).push_back(used[i]);
     if (!dropped.empty() && kept.size() >= 3) {
       used = kept;
       fit = FitRig(used, image_size, options);
@@ -232,9 +230,8 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
   result.mono_rms_right_px = fit.mono_rms_right_px;
 
   cv::Mat R1, R2, P1, P2, Q;
-  cv::stereoRectify(fit.left.K, fit.left.D, fit.right.K, fit.right.D, image_size, fit.R, fit.t,
-                    R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options.rectify_alpha,
-                    image_size);
+  cv::stereoRectify(fit.left.K, fit.left.D, fit.right.K, fit.right.D, image_size, fit.R, fit.t, R1,
+                    R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options.rectify_alpha, image_size);
   if (!(P2.at<double>(0, 3) < 0.0)) {
     throw std::invalid_argument(
         "the right camera came out to the left of the left camera (rectified baseline " +
@@ -250,8 +247,7 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
   result.focal_px = result.P1(0, 0);
   const double cx = result.P1(0, 2), cy = result.P1(1, 2), f = result.focal_px;
   constexpr double kDeg = 180.0 / CV_PI;
-  result.fov_horizontal_deg =
-      kDeg * (std::atan(cx / f) + std::atan((image_size.width - cx) / f));
+  result.fov_horizontal_deg = kDeg * (std::atan(cx / f) + std::atan((image_size.width - cx) / f));
   result.fov_vertical_deg = kDeg * (std::atan(cy / f) + std::atan((image_size.height - cy) / f));
 
   // Per-pair figures from the final fit; dropped outliers are measured against it too.
@@ -345,21 +341,20 @@ StereoCalibrationResult CalibrateStereo(const std::vector<BoardPair>& pairs,
   int outliers = 0;
   for (const PairReport& report : result.pairs) outliers += report.outlier;
   if (outliers > 0) {
-    w << outliers << " pair(s) stand out (RMS > " << result.outlier_threshold_px
-      << " px = max(" << options.outlier_rms_factor << " x median, " << options.outlier_min_px
-      << " px)):";
+    w << outliers << " pair(s) stand out (RMS > " << result.outlier_threshold_px << " px = max("
+      << options.outlier_rms_factor << " x median, " << options.outlier_min_px << " px)):";
     for (const PairReport& report : result.pairs) {
       if (report.outlier) {
-        w << " " << report.left_name << " / " << report.right_name << " (" << report.rms_px
-          << " px" << (report.used ? "" : ", dropped") << ");";
+        w << " " << report.left_name << " / " << report.right_name << " (" << report.rms_px << " px"
+          << (report.used ? "" : ", dropped") << ");";
       }
     }
     push_warning();
   }
   if (!result.good) {
     w << "poor calibration: RMS " << result.rms_px << " px (want <= " << options.max_good_rms_px
-      << "), median rectified |dy| " << result.median_abs_dy_px << " px (want <= "
-      << options.max_good_median_dy_px << ")";
+      << "), median rectified |dy| " << result.median_abs_dy_px
+      << " px (want <= " << options.max_good_median_dy_px << ")";
     push_warning();
   }
   return result;
@@ -376,8 +371,8 @@ std::string StereoCalibrationResult::Summary() const {
     << " px\n";
   s << std::setprecision(2);
   s << "  baseline                " << 100.0 * baseline_m << " cm\n";
-  s << "  focal length            " << focal_px << " px rectified (raw fx: left "
-    << rig.left.fx() << ", right " << rig.right.fx() << ")\n";
+  s << "  focal length            " << focal_px << " px rectified (raw fx: left " << rig.left.fx()
+    << ", right " << rig.right.fx() << ")\n";
   s << std::setprecision(1);
   s << "  field of view           " << fov_horizontal_deg << " x " << fov_vertical_deg
     << " deg (rectified)\n";

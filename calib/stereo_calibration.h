@@ -2,10 +2,9 @@
 // Stereo rig calibration from chessboard pairs: mono calibration of each camera, then
 // cv::stereoCalibrate and cv::stereoRectify, with a report that says how good the result is.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "calib/board_detection.h"
 #include "calib/stereo_rig.h"
@@ -91,14 +90,14 @@ struct StereoCalibrationResult {
   cv::Matx34d P1, P2;
   cv::Matx44d Q;
 
-  double rms_px = 0.0;             // cv::stereoCalibrate's RMS over both images of all pairs
-  double mono_rms_left_px = 0.0;   // the mono calibrations
+  double rms_px = 0.0;            // cv::stereoCalibrate's RMS over both images of all pairs
+  double mono_rms_left_px = 0.0;  // the mono calibrations
   double mono_rms_right_px = 0.0;
   // |y_left - y_right| of every corner of the used pairs after undistortion and rectification.
   double median_abs_dy_px = 0.0;
   double max_abs_dy_px = 0.0;
   double baseline_m = 0.0;
-  double focal_px = 0.0;  // rectified focal length (P1)
+  double focal_px = 0.0;            // rectified focal length (P1)
   double fov_horizontal_deg = 0.0;  // of the rectified left camera
   double fov_vertical_deg = 0.0;
   // Fraction of the image covered by the union of the boards' outlines (convex hull of the

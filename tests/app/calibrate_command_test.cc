@@ -2,13 +2,12 @@
 
 #include <filesystem>
 #include <fstream>
-#include <string>
-#include <vector>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "calib/board_detection.h"
@@ -77,8 +76,12 @@ class CalibrateCommand : public ::testing::Test {
     EXPECT_TRUE(fs::is_empty(out_dir_));
   }
   std::vector<std::string> Args(const std::string& dir, const std::string& board = "9x6") const {
-    return {"--left", dir + "/left*.jpg", "--right", dir + "/right*.jpg", "--board", board,
-            "--square", "0.025", "--out", rig_, "--report", report_};
+    return {"--left",   dir + "/left*.jpg",
+            "--right",  dir + "/right*.jpg",
+            "--board",  board,
+            "--square", "0.025",
+            "--out",    rig_,
+            "--report", report_};
   }
   std::string out_dir_, rig_, report_;
 };
@@ -92,7 +95,7 @@ TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
   // Read back by `run`'s reader.
   const calib::StereoRig rig = calib::ReadStereoRig(rig_);
   EXPECT_EQ(rig.image_size, cv::Size(640, 480));
-  EXPECT_NEAR(rig.left.fx(), 534.8, 0.02 * 534.8);  // measured 533.8
+  EXPECT_NEAR(rig.left.fx(), 534.8, 0.02 * 534.8);       // measured 533.8
   EXPECT_NEAR(rig.baseline_m(), 0.0836, 0.02 * 0.0836);  // measured 0.0832
 
   // The same calibration in memory, from the same detections.
@@ -143,8 +146,8 @@ TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
   std::ifstream in(report_ + "/report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
   EXPECT_EQ(report["pairs_used"], 13);
-  EXPECT_LT(report["rms_px"].get<double>(), 0.5);              // measured 0.197
-  EXPECT_LT(report["median_abs_dy_px"].get<double>(), 0.3);    // measured 0.081
+  EXPECT_LT(report["rms_px"].get<double>(), 0.5);            // measured 0.197
+  EXPECT_LT(report["median_abs_dy_px"].get<double>(), 0.3);  // measured 0.081
   EXPECT_NEAR(report["baseline_m"].get<double>(), memory.baseline_m, 1e-12);
   EXPECT_EQ(report["pairs"].size(), 13u);
   EXPECT_EQ(report["pairs"][7]["left"], "left08.jpg");

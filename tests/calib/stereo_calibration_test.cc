@@ -1,13 +1,13 @@
+#include "calib/stereo_calibration.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "calib/board_detection.h"
-#include "calib/stereo_calibration.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
 
@@ -34,10 +34,10 @@ const SamplePairs& Samples() {
       BoardPair pair;
       pair.left_name = "left" + id + ".jpg";
       pair.right_name = "right" + id + ".jpg";
-      s.left.push_back(cv::imread(DataPath(std::string(kSet) + "/" + pair.left_name),
-                                  cv::IMREAD_GRAYSCALE));
-      s.right.push_back(cv::imread(DataPath(std::string(kSet) + "/" + pair.right_name),
-                                   cv::IMREAD_GRAYSCALE));
+      s.left.push_back(
+          cv::imread(DataPath(std::string(kSet) + "/" + pair.left_name), cv::IMREAD_GRAYSCALE));
+      s.right.push_back(
+          cv::imread(DataPath(std::string(kSet) + "/" + pair.right_name), cv::IMREAD_GRAYSCALE));
       pair.left = DetectChessboard(s.left.back(), board);
       pair.right = DetectChessboard(s.right.back(), board);
       s.pairs.push_back(pair);
@@ -77,12 +77,12 @@ TEST_F(SampleSet, CalibratesLikeOpenCvsOwnResult) {
   EXPECT_NEAR(r.rig.right.fx(), 534.8, 0.02 * 534.8);
   EXPECT_NEAR(r.focal_px, 515.6, 0.5);
   EXPECT_NEAR(r.baseline_m, 0.0836, 0.02 * 0.0836);  // measured 0.0832 m
-  EXPECT_LT(r.median_abs_dy_px, 0.1);                 // measured 0.081 px (issue: < 0.3)
-  EXPECT_LT(r.max_abs_dy_px, 0.7);                    // measured 0.64 px
+  EXPECT_LT(r.median_abs_dy_px, 0.1);                // measured 0.081 px (issue: < 0.3)
+  EXPECT_LT(r.max_abs_dy_px, 0.7);                   // measured 0.64 px
   // 2 atan(320 / 515.6) = 63.6 deg (measured 63.6 x 49.9).
   EXPECT_NEAR(r.fov_horizontal_deg, 63.6, 0.2);
   EXPECT_NEAR(r.fov_vertical_deg, 49.9, 0.2);
-  EXPECT_GT(r.coverage_left, 0.42);  // measured 0.431
+  EXPECT_GT(r.coverage_left, 0.42);   // measured 0.431
   EXPECT_GT(r.coverage_right, 0.42);  // measured 0.430
   for (const PairReport& p : r.pairs) {
     EXPECT_TRUE(p.used) << p.left_name;
