@@ -1,0 +1,30 @@
+// OpenCV's stock HOG people detector (the evaluation's appearance-only peer) on a 640x480
+// Bahnhof left image, one core, at the upscale factors `stereoped hog-detect --upscale` takes.
+
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/hog_people.h"
+#include "benchmarks/bench_data.h"
+
+namespace stereoped::app {
+namespace {
+
+void BM_HogPeople(benchmark::State& state) {
+  cv::setNumThreads(1);
+  HogPeopleOptions options;
+  options.upscale = state.range(0) / 100.0;
+  const HogPeopleDetector detector(options);
+  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0));
+  size_t boxes = 0;
+  for (auto _ : state) boxes = detector.Detect(left).size();
+  state.counters["boxes"] = static_cast<double>(boxes);
+}
+BENCHMARK(BM_HogPeople)->Arg(100)->Arg(150)->Arg(200)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace stereoped::app
+
+BENCHMARK_MAIN();
