@@ -1,5 +1,8 @@
 // `stereoped eval`: scores detection files against ETH annotations and plots them together.
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cctype>
 #include <cstdio>
@@ -9,9 +12,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
 
 #include "app/commands.h"
 #include "app/evaluation.h"
@@ -49,8 +49,9 @@ std::string DefaultLabel(const std::string& path) {
 // The label made safe as a file name.
 std::string FileStem(const std::string& label) {
   std::string s;
-  for (char c : label) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
-                             c == '.') ? c : '_';
+  for (char c : label)
+    s +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
   return s.empty() ? "run" : s;
 }
 
@@ -83,14 +84,13 @@ std::string Table(const std::vector<Run>& runs, const EvaluationOptions& options
   out << row;
   for (const Run& r : runs) {
     const EvaluationResult& e = r.result;
-    std::snprintf(row, sizeof(row), "%-*s %6d %5d %5d %5d %5d %6s %6s %6s %6s %6s   %s %s\n",
-                  static_cast<int>(w), r.label.c_str(), e.frames, e.ground_truth,
-                  e.ignored_ground_truth, e.true_positives, e.false_positives,
-                  Percent(e.RecallAtFppi(0.1)).c_str(), Percent(e.RecallAtFppi(0.5)).c_str(),
-                  Percent(e.RecallAtFppi(1.0)).c_str(), Percent(e.RecallAtFppi(2.0)).c_str(),
-                  Percent(e.log_average_miss_rate).c_str(),
-                  Percent(r.other.RecallAtFppi(1.0)).c_str(),
-                  Percent(r.other.log_average_miss_rate).c_str());
+    std::snprintf(
+        row, sizeof(row), "%-*s %6d %5d %5d %5d %5d %6s %6s %6s %6s %6s   %s %s\n",
+        static_cast<int>(w), r.label.c_str(), e.frames, e.ground_truth, e.ignored_ground_truth,
+        e.true_positives, e.false_positives, Percent(e.RecallAtFppi(0.1)).c_str(),
+        Percent(e.RecallAtFppi(0.5)).c_str(), Percent(e.RecallAtFppi(1.0)).c_str(),
+        Percent(e.RecallAtFppi(2.0)).c_str(), Percent(e.log_average_miss_rate).c_str(),
+        Percent(r.other.RecallAtFppi(1.0)).c_str(), Percent(r.other.log_average_miss_rate).c_str());
     out << row;
   }
   return out.str();
@@ -114,7 +114,8 @@ int EvaluateRuns(const EvalArgs& args) {
     run.path = args.detections[i];
     run.label = args.labels.empty() ? DefaultLabel(run.path) : args.labels[i];
     run.stem = FileStem(run.label);
-    for (int k = 2; stems.count(run.stem) > 0; ++k) run.stem = FileStem(run.label) + "_" + std::to_string(k);
+    for (int k = 2; stems.count(run.stem) > 0; ++k)
+      run.stem = FileStem(run.label) + "_" + std::to_string(k);
     stems.insert(run.stem);
     const std::vector<IdlFrame> detections = ReadIdlFile(run.path);
     int unscored = 0;
@@ -127,13 +128,15 @@ int EvaluateRuns(const EvalArgs& args) {
     }
     run.result = Evaluate(annotations, detections, options, args.annotations, run.path);
     run.other = Evaluate(annotations, detections, other_options, args.annotations, run.path);
-    if (run.result.frames == 0) spdlog::warn("{}: lists no frame; its curve is zero", run.path);
+    if (run.result.frames == 0)
+      spdlog::warn("{}: lists no frame; its curve is zero", run.path);
     else if (run.result.ground_truth == 0) {
       spdlog::warn("{}: its {} frame(s) hold no ground truth of >= {} px: recall is 0", run.path,
                    run.result.frames, options.min_height_px);
     }
     spdlog::info("{} ({}): {} frames, {} detections, LAMR {:.1f} %", run.label, run.path,
-                 run.result.frames, run.result.detections, 100.0 * run.result.log_average_miss_rate);
+                 run.result.frames, run.result.detections,
+                 100.0 * run.result.log_average_miss_rate);
     runs.push_back(std::move(run));
   }
 
@@ -150,7 +153,8 @@ int EvaluateRuns(const EvalArgs& args) {
   PlotOptions plot;
   plot.recall_log_fppi = args.recall_axis == "log";
   char subtitle[512];
-  std::snprintf(subtitle, sizeof(subtitle), "%s, %d frames, people >= %g px, aspect-ratio resize %s",
+  std::snprintf(subtitle, sizeof(subtitle),
+                "%s, %d frames, people >= %g px, aspect-ratio resize %s",
                 fs::path(args.annotations).filename().string().c_str(), runs.front().result.frames,
                 options.min_height_px, options.resize_to_aspect_ratio ? "on" : "off");
   WritePngAtomically((out / "recall_fppi.png").string(), PlotRecallVsFppi(series, subtitle, plot));

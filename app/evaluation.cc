@@ -4,11 +4,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
-
-#include <nlohmann/json.hpp>
 
 namespace stereoped::app {
 namespace {
@@ -44,7 +43,8 @@ void EvaluationOptions::Check() const {
   if (!(min_height_px >= 0) || !std::isfinite(min_height_px)) {
     Violated("min_height_px", min_height_px, ">= 0 and finite");
   }
-  if (!(iou_threshold > 0 && iou_threshold <= 1)) Violated("iou_threshold", iou_threshold, "in (0, 1]");
+  if (!(iou_threshold > 0 && iou_threshold <= 1))
+    Violated("iou_threshold", iou_threshold, "in (0, 1]");
   if (!(ignore_overlap_threshold > 0 && ignore_overlap_threshold <= 1)) {
     Violated("ignore_overlap_threshold", ignore_overlap_threshold, "in (0, 1]");
   }
@@ -140,9 +140,7 @@ double LogAverageMissRate(const std::vector<CurvePoint>& curve, double miss_rate
   return std::exp(sum_log / static_cast<double>(ref.size()));
 }
 
-double EvaluationResult::RecallAtFppi(double fppi) const {
-  return app::RecallAtFppi(curve, fppi);
-}
+double EvaluationResult::RecallAtFppi(double fppi) const { return app::RecallAtFppi(curve, fppi); }
 
 EvaluationResult Evaluate(const std::vector<IdlFrame>& annotations,
                           const std::vector<IdlFrame>& detections, const EvaluationOptions& options,

@@ -4,10 +4,9 @@
 // matches of all frames are swept over the score threshold into a recall / false-positives-per-
 // image curve, summarised as recall at fixed FPPI and the log-average miss rate.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "app/idl.h"
 
@@ -80,7 +79,7 @@ struct EvaluationResult {
   int detections = 0;            // all detections, whatever they matched
   int true_positives = 0;        // at the lowest threshold (every detection kept)
   int false_positives = 0;
-  int ignored_detections = 0;    // dropped on ignore boxes
+  int ignored_detections = 0;     // dropped on ignore boxes
   std::vector<CurvePoint> curve;  // empty when there are no scored detections
   // The log-average miss rate's 9 reference points 10^-2, 10^-1.75, ..., 10^0 and the recall
   // at each (recall at the last threshold whose FPPI <= the point; 0 if there is none).

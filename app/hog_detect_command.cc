@@ -1,15 +1,15 @@
 // `stereoped hog-detect`: OpenCV's stock HOG people detector on the raw left images, the
 // appearance-only peer the evaluation compares the depth detector with.
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <spdlog/spdlog.h>
 
 #include "app/commands.h"
 #include "app/hog_people.h"
@@ -37,7 +37,8 @@ struct HogArgs {
 cv::Mat ReadLeftImage(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": " + (fs::exists(path, ec) ? "not a regular file" : "no such file"));
+    throw std::invalid_argument(path + ": " +
+                                (fs::exists(path, ec) ? "not a regular file" : "no such file"));
   }
   cv::Mat image;
   try {
@@ -75,7 +76,7 @@ int DetectFrames(const HogArgs& args) {
     // A skipped frame gets no timing row, so the means are over processed frames only.
     timing.BeginFrame(frame.annotation_name);
     timing.Add("read", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                                  read_start)
+                                                                 read_start)
                            .count());
     IdlFrame out;
     out.name = frame.annotation_name;

@@ -1,11 +1,10 @@
 #include "app/hog_people.h"
 
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <string>
-
-#include <opencv2/imgproc.hpp>
 
 namespace stereoped::app {
 namespace {

@@ -3,10 +3,9 @@
 // (cv::HOGDescriptor::getDefaultPeopleDetector(), Dalal & Triggs' INRIA model) run on the full
 // raw left image, upscaled so that people smaller than its 64x128 window are found.
 
-#include <vector>
-
 #include <opencv2/core.hpp>
 #include <opencv2/objdetect.hpp>
+#include <vector>
 
 #include "app/idl.h"
 

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
-
-#include <opencv2/imgproc.hpp>
 
 namespace stereoped::app {
 namespace {
@@ -182,7 +181,8 @@ cv::Mat Render(const Chart& base, const std::vector<PlotSeries>& series,
   // Grid (minor ticks lighter), then the frame and tick labels.
   for (const Tick& t : c.x_ticks) {
     const int px = static_cast<int>(std::lround(c.x.ToPixel(t.value)));
-    cv::line(img, {px, area.y}, {px, area.y + area.height}, t.label.empty() ? kMinorGrid : kGrid, 1);
+    cv::line(img, {px, area.y}, {px, area.y + area.height}, t.label.empty() ? kMinorGrid : kGrid,
+             1);
   }
   for (const Tick& t : c.y_ticks) {
     const int py = static_cast<int>(std::lround(c.y.ToPixel(t.value)));
@@ -228,9 +228,11 @@ cv::Mat Render(const Chart& base, const std::vector<PlotSeries>& series,
       text_w = std::max(text_w, TextSize(lines.back(), 0.5, 1).width);
     }
     const int row_h = 22, swatch = 28, pad = 10;
-    const cv::Size box(pad + swatch + 8 + text_w + pad, pad + row_h * static_cast<int>(lines.size()) + 2);
+    const cv::Size box(pad + swatch + 8 + text_w + pad,
+                       pad + row_h * static_cast<int>(lines.size()) + 2);
     const auto corner_origin = [&](LegendCorner corner) {
-      const bool left_side = corner == LegendCorner::kTopLeft || corner == LegendCorner::kBottomLeft;
+      const bool left_side =
+          corner == LegendCorner::kTopLeft || corner == LegendCorner::kBottomLeft;
       const bool top_side = corner == LegendCorner::kTopLeft || corner == LegendCorner::kTopRight;
       return cv::Point(left_side ? area.x + 12 : area.x + area.width - 12 - box.width,
                        top_side ? area.y + 12 : area.y + area.height - 12 - box.height);
@@ -267,7 +269,8 @@ void PlotOptions::Check() const {
   if (!(fppi_min > 0)) Violated("fppi_min", fppi_min, "> 0");
   if (!(fppi_max > fppi_min)) Violated("fppi_max", fppi_max, "> fppi_min");
   if (!(linear_fppi_max > 0)) Violated("linear_fppi_max", linear_fppi_max, "> 0");
-  if (!(miss_rate_min > 0 && miss_rate_min < 1)) Violated("miss_rate_min", miss_rate_min, "in (0, 1)");
+  if (!(miss_rate_min > 0 && miss_rate_min < 1))
+    Violated("miss_rate_min", miss_rate_min, "in (0, 1)");
   if (line_thickness_px < 1 || line_thickness_px > 10) {
     Violated("line_thickness_px", line_thickness_px, "in [1, 10]");
   }
@@ -276,7 +279,7 @@ void PlotOptions::Check() const {
 cv::Scalar SeriesColor(size_t index) {
   // Matplotlib's "tab10" palette (BGR): distinct, and readable on white.
   static const cv::Scalar kPalette[] = {
-      {180, 119, 31}, {14, 127, 255}, {44, 160, 44},   {40, 39, 214},  {189, 103, 148},
+      {180, 119, 31}, {14, 127, 255},  {44, 160, 44},   {40, 39, 214},  {189, 103, 148},
       {75, 86, 140},  {194, 119, 227}, {127, 127, 127}, {34, 189, 188}, {207, 190, 23}};
   return kPalette[index % (sizeof(kPalette) / sizeof(kPalette[0]))];
 }

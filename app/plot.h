@@ -3,10 +3,9 @@
 // image (the seed paper's axes) and miss rate against FPPI on log-log axes (the Caltech
 // benchmark's), several runs per plot, each labelled with its log-average miss rate.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "app/evaluation.h"
 

@@ -2,11 +2,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <string>
-#include <vector>
-
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "app/plot.h"
@@ -79,9 +78,9 @@ class EvalCommand : public ::testing::Test {
 };
 
 TEST_F(EvalCommand, WritesCurvesSummariesAndPlots) {
-  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
-                          "--detections", dir_ + "/poor.idl", "--label", "good run", "--label",
-                          "poor", "--out", out_});
+  const Outcome r =
+      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl", "--detections",
+            dir_ + "/poor.idl", "--label", "good run", "--label", "poor", "--out", out_});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   for (const char* f : {"good_run.curve.csv", "good_run.summary.json", "poor.curve.csv",
                         "poor.summary.json", "recall_fppi.png", "miss_rate_fppi.png"}) {
@@ -150,8 +149,8 @@ TEST_F(EvalCommand, MalformedDetectionLineIsAnErrorNamingFileAndLine) {
   WriteText(dir_ + "/bad.idl",
             "\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9;\n"
             "\"left/image_00000002_0.png\": (400, 0, 440):0.2;\n");
-  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/bad.idl",
-                          "--out", out_});
+  const Outcome r =
+      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/bad.idl", "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find(dir_ + "/bad.idl:2"), std::string::npos) << r.log;
   EXPECT_FALSE(fs::exists(out_)) << "nothing is written when an input is bad";
@@ -159,19 +158,20 @@ TEST_F(EvalCommand, MalformedDetectionLineIsAnErrorNamingFileAndLine) {
 
 TEST_F(EvalCommand, MalformedAnnotationAndMissingFilesAreErrors) {
   WriteText(dir_ + "/badgt.idl", "\"left/image_00000001_0.png\": (10, 10, 50, 110)\n");
-  Outcome r = Eval({"--annotations", dir_ + "/badgt.idl", "--detections", dir_ + "/good.idl",
-                    "--out", out_});
+  Outcome r = Eval(
+      {"--annotations", dir_ + "/badgt.idl", "--detections", dir_ + "/good.idl", "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find(dir_ + "/badgt.idl:1"), std::string::npos) << r.log;
-  r = Eval({"--annotations", dir_ + "/nope.idl", "--detections", dir_ + "/good.idl", "--out", out_});
+  r = Eval(
+      {"--annotations", dir_ + "/nope.idl", "--detections", dir_ + "/good.idl", "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("nope.idl"), std::string::npos) << r.log;
 }
 
 TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsAnError) {
   WriteText(dir_ + "/extra.idl", "\"left/image_00000077_0.png\": (10, 12, 50, 110):0.9.\n");
-  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl",
-                          "--out", out_});
+  const Outcome r =
+      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl", "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;
   EXPECT_FALSE(fs::exists(out_));
@@ -179,8 +179,8 @@ TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsAnError) {
 
 TEST_F(EvalCommand, EmptyDetectionsGiveAZeroCurve) {
   WriteText(dir_ + "/empty.idl", "");
-  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/empty.idl",
-                          "--out", out_});
+  const Outcome r =
+      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/empty.idl", "--out", out_});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   const nlohmann::json s = ReadJson(out_ + "/empty.summary.json");
   EXPECT_EQ(s["counts"]["frames"], 0);
@@ -195,11 +195,11 @@ TEST_F(EvalCommand, BadCommandLinesAreUsageErrors) {
                   "--detections", dir_ + "/poor.idl", "--label", "one", "--out", out_})
                 .code,
             kExitUsage);
-  EXPECT_EQ(Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
-                  "--detections", dir_ + "/poor.idl", "--label", "x", "--label", "x", "--out",
-                  out_})
-                .code,
-            kExitUsage);
+  EXPECT_EQ(
+      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl", "--detections",
+            dir_ + "/poor.idl", "--label", "x", "--label", "x", "--out", out_})
+          .code,
+      kExitUsage);
   EXPECT_EQ(Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
                   "--min-height", "-5", "--out", out_})
                 .code,

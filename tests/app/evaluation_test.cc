@@ -1,12 +1,12 @@
+#include "app/evaluation.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "app/evaluation.h"
 #include "app/idl.h"
 
 namespace stereoped::app {
@@ -54,9 +54,9 @@ TEST(MatchFrame, RealBoxIsPreferredOverIgnoreBox) {
 TEST(MatchFrame, HighestIouUnmatchedRealBoxWinsAndMatchesOnce) {
   // Two people side by side; the detection overlaps the second one more.
   const std::vector<IdlBox> gt = {Box(0, 0, 40, 100), Box(10, 0, 50, 100)};
-  const FrameMatchResult m = MatchFrame(gt, {Box(10, 0, 50, 100, 0.9), Box(10, 0, 50, 100, 0.8),
-                                             Box(10, 0, 50, 100, 0.7)},
-                                        EvaluationOptions{});
+  const FrameMatchResult m =
+      MatchFrame(gt, {Box(10, 0, 50, 100, 0.9), Box(10, 0, 50, 100, 0.8), Box(10, 0, 50, 100, 0.7)},
+                 EvaluationOptions{});
   // 0.9 takes box 1 (IoU 1), 0.8 takes box 0 (IoU 3000 / 5000 = 0.6), 0.7 finds both taken.
   EXPECT_EQ(m.ground_truth_matched_by, (std::vector<int>{1, 0}));
   EXPECT_EQ(m.detections, (std::vector<M>{M::kTruePositive, M::kTruePositive, M::kFalsePositive}));
@@ -81,12 +81,12 @@ TEST(Evaluate, TiesInScoreEnterTheCurveTogether) {
   // Frame 1: two detections of score 0.8 on one person: the first listed takes it (even though
   // the second overlaps more) and the other is a false positive. Frame 2: one more 0.8 false
   // positive and a 0.5 true positive.
-  const auto gt = Idl(
-      "\"a.png\": (0, 0, 40, 100);\n"
-      "\"b.png\": (200, 0, 240, 100).\n");
-  const auto dets = Idl(
-      "\"a.png\": (0, 10, 40, 100):0.8, (0, 0, 40, 100):0.8;\n"
-      "\"b.png\": (100, 0, 140, 100):0.8, (200, 0, 240, 100):0.5.\n");
+  const auto gt =
+      Idl("\"a.png\": (0, 0, 40, 100);\n"
+          "\"b.png\": (200, 0, 240, 100).\n");
+  const auto dets =
+      Idl("\"a.png\": (0, 10, 40, 100):0.8, (0, 0, 40, 100):0.8;\n"
+          "\"b.png\": (100, 0, 140, 100):0.8, (200, 0, 240, 100):0.5.\n");
   const FrameMatchResult m = MatchFrame(gt[0].boxes, dets[0].boxes, EvaluationOptions{});
   EXPECT_EQ(m.detections, (std::vector<M>{M::kTruePositive, M::kFalsePositive}));
   const EvaluationResult r = Evaluate(gt, dets, EvaluationOptions{});
@@ -104,15 +104,15 @@ TEST(Evaluate, TiesInScoreEnterTheCurveTogether) {
 TEST(Evaluate, FramesWithoutBoxesAndOnlyDetectionFramesAreScored) {
   // Annotations: frame 1 one person, frame 2 nobody, frame 3 two people (not in the detections:
   // not scored). The last line ends in '.'.
-  const auto gt = Idl(
-      "\"left/image_00000001_0.png\": (10, 10, 50, 110);\n"
-      "\"left/image_00000002_0.png\";\n"
-      "\"left/image_00000003_0.png\": (10, 10, 50, 110), (100, 10, 140, 110).\n");
+  const auto gt =
+      Idl("\"left/image_00000001_0.png\": (10, 10, 50, 110);\n"
+          "\"left/image_00000002_0.png\";\n"
+          "\"left/image_00000003_0.png\": (10, 10, 50, 110), (100, 10, 140, 110).\n");
   // Detections: frame 1 found, frame 2 one false positive, frame 4... absent; frame 2 listed
   // first (order of frames does not matter).
-  const auto dets = Idl(
-      "\"left/image_00000002_0.png\": (300, 10, 340, 110):0.4;\n"
-      "\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9.\n");
+  const auto dets =
+      Idl("\"left/image_00000002_0.png\": (300, 10, 340, 110):0.4;\n"
+          "\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9.\n");
   const EvaluationResult r = Evaluate(gt, dets, EvaluationOptions{});
   EXPECT_EQ(r.frames, 2);
   EXPECT_EQ(r.ground_truth, 1);
@@ -125,10 +125,10 @@ TEST(Evaluate, FramesWithoutBoxesAndOnlyDetectionFramesAreScored) {
   EXPECT_DOUBLE_EQ(r.RecallAtFppi(0.1), 1.0);
   // A detections frame without boxes is scored: it adds a frame (FPPI's denominator) and its
   // people to recall's denominator.
-  const auto dets3 = Idl(
-      "\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9;\n"
-      "\"left/image_00000002_0.png\": (300, 10, 340, 110):0.4;\n"
-      "\"left/image_00000003_0.png\".\n");
+  const auto dets3 =
+      Idl("\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9;\n"
+          "\"left/image_00000002_0.png\": (300, 10, 340, 110):0.4;\n"
+          "\"left/image_00000003_0.png\".\n");
   const EvaluationResult r3 = Evaluate(gt, dets3, EvaluationOptions{});
   EXPECT_EQ(r3.frames, 3);
   EXPECT_EQ(r3.ground_truth, 3);
@@ -138,9 +138,9 @@ TEST(Evaluate, FramesWithoutBoxesAndOnlyDetectionFramesAreScored) {
 
 TEST(Evaluate, DetectionsFrameMissingFromAnnotationsIsAnError) {
   const auto gt = Idl("\"left/image_00000001_0.png\": (10, 10, 50, 110).\n");
-  const auto dets = Idl(
-      "\"left/image_00000001_0.png\": (10, 10, 50, 110):0.9;\n"
-      "\"left/image_00000009_0.png\": (10, 10, 50, 110):0.9.\n");
+  const auto dets =
+      Idl("\"left/image_00000001_0.png\": (10, 10, 50, 110):0.9;\n"
+          "\"left/image_00000009_0.png\": (10, 10, 50, 110):0.9.\n");
   try {
     Evaluate(gt, dets, EvaluationOptions{}, "gt.idl", "dets.idl");
     FAIL() << "expected an error";
@@ -154,7 +154,8 @@ TEST(Evaluate, DetectionsFrameMissingFromAnnotationsIsAnError) {
 
 TEST(Evaluate, EmptyDetectionsGiveAZeroCurve) {
   const auto gt = Idl("\"left/image_00000001_0.png\": (10, 10, 50, 110).\n");
-  for (const std::string& text : {std::string(""), std::string("\"left/image_00000001_0.png\".\n")}) {
+  for (const std::string& text :
+       {std::string(""), std::string("\"left/image_00000001_0.png\".\n")}) {
     const EvaluationResult r = Evaluate(gt, Idl(text), EvaluationOptions{});
     EXPECT_TRUE(r.curve.empty());
     EXPECT_EQ(r.true_positives + r.false_positives, 0);
@@ -162,7 +163,8 @@ TEST(Evaluate, EmptyDetectionsGiveAZeroCurve) {
     EXPECT_DOUBLE_EQ(r.log_average_miss_rate, 1.0);
     ASSERT_EQ(r.reference_recall.size(), 9u);
     EXPECT_TRUE(std::isfinite(r.log_average_miss_rate));
-    EXPECT_EQ(CurveCsv(r), "score_threshold,true_positives,false_positives,fppi,recall,miss_rate\n");
+    EXPECT_EQ(CurveCsv(r),
+              "score_threshold,true_positives,false_positives,fppi,recall,miss_rate\n");
     const auto summary = nlohmann::json::parse(SummaryJson(r, "empty", "gt.idl", "d.idl"));
     EXPECT_EQ(summary["recall_at_fppi"]["1"], 0.0);
   }
