@@ -215,8 +215,11 @@ cv::Mat PairErrorChart(const calib::StereoCalibrationResult& r) {
     return top_margin + plot_h - static_cast<int>(std::lround(plot_h * v / top));
   };
   const int x_end = left_margin + n * (bar + gap) + gap;
-  const double step = top > 2.0 ? 0.5 : (top > 0.8 ? 0.2 : 0.1);
-  for (double v = 0.0; v <= top + 1e-9; v += step) {
+  // Grid step 1, 2 or 5 x a power of ten, at most 10 lines whatever the largest error.
+  double step = 0.1;
+  for (int k = 0; top / step > 10.0; ++k) step *= (k % 3 == 1) ? 2.5 : 2.0;
+  for (int tick = 0; tick * step <= top + 1e-9; ++tick) {
+    const double v = tick * step;
     cv::line(chart, {left_margin, y_of(v)}, {x_end, y_of(v)}, cv::Scalar(225, 225, 225), 1);
     std::ostringstream t;
     t.precision(2);
