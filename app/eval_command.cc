@@ -152,10 +152,13 @@ int EvaluateRuns(const EvalArgs& args) {
   }
   PlotOptions plot;
   plot.recall_log_fppi = args.recall_axis == "log";
+  bool same_frames = true;
+  for (const Run& r : runs) same_frames &= r.result.frames == runs.front().result.frames;
+  const std::string frames = same_frames ? std::to_string(runs.front().result.frames) + " frames"
+                                         : "frames differ per run";
   char subtitle[512];
-  std::snprintf(subtitle, sizeof(subtitle),
-                "%s, %d frames, people >= %g px, aspect-ratio resize %s",
-                fs::path(args.annotations).filename().string().c_str(), runs.front().result.frames,
+  std::snprintf(subtitle, sizeof(subtitle), "%s, %s, people >= %g px, aspect-ratio resize %s",
+                fs::path(args.annotations).filename().string().c_str(), frames.c_str(),
                 options.min_height_px, options.resize_to_aspect_ratio ? "on" : "off");
   WritePngAtomically((out / "recall_fppi.png").string(), PlotRecallVsFppi(series, subtitle, plot));
   WritePngAtomically((out / "miss_rate_fppi.png").string(),
