@@ -30,6 +30,7 @@ struct EvalArgs {
   std::vector<std::string> labels;
   double min_height_px = 50.0;
   bool aspect_ratio_resize = false;
+  double detection_height_expansion = 0.0;
   std::string recall_axis = "linear";
   std::string out;
   std::string log_level = "info";
@@ -75,7 +76,12 @@ std::string Table(const std::vector<Run>& runs, const EvaluationOptions& options
   std::ostringstream out;
   out << "matching: ground truth below " << options.min_height_px
       << " px is ignore, IoU >= " << options.iou_threshold << ", aspect-ratio resize "
-      << (options.resize_to_aspect_ratio ? "on (w/h 0.41)" : "off") << "; recall and LAMR in %\n";
+      << (options.resize_to_aspect_ratio ? "on (w/h 0.41)" : "off");
+  if (options.detection_height_expansion > 0) {
+    out << ", detections below " << options.min_height_px / options.detection_height_expansion
+        << " px discarded";
+  }
+  out << "; recall and LAMR in %\n";
   char row[256];
   std::snprintf(row, sizeof(row), "%-*s %6s %5s %5s %5s %5s %6s %6s %6s %6s %6s   %s\n",
                 static_cast<int>(w), "run", "frames", "GT", "ign", "TP", "FP", "R@0.1", "R@0.5",
@@ -100,6 +106,7 @@ int EvaluateRuns(const EvalArgs& args) {
   EvaluationOptions options;
   options.min_height_px = args.min_height_px;
   options.resize_to_aspect_ratio = args.aspect_ratio_resize;
+  options.detection_height_expansion = args.detection_height_expansion;
   options.Check();
   EvaluationOptions other_options = options;
   other_options.resize_to_aspect_ratio = !options.resize_to_aspect_ratio;
@@ -196,6 +203,9 @@ int RunEval(int argc, char** argv) {
   cli.add_option("--min-height", args.min_height_px,
                  "ground truth lower than this (px) is ignore (default 50: the 'reasonable' set)")
       ->check(CLI::NonNegativeNumber);
+  cli.add_option("--detection-height-filter", args.detection_height_expansion,
+                 "discard detections lower than --min-height / this before matching (the "
+                 "toolbox's 1.25; default 0: keep all)");
   cli.add_flag("--aspect-ratio-resize", args.aspect_ratio_resize,
                "resize every box to w/h = 0.41 about its centre and height before matching (the "
                "toolbox's Caltech setting); the summary also reports the other setting");

@@ -51,6 +51,10 @@ void EvaluationOptions::Check() const {
   if (!(aspect_ratio > 0) || !std::isfinite(aspect_ratio)) {
     Violated("aspect_ratio", aspect_ratio, "> 0 and finite");
   }
+  if (!(detection_height_expansion == 0 || detection_height_expansion >= 1) ||
+      !std::isfinite(detection_height_expansion)) {
+    Violated("detection_height_expansion", detection_height_expansion, "0 (off) or >= 1");
+  }
   if (!(miss_rate_floor > 0 && miss_rate_floor < 1)) {
     Violated("miss_rate_floor", miss_rate_floor, "in (0, 1)");
   }
@@ -165,20 +169,29 @@ EvaluationResult Evaluate(const std::vector<IdlFrame>& annotations,
                                   " (frame names must match exactly, e.g. "
                                   "\"left/image_00000001_0.png\")");
     }
-    const FrameMatchResult m = MatchFrame(it->second->boxes, frame.boxes, options);
+    std::vector<IdlBox> kept;
+    for (const IdlBox& b : frame.boxes) {
+      if (options.detection_height_expansion > 0 &&
+          b.box.height < options.min_height_px / options.detection_height_expansion) {
+        ++result.filtered_detections;
+      } else {
+        kept.push_back(b);
+      }
+    }
+    const FrameMatchResult m = MatchFrame(it->second->boxes, kept, options);
     ++result.frames;
     result.ground_truth += m.real_ground_truth;
     result.ignored_ground_truth += m.ignored_ground_truth;
     result.detections += static_cast<int>(frame.boxes.size());
-    for (size_t d = 0; d < frame.boxes.size(); ++d) {
+    for (size_t d = 0; d < kept.size(); ++d) {
       switch (m.detections[d]) {
         case DetectionMatch::kTruePositive:
           ++result.true_positives;
-          scored.push_back({frame.boxes[d].score, true});
+          scored.push_back({kept[d].score, true});
           break;
         case DetectionMatch::kFalsePositive:
           ++result.false_positives;
-          scored.push_back({frame.boxes[d].score, false});
+          scored.push_back({kept[d].score, false});
           break;
         case DetectionMatch::kIgnored:
           ++result.ignored_detections;
@@ -255,14 +268,16 @@ std::string SummaryJson(const EvaluationResult& result, const std::string& label
                    {"ignore_overlap_threshold", o.ignore_overlap_threshold},
                    {"aspect_ratio_resize", o.resize_to_aspect_ratio},
                    {"aspect_ratio", o.aspect_ratio},
-                   {"miss_rate_floor", o.miss_rate_floor}};
+                   {"miss_rate_floor", o.miss_rate_floor},
+                   {"detection_height_expansion", o.detection_height_expansion}};
   j["counts"] = {{"frames", result.frames},
                  {"ground_truth", result.ground_truth},
                  {"ignored_ground_truth", result.ignored_ground_truth},
                  {"detections", result.detections},
                  {"true_positives", result.true_positives},
                  {"false_positives", result.false_positives},
-                 {"ignored_detections", result.ignored_detections}};
+                 {"ignored_detections", result.ignored_detections},
+                 {"filtered_detections", result.filtered_detections}};
   j["recall_at_fppi"] = RecallAtSummaryFppi(result);
   nlohmann::ordered_json ref = nlohmann::ordered_json::array();
   for (size_t i = 0; i < result.reference_fppi.size(); ++i) {

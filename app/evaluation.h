@@ -29,6 +29,11 @@ struct EvaluationOptions {
   // log(miss rate) is taken of max(miss rate, this): a zero miss rate (recall 1) would give
   // log(0). 1e-10 is the toolbox's floor (dbEval: exp(mean(log(max(1e-10, 1 - recall))))).
   double miss_rate_floor = 1e-10;
+  // The toolbox (dbEval, Dollar et al. PAMI 2012 Sec. 3.3) also discards, before matching,
+  // detections lower than min_height_px / detection_height_expansion (40 px for 50 px), so that a
+  // detector is not punished for finding people just below the limit. Off by default: the rules
+  // of EVALUATION.md do not include it; 1.25 reproduces the toolbox. 0 = off.
+  double detection_height_expansion = 0.0;
 
   // Throws std::invalid_argument("EvaluationOptions::field = v. Violated constraint: ...").
   void Check() const;
@@ -80,6 +85,7 @@ struct EvaluationResult {
   int true_positives = 0;        // at the lowest threshold (every detection kept)
   int false_positives = 0;
   int ignored_detections = 0;     // dropped on ignore boxes
+  int filtered_detections = 0;    // discarded as too small (detection_height_expansion > 0)
   std::vector<CurvePoint> curve;  // empty when there are no scored detections
   // The log-average miss rate's 9 reference points 10^-2, 10^-1.75, ..., 10^0 and the recall
   // at each (recall at the last threshold whose FPPI <= the point; 0 if there is none).

@@ -250,6 +250,32 @@ TEST(Evaluate, LogAverageMissRateFromMatchedFrames) {
   EXPECT_TRUE(j.contains("other_aspect_ratio_setting"));
 }
 
+TEST(Evaluate, DetectionHeightFilterDiscardsSmallDetectionsBeforeMatching) {
+  // A 35 px false positive (below 50 / 1.25 = 40 px) and a 45 px one (kept), next to a found
+  // person.
+  const auto gt = Idl("\"a.png\": (0, 0, 40, 100).\n");
+  const auto dets =
+      Idl("\"a.png\": (0, 0, 40, 100):0.9, (200, 0, 214, 35):0.8, (300, 0, 318, 45):0.7.\n");
+  EvaluationOptions options;
+  EXPECT_EQ(Evaluate(gt, dets, options).false_positives, 2) << "off by default";
+  options.detection_height_expansion = 1.25;
+  const EvaluationResult r = Evaluate(gt, dets, options);
+  EXPECT_EQ(r.filtered_detections, 1);
+  EXPECT_EQ(r.false_positives, 1);
+  EXPECT_EQ(r.true_positives, 1);
+  EXPECT_EQ(r.detections, 3) << "every detection of the file is counted";
+  options.detection_height_expansion = 0.5;
+  EXPECT_THROW(options.Check(), std::invalid_argument);
+}
+
+TEST(MatchFrame, DegenerateBoxesNeverMatch) {
+  // Zero-area boxes (a detector's rounding, or a typo in a file) give IoU 0, never a NaN.
+  const std::vector<IdlBox> gt = {Box(0, 0, 40, 100), Box(100, 0, 100, 30)};
+  const FrameMatchResult m =
+      MatchFrame(gt, {Box(10, 10, 10, 50, 0.9), Box(100, 0, 100, 30, 0.8)}, EvaluationOptions{});
+  EXPECT_EQ(m.detections, (std::vector<M>{M::kFalsePositive, M::kFalsePositive}));
+}
+
 TEST(EvaluationOptions, CheckNamesTheField) {
   EvaluationOptions o;
   EXPECT_NO_THROW(o.Check());
