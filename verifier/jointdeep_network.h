@@ -18,7 +18,7 @@ struct JointDeepActivations {
   std::vector<float> cols;       // im2col matrix
   std::vector<float> conv_t;     // tanh(z + b), maps x positions
   std::vector<float> conv_a;     // |tanh(z + b)|
-  std::vector<float> pooled;     // maps x grid rows x grid cols
+  std::vector<float> pooled;     // grid rows x grid cols x maps
   std::vector<PartOutput> parts;
   std::vector<float> scores;     // part scores s
   VisibilityOutput visibility;

@@ -37,7 +37,7 @@ std::vector<ParamTensor> Tensors(const JointDeepArchitecture& a, JointDeepParams
   add("conv_b", {a.conv_maps}, p ? &p->conv_b : nullptr);
   for (int i = 0; i < np; ++i) {
     const bool have = p && static_cast<int>(p->part_w.size()) == np;
-    add("part_w." + std::to_string(i), {a.conv_maps, a.parts[i].rows, a.parts[i].cols},
+    add("part_w." + std::to_string(i), {a.parts[i].rows, a.parts[i].cols, a.conv_maps},
         have ? &p->part_w[i] : nullptr);
   }
   add("part_b", {np}, p ? &p->part_b : nullptr);
@@ -154,11 +154,11 @@ void ApplyConstraints(const JointDeepArchitecture& a, JointDeepParams* p) {
   for (size_t i = 0; i < a.parts.size(); ++i) {
     const PartSpec& s = a.parts[i];
     if (s.zero_rows > 0) {
-      for (int m = 0; m < a.conv_maps; ++m) {
-        for (int r = 0; r < s.rows; ++r) {
-          for (int c = 0; c < s.cols; ++c) {
-            if (s.IsZeroed(r, c)) p->part_w[i][(m * s.rows + r) * s.cols + c] = 0.f;
-          }
+      for (int r = 0; r < s.rows; ++r) {
+        for (int c = 0; c < s.cols; ++c) {
+          if (!s.IsZeroed(r, c)) continue;
+          float* cell = &p->part_w[i][static_cast<size_t>(r * s.cols + c) * a.conv_maps];
+          std::fill(cell, cell + a.conv_maps, 0.f);
         }
       }
     }

@@ -14,7 +14,7 @@ namespace stereoped::verifier {
 struct JointDeepParams {
   std::vector<float> conv_w;               // conv_maps x (channels x kernel x kernel)
   std::vector<float> conv_b;               // conv_maps
-  std::vector<std::vector<float>> part_w;  // per part: conv_maps x rows x cols
+  std::vector<std::vector<float>> part_w;  // per part: rows x cols x conv_maps
   std::vector<float> part_b;               // per part
   std::vector<float> deform_w;             // per part 4: cost w0 dx^2 + w1 dx + w2 dy^2 + w3 dy
   std::vector<float> vis2_w;               // level-2 units x level-1 units, 0 where unconnected

@@ -4,20 +4,20 @@
 #include <cstddef>
 #include <limits>
 
+#include <Eigen/Core>
+
 namespace stereoped::verifier {
 namespace {
 
 float Response(const PartSpec& s, const PartGrid& g, const float* pooled, const float* w, int r0,
                int c0) {
+  // Cell-major layouts: each filter row is one contiguous dot product of cols x maps values.
+  const int n = s.cols * g.maps;
   float sum = 0;
-  for (int m = 0; m < g.maps; ++m) {
-    const float* plane = pooled + static_cast<size_t>(m) * g.rows * g.cols;
-    const float* wm = w + static_cast<size_t>(m) * s.rows * s.cols;
-    for (int i = 0; i < s.rows; ++i) {
-      const float* prow = plane + (r0 + i) * g.cols + c0;
-      const float* wrow = wm + i * s.cols;
-      for (int j = 0; j < s.cols; ++j) sum += wrow[j] * prow[j];
-    }
+  for (int i = 0; i < s.rows; ++i) {
+    const float* p = pooled + (static_cast<size_t>(r0 + i) * g.cols + c0) * g.maps;
+    const float* q = w + static_cast<size_t>(i) * n;
+    sum += Eigen::Map<const Eigen::VectorXf>(q, n).dot(Eigen::Map<const Eigen::VectorXf>(p, n));
   }
   return sum;
 }
@@ -65,16 +65,15 @@ void PartBackward(const PartSpec& spec, const PartGrid& grid, const float* poole
     d_deform[2] -= d_score * dy * dy;
     d_deform[3] -= d_score * dy;
   }
-  for (int m = 0; m < grid.maps; ++m) {
-    const size_t plane = static_cast<size_t>(m) * grid.rows * grid.cols;
-    const size_t wm = static_cast<size_t>(m) * spec.rows * spec.cols;
-    for (int i = 0; i < spec.rows; ++i) {
-      for (int j = 0; j < spec.cols; ++j) {
-        if (spec.IsZeroed(i, j)) continue;
-        const size_t p = plane + (out.best_row + i) * grid.cols + out.best_col + j;
-        const size_t q = wm + i * spec.cols + j;
-        d_w[q] += d_score * pooled[p];
-        d_pooled[p] += d_score * w[q];
+  for (int i = 0; i < spec.rows; ++i) {
+    for (int j = 0; j < spec.cols; ++j) {
+      if (spec.IsZeroed(i, j)) continue;
+      const size_t p = (static_cast<size_t>(out.best_row + i) * grid.cols + out.best_col + j) *
+                       grid.maps;
+      const size_t q = (static_cast<size_t>(i) * spec.cols + j) * grid.maps;
+      for (int m = 0; m < grid.maps; ++m) {
+        d_w[q + m] += d_score * pooled[p + m];
+        d_pooled[p + m] += d_score * w[q + m];
       }
     }
   }

@@ -22,7 +22,7 @@ struct PartOutput {
   float response = 0;  // M at the arg max
 };
 
-// pooled: maps x rows x cols; w: maps x spec.rows x spec.cols; deform: 4 values.
+// pooled: rows x cols x maps (cell-major); w: spec.rows x spec.cols x maps; deform: 4 values.
 // Ties go to the first position in row-major order (deterministic).
 PartOutput PartForward(const PartSpec& spec, const PartGrid& grid, const float* pooled,
                        const float* w, float b, const float* deform);

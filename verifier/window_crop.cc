@@ -34,7 +34,20 @@ cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size
   const int y0 = clampi(std::floor(top) - 1, 0, image.rows - 1);
   const int x1 = std::max(x0 + 1, clampi(std::ceil(left + w) + 1, 1, image.cols));
   const int y1 = std::max(y0 + 1, clampi(std::ceil(top + h) + 1, 1, image.rows));
-  const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
+  // Shrinking by k >= 2: area-average by the integer k first (OpenCV's fast path), so that the
+  // bilinear warp that follows shrinks by less than 2 and does not alias.
+  const int k = std::max(1, static_cast<int>(std::floor(std::min(sx, sy))));
+  cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
+  if (k >= 2) {
+    // Whole k x k blocks: widen the ROI to a multiple of k inside the image where possible.
+    roi.width = std::max(k, (roi.width + k - 1) / k * k);
+    roi.height = std::max(k, (roi.height + k - 1) / k * k);
+    roi.x = std::max(0, std::min(roi.x, image.cols - roi.width));
+    roi.y = std::max(0, std::min(roi.y, image.rows - roi.height));
+    roi &= cv::Rect(0, 0, image.cols, image.rows);
+    roi.width -= roi.width % k;
+    roi.height -= roi.height % k;
+  }
   cv::Mat src = image(roi);
   if (src.channels() == 1) {
     cv::cvtColor(src, src, cv::COLOR_GRAY2BGR);
@@ -42,12 +55,9 @@ cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size
     cv::cvtColor(src, src, cv::COLOR_BGRA2BGR);
   }
   double fx = 1.0, fy = 1.0;
-  if (sx > 2.0 || sy > 2.0) {
-    const int sw = std::max(1, static_cast<int>(std::lround(src.cols / std::max(sx, 1.0))));
-    const int sh = std::max(1, static_cast<int>(std::lround(src.rows / std::max(sy, 1.0))));
-    fx = static_cast<double>(sw) / src.cols;
-    fy = static_cast<double>(sh) / src.rows;
-    cv::resize(src, src, cv::Size(sw, sh), 0, 0, cv::INTER_AREA);
+  if (k >= 2 && roi.width >= k && roi.height >= k) {
+    fx = fy = 1.0 / k;
+    cv::resize(src, src, cv::Size(roi.width / k, roi.height / k), 0, 0, cv::INTER_AREA);
   }
   // Window pixel u (centre u + 0.5) reads image x = left + (u + 0.5) sx, that is source pixel
   // (x - roi.x) fx - 0.5 of the (possibly shrunk) crop.

@@ -131,7 +131,7 @@ void CheckPartGradient(const PartSpec& spec, unsigned seed) {
   for (int m = 0; m < grid.maps; ++m) {
     for (int i = 0; i < spec.rows; ++i) {
       for (int j = 0; j < spec.cols; ++j) {
-        if (spec.IsZeroed(i, j)) w[(m * spec.rows + i) * spec.cols + j] = 0;
+        if (spec.IsZeroed(i, j)) w[(i * spec.cols + j) * grid.maps + m] = 0;
       }
     }
   }
@@ -154,7 +154,7 @@ void CheckPartGradient(const PartSpec& spec, unsigned seed) {
   for (int m = 0; m < grid.maps; ++m) {
     for (int i = 0; i < spec.rows; ++i) {
       for (int j = 0; j < spec.cols; ++j) {
-        const int k = (m * spec.rows + i) * spec.cols + j;
+        const int k = (i * spec.cols + j) * grid.maps + m;
         if (spec.IsZeroed(i, j)) {
           EXPECT_EQ(d_w[k], 0.f);
         } else {
@@ -290,7 +290,7 @@ TEST(JointDeepNetwork, FullGradient) {
         // Zeroed cells are constrained to 0 and get no gradient; check the others.
         const PartSpec& s = arch.parts[std::stoi(p[t].name.substr(7))];
         for (size_t k = 0; k < p[t].size; ++k) {
-          const int cell = static_cast<int>(k) % (s.rows * s.cols);
+          const int cell = static_cast<int>(k) / arch.conv_maps;  // rows x cols x maps
           if (s.IsZeroed(cell / s.cols, cell % s.cols)) {
             EXPECT_EQ(g[t].data[k], 0.f);
           } else if (k % 3 == 0) {
@@ -411,8 +411,8 @@ TEST(JointDeepParams, ConstraintsHold) {
   EXPECT_EQ(p.deform_w[4 * root], 0.f);
   // Part 19 (index 18): its lower right 7x2 corner is zero, the rest kept.
   const PartSpec& s = arch.parts[18];
-  EXPECT_EQ(p.part_w[18][(0 * s.rows + 14) * s.cols + 4], 0.f);
-  EXPECT_EQ(p.part_w[18][(0 * s.rows + 14) * s.cols + 0], 1.f);
+  EXPECT_EQ(p.part_w[18][(14 * s.cols + 4) * arch.conv_maps], 0.f);
+  EXPECT_EQ(p.part_w[18][(14 * s.cols + 0) * arch.conv_maps], 1.f);
 }
 
 }  // namespace
