@@ -1,0 +1,315 @@
+// `stereoped stereo-eval`: the disparity stage, configured exactly as `run` configures it, scored
+// against KITTI-format ground truth (rectified pairs), per pair and overall.
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/commands.h"
+#include "app/logging.h"
+#include "app/output_files.h"
+#include "app/pipeline_config.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/disparity_metrics.h"
+#include "stereo/kitti_disparity_io.h"
+
+namespace stereoped::app {
+namespace fs = std::filesystem;
+namespace {
+
+struct StereoEvalArgs {
+  std::string left;
+  std::string right;
+  std::string gt;
+  std::string out;
+  std::string config;
+  bool save_disparity = false;
+  int threads = 1;
+  std::string log_level = "info";
+};
+
+struct PairPaths {
+  std::string name;  // the ground-truth file's name, e.g. 000000_10.png
+  std::string left, right, gt;
+};
+
+struct PairResult {
+  std::string name;
+  cv::Size size;
+  stereo::DisparityMetrics metrics;
+  double time_ms = 0.0;
+};
+
+// The pairs, one per ground-truth PNG, in name order; every image must exist.
+std::vector<PairPaths> FindPairs(const StereoEvalArgs& args) {
+  for (const std::string* dir : {&args.left, &args.right, &args.gt}) {
+    std::error_code ec;
+    if (!fs::is_directory(*dir, ec)) throw std::invalid_argument(*dir + ": no such folder");
+  }
+  std::vector<PairPaths> pairs;
+  for (const fs::directory_entry& e : fs::directory_iterator(args.gt)) {
+    if (!e.is_regular_file() || e.path().extension() != ".png") continue;
+    const std::string name = e.path().filename().string();
+    pairs.push_back({name, (fs::path(args.left) / name).string(),
+                     (fs::path(args.right) / name).string(), e.path().string()});
+  }
+  if (pairs.empty()) throw std::invalid_argument(args.gt + ": holds no ground-truth .png file");
+  std::sort(pairs.begin(), pairs.end(),
+            [](const PairPaths& a, const PairPaths& b) { return a.name < b.name; });
+  for (const PairPaths& p : pairs) {
+    for (const std::string* image : {&p.left, &p.right}) {
+      std::error_code ec;
+      if (!fs::is_regular_file(*image, ec)) {
+        throw std::invalid_argument(*image + ": missing (the " +
+                                    std::string(image == &p.left ? "left" : "right") +
+                                    " image of ground truth " + p.gt + ")");
+      }
+    }
+  }
+  return pairs;
+}
+
+// 8-bit gray, as the frame loop feeds the matcher (colour is converted the same way).
+cv::Mat ReadGray(const std::string& path) {
+  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (raw.empty()) throw std::invalid_argument(path + ": not a readable image");
+  cv::Mat eight = raw;
+  if (raw.depth() == CV_16U) raw.convertTo(eight, CV_8U, 1.0 / 256.0);
+  if (eight.depth() != CV_8U) throw std::invalid_argument(path + ": not an 8- or 16-bit image");
+  if (eight.channels() == 1) return eight;
+  cv::Mat gray;
+  cv::cvtColor(eight, gray, eight.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+  return gray;
+}
+
+struct LoadedPair {
+  cv::Mat left, right, gt_px;
+};
+
+LoadedPair LoadPair(const PairPaths& p) {
+  LoadedPair pair{ReadGray(p.left), ReadGray(p.right), stereo::ReadKittiDisparity(p.gt)};
+  if (pair.right.size() != pair.left.size()) {
+    throw std::invalid_argument(p.right + ": is " + std::to_string(pair.right.cols) + "x" +
+                                std::to_string(pair.right.rows) + ", its left image " + p.left +
+                                " is " + std::to_string(pair.left.cols) + "x" +
+                                std::to_string(pair.left.rows));
+  }
+  if (pair.gt_px.size() != pair.left.size()) {
+    throw std::invalid_argument(p.gt + ": ground truth is " + std::to_string(pair.gt_px.cols) +
+                                "x" + std::to_string(pair.gt_px.rows) + ", its left image " +
+                                p.left + " is " + std::to_string(pair.left.cols) + "x" +
+                                std::to_string(pair.left.rows));
+  }
+  return pair;
+}
+
+std::string Pct(double fraction) {
+  char s[16];
+  std::snprintf(s, sizeof(s), "%.2f", 100.0 * fraction);
+  return s;
+}
+
+nlohmann::json MetricsJson(const stereo::DisparityMetrics& m) {
+  nlohmann::json j;
+  for (size_t i = 0; i < stereo::kBadThresholdsPx.size(); ++i) {
+    const std::string t = std::to_string(static_cast<int>(stereo::kBadThresholdsPx[i]));
+    j["bad" + t + "_all_pct"] = 100.0 * m.bad_all[i];
+    j["bad" + t + "_estimated_pct"] = 100.0 * m.bad_estimated[i];
+  }
+  j["density_pct"] = 100.0 * m.density;
+  j["mean_epe_px"] = m.mean_epe_px;
+  j["ground_truth_pixels"] = m.counts.ground_truth_pixels;
+  j["estimated_pixels"] = m.counts.estimated_pixels;
+  return j;
+}
+
+const char* kCsvHeader =
+    "pair,width,height,ground_truth_pixels,density_pct,bad2_all_pct,bad3_all_pct,bad5_all_pct,"
+    "bad2_estimated_pct,bad3_estimated_pct,bad5_estimated_pct,mean_epe_px,time_ms\n";
+
+std::string CsvRow(const std::string& name, const cv::Size& size,
+                   const stereo::DisparityMetrics& m, double time_ms) {
+  char row[512];
+  std::snprintf(row, sizeof(row), "%s,%d,%d,%lld,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f\n",
+                name.c_str(), size.width, size.height,
+                static_cast<long long>(m.counts.ground_truth_pixels), 100 * m.density,
+                100 * m.bad_all[0], 100 * m.bad_all[1], 100 * m.bad_all[2],
+                100 * m.bad_estimated[0], 100 * m.bad_estimated[1], 100 * m.bad_estimated[2],
+                m.mean_epe_px, time_ms);
+  return row;
+}
+
+// The mean over pairs of each rate (KITTI's convention: every image weighs the same).
+stereo::DisparityMetrics MeanOverPairs(const std::vector<PairResult>& results) {
+  stereo::DisparityMetrics mean;
+  for (const PairResult& r : results) {
+    for (size_t i = 0; i < mean.bad_all.size(); ++i) {
+      mean.bad_all[i] += r.metrics.bad_all[i] / results.size();
+      mean.bad_estimated[i] += r.metrics.bad_estimated[i] / results.size();
+    }
+    mean.density += r.metrics.density / results.size();
+    mean.mean_epe_px += r.metrics.mean_epe_px / results.size();
+    mean.counts += r.metrics.counts;
+  }
+  return mean;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  return v[i];
+}
+
+int EvaluatePairs(const StereoEvalArgs& args) {
+  const PipelineConfig config =
+      args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  const std::vector<PairPaths> pairs = FindPairs(args);
+  // Every pair is read and checked before anything is computed or written, so bad input
+  // leaves the output folder untouched.
+  for (const PairPaths& p : pairs) LoadPair(p);
+  spdlog::info("{} pairs with ground truth in {}", pairs.size(), args.gt);
+  PrepareOutputDir(args.out);
+  const fs::path out(args.out);
+  fs::create_directories(out / "error_maps");
+  if (args.save_disparity) fs::create_directories(out / "disparity");
+
+  const stereo::DisparityEstimator estimator(config.disparity);
+  stereo::DisparityResult disparity;
+  std::vector<PairResult> results;
+  std::vector<double> times_ms;
+  std::string csv = kCsvHeader;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const PairPaths& p = pairs[i];
+    const LoadedPair pair = LoadPair(p);
+    const auto start = std::chrono::steady_clock::now();
+    estimator.Compute(pair.left, pair.right, &disparity);
+    const double ms = std::chrono::duration<double, std::milli>(
+                          std::chrono::steady_clock::now() - start)
+                          .count();
+    PairResult r{p.name, pair.left.size(), stereo::CompareDisparity(disparity.disparity_px,
+                                                                    pair.gt_px),
+                 ms};
+    const std::string stem = fs::path(p.name).stem().string();
+    WritePngAtomically((out / "error_maps" / (stem + ".png")).string(),
+                       stereo::DisparityErrorImage(disparity.disparity_px, pair.gt_px));
+    if (args.save_disparity) {
+      WritePngAtomically((out / "disparity" / p.name).string(),
+                         stereo::EncodeKittiDisparity(disparity.disparity_px));
+    }
+    csv += CsvRow(p.name, r.size, r.metrics, ms);
+    spdlog::info("[{}/{}] {}: bad-3 {} % of ground truth ({} % of estimated), density {} %, "
+                 "{:.1f} ms",
+                 i + 1, pairs.size(), p.name, Pct(r.metrics.bad_all[1]),
+                 Pct(r.metrics.bad_estimated[1]), Pct(r.metrics.density), ms);
+    times_ms.push_back(ms);
+    results.push_back(std::move(r));
+  }
+
+  const stereo::DisparityMetrics mean = MeanOverPairs(results);
+  const stereo::DisparityMetrics pooled = stereo::MetricsFromCounts(mean.counts);
+  double mean_ms = 0.0;
+  for (double t : times_ms) mean_ms += t / times_ms.size();
+  csv += CsvRow("mean_over_pairs", cv::Size(0, 0), mean, mean_ms);
+  csv += CsvRow("pooled_pixels", cv::Size(0, 0), pooled, mean_ms);
+
+  nlohmann::json summary;
+  summary["pairs"] = results.size();
+  summary["left"] = args.left;
+  summary["right"] = args.right;
+  summary["ground_truth"] = args.gt;
+  summary["config"] = args.config.empty() ? "defaults" : args.config;
+  summary["threads"] = args.threads;
+  summary["mean_over_pairs"] = MetricsJson(mean);
+  summary["pooled_pixels"] = MetricsJson(pooled);
+  summary["time_ms"] = {{"mean", mean_ms},
+                        {"median", Percentile(times_ms, 0.5)},
+                        {"p95", Percentile(times_ms, 0.95)},
+                        {"max", Percentile(times_ms, 1.0)}};
+  nlohmann::json per_pair = nlohmann::json::array();
+  for (const PairResult& r : results) {
+    nlohmann::json j = MetricsJson(r.metrics);
+    j["pair"] = r.name;
+    j["time_ms"] = r.time_ms;
+    per_pair.push_back(j);
+  }
+  summary["per_pair"] = per_pair;
+  WriteFileAtomically((out / "pairs.csv").string(), csv);
+  WriteFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");
+  WriteFileAtomically((out / "config.yaml").string(), PipelineConfigToYaml(config));
+
+  std::printf("%zu pairs (%s), disparity stage as `run` configures it, %d thread(s)\n",
+              results.size(), args.gt.c_str(), args.threads);
+  std::printf("%-16s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "bad2_all", "bad3_all", "bad5_all",
+              "bad3_est", "density", "epe_px", "ms_mean", "ms_p95");
+  for (const auto& [label, m] : {std::pair<const char*, const stereo::DisparityMetrics&>(
+                                     "mean over pairs", mean),
+                                 {"pooled pixels", pooled}}) {
+    std::printf("%-16s %8s %8s %8s %8s %8s %8.3f %8.2f %8.2f\n", label, Pct(m.bad_all[0]).c_str(),
+                Pct(m.bad_all[1]).c_str(), Pct(m.bad_all[2]).c_str(),
+                Pct(m.bad_estimated[1]).c_str(), Pct(m.density).c_str(), m.mean_epe_px, mean_ms,
+                Percentile(times_ms, 0.95));
+  }
+  std::cout << "outputs in " << fs::absolute(out).string()
+            << ": pairs.csv summary.json config.yaml error_maps/*.png"
+            << (args.save_disparity ? " disparity/*.png" : "") << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunStereoEval(int argc, char** argv) {
+  CLI::App cli{
+      "Score the disparity stage against KITTI-format ground truth.\n"
+      "For every ground-truth PNG in --gt (16-bit, disparity = value / 256, 0 = none) the pair\n"
+      "of the same name in --left and --right (rectified; colour is converted to gray) goes\n"
+      "through the disparity stage exactly as `run` configures it (--config), timed alone.\n"
+      "Rates: bad-N = |estimate - truth| > N px, over all ground-truth pixels (a pixel left\n"
+      "without an estimate counts as bad) and over the estimated ones; density = estimated /\n"
+      "ground-truth pixels; EPE = mean |error| over estimated pixels. Overall figures are the\n"
+      "mean over pairs (KITTI's convention) and pooled over pixels. Writes into --out:\n"
+      "pairs.csv, summary.json, config.yaml, error_maps/<pair>.png (KITTI colours: blue < 3 px\n"
+      "< red, white = no estimate) and with --save-disparity disparity/<pair>.png (KITTI PNG).",
+      "stereoped stereo-eval"};
+  StereoEvalArgs args;
+  cli.add_option("--left", args.left, "folder of rectified left images (KITTI image_0)")
+      ->required();
+  cli.add_option("--right", args.right, "folder of rectified right images (KITTI image_1)")
+      ->required();
+  cli.add_option("--gt", args.gt, "folder of ground-truth disparity PNGs (KITTI disp_noc)")
+      ->required();
+  cli.add_option("--out", args.out, "output folder (created if missing)")->required();
+  cli.add_option("--config", args.config, "YAML configuration, as for `run`");
+  cli.add_flag("--save-disparity", args.save_disparity,
+               "also write each estimate as a KITTI disparity PNG into disparity/");
+  cli.add_option("--threads", args.threads,
+                 "OpenCV worker threads (default 1: the real-time budget is one core)")
+      ->check(CLI::Range(1, 64));
+  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  SetUpLogging(args.log_level);
+  cv::setNumThreads(args.threads);
+  try {
+    return EvaluatePairs(args);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+}
+
+}  // namespace stereoped::app
