@@ -15,6 +15,8 @@ stereoped_add_library(stereoped_verifier
     verifier.cc
     jointdeep_verifier.cc
     hog_verifier.cc
+    binary_metrics.cc
+    jointdeep_trainer.cc
   PUBLIC_DEPS opencv_core
   PRIVATE_DEPS Eigen3::Eigen opencv_imgproc opencv_objdetect)
 

@@ -36,8 +36,9 @@ cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size
   const int y1 = std::max(y0 + 1, clampi(std::ceil(top + h) + 1, 1, image.rows));
   // Shrinking by k >= 2: area-average by the integer k first (OpenCV's fast path), so that the
   // bilinear warp that follows shrinks by less than 2 and does not alias.
-  const int k = std::max(1, static_cast<int>(std::floor(std::min(sx, sy))));
   cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
+  const int k = std::min({std::max(1, static_cast<int>(std::floor(std::min(sx, sy)))),
+                          image.cols, image.rows});
   if (k >= 2) {
     // Whole k x k blocks: widen the ROI to a multiple of k inside the image where possible.
     roi.width = std::max(k, (roi.width + k - 1) / k * k);
@@ -55,7 +56,7 @@ cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size
     cv::cvtColor(src, src, cv::COLOR_BGRA2BGR);
   }
   double fx = 1.0, fy = 1.0;
-  if (k >= 2 && roi.width >= k && roi.height >= k) {
+  if (k >= 2) {
     fx = fy = 1.0 / k;
     cv::resize(src, src, cv::Size(roi.width / k, roi.height / k), 0, 0, cv::INTER_AREA);
   }

@@ -1,0 +1,204 @@
+// Input windows, candidate boxes and the verifiers on awkward boxes and images.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "tests/support/test_data.h"
+#include "verifier/candidate_boxes.h"
+#include "verifier/hog_verifier.h"
+#include "verifier/jointdeep_input.h"
+#include "verifier/jointdeep_verifier.h"
+#include "verifier/window_crop.h"
+
+namespace stereoped::verifier {
+namespace {
+
+cv::Mat RandomImage(int rows, int cols, int type, unsigned seed) {
+  cv::Mat m(rows, cols, type);
+  cv::RNG rng(seed);
+  rng.fill(m, cv::RNG::UNIFORM, 0, 256);
+  cv::GaussianBlur(m, m, cv::Size(5, 5), 1.5);  // some structure, not pure noise
+  return m;
+}
+
+bool AllFinite(const std::vector<float>& v) {
+  for (float x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+TEST(CandidateBoxes, ShiftsAndScalesAtTheWindowAspect) {
+  CandidateOptions o;
+  o.scales = {1.0, 1.2};
+  o.shifts_y = {0.0, -0.1};
+  o.shifts_x = {0.0, 0.25};
+  const cv::Rect2d box(100, 50, 40, 120);  // centre (120, 110)
+  const std::vector<cv::Rect2d> c = CandidateBoxes(box, o);
+  ASSERT_EQ(c.size(), 8u);
+  EXPECT_EQ(o.count(), 8);
+  EXPECT_NEAR(c[0].x, 120 - 20, 1e-9);  // height 120 -> width 40 at 3:1
+  EXPECT_NEAR(c[0].y, 50, 1e-9);
+  EXPECT_NEAR(c[0].width, 40, 1e-9);
+  EXPECT_NEAR(c[1].x + c[1].width / 2, 120 + 0.25 * 40, 1e-9);
+  EXPECT_NEAR(c[2].y + c[2].height / 2, 110 - 0.1 * 120, 1e-9);
+  EXPECT_NEAR(c[4].height, 144, 1e-9);
+  for (const cv::Rect2d& b : c) EXPECT_NEAR(b.height / b.width, 3.0, 1e-9);
+  o.scales.clear();
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  EXPECT_NO_THROW(CandidateOptions{}.Check());
+}
+
+TEST(VerifierOptions, Check) {
+  VerifierOptions o;
+  EXPECT_NO_THROW(o.Check());
+  o.th_hard = 0.9;  // above th_soft
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = VerifierOptions{};
+  o.kind = "cnn";
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+}
+
+TEST(WindowCrop, IdentityAndBorders) {
+  const cv::Mat image = RandomImage(40, 30, CV_8UC3, 1);
+  // The whole image at its own size reads every pixel back.
+  const cv::Mat same = CropWindow(image, cv::Rect2d(0, 0, 30, 40), cv::Size(30, 40));
+  EXPECT_LE(cv::norm(same, image, cv::NORM_INF), 1.0);
+  // A 2x shrink of a flat image stays flat; gray and BGRA inputs give BGR.
+  const cv::Mat flat(40, 30, CV_8UC1, cv::Scalar(77));
+  const cv::Mat half = CropWindow(flat, cv::Rect2d(0, 0, 30, 40), cv::Size(15, 20));
+  EXPECT_EQ(half.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(half, cv::Mat(20, 15, CV_8UC3, cv::Scalar::all(77)), cv::NORM_INF), 0.0);
+  cv::Mat bgra;
+  cv::cvtColor(image, bgra, cv::COLOR_BGR2BGRA);
+  EXPECT_EQ(CropWindow(bgra, cv::Rect2d(5, 5, 10, 10), cv::Size(8, 8)).type(), CV_8UC3);
+  // Wholly outside: the nearest border pixels, no crash; a huge region shrinks.
+  const cv::Mat far = CropWindow(image, cv::Rect2d(-500, -500, 10, 30), cv::Size(8, 24));
+  EXPECT_EQ(far.size(), cv::Size(8, 24));
+  EXPECT_EQ(CropWindow(image, cv::Rect2d(-300, -300, 900, 2700), cv::Size(28, 84)).size(),
+            cv::Size(28, 84));
+  EXPECT_THROW(CropWindow(cv::Mat(), cv::Rect2d(0, 0, 1, 1), cv::Size(2, 2)),
+               std::invalid_argument);
+  EXPECT_THROW(CropWindow(cv::Mat(10, 10, CV_16UC1), cv::Rect2d(0, 0, 1, 1), cv::Size(2, 2)),
+               std::invalid_argument);
+  EXPECT_THROW(CropWindow(image, cv::Rect2d(NAN, 0, 1, 1), cv::Size(2, 2)), std::invalid_argument);
+}
+
+TEST(JointDeepInput, ChannelsAreStandardisedAndMirror) {
+  const cv::Mat image = RandomImage(200, 150, CV_8UC3, 2);
+  const JointDeepInputOptions o;
+  EXPECT_EQ(o.margin_rows(), 16);
+  EXPECT_EQ(o.margin_cols(), 6);
+  const cv::Rect2d box(40, 30, 30, 90);
+  const std::vector<float> in = MakeJointDeepInput(image, box, o);
+  ASSERT_EQ(in.size(), 3u * 84 * 28);
+  for (int c = 0; c < 3; ++c) {
+    const cv::Mat ch(84, 28, CV_32F, const_cast<float*>(in.data()) + c * 84 * 28);
+    cv::Scalar mean, stddev;
+    cv::meanStdDev(ch, mean, stddev);
+    EXPECT_NEAR(mean[0], 0.0, 1e-4) << "channel " << c;
+    EXPECT_NEAR(stddev[0], 1.0, 1e-3) << "channel " << c;
+  }
+  // ch2's lower right quadrant is the constant zero tile.
+  const cv::Mat ch2(84, 28, CV_32F, const_cast<float*>(in.data()) + 84 * 28);
+  double lo, hi;
+  cv::minMaxLoc(ch2(cv::Rect(14, 42, 14, 42)), &lo, &hi);
+  EXPECT_EQ(lo, hi);
+  // The mirrored window's luma is the window's luma flipped left-right.
+  const std::vector<float> mirrored = MakeJointDeepInput(image, box, o, true);
+  const cv::Mat ch1(84, 28, CV_32F, const_cast<float*>(in.data()));
+  const cv::Mat ch1m(84, 28, CV_32F, const_cast<float*>(mirrored.data()));
+  cv::Mat flipped;
+  cv::flip(ch1, flipped, 1);
+  EXPECT_LT(cv::norm(flipped, ch1m, cv::NORM_INF), 1e-4);
+  // Gray input: the luma channel matches the colour image's (up to 8-bit rounding); U and V are
+  // flat.
+  cv::Mat gray;
+  cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  const std::vector<float> from_gray = MakeJointDeepInput(gray, box, o);
+  EXPECT_TRUE(AllFinite(from_gray));
+  const cv::Mat g1(84, 28, CV_32F, const_cast<float*>(from_gray.data()));
+  // Both are standardised (mean 0, std 1), so their mean product is their correlation; 8-bit
+  // rounding of the gray image costs well under 1 %.
+  EXPECT_GT(g1.dot(ch1) / g1.total(), 0.99);
+  // Gray is read as the BGR image with three equal planes.
+  cv::Mat gray_bgr;
+  cv::cvtColor(gray, gray_bgr, cv::COLOR_GRAY2BGR);
+  EXPECT_EQ(from_gray, MakeJointDeepInput(gray_bgr, box, o));
+}
+
+TEST(JointDeepInput, AwkwardBoxesGiveFiniteInputs) {
+  const cv::Mat image = RandomImage(120, 160, CV_8UC3, 3);
+  const JointDeepInputOptions o;
+  for (const cv::Rect2d& box :
+       {cv::Rect2d(-20, -40, 30, 90), cv::Rect2d(150, 100, 30, 90),    // partly outside
+        cv::Rect2d(-1000, 5000, 30, 90),                                // wholly outside
+        cv::Rect2d(50, 50, 0.2, 0.6), cv::Rect2d(50, 50, 0, 0),         // tiny, empty
+        cv::Rect2d(50, 50, -5, -15), cv::Rect2d(-500, -900, 2000, 6000)}) {  // negative, huge
+    const std::vector<float> in = MakeJointDeepInput(image, box, o);
+    EXPECT_TRUE(AllFinite(in)) << box;
+  }
+  EXPECT_THROW(MakeJointDeepInput(image, cv::Rect2d(0, 0, INFINITY, 3), o), std::invalid_argument);
+  // A flat image: luma and gradients have zero variance, and standardisation gives zeros, not
+  // NaN (the tiled half-size channel is not flat: Y, U, V and the zero tile differ).
+  const std::vector<float> flat =
+      MakeJointDeepInput(cv::Mat(60, 60, CV_8UC3, cv::Scalar::all(9)), cv::Rect2d(10, 5, 15, 45), o);
+  EXPECT_TRUE(AllFinite(flat));
+  for (size_t i = 0; i < 84 * 28; ++i) {
+    ASSERT_EQ(flat[i], 0.f);                // luma
+    ASSERT_EQ(flat[2 * 84 * 28 + i], 0.f);  // gradients
+  }
+}
+
+TEST(JointDeepVerifier, ScoresAwkwardBoxesInRange) {
+  JointDeepWeights w;
+  w.params = InitialParams(w.arch, 5);
+  const JointDeepVerifier verifier(w, CandidateOptions{});
+  const cv::Mat image = RandomImage(240, 320, CV_8UC3, 4);
+  cv::Mat gray;
+  cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  for (const cv::Mat* m : {&image, static_cast<const cv::Mat*>(&gray)}) {
+    for (const cv::Rect2d& box : {cv::Rect2d(100, 50, 40, 120), cv::Rect2d(-30, 200, 40, 120),
+                                  cv::Rect2d(310, -100, 40, 120), cv::Rect2d(5, 5, 0.5, 1.5)}) {
+      const VerifierScore s = verifier.Score(*m, box);
+      EXPECT_GE(s.score, 0.0);
+      EXPECT_LE(s.score, 1.0);
+      EXPECT_EQ(s.candidates, CandidateOptions{}.count());
+      // The reported score is the best candidate's.
+      EXPECT_NEAR(verifier.ScoreBox(*m, s.best_box), s.score, 1e-6);
+    }
+  }
+  EXPECT_THROW(verifier.Score(cv::Mat(), cv::Rect2d(0, 0, 10, 30)), std::invalid_argument);
+}
+
+// The stock HOG detector on an INRIA test image: the annotated person outscores the
+// background windows of the same size around it.
+TEST(HogVerifier, PersonOutscoresBackground) {
+  STEREOPED_REQUIRE_DATA("inria_person_samples/person_009.png");
+  const cv::Mat image =
+      cv::imread(stereoped::testing::DataPath("inria_person_samples/person_009.png"));
+  ASSERT_FALSE(image.empty());
+  const HogVerifier hog{CandidateOptions{}};
+  const cv::Rect2d person(173, 74, 149, 524);  // the annotation, (173, 74) - (322, 598)
+  const VerifierScore p = hog.Score(image, person);
+  EXPECT_GT(p.score, 0.5);
+  for (const cv::Rect2d& bg : {cv::Rect2d(0, 0, 60, 180), cv::Rect2d(330, 300, 100, 300),
+                               cv::Rect2d(10, 400, 70, 210)}) {
+    EXPECT_LT(hog.Score(image, bg).score, p.score) << bg;
+  }
+  cv::Mat gray;
+  cv::cvtColor(image, gray, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(hog.Score(gray, person).score, 0.5);  // HOG needs no colour
+  const VerifierScore tiny = hog.Score(image, cv::Rect2d(-5, -5, 0.1, 0.3));
+  EXPECT_GE(tiny.score, 0.0);
+  EXPECT_LE(tiny.score, 1.0);
+}
+
+}  // namespace
+}  // namespace stereoped::verifier
