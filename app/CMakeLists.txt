@@ -18,8 +18,11 @@ stereoped_add_library(stereoped_app
     eval_command.cc
     hog_people.cc
     hog_detect_command.cc
+    pascal_annotation.cc
+    verifier_training_set.cc
+    train_verifier_command.cc
     stereo_eval_command.cc
-  PUBLIC_DEPS stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
+  PUBLIC_DEPS stereoped_verifier stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_objdetect yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
 

@@ -24,6 +24,8 @@ const std::vector<Command>& Commands() {
        RunEval},
       {"hog-detect", "OpenCV's stock HOG people detector on the raw left images (the peer)",
        RunHogDetect},
+      {"train-verifier", "train the jointDeep appearance verifier (MIT crops vs ETH/INRIA windows)",
+       RunTrainVerifier},
       {"stereo-eval", "score the disparity stage on KITTI-format ground truth: bad-N px, EPE, maps",
        RunStereoEval},
   };
