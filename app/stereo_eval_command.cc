@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -36,6 +37,7 @@ struct StereoEvalArgs {
   std::string config;
   bool save_disparity = false;
   int threads = 1;
+  int repeat = 1;
   std::string log_level = "info";
 };
 
@@ -49,7 +51,16 @@ struct PairResult {
   cv::Size size;
   stereo::DisparityMetrics metrics;
   double time_ms = 0.0;
+  double cpu_ms = 0.0;
 };
+
+// CPU time of the calling thread, ms: unlike wall time it barely moves when other processes
+// share the core, and the matcher runs on this one thread (cv::setNumThreads(1)).
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 // The pairs, one per ground-truth PNG, in name order; every image must exist.
 std::vector<PairPaths> FindPairs(const StereoEvalArgs& args) {
@@ -136,17 +147,17 @@ nlohmann::json MetricsJson(const stereo::DisparityMetrics& m) {
 
 const char* kCsvHeader =
     "pair,width,height,ground_truth_pixels,density_pct,bad2_all_pct,bad3_all_pct,bad5_all_pct,"
-    "bad2_estimated_pct,bad3_estimated_pct,bad5_estimated_pct,mean_epe_px,time_ms\n";
+    "bad2_estimated_pct,bad3_estimated_pct,bad5_estimated_pct,mean_epe_px,time_ms,cpu_ms\n";
 
 std::string CsvRow(const std::string& name, const cv::Size& size,
-                   const stereo::DisparityMetrics& m, double time_ms) {
+                   const stereo::DisparityMetrics& m, double time_ms, double cpu_ms) {
   char row[512];
-  std::snprintf(row, sizeof(row), "%s,%d,%d,%lld,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f\n",
+  std::snprintf(row, sizeof(row), "%s,%d,%d,%lld,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f,%.3f\n",
                 name.c_str(), size.width, size.height,
                 static_cast<long long>(m.counts.ground_truth_pixels), 100 * m.density,
                 100 * m.bad_all[0], 100 * m.bad_all[1], 100 * m.bad_all[2],
                 100 * m.bad_estimated[0], 100 * m.bad_estimated[1], 100 * m.bad_estimated[2],
-                m.mean_epe_px, time_ms);
+                m.mean_epe_px, time_ms, cpu_ms);
   return row;
 }
 
@@ -187,19 +198,28 @@ int EvaluatePairs(const StereoEvalArgs& args) {
   const stereo::DisparityEstimator estimator(config.disparity);
   stereo::DisparityResult disparity;
   std::vector<PairResult> results;
-  std::vector<double> times_ms;
+  std::vector<double> times_ms, cpu_times_ms;
   std::string csv = kCsvHeader;
   for (size_t i = 0; i < pairs.size(); ++i) {
     const PairPaths& p = pairs[i];
     const LoadedPair pair = LoadPair(p);
-    const auto start = std::chrono::steady_clock::now();
-    estimator.Compute(pair.left, pair.right, &disparity);
-    const double ms = std::chrono::duration<double, std::milli>(
-                          std::chrono::steady_clock::now() - start)
-                          .count();
+    // The fastest of --repeat runs: other processes only ever add time. The estimate itself
+    // is deterministic, so every run yields the same map.
+    double ms = 0.0, cpu_ms = 0.0;
+    for (int k = 0; k < args.repeat; ++k) {
+      const double cpu_start = ThreadCpuMs();
+      const auto start = std::chrono::steady_clock::now();
+      estimator.Compute(pair.left, pair.right, &disparity);
+      const double run_ms = std::chrono::duration<double, std::milli>(
+                                std::chrono::steady_clock::now() - start)
+                                .count();
+      const double run_cpu_ms = ThreadCpuMs() - cpu_start;
+      ms = k == 0 ? run_ms : std::min(ms, run_ms);
+      cpu_ms = k == 0 ? run_cpu_ms : std::min(cpu_ms, run_cpu_ms);
+    }
     PairResult r{p.name, pair.left.size(), stereo::CompareDisparity(disparity.disparity_px,
                                                                     pair.gt_px),
-                 ms};
+                 ms, cpu_ms};
     const std::string stem = fs::path(p.name).stem().string();
     WritePngAtomically((out / "error_maps" / (stem + ".png")).string(),
                        stereo::DisparityErrorImage(disparity.disparity_px, pair.gt_px));
@@ -207,21 +227,23 @@ int EvaluatePairs(const StereoEvalArgs& args) {
       WritePngAtomically((out / "disparity" / p.name).string(),
                          stereo::EncodeKittiDisparity(disparity.disparity_px));
     }
-    csv += CsvRow(p.name, r.size, r.metrics, ms);
+    csv += CsvRow(p.name, r.size, r.metrics, ms, cpu_ms);
     spdlog::info("[{}/{}] {}: bad-3 {} % of ground truth ({} % of estimated), density {} %, "
                  "{:.1f} ms",
                  i + 1, pairs.size(), p.name, Pct(r.metrics.bad_all[1]),
                  Pct(r.metrics.bad_estimated[1]), Pct(r.metrics.density), ms);
     times_ms.push_back(ms);
+    cpu_times_ms.push_back(cpu_ms);
     results.push_back(std::move(r));
   }
 
   const stereo::DisparityMetrics mean = MeanOverPairs(results);
   const stereo::DisparityMetrics pooled = stereo::MetricsFromCounts(mean.counts);
-  double mean_ms = 0.0;
+  double mean_ms = 0.0, mean_cpu_ms = 0.0;
   for (double t : times_ms) mean_ms += t / times_ms.size();
-  csv += CsvRow("mean_over_pairs", cv::Size(0, 0), mean, mean_ms);
-  csv += CsvRow("pooled_pixels", cv::Size(0, 0), pooled, mean_ms);
+  for (double t : cpu_times_ms) mean_cpu_ms += t / cpu_times_ms.size();
+  csv += CsvRow("mean_over_pairs", cv::Size(0, 0), mean, mean_ms, mean_cpu_ms);
+  csv += CsvRow("pooled_pixels", cv::Size(0, 0), pooled, mean_ms, mean_cpu_ms);
 
   nlohmann::json summary;
   summary["pairs"] = results.size();
@@ -230,17 +252,23 @@ int EvaluatePairs(const StereoEvalArgs& args) {
   summary["ground_truth"] = args.gt;
   summary["config"] = args.config.empty() ? "defaults" : args.config;
   summary["threads"] = args.threads;
+  summary["repeat"] = args.repeat;
   summary["mean_over_pairs"] = MetricsJson(mean);
   summary["pooled_pixels"] = MetricsJson(pooled);
   summary["time_ms"] = {{"mean", mean_ms},
                         {"median", Percentile(times_ms, 0.5)},
                         {"p95", Percentile(times_ms, 0.95)},
                         {"max", Percentile(times_ms, 1.0)}};
+  summary["cpu_ms"] = {{"mean", mean_cpu_ms},
+                       {"median", Percentile(cpu_times_ms, 0.5)},
+                       {"p95", Percentile(cpu_times_ms, 0.95)},
+                       {"max", Percentile(cpu_times_ms, 1.0)}};
   nlohmann::json per_pair = nlohmann::json::array();
   for (const PairResult& r : results) {
     nlohmann::json j = MetricsJson(r.metrics);
     j["pair"] = r.name;
     j["time_ms"] = r.time_ms;
+    j["cpu_ms"] = r.cpu_ms;
     per_pair.push_back(j);
   }
   summary["per_pair"] = per_pair;
@@ -248,17 +276,18 @@ int EvaluatePairs(const StereoEvalArgs& args) {
   WriteFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");
   WriteFileAtomically((out / "config.yaml").string(), PipelineConfigToYaml(config));
 
-  std::printf("%zu pairs (%s), disparity stage as `run` configures it, %d thread(s)\n",
-              results.size(), args.gt.c_str(), args.threads);
-  std::printf("%-16s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "bad2_all", "bad3_all", "bad5_all",
-              "bad3_est", "density", "epe_px", "ms_mean", "ms_p95");
+  std::printf("%zu pairs (%s), disparity stage as `run` configures it, %d thread(s), time = "
+              "fastest of %d run(s)\n",
+              results.size(), args.gt.c_str(), args.threads, args.repeat);
+  std::printf("%-16s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "bad2_all", "bad3_all",
+              "bad5_all", "bad3_est", "density", "epe_px", "ms_mean", "ms_p95", "cpu_ms");
   for (const auto& [label, m] : {std::pair<const char*, const stereo::DisparityMetrics&>(
                                      "mean over pairs", mean),
                                  {"pooled pixels", pooled}}) {
-    std::printf("%-16s %8s %8s %8s %8s %8s %8.3f %8.2f %8.2f\n", label, Pct(m.bad_all[0]).c_str(),
-                Pct(m.bad_all[1]).c_str(), Pct(m.bad_all[2]).c_str(),
+    std::printf("%-16s %8s %8s %8s %8s %8s %8.3f %8.2f %8.2f %8.2f\n", label,
+                Pct(m.bad_all[0]).c_str(), Pct(m.bad_all[1]).c_str(), Pct(m.bad_all[2]).c_str(),
                 Pct(m.bad_estimated[1]).c_str(), Pct(m.density).c_str(), m.mean_epe_px, mean_ms,
-                Percentile(times_ms, 0.95));
+                Percentile(times_ms, 0.95), mean_cpu_ms);
   }
   std::cout << "outputs in " << fs::absolute(out).string()
             << ": pairs.csv summary.json config.yaml error_maps/*.png"
@@ -273,7 +302,8 @@ int RunStereoEval(int argc, char** argv) {
       "Score the disparity stage against KITTI-format ground truth.\n"
       "For every ground-truth PNG in --gt (16-bit, disparity = value / 256, 0 = none) the pair\n"
       "of the same name in --left and --right (rectified; colour is converted to gray) goes\n"
-      "through the disparity stage exactly as `run` configures it (--config), timed alone.\n"
+      "through the disparity stage exactly as `run` configures it (--config), timed alone\n"
+      "(wall and thread CPU ms, the fastest of --repeat runs).\n"
       "Rates: bad-N = |estimate - truth| > N px, over all ground-truth pixels (a pixel left\n"
       "without an estimate counts as bad) and over the estimated ones; density = estimated /\n"
       "ground-truth pixels; EPE = mean |error| over estimated pixels. Overall figures are the\n"
@@ -295,6 +325,10 @@ int RunStereoEval(int argc, char** argv) {
   cli.add_option("--threads", args.threads,
                  "OpenCV worker threads (default 1: the real-time budget is one core)")
       ->check(CLI::Range(1, 64));
+  cli.add_option("--repeat", args.repeat,
+                 "time each pair as the fastest of this many runs (default 1; more on a busy "
+                 "machine, where other processes only add time)")
+      ->check(CLI::Range(1, 100));
   cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   try {

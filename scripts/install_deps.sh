@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake pkg-config
-  libopencv-dev libceres-dev libeigen3-dev libspdlog-dev
+  libopencv-dev libopencv-contrib-dev libceres-dev libeigen3-dev libspdlog-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
 )

@@ -6,4 +6,4 @@ stereoped_add_library(stereoped_stereo
     disparity_metrics.cc
     kitti_disparity_io.cc
   PUBLIC_DEPS stereoped_calib opencv_core opencv_calib3d
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_ximgproc)

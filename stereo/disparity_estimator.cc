@@ -1,9 +1,11 @@
 #include "stereo/disparity_estimator.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/edge_filter.hpp>
 
 namespace stereoped::stereo {
 namespace {
@@ -42,6 +44,73 @@ void DisparityOptions::Check() const {
   if (!(processing_scale > 0.1 && processing_scale <= 1.0)) {
     Violated("processing_scale", processing_scale, "in (0.1, 1]");
   }
+  if (median_filter_px != 0 && median_filter_px != 3 && median_filter_px != 5) {
+    Violated("median_filter_px", median_filter_px, "0 (off), 3 or 5");
+  }
+  if (hole_filling != "none" && hole_filling != "background" && hole_filling != "wls") {
+    throw std::invalid_argument("DisparityOptions::hole_filling = '" + hole_filling +
+                                "'. Violated constraint: one of none, background, wls");
+  }
+  if (max_hole_width_px < 0) Violated("max_hole_width_px", max_hole_width_px, ">= 0 (0 = no limit)");
+  if (!(wls_lambda > 0)) Violated("wls_lambda", wls_lambda, "> 0");
+  if (!(wls_sigma_color > 0)) Violated("wls_sigma_color", wls_sigma_color, "> 0");
+}
+
+namespace {
+
+// Calls `fill(v, u0, u1)` for every hole [u0, u1) of row v no wider than max_width (0 = any).
+template <typename Fill>
+void ForEachHole(const cv::Mat& disparity_px, int max_width, Fill fill) {
+  for (int v = 0; v < disparity_px.rows; ++v) {
+    const float* d = disparity_px.ptr<float>(v);
+    int u = 0;
+    while (u < disparity_px.cols) {
+      if (d[u] > 0.0f) {
+        ++u;
+        continue;
+      }
+      const int u0 = u;
+      while (u < disparity_px.cols && !(d[u] > 0.0f)) ++u;
+      if (max_width == 0 || u - u0 <= max_width) fill(v, u0, u);
+    }
+  }
+}
+
+}  // namespace
+
+void FillHolesWithBackground(int max_hole_width_px, cv::Mat* disparity_px) {
+  CV_Assert(disparity_px->type() == CV_32F);
+  cv::Mat& d = *disparity_px;
+  ForEachHole(d, max_hole_width_px, [&d](int v, int u0, int u1) {
+    float* row = d.ptr<float>(v);
+    const float left = u0 > 0 ? row[u0 - 1] : 0.0f;
+    const float right = u1 < d.cols ? row[u1] : 0.0f;
+    float value = 0.0f;
+    if (left > 0.0f && right > 0.0f) {
+      value = std::min(left, right);
+    } else {
+      value = std::max(left, right);  // a hole at a row end: its one neighbour, or none
+    }
+    std::fill(row + u0, row + u1, value);
+  });
+}
+
+void FillHolesWithWls(const cv::Mat& guide_gray, double lambda, double sigma_color,
+                      int max_hole_width_px, cv::Mat* disparity_px) {
+  CV_Assert(disparity_px->type() == CV_32F && guide_gray.size() == disparity_px->size());
+  cv::Mat& d = *disparity_px;
+  cv::Mat valid;
+  cv::threshold(d, valid, 0.0, 1.0, cv::THRESH_BINARY);  // 1 where d > 0
+  cv::Mat smoothed_d, smoothed_valid;
+  cv::ximgproc::fastGlobalSmootherFilter(guide_gray, d, smoothed_d, lambda, sigma_color);
+  cv::ximgproc::fastGlobalSmootherFilter(guide_gray, valid, smoothed_valid, lambda, sigma_color);
+  ForEachHole(d, max_hole_width_px, [&](int v, int u0, int u1) {
+    float* row = d.ptr<float>(v);
+    const float* num = smoothed_d.ptr<float>(v);
+    const float* den = smoothed_valid.ptr<float>(v);
+    // Far from any valid pixel the weight vanishes; such pixels stay holes.
+    for (int u = u0; u < u1; ++u) row[u] = den[u] > 1e-3f ? num[u] / den[u] : 0.0f;
+  });
 }
 
 DisparityEstimator::DisparityEstimator(const DisparityOptions& options) : options_(options) {
@@ -85,19 +154,71 @@ void DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right,
     left_gray = scaled_[0];
     right_gray = scaled_[1];
   }
-  // CV_16S, disparity * 16, invalid = (min_disparity - 1) * 16.
-  sgbm_->compute(left_gray, right_gray, fixed_point_);
+  Match(left_gray, right_gray, &fixed_point_);
 
   // x16 fixed point to pixels at full resolution; invalid values become negative, then 0.
   cv::Mat& target = s != 1.0 ? disparity_scaled_ : result->disparity_px;
   fixed_point_.convertTo(target, CV_32F, 1.0 / (16.0 * s));
   cv::threshold(target, target, 0.0, 0.0, cv::THRESH_TOZERO);
+  if (options_.lr_check_max_diff_px >= 0) CheckLeftRight(left_gray, right_gray, &target);
+  if (options_.median_filter_px > 0) {
+    // medianBlur of CV_32F takes 3 or 5 only; in place is not allowed.
+    cv::Mat filtered;
+    cv::medianBlur(target, filtered, options_.median_filter_px);
+    target = filtered;
+  }
+  const int max_hole_px =
+      options_.max_hole_width_px > 0
+          ? std::max(1, static_cast<int>(std::lround(options_.max_hole_width_px * s)))
+          : 0;
+  if (options_.hole_filling == "background") {
+    FillHolesWithBackground(max_hole_px, &target);
+  } else if (options_.hole_filling == "wls") {
+    FillHolesWithWls(left_gray, options_.wls_lambda, options_.wls_sigma_color, max_hole_px,
+                     &target);
+  }
   if (s != 1.0) {
     // Nearest neighbour: interpolating across a depth edge would invent surfaces in between.
     cv::resize(disparity_scaled_, result->disparity_px, left.size(), 0, 0, cv::INTER_NEAREST);
   }
   result->valid_count = cv::countNonZero(result->disparity_px);
   result->success = result->valid_count > 0;
+}
+
+void DisparityEstimator::Match(const cv::Mat& left, const cv::Mat& right,
+                               cv::Mat* fixed_point) const {
+  if (!options_.pad_left_border) {
+    // CV_16S, disparity * 16, invalid = (min_disparity - 1) * 16.
+    sgbm_->compute(left, right, *fixed_point);
+    return;
+  }
+  const int pad = scaled_num_disparities_ + sgbm_->getMinDisparity();
+  cv::copyMakeBorder(left, padded_[0], 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  cv::copyMakeBorder(right, padded_[1], 0, 0, pad, 0, cv::BORDER_REPLICATE);
+  cv::Mat padded_result;
+  sgbm_->compute(padded_[0], padded_[1], padded_result);
+  padded_result(cv::Rect(pad, 0, left.cols, left.rows)).copyTo(*fixed_point);
+}
+
+void DisparityEstimator::CheckLeftRight(const cv::Mat& left, const cv::Mat& right,
+                                        cv::Mat* disparity) const {
+  // The right image's disparity is the left disparity of the mirrored pair (right becomes left).
+  cv::flip(right, mirrored_[0], 1);
+  cv::flip(left, mirrored_[1], 1);
+  Match(mirrored_[0], mirrored_[1], &right_fixed_point_);
+  cv::flip(right_fixed_point_, right_fixed_point_, 1);
+  const double s = options_.processing_scale;
+  const float max_diff = static_cast<float>(options_.lr_check_max_diff_px * s * 16.0);
+  for (int v = 0; v < disparity->rows; ++v) {
+    float* d = disparity->ptr<float>(v);
+    const short* r = right_fixed_point_.ptr<short>(v);
+    for (int u = 0; u < disparity->cols; ++u) {
+      if (!(d[u] > 0.0f)) continue;
+      const float d16 = static_cast<float>(d[u] * s * 16.0);  // back to x16 at this scale
+      const int ur = u - static_cast<int>(std::lround(d16 / 16.0f));
+      if (ur < 0 || r[ur] < 0 || std::abs(r[ur] - d16) > max_diff) d[u] = 0.0f;
+    }
+  }
 }
 
 }  // namespace stereoped::stereo

@@ -30,6 +30,35 @@ struct DisparityOptions {
   // SGBM runs on images scaled by this factor and its disparity is brought back to full
   // resolution: 0.5 quarters the cost of the matcher, the dominant stage of the frame loop.
   double processing_scale = 0.5;
+  // SGBM leaves the leftmost num_disparities columns without disparity (their match could lie
+  // left of the right image). Padding both images on the left by the search range (edge pixels
+  // replicated) lets it match them too: near the border only small disparities are right, which
+  // is what a far scene there has. Costs the padded width (~10 % at 128 px on 1242).
+  bool pad_left_border = false;
+  // Full left-right consistency check: a second SGBM pass on the mirrored pair gives the right
+  // image's disparity; a left pixel whose right match disagrees by more than this (px at full
+  // resolution) is invalidated. < 0 disables it (SGBM's cheaper built-in check,
+  // disp12_max_diff_px, stays). Doubles the matcher's cost.
+  double lr_check_max_diff_px = -1.0;
+  // Median filter side on the disparity at the processing scale (0 = off; 3 or 5): removes
+  // isolated outliers before hole filling spreads them.
+  int median_filter_px = 0;
+  // Hole filling, at the processing scale, of pixels the matcher left invalid:
+  //  "none";
+  //  "background": along each row, a hole between two valid pixels takes the smaller (farther)
+  //    of their disparities, holes at the row ends the nearest valid one (KITTI's devkit
+  //    interpolation): occlusion holes beside an object belong to the background behind it;
+  //  "wls": edge-aware weighted-least-squares interpolation guided by the left image
+  //    (fast global smoother over disparity x validity, divided by the smoothed validity).
+  std::string hole_filling = "none";
+  // Holes wider than this (px at full resolution) stay invalid: a wide hole is usually a
+  // texture-less surface (sky, a blank wall) whose depth nothing in the image supports. 0 = fill
+  // every hole.
+  int max_hole_width_px = 0;
+  // "wls" smoothness (lambda) and edge sensitivity (sigma on gray levels); OpenCV's
+  // DisparityWLSFilter defaults.
+  double wls_lambda = 8000.0;
+  double wls_sigma_color = 1.5;
 
   void Check() const;
 };
@@ -54,8 +83,21 @@ class DisparityEstimator {
   cv::Ptr<cv::StereoSGBM> sgbm_;
   int scaled_num_disparities_ = 0;
   // Scratch images reused across frames (so one estimator serves one thread).
-  mutable cv::Mat gray_[2], scaled_[2], fixed_point_, disparity_scaled_;
+  mutable cv::Mat gray_[2], scaled_[2], padded_[2], fixed_point_, disparity_scaled_;
+  mutable cv::Mat mirrored_[2], right_fixed_point_;
+
+  // SGBM on a (processing-scale) pair into CV_16S x16 of the left image's size.
+  void Match(const cv::Mat& left, const cv::Mat& right, cv::Mat* fixed_point) const;
+  // Invalidates (sets to 0) pixels of `disparity` (px at processing scale) that fail the
+  // left-right check against a match of the mirrored pair.
+  void CheckLeftRight(const cv::Mat& left, const cv::Mat& right, cv::Mat* disparity) const;
 };
+
+// The hole-filling steps, exposed for tests. `disparity_px` is CV_32F, <= 0 = hole; holes wider
+// than `max_hole_width_px` (0 = no limit) are left as they are.
+void FillHolesWithBackground(int max_hole_width_px, cv::Mat* disparity_px);
+void FillHolesWithWls(const cv::Mat& guide_gray, double lambda, double sigma_color,
+                      int max_hole_width_px, cv::Mat* disparity_px);
 
 // The SGBM mode constant for a mode name; throws std::invalid_argument for an unknown one.
 int SgbmModeFromName(const std::string& mode);
