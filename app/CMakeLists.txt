@@ -14,6 +14,7 @@ stereoped_add_library(stereoped_app
     logging.cc
     dispatcher.cc
     run_command.cc
+    train_templates_command.cc
     calibrate_command.cc
     eval_command.cc
     hog_people.cc
@@ -22,9 +23,12 @@ stereoped_add_library(stereoped_app
     verifier_training_set.cc
     train_verifier_command.cc
     stereo_eval_command.cc
-  PUBLIC_DEPS stereoped_verifier stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
+  PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_objdetect yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
+
+target_compile_definitions(stereoped_app PRIVATE
+    STEREOPED_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
 add_executable(stereoped main.cc)
 target_link_libraries(stereoped PRIVATE stereoped_app stereoped_build_flags)

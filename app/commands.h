@@ -24,6 +24,9 @@ int RunTrainVerifier(int argc, char** argv);
 // Scores the disparity stage against KITTI-format ground truth: CSV, JSON, error maps.
 int RunStereoEval(int argc, char** argv);
 
+// Trains a depth template bank from annotated frames through the project's own front-end.
+int RunTrainTemplates(int argc, char** argv);
+
 // The top-level dispatcher: `stereoped <command> ...`.
 int Main(int argc, char** argv);
 

@@ -28,6 +28,8 @@ const std::vector<Command>& Commands() {
        RunTrainVerifier},
       {"stereo-eval", "score the disparity stage on KITTI-format ground truth: bad-N px, EPE, maps",
        RunStereoEval},
+      {"train-templates", "train depth upper-body templates (single|weighted|orientation|distance)",
+       RunTrainTemplates},
   };
   return kCommands;
 }

@@ -2,6 +2,7 @@
 // The frame loop's stages, built once per rig and run once per frame.
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,9 @@
 #include "app/sequence.h"
 #include "app/timing.h"
 #include "calib/stereo_rig.h"
+#include "detector/roi_extractor.h"
+#include "detector/template_bank.h"
+#include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
 #include "stereo/depth_projector.h"
@@ -17,18 +21,32 @@
 
 namespace stereoped::app {
 
+// A detection as the outputs carry it: the detector's, with its boxes in the raw left image.
+struct FrameDetection {
+  detector::Detection detection;  // rectified-image boxes
+  cv::Rect2d full_body_raw;
+  cv::Rect2d upper_body_raw;
+  double detector_score = 0;      // before any verification
+  std::string decided_by;         // "detector" (reliable), "unverified", "verifier"
+};
+
 struct FrameOutput {
   stereo::RectifiedPair rectified;  // 8-bit gray
   stereo::DisparityResult disparity;
   stereo::DepthResult depth;
   groundplane::GroundPlaneResult ground;
   groundplane::StructureLabelingResult labels;
+  detector::RoiResult rois;
+  detector::DetectorResult detector;
+  std::vector<FrameDetection> detections;  // accepted (score >= th_hard), by score
 };
 
 class FramePipeline {
  public:
   // `rig.image_size` must be set. Throws std::invalid_argument for a bad rig or config.
-  FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig);
+  // Without a bank the pipeline stops after the ROIs (template training uses that).
+  FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
+                std::optional<detector::TemplateBank> bank);
 
   // The timing columns, in pipeline order.
   static std::vector<std::string> StageNames();
@@ -46,6 +64,8 @@ class FramePipeline {
   stereo::DepthProjector depth_;
   groundplane::GroundPlaneEstimator ground_;
   groundplane::StructureLabeler labeler_;
+  detector::RoiExtractor roi_;
+  std::optional<detector::UpperBodyDetector> detector_;
   FrameOutput out_;
   cv::Mat gray_[2];
 };

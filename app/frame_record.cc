@@ -18,7 +18,26 @@ nlohmann::json PlaneJson(const groundplane::GroundPlane& p) {
 
 }  // namespace
 
+nlohmann::json Box(const cv::Rect2d& b) {
+  return {Number(b.x), Number(b.y), Number(b.x + b.width), Number(b.y + b.height)};
+}
+
+nlohmann::json DetectionJson(const FrameDetection& d) {
+  const detector::Detection& det = d.detection;
+  return {{"box", Box(d.full_body_raw)},
+          {"upper_body_box", Box(d.upper_body_raw)},
+          {"score", Number(det.score)},
+          {"detector_score", Number(d.detector_score)},
+          {"decided_by", d.decided_by},
+          {"distance", Number(det.distance)},
+          {"depth_m", Number(det.depth_m)},
+          {"ground_xz_m", {Number(det.ground_xz.x()), Number(det.ground_xz.y())}},
+          {"template", det.template_index}};
+}
+
 nlohmann::json FrameRecord(const FramePaths& frame, const FrameOutput& out) {
+  nlohmann::json detections = nlohmann::json::array();
+  for (const FrameDetection& d : out.detections) detections.push_back(DetectionJson(d));
   const double valid_fraction =
       out.depth.depth_m.empty() ? 0.0
                                 : static_cast<double>(out.depth.valid_count) / out.depth.depth_m.total();
@@ -34,7 +53,9 @@ nlohmann::json FrameRecord(const FramePaths& frame, const FrameOutput& out) {
           {"labeling",
            {{"object_points", out.labels.object_points.size()},
             {"object_cells", out.labels.object_cells},
-            {"elevated_cells", out.labels.elevated_cells}}}};
+            {"elevated_cells", out.labels.elevated_cells}}},
+          {"rois", out.rois.rois.size()},
+          {"detections", detections}};
 }
 
 }  // namespace stereoped::app

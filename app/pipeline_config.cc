@@ -12,6 +12,12 @@ void PipelineConfig::Check() const {
   depth.Check();
   ground.Check();
   labeling.Check();
+  roi.Check();
+  detector.Check();
+  if (!(th_hard >= 0 && th_hard <= th_soft && th_soft <= 1)) {
+    throw std::invalid_argument("thresholds: th_hard = " + std::to_string(th_hard) + ", th_soft = " +
+                                std::to_string(th_soft) + ". Violated constraint: 0 <= th_hard <= th_soft <= 1");
+  }
 }
 
 ConfigFields BindFields(PipelineConfig* c) {
@@ -72,6 +78,31 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"labeling", "elevated_max_m", &c->labeling.elevated_max_m, ""},
       {"labeling", "min_band_area_m2", &c->labeling.min_band_area_m2, "band occupied above this"},
       {"labeling", "point_stride_px", &c->labeling.point_stride_px, ""},
+      {"roi", "cell_m", &c->roi.cell_m, "histogram bin on the plane"},
+      {"roi", "grid_half_width_m", &c->roi.grid_half_width_m, ""},
+      {"roi", "grid_depth_m", &c->roi.grid_depth_m, ""},
+      {"roi", "blur_sigma_cells", &c->roi.blur_sigma_cells, ""},
+      {"roi", "min_cell_area_m2", &c->roi.min_cell_area_m2, "occupied above this"},
+      {"roi", "min_component_cells", &c->roi.min_component_cells, ""},
+      {"roi", "min_top_height_m", &c->roi.min_top_height_m, "head height gate"},
+      {"roi", "max_top_height_m", &c->roi.max_top_height_m, ""},
+      {"roi", "max_distance_m", &c->roi.max_distance_m, ""},
+      {"roi", "width_growth", &c->roi.width_growth, ""},
+      {"detector", "side_per_person_height", &c->detector.window.side_per_person_height, "window side / person height"},
+      {"detector", "head_top_fraction", &c->detector.window.head_top_fraction, "head top below window top, / side"},
+      {"detector", "band_m", &c->detector.window.band_m, "depth band around the window depth"},
+      {"detector", "band_fraction", &c->detector.window.band_fraction, ""},
+      {"detector", "centre_fraction", &c->detector.window.centre_fraction, "normalising median region"},
+      {"detector", "matching_size_px", &c->detector.matching_size_px, ""},
+      {"detector", "contour_sigma_fraction", &c->detector.contour_sigma_fraction, ""},
+      {"detector", "max_maxima_per_roi", &c->detector.max_maxima_per_roi, ""},
+      {"detector", "x_offsets", &c->detector.x_offsets, "local search, / side"},
+      {"detector", "y_offsets", &c->detector.y_offsets, ""},
+      {"detector", "scales", &c->detector.scales, ""},
+      {"detector", "min_score", &c->detector.min_score, ""},
+      {"detector", "nms_iou", &c->detector.nms_iou, ""},
+      {"thresholds", "th_hard", &c->th_hard, "reject below"},
+      {"thresholds", "th_soft", &c->th_soft, "accept above without verification"},
   };
 }
 

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "app/config_fields.h"
+#include "detector/roi_extractor.h"
+#include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
 #include "stereo/depth_projector.h"
@@ -19,6 +21,12 @@ struct PipelineConfig {
   stereo::DepthOptions depth;
   groundplane::GroundPlaneOptions ground;
   groundplane::StructureLabelerOptions labeling;
+  detector::RoiOptions roi;
+  detector::UpperBodyDetectorOptions detector;
+  // Scores below th_hard are rejected; above th_soft accepted without verification; the
+  // unreliable ones in between go to the verifier (or are kept as they are without one).
+  double th_hard = 0.05;
+  double th_soft = 0.8;
 
   // Runs every stage's Check(); throws std::invalid_argument naming the option.
   void Check() const;

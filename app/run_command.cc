@@ -21,11 +21,16 @@
 #include "app/sequence.h"
 #include "app/timing.h"
 #include "app/visualization.h"
+#include "app/idl.h"
 #include "calib/rig_io.h"
+#include "detector/template_bank_io.h"
 
 namespace stereoped::app {
 namespace fs = std::filesystem;
 namespace {
+
+// The committed bank a plain `run` detects with (the best on the Bahnhof frames; README).
+std::string DefaultTemplatesPath() { return std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/weighted.yaml"; }
 
 struct RunArgs {
   std::string sequence;
@@ -37,6 +42,8 @@ struct RunArgs {
   bool save_depth = false;
   bool save_labels = false;
   std::string ground;  // overrides the config's ground.mode when set
+  std::string templates = DefaultTemplatesPath();
+  bool save_detections = false;
   std::string log_level = "info";
   int threads = 1;
 };
@@ -51,6 +58,7 @@ int RunFrames(const RunArgs& args) {
   PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
   if (!args.ground.empty()) config.ground.mode = args.ground;
   calib::StereoRig rig = calib::ReadStereoRig(args.calib);
+  detector::TemplateBank bank = detector::ReadAnyTemplateBank(args.templates);
   const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
   PrepareOutputDir(args.out);
   spdlog::info("sequence {}: {} frames ({}..{}), calibration {}", args.sequence, frames.size(),
@@ -59,6 +67,7 @@ int RunFrames(const RunArgs& args) {
   std::unique_ptr<FramePipeline> pipeline;
   TimingRecorder timing(FramePipeline::StageNames());
   std::ostringstream jsonl;
+  std::vector<IdlFrame> idl;
   int skipped = 0;
   const auto start = std::chrono::steady_clock::now();
   for (size_t i = 0; i < frames.size(); ++i) {
@@ -75,7 +84,7 @@ int RunFrames(const RunArgs& args) {
       // The rig learns its image size from the first readable frame when the file lacks it.
       calib::CheckImageSize(rig, images.left.size(), frame.left);
       if (rig.image_size.empty()) rig.image_size = images.left.size();
-      pipeline = std::make_unique<FramePipeline>(config, rig);
+      pipeline = std::make_unique<FramePipeline>(config, rig, bank);
       spdlog::info("rectified: f = {:.1f} px, baseline = {:.3f} m, {}x{}",
                    pipeline->rectifier().geometry().f_px,
                    pipeline->rectifier().geometry().baseline_m, rig.image_size.width,
@@ -93,6 +102,16 @@ int RunFrames(const RunArgs& args) {
 
     const nlohmann::json record = FrameRecord(frame, out);
     jsonl << record.dump() << "\n";
+    IdlFrame idl_frame;
+    idl_frame.name = frame.annotation_name;
+    for (const FrameDetection& d : out.detections) {
+      idl_frame.boxes.push_back({d.full_body_raw, d.detection.score, true});
+    }
+    idl.push_back(idl_frame);
+    if (args.save_detections) {
+      WritePngAtomically((fs::path(args.out) / FramePngName(frame, "detections")).string(),
+                         DrawDetections(images.left, out.detections, config.th_soft));
+    }
     if (args.save_depth) {
       WritePngAtomically((fs::path(args.out) / FramePngName(frame, "disparity")).string(),
                          ColorizeDisparity(out.disparity.disparity_px,
@@ -103,10 +122,10 @@ int RunFrames(const RunArgs& args) {
                          DrawStructureLabels(out.rectified.left, out.labels.pixel_labels,
                                              out.labels.stride));
     }
-    spdlog::info("[{}/{}] frame {}: {:.1f} ms, {:.0f}% valid depth, ground {} ({:.2f} m, pitch "
+    spdlog::info("[{}/{}] frame {}: {:.1f} ms, {} people, {} ROIs, ground {} ({:.2f} m, pitch "
                  "{:.1f}, roll {:.1f} deg)",
                  i + 1, frames.size(), frame.index, timing.LastFrameTotalMs(),
-                 100.0 * record["valid_depth_fraction"].get<double>(), out.ground.status,
+                 out.detections.size(), out.rois.rois.size(), out.ground.status,
                  out.ground.plane.d, out.ground.plane.pitch_deg(), out.ground.plane.roll_deg());
   }
   if (!pipeline) {
@@ -118,14 +137,16 @@ int RunFrames(const RunArgs& args) {
   const fs::path out_dir(args.out);
   WriteFileAtomically((out_dir / "config.yaml").string(), PipelineConfigToYaml(config));
   WriteFileAtomically((out_dir / "detections.jsonl").string(), jsonl.str());
+  WriteFileAtomically((out_dir / "detections.idl").string(), IdlText(idl, true));
   WriteFileAtomically((out_dir / "timing.csv").string(), timing.Csv());
   WriteFileAtomically((out_dir / "timing.json").string(), timing.Json());
   std::cout << timing.Table();
   std::cout << "processed " << timing.frame_count() << " frames in " << wall_s << " s";
   if (skipped > 0) std::cout << ", skipped " << skipped << " unreadable frame(s)";
   std::cout << "\noutputs in " << fs::absolute(out_dir).string()
-            << ": detections.jsonl timing.csv timing.json config.yaml"
+            << ": detections.idl detections.jsonl timing.csv timing.json config.yaml"
             << (args.save_depth ? " disparity_*.png" : "") << (args.save_labels ? " labels_*.png" : "")
+            << (args.save_detections ? " detections_*.png" : "")
             << "\n";
   return skipped > 0 ? kExitFramesSkipped : kExitOk;
 }
@@ -137,8 +158,11 @@ int RunRun(int argc, char** argv) {
       "Detect pedestrians in a stereo sequence.\n"
       "Reads raw ETH-style pairs (image_%08d_0.png left, image_%08d_1.png right, in one folder\n"
       "or in left/ and right/), rectifies them with the rig calibration, computes SGBM disparity\n"
-      "and depth, and writes into --out: detections.jsonl, timing.csv, timing.json (per stage\n"
-      "mean/median/p95/max ms) and config.yaml (the effective configuration).",
+      "and depth, estimates the ground plane, labels structures, finds ROIs, matches depth\n"
+      "upper-body templates, and writes into --out: detections.idl (ETH format, full-body boxes\n"
+      "in the raw left image, with scores), detections.jsonl (per frame: ground plane, boxes,\n"
+      "scores, 3D positions), timing.csv, timing.json (per stage mean/median/p95/max ms) and\n"
+      "config.yaml (the effective configuration).",
       "stereoped run"};
   RunArgs args;
   cli.add_option("--sequence", args.sequence, "folder of the stereo pairs")->required();
@@ -153,6 +177,12 @@ int RunRun(int argc, char** argv) {
   cli.add_flag("--save-depth", args.save_depth, "write a colour-mapped disparity PNG per frame");
   cli.add_flag("--save-labels", args.save_labels,
                "write the structure labels over the rectified left image, a PNG per frame");
+  cli.add_option("--templates", args.templates,
+                 "template bank (from `stereoped train-templates`, or the RWTH "
+                 "upper_body_template.yaml)")
+      ->capture_default_str();
+  cli.add_flag("--save-detections", args.save_detections,
+               "draw the detections on the raw left image, a PNG per frame");
   cli.add_option("--ground", args.ground,
                  "ground plane: fixed (robot; the config's plane) or estimated (helmet; RANSAC + "
                  "Ceres every frame); overrides the config")

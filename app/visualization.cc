@@ -1,5 +1,9 @@
 #include "app/visualization.h"
 
+#include <cstdio>
+
+#include "app/frame_pipeline.h"
+
 #include <algorithm>
 
 #include <opencv2/imgproc.hpp>
@@ -12,6 +16,22 @@ cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px) 
   cv::applyColorMap(scaled, colour, cv::COLORMAP_TURBO);
   colour.setTo(cv::Scalar(0, 0, 0), disparity_px <= 0.0f);
   return colour;
+}
+
+cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections,
+                       double th_soft) {
+  cv::Mat canvas = left_raw.clone();
+  if (canvas.channels() == 1) cv::cvtColor(canvas, canvas, cv::COLOR_GRAY2BGR);
+  for (const FrameDetection& d : detections) {
+    const cv::Scalar colour = d.detection.score >= th_soft ? cv::Scalar(60, 220, 60) : cv::Scalar(0, 160, 255);
+    cv::rectangle(canvas, d.full_body_raw, colour, 2, cv::LINE_AA);
+    cv::rectangle(canvas, d.upper_body_raw, colour, 1, cv::LINE_AA);
+    char text[32];
+    std::snprintf(text, sizeof(text), "%.2f", d.detection.score);
+    cv::putText(canvas, text, cv::Point(static_cast<int>(d.full_body_raw.x), static_cast<int>(d.full_body_raw.y) - 4),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+  }
+  return canvas;
 }
 
 cv::Mat DrawStructureLabels(const cv::Mat& rectified_left, const cv::Mat& labels, int stride) {

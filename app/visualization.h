@@ -1,6 +1,8 @@
 #pragma once
 // Pictures for people: colour-mapped disparity and overlays.
 
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 namespace stereoped::app {
@@ -8,6 +10,12 @@ namespace stereoped::app {
 // Disparity (CV_32F px, <= 0 invalid) as a BGR image: TURBO colour map scaled to
 // [0, max_disparity_px], invalid pixels black.
 cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px);
+
+struct FrameDetection;
+// Full-body boxes on the raw left image: green when accepted by the detector alone (score >=
+// th_soft), orange otherwise, with the score above each box.
+cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections,
+                       double th_soft);
 
 // The structure labels (CV_8U groundplane::StructureLabel on a grid of `stride` px) blended over
 // the rectified left image: ground green, object red, free space blue, elevated yellow, with a

@@ -1,1 +1,12 @@
-# The detector stage library is added by its issue.
+stereoped_add_library(stereoped_detector
+  SOURCES
+    depth_window.cc
+    template_bank.cc
+    template_bank_io.cc
+    template_training.cc
+    roi_extractor.cc
+    contour.cc
+    upper_body_detector.cc
+    score_calibration.cc
+  PUBLIC_DEPS stereoped_groundplane stereoped_stereo opencv_core Eigen3::Eigen
+  PRIVATE_DEPS stereoped_calib opencv_imgproc yaml-cpp)

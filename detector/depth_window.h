@@ -1,0 +1,45 @@
+#pragma once
+// The upper-body window: where it sits relative to a person, and how its depth is normalised.
+// Training crops and detection windows go through the same code, so templates and windows
+// always agree.
+
+#include <opencv2/core.hpp>
+
+namespace stereoped::detector {
+
+struct DepthWindowOptions {
+  // Canonical template resolution (the paper's 150x150).
+  int template_size_px = 150;
+  // The window is a square of side = side_per_person_height * person height (px), with the
+  // head top head_top_fraction of the side below its top edge: the predecessor's template
+  // (head from row 22 of 150, shoulders 130 px wide at the bottom) over a person of three
+  // template heights.
+  double side_per_person_height = 1.0 / 3.0;
+  double head_top_fraction = 22.0 / 150.0;
+  // Depth outside median +- max(band_m, band_fraction * median) is background (0): the
+  // person's own depth spread is ~0.4 m; stereo noise grows with depth.
+  double band_m = 0.5;
+  double band_fraction = 0.1;
+  // The normalising median is taken over the central square of this fraction of the side.
+  double centre_fraction = 0.2;
+
+  void Check() const;
+};
+
+// The window square (in image px) for a person whose head top is at (head_x, head_top_y) and
+// who is person_height_px tall.
+cv::Rect2d WindowForPerson(double head_x, double head_top_y, double person_height_px,
+                           const DepthWindowOptions& options);
+
+// Median of the non-zero values of `depth` (CV_32F) inside `rect`; 0 when there are none.
+// Zeros are rejected (the predecessor's median included them).
+float MedianNonZero(const cv::Mat& depth, const cv::Rect& rect);
+
+// Samples `window` of `depth_m` (CV_32F, 0 invalid) on a size x size grid (nearest pixel, so
+// no depth is invented across edges), keeps depth within the band around `reference_depth_m`
+// (the window's own centre median when <= 0), and divides by that median. Pixels outside the
+// image or the band are 0. Returns an empty Mat when the centre has no depth.
+cv::Mat NormalisedWindow(const cv::Mat& depth_m, const cv::Rect2d& window, int size,
+                         const DepthWindowOptions& options, float reference_depth_m = 0.0f);
+
+}  // namespace stereoped::detector

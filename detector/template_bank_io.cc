@@ -1,0 +1,164 @@
+#include "detector/template_bank_io.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "calib/rig_io.h"
+
+namespace stereoped::detector {
+
+std::string TemplateBankText(const TemplateBank& bank) {
+  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY |
+                                  cv::FileStorage::BASE64);
+  fs.writeComment("stereoped depth template bank");
+  fs << "stereoped_template_bank" << TemplateBank::kFormatVersion;
+  fs << "kind" << TemplateKindName(bank.kind);
+  fs << "template_size" << bank.template_size();
+  fs << "full_body_aspect" << bank.full_body_aspect;
+  fs << "calibration" << "{" << "bias" << bank.calibration.bias << "slope" << bank.calibration.slope
+     << "fitted" << static_cast<int>(bank.calibration.fitted) << "}";
+  fs << "range_edges_m" << "[";
+  for (double e : bank.range_edges_m) fs << (std::isfinite(e) ? e : -1.0);  // -1 = +inf
+  fs << "]";
+  fs << "silhouette_scores" << "[";
+  for (const auto& [k, s] : bank.silhouette_scores) fs << "{" << "k" << k << "score" << s << "}";
+  fs << "]";
+  fs << "templates" << "[";
+  for (const DepthTemplate& t : bank.templates) {
+    fs << "{" << "label" << t.label << "samples" << t.samples << "mean" << t.mean;
+    fs << "has_weight" << static_cast<int>(!t.weight.empty());
+    if (!t.weight.empty()) fs << "weight" << t.weight;
+    fs << "}";
+  }
+  fs << "]";
+  fs << "training_config" << bank.training_config;
+  return fs.releaseAndGetString();
+}
+
+namespace {
+
+cv::FileNode Required(const cv::FileNode& node, const std::string& source,
+                      const std::string& key) {
+  cv::FileNode result = node[key];
+  if (result.empty() || result.isNone()) {
+    throw std::invalid_argument(source + ": template bank has no field '" + key + "'");
+  }
+  return result;
+}
+
+}  // namespace
+
+TemplateBank ParseTemplateBank(const std::string& text, const std::string& source) {
+  cv::FileStorage fs;
+  try {
+    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(source + ": not a readable template bank (" + e.err + ")");
+  }
+  if (!fs.isOpened()) throw std::invalid_argument(source + ": not a readable template bank");
+  TemplateBank bank;
+  try {
+    const cv::FileNode root = fs.root();
+    const int version = static_cast<int>(Required(root, source, "stereoped_template_bank"));
+    if (version != TemplateBank::kFormatVersion) {
+      throw std::invalid_argument(source + ": template bank format version " + std::to_string(version) +
+                                  ", this program reads version " +
+                                  std::to_string(TemplateBank::kFormatVersion));
+    }
+    try {
+      bank.kind = TemplateKindFromName(static_cast<std::string>(Required(root, source, "kind")));
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(source + ": " + e.what());
+    }
+    bank.full_body_aspect = static_cast<double>(Required(root, source, "full_body_aspect"));
+    const cv::FileNode cal = Required(root, source, "calibration");
+    bank.calibration.bias = static_cast<double>(cal["bias"]);
+    bank.calibration.slope = static_cast<double>(cal["slope"]);
+    bank.calibration.fitted = static_cast<int>(cal["fitted"]) != 0;
+    for (const cv::FileNode& e : root["range_edges_m"]) {
+      const double v = static_cast<double>(e);
+      bank.range_edges_m.push_back(v < 0 ? std::numeric_limits<double>::infinity() : v);
+    }
+    for (const cv::FileNode& s : root["silhouette_scores"]) {
+      bank.silhouette_scores.emplace_back(static_cast<int>(s["k"]), static_cast<double>(s["score"]));
+    }
+    const int size = static_cast<int>(Required(root, source, "template_size"));
+    for (const cv::FileNode& t : Required(root, source, "templates")) {
+      DepthTemplate dt;
+      dt.label = static_cast<std::string>(t["label"]);
+      dt.samples = static_cast<int>(t["samples"]);
+      t["mean"] >> dt.mean;
+      if (static_cast<int>(t["has_weight"]) != 0) t["weight"] >> dt.weight;
+      if (dt.mean.rows != size || dt.mean.cols != size) {
+        throw std::invalid_argument(source + ": template '" + dt.label + "' is " +
+                                    std::to_string(dt.mean.cols) + "x" + std::to_string(dt.mean.rows) +
+                                    ", expected " + std::to_string(size) + "x" + std::to_string(size));
+      }
+      bank.templates.push_back(dt);
+    }
+    bank.training_config = static_cast<std::string>(root["training_config"]);
+  } catch (const cv::Exception& e) {
+    throw std::invalid_argument(source + ": malformed template bank (" + e.err + ")");
+  }
+  bank.Check(source);
+  return bank;
+}
+
+TemplateBank ReadTemplateBank(const std::string& path) {
+  return ParseTemplateBank(calib::ReadTextFile(path), path);
+}
+
+TemplateBank ReadPredecessorTemplate(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(calib::ReadTextFile(path));
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ": not valid YAML (" + e.msg + ")");
+  }
+  const YAML::Node node = root["upper_body_detector"];
+  if (!node || !node["x_size"] || !node["y_size"] || !node["upper_body_template"]) {
+    throw std::invalid_argument(path + ": expected upper_body_detector: {x_size, y_size, "
+                                "upper_body_template}");
+  }
+  int w = 0, h = 0;
+  try {
+    w = node["x_size"].as<int>();
+    h = node["y_size"].as<int>();
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument(path + ": x_size and y_size must be integers");
+  }
+  const YAML::Node values = node["upper_body_template"];
+  if (w <= 0 || w != h || !values.IsSequence() || values.size() != static_cast<size_t>(w * h)) {
+    throw std::invalid_argument(path + ": upper_body_template must hold x_size * y_size = " +
+                                std::to_string(w * h) + " numbers of a square template, has " +
+                                std::to_string(values.IsSequence() ? values.size() : 0));
+  }
+  DepthTemplate t;
+  t.mean.create(h, w, CV_32F);
+  try {
+    for (int i = 0; i < w * h; ++i) t.mean.at<float>(i / w, i % w) = values[i].as<float>();
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument(path + ": upper_body_template has a value that is not a number");
+  }
+  t.label = "predecessor (RWTH upper_body_template.yaml)";
+  TemplateBank bank;
+  bank.kind = TemplateKind::kSingle;
+  bank.templates.push_back(t);
+  bank.training_config = "read from " + path;
+  bank.Check(path);
+  return bank;
+}
+
+TemplateBank ReadAnyTemplateBank(const std::string& path) {
+  const std::string text = calib::ReadTextFile(path);
+  if (text.find("stereoped_template_bank") != std::string::npos) return ParseTemplateBank(text, path);
+  if (text.find("upper_body_template") != std::string::npos) return ReadPredecessorTemplate(path);
+  throw std::invalid_argument(path + ": neither a stereoped template bank nor an RWTH "
+                              "upper_body_template.yaml");
+}
+
+}  // namespace stereoped::detector

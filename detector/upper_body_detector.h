@@ -1,0 +1,82 @@
+#pragma once
+// Depth upper-body template matching (the paper's Sec. II-C, with the template kinds of III-IV):
+// per ROI, the top contour's local maxima are head candidates; at each, a small search over
+// position and scale compares the bank's templates with the normalised depth window; the best
+// distance becomes a calibrated score in [0, 1]; greedy NMS runs across all ROIs.
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include "detector/depth_window.h"
+#include "detector/roi_extractor.h"
+#include "detector/template_bank.h"
+#include "groundplane/ground_plane.h"
+#include "stereo/rectifier.h"
+
+namespace stereoped::detector {
+
+struct UpperBodyDetectorOptions {
+  DepthWindowOptions window;
+  // Windows and templates are compared at this resolution: 30 px keeps the head-and-shoulders
+  // shape and makes a comparison ~900 multiply-adds.
+  int matching_size_px = 30;
+  // Contour smoothing sigma as a fraction of the window side (the predecessor: 3 px of 40).
+  double contour_sigma_fraction = 0.075;
+  int max_maxima_per_roi = 6;
+  // The local search at each maximum, in fractions of the window side / relative scales.
+  std::vector<double> x_offsets = {-0.1, -0.05, 0.0, 0.05, 0.1};
+  std::vector<double> y_offsets = {0.0, 0.05};
+  std::vector<double> scales = {0.9, 1.0, 1.1};
+  // Detections below this score are not reported at all (th_hard applies on top).
+  double min_score = 0.01;
+  // Greedy NMS across ROIs on the upper-body boxes' intersection over union.
+  double nms_iou = 0.3;
+
+  void Check() const;
+};
+
+struct Detection {
+  cv::Rect2d upper_body_box;  // rectified left image px
+  cv::Rect2d full_body_box;   // rectified px: head top to the ground under the person
+  double score = 0;           // calibrated, in [0, 1]
+  double distance = 0;        // the template distance it came from
+  double depth_m = 0;         // median depth of the window centre
+  Eigen::Vector3d ground_point = Eigen::Vector3d::Zero();  // foot on the plane, camera frame
+  Eigen::Vector2d ground_xz = Eigen::Vector2d::Zero();     // GroundCoordinates of the foot
+  int template_index = -1;
+  int roi_index = -1;
+};
+
+struct DetectorInput {
+  cv::Mat depth_m;  // CV_32F, rectified
+  const std::vector<Roi>* rois = nullptr;
+  groundplane::GroundPlane plane;
+  stereo::RectifiedGeometry geometry;
+};
+
+struct DetectorResult {
+  std::vector<Detection> detections;  // by descending score
+  int windows_compared = 0;
+  int maxima = 0;
+};
+
+class UpperBodyDetector {
+ public:
+  // Throws std::invalid_argument for a bad bank or options.
+  UpperBodyDetector(TemplateBank bank, const UpperBodyDetectorOptions& options);
+  DetectorResult Detect(const DetectorInput& input) const;
+  const TemplateBank& bank() const { return bank_; }
+
+ private:
+  TemplateBank bank_;
+  UpperBodyDetectorOptions options_;
+  MatchingTemplates matching_;
+};
+
+// Greedy non-maximum suppression on upper-body IoU; keeps the higher score.
+std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, double iou);
+
+}  // namespace stereoped::detector

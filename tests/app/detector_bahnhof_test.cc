@@ -1,0 +1,79 @@
+// The committed template banks on the annotated Bahnhof frames 1-5: recall at 1 FPPI for the
+// people at least 100 px and at least 50 px tall (EVALUATION.md matching, no aspect resize).
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "app/evaluation.h"
+#include "app/frame_pipeline.h"
+#include "app/idl.h"
+#include "app/sequence.h"
+#include "calib/rig_io.h"
+#include "detector/template_bank_io.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::app {
+namespace {
+
+using stereoped::testing::DataPath;
+
+const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
+
+struct Recall {
+  double at_100, at_50;
+};
+
+Recall Evaluate(const std::string& bank_path) {
+  calib::StereoRig rig = calib::ReadStereoRig(DataPath(kCalib));
+  rig.image_size = cv::Size(640, 480);
+  FramePipeline pipeline(PipelineConfig{}, rig, detector::ReadAnyTemplateBank(bank_path));
+  TimingRecorder timing(FramePipeline::StageNames());
+  std::vector<IdlFrame> detections;
+  for (const FramePaths& frame : FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 5)) {
+    const FrameOutput& out = pipeline.Process(ReadStereoImages(frame), &timing);
+    IdlFrame f;
+    f.name = frame.annotation_name;
+    for (const FrameDetection& d : out.detections) f.boxes.push_back({d.full_body_raw, d.detection.score, true});
+    detections.push_back(f);
+  }
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  EvaluationOptions options;
+  options.min_height_px = 100;
+  const double at_100 = app::Evaluate(annotations, detections, options).RecallAtFppi(1.0);
+  options.min_height_px = 50;
+  const double at_50 = app::Evaluate(annotations, detections, options).RecallAtFppi(1.0);
+  return {at_100, at_50};
+}
+
+class DetectorOnBahnhof : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(DetectorOnBahnhof, RecallAtOneFppi) {
+  STEREOPED_REQUIRE_DATA(kAnnotations);
+  const std::string bank = std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/" + GetParam() + ".yaml";
+  const Recall r = Evaluate(bank);
+  RecordProperty("recall_at_1fppi_100px", std::to_string(r.at_100));
+  RecordProperty("recall_at_1fppi_50px", std::to_string(r.at_50));
+  std::printf("%s: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", GetParam().c_str(),
+              r.at_100, r.at_50);
+  // Measured with every committed bank: 1.00 (>= 100 px; 10 people) and 0.737 (>= 50 px; 19).
+  EXPECT_GE(r.at_100, 0.9);
+  EXPECT_GE(r.at_50, 0.68);
+}
+
+INSTANTIATE_TEST_SUITE_P(CommittedBanks, DetectorOnBahnhof,
+                         ::testing::Values("single", "weighted", "orientation", "distance"));
+
+TEST(DetectorOnBahnhof, PredecessorTemplate) {
+  const char* kTemplate = "rwth_upper_body_detector/strands/upper_body_template.yaml";
+  STEREOPED_REQUIRE_DATA(kTemplate);
+  const Recall r = Evaluate(DataPath(kTemplate));
+  std::printf("predecessor: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", r.at_100, r.at_50);
+  // Measured: 1.00 and 0.737 with this project's front-end, ROIs and search.
+  EXPECT_GE(r.at_100, 0.9);
+  EXPECT_GE(r.at_50, 0.68);
+}
+
+}  // namespace
+}  // namespace stereoped::app

@@ -1,0 +1,83 @@
+#include <gtest/gtest.h>
+
+#include "detector/roi_extractor.h"
+#include "detector/upper_body_detector.h"
+
+namespace stereoped::detector {
+namespace {
+
+// Object points of upright boxes standing on a level plane 1 m below the camera, sampled as a
+// 500 px focal camera would see them.
+std::vector<groundplane::ObjectPoint> Boxes(const groundplane::GroundPlane& plane,
+                                            const std::vector<cv::Vec4d>& boxes /* x, z, w, h */) {
+  std::vector<groundplane::ObjectPoint> points;
+  for (const cv::Vec4d& b : boxes) {
+    const double step = b[1] / 500.0;  // one pixel at this depth
+    for (double x = b[0] - b[2] / 2; x <= b[0] + b[2] / 2; x += step) {
+      for (double h = 0.25; h <= b[3]; h += step) {
+        const Eigen::Vector3d p = PointOnPlane(plane, Eigen::Vector2d(x, b[1])) + h * plane.normal;
+        const int u = static_cast<int>(500 * p.x() / p.z() + 320), v = static_cast<int>(500 * p.y() / p.z() + 240);
+        points.push_back({p.cast<float>(), plane.GroundCoordinates(p).cast<float>(),
+                          static_cast<float>(h), u, v});
+      }
+    }
+  }
+  return points;
+}
+
+stereo::RectifiedGeometry Camera() {
+  stereo::RectifiedGeometry g;
+  g.f_px = 500;
+  g.cx_px = 320;
+  g.cy_px = 240;
+  g.baseline_m = 0.4;
+  g.size = cv::Size(640, 480);
+  return g;
+}
+
+TEST(RoiExtractor, OneRoiPerPersonAndGatesOnHeight) {
+  const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
+  const auto points = Boxes(plane, {{-1.0, 5.0, 0.5, 1.75}, {1.5, 9.0, 0.5, 1.6},  // two people
+                                    {0.0, 7.0, 0.3, 0.6},                           // a bollard
+                                    {3.0, 6.0, 0.3, 3.5}});                         // a pole top
+  const RoiExtractor extractor{RoiOptions{}};
+  const RoiResult r = extractor.Extract({&points, plane, Camera(), 1});
+  EXPECT_EQ(r.components, 4);
+  EXPECT_EQ(r.rejected_height, 2);
+  ASSERT_EQ(r.rois.size(), 2u);
+  for (const Roi& roi : r.rois) {
+    const bool near = roi.median_depth_m < 7;
+    EXPECT_NEAR(roi.median_depth_m, near ? 5.0 : 9.0, 0.05);
+    EXPECT_NEAR(roi.top_height_m, near ? 1.75 : 1.6, 0.05);
+    // The box runs from the head down to the ground: 1.75 m at 5 m is 175 px.
+    EXPECT_NEAR(roi.box.height, near ? 175.0 : 1.6 / 9.0 * 500.0, 6.0);
+    EXPECT_NEAR(roi.box.br().y, 240 + 500.0 / (near ? 5.0 : 9.0), 2.0) << "bottom on the ground";
+  }
+}
+
+TEST(RoiExtractor, NoObjectPointsGiveNoRois) {
+  const RoiExtractor extractor{RoiOptions{}};
+  const std::vector<groundplane::ObjectPoint> none;
+  EXPECT_TRUE(extractor.Extract({&none, groundplane::GroundPlane{}, Camera(), 1}).rois.empty());
+  EXPECT_TRUE(extractor.Extract({nullptr, groundplane::GroundPlane{}, Camera(), 1}).rois.empty());
+}
+
+TEST(UpperBodyDetector, EmptyRoiAndEmptyDepthGiveNoDetections) {
+  TemplateBank bank;
+  DepthTemplate t;
+  t.mean = cv::Mat(150, 150, CV_32F, cv::Scalar(1.0f));
+  bank.templates.push_back(t);
+  const UpperBodyDetector detector(bank, UpperBodyDetectorOptions{});
+  const std::vector<Roi> rois(1);  // a zero-sized ROI
+  const cv::Mat depth(480, 640, CV_32F, cv::Scalar(0));
+  EXPECT_TRUE(detector.Detect({depth, &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
+  EXPECT_TRUE(detector.Detect({cv::Mat(), &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
+  std::vector<Roi> big(1);
+  big[0].box = cv::Rect2d(100, 100, 80, 200);
+  big[0].median_depth_m = 5;
+  EXPECT_TRUE(detector.Detect({depth, &big, groundplane::GroundPlane{}, Camera()}).detections.empty())
+      << "no depth in the ROI";
+}
+
+}  // namespace
+}  // namespace stereoped::detector
