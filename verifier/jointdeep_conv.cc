@@ -51,7 +51,19 @@ void ConvTanhBackward(const ConvGeometry& g, const float* cols, const float* t, 
   Eigen::Map<RowMatrix> dw(d_w, g.maps, g.patch());
   Eigen::Map<Eigen::VectorXf> db(d_b, g.maps);
   dw.noalias() += dm * cm.transpose();
-  db += dm.rowwise().sum();
+  // Row sums in a fixed order (Eigen's reductions peel to alignment: run-dependent rounding).
+  for (int m = 0; m < g.maps; ++m) {
+    const float* row = d_a + static_cast<size_t>(m) * g.positions();
+    float lanes[16] = {0};
+    int k = 0;
+    for (; k + 16 <= g.positions(); k += 16) {
+      for (int j = 0; j < 16; ++j) lanes[j] += row[k + j];
+    }
+    for (int j = 0; k < g.positions(); ++k, ++j) lanes[j] += row[k];
+    float sum = 0;
+    for (float l : lanes) sum += l;
+    db[m] += sum;
+  }
 }
 
 }  // namespace stereoped::verifier

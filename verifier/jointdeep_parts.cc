@@ -4,10 +4,23 @@
 #include <cstddef>
 #include <limits>
 
-#include <Eigen/Core>
-
 namespace stereoped::verifier {
 namespace {
+
+// A dot product whose summation order does not depend on the pointers' alignment (Eigen's
+// reductions peel to alignment, so their rounding would vary from run to run): 16 lanes,
+// vectorised by the compiler, summed in a fixed order.
+float Dot(const float* a, const float* b, int n) {
+  float lanes[16] = {0};
+  int k = 0;
+  for (; k + 16 <= n; k += 16) {
+    for (int j = 0; j < 16; ++j) lanes[j] += a[k + j] * b[k + j];
+  }
+  for (int j = 0; k < n; ++k, ++j) lanes[j] += a[k] * b[k];
+  float sum = 0;
+  for (float l : lanes) sum += l;
+  return sum;
+}
 
 float Response(const PartSpec& s, const PartGrid& g, const float* pooled, const float* w, int r0,
                int c0) {
@@ -17,7 +30,7 @@ float Response(const PartSpec& s, const PartGrid& g, const float* pooled, const 
   for (int i = 0; i < s.rows; ++i) {
     const float* p = pooled + (static_cast<size_t>(r0 + i) * g.cols + c0) * g.maps;
     const float* q = w + static_cast<size_t>(i) * n;
-    sum += Eigen::Map<const Eigen::VectorXf>(q, n).dot(Eigen::Map<const Eigen::VectorXf>(p, n));
+    sum += Dot(q, p, n);
   }
   return sum;
 }
