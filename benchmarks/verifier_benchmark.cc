@@ -46,8 +46,9 @@ void BM_JointDeepInput(benchmark::State& state) {
   cv::setNumThreads(1);
   const JointDeepInputOptions options;
   std::vector<float> input(JointDeepInputSize(options));
+  JointDeepInputScratch scratch;
   for (auto _ : state) {
-    MakeJointDeepInput(Frame(), kPerson, options, false, input.data());
+    MakeJointDeepInput(Frame(), kPerson, options, false, input.data(), &scratch);
     benchmark::DoNotOptimize(input.data());
   }
 }

@@ -44,6 +44,13 @@ void JointDeepInputOptions::Check() const {
 
 void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
                         const JointDeepInputOptions& o, bool mirror, float* out) {
+  JointDeepInputScratch scratch;
+  MakeJointDeepInput(image, box, o, mirror, out, &scratch);
+}
+
+void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
+                        const JointDeepInputOptions& o, bool mirror, float* out,
+                        JointDeepInputScratch* t) {
   const int mr = o.margin_rows(), mc = o.margin_cols();
   const int ctx_rows = o.rows + 2 * mr, ctx_cols = o.cols + 2 * mc;
   // The box maps onto the central rows x cols; the context crop extends it by the margins.
@@ -51,38 +58,38 @@ void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
   const double cw = bw * ctx_cols / o.cols, chh = bh * ctx_rows / o.rows;
   const cv::Rect2d context(box.x + box.width / 2 - cw / 2, box.y + box.height / 2 - chh / 2, cw,
                            chh);
-  cv::Mat crop = CropWindow(image, context, cv::Size(ctx_cols, ctx_rows));
-  if (mirror) cv::flip(crop, crop, 1);
-  cv::Mat crop_f, yuv;
-  crop.convertTo(crop_f, CV_32F, 1.0 / 255.0);
-  cv::cvtColor(crop_f, yuv, cv::COLOR_BGR2YUV);
-  cv::Mat planes[3];
-  cv::split(yuv, planes);
+  CropWindow(image, context, cv::Size(ctx_cols, ctx_rows), &t->crop);
+  if (mirror) cv::flip(t->crop, t->crop, 1);
+  t->crop.convertTo(t->crop_f, CV_32F, 1.0 / 255.0);
+  cv::cvtColor(t->crop_f, t->yuv, cv::COLOR_BGR2YUV);
+  cv::split(t->yuv, t->planes);
 
   const int rows = o.rows, cols = o.cols, hr = rows / 2, hc = cols / 2;
   const size_t plane_size = static_cast<size_t>(rows) * cols;
   cv::Mat ch1(rows, cols, CV_32F, out);
   cv::Mat ch2(rows, cols, CV_32F, out + plane_size);
   cv::Mat ch3(rows, cols, CV_32F, out + 2 * plane_size);
-  planes[0](cv::Rect(mc, mr, cols, rows)).copyTo(ch1);
+  t->planes[0](cv::Rect(mc, mr, cols, rows)).copyTo(ch1);
 
   const cv::Rect half_window(mc / 2, mr / 2, hc, hr);
   const cv::Rect tiles[4] = {cv::Rect(0, 0, hc, hr), cv::Rect(hc, 0, hc, hr),
                              cv::Rect(0, hr, hc, hr), cv::Rect(hc, hr, hc, hr)};
-  cv::Mat edge_max;
   for (int p = 0; p < 3; ++p) {
-    cv::Mat half, gx, gy, magnitude;
-    cv::resize(planes[p], half, cv::Size(ctx_cols / 2, ctx_rows / 2), 0, 0, cv::INTER_AREA);
-    half(half_window).copyTo(ch2(tiles[p]));
-    cv::Sobel(half, gx, CV_32F, 1, 0, 3);
-    cv::Sobel(half, gy, CV_32F, 0, 1, 3);
-    cv::magnitude(gx, gy, magnitude);
-    const cv::Mat e = magnitude(half_window);
+    cv::resize(t->planes[p], t->half, cv::Size(ctx_cols / 2, ctx_rows / 2), 0, 0, cv::INTER_AREA);
+    t->half(half_window).copyTo(ch2(tiles[p]));
+    cv::Sobel(t->half, t->gx, CV_32F, 1, 0, 3);
+    cv::Sobel(t->half, t->gy, CV_32F, 0, 1, 3);
+    cv::magnitude(t->gx, t->gy, t->magnitude);
+    const cv::Mat e = t->magnitude(half_window);
     e.copyTo(ch3(tiles[p]));
-    edge_max = p == 0 ? e.clone() : cv::max(edge_max, e);
+    if (p == 0) {
+      e.copyTo(t->edge_max);
+    } else {
+      cv::max(t->edge_max, e, t->edge_max);
+    }
   }
   ch2(tiles[3]).setTo(0);
-  edge_max.copyTo(ch3(tiles[3]));
+  t->edge_max.copyTo(ch3(tiles[3]));
   for (int c = 0; c < 3; ++c) Standardise(out + c * plane_size, plane_size, o.std_epsilon);
 }
 

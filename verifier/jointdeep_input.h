@@ -40,6 +40,15 @@ inline size_t JointDeepInputSize(const JointDeepInputOptions& o) {
 // an unsupported pixel type or a non-finite box.
 void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
                         const JointDeepInputOptions& options, bool mirror, float* out);
+
+// Intermediate images, kept between calls so that repeated windows allocate nothing (freeing and
+// re-growing them every call cost half the time in page faults). One per thread.
+struct JointDeepInputScratch {
+  cv::Mat crop, crop_f, yuv, planes[3], half, gx, gy, magnitude, edge_max;
+};
+void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
+                        const JointDeepInputOptions& options, bool mirror, float* out,
+                        JointDeepInputScratch* scratch);
 std::vector<float> MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
                                       const JointDeepInputOptions& options, bool mirror = false);
 

@@ -85,14 +85,16 @@ double JointDeepNetwork::Backward(const JointDeepActivations& act, float label, 
   const size_t np = arch_.parts.size();
   std::vector<float> d_scores(np, 0.f);
   VisibilityBackward(arch_, params_, act.visibility, d_logit, d_scores.data(), grad);
-  std::vector<float> d_pooled(act.pooled.size(), 0.f);
+  std::vector<float>& d_pooled = act.d_pooled;
+  d_pooled.assign(act.pooled.size(), 0.f);
   for (size_t i = 0; i < np; ++i) {
     PartBackward(arch_.parts[i], grid, act.pooled.data(), params_.part_w[i].data(), act.parts[i],
                  d_scores[i], d_pooled.data(), grad->part_w[i].data(), &grad->part_b[i],
                  &grad->deform_w[4 * i]);
   }
   if (train_conv) {
-    std::vector<float> d_a(act.conv_a.size());
+    std::vector<float>& d_a = act.d_conv;
+    d_a.resize(act.conv_a.size());
     AvgPoolBackward(g.maps, g.out_rows(), g.out_cols(), arch_.pool, d_pooled.data(), d_a.data());
     ConvTanhBackward(g, act.cols.data(), act.conv_t.data(), d_a.data(), grad->conv_w.data(),
                      grad->conv_b.data());

@@ -22,6 +22,8 @@ struct JointDeepActivations {
   std::vector<PartOutput> parts;
   std::vector<float> scores;     // part scores s
   VisibilityOutput visibility;
+  // Backward's gradient buffers, kept to avoid a 0.4 MB allocation per sample.
+  mutable std::vector<float> d_conv, d_pooled;
 };
 
 class JointDeepNetwork {

@@ -13,7 +13,7 @@ JointDeepVerifier::JointDeepVerifier(const JointDeepWeights& weights,
 }
 
 double JointDeepVerifier::ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const {
-  MakeJointDeepInput(image_bgr, box, input_, false, input_buffer_.data());
+  MakeJointDeepInput(image_bgr, box, input_, false, input_buffer_.data(), &input_scratch_);
   return network_.Forward(input_buffer_.data(), &activations_);
 }
 

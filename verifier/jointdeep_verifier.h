@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "verifier/jointdeep_input.h"
 #include "verifier/jointdeep_network.h"
 #include "verifier/jointdeep_weights.h"
 #include "verifier/verifier.h"
@@ -27,6 +28,7 @@ class JointDeepVerifier : public Verifier {
   JointDeepInputOptions input_;
   CandidateOptions candidates_;
   mutable std::vector<float> input_buffer_;
+  mutable JointDeepInputScratch input_scratch_;
   mutable JointDeepActivations activations_;
 };
 

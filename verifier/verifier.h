@@ -18,10 +18,12 @@ struct VerifierOptions {
   std::string kind = "jointdeep";
   // Detections scoring >= th_soft are accepted without verification: 0.8, the paper's best.
   double th_soft = 0.8;
-  // Detections scoring < th_hard are rejected without verification. The paper gives no value;
-  // 0.5 sends everything the depth detector finds at least as likely a person as not to the
-  // verifier, so the verifier (not the depth score) decides the doubtful half.
-  double th_hard = 0.5;
+  // Detections scoring < th_hard are rejected without verification. The paper gives no value.
+  // The depth score is a calibrated probability (detector/score_calibration.h); people it puts
+  // at 0.3-0.5 exist (partly occluded, far), so 0.3 lets the verifier decide them. On the
+  // Bahnhof frames 1-5 (weighted bank, jointDeep): th_hard 0.5 keeps 13 of 19 people, 0.3 and
+  // 0.2 keep 14, both with no false positive; 0.05 lets one background window through.
+  double th_hard = 0.3;
   CandidateOptions candidates;
 
   // Throws std::invalid_argument("VerifierOptions::field = v. Violated constraint: ...").

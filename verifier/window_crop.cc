@@ -10,6 +10,12 @@
 namespace stereoped::verifier {
 
 cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size) {
+  cv::Mat out;
+  CropWindow(image, region, size, &out);
+  return out;
+}
+
+void CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size, cv::Mat* out) {
   if (image.empty()) throw std::invalid_argument("CropWindow: empty image");
   if (image.depth() != CV_8U ||
       (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
@@ -64,10 +70,8 @@ cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size
   // (x - roi.x) fx - 0.5 of the (possibly shrunk) crop.
   const cv::Matx23d inverse(sx * fx, 0, (left + 0.5 * sx - roi.x) * fx - 0.5,  //
                             0, sy * fy, (top + 0.5 * sy - roi.y) * fy - 0.5);
-  cv::Mat out;
-  cv::warpAffine(src, out, inverse, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
+  cv::warpAffine(src, *out, inverse, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                  cv::BORDER_REPLICATE);
-  return out;
 }
 
 }  // namespace stereoped::verifier

@@ -11,5 +11,7 @@ namespace stereoped::verifier {
 // 2x averages areas first so the bilinear resampling does not alias. Throws
 // std::invalid_argument for an empty image, another pixel type or a non-finite region.
 cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size);
+// The same into `out`, reusing its buffer when it already has the size and type.
+void CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size, cv::Mat* out);
 
 }  // namespace stereoped::verifier
