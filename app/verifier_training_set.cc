@@ -244,7 +244,7 @@ void VerifierSampleData::Input(int i, bool augment, std::mt19937_64* rng, float*
     }
     if ((*rng)() & 1) mirror = !mirror;
   }
-  verifier::MakeJointDeepInput(set_.images[s.image], box, input_, mirror, out);
+  verifier::MakeJointDeepInput(set_.images[s.image], box, input_, mirror, out, &scratch_);
 }
 
 }  // namespace stereoped::app

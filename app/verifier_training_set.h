@@ -85,6 +85,7 @@ class VerifierSampleData : public verifier::TrainingData {
   const std::vector<VerifierSample>& samples_;
   verifier::JointDeepInputOptions input_;
   VerifierDataOptions options_;
+  mutable verifier::JointDeepInputScratch scratch_;  // one user at a time
 };
 
 // The full-body box of a 64x128 MIT crop (the person spans rows ~19-115, centred), at 3:1.
