@@ -33,8 +33,10 @@ struct DisparityOptions {
   // SGBM leaves the leftmost num_disparities columns without disparity (their match could lie
   // left of the right image). Padding both images on the left by the search range (edge pixels
   // replicated) lets it match them too: near the border only small disparities are right, which
-  // is what a far scene there has. Costs the padded width (~10 % at 128 px on 1242).
-  bool pad_left_border = false;
+  // is what a far scene there has. Costs the padded width: on the ETH rig 9.2 -> 11.3 ms per
+  // frame (budget 12) for a fifth of the image that had no depth at all; KITTI 2012 bad-3 over
+  // all ground truth 11.2 -> 6.9 % (issue 8). The previously valid pixels do not change.
+  bool pad_left_border = true;
   // Full left-right consistency check: a second SGBM pass on the mirrored pair gives the right
   // image's disparity; a left pixel whose right match disagrees by more than this (px at full
   // resolution) is invalidated. < 0 disables it (SGBM's cheaper built-in check,
@@ -50,6 +52,9 @@ struct DisparityOptions {
   //    interpolation): occlusion holes beside an object belong to the background behind it;
   //  "wls": edge-aware weighted-least-squares interpolation guided by the left image
   //    (fast global smoother over disparity x validity, divided by the smoothed validity).
+  // Off by default: "background" takes KITTI bad-3 from 6.9 to 5.4-5.5 %, but on Bahnhof it
+  // also closes gaps bounded by a person on both sides (arm and torso), so more pixels beside
+  // people take their disparity (5.4 -> 6.6 %; "wls" 8.2 %; stereo_variants_benchmark).
   std::string hole_filling = "none";
   // Holes wider than this (px at full resolution) stay invalid: a wide hole is usually a
   // texture-less surface (sky, a blank wall) whose depth nothing in the image supports. 0 = fill
