@@ -129,8 +129,9 @@ int RunTrainVerifier(int argc, char** argv) {
       "negatives: 3:1 windows from ETH Bahnhof frames 1-5 and the INRIA samples away from the\n"
       "annotated people. A seeded, disjoint validation split picks the epoch kept (lowest\n"
       "validation loss) and gives the reported accuracy and ROC AUC. Plain SGD as the jointDeep\n"
-      "recipe: mini-batches of 10 positives + 50 negatives, conv1 frozen for 10 batches.\n"
-      "Runs on one core.",
+      "recipe: mini-batches of 10 positives + 50 negatives, conv1 frozen for 10 batches, but a\n"
+      "learning rate of 0.25 (the recipe's 0.025 barely moves this network in 9 epochs).\n"
+      "Runs on one core, about 5 minutes with the defaults; deterministic for given seeds.",
       "stereoped train-verifier"};
   TrainVerifierArgs args;
   const char* env = std::getenv("STEREOPED_DATA_DIR");
@@ -141,7 +142,7 @@ int RunTrainVerifier(int argc, char** argv) {
   cli.add_option("--out", args.out, "weights file to write (atomically)")->required();
   cli.add_option("--epochs", args.trainer.epochs, "epochs (the recipe: 5-9)")
       ->check(CLI::Range(1, 1000));
-  cli.add_option("--learning-rate", args.trainer.learning_rate, "SGD step on the batch mean")
+  cli.add_option("--learning-rate", args.trainer.learning_rate, "SGD step on the batch-mean gradient (default 0.25)")
       ->check(CLI::Range(1e-6, 10.0));
   cli.add_option("--positive-repeats", args.trainer.positive_repeats,
                  "times each positive is shown per epoch, freshly jittered (default 3)")
