@@ -1,11 +1,14 @@
 #include "app/frame_pipeline.h"
 
+#include <algorithm>
+
 #include <opencv2/imgproc.hpp>
 
 namespace stereoped::app {
 
 FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
-                             std::optional<detector::TemplateBank> bank)
+                             std::optional<detector::TemplateBank> bank,
+                             const std::string& verifier_weights)
     : config_(config),
       rectifier_(rig, config.rectifier),
       disparity_(config.disparity),
@@ -14,9 +17,10 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
       labeler_(config.labeling),
       roi_(config.roi) {
   if (bank) detector_.emplace(std::move(*bank), config.detector);
+  if (bank) verifier_ = verifier::MakeVerifier(config.verifier, verifier_weights);
 }
 
-std::vector<std::string> FramePipeline::StageNames() { return {"rectify", "disparity", "depth", "ground", "labeling", "roi", "detector"};
+std::vector<std::string> FramePipeline::StageNames() { return {"rectify", "disparity", "depth", "ground", "labeling", "roi", "detector", "verifier"};
 }
 
 const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingRecorder* timing) {
@@ -56,15 +60,36 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
     out_.detector = detector_->Detect(
         {out_.depth.depth_m, &out_.rois.rois, out_.ground.plane, rectifier_.geometry()});
     for (const detector::Detection& d : out_.detector.detections) {
-      if (d.score < config_.th_hard) continue;
+      if (d.score < config_.verifier.th_hard) continue;
       FrameDetection fd;
       fd.detection = d;
       fd.detector_score = d.score;
       fd.full_body_raw = rectifier_.BoxRectifiedToRaw(d.full_body_box);
       fd.upper_body_raw = rectifier_.BoxRectifiedToRaw(d.upper_body_box);
-      fd.decided_by = d.score >= config_.th_soft ? "detector" : "unverified";
+      fd.decided_by = d.score >= config_.verifier.th_soft ? "detector" : "unverified";
       out_.detections.push_back(fd);
     }
+  }
+  if (!verifier_) return out_;
+  {
+    // The paper's Sec. V: the unreliable detections are re-scored on the colour image; the
+    // verifier's score replaces theirs and decides, against th_hard, whether they stay.
+    ScopedStageTimer t(timing, "verifier");
+    std::vector<FrameDetection> kept;
+    for (FrameDetection& fd : out_.detections) {
+      if (fd.decided_by == "unverified") {
+        const verifier::VerifierScore v = verifier_->Score(images.left, fd.full_body_raw);
+        fd.detection.score = v.score;
+        fd.verifier_box = v.best_box;
+        fd.decided_by = "verifier";
+        if (v.score < config_.verifier.th_hard) continue;
+      }
+      kept.push_back(fd);
+    }
+    std::stable_sort(kept.begin(), kept.end(), [](const FrameDetection& a, const FrameDetection& b) {
+      return a.detection.score > b.detection.score;
+    });
+    out_.detections = std::move(kept);
   }
   return out_;
 }

@@ -18,6 +18,7 @@
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
+#include "verifier/verifier.h"
 
 namespace stereoped::app {
 
@@ -27,7 +28,10 @@ struct FrameDetection {
   cv::Rect2d full_body_raw;
   cv::Rect2d upper_body_raw;
   double detector_score = 0;      // before any verification
-  std::string decided_by;         // "detector" (reliable), "unverified", "verifier"
+  // "detector" (score >= th_soft), "unverified" (in [th_hard, th_soft), no verifier) or
+  // "verifier" (its score replaced the detector's).
+  std::string decided_by;
+  cv::Rect2d verifier_box;        // the candidate the verifier scored best (raw image px)
 };
 
 struct FrameOutput {
@@ -44,9 +48,11 @@ struct FrameOutput {
 class FramePipeline {
  public:
   // `rig.image_size` must be set. Throws std::invalid_argument for a bad rig or config.
-  // Without a bank the pipeline stops after the ROIs (template training uses that).
+  // Without a bank the pipeline stops after the ROIs (template training uses that). The
+  // verifier (config.verifier.kind) reads `verifier_weights` when it is jointdeep.
   FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
-                std::optional<detector::TemplateBank> bank);
+                std::optional<detector::TemplateBank> bank,
+                const std::string& verifier_weights = "");
 
   // The timing columns, in pipeline order.
   static std::vector<std::string> StageNames();
@@ -56,6 +62,7 @@ class FramePipeline {
   const FrameOutput& Process(const StereoImages& images, TimingRecorder* timing);
 
   const stereo::Rectifier& rectifier() const { return rectifier_; }
+  bool has_verifier() const { return verifier_ != nullptr; }
 
  private:
   PipelineConfig config_;
@@ -66,6 +73,8 @@ class FramePipeline {
   groundplane::StructureLabeler labeler_;
   detector::RoiExtractor roi_;
   std::optional<detector::UpperBodyDetector> detector_;
+  std::unique_ptr<verifier::Verifier> verifier_;
+  int verified_in_last_frame_ = 0;
   FrameOutput out_;
   cv::Mat gray_[2];
 };

@@ -32,7 +32,8 @@ nlohmann::json DetectionJson(const FrameDetection& d) {
           {"distance", Number(det.distance)},
           {"depth_m", Number(det.depth_m)},
           {"ground_xz_m", {Number(det.ground_xz.x()), Number(det.ground_xz.y())}},
-          {"template", det.template_index}};
+          {"template", det.template_index},
+          {"verifier_box", d.decided_by == "verifier" ? Box(d.verifier_box) : nlohmann::json()}};
 }
 
 nlohmann::json FrameRecord(const FramePaths& frame, const FrameOutput& out) {

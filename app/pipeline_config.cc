@@ -14,10 +14,7 @@ void PipelineConfig::Check() const {
   labeling.Check();
   roi.Check();
   detector.Check();
-  if (!(th_hard >= 0 && th_hard <= th_soft && th_soft <= 1)) {
-    throw std::invalid_argument("thresholds: th_hard = " + std::to_string(th_hard) + ", th_soft = " +
-                                std::to_string(th_soft) + ". Violated constraint: 0 <= th_hard <= th_soft <= 1");
-  }
+  verifier.Check();
 }
 
 ConfigFields BindFields(PipelineConfig* c) {
@@ -101,18 +98,26 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"detector", "scales", &c->detector.scales, ""},
       {"detector", "min_score", &c->detector.min_score, ""},
       {"detector", "nms_iou", &c->detector.nms_iou, ""},
-      {"thresholds", "th_hard", &c->th_hard, "reject below"},
-      {"thresholds", "th_soft", &c->th_soft, "accept above without verification"},
+      {"verifier", "kind", &c->verifier.kind, "jointdeep | hog | none"},
+      {"verifier", "th_hard", &c->verifier.th_hard, "reject below"},
+      {"verifier", "th_soft", &c->verifier.th_soft, "accept at or above without verification"},
+      {"verifier", "candidate_scales", &c->verifier.candidates.scales, "candidate heights / box height"},
+      {"verifier", "candidate_shifts_x", &c->verifier.candidates.shifts_x, "/ candidate width"},
+      {"verifier", "candidate_shifts_y", &c->verifier.candidates.shifts_y, "/ candidate height"},
   };
 }
 
 PipelineConfig LoadPipelineConfig(const std::string& path) {
+  return ParsePipelineConfig(calib::ReadTextFile(path), path);
+}
+
+PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source) {
   PipelineConfig config;
-  ApplyYaml(calib::ReadTextFile(path), path, BindFields(&config));
+  ApplyYaml(yaml_text, source, BindFields(&config));
   try {
     config.Check();
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(path + ": " + e.what());
+    throw std::invalid_argument(source + ": " + e.what());
   }
   return config;
 }

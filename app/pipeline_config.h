@@ -5,6 +5,7 @@
 #include <string>
 
 #include "app/config_fields.h"
+#include "verifier/verifier.h"
 #include "detector/roi_extractor.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
@@ -23,10 +24,9 @@ struct PipelineConfig {
   groundplane::StructureLabelerOptions labeling;
   detector::RoiOptions roi;
   detector::UpperBodyDetectorOptions detector;
-  // Scores below th_hard are rejected; above th_soft accepted without verification; the
-  // unreliable ones in between go to the verifier (or are kept as they are without one).
-  double th_hard = 0.05;
-  double th_soft = 0.8;
+  // Its th_hard / th_soft split the detections: rejected below th_hard, accepted at or above
+  // th_soft, verified in between (kept as they are when the kind is "none").
+  verifier::VerifierOptions verifier;
 
   // Runs every stage's Check(); throws std::invalid_argument naming the option.
   void Check() const;
@@ -37,6 +37,8 @@ ConfigFields BindFields(PipelineConfig* config);
 
 // Defaults overridden by the YAML file at `path`; throws naming the file and field.
 PipelineConfig LoadPipelineConfig(const std::string& path);
+// The same from YAML text; `source` names it in errors.
+PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source);
 std::string PipelineConfigToYaml(const PipelineConfig& config);
 
 }  // namespace stereoped::app

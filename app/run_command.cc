@@ -32,6 +32,10 @@ namespace {
 // The committed bank a plain `run` detects with (the best on the Bahnhof frames; README).
 std::string DefaultTemplatesPath() { return std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/weighted.yaml"; }
 
+std::string DefaultVerifierWeightsPath() {
+  return std::string(STEREOPED_PROJECT_DATA_DIR) + "/verifier/jointdeep.weights";
+}
+
 struct RunArgs {
   std::string sequence;
   std::string calib;
@@ -43,6 +47,8 @@ struct RunArgs {
   bool save_labels = false;
   std::string ground;  // overrides the config's ground.mode when set
   std::string templates = DefaultTemplatesPath();
+  std::string verifier;  // overrides the config's verifier.kind when set
+  std::string verifier_weights = DefaultVerifierWeightsPath();
   bool save_detections = false;
   std::string log_level = "info";
   int threads = 1;
@@ -57,6 +63,7 @@ std::string FramePngName(const FramePaths& frame, const char* kind) {
 int RunFrames(const RunArgs& args) {
   PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
   if (!args.ground.empty()) config.ground.mode = args.ground;
+  if (!args.verifier.empty()) config.verifier.kind = args.verifier;
   calib::StereoRig rig = calib::ReadStereoRig(args.calib);
   detector::TemplateBank bank = detector::ReadAnyTemplateBank(args.templates);
   const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
@@ -84,7 +91,7 @@ int RunFrames(const RunArgs& args) {
       // The rig learns its image size from the first readable frame when the file lacks it.
       calib::CheckImageSize(rig, images.left.size(), frame.left);
       if (rig.image_size.empty()) rig.image_size = images.left.size();
-      pipeline = std::make_unique<FramePipeline>(config, rig, bank);
+      pipeline = std::make_unique<FramePipeline>(config, rig, bank, args.verifier_weights);
       spdlog::info("rectified: f = {:.1f} px, baseline = {:.3f} m, {}x{}",
                    pipeline->rectifier().geometry().f_px,
                    pipeline->rectifier().geometry().baseline_m, rig.image_size.width,
@@ -110,7 +117,7 @@ int RunFrames(const RunArgs& args) {
     idl.push_back(idl_frame);
     if (args.save_detections) {
       WritePngAtomically((fs::path(args.out) / FramePngName(frame, "detections")).string(),
-                         DrawDetections(images.left, out.detections, config.th_soft));
+                         DrawDetections(images.left, out.detections));
     }
     if (args.save_depth) {
       WritePngAtomically((fs::path(args.out) / FramePngName(frame, "disparity")).string(),
@@ -180,6 +187,12 @@ int RunRun(int argc, char** argv) {
   cli.add_option("--templates", args.templates,
                  "template bank (from `stereoped train-templates`, or the RWTH "
                  "upper_body_template.yaml)")
+      ->capture_default_str();
+  cli.add_option("--verifier", args.verifier,
+                 "appearance verifier for the unreliable detections (th_hard <= score < th_soft): "
+                 "jointdeep, hog (OpenCV's people detector) or none; overrides the config")
+      ->check(CLI::IsMember({"jointdeep", "hog", "none"}));
+  cli.add_option("--verifier-weights", args.verifier_weights, "jointDeep weights file")
       ->capture_default_str();
   cli.add_flag("--save-detections", args.save_detections,
                "draw the detections on the raw left image, a PNG per frame");

@@ -121,7 +121,8 @@ int Train(const TrainArgs& args, const std::string& command_line) {
   // 2. Score calibration: run the detector with the new templates over the same frames and fit
   // P(person | distance) on what it finds (ranking, and so the curves, do not change).
   PipelineConfig calibration_config = config;
-  calibration_config.th_hard = 0.0;
+  calibration_config.verifier.th_hard = 0.0;
+  calibration_config.verifier.kind = "none";  // calibrate the depth score alone
   calibration_config.detector.min_score = 0.0;
   FramePipeline detector_pipeline(calibration_config, rig, bank);
   std::vector<double> distances;

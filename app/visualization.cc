@@ -18,16 +18,20 @@ cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px) 
   return colour;
 }
 
-cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections,
-                       double th_soft) {
+cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections) {
   cv::Mat canvas = left_raw.clone();
   if (canvas.channels() == 1) cv::cvtColor(canvas, canvas, cv::COLOR_GRAY2BGR);
   for (const FrameDetection& d : detections) {
-    const cv::Scalar colour = d.detection.score >= th_soft ? cv::Scalar(60, 220, 60) : cv::Scalar(0, 160, 255);
+    // Green: accepted by the depth score alone; orange: decided by the verifier; red: in the
+    // unreliable band with no verifier to ask.
+    const cv::Scalar colour = d.decided_by == "detector"   ? cv::Scalar(60, 220, 60)
+                              : d.decided_by == "verifier" ? cv::Scalar(0, 160, 255)
+                                                           : cv::Scalar(40, 40, 230);
     cv::rectangle(canvas, d.full_body_raw, colour, 2, cv::LINE_AA);
     cv::rectangle(canvas, d.upper_body_raw, colour, 1, cv::LINE_AA);
     char text[32];
-    std::snprintf(text, sizeof(text), "%.2f", d.detection.score);
+    std::snprintf(text, sizeof(text), d.decided_by == "verifier" ? "%.2f (v)" : "%.2f",
+                  d.detection.score);
     cv::putText(canvas, text, cv::Point(static_cast<int>(d.full_body_raw.x), static_cast<int>(d.full_body_raw.y) - 4),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
   }

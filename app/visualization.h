@@ -12,10 +12,10 @@ namespace stereoped::app {
 cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px);
 
 struct FrameDetection;
-// Full-body boxes on the raw left image: green when accepted by the detector alone (score >=
-// th_soft), orange otherwise, with the score above each box.
-cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections,
-                       double th_soft);
+// Full-body (thick) and upper-body (thin) boxes on the raw left image with their scores: green
+// when the depth score alone accepted them, orange when the verifier decided ("(v)"), red when
+// unreliable and unverified.
+cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections);
 
 // The structure labels (CV_8U groundplane::StructureLabel on a grid of `stride` px) blended over
 // the rectified left image: ground green, object red, free space blue, elevated yellow, with a

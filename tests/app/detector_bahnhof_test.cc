@@ -28,7 +28,10 @@ struct Recall {
 Recall Evaluate(const std::string& bank_path) {
   calib::StereoRig rig = calib::ReadStereoRig(DataPath(kCalib));
   rig.image_size = cv::Size(640, 480);
-  FramePipeline pipeline(PipelineConfig{}, rig, detector::ReadAnyTemplateBank(bank_path));
+  PipelineConfig config;
+  config.verifier.kind = "none";  // the depth detector alone
+  config.verifier.th_hard = 0.05;
+  FramePipeline pipeline(config, rig, detector::ReadAnyTemplateBank(bank_path));
   TimingRecorder timing(FramePipeline::StageNames());
   std::vector<IdlFrame> detections;
   for (const FramePaths& frame : FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 5)) {

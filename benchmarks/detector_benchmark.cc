@@ -1,0 +1,87 @@
+// ROI processing and the upper-body detector on a 640x480 Bahnhof frame, one core, for every
+// committed template kind. Budget (issue 4): ROIs <= 2 ms and detector <= 2 ms per frame.
+
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "benchmarks/bench_data.h"
+#include "calib/rig_io.h"
+#include "detector/roi_extractor.h"
+#include "detector/template_bank_io.h"
+#include "detector/upper_body_detector.h"
+#include "groundplane/ground_plane_estimator.h"
+#include "groundplane/structure_labeler.h"
+#include "stereo/depth_projector.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/rectifier.h"
+
+namespace stereoped::detector {
+namespace {
+
+struct Frame {
+  stereo::RectifiedGeometry geometry;
+  cv::Mat depth;
+  groundplane::GroundPlane plane;
+  groundplane::StructureLabelingResult labels;
+};
+
+const Frame& BahnhofFrame() {
+  static const Frame frame = [] {
+    cv::setNumThreads(1);
+    calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+    rig.image_size = cv::Size(640, 480);
+    const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
+    const stereo::RectifiedPair pair =
+        rectifier.Rectify(cv::imread(bench::BahnhofImage(3, 0), cv::IMREAD_GRAYSCALE),
+                          cv::imread(bench::BahnhofImage(3, 1), cv::IMREAD_GRAYSCALE));
+    const cv::Mat disparity =
+        stereo::DisparityEstimator(stereo::DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
+    const stereo::DepthResult depth =
+        stereo::DepthProjector(rectifier.geometry(), stereo::DepthOptions{}).Project(disparity);
+    Frame f;
+    f.geometry = rectifier.geometry();
+    f.depth = depth.depth_m;
+    groundplane::GroundPlaneEstimator estimator{groundplane::GroundPlaneOptions{}};
+    f.plane = estimator.Estimate({depth.points, f.geometry.f_px}).plane;
+    f.labels = groundplane::StructureLabeler{groundplane::StructureLabelerOptions{}}.Label(
+        {depth.points, f.geometry.f_px, f.plane});
+    return f;
+  }();
+  return frame;
+}
+
+void BM_RoiExtraction(benchmark::State& state) {
+  const Frame& f = BahnhofFrame();
+  const RoiExtractor extractor{RoiOptions{}};
+  size_t rois = 0;
+  for (auto _ : state) {
+    rois = extractor.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride}).rois.size();
+  }
+  state.counters["rois"] = rois;
+}
+BENCHMARK(BM_RoiExtraction)->Unit(benchmark::kMillisecond);
+
+void BM_UpperBodyDetector(benchmark::State& state, const std::string& kind) {
+  const Frame& f = BahnhofFrame();
+  const std::vector<Roi> rois =
+      RoiExtractor{RoiOptions{}}.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride}).rois;
+  const UpperBodyDetector detector(
+      ReadTemplateBank(std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/" + kind + ".yaml"),
+      UpperBodyDetectorOptions{});
+  DetectorResult r;
+  for (auto _ : state) r = detector.Detect({f.depth, &rois, f.plane, f.geometry});
+  state.counters["rois"] = rois.size();
+  state.counters["windows"] = r.windows_compared;
+  state.counters["detections"] = r.detections.size();
+}
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, single, std::string("single"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, weighted, std::string("weighted"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, orientation, std::string("orientation"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, distance, std::string("distance"))->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace stereoped::detector
+
+BENCHMARK_MAIN();
