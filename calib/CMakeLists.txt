@@ -5,6 +5,7 @@ stereoped_add_library(stereoped_calib
     eth_proto_rig.cc
     eth_cal_rig.cc
     opencv_yaml_rig.cc
+    kitti_calib_rig.cc
     rig_reader.cc
     board_detection.cc
     stereo_calibration.cc

@@ -26,8 +26,18 @@ StereoRig ReadOpenCvYamlRig(const std::string& path);
 // rectified P1/P2/Q may be appended by the caller with cv::FileStorage).
 std::string OpenCvYamlRigText(const StereoRig& rig);
 
+// KITTI's calib.txt (object, tracking, raw and stereo benchmarks): lines "P0: 12 numbers" ..
+// "P3:", the rectified 3x4 projections of the gray (P0 left, P1 right) and colour (P2, P3)
+// cameras. The pair is already rectified, so K comes from P, D = 0, R = I and
+// t = (-(Px - Px') / f, 0, 0) with Px = P(0, 3). The image size is not in the file.
+enum class KittiCameraPair { kGray, kColor };
+StereoRig ReadKittiCalibRig(const std::string& path, KittiCameraPair pair);
+// Whether `text` is a KITTI calib.txt (has P0:/P1:/P2: lines).
+bool LooksLikeKittiCalib(const std::string& text);
+
 // Chooses the reader by the file: *.yaml|*.yml|*.xml -> OpenCV YAML; cam1.cal (cam2.cal beside it)
-// or a folder holding both -> ETH .cal; anything with a `left_camera {` block -> ETH proto text.
+// or a folder holding both -> ETH .cal; anything with a `left_camera {` block -> ETH proto text;
+// P0:..P3: lines -> KITTI calib.txt, the colour pair (P2/P3) when present, else the gray one.
 StereoRig ReadStereoRig(const std::string& path);
 
 // The whole file as a string; throws naming the file when it cannot be read.

@@ -35,8 +35,14 @@ StereoRig ReadStereoRig(const std::string& path) {
   }
   const std::string text = ReadTextFile(path);
   if (text.find("left_camera") != std::string::npos) return ReadEthProtoRig(path);
+  if (LooksLikeKittiCalib(text)) {
+    const bool color =
+        text.find("P2:") != std::string::npos && text.find("P3:") != std::string::npos;
+    return ReadKittiCalibRig(path, color ? KittiCameraPair::kColor : KittiCameraPair::kGray);
+  }
   throw std::invalid_argument(path + ": unknown calibration format (expected an OpenCV .yaml, "
-                              "an ETH cam1.cal/cam2.cal pair or an ETH .proto.txt file)");
+                              "an ETH cam1.cal/cam2.cal pair, an ETH .proto.txt file or a "
+                              "KITTI calib.txt)");
 }
 
 }  // namespace stereoped::calib

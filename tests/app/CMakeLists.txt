@@ -14,3 +14,5 @@ stereoped_add_test(app detector_bahnhof SOURCES detector_bahnhof_test.cc DEPS st
 target_compile_definitions(test_app_detector_bahnhof PRIVATE STEREOPED_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 stereoped_add_test(app verifier_training SOURCES verifier_training_test.cc DEPS stereoped_app)
 target_compile_definitions(test_app_verifier_training PRIVATE STEREOPED_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+stereoped_add_test(app stereo_eval_command SOURCES stereo_eval_command_test.cc
+    DEPS stereoped_app stereoped_stereo opencv_imgcodecs nlohmann_json::nlohmann_json)

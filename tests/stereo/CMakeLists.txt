@@ -4,3 +4,5 @@ stereoped_add_test(stereo disparity SOURCES disparity_test.cc
     DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)
 stereoped_add_test(stereo depth SOURCES depth_test.cc
     DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)
+stereoped_add_test(stereo disparity_metrics SOURCES disparity_metrics_test.cc
+    DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)

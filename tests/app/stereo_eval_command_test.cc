@@ -1,0 +1,153 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "app/commands.h"
+#include "stereo/kitti_disparity_io.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::app {
+namespace {
+namespace fs = std::filesystem;
+using stereoped::testing::DataPath;
+using stereoped::testing::MakeTempDir;
+
+const char* kKitti = "kitti_stereo2012_m3n_fast_pd/data/";
+
+struct Outcome {
+  int code;
+  std::string out;
+  std::string log;
+};
+
+Outcome StereoEval(std::vector<std::string> args) {
+  args.insert(args.begin(), "stereo-eval");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const int code = RunStereoEval(static_cast<int>(argv.size()), argv.data());
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  return {code, out, ::testing::internal::GetCapturedStderr()};
+}
+
+// A KITTI-layout copy of pairs 000000 and 000001 in a temp folder, to corrupt at will.
+class StereoEvalCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!stereoped::testing::DataExists(std::string(kKitti) + "disp_noc/000001_10.png")) {
+      GTEST_SKIP() << "missing test data " << DataPath(kKitti);
+    }
+    dir_ = MakeTempDir("stereo_eval");
+    for (const char* sub : {"image_0", "image_1", "disp_noc"}) {
+      fs::create_directories(fs::path(dir_) / sub);
+      for (const char* name : {"000000_10.png", "000001_10.png"}) {
+        fs::copy_file(DataPath(std::string(kKitti) + sub + "/" + name),
+                      fs::path(dir_) / sub / name);
+      }
+    }
+  }
+  std::vector<std::string> Args(const std::string& out) const {
+    return {"--left", dir_ + "/image_0", "--right", dir_ + "/image_1", "--gt",
+            dir_ + "/disp_noc", "--out", out};
+  }
+  std::string dir_;
+};
+
+TEST_F(StereoEvalCommand, TwoRealPairsWithTheDefaultConfiguration) {
+  std::vector<std::string> args = Args(dir_ + "/out");
+  args.push_back("--save-disparity");
+  const Outcome r = StereoEval(args);
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  const fs::path out(dir_ + "/out");
+  for (const char* f : {"pairs.csv", "summary.json", "config.yaml", "error_maps/000000_10.png",
+                        "error_maps/000001_10.png", "disparity/000000_10.png",
+                        "disparity/000001_10.png"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  }
+  std::ifstream in((out / "summary.json").string());
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["pairs"], 2);
+  const nlohmann::json& first = s["per_pair"][0];
+  EXPECT_EQ(first["pair"], "000000_10.png");
+  EXPECT_EQ(first["ground_truth_pixels"], 159191);
+  // Measured with the defaults (scale 0.5, left border padded): 000000 bad-3 2.06 % of all
+  // ground truth, 1.18 % of estimated, density 99.1 %; 000001 7.66 %, 4.62 %, 96.8 %.
+  EXPECT_LT(first["bad3_all_pct"].get<double>(), 2.06 + 0.3);
+  EXPECT_LT(first["bad3_estimated_pct"].get<double>(), 1.18 + 0.2);
+  EXPECT_GT(first["density_pct"].get<double>(), 99.1 - 0.5);
+  const nlohmann::json& second = s["per_pair"][1];
+  EXPECT_LT(second["bad3_all_pct"].get<double>(), 7.66 + 0.5);
+  EXPECT_GT(second["density_pct"].get<double>(), 96.8 - 0.5);
+  // bad-2 >= bad-3 >= bad-5, all >= the rate over estimated pixels; EPE 0.65 / 0.96 px.
+  for (const nlohmann::json& p : s["per_pair"]) {
+    EXPECT_GE(p["bad2_all_pct"].get<double>(), p["bad3_all_pct"].get<double>());
+    EXPECT_GE(p["bad3_all_pct"].get<double>(), p["bad5_all_pct"].get<double>());
+    EXPECT_GE(p["bad3_all_pct"].get<double>(), p["bad3_estimated_pct"].get<double>());
+    EXPECT_GT(p["mean_epe_px"].get<double>(), 0.3);
+    EXPECT_LT(p["mean_epe_px"].get<double>(), 1.3);
+    EXPECT_GT(p["cpu_ms"].get<double>(), 0.0);
+  }
+  const double pooled = s["pooled_pixels"]["bad3_all_pct"].get<double>();
+  EXPECT_GT(pooled, 2.06);
+  EXPECT_LT(pooled, 7.66);
+  // The saved estimate is a KITTI PNG of the pair's size; the error map an RGB image of it.
+  const cv::Mat saved = stereo::ReadKittiDisparity((out / "disparity/000000_10.png").string());
+  EXPECT_EQ(saved.size(), cv::Size(1226, 370));
+  EXPECT_GT(cv::countNonZero(saved), 0.9 * saved.total());
+  const cv::Mat map = cv::imread((out / "error_maps/000001_10.png").string());
+  EXPECT_EQ(map.size(), cv::Size(1226, 370));
+  std::ifstream csv((out / "pairs.csv").string());
+  std::string header, line;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("pair,width,height,ground_truth_pixels,density_pct,", 0), 0u);
+  int rows = 0;
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 4);  // 2 pairs, the mean over pairs, the pooled pixels
+}
+
+TEST_F(StereoEvalCommand, GroundTruthOfAnotherSizeNamesTheFile) {
+  cv::imwrite(dir_ + "/disp_noc/000001_10.png", cv::Mat(100, 200, CV_16UC1, cv::Scalar(2560)));
+  const Outcome r = StereoEval(Args(dir_ + "/out"));
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("disp_noc/000001_10.png: ground truth is 200x100"), std::string::npos)
+      << r.log;
+  EXPECT_FALSE(fs::exists(dir_ + "/out/summary.json")) << "bad input writes nothing";
+}
+
+TEST_F(StereoEvalCommand, EightBitGroundTruthNamesTheFile) {
+  cv::imwrite(dir_ + "/disp_noc/000000_10.png", cv::Mat(370, 1226, CV_8UC1, cv::Scalar(30)));
+  const Outcome r = StereoEval(Args(dir_ + "/out"));
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("disp_noc/000000_10.png: is 8-bit"), std::string::npos) << r.log;
+}
+
+TEST_F(StereoEvalCommand, MissingRightImageNamesTheFile) {
+  fs::remove(dir_ + "/image_1/000001_10.png");
+  const Outcome r = StereoEval(Args(dir_ + "/out"));
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("image_1/000001_10.png: missing (the right image"), std::string::npos)
+      << r.log;
+}
+
+TEST_F(StereoEvalCommand, BadConfigAndCommandLine) {
+  const std::string config = dir_ + "/bad.yaml";
+  stereoped::testing::WriteText(config, "disparity:\n  hole_filling: inpaint\n");
+  std::vector<std::string> args = Args(dir_ + "/out");
+  args.push_back("--config");
+  args.push_back(config);
+  const Outcome r = StereoEval(args);
+  EXPECT_EQ(r.code, kExitError);
+  EXPECT_NE(r.log.find("DisparityOptions::hole_filling"), std::string::npos) << r.log;
+  EXPECT_EQ(StereoEval({"--left", dir_}).code, kExitUsage);
+}
+
+}  // namespace
+}  // namespace stereoped::app
