@@ -10,6 +10,9 @@ JointDeepVerifier::JointDeepVerifier(const JointDeepWeights& weights,
   input_.Check();
   candidates_.Check();
   input_buffer_.resize(JointDeepInputSize(input_));
+  // One pass on zeros sizes every buffer now, so the first verified detection of a run does not
+  // pay for allocating and first-touching them.
+  network_.Forward(input_buffer_.data(), &activations_);
 }
 
 double JointDeepVerifier::ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const {
