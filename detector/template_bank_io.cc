@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
@@ -35,7 +36,11 @@ std::string TemplateBankText(const TemplateBank& bank) {
     fs << "}";
   }
   fs << "]";
-  fs << "training_config" << bank.training_config;
+  // One string per line: FileStorage refuses strings beyond a few kilobytes.
+  fs << "training_config" << "[";
+  std::istringstream lines(bank.training_config);
+  for (std::string line; std::getline(lines, line);) fs << line;
+  fs << "]";
   return fs.releaseAndGetString();
 }
 
@@ -100,7 +105,14 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
       }
       bank.templates.push_back(dt);
     }
-    bank.training_config = static_cast<std::string>(root["training_config"]);
+    const cv::FileNode config = root["training_config"];
+    if (config.isSeq()) {
+      for (const cv::FileNode& line : config) {
+        bank.training_config += (bank.training_config.empty() ? "" : "\n") + static_cast<std::string>(line);
+      }
+    } else if (config.isString()) {
+      bank.training_config = static_cast<std::string>(config);
+    }
   } catch (const cv::Exception& e) {
     throw std::invalid_argument(source + ": malformed template bank (" + e.err + ")");
   }

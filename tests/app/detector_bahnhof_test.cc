@@ -50,23 +50,33 @@ Recall Evaluate(const std::string& bank_path) {
   return {at_100, at_50};
 }
 
-class DetectorOnBahnhof : public ::testing::TestWithParam<std::string> {};
+struct BankCase {
+  std::string bank;
+  double min_at_100, min_at_50;  // measured minus a margin of about one person
+};
+
+class DetectorOnBahnhof : public ::testing::TestWithParam<BankCase> {};
 
 TEST_P(DetectorOnBahnhof, RecallAtOneFppi) {
   STEREOPED_REQUIRE_DATA(kAnnotations);
-  const std::string bank = std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/" + GetParam() + ".yaml";
+  const BankCase& c = GetParam();
+  const std::string bank = std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/" + c.bank + ".yaml";
   const Recall r = Evaluate(bank);
   RecordProperty("recall_at_1fppi_100px", std::to_string(r.at_100));
   RecordProperty("recall_at_1fppi_50px", std::to_string(r.at_50));
-  std::printf("%s: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", GetParam().c_str(),
-              r.at_100, r.at_50);
-  // Measured with every committed bank: 1.00 (>= 100 px; 10 people) and 0.737 (>= 50 px; 19).
-  EXPECT_GE(r.at_100, 0.9);
-  EXPECT_GE(r.at_50, 0.68);
+  std::printf("%s: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", c.bank.c_str(), r.at_100,
+              r.at_50);
+  EXPECT_GE(r.at_100, c.min_at_100);
+  EXPECT_GE(r.at_50, c.min_at_50);
 }
 
+// Measured (10 people >= 100 px, 19 >= 50 px): single, weighted, distance 1.00 and 0.737;
+// orientation (K = 5 chosen by silhouette from 24 crops, so clusters of 2) 0.90 and 0.684.
 INSTANTIATE_TEST_SUITE_P(CommittedBanks, DetectorOnBahnhof,
-                         ::testing::Values("single", "weighted", "orientation", "distance"));
+                         ::testing::Values(BankCase{"single", 0.9, 0.68}, BankCase{"weighted", 0.9, 0.68},
+                                           BankCase{"orientation", 0.8, 0.63},
+                                           BankCase{"distance", 0.9, 0.68}),
+                         [](const ::testing::TestParamInfo<BankCase>& info) { return info.param.bank; });
 
 TEST(DetectorOnBahnhof, PredecessorTemplate) {
   const char* kTemplate = "rwth_upper_body_detector/strands/upper_body_template.yaml";
