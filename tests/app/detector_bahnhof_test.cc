@@ -25,13 +25,11 @@ struct Recall {
   double at_100, at_50;
 };
 
-Recall Evaluate(const std::string& bank_path) {
+std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig& config,
+                             const std::string& verifier_weights = "") {
   calib::StereoRig rig = calib::ReadStereoRig(DataPath(kCalib));
   rig.image_size = cv::Size(640, 480);
-  PipelineConfig config;
-  config.verifier.kind = "none";  // the depth detector alone
-  config.verifier.th_hard = 0.05;
-  FramePipeline pipeline(config, rig, detector::ReadAnyTemplateBank(bank_path));
+  FramePipeline pipeline(config, rig, detector::ReadAnyTemplateBank(bank_path), verifier_weights);
   TimingRecorder timing(FramePipeline::StageNames());
   std::vector<IdlFrame> detections;
   for (const FramePaths& frame : FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 5)) {
@@ -41,6 +39,14 @@ Recall Evaluate(const std::string& bank_path) {
     for (const FrameDetection& d : out.detections) f.boxes.push_back({d.full_body_raw, d.detection.score, true});
     detections.push_back(f);
   }
+  return detections;
+}
+
+Recall Evaluate(const std::string& bank_path) {
+  PipelineConfig config;
+  config.verifier.kind = "none";  // the depth detector alone
+  config.verifier.th_hard = 0.05;
+  const std::vector<IdlFrame> detections = Detect(bank_path, config);
   const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
   EvaluationOptions options;
   options.min_height_px = 100;
@@ -86,6 +92,31 @@ TEST(DetectorOnBahnhof, PredecessorTemplate) {
   // Measured: 1.00 and 0.737 with this project's front-end, ROIs and search.
   EXPECT_GE(r.at_100, 0.9);
   EXPECT_GE(r.at_50, 0.68);
+}
+
+// The paper's claim for the verifier: fewer false positives per image at equal recall.
+TEST(DetectorOnBahnhof, VerifierLowersFalsePositivesAtEqualRecall) {
+  STEREOPED_REQUIRE_DATA(kAnnotations);
+  const std::string data = STEREOPED_PROJECT_DATA_DIR;
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  EvaluationOptions options;  // >= 50 px
+  PipelineConfig config;
+  config.verifier.kind = "none";
+  const EvaluationResult without = app::Evaluate(
+      annotations, Detect(data + "/templates/weighted.yaml", config), options);
+  config.verifier.kind = "jointdeep";
+  const EvaluationResult with = app::Evaluate(
+      annotations, Detect(data + "/templates/weighted.yaml", config, data + "/verifier/jointdeep.weights"),
+      options);
+  std::printf("weighted, th_hard %.2f: without verifier TP %d FP %d LAMR %.3f; with jointDeep TP %d "
+              "FP %d LAMR %.3f\n",
+              config.verifier.th_hard, without.true_positives, without.false_positives,
+              without.log_average_miss_rate, with.true_positives, with.false_positives,
+              with.log_average_miss_rate);
+  // Measured: 14 TP / 4 FP (LAMR 0.367) without, 14 TP / 0 FP (LAMR 0.263) with.
+  EXPECT_GE(with.true_positives, without.true_positives);
+  EXPECT_LT(with.false_positives, without.false_positives);
+  EXPECT_LT(with.log_average_miss_rate, without.log_average_miss_rate);
 }
 
 }  // namespace
