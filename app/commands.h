@@ -26,6 +26,8 @@ int RunStereoEval(int argc, char** argv);
 
 // Trains a depth template bank from annotated frames through the project's own front-end.
 int RunTrainTemplates(int argc, char** argv);
+// Runs every detector variant and the HOG peer on annotated frames: one report (tables, plots).
+int RunCompare(int argc, char** argv);
 
 // The top-level dispatcher: `stereoped <command> ...`.
 int Main(int argc, char** argv);

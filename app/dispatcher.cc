@@ -30,6 +30,8 @@ const std::vector<Command>& Commands() {
        RunStereoEval},
       {"train-templates", "train depth upper-body templates (single|weighted|orientation|distance)",
        RunTrainTemplates},
+      {"compare", "every variant and the HOG peer on annotated frames: one report, plots, timing",
+       RunCompare},
   };
   return kCommands;
 }

@@ -16,3 +16,5 @@ stereoped_add_test(app verifier_training SOURCES verifier_training_test.cc DEPS 
 target_compile_definitions(test_app_verifier_training PRIVATE STEREOPED_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 stereoped_add_test(app stereo_eval_command SOURCES stereo_eval_command_test.cc
     DEPS stereoped_app stereoped_stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
+stereoped_add_test(app compare_command SOURCES compare_command_test.cc
+    DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)

@@ -1,0 +1,383 @@
+// `stereoped compare`: every variant on the same annotated frames, one report (markdown tables,
+// plots, per-variant detections and summaries), and the paper's parameter studies as options.
+
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <set>
+#include <sstream>
+
+#include "app/annotated_frames.h"
+#include "app/commands.h"
+#include "app/comparison.h"
+#include "app/evaluation.h"
+#include "app/idl.h"
+#include "app/logging.h"
+#include "app/output_files.h"
+#include "app/pipeline_config.h"
+#include "app/plot.h"
+#include "calib/rig_io.h"
+#include "detector/template_bank_io.h"
+#include "verifier/verifier.h"
+
+namespace stereoped::app {
+namespace fs = std::filesystem;
+namespace {
+
+std::string ProjectTemplatesDir() { return std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates"; }
+
+// The shared data folder: STEREOPED_DATA_DIR, else ../shared/data beside the repository.
+std::string SharedDataDir() {
+  const char* env = std::getenv("STEREOPED_DATA_DIR");
+  if (env != nullptr && *env != '\0') return env;
+  return (fs::path(STEREOPED_PROJECT_DATA_DIR).parent_path().parent_path() / "shared" / "data")
+      .lexically_normal()
+      .string();
+}
+
+struct CompareArgs {
+  std::string sequence, calib, annotations, out, config;
+  int first = 1, last = -1;
+  double min_height_px = 50;
+  std::vector<std::string> variants;  // empty: all
+  std::string templates_dir = ProjectTemplatesDir();
+  std::string rwth_template =
+      SharedDataDir() + "/rwth_upper_body_detector/strands/upper_body_template.yaml";
+  std::string verifier_weights =
+      std::string(STEREOPED_PROJECT_DATA_DIR) + "/verifier/jointdeep.weights";
+  int passes = ComparisonRunOptions{}.passes;
+  bool soft_threshold_study = false;
+  std::string log_level = "info";
+};
+
+std::string MinHeightTag(double h) {
+  std::ostringstream s;
+  s << "mh" << h;
+  return s.str();
+}
+
+// A label as a folder name: "weighted+jointdeep" -> "weighted_jointdeep".
+std::string LabelStem(const std::string& label) {
+  std::string s;
+  for (char c : label)
+    s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  return s;
+}
+
+std::string Fixed2(double v) {
+  char s[32];
+  std::snprintf(s, sizeof(s), "%.2f", v);
+  return s;
+}
+
+std::string BankPath(const CompareArgs& args, const std::string& bank) {
+  if (bank == "rwth-single") return args.rwth_template;
+  return (fs::path(args.templates_dir) / (bank + ".yaml")).string();
+}
+
+// The first line of a bank's training record (the command that trained it), or a note.
+std::string TrainedBy(const detector::TemplateBank& bank) {
+  const std::string first = bank.training_config.substr(0, bank.training_config.find('\n'));
+  if (first.empty() || first.rfind("stereoped", 0) != 0)
+    return "the predecessor (RWTH; not this project's trainer)";
+  return "`" + first + "`";
+}
+
+std::string Subtitle(const CompareArgs& args, size_t frames, double min_height) {
+  std::ostringstream s;
+  s << fs::path(args.annotations).filename().string() << ", " << frames << " frames (" << args.first
+    << ".." << (args.last < 0 ? std::string("end") : std::to_string(args.last)) << "), min height "
+    << min_height << " px, IoU >= 0.5";
+  return s.str();
+}
+
+void WritePlots(const std::vector<VariantRun>& runs, size_t result_index, const std::string& stem,
+                const std::string& subtitle, const fs::path& out_dir) {
+  std::vector<PlotSeries> series;
+  for (const VariantRun& r : runs)
+    series.push_back(MakePlotSeries(r.label, r.results[result_index]));
+  WritePngAtomically((out_dir / ("recall_fppi_" + stem + ".png")).string(),
+                     PlotRecallVsFppi(series, subtitle));
+  WritePngAtomically((out_dir / ("miss_rate_fppi_" + stem + ".png")).string(),
+                     PlotMissRateVsFppi(series, subtitle));
+}
+
+nlohmann::json VariantSummary(const VariantRun& run, const std::vector<double>& min_heights,
+                              const CompareArgs& args, const std::string& detections_path) {
+  nlohmann::json j;
+  j["label"] = run.label;
+  for (size_t i = 0; i < min_heights.size(); ++i) {
+    j["evaluation"][MinHeightTag(min_heights[i])] = nlohmann::json::parse(
+        SummaryJson(run.results[i], run.label, args.annotations, detections_path));
+  }
+  nlohmann::json timing;
+  for (size_t i = 0; i < run.stages.size(); ++i) timing[run.stages[i]] = run.mean_ms[i];
+  j["mean_ms"] = timing;
+  j["timed_frames"] = run.timed_frames;
+  const double total = run.MeanMs("total");
+  j["fps"] = total > 0 ? 1000.0 / total : 0.0;
+  return j;
+}
+
+// The paper's Fig. 8: th_soft swept for the weighted bank with jointDeep.
+std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& config,
+                               const calib::StereoRig& rig,
+                               const std::vector<AnnotatedFrame>& frames,
+                               const std::vector<IdlFrame>& annotations,
+                               const detector::TemplateBank& weighted,
+                               const std::vector<double>& min_heights,
+                               const ComparisonRunOptions& run_options, const fs::path& out_dir) {
+  std::vector<VariantRun> runs;
+  std::vector<std::string> values;
+  for (const double th_soft : {0.5, 0.6, 0.7, 0.8, 0.9}) {
+    PipelineConfig c = config;
+    c.verifier.kind = "jointdeep";
+    c.verifier.th_soft = th_soft;
+    std::ostringstream label;
+    label << "weighted+jointdeep th_soft " << th_soft;
+    if (th_soft < c.verifier.th_hard) {
+      spdlog::warn("{}: below th_hard = {}, left out", label.str(), c.verifier.th_hard);
+      continue;
+    }
+    VariantRun run = RunDetectorVariant(label.str(), frames, c, rig, weighted,
+                                        args.verifier_weights, run_options);
+    EvaluateRun(annotations, min_heights, args.annotations, &run);
+    spdlog::info("{}: LAMR {:.1f} %", run.label, 100.0 * run.results[0].log_average_miss_rate);
+    const fs::path dir = out_dir / "soft_threshold" / LabelStem(label.str());
+    fs::create_directories(dir);
+    const std::string idl_path = (dir / "detections.idl").string();
+    WriteFileAtomically(idl_path, IdlText(run.detections, true));
+    WriteFileAtomically((dir / "summary.json").string(),
+                        VariantSummary(run, min_heights, args, idl_path).dump(2) + "\n");
+    values.push_back(Fixed2(th_soft));
+    runs.push_back(std::move(run));
+  }
+  if (runs.empty()) return "## Soft threshold study\n\nEvery threshold lies below th_hard.\n\n";
+  WritePlots(runs, 0, "soft_threshold", Subtitle(args, frames.size(), min_heights[0]), out_dir);
+  std::ostringstream md;
+  md << "## Soft threshold study (the paper's Fig. 8)\n\n"
+     << "Weighted bank with jointDeep; detections scoring in [th_hard, th_soft) = ["
+     << config.verifier.th_hard << ", th_soft) are re-scored by the verifier.\n\n"
+     << StudyTable("th_soft", values, {}, runs, min_heights) << "\n"
+     << "![soft threshold, recall](recall_fppi_soft_threshold.png)\n"
+     << "![soft threshold, miss rate](miss_rate_fppi_soft_threshold.png)\n\n";
+  return md.str();
+}
+
+int Compare(const CompareArgs& args, const std::string& command_line) {
+  const auto start = std::chrono::steady_clock::now();
+  // Everything that can fail on input is read and checked before any output is written.
+  const PipelineConfig config =
+      args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  const calib::StereoRig rig = calib::ReadStereoRig(args.calib);
+  const std::vector<IdlFrame> annotations = ReadIdlFile(args.annotations);
+  const std::vector<AnnotatedFrame> frames =
+      FindAnnotatedFrames(args.sequence, args.first, args.last, annotations, args.annotations);
+  std::vector<VariantSpec> specs;
+  if (args.variants.empty()) {
+    const bool with_rwth = fs::exists(args.rwth_template);
+    if (!with_rwth)
+      spdlog::warn("{} not found: the rwth-single variants are left out", args.rwth_template);
+    specs = AllVariants(with_rwth);
+  } else {
+    std::set<std::string> seen;
+    for (const std::string& v : args.variants) {
+      if (!seen.insert(v).second) throw std::invalid_argument("variant '" + v + "' named twice");
+      specs.push_back(ParseVariant(v));
+    }
+  }
+  std::map<std::string, detector::TemplateBank> banks;
+  bool needs_jointdeep = args.soft_threshold_study;
+  for (const VariantSpec& s : specs) {
+    if (s.bank != "hog-peer" && !banks.count(s.bank))
+      banks[s.bank] = detector::ReadAnyTemplateBank(BankPath(args, s.bank));
+    needs_jointdeep |= s.verifier == "jointdeep";
+  }
+  if (args.soft_threshold_study && !banks.count("weighted")) {
+    banks["weighted"] = detector::ReadAnyTemplateBank(BankPath(args, "weighted"));
+  }
+  if (needs_jointdeep) {
+    verifier::VerifierOptions v = config.verifier;
+    v.kind = "jointdeep";
+    verifier::MakeVerifier(v, args.verifier_weights);  // a bad weights file fails here, not midway
+  }
+  std::vector<double> min_heights = {args.min_height_px};
+  if (args.min_height_px != 100.0) min_heights.push_back(100.0);
+  PrepareOutputDir(args.out);
+  const fs::path out_dir(args.out);
+  spdlog::info("comparing {} variants on {} annotated frames ({}..{})", specs.size(), frames.size(),
+               frames.front().paths.index, frames.back().paths.index);
+
+  ComparisonRunOptions run_options;
+  run_options.passes = args.passes;
+  std::vector<VariantRun> runs;
+  for (const VariantSpec& spec : specs) {
+    VariantRun run;
+    if (spec.bank == "hog-peer") {
+      run = RunHogPeer(spec.label, frames, HogPeopleOptions{}, run_options);
+    } else {
+      PipelineConfig variant_config = config;
+      variant_config.verifier.kind = spec.verifier;
+      run = RunDetectorVariant(spec.label, frames, variant_config, rig, banks.at(spec.bank),
+                               args.verifier_weights, run_options);
+    }
+    EvaluateRun(annotations, min_heights, args.annotations, &run);
+    spdlog::info("{}: LAMR {:.1f} % (min height {}), {:.1f} ms per frame", run.label,
+                 100.0 * run.results[0].log_average_miss_rate, min_heights[0], run.MeanMs("total"));
+    const fs::path dir = out_dir / "variants" / LabelStem(run.label);
+    fs::create_directories(dir);
+    const std::string idl_path = (dir / "detections.idl").string();
+    WriteFileAtomically(idl_path, IdlText(run.detections, true));
+    WriteFileAtomically((dir / "summary.json").string(),
+                        VariantSummary(run, min_heights, args, idl_path).dump(2) + "\n");
+    runs.push_back(std::move(run));
+  }
+
+  std::ostringstream md;
+  md << "# Comparison of the detector variants\n\n"
+     << "Sequence `" << args.sequence << "`, " << frames.size() << " annotated frames ("
+     << frames.front().paths.index << ".." << frames.back().paths.index << "), annotations `"
+     << args.annotations << "`, configuration "
+     << (args.config.empty() ? "default" : "`" + args.config + "`")
+     << ", one core (`cv::setNumThreads(1)`).\n\nCommand: `" << command_line << "`\n\n"
+     << "Matching as `stereoped eval` (IoU >= 0.5, ground truth below the min height is ignore). "
+        "R@x = recall at x false positives per image; LAMR = log-average miss rate over "
+        "10^-2..10^0 FPPI. Detections are those the frame loop keeps (score >= th_hard = "
+     << config.verifier.th_hard << "; th_soft = " << config.verifier.th_soft
+     << "), so the depth-only curves end where th_hard cuts them.\n\n";
+  for (size_t i = 0; i < min_heights.size(); ++i) {
+    const std::string tag = MinHeightTag(min_heights[i]);
+    const EvaluationResult& any = runs.front().results[i];
+    md << "## Detection quality, min height " << min_heights[i] << " px\n\n"
+       << any.ground_truth << " people to find, " << any.ignored_ground_truth << " ignored, in "
+       << any.frames << " frames.\n\n"
+       << QualityTable(runs, i) << "\n"
+       << "![recall against FPPI](recall_fppi_" << tag << ".png)\n"
+       << "![miss rate against FPPI](miss_rate_fppi_" << tag << ".png)\n\n";
+    WritePlots(runs, i, tag, Subtitle(args, frames.size(), min_heights[i]), out_dir);
+  }
+  // With every variant one plot holds up to 16 curves; one plot per verifier (each with the HOG
+  // peer) keeps them readable.
+  if (runs.size() > 6) {
+    md << "Per verifier (min height " << min_heights[0] << " px):";
+    for (const std::string verifier : {"none", "jointdeep", "hog"}) {
+      std::vector<VariantRun> group;
+      for (size_t i = 0; i < runs.size(); ++i) {
+        if (specs[i].verifier == verifier) group.push_back(runs[i]);
+      }
+      if (group.empty()) continue;
+      const std::string stem = MinHeightTag(min_heights[0]) + "_verifier_" + verifier;
+      WritePlots(group, 0, stem,
+                 Subtitle(args, frames.size(), min_heights[0]) + ", verifier " + verifier, out_dir);
+      md << " [" << verifier << "](recall_fppi_" << stem << ".png)";
+    }
+    md << "\n\n";
+  }
+  md << "## Run time per frame\n\nms per frame, mean over the " << runs.front().timed_frames
+     << " frames of "
+     << (args.passes > 1 ? "the fastest of passes 2.." + std::to_string(args.passes) +
+                               " (the first pays for first-touch memory; detections come from it)"
+                         : "the one pass")
+     << ", one core.\n\n"
+     << TimingTable(runs) << "\n"
+     << "The paper's Table I beside ours (its numbers in brackets: i7-4790K core, Kinect depth, so "
+        "no "
+        "stereo stages; jointDeep in MATLAB as post-processing). Our ROI column is the structure "
+        "labeling plus the ROI extraction, the paper's \"ROI processing\".\n\n"
+     << PaperTimingTable(runs) << "\n";
+  if (args.soft_threshold_study) {
+    md << SoftThresholdStudy(args, config, rig, frames, annotations, banks.at("weighted"),
+                             min_heights, run_options, out_dir);
+  }
+  md << "## Template banks\n\n";
+  for (const auto& [name, bank] : banks) {
+    md << "- " << name << " (`" << BankPath(args, name) << "`, " << bank.templates.size()
+       << " template(s)): trained by " << TrainedBy(bank) << "\n";
+  }
+  md << "\n";
+
+  WriteFileAtomically((out_dir / "report.md").string(), md.str());
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << QualityTable(runs, 0) << "\n" << TimingTable(runs) << "\n";
+  std::cout << runs.size() << " variants on " << frames.size() << " frames in " << wall_s
+            << " s; report in " << fs::absolute(out_dir / "report.md").string() << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+int RunCompare(int argc, char** argv) {
+  CLI::App cli{
+      "Compare the detector variants on annotated frames (the paper's Sec. VI).\n"
+      "Runs in-process, on the same frames: the single (the predecessor's RWTH template and "
+      "ours),\n"
+      "weighted, orientation and distance banks, each without verifier, with jointDeep and with\n"
+      "the HOG verifier, and OpenCV's stock HOG people detector on the raw left image (the\n"
+      "appearance-only peer). Writes into --out: report.md (recall at 0.5/1/2 FPPI and "
+      "log-average\n"
+      "miss rate per variant at --min-height and at 100 px; per-stage timing beside the paper's\n"
+      "Table I), recall/FPPI and miss-rate plots with every variant, and variants/NAME/\n"
+      "detections.idl + summary.json.",
+      "stereoped compare"};
+  CompareArgs args;
+  cli.add_option("--sequence", args.sequence, "folder of the stereo pairs")->required();
+  cli.add_option("--calib", args.calib, "rig calibration (as for `run`)")->required();
+  cli.add_option("--annotations", args.annotations, "ETH .idl ground truth (raw left image)")
+      ->required();
+  cli.add_option("--out", args.out, "output folder (created if missing)")->required();
+  cli.add_option("--config", args.config,
+                 "YAML configuration (as for `run`); the verifier kind is set per variant");
+  cli.add_option("--first", args.first, "first frame index")->capture_default_str();
+  cli.add_option("--last", args.last, "last frame index (default: all)");
+  cli.add_option("--min-height", args.min_height_px,
+                 "ground truth lower than this (px) is ignore; 100 px is always reported too")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cli.add_option("--variants", args.variants,
+                 "comma-separated subset: BANK, BANK+jointdeep, BANK+hog (BANK: rwth-single, "
+                 "single, weighted, orientation, distance) or hog-peer (default: all)")
+      ->delimiter(',');
+  cli.add_option("--templates-dir", args.templates_dir,
+                 "folder of single|weighted|orientation|distance.yaml")
+      ->capture_default_str();
+  cli.add_option("--rwth-template", args.rwth_template,
+                 "the predecessor's upper_body_template.yaml (rwth-single; left out if missing)")
+      ->capture_default_str();
+  cli.add_option("--verifier-weights", args.verifier_weights, "jointDeep weights file")
+      ->capture_default_str();
+  cli.add_option("--passes", args.passes,
+                 "passes over the frames: detections from the first, timing from the fastest other")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
+  cli.add_flag("--soft-threshold-study", args.soft_threshold_study,
+               "also: th_soft 0.5..0.9 for weighted + jointDeep (the paper's Fig. 8)");
+  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  SetUpLogging(args.log_level);
+  cv::setNumThreads(1);
+  std::string command_line = "stereoped";
+  for (int i = 0; i < argc; ++i) command_line += std::string(" ") + argv[i];
+  try {
+    return Compare(args, command_line);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+}
+
+}  // namespace stereoped::app

@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/commands.h"
+#include "app/comparison.h"
+#include "app/evaluation.h"
+#include "app/idl.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::app {
+namespace {
+namespace fs = std::filesystem;
+using stereoped::testing::DataPath;
+using stereoped::testing::MakeTempDir;
+
+const char* kPairs = "eth_bahnhof/stereo_pairs";
+const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
+
+struct Outcome {
+  int code;
+  std::string out;
+  std::string log;
+};
+
+Outcome Compare(std::vector<std::string> args) {
+  std::vector<std::string> all = {
+      "compare",        "--sequence",    DataPath(kPairs),      "--calib",
+      DataPath(kCalib), "--annotations", DataPath(kAnnotations)};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : all) argv.push_back(a.data());
+  ::testing::internal::CaptureStderr();
+  ::testing::internal::CaptureStdout();
+  const int code = RunCompare(static_cast<int>(argv.size()), argv.data());
+  const std::string out = ::testing::internal::GetCapturedStdout();
+  return {code, out, ::testing::internal::GetCapturedStderr()};
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The markdown table rows (lines starting with "| label |") of `md` under the heading `section`
+// up to the next heading.
+std::vector<std::string> RowLabels(const std::string& md, const std::string& section) {
+  const size_t begin = md.find(section);
+  if (begin == std::string::npos) return {};
+  const size_t end = md.find("\n## ", begin + 1);
+  std::istringstream in(
+      md.substr(begin, end == std::string::npos ? std::string::npos : end - begin));
+  std::vector<std::string> labels;
+  std::string line;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (line.rfind("| ", 0) != 0) {
+      if (!labels.empty()) break;  // the first table only
+      continue;
+    }
+    if (header || line.rfind("| ---", 0) == 0) {
+      header = false;
+      continue;
+    }
+    labels.push_back(line.substr(2, line.find(" |", 2) - 2));
+  }
+  return labels;
+}
+
+class CompareCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    STEREOPED_REQUIRE_DATA(kPairs);
+    STEREOPED_REQUIRE_DATA(kCalib);
+    STEREOPED_REQUIRE_DATA(kAnnotations);
+  }
+};
+
+TEST_F(CompareCommand, TwoFramesThreeVariantsWriteTheReportPlotsAndSummaries) {
+  const std::string out = MakeTempDir("compare") + "/out";
+  const Outcome o = Compare({"--first", "1", "--last", "2", "--variants",
+                             "weighted,weighted+hog,hog-peer", "--passes", "1", "--out", out});
+  ASSERT_EQ(o.code, kExitOk) << o.log;
+  const std::string md = ReadText(out + "/report.md");
+  const std::vector<std::string> expected = {"weighted", "weighted+hog", "hog-peer"};
+  EXPECT_EQ(RowLabels(md, "## Detection quality, min height 50 px"), expected) << md;
+  EXPECT_EQ(RowLabels(md, "## Detection quality, min height 100 px"), expected) << md;
+  EXPECT_EQ(RowLabels(md, "## Run time per frame"), expected) << md;
+  // The paper's Table I only has rows for the template variants.
+  EXPECT_NE(md.find("| weighted | "), std::string::npos);
+  EXPECT_NE(md.find("(paper 22)"), std::string::npos);
+  for (const std::string tag : {"mh50", "mh100"}) {
+    for (const std::string kind : {"recall_fppi_", "miss_rate_fppi_"}) {
+      const cv::Mat png = cv::imread(out + "/" + kind + tag + ".png");
+      ASSERT_FALSE(png.empty()) << kind << tag;
+      EXPECT_EQ(png.cols, 900);
+      EXPECT_EQ(png.rows, 650);
+      EXPECT_NE(md.find(kind + tag + ".png"), std::string::npos) << "the report shows it";
+    }
+  }
+  // Each variant's summary agrees with an evaluation of its own detections file.
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  for (const std::string stem : {"weighted", "weighted_hog", "hog-peer"}) {
+    const std::string dir = out + "/variants/" + stem;
+    const std::vector<IdlFrame> detections = ReadIdlFile(dir + "/detections.idl");
+    ASSERT_EQ(detections.size(), 2u) << stem;
+    EXPECT_EQ(detections[0].name, "left/image_00000001_0.png");
+    std::ifstream in(dir + "/summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    for (const double h : {50.0, 100.0}) {
+      EvaluationOptions options;
+      options.min_height_px = h;
+      const EvaluationResult r = Evaluate(annotations, detections, options);
+      const nlohmann::json& e = j["evaluation"][h == 50 ? "mh50" : "mh100"];
+      EXPECT_EQ(e["counts"]["true_positives"].get<int>(), r.true_positives) << stem << " " << h;
+      EXPECT_EQ(e["counts"]["false_positives"].get<int>(), r.false_positives) << stem << " " << h;
+      EXPECT_NEAR(e["log_average_miss_rate"].get<double>(), r.log_average_miss_rate, 1e-12);
+    }
+    EXPECT_GT(j["mean_ms"]["total"].get<double>(), 0.0);
+    EXPECT_EQ(j["timed_frames"].get<int>(), 2);
+  }
+  // Frames 1-2, people >= 100 px: the stock HOG peer finds all 4 (measured; recall 1 on 1-5 too).
+  std::ifstream hog_in(out + "/variants/hog-peer/summary.json");
+  const nlohmann::json hog = nlohmann::json::parse(hog_in);
+  EXPECT_EQ(hog["evaluation"]["mh100"]["counts"]["ground_truth"].get<int>(), 4);
+  EXPECT_EQ(hog["evaluation"]["mh100"]["counts"]["true_positives"].get<int>(), 4);
+}
+
+TEST_F(CompareCommand, SoftThresholdStudyWritesItsTableAndPlot) {
+  const std::string out = MakeTempDir("compare_soft") + "/out";
+  const Outcome o = Compare({"--first", "1", "--last", "1", "--variants", "weighted", "--passes",
+                             "1", "--soft-threshold-study", "--out", out});
+  ASSERT_EQ(o.code, kExitOk) << o.log;
+  const std::string md = ReadText(out + "/report.md");
+  const std::vector<std::string> expected = {"0.50", "0.60", "0.70", "0.80", "0.90"};
+  EXPECT_EQ(RowLabels(md, "## Soft threshold study"), expected) << md;
+  EXPECT_FALSE(cv::imread(out + "/recall_fppi_soft_threshold.png").empty());
+  EXPECT_FALSE(cv::imread(out + "/miss_rate_fppi_soft_threshold.png").empty());
+  ASSERT_TRUE(fs::exists(out + "/soft_threshold/weighted_jointdeep_th_soft_0.5/detections.idl"));
+}
+
+TEST_F(CompareCommand, BadVariantOrWeightsFailBeforeWritingAnything) {
+  const std::string dir = MakeTempDir("compare_bad");
+  Outcome o =
+      Compare({"--first", "1", "--last", "1", "--variants", "weighted+svm", "--out", dir + "/a"});
+  EXPECT_EQ(o.code, kExitError);
+  EXPECT_NE(o.log.find("variant 'weighted+svm'"), std::string::npos) << o.log;
+  EXPECT_FALSE(fs::exists(dir + "/a"));
+  stereoped::testing::WriteText(dir + "/bad.weights", "not weights\n");
+  o = Compare({"--first", "1", "--last", "1", "--variants", "weighted+jointdeep",
+               "--verifier-weights", dir + "/bad.weights", "--out", dir + "/b"});
+  EXPECT_EQ(o.code, kExitError);
+  EXPECT_NE(o.log.find("bad.weights"), std::string::npos) << o.log;
+  EXPECT_FALSE(fs::exists(dir + "/b"));
+}
+
+TEST(Comparison, ParsesVariantLabels) {
+  const VariantSpec s = ParseVariant("orientation+jointdeep");
+  EXPECT_EQ(s.bank, "orientation");
+  EXPECT_EQ(s.verifier, "jointdeep");
+  EXPECT_EQ(ParseVariant("distance").verifier, "none");
+  EXPECT_EQ(ParseVariant("hog-peer").bank, "hog-peer");
+  EXPECT_THROW(ParseVariant("hog-peer+hog"), std::invalid_argument);
+  EXPECT_THROW(ParseVariant("weighted+"), std::invalid_argument);
+  EXPECT_THROW(ParseVariant("svm"), std::invalid_argument);
+  // 5 banks x 3 verifier settings + the peer; without the RWTH file, 4 x 3 + 1.
+  EXPECT_EQ(AllVariants(true).size(), 16u);
+  EXPECT_EQ(AllVariants(false).size(), 13u);
+}
+
+}  // namespace
+}  // namespace stereoped::app
