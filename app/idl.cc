@@ -148,7 +148,11 @@ int FrameIndexFromName(const std::string& name) {
   static const std::regex kIndex(R"(image_(\d+)_\d\.png$)");
   std::smatch m;
   if (!std::regex_search(name, m, kIndex)) return -1;
-  return std::stoi(m[1]);
+  try {
+    return std::stoi(m[1]);
+  } catch (const std::out_of_range&) {  // more digits than an int holds: not an ETH frame
+    return -1;
+  }
 }
 
 }  // namespace stereoped::app

@@ -11,10 +11,15 @@ cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std
                    int rows, int cols_min, int cols_max) {
   const cv::FileNode node = fs[key];
   if (node.empty() || node.isNone()) throw std::invalid_argument(path + ": missing field " + key);
+  // The declared shape is checked before OpenCV allocates it: a corrupt rows/cols asks for
+  // gigabytes. The exact shape is checked below.
+  const bool small = node.isMap() && node["rows"].isInt() && node["cols"].isInt() &&
+                     static_cast<int>(node["rows"]) >= 1 && static_cast<int>(node["cols"]) >= 1 &&
+                     static_cast<int>(node["rows"]) <= 16 && static_cast<int>(node["cols"]) <= 16;
   cv::Mat m;
   try {
-    node >> m;
-  } catch (const cv::Exception&) {
+    if (small) node >> m;
+  } catch (const std::exception&) {  // cv::Exception, and std:: errors from OpenCV's parser
     m.release();
   }
   if (m.empty()) {
@@ -55,6 +60,8 @@ StereoRig ReadOpenCvYamlRig(const std::string& path) {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
     throw std::invalid_argument(path + ": not a readable OpenCV YAML file (" + e.err + ")");
+  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
+    throw std::invalid_argument(path + ": not a readable OpenCV YAML file (" + e.what() + ")");
   }
   if (!fs.isOpened()) throw std::invalid_argument(path + ": not a readable OpenCV YAML file");
   StereoRig rig;

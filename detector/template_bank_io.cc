@@ -55,6 +55,22 @@ cv::FileNode Required(const cv::FileNode& node, const std::string& source,
   return result;
 }
 
+// Reads a template matrix after checking its declared shape, so that a corrupt rows/cols fails
+// here instead of making OpenCV allocate gigabytes.
+void ReadTemplateMatrix(const cv::FileNode& node, int size, const std::string& source,
+                        const std::string& what, cv::Mat* out) {
+  if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt()) {
+    throw std::invalid_argument(source + ": " + what + " is not an OpenCV matrix");
+  }
+  const int rows = static_cast<int>(node["rows"]), cols = static_cast<int>(node["cols"]);
+  if (rows != size || cols != size) {
+    throw std::invalid_argument(source + ": " + what + " is " + std::to_string(cols) + "x" +
+                                std::to_string(rows) + ", expected " + std::to_string(size) + "x" +
+                                std::to_string(size));
+  }
+  node >> *out;
+}
+
 }  // namespace
 
 TemplateBank ParseTemplateBank(const std::string& text, const std::string& source) {
@@ -63,6 +79,8 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
   } catch (const cv::Exception& e) {
     throw std::invalid_argument(source + ": not a readable template bank (" + e.err + ")");
+  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
+    throw std::invalid_argument(source + ": not a readable template bank (" + e.what() + ")");
   }
   if (!fs.isOpened()) throw std::invalid_argument(source + ": not a readable template bank");
   TemplateBank bank;
@@ -96,8 +114,10 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
       DepthTemplate dt;
       dt.label = static_cast<std::string>(t["label"]);
       dt.samples = static_cast<int>(t["samples"]);
-      t["mean"] >> dt.mean;
-      if (static_cast<int>(t["has_weight"]) != 0) t["weight"] >> dt.weight;
+      ReadTemplateMatrix(t["mean"], size, source, "template '" + dt.label + "' mean", &dt.mean);
+      if (static_cast<int>(t["has_weight"]) != 0) {
+        ReadTemplateMatrix(t["weight"], size, source, "template '" + dt.label + "' weight", &dt.weight);
+      }
       if (dt.mean.rows != size || dt.mean.cols != size) {
         throw std::invalid_argument(source + ": template '" + dt.label + "' is " +
                                     std::to_string(dt.mean.cols) + "x" + std::to_string(dt.mean.rows) +
@@ -115,6 +135,10 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
     }
   } catch (const cv::Exception& e) {
     throw std::invalid_argument(source + ": malformed template bank (" + e.err + ")");
+  } catch (const std::invalid_argument&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(source + ": malformed template bank (" + e.what() + ")");
   }
   bank.Check(source);
   return bank;
@@ -144,9 +168,11 @@ TemplateBank ReadPredecessorTemplate(const std::string& path) {
     throw std::invalid_argument(path + ": x_size and y_size must be integers");
   }
   const YAML::Node values = node["upper_body_template"];
-  if (w <= 0 || w != h || !values.IsSequence() || values.size() != static_cast<size_t>(w * h)) {
+  // 64-bit: x_size * y_size of a hostile file overflows int.
+  const long long cells = static_cast<long long>(w) * h;
+  if (w <= 0 || w != h || !values.IsSequence() || values.size() != static_cast<size_t>(cells)) {
     throw std::invalid_argument(path + ": upper_body_template must hold x_size * y_size = " +
-                                std::to_string(w * h) + " numbers of a square template, has " +
+                                std::to_string(cells) + " numbers of a square template, has " +
                                 std::to_string(values.IsSequence() ? values.size() : 0));
   }
   DepthTemplate t;

@@ -8,6 +8,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libceres-dev libeigen3-dev libspdlog-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  clang libclang-rt-14-dev   # the asan build and the libFuzzer targets (tests/fuzz/)
 )
 
 missing=()

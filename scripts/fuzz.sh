@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Fuzzes every parser for a bounded time with the libFuzzer targets of tests/fuzz/ (built by the
+# asan preset, or by the fuzz preset with BUILD=build/fuzz). Usage:
+#   bash scripts/fuzz.sh [SECONDS_PER_TARGET=30] [TARGET ...]
+# Each target starts from its committed seeds (tests/fuzz/corpus/<target>/) plus what earlier
+# runs here found (build/.../fuzz-corpus/<target>/, never committed). A crash, sanitizer report,
+# leak, timeout (10 s per input) or > 2 GB of memory stops the script with the input saved in
+# build/.../fuzz-artifacts/; fix the bug, then copy that input into tests/fuzz/corpus/<target>/
+# (the normal suite replays the corpus) and add a named regression test.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${1:-30}"
+shift || true
+build="${BUILD:-build/asan}"
+targets=("$@")
+if [ ${#targets[@]} -eq 0 ]; then
+  targets=(eth_proto_rig eth_cal_rig opencv_yaml_rig idl config template_bank predecessor_template
+           jointdeep_weights)
+fi
+export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}"
+export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
+mkdir -p "$build/fuzz-artifacts"
+status=0
+for t in "${targets[@]}"; do
+  exe="$build/tests/fuzz/fuzz_$t"
+  [ -x "$exe" ] || { echo "fuzz: $exe is not built (cmake --build --preset asan)"; exit 1; }
+  work="$build/fuzz-corpus/$t"
+  mkdir -p "$work"
+  log="$build/fuzz-artifacts/$t.log"
+  if "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+      -artifact_prefix="$build/fuzz-artifacts/$t-" "$work" "tests/fuzz/corpus/$t" >"$log" 2>&1; then
+    runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")
+    echo "fuzz $t: ${seconds}s, $runs inputs, $(find "$work" -type f | wc -l) in the corpus, no crash"
+  else
+    echo "fuzz $t: FAILED (log $log)"
+    grep -E 'ERROR|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -20 || true
+    status=1
+  fi
+done
+exit $status

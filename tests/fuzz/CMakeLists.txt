@@ -1,0 +1,42 @@
+# The parsers' libFuzzer targets (STEREOPED_BUILD_FUZZERS, clang: the asan and fuzz presets; run
+# them with scripts/fuzz.sh), and in every test build a replay of each target over its committed
+# corpus (corpus/<target>/: seeds and every input that once crashed), so no fix regresses.
+set(STEREOPED_FUZZ_TARGETS
+    eth_proto_rig eth_cal_rig opencv_yaml_rig idl config template_bank predecessor_template
+    jointdeep_weights)
+set(STEREOPED_FUZZ_DEPS_eth_proto_rig stereoped_calib)
+set(STEREOPED_FUZZ_DEPS_eth_cal_rig stereoped_calib)
+set(STEREOPED_FUZZ_DEPS_opencv_yaml_rig stereoped_calib)
+set(STEREOPED_FUZZ_DEPS_idl stereoped_app)
+set(STEREOPED_FUZZ_DEPS_config stereoped_app)
+set(STEREOPED_FUZZ_DEPS_template_bank stereoped_detector)
+set(STEREOPED_FUZZ_DEPS_predecessor_template stereoped_detector)
+set(STEREOPED_FUZZ_DEPS_jointdeep_weights stereoped_verifier)
+
+foreach(target ${STEREOPED_FUZZ_TARGETS})
+  if(STEREOPED_BUILD_FUZZERS)
+    add_executable(fuzz_${target} ${target}_fuzzer.cc)
+    target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(fuzz_${target} PRIVATE ${STEREOPED_FUZZ_DEPS_${target}} stereoped_build_flags)
+    target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+  endif()
+  if(STEREOPED_BUILD_TESTS)
+    stereoped_add_test(fuzz ${target}_corpus SOURCES ${target}_fuzzer.cc corpus_replay_test.cc
+        DEPS ${STEREOPED_FUZZ_DEPS_${target}})
+    target_compile_definitions(test_fuzz_${target}_corpus PRIVATE
+        STEREOPED_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}")
+  endif()
+endforeach()
+
+# The generated seeds (see seed_writer.cc); not part of the suite.
+if(STEREOPED_BUILD_TESTS)
+  add_executable(fuzz_seed_writer seed_writer.cc)
+  target_include_directories(fuzz_seed_writer PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_seed_writer PRIVATE stereoped_calib stereoped_detector
+      stereoped_verifier opencv_imgproc stereoped_build_flags)
+endif()
+
+if(STEREOPED_BUILD_TESTS)
+  stereoped_add_test(fuzz findings SOURCES findings_test.cc
+      DEPS stereoped_app stereoped_calib stereoped_detector)
+endif()

@@ -1,0 +1,1 @@
+detector: {min_score: .nan}

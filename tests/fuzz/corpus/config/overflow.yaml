@@ -1,0 +1,1 @@
+ground: {mode: fixed, camera_height_m: 1e400}

@@ -1,0 +1,4 @@
+detector:
+  min_score: "high"
+  nms_iou: [1, 2]
+  scales: 3

@@ -1,0 +1,20 @@
+%YAML:1.0
+---
+image_width: 64
+image_height: 48
+K1: !!opencv-matrix
+   rows: 3
+   cols: 3
+   dt: d
+   data: [ 50., 0., 32., 0., 50., 24., 0., 0., 1. ]
+D1: !!opencv-matrix
+   rows: 1
+   cols: 4
+   dt: d
+   data: [ -0.1, 0.01, 0., 0. ]
+K2: !!opencv-matrix
+   rows: ³
+   cols: 3
+   dt: d
+   data: [ 50., 0., 32., 0., 50., 24., 0., 0., 1. ]
+D2: !!opencv-matrix

@@ -1,0 +1,52 @@
+%YAML:1.0
+---
+# stereoped depth template bank
+stereoped_template_bank: 1
+kind: orientation
+template_size: 8
+full_body_aspect: 3.8000000000000000e-01
+calibration:
+   bias: 7.
+   slope: -20.
+   fitted: 0
+range_edges_m:
+   []
+silhouette_scores:
+   -
+      k: 2
+      score: 4.0000000000000002e-01
+   -
+      k: 3
+      score: 3.4999999999999998e-01
+templates:
+   -
+      label: synthetic
+      samples: 3
+      mean: !!opencv-matrix
+         rows: 8
+         cols: 8
+         dt: f
+         data: !!binary |
+            MWYgICAgICAgICAgICAgICAgICAgICAgAAAAAAAAAAAAAAAAAAAAAAAAgD8AAAAA
+            AAAAAAAAAAAAAAAAAAAAAAAAAAAAAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAAA
+            AACAPwAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAAAAACAPwAAgD8AAIA/
+            AAAAAAAAAAAAAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAIA/AAAAAAAAAAAAAAAA
+            AACAPwAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAIA/AACAPwAAgD8AAIA/
+            AACAPwAAAAAAAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAIA/AAAAAA==
+      has_weight: 0
+   -
+      label: synthetic
+      samples: 3
+      mean: !!opencv-matrix
+         rows: 8
+         cols: 8
+         dt: f
+         data: !!binary |
+            MWYgICAgICAgICAgICAgICAgICAgICAgAAAAAAAAAAAAAAAAAAAAAGZmZj8AAAAA
+            AAAAAAAAAAAAAAAAAAAAAAAAAABmZmY/ZmZmP2ZmZj8AAAAAAAAAAAAAAAAAAAAA
+            ZmZmP2ZmZj9mZmY/ZmZmP2ZmZj8AAAAAAAAAAAAAAAAAAAAAZmZmP2ZmZj9mZmY/
+            AAAAAAAAAAAAAAAAAAAAAGZmZj9mZmY/ZmZmP2ZmZj9mZmY/AAAAAAAAAAAAAAAA
+            ZmZmP2ZmZj9mZmY/ZmZmP2ZmZj8AAAAAAAAAAAAAAABmZmY/ZmZmP2ZmZj9mZmY/
+            ZmZmPwAAAAAAAAAAAAAAAGZmZj9mZmY/ZmZmP2ZmZj9mZmY/AAAAAA==
+      has_weight: 0
+training_config: fuzz seed
