@@ -52,6 +52,7 @@ struct RunArgs {
   bool save_detections = false;
   std::string log_level = "info";
   int threads = 1;
+  int repeat = 1;  // passes over the frame list (long runs)
 };
 
 std::string FramePngName(const FramePaths& frame, const char* kind) {
@@ -77,8 +78,12 @@ int RunFrames(const RunArgs& args) {
   std::vector<IdlFrame> idl;
   int skipped = 0;
   const auto start = std::chrono::steady_clock::now();
-  for (size_t i = 0; i < frames.size(); ++i) {
-    const FramePaths& frame = frames[i];
+  // With --repeat, later passes only time the frames: the detection files and pictures hold
+  // the first pass (an .idl names a frame once), timing.csv a row per processed frame.
+  const size_t total = frames.size() * static_cast<size_t>(args.repeat);
+  for (size_t i = 0; i < total; ++i) {
+    const FramePaths& frame = frames[i % frames.size()];
+    const bool first_pass = i < frames.size();
     StereoImages images;
     try {
       images = ReadStereoImages(frame);
@@ -107,6 +112,10 @@ int RunFrames(const RunArgs& args) {
     const FrameOutput& out = pipeline->Process(images, &timing);
     timing.EndFrame();
 
+    if (!first_pass) {
+      spdlog::debug("[{}/{}] frame {}: {:.1f} ms", i + 1, total, frame.index, timing.LastFrameTotalMs());
+      continue;
+    }
     const nlohmann::json record = FrameRecord(frame, out);
     jsonl << record.dump() << "\n";
     IdlFrame idl_frame;
@@ -203,6 +212,10 @@ int RunRun(int argc, char** argv) {
   cli.add_option("--threads", args.threads,
                  "OpenCV worker threads (default 1: the real-time budget is one core)")
       ->check(CLI::Range(1, 64));
+  cli.add_option("--repeat", args.repeat,
+                 "passes over the frames (long runs: timing.csv gets a row per processed frame; "
+                 "the detection files and pictures hold the first pass)")
+      ->check(CLI::Range(1, 1000000));
   cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   try {

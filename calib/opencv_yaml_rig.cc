@@ -64,6 +64,11 @@ StereoRig ReadOpenCvYamlRig(const std::string& path) {
     throw std::invalid_argument(path + ": not a readable OpenCV YAML file (" + e.what() + ")");
   }
   if (!fs.isOpened()) throw std::invalid_argument(path + ": not a readable OpenCV YAML file");
+  // fs[key] asserts (cv::Exception) on a document that is not a mapping.
+  if (!fs.root().isMap()) {
+    throw std::invalid_argument(path + ": not an OpenCV YAML rig (expected a mapping of image_width, "
+                                "image_height, K1, D1, K2, D2, R, T)");
+  }
   StereoRig rig;
   rig.source = path;
   rig.image_size = cv::Size(ReadInt(fs, path, "image_width"), ReadInt(fs, path, "image_height"));

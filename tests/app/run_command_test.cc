@@ -190,6 +190,18 @@ TEST_F(RunCommand, BrokenCalibrationAndEmptySequence) {
   EXPECT_TRUE(Files(out_).empty());
 }
 
+TEST_F(RunCommand, RepeatTimesEveryPassAndWritesTheFirst) {
+  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
+                               "--first", "1", "--last", "2", "--repeat", "3"});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  EXPECT_EQ(LineCount(out_ + "/timing.csv"), 1 + 3 * 2);
+  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
+  EXPECT_EQ(LineCount(out_ + "/detections.idl"), 2);  // an .idl names a frame once
+  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--repeat",
+                    "0"}).code,
+            kExitUsage);
+}
+
 TEST_F(RunCommand, BadCommandLineIsAUsageError) {
   EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs)}).code, kExitUsage);
   EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--first",

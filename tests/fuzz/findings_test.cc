@@ -91,5 +91,13 @@ TEST(FuzzFindings, HugeDeclaredMatricesAreRejectedBeforeAllocation) {
   EXPECT_NE(msg.find("field K2 is not an OpenCV matrix"), std::string::npos) << msg;
 }
 
+// opencv_yaml_rig: a document that is not a mapping made fs[key] assert (cv::Exception escaped).
+TEST(FuzzFindings, YamlRigThatIsNotAMappingIsNamed) {
+  for (const char* text : {"%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n---\nplain text\n"}) {
+    const std::string msg = ErrorOf("rig.yaml", text, [](const std::string& p) { calib::ReadOpenCvYamlRig(p); });
+    EXPECT_NE(msg.find("not"), std::string::npos) << msg;
+  }
+}
+
 }  // namespace
 }  // namespace stereoped

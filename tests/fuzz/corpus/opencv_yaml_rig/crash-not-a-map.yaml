@@ -1,0 +1,5 @@
+%YAML:1.0
+---
+# s%YAML:1.0
+---
+# stetereoped stereo reoped stereo
