@@ -24,7 +24,9 @@ stereoped_add_library(stereoped_app
     train_verifier_command.cc
     stereo_eval_command.cc
     annotated_frames.cc
+    bank_training.cc
     comparison.cc
+    study_plot.cc
     compare_command.cc
   PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_objdetect yaml-cpp nlohmann_json::nlohmann_json

@@ -6,10 +6,12 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -17,6 +19,7 @@
 #include <sstream>
 
 #include "app/annotated_frames.h"
+#include "app/bank_training.h"
 #include "app/commands.h"
 #include "app/comparison.h"
 #include "app/evaluation.h"
@@ -25,6 +28,7 @@
 #include "app/output_files.h"
 #include "app/pipeline_config.h"
 #include "app/plot.h"
+#include "app/study_plot.h"
 #include "calib/rig_io.h"
 #include "detector/template_bank_io.h"
 #include "verifier/verifier.h"
@@ -56,6 +60,7 @@ struct CompareArgs {
       std::string(STEREOPED_PROJECT_DATA_DIR) + "/verifier/jointdeep.weights";
   int passes = ComparisonRunOptions{}.passes;
   bool soft_threshold_study = false;
+  bool k_study = false;
   std::string log_level = "info";
 };
 
@@ -76,6 +81,12 @@ std::string LabelStem(const std::string& label) {
 std::string Fixed2(double v) {
   char s[32];
   std::snprintf(s, sizeof(s), "%.2f", v);
+  return s;
+}
+
+std::string Fixed3(double v) {
+  char s[32];
+  std::snprintf(s, sizeof(s), "%.3f", v);
   return s;
 }
 
@@ -170,6 +181,93 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
      << StudyTable("th_soft", values, {}, runs, min_heights) << "\n"
      << "![soft threshold, recall](recall_fppi_soft_threshold.png)\n"
      << "![soft threshold, miss rate](miss_rate_fppi_soft_threshold.png)\n\n";
+  return md.str();
+}
+
+// The paper's Fig. 6: orientation banks with K = 1..6, each trained in-process on the annotated
+// frames as `stereoped train-templates --kind orientation --k K` trains it, evaluated without
+// verifier, beside the trainer's mean silhouette score of each K.
+std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
+                   const calib::StereoRig& rig, const std::vector<AnnotatedFrame>& frames,
+                   const std::vector<IdlFrame>& annotations, const std::vector<double>& min_heights,
+                   const ComparisonRunOptions& run_options, const fs::path& out_dir) {
+  std::vector<VariantRun> runs;
+  std::vector<std::string> values;
+  StudyColumn templates{"templates", {}}, silhouette_cells{"silhouette", {}};
+  std::vector<double> ks, silhouettes;
+  std::vector<std::vector<double>> lamr(min_heights.size());
+  PipelineConfig detect_config = config;
+  detect_config.verifier.kind = "none";
+  for (int k = 1; k <= 6; ++k) {
+    detector::TemplateTrainingOptions training;
+    training.kind = detector::TemplateKind::kOrientation;
+    training.k = k;
+    TrainedBank trained =
+        TrainBankFromFrames(frames, config, rig, TemplateCropOptions{}, training, args.annotations);
+    const std::string label = "orientation K=" + std::to_string(k);
+    const fs::path dir = out_dir / "k_study" / ("orientation_k" + std::to_string(k));
+    fs::create_directories(dir);
+    trained.bank.training_config =
+        "stereoped compare --k-study (as train-templates --kind orientation --k " +
+        std::to_string(k) + " on the compared frames)\n" + PipelineConfigToYaml(config);
+    WriteFileAtomically((dir / "bank.yaml").string(), detector::TemplateBankText(trained.bank));
+    // The trainer's silhouette of a single cluster is 0 by convention; it is undefined.
+    const double silhouette = k >= 2 && !trained.bank.silhouette_scores.empty()
+                                  ? trained.bank.silhouette_scores.front().second
+                                  : std::numeric_limits<double>::quiet_NaN();
+    VariantRun run = RunDetectorVariant(label, frames, detect_config, rig, trained.bank,
+                                        args.verifier_weights, run_options);
+    EvaluateRun(annotations, min_heights, args.annotations, &run);
+    spdlog::info("{}: {} templates, silhouette {:.3f}, LAMR {:.1f} %", label,
+                 trained.bank.templates.size(), silhouette,
+                 100.0 * run.results[0].log_average_miss_rate);
+    const std::string idl_path = (dir / "detections.idl").string();
+    WriteFileAtomically(idl_path, IdlText(run.detections, true));
+    nlohmann::json summary = VariantSummary(run, min_heights, args, idl_path);
+    summary["k"] = k;
+    summary["templates"] = trained.bank.templates.size();
+    summary["silhouette"] =
+        std::isfinite(silhouette) ? nlohmann::json(silhouette) : nlohmann::json();
+    WriteFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+    values.push_back(std::to_string(k));
+    templates.cells.push_back(std::to_string(trained.bank.templates.size()));
+    silhouette_cells.cells.push_back(std::isfinite(silhouette) ? Fixed3(silhouette) : "-");
+    ks.push_back(k);
+    silhouettes.push_back(silhouette);
+    for (size_t h = 0; h < min_heights.size(); ++h) {
+      lamr[h].push_back(100.0 * run.results[h].log_average_miss_rate);
+    }
+    runs.push_back(std::move(run));
+  }
+  const std::string subtitle = Subtitle(args, frames.size(), min_heights[0]);
+  WritePlots(runs, 0, "k_study", subtitle, out_dir);
+  ParameterPanel lamr_panel{"log-average miss rate (%)", 0.0, 100.0, {}};
+  for (size_t h = 0; h < min_heights.size(); ++h) {
+    std::ostringstream l;
+    l << "LAMR, min height " << min_heights[h] << " px";
+    lamr_panel.series.push_back({l.str(), lamr[h]});
+  }
+  double s_lo = 0.0, s_hi = 0.5;
+  for (double v : silhouettes) {
+    if (!std::isfinite(v)) continue;
+    s_lo = std::min(s_lo, std::floor(v * 10) / 10);
+    s_hi = std::max(s_hi, std::ceil(v * 10) / 10);
+  }
+  ParameterPanel silhouette_panel{
+      "mean silhouette", s_lo, s_hi, {{"silhouette (trainer)", silhouettes}}};
+  WritePngAtomically((out_dir / "k_study.png").string(),
+                     PlotAgainstParameter("Orientation templates: number K", subtitle,
+                                          "number of orientation templates K", ks,
+                                          {lamr_panel, silhouette_panel}));
+  std::ostringstream md;
+  md << "## Number of orientation templates (the paper's Fig. 6)\n\n"
+     << "Orientation banks trained in-process on these frames for each K (as `stereoped "
+        "train-templates --kind orientation --k K`: people >= 60 px, mirrored crops, k-means "
+        "seeded), evaluated without verifier. Silhouette: the trainer's mean silhouette score of "
+        "the K-means clustering (undefined for K = 1). Training and test frames are the same.\n\n"
+     << StudyTable("K", values, {templates, silhouette_cells}, runs, min_heights) << "\n"
+     << "![LAMR and silhouette against K](k_study.png)\n"
+     << "![K study, recall](recall_fppi_k_study.png)\n\n";
   return md.str();
 }
 
@@ -298,6 +396,8 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
     md << SoftThresholdStudy(args, config, rig, frames, annotations, banks.at("weighted"),
                              min_heights, run_options, out_dir);
   }
+  if (args.k_study)
+    md << KStudy(args, config, rig, frames, annotations, min_heights, run_options, out_dir);
   md << "## Template banks\n\n";
   for (const auto& [name, bank] : banks) {
     md << "- " << name << " (`" << BankPath(args, name) << "`, " << bank.templates.size()
@@ -361,6 +461,9 @@ int RunCompare(int argc, char** argv) {
       ->capture_default_str();
   cli.add_flag("--soft-threshold-study", args.soft_threshold_study,
                "also: th_soft 0.5..0.9 for weighted + jointDeep (the paper's Fig. 8)");
+  cli.add_flag("--k-study", args.k_study,
+               "also: orientation banks with K = 1..6 trained on the annotated frames, LAMR and "
+               "silhouette against K (the paper's Fig. 6)");
   cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
   try {

@@ -4,24 +4,22 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
-#include <map>
+#include <limits>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
 
+#include "app/annotated_frames.h"
+#include "app/bank_training.h"
 #include "app/commands.h"
-#include "app/evaluation.h"
-#include "app/frame_pipeline.h"
 #include "app/idl.h"
 #include "app/logging.h"
 #include "app/output_files.h"
 #include "app/pipeline_config.h"
 #include "app/sequence.h"
 #include "calib/rig_io.h"
-#include "detector/depth_window.h"
-#include "detector/score_calibration.h"
 #include "detector/template_bank_io.h"
 #include "detector/template_training.h"
 
@@ -38,25 +36,11 @@ struct TrainArgs {
   std::string log_level = "info";
 };
 
-// Frames of the sequence that have an annotation line, with their boxes.
-struct AnnotatedFrame {
-  FramePaths paths;
-  std::vector<IdlBox> boxes;
-};
-
 int Train(const TrainArgs& args, const std::string& command_line) {
   PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
   calib::StereoRig rig = calib::ReadStereoRig(args.calib);
-  std::map<std::string, std::vector<IdlBox>> annotations;
-  for (IdlFrame& f : ReadIdlFile(args.annotations)) annotations[f.name] = std::move(f.boxes);
-  std::vector<AnnotatedFrame> frames;
-  for (const FramePaths& p : FindFrames(args.sequence, args.first, args.last)) {
-    const auto it = annotations.find(p.annotation_name);
-    if (it != annotations.end()) frames.push_back({p, it->second});
-  }
-  if (frames.empty()) {
-    throw std::invalid_argument(args.annotations + ": annotates none of the frames of " + args.sequence);
-  }
+  const std::vector<AnnotatedFrame> frames = FindAnnotatedFrames(
+      args.sequence, args.first, args.last, ReadIdlFile(args.annotations), args.annotations);
   detector::TemplateTrainingOptions training;
   training.kind = detector::TemplateKindFromName(args.kind);
   training.k = args.k;
@@ -67,93 +51,19 @@ int Train(const TrainArgs& args, const std::string& command_line) {
   }
   training.Check();
 
-  // 1. Crops of the annotated upper bodies from our own depth.
-  const detector::DepthWindowOptions& window_options = config.detector.window;
-  const int size = window_options.template_size_px;
-  std::vector<detector::TrainingSample> samples;
-  std::vector<double> aspects;
-  std::unique_ptr<FramePipeline> pipeline;
-  int skipped_small = 0, skipped_depth = 0;
-  TimingRecorder timing(FramePipeline::StageNames());
-  for (const AnnotatedFrame& frame : frames) {
-    const StereoImages images = ReadStereoImages(frame.paths);
-    if (!pipeline) {
-      calib::CheckImageSize(rig, images.left.size(), frame.paths.left);
-      if (rig.image_size.empty()) rig.image_size = images.left.size();
-      pipeline = std::make_unique<FramePipeline>(config, rig, std::nullopt);
-    }
-    const FrameOutput& out = pipeline->Process(images, &timing);
-    for (const IdlBox& box : frame.boxes) {
-      if (box.box.height < args.min_height_px) {
-        ++skipped_small;
-        continue;
-      }
-      aspects.push_back(box.box.width / box.box.height);
-      const cv::Rect2d rect = pipeline->rectifier().BoxRawToRectified(box.box);
-      const cv::Rect2d window = detector::WindowForPerson(rect.x + rect.width / 2, rect.y,
-                                                          rect.height, window_options);
-      const cv::Mat crop = detector::NormalisedWindow(out.depth.depth_m, window, size, window_options);
-      if (crop.empty() || cv::countNonZero(crop) < args.min_valid_fraction * size * size) {
-        ++skipped_depth;
-        continue;
-      }
-      const double c = window_options.centre_fraction * window.width;
-      const float depth = detector::MedianNonZero(
-          out.depth.depth_m, cv::Rect(static_cast<int>(window.x + (window.width - c) / 2),
-                                      static_cast<int>(window.y + (window.height - c) / 2),
-                                      std::max(1, static_cast<int>(c)), std::max(1, static_cast<int>(c))));
-      samples.push_back({crop, depth});
-      cv::Mat mirrored;
-      cv::flip(crop, mirrored, 1);  // a person facing the other way
-      samples.push_back({mirrored, depth});
-    }
-  }
-  spdlog::info("{} crops from {} people in {} frames ({} below {} px, {} without depth), mirrored",
-               samples.size(), samples.size() / 2, frames.size(), skipped_small, args.min_height_px,
-               skipped_depth);
-  if (samples.empty()) throw std::invalid_argument(args.annotations + ": no usable annotated person");
-
-  detector::TemplateTrainingReport report;
-  detector::TemplateBank bank = detector::TrainTemplateBank(samples, training, &report);
-  std::nth_element(aspects.begin(), aspects.begin() + aspects.size() / 2, aspects.end());
-  bank.full_body_aspect = aspects[aspects.size() / 2];
-
-  // 2. Score calibration: run the detector with the new templates over the same frames and fit
-  // P(person | distance) on what it finds (ranking, and so the curves, do not change).
-  PipelineConfig calibration_config = config;
-  calibration_config.verifier.th_hard = 0.0;
-  calibration_config.verifier.kind = "none";  // calibrate the depth score alone
-  calibration_config.detector.min_score = 0.0;
-  FramePipeline detector_pipeline(calibration_config, rig, bank);
-  std::vector<double> distances;
-  std::vector<bool> is_person;
-  EvaluationOptions match_options;
-  match_options.min_height_px = args.min_height_px;
-  for (const AnnotatedFrame& frame : frames) {
-    const FrameOutput& out = detector_pipeline.Process(ReadStereoImages(frame.paths), &timing);
-    std::vector<IdlBox> boxes;
-    for (const FrameDetection& d : out.detections) boxes.push_back({d.full_body_raw, d.detection.score, true});
-    const FrameMatchResult match = MatchFrame(frame.boxes, boxes, match_options);
-    for (size_t i = 0; i < boxes.size(); ++i) {
-      if (match.detections[i] == DetectionMatch::kIgnored) continue;
-      distances.push_back(out.detections[i].detection.distance);
-      is_person.push_back(match.detections[i] == DetectionMatch::kTruePositive);
-    }
-  }
-  bank.calibration = detector::FitScoreCalibration(distances, is_person);
-  const int positives = static_cast<int>(std::count(is_person.begin(), is_person.end(), true));
-  std::ostringstream cal;
-  cal << "score calibration on " << distances.size() << " detections (" << positives
-      << " people): score = 1 / (1 + exp(-(" << bank.calibration.bias << " + " << bank.calibration.slope
-      << " * distance)))" << (bank.calibration.fitted ? "" : " [not fitted: default kept]");
-  report.lines.push_back(cal.str());
-  report.lines.push_back("full-body aspect (median w/h of the annotations): " +
-                         std::to_string(bank.full_body_aspect));
+  // Crops from our own depth, the bank, its full-body aspect and its score calibration.
+  TemplateCropOptions crop_options;
+  crop_options.min_height_px = args.min_height_px;
+  crop_options.min_valid_fraction = args.min_valid_fraction;
+  TrainedBank trained =
+      TrainBankFromFrames(frames, config, rig, crop_options, training, args.annotations);
+  detector::TemplateBank& bank = trained.bank;
+  const detector::TemplateTrainingReport& report = trained.report;
   bank.training_config = command_line + "\n" + PipelineConfigToYaml(config);
   bank.Check(args.out);
 
   WriteFileAtomically(args.out, detector::TemplateBankText(bank));
-  std::cout << "trained a " << args.kind << " bank from " << samples.size() << " crops:\n";
+  std::cout << "trained a " << args.kind << " bank from " << trained.crops << " crops:\n";
   for (const detector::DepthTemplate& t : bank.templates) {
     std::cout << "  template '" << t.label << "': " << t.samples << " samples\n";
   }

@@ -148,6 +148,38 @@ TEST_F(CompareCommand, SoftThresholdStudyWritesItsTableAndPlot) {
   ASSERT_TRUE(fs::exists(out + "/soft_threshold/weighted_jointdeep_th_soft_0.5/detections.idl"));
 }
 
+TEST_F(CompareCommand, KStudyTrainsSixBanksAndPlotsLamrAndSilhouette) {
+  const std::string out = MakeTempDir("compare_k") + "/out";
+  const Outcome o = Compare({"--first", "1", "--last", "2", "--variants", "hog-peer", "--passes",
+                             "1", "--k-study", "--out", out});
+  ASSERT_EQ(o.code, kExitOk) << o.log;
+  const std::string md = ReadText(out + "/report.md");
+  const std::vector<std::string> expected = {"1", "2", "3", "4", "5", "6"};
+  EXPECT_EQ(RowLabels(md, "## Number of orientation templates"), expected) << md;
+  const cv::Mat plot = cv::imread(out + "/k_study.png");
+  ASSERT_FALSE(plot.empty());
+  EXPECT_EQ(plot.cols, 900);
+  EXPECT_EQ(plot.rows, 750) << "two 300 px panels";
+  for (int k = 1; k <= 6; ++k) {
+    const std::string dir = out + "/k_study/orientation_k" + std::to_string(k);
+    std::ifstream in(dir + "/summary.json");
+    const nlohmann::json j = nlohmann::json::parse(in);
+    EXPECT_EQ(j["k"].get<int>(), k);
+    // k-means may leave a cluster empty, never make more than K.
+    EXPECT_GE(j["templates"].get<int>(), 1);
+    EXPECT_LE(j["templates"].get<int>(), k);
+    if (k == 1) {
+      EXPECT_TRUE(j["silhouette"].is_null()) << "undefined for one cluster";
+    } else {
+      EXPECT_GE(j["silhouette"].get<double>(), -1.0);
+      EXPECT_LE(j["silhouette"].get<double>(), 1.0);
+    }
+    // The bank is a readable bank of the orientation kind.
+    EXPECT_EQ(ReadIdlFile(dir + "/detections.idl").size(), 2u);
+    EXPECT_NE(ReadText(dir + "/bank.yaml").find("kind: orientation"), std::string::npos);
+  }
+}
+
 TEST_F(CompareCommand, BadVariantOrWeightsFailBeforeWritingAnything) {
   const std::string dir = MakeTempDir("compare_bad");
   Outcome o =
