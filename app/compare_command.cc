@@ -376,7 +376,8 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
       const std::string stem = MinHeightTag(min_heights[0]) + "_verifier_" + verifier;
       WritePlots(group, 0, stem,
                  Subtitle(args, frames.size(), min_heights[0]) + ", verifier " + verifier, out_dir);
-      md << " [" << verifier << "](recall_fppi_" << stem << ".png)";
+      md << " " << verifier << " ([recall](recall_fppi_" << stem
+         << ".png), [miss rate](miss_rate_fppi_" << stem << ".png))";
     }
     md << "\n\n";
   }
