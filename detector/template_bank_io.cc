@@ -71,9 +71,63 @@ void ReadTemplateMatrix(const cv::FileNode& node, int size, const std::string& s
   node >> *out;
 }
 
+// OpenCV 4.6's base64 reader can loop forever on a corrupt !!binary block (found by fuzzing), so
+// the blocks' lines are checked to hold base64 characters only before OpenCV sees them.
+void CheckBase64Block(const std::string& data, int line_no, const std::string& source) {
+  // OpenCV's layout: a 24-byte header (the dt string, e.g. "1f", space padded; 32 base64
+  // characters), then the values; base64 comes in groups of 4.
+  static const std::string kAlphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string header;
+  for (size_t i = 0; i + 3 < 32 && i + 3 < data.size(); i += 4) {
+    unsigned v = 0;
+    for (size_t k = 0; k < 4; ++k) v = (v << 6) | static_cast<unsigned>(kAlphabet.find(data[i + k]) & 63);
+    header += {static_cast<char>(v >> 16), static_cast<char>((v >> 8) & 255), static_cast<char>(v & 255)};
+  }
+  const size_t dt_end = header.find(' ');
+  if (data.size() < 32 || data.size() % 4 != 0 || header.size() != 24 || dt_end == 0 ||
+      dt_end == std::string::npos || header.find_first_not_of(' ', dt_end) != std::string::npos ||
+      header.substr(0, dt_end).find_first_not_of("0123456789ucwsifdh") != std::string::npos) {
+    throw std::invalid_argument(source + ":" + std::to_string(line_no) +
+                                ": corrupt base64 data in a !!binary block");
+  }
+}
+
+void CheckBase64Blocks(const std::string& text, const std::string& source) {
+  size_t block_indent = std::string::npos;  // indentation of the current !!binary key, if any
+  int line_no = 0, block_line = 0;
+  std::string block;  // the current block's base64 characters
+  for (size_t start = 0; start < text.size();) {
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(start, end - start);
+    start = end + 1;
+    ++line_no;
+    const size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string::npos) continue;
+    if (block_indent != std::string::npos && indent > block_indent) {
+      if (line.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/= \r") !=
+          std::string::npos) {
+        throw std::invalid_argument(source + ":" + std::to_string(line_no) +
+                                    ": corrupt base64 data in a !!binary block");
+      }
+      for (char c : line) {
+        if (c != ' ' && c != '\r') block += c;
+      }
+      continue;
+    }
+    if (block_indent != std::string::npos) CheckBase64Block(block, block_line, source);
+    block.clear();
+    block_line = line_no;
+    block_indent = line.find("!!binary") != std::string::npos ? indent : std::string::npos;
+  }
+  if (block_indent != std::string::npos) CheckBase64Block(block, block_line, source);
+}
+
 }  // namespace
 
 TemplateBank ParseTemplateBank(const std::string& text, const std::string& source) {
+  CheckBase64Blocks(text, source);
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);

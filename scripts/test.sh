@@ -5,3 +5,9 @@ cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 bash scripts/build.sh release
 ctest --preset release -j "$(nproc)"
+# The same suite under AddressSanitizer + UndefinedBehaviorSanitizer + LeakSanitizer (clang; the
+# preset sets ASAN_OPTIONS/UBSAN_OPTIONS so that any report fails the test that made it).
+bash scripts/build.sh asan
+ctest --preset asan -j "$(nproc)"
+# Every parser fuzzed for a bounded time (seconds per target; 8 targets).
+bash scripts/fuzz.sh "${STEREOPED_FUZZ_SECONDS:-30}"

@@ -91,6 +91,19 @@ TEST(FuzzFindings, HugeDeclaredMatricesAreRejectedBeforeAllocation) {
   EXPECT_NE(msg.find("field K2 is not an OpenCV matrix"), std::string::npos) << msg;
 }
 
+// template_bank: OpenCV 4.6's base64 reader looped forever on a corrupt !!binary block (the
+// input is corpus/template_bank/timeout-base64.yaml); such blocks are rejected before OpenCV.
+TEST(FuzzFindings, CorruptBase64InATemplateBankIsNamed) {
+  std::string text = SmallBankText();
+  const size_t block = text.find("!!binary |");
+  ASSERT_NE(block, std::string::npos) << text;
+  const size_t data_line = text.find('\n', block) + 1;
+  text.insert(text.find_first_not_of(' ', data_line) + 4, "\xff%");
+  const std::string msg = ErrorOf("bank.yaml", text, [](const std::string& p) { detector::ReadTemplateBank(p); });
+  EXPECT_NE(msg.find("corrupt base64 data in a !!binary block"), std::string::npos) << msg;
+  EXPECT_NO_THROW(detector::ParseTemplateBank(SmallBankText(), "good"));
+}
+
 // opencv_yaml_rig: a document that is not a mapping made fs[key] assert (cv::Exception escaped).
 TEST(FuzzFindings, YamlRigThatIsNotAMappingIsNamed) {
   for (const char* text : {"%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n---\nplain text\n"}) {

@@ -1,0 +1,32 @@
+%YAML:1.0
+---
+# stereoped depth template bank
+stereoped_template_bank: 1
+kind: single
+template_size: 8
+full_body_aspect: 3.8000000000000000e-01
+calibration:
+   bias: 7.
+   slope: -20.
+   fitted: 0
+range_edges_m:
+   []
+silhouette_scores:
+   []
+templates:
+   -
+      ççççççççççççççççççççççççççççççççççççlabel: synthetic
+      samples: 3
+      mea*: !!opencv-matrix
+         rows: 8
+         cols: 8
+         dt: f
+         data: !!binary |
+           ä²¨¦˜¶¼¾gICAgICAgICAgICAgICAgICAgAAAAAAAAAAAAAAAAAAAAAAAAgD8AAAAA
+            AAAAAÿÿÿÿÿÿÿAAAAAAAAAAAAAAAAAAAAAAAAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAAA
+            AACAPwAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAAAAAACAPwAAgD8AAIA/
+            AAAAAAAAAAAAAAAAAAAAAAA%YÿÿÿAgD8AAIA/AACAPwAAgD8AAIa/AAAAAAAAAAAAAAAA
+            AACAPwAAgD8AAIA/AACAPwAAgD8AAAAAAAAAAAAAAAAAAIA/AACAPwAAgD8AAIA/
+            AACAPwAAAAAAAAAAAAAAAAAAgD8AAIA/AACAPwAAgD8AAIA/AAAAAA==
+      has_weight: 0
+traininÿÿconfig: fuzz seed
