@@ -12,6 +12,7 @@ stereoped_add_library(stereoped_app
     frame_record.cc
     visualization.cc
     logging.cc
+    subcommand.cc
     dispatcher.cc
     run_command.cc
     train_templates_command.cc

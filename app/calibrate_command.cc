@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/logging.h"
+#include "app/subcommand.h"
 #include "app/output_files.h"
 #include "calib/board_detection.h"
 #include "calib/rig_io.h"
@@ -416,26 +416,16 @@ int RunCalibrate(int argc, char** argv) {
                  "folder for report.json, rectified_pair.png and pair_errors.png");
   cli.add_flag("--drop-outliers", args.drop_outliers,
                "calibrate once more without the pairs whose error stands out");
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  SetUpLogging(args.log_level);
-  try {
-    calib::ParseBoardSize(args.board);
-  } catch (const std::invalid_argument& e) {
-    spdlog::error("--board: {}", e.what());
-    return kExitUsage;
-  }
-  try {
+  AddLogLevelOption(cli, &args.log_level);
+  const int threads = 1;
+  return ParseAndRun(cli, argc, argv, args.log_level, threads, [&] {
+    try {
+      calib::ParseBoardSize(args.board);
+    } catch (const std::invalid_argument& e) {
+      throw CLI::ValidationError("--board", e.what());
+    }
     return Calibrate(args);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  });
 }
 
 }  // namespace stereoped::app

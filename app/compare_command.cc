@@ -21,10 +21,10 @@
 #include "app/annotated_frames.h"
 #include "app/bank_training.h"
 #include "app/commands.h"
+#include "app/subcommand.h"
 #include "app/comparison.h"
 #include "app/evaluation.h"
 #include "app/idl.h"
-#include "app/logging.h"
 #include "app/output_files.h"
 #include "app/pipeline_config.h"
 #include "app/plot.h"
@@ -465,23 +465,10 @@ int RunCompare(int argc, char** argv) {
   cli.add_flag("--k-study", args.k_study,
                "also: orientation banks with K = 1..6 trained on the annotated frames, LAMR and "
                "silhouette against K (the paper's Fig. 6)");
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  SetUpLogging(args.log_level);
-  cv::setNumThreads(1);
-  std::string command_line = "stereoped";
-  for (int i = 0; i < argc; ++i) command_line += std::string(" ") + argv[i];
-  try {
-    return Compare(args, command_line);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  AddLogLevelOption(cli, &args.log_level);
+  const int threads = 1;  // timing and training are quoted for one core
+  return ParseAndRun(cli, argc, argv, args.log_level, threads,
+                     [&] { return Compare(args, CommandLine(argc, argv)); });
 }
 
 }  // namespace stereoped::app

@@ -14,9 +14,9 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/subcommand.h"
 #include "app/evaluation.h"
 #include "app/idl.h"
-#include "app/logging.h"
 #include "app/output_files.h"
 #include "app/plot.h"
 
@@ -214,10 +214,9 @@ int RunEval(int argc, char** argv) {
                  "(10^-2..10^1)")
       ->check(CLI::IsMember({"log", "linear"}));
   cli.add_option("--out", args.out, "output folder (created if missing)")->required();
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
+  AddLogLevelOption(cli, &args.log_level);
+  const int threads = 1;
+  return ParseAndRun(cli, argc, argv, args.log_level, threads, [&] {
     if (!args.labels.empty() && args.labels.size() != args.detections.size()) {
       throw CLI::ValidationError("--label", "give one --label per --detections (" +
                                                 std::to_string(args.detections.size()) +
@@ -228,16 +227,8 @@ int RunEval(int argc, char** argv) {
     if (unique.size() != args.labels.size()) {
       throw CLI::ValidationError("--label", "labels must differ from each other");
     }
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  SetUpLogging(args.log_level);
-  try {
     return EvaluateRuns(args);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  });
 }
 
 }  // namespace stereoped::app

@@ -12,9 +12,9 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/subcommand.h"
 #include "app/hog_people.h"
 #include "app/idl.h"
-#include "app/logging.h"
 #include "app/output_files.h"
 #include "app/sequence.h"
 #include "app/timing.h"
@@ -141,21 +141,8 @@ int RunHogDetect(int argc, char** argv) {
   cli.add_option("--threads", args.threads,
                  "OpenCV worker threads (default 1: speed is quoted for one core)")
       ->check(CLI::Range(1, 64));
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  SetUpLogging(args.log_level);
-  cv::setNumThreads(args.threads);
-  try {
-    return DetectFrames(args);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  AddLogLevelOption(cli, &args.log_level);
+  return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] { return DetectFrames(args); });
 }
 
 }  // namespace stereoped::app

@@ -13,9 +13,9 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.h"
+#include "app/subcommand.h"
 #include "app/frame_pipeline.h"
 #include "app/frame_record.h"
-#include "app/logging.h"
 #include "app/output_files.h"
 #include "app/pipeline_config.h"
 #include "app/sequence.h"
@@ -216,21 +216,8 @@ int RunRun(int argc, char** argv) {
                  "passes over the frames (long runs: timing.csv gets a row per processed frame; "
                  "the detection files and pictures hold the first pass)")
       ->check(CLI::Range(1, 1000000));
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  SetUpLogging(args.log_level);
-  cv::setNumThreads(args.threads);
-  try {
-    return RunFrames(args);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  AddLogLevelOption(cli, &args.log_level);
+  return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] { return RunFrames(args); });
 }
 
 }  // namespace stereoped::app

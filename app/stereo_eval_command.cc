@@ -18,7 +18,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.h"
-#include "app/logging.h"
+#include "app/subcommand.h"
 #include "app/output_files.h"
 #include "app/pipeline_config.h"
 #include "stereo/disparity_estimator.h"
@@ -329,21 +329,8 @@ int RunStereoEval(int argc, char** argv) {
                  "time each pair as the fastest of this many runs (default 1; more on a busy "
                  "machine, where other processes only add time)")
       ->check(CLI::Range(1, 100));
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  SetUpLogging(args.log_level);
-  cv::setNumThreads(args.threads);
-  try {
-    return EvaluatePairs(args);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  AddLogLevelOption(cli, &args.log_level);
+  return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] { return EvaluatePairs(args); });
 }
 
 }  // namespace stereoped::app

@@ -14,8 +14,8 @@
 #include "app/annotated_frames.h"
 #include "app/bank_training.h"
 #include "app/commands.h"
+#include "app/subcommand.h"
 #include "app/idl.h"
-#include "app/logging.h"
 #include "app/output_files.h"
 #include "app/pipeline_config.h"
 #include "app/sequence.h"
@@ -98,23 +98,10 @@ int RunTrainTemplates(int argc, char** argv) {
   cli.add_option("--k", args.k, "orientation: number of templates (0 = by silhouette score)")
       ->capture_default_str();
   cli.add_option("--ranges", args.ranges, "distance: inner range edges in m (default 4 7)");
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  SetUpLogging(args.log_level);
-  cv::setNumThreads(1);
-  std::string command_line = "stereoped";
-  for (int i = 0; i < argc; ++i) command_line += std::string(" ") + argv[i];
-  try {
-    return Train(args, command_line);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  AddLogLevelOption(cli, &args.log_level);
+  const int threads = 1;  // timing and training are quoted for one core
+  return ParseAndRun(cli, argc, argv, args.log_level, threads,
+                     [&] { return Train(args, CommandLine(argc, argv)); });
 }
 
 }  // namespace stereoped::app

@@ -13,7 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.h"
-#include "app/logging.h"
+#include "app/subcommand.h"
 #include "app/output_files.h"
 #include "app/verifier_training_set.h"
 #include "verifier/binary_metrics.h"
@@ -152,23 +152,13 @@ int RunTrainVerifier(int argc, char** argv) {
   cli.add_option("--data-seed", args.data_options.seed,
                  "seed of the validation split and negative windows (tests rebuild the split "
                  "with the default)");
-  cli.add_option("--log-level", args.log_level, "trace|debug|info|warn|error")
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}));
-  try {
-    cli.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
-  }
-  for (int i = 0; i < argc; ++i) args.command_line += (i ? " " : "stereoped ") + std::string(argv[i]);
-  SetUpLogging(args.log_level);
-  cv::setNumThreads(1);
-  try {
+  AddLogLevelOption(cli, &args.log_level);
+  const int threads = 1;  // training time is quoted for one core
+  return ParseAndRun(cli, argc, argv, args.log_level, threads, [&] {
+    args.command_line = CommandLine(argc, argv);
     args.trainer.Check();
     return Train(args);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kExitError;
-  }
+  });
 }
 
 }  // namespace stereoped::app

@@ -1,0 +1,42 @@
+#include "app/subcommand.h"
+
+#include <opencv2/core.hpp>
+#include <spdlog/spdlog.h>
+
+#include "app/commands.h"
+#include "app/logging.h"
+
+namespace stereoped::app {
+
+void AddLogLevelOption(CLI::App& cli, std::string* log_level) {
+  cli.add_option("--log-level", *log_level, "trace|debug|info|warn|error")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
+      ->capture_default_str();
+}
+
+std::string CommandLine(int argc, char** argv) {
+  std::string line = "stereoped";
+  for (int i = 0; i < argc; ++i) line += std::string(" ") + argv[i];
+  return line;
+}
+
+int ParseAndRun(CLI::App& cli, int argc, char** argv, const std::string& log_level,
+                const int& threads, const std::function<int()>& body) {
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
+  }
+  SetUpLogging(log_level);
+  cv::setNumThreads(threads);
+  try {
+    return body();
+  } catch (const CLI::ParseError& e) {
+    return cli.exit(e) == 0 ? kExitOk : kExitUsage;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kExitError;
+  }
+}
+
+}  // namespace stereoped::app

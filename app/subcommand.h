@@ -1,0 +1,25 @@
+#pragma once
+// What every subcommand does the same way: a --log-level option, parse errors as exit code 2
+// (0 for --help), logging and OpenCV's thread count set up, and an exception from the work
+// logged and turned into exit code 1.
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace stereoped::app {
+
+void AddLogLevelOption(CLI::App& cli, std::string* log_level);
+
+// Parses argv into `cli`'s options, then runs `body` with logging at `log_level` and `threads`
+// OpenCV threads (both read after parsing, so they may be bound to parsed options). `body` may
+// throw CLI::ValidationError for a combination of options that is wrong (exit code 2).
+// "stereoped <subcommand> <arguments>", for the records a command writes (argv[0] is the
+// subcommand's name).
+std::string CommandLine(int argc, char** argv);
+
+int ParseAndRun(CLI::App& cli, int argc, char** argv, const std::string& log_level,
+                const int& threads, const std::function<int()>& body);
+
+}  // namespace stereoped::app
