@@ -51,7 +51,7 @@ for t in "${targets[@]}"; do
     [ -n "$runs" ] || runs=$(grep -o '^#[0-9]*: cov' "$log" | tail -1 | tr -dc '0-9' || true)
     hangs=$(grep -o 'oom/timeout/crash: [0-9]*/[0-9]*' "$log" | tail -1 | sed 's|.*/||' || true)
     echo "fuzz $t: ${seconds}s, ${runs:-?} inputs, $(find "$work" -type f | wc -l) in the corpus, no crash" \
-         "$([ "${hangs:-0}" -gt 0 ] && echo "($hangs known OpenCV base64 hang(s), saved in $build/fuzz-artifacts)")"
+         "$([ "${hangs:-0}" -gt 0 ] && echo "($hangs known OpenCV FileStorage hang(s), saved in $build/fuzz-artifacts)")"
   else
     echo "fuzz $t: FAILED (log $log)"
     grep -E 'ERROR|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -20 || true
