@@ -4,17 +4,13 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
-#include "benchmarks/bench_data.h"
-#include "calib/rig_io.h"
+#include "benchmarks/bahnhof_depth.h"
 #include "detector/roi_extractor.h"
 #include "detector/template_bank_io.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
-#include "stereo/depth_projector.h"
-#include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::detector {
@@ -29,24 +25,14 @@ struct Frame {
 
 const Frame& BahnhofFrame() {
   static const Frame frame = [] {
-    cv::setNumThreads(1);
-    calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
-    rig.image_size = cv::Size(640, 480);
-    const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
-    const stereo::RectifiedPair pair =
-        rectifier.Rectify(cv::imread(bench::BahnhofImage(3, 0), cv::IMREAD_GRAYSCALE),
-                          cv::imread(bench::BahnhofImage(3, 1), cv::IMREAD_GRAYSCALE));
-    const cv::Mat disparity =
-        stereo::DisparityEstimator(stereo::DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
-    const stereo::DepthResult depth =
-        stereo::DepthProjector(rectifier.geometry(), stereo::DepthOptions{}).Project(disparity);
+    const bench::BahnhofDepth& d = bench::BahnhofDepthFrame3();
     Frame f;
-    f.geometry = rectifier.geometry();
-    f.depth = depth.depth_m;
+    f.geometry = d.geometry;
+    f.depth = d.depth_m;
     groundplane::GroundPlaneEstimator estimator{groundplane::GroundPlaneOptions{}};
-    f.plane = estimator.Estimate({depth.points, f.geometry.f_px}).plane;
+    f.plane = estimator.Estimate({d.points, f.geometry.f_px}).plane;
     f.labels = groundplane::StructureLabeler{groundplane::StructureLabelerOptions{}}.Label(
-        {depth.points, f.geometry.f_px, f.plane});
+        {d.points, f.geometry.f_px, f.plane});
     return f;
   }();
   return frame;

@@ -4,15 +4,10 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
-#include "benchmarks/bench_data.h"
-#include "calib/rig_io.h"
+#include "benchmarks/bahnhof_depth.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
-#include "stereo/depth_projector.h"
-#include "stereo/disparity_estimator.h"
-#include "stereo/rectifier.h"
 
 namespace stereoped::groundplane {
 namespace {
@@ -23,21 +18,7 @@ struct Frame {
 };
 
 const Frame& BahnhofFrame() {
-  static const Frame frame = [] {
-    cv::setNumThreads(1);
-    calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
-    rig.image_size = cv::Size(640, 480);
-    const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
-    const stereo::RectifiedPair pair =
-        rectifier.Rectify(cv::imread(bench::BahnhofImage(3, 0), cv::IMREAD_GRAYSCALE),
-                          cv::imread(bench::BahnhofImage(3, 1), cv::IMREAD_GRAYSCALE));
-    const cv::Mat disparity =
-        stereo::DisparityEstimator(stereo::DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
-    return Frame{stereo::DepthProjector(rectifier.geometry(), stereo::DepthOptions{})
-                     .Project(disparity)
-                     .points,
-                 rectifier.geometry().f_px};
-  }();
+  static const Frame frame{bench::BahnhofDepthFrame3().points, bench::BahnhofDepthFrame3().geometry.f_px};
   return frame;
 }
 

@@ -1,6 +1,7 @@
 stereoped_add_library(stereoped_calib
   SOURCES
     stereo_rig.cc
+    number_parsing.cc
     text_proto.cc
     eth_proto_rig.cc
     eth_cal_rig.cc

@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "calib/number_parsing.h"
 #include "calib/rig_io.h"
 
 namespace stereoped::calib {
@@ -13,14 +14,8 @@ std::vector<double> ReadNumbers(const std::string& path) {
   std::vector<double> numbers;
   std::string word;
   while (in >> word) {
-    size_t used = 0;
     double value = 0.0;
-    try {
-      value = std::stod(word, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != word.size() || !std::isfinite(value)) {
+    if (!ParseFiniteNumber(word, &value)) {
       throw std::invalid_argument(path + ": '" + word + "' (number " +
                                   std::to_string(numbers.size() + 1) +
                                   ") is not a finite number");

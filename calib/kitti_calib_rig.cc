@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "calib/number_parsing.h"
 #include "calib/rig_io.h"
 
 namespace stereoped::calib {
@@ -24,14 +25,8 @@ std::map<std::string, std::vector<double>> ReadKittiMatrices(const std::string& 
     std::vector<double> values;
     std::string word;
     while (in >> word) {
-      size_t used = 0;
       double value = 0.0;
-      try {
-        value = std::stod(word, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != word.size() || !std::isfinite(value)) {
+      if (!ParseFiniteNumber(word, &value)) {
         throw std::invalid_argument(path + ":" + std::to_string(line_number) + ": " + name +
                                     ": '" + word + "' is not a finite number");
       }

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "calib/number_parsing.h"
+
 namespace stereoped::calib {
 namespace {
 
@@ -105,14 +107,8 @@ double TextProto::Number(const std::string& path) const {
   const auto it = fields_.find(path);
   if (it == fields_.end()) throw std::invalid_argument(source_ + ": missing field " + path);
   const std::string& raw = it->second;
-  size_t used = 0;
   double value = 0.0;
-  try {
-    value = std::stod(raw, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != raw.size() || !std::isfinite(value)) {
+  if (!ParseFiniteNumber(raw, &value)) {
     throw std::invalid_argument(source_ + ":" + std::to_string(lines_.at(path)) + ": field " +
                                 path + " = '" + raw + "' is not a finite number");
   }

@@ -1,0 +1,40 @@
+#pragma once
+// One Bahnhof frame through the default stereo front-end, computed once: the input of the
+// ground-plane and detector benchmarks.
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "benchmarks/bench_data.h"
+#include "calib/rig_io.h"
+#include "stereo/depth_projector.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/rectifier.h"
+
+namespace stereoped::bench {
+
+struct BahnhofDepth {
+  stereo::RectifiedGeometry geometry;
+  cv::Mat depth_m;
+  cv::Mat points;
+};
+
+inline const BahnhofDepth& BahnhofDepthFrame3() {
+  static const BahnhofDepth frame = [] {
+    cv::setNumThreads(1);
+    calib::StereoRig rig = calib::ReadStereoRig(DataPath(kBahnhofCalib));
+    rig.image_size = cv::Size(640, 480);
+    const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
+    const stereo::RectifiedPair pair =
+        rectifier.Rectify(cv::imread(BahnhofImage(3, 0), cv::IMREAD_GRAYSCALE),
+                          cv::imread(BahnhofImage(3, 1), cv::IMREAD_GRAYSCALE));
+    const cv::Mat disparity =
+        stereo::DisparityEstimator(stereo::DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
+    const stereo::DepthResult depth =
+        stereo::DepthProjector(rectifier.geometry(), stereo::DepthOptions{}).Project(disparity);
+    return BahnhofDepth{rectifier.geometry(), depth.depth_m, depth.points};
+  }();
+  return frame;
+}
+
+}  // namespace stereoped::bench
