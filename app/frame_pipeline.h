@@ -74,7 +74,6 @@ class FramePipeline {
   detector::RoiExtractor roi_;
   std::optional<detector::UpperBodyDetector> detector_;
   std::unique_ptr<verifier::Verifier> verifier_;
-  int verified_in_last_frame_ = 0;
   FrameOutput out_;
   cv::Mat gray_[2];
 };

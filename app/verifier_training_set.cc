@@ -139,8 +139,8 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
     set.image_paths.push_back(path);
     return static_cast<int>(set.images.size()) - 1;
   };
-  auto add = [&set](std::vector<VerifierSample>* to, int image, const cv::Rect2d& box, float label,
-                    bool mirror) { to->push_back({image, box, label, mirror}); };
+  auto add = [](std::vector<VerifierSample>* to, int image, const cv::Rect2d& box, float label,
+                bool mirror) { to->push_back({image, box, label, mirror}); };
 
   // Positives: unique MIT crops, split by crop.
   const std::string mit_dir = (root / "mit_pedestrian_crops/pos_64x128").string();
