@@ -10,6 +10,7 @@ stereoped_add_library(stereoped_app
     output_files.cc
     frame_pipeline.cc
     frame_record.cc
+    miss_attribution.cc
     visualization.cc
     logging.cc
     subcommand.cc
@@ -29,6 +30,9 @@ stereoped_add_library(stereoped_app
     comparison.cc
     study_plot.cc
     compare_command.cc
+    run_records.cc
+    decision_fit.cc
+    fit_decision_command.cc
   PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_objdetect yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)

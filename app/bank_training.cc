@@ -57,18 +57,13 @@ TemplateCrops CollectTemplateCrops(const std::vector<AnnotatedFrame>& frames,
       const cv::Rect2d rect = pipeline->rectifier().BoxRawToRectified(box.box);
       const cv::Rect2d window =
           detector::WindowForPerson(rect.x + rect.width / 2, rect.y, rect.height, window_options);
+      const float depth = detector::WindowCentreDepth(out.depth.depth_m, window, window_options);
       const cv::Mat crop =
-          detector::NormalisedWindow(out.depth.depth_m, window, size, window_options);
+          detector::NormalisedWindow(out.depth.depth_m, window, size, window_options, depth);
       if (crop.empty() || cv::countNonZero(crop) < options.min_valid_fraction * size * size) {
         ++crops.skipped_depth;
         continue;
       }
-      const double c = window_options.centre_fraction * window.width;
-      const float depth = detector::MedianNonZero(
-          out.depth.depth_m,
-          cv::Rect(static_cast<int>(window.x + (window.width - c) / 2),
-                   static_cast<int>(window.y + (window.height - c) / 2),
-                   std::max(1, static_cast<int>(c)), std::max(1, static_cast<int>(c))));
       crops.samples.push_back({crop, depth});
       cv::Mat mirrored;
       cv::flip(crop, mirrored, 1);  // a person facing the other way
@@ -103,8 +98,8 @@ TrainedBank TrainBankFromFrames(const std::vector<AnnotatedFrame>& frames,
   // 2. Score calibration: run the detector with the new templates over the same frames and fit
   // P(person | distance) on what it finds (ranking, and so the curves, do not change).
   PipelineConfig calibration_config = config;
-  calibration_config.verifier.th_hard = 0.0;
-  calibration_config.verifier.kind = "none";  // calibrate the depth score alone
+  calibration_config.decision.th_hard = 0.0;
+  calibration_config.verifier.kind = verifier::VerifierKind::kNone;  // the depth score alone
   calibration_config.detector.min_score = 0.0;
   FramePipeline detector_pipeline(calibration_config, rig, bank);
   TimingRecorder timing(FramePipeline::StageNames());

@@ -24,6 +24,8 @@ int RunTrainVerifier(int argc, char** argv);
 // Scores the disparity stage against KITTI-format ground truth: CSV, JSON, error maps.
 int RunStereoEval(int argc, char** argv);
 
+// Fits the fused decision rule's weights on the candidates of earlier runs.
+int RunFitDecision(int argc, char** argv);
 // Trains a depth template bank from annotated frames through the project's own front-end.
 int RunTrainTemplates(int argc, char** argv);
 // Runs every detector variant and the HOG peer on annotated frames: one report (tables, plots).

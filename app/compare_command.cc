@@ -151,12 +151,13 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
   std::vector<std::string> values;
   for (const double th_soft : {0.5, 0.6, 0.7, 0.8, 0.9}) {
     PipelineConfig c = config;
-    c.verifier.kind = "jointdeep";
-    c.verifier.th_soft = th_soft;
+    c.verifier.kind = verifier::VerifierKind::kJointDeep;
+    c.decision.rule = verifier::DecisionRule::kPaper;  // the paper's study of its own rule
+    c.decision.th_soft = th_soft;
     std::ostringstream label;
     label << "weighted+jointdeep th_soft " << th_soft;
-    if (th_soft < c.verifier.th_hard) {
-      spdlog::warn("{}: below th_hard = {}, left out", label.str(), c.verifier.th_hard);
+    if (th_soft < c.decision.th_hard) {
+      spdlog::warn("{}: below th_hard = {}, left out", label.str(), c.decision.th_hard);
       continue;
     }
     VariantRun run = RunDetectorVariant(label.str(), frames, c, rig, weighted,
@@ -176,8 +177,9 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
   WritePlots(runs, 0, "soft_threshold", Subtitle(args, frames.size(), min_heights[0]), out_dir);
   std::ostringstream md;
   md << "## Soft threshold study (the paper's Fig. 8)\n\n"
-     << "Weighted bank with jointDeep; detections scoring in [th_hard, th_soft) = ["
-     << config.verifier.th_hard << ", th_soft) are re-scored by the verifier.\n\n"
+     << "Weighted bank with jointDeep under the paper's decision rule; detections scoring in "
+        "[th_hard, th_soft) = ["
+     << config.decision.th_hard << ", th_soft) are re-scored by the verifier.\n\n"
      << StudyTable("th_soft", values, {}, runs, min_heights) << "\n"
      << "![soft threshold, recall](recall_fppi_soft_threshold.png)\n"
      << "![soft threshold, miss rate](miss_rate_fppi_soft_threshold.png)\n\n";
@@ -197,7 +199,7 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
   std::vector<double> ks, silhouettes;
   std::vector<std::vector<double>> lamr(min_heights.size());
   PipelineConfig detect_config = config;
-  detect_config.verifier.kind = "none";
+  detect_config.verifier.kind = verifier::VerifierKind::kNone;
   for (int k = 1; k <= 6; ++k) {
     detector::TemplateTrainingOptions training;
     training.kind = detector::TemplateKind::kOrientation;
@@ -305,7 +307,7 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
   }
   if (needs_jointdeep) {
     verifier::VerifierOptions v = config.verifier;
-    v.kind = "jointdeep";
+    v.kind = verifier::VerifierKind::kJointDeep;
     verifier::MakeVerifier(v, args.verifier_weights);  // a bad weights file fails here, not midway
   }
   std::vector<double> min_heights = {args.min_height_px};
@@ -317,6 +319,7 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
 
   ComparisonRunOptions run_options;
   run_options.passes = args.passes;
+  run_options.miss_min_height_px = args.min_height_px;
   std::vector<VariantRun> runs;
   for (const VariantSpec& spec : specs) {
     VariantRun run;
@@ -324,7 +327,7 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
       run = RunHogPeer(spec.label, frames, HogPeopleOptions{}, run_options);
     } else {
       PipelineConfig variant_config = config;
-      variant_config.verifier.kind = spec.verifier;
+      variant_config.verifier.kind = verifier::ParseVerifierKind(spec.verifier);
       run = RunDetectorVariant(spec.label, frames, variant_config, rig, banks.at(spec.bank),
                                args.verifier_weights, run_options);
     }
@@ -349,9 +352,15 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
      << ", one core (`cv::setNumThreads(1)`).\n\nCommand: `" << command_line << "`\n\n"
      << "Matching as `stereoped eval` (IoU >= 0.5, ground truth below the min height is ignore). "
         "R@x = recall at x false positives per image; LAMR = log-average miss rate over "
-        "10^-2..10^0 FPPI. Detections are those the frame loop keeps (score >= th_hard = "
-     << config.verifier.th_hard << "; th_soft = " << config.verifier.th_soft
-     << "), so the depth-only curves end where th_hard cuts them.\n\n";
+        "10^-2..10^0 FPPI. Detections are those the frame loop keeps: decision rule "
+     << verifier::DecisionRuleName(config.decision.rule) << ", depth score >= th_hard = "
+     << config.decision.th_hard
+     << " (so the depth-only curves end where th_hard cuts them); with a verifier, "
+     << (config.decision.rule == verifier::DecisionRule::kPaper
+             ? "th_soft = " + std::to_string(config.decision.th_soft)
+             : "every candidate verified, depth-guided proposals scored, final score >= " +
+                   std::to_string(config.decision.accept_threshold))
+     << ".\n\n";
   for (size_t i = 0; i < min_heights.size(); ++i) {
     const std::string tag = MinHeightTag(min_heights[i]);
     const EvaluationResult& any = runs.front().results[i];
@@ -381,6 +390,10 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
     }
     md << "\n\n";
   }
+  md << "## Where the misses were lost\n\nEach annotated person >= " << min_heights[0]
+     << " px whom no kept detection matches, by the first stage of the frame loop that lost them "
+        "(`stereoped run --annotations` writes the same as misses.csv).\n\n"
+     << MissTable(runs, min_heights[0]) << "\n";
   md << "## Run time per frame\n\nms per frame, mean over the " << runs.front().timed_frames
      << " frames of "
      << (args.passes > 1 ? "the fastest of passes 2.." + std::to_string(args.passes) +
@@ -409,7 +422,8 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
   WriteFileAtomically((out_dir / "report.md").string(), md.str());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << QualityTable(runs, 0) << "\n" << TimingTable(runs) << "\n";
+  std::cout << QualityTable(runs, 0) << "\n" << MissTable(runs, min_heights[0]) << "\n"
+            << TimingTable(runs) << "\n";
   std::cout << runs.size() << " variants on " << frames.size() << " frames in " << wall_s
             << " s; report in " << fs::absolute(out_dir / "report.md").string() << "\n";
   return kExitOk;

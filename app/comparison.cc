@@ -112,9 +112,12 @@ VariantRun RunDetectorVariant(const std::string& label, const std::vector<Annota
   options.Check();
   VariantRun run;
   run.label = label;
-  run.has_verifier = config.verifier.kind != "none";
+  run.has_verifier = config.verifier.kind != verifier::VerifierKind::kNone;
   std::unique_ptr<FramePipeline> pipeline;
   std::vector<TimingRecorder> passes(options.passes, TimingRecorder(FramePipeline::StageNames()));
+  EvaluationOptions miss_matching;
+  miss_matching.min_height_px = options.miss_min_height_px;
+  std::vector<Miss> misses;
   for (int pass = 0; pass < options.passes; ++pass) {
     TimingRecorder& timing = passes[pass];
     for (const AnnotatedFrame& frame : frames) {
@@ -130,6 +133,9 @@ VariantRun RunDetectorVariant(const std::string& label, const std::vector<Annota
       const FrameOutput& out = pipeline->Process(images, &timing);
       timing.EndFrame();
       if (pass > 0) continue;
+      const std::vector<Miss> m = AttributeMisses(frame.paths.index, frame.boxes, out,
+                                                  pipeline->rectifier(), miss_matching);
+      misses.insert(misses.end(), m.begin(), m.end());
       IdlFrame idl;
       idl.name = frame.paths.annotation_name;
       for (const FrameDetection& d : out.detections) {
@@ -139,7 +145,26 @@ VariantRun RunDetectorVariant(const std::string& label, const std::vector<Annota
     }
   }
   FillFastestPassTiming(passes, &run);
+  run.miss_counts = CountMisses(misses);
   return run;
+}
+
+std::string MissTable(const std::vector<VariantRun>& runs, double min_height_px) {
+  std::ostringstream out;
+  out << "| variant | missed >= " << min_height_px << " px |";
+  for (int s = 0; s < kLostAtCount; ++s) out << " " << LostAtName(static_cast<LostAt>(s)) << " |";
+  out << "\n| --- | ---: |";
+  for (int s = 0; s < kLostAtCount; ++s) out << " ---: |";
+  out << "\n";
+  for (const VariantRun& run : runs) {
+    if (run.miss_counts.empty()) continue;
+    int total = 0;
+    for (int c : run.miss_counts) total += c;
+    out << "| " << run.label << " | " << total << " |";
+    for (int c : run.miss_counts) out << " " << c << " |";
+    out << "\n";
+  }
+  return out.str();
 }
 
 VariantRun RunHogPeer(const std::string& label, const std::vector<AnnotatedFrame>& frames,

@@ -11,6 +11,7 @@
 #include "app/evaluation.h"
 #include "app/hog_people.h"
 #include "app/idl.h"
+#include "app/miss_attribution.h"
 #include "app/pipeline_config.h"
 #include "calib/stereo_rig.h"
 #include "detector/template_bank.h"
@@ -43,6 +44,9 @@ struct ComparisonRunOptions {
   // that a long run never sees again, and on a shared machine the fastest pass is the one least
   // disturbed by other processes. With 1 the first pass is timed.
   int passes = 4;
+  // People at least this tall whom no kept detection matches are attributed to the stage that
+  // lost them (app/miss_attribution.h); the evaluation's first min height.
+  double miss_min_height_px = 50.0;
   void Check() const;
 };
 
@@ -54,6 +58,7 @@ struct VariantRun {
   std::vector<double> mean_ms;       // per column of `stages`
   int timed_frames = 0;
   bool has_verifier = false;              // false: the verifier column reads "-"
+  std::vector<int> miss_counts;           // per LostAt (detector variants only; first pass)
   std::vector<EvaluationResult> results;  // one per min height of EvaluateRun
 
   double MeanMs(const std::string& stage) const;  // -1 when the variant has no such stage
@@ -84,6 +89,9 @@ std::string QualityTable(const std::vector<VariantRun>& runs, size_t result_inde
 // | variant | rectify | disparity | depth | ground | labeling | roi | detector | verifier | total |
 // fps |
 std::string TimingTable(const std::vector<VariantRun>& runs);
+// | variant | missed | depth | labeling | roi | detector | th_hard | verifier | box |: where the
+// detector variants lost the people they missed (the HOG peer has no stages).
+std::string MissTable(const std::vector<VariantRun>& runs, double min_height_px);
 // The paper's Table I (ms per frame, its hardware and Kinect depth) beside ours: ground, ROI
 // (labeling + roi), detector, verifier and the total without the stereo front-end.
 std::string PaperTimingTable(const std::vector<VariantRun>& runs);

@@ -49,6 +49,14 @@ void Assign(const YAML::Node& node, const ConfigField& field, const std::string&
       if (!node.IsScalar()) throw std::invalid_argument(where + " must be a string");
       *out = node.Scalar();
     }
+    void operator()(const EnumField& out) const {
+      if (!node.IsScalar()) throw std::invalid_argument(where + " must be a name");
+      try {
+        out.set(node.Scalar());
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(where + ": " + e.what());
+      }
+    }
     void operator()(std::vector<double>* out) const {
       if (!node.IsSequence()) throw std::invalid_argument(where + " must be a list of numbers");
       std::vector<double> values;
@@ -109,12 +117,14 @@ std::string FieldsToYaml(const ConfigFields& fields) {
     }
     out << YAML::Key << f.key << YAML::Value;
     std::visit(
-        [&out](auto* value) {
-          using T = std::decay_t<decltype(*value)>;
-          if constexpr (std::is_same_v<T, std::vector<double>>) {
-            out << YAML::Flow << *value;
+        [&out](const auto& target) {
+          using T = std::decay_t<decltype(target)>;
+          if constexpr (std::is_same_v<T, EnumField>) {
+            out << target.get();
+          } else if constexpr (std::is_same_v<T, std::vector<double>*>) {
+            out << YAML::Flow << *target;
           } else {
-            out << *value;
+            out << *target;
           }
         },
         f.target);

@@ -2,16 +2,30 @@
 // One list of (section, key, field) bindings serves loading, validating and saving a config,
 // so a new option is added in exactly one place.
 
+#include <functional>
 #include <string>
 #include <variant>
 #include <vector>
 
 namespace stereoped::app {
 
+// An enum option, read and written by name: parsed once when the config is loaded, so stages
+// compare enums, never strings. `set` throws std::invalid_argument naming the accepted names.
+struct EnumField {
+  std::function<std::string()> get;
+  std::function<void(const std::string&)> set;
+};
+
+template <typename E>
+EnumField BindEnum(E* field, std::string (*name)(E), E (*parse)(const std::string&)) {
+  return {[field, name] { return name(*field); },
+          [field, parse](const std::string& value) { *field = parse(value); }};
+}
+
 struct ConfigField {
   std::string section;
   std::string key;
-  std::variant<int*, double*, bool*, std::string*, std::vector<double>*> target;
+  std::variant<int*, double*, bool*, std::string*, std::vector<double>*, EnumField> target;
   std::string help;  // unit and meaning, written as a comment into config.yaml
 };
 

@@ -30,6 +30,8 @@ const std::vector<Command>& Commands() {
        RunStereoEval},
       {"train-templates", "train depth upper-body templates (single|weighted|orientation|distance)",
        RunTrainTemplates},
+      {"fit-decision", "fit the fused decision rule (depth + appearance) on runs' candidates",
+       RunFitDecision},
       {"compare", "every variant and the HOG peer on annotated frames: one report, plots, timing",
        RunCompare},
   };

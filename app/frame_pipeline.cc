@@ -5,6 +5,19 @@
 #include <opencv2/imgproc.hpp>
 
 namespace stereoped::app {
+namespace {
+
+double IoU(const cv::Rect2d& a, const cv::Rect2d& b) {
+  const double inter = (a & b).area();
+  const double uni = a.area() + b.area() - inter;
+  return uni > 0 ? inter / uni : 0.0;
+}
+
+}  // namespace
+
+std::string CandidateSourceName(CandidateSource source) {
+  return source == CandidateSource::kTemplate ? "template" : "proposal";
+}
 
 FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
                              std::optional<detector::TemplateBank> bank,
@@ -16,11 +29,13 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
       ground_(config.ground),
       labeler_(config.labeling),
       roi_(config.roi) {
+  config_.Check();
   if (bank) detector_.emplace(std::move(*bank), config.detector);
   if (bank) verifier_ = verifier::MakeVerifier(config.verifier, verifier_weights);
 }
 
-std::vector<std::string> FramePipeline::StageNames() { return {"rectify", "disparity", "depth", "ground", "labeling", "roi", "detector", "verifier"};
+std::vector<std::string> FramePipeline::StageNames() {
+  return {"rectify", "disparity", "depth", "ground", "labeling", "roi", "detector", "verifier"};
 }
 
 const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingRecorder* timing) {
@@ -52,46 +67,107 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
     ScopedStageTimer t(timing, "roi");
     out_.rois = roi_.Extract({&out_.labels.object_points, out_.ground.plane, rectifier_.geometry(),
                               out_.labels.stride});
+    out_.rois_raw.clear();
+    for (const detector::Roi& roi : out_.rois.rois) {
+      out_.rois_raw.push_back(rectifier_.BoxRectifiedToRaw(roi.box));
+    }
   }
+  out_.candidates.clear();
   out_.detections.clear();
+  out_.detector = {};
+  out_.proposals = {};
   if (!detector_) return out_;
   {
     ScopedStageTimer t(timing, "detector");
     out_.detector = detector_->Detect(
         {out_.depth.depth_m, &out_.rois.rois, out_.ground.plane, rectifier_.geometry()});
-    for (const detector::Detection& d : out_.detector.detections) {
-      if (d.score < config_.verifier.th_hard) continue;
-      FrameDetection fd;
-      fd.detection = d;
-      fd.detector_score = d.score;
-      fd.full_body_raw = rectifier_.BoxRectifiedToRaw(d.full_body_box);
-      fd.upper_body_raw = rectifier_.BoxRectifiedToRaw(d.upper_body_box);
-      fd.decided_by = d.score >= config_.verifier.th_soft ? "detector" : "unverified";
-      out_.detections.push_back(fd);
+    // Appearance proposals only where an appearance classifier can score them.
+    if (verifier_) {
+      out_.proposals = detector::ProposePeople(
+          {&out_.labels.object_points, &out_.rois.point_roi, &out_.rois.rois, out_.ground.plane,
+           rectifier_.geometry(), detector_->bank().full_body_aspect},
+          config_.proposals);
     }
   }
-  if (!verifier_) return out_;
   {
-    // The paper's Sec. V: the unreliable detections are re-scored on the colour image; the
-    // verifier's score replaces theirs and decides, against th_hard, whether they stay.
     ScopedStageTimer t(timing, "verifier");
-    std::vector<FrameDetection> kept;
-    for (FrameDetection& fd : out_.detections) {
-      if (fd.decided_by == "unverified") {
-        const verifier::VerifierScore v = verifier_->Score(images.left, fd.full_body_raw);
-        fd.detection.score = v.score;
-        fd.verifier_box = v.best_box;
-        fd.decided_by = "verifier";
-        if (v.score < config_.verifier.th_hard) continue;
-      }
-      kept.push_back(fd);
-    }
-    std::stable_sort(kept.begin(), kept.end(), [](const FrameDetection& a, const FrameDetection& b) {
-      return a.detection.score > b.detection.score;
-    });
-    out_.detections = std::move(kept);
+    Decide(images);
   }
   return out_;
+}
+
+void FramePipeline::Decide(const StereoImages& images) {
+  const verifier::DecisionOptions& rule = config_.decision;
+  const bool has_verifier = verifier_ != nullptr;
+  const double aspect = detector_->bank().full_body_aspect;
+  auto decide = [&](FrameDetection* fd) {
+    verifier::DecisionResult r = verifier::DecideOnDepth(rule, fd->depth_score, has_verifier);
+    if (r.decision == verifier::Decision::kNeedsAppearance) {
+      const bool proposal = fd->source == CandidateSource::kProposal;
+      const verifier::VerifierScore v =
+          verifier_->Score(images.left, fd->full_body_raw,
+                           proposal ? config_.verifier.proposal_candidates
+                                    : config_.verifier.candidates);
+      if (proposal) {
+        // A proposal's box is the best candidate's, at the bank's aspect about its centre.
+        const cv::Rect2d& b = v.best_box;
+        const double w = aspect * b.height;
+        fd->full_body_raw = cv::Rect2d(b.x + b.width / 2 - w / 2, b.y, w, b.height);
+      }
+      fd->appearance_score = v.score;
+      fd->verifier_box = v.best_box;
+      r = verifier::DecideWithAppearance(rule, fd->depth_score, v.score);
+    }
+    fd->decision = r.decision;
+    fd->detection.score = r.score;
+  };
+  for (const detector::Detection& d : out_.detector.detections) {
+    FrameDetection fd;
+    fd.source = CandidateSource::kTemplate;
+    fd.detection = d;
+    fd.depth_score = d.score;
+    fd.full_body_raw = rectifier_.BoxRectifiedToRaw(d.full_body_box);
+    fd.upper_body_raw = rectifier_.BoxRectifiedToRaw(d.upper_body_box);
+    decide(&fd);
+    out_.candidates.push_back(fd);
+  }
+  const size_t templates = out_.candidates.size();
+  for (const detector::Proposal& p : out_.proposals.proposals) {
+    FrameDetection fd;
+    fd.source = CandidateSource::kProposal;
+    fd.detection.full_body_box = p.full_body_box;
+    fd.detection.depth_m = p.depth_m;
+    fd.detection.ground_point = p.ground_point;
+    fd.detection.ground_xz = p.ground_xz;
+    fd.detection.roi_index = p.roi_index;
+    fd.full_body_raw = rectifier_.BoxRectifiedToRaw(p.full_body_box);
+    // A template detection that went to the verifier (or was kept) covers this person already.
+    bool duplicate = false;
+    for (size_t i = 0; i < templates && !duplicate; ++i) {
+      const FrameDetection& t = out_.candidates[i];
+      duplicate = t.decision != verifier::Decision::kRejectedByDepth &&
+                  IoU(t.full_body_raw, fd.full_body_raw) > config_.proposals.duplicate_iou;
+    }
+    if (duplicate) continue;
+    fd.depth_score = rule.proposal_depth_score;
+    decide(&fd);
+    out_.candidates.push_back(fd);
+  }
+  std::vector<const FrameDetection*> kept;
+  for (const FrameDetection& fd : out_.candidates) {
+    if (verifier::IsKept(fd.decision)) kept.push_back(&fd);
+  }
+  std::stable_sort(kept.begin(), kept.end(), [](const FrameDetection* a, const FrameDetection* b) {
+    return a->detection.score > b->detection.score;
+  });
+  for (const FrameDetection* fd : kept) {
+    bool duplicate = false;
+    for (const FrameDetection& k : out_.detections) {
+      duplicate = duplicate ||
+                  IoU(k.full_body_raw, fd->full_body_raw) > config_.proposals.duplicate_iou;
+    }
+    if (!duplicate) out_.detections.push_back(*fd);
+  }
 }
 
 }  // namespace stereoped::app

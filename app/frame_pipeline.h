@@ -10,6 +10,7 @@
 #include "app/sequence.h"
 #include "app/timing.h"
 #include "calib/stereo_rig.h"
+#include "detector/person_proposals.h"
 #include "detector/roi_extractor.h"
 #include "detector/template_bank.h"
 #include "detector/upper_body_detector.h"
@@ -18,20 +19,33 @@
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
+#include "verifier/decision_rule.h"
 #include "verifier/verifier.h"
 
 namespace stereoped::app {
 
-// A detection as the outputs carry it: the detector's, with its boxes in the raw left image.
+// Where a candidate came from.
+enum class CandidateSource {
+  kTemplate,  // a depth upper-body template match (detector/upper_body_detector.h)
+  kProposal,  // a depth-guided appearance proposal (detector/person_proposals.h)
+};
+std::string CandidateSourceName(CandidateSource source);  // "template" | "proposal"
+
+// A candidate as the outputs carry it: its evidence, the decision on it, and its boxes in the raw
+// left image.
 struct FrameDetection {
-  detector::Detection detection;  // rectified-image boxes
+  CandidateSource source = CandidateSource::kTemplate;
+  // Rectified-image boxes, depth and ground position; a proposal has no upper-body box and no
+  // template (template_index -1). detection.score is the final score.
+  detector::Detection detection;
   cv::Rect2d full_body_raw;
   cv::Rect2d upper_body_raw;
-  double detector_score = 0;      // before any verification
-  // "detector" (score >= th_soft), "unverified" (in [th_hard, th_soft), no verifier) or
-  // "verifier" (its score replaced the detector's).
-  std::string decided_by;
-  cv::Rect2d verifier_box;        // the candidate the verifier scored best (raw image px)
+  // The depth evidence: the template's calibrated score, or for a proposal the decision rule's
+  // proposal_depth_score.
+  double depth_score = 0;
+  double appearance_score = -1;  // the verifier's probability; < 0 = not verified
+  verifier::Decision decision = verifier::Decision::kRejectedByDepth;
+  cv::Rect2d verifier_box;  // the candidate box the verifier scored best (raw image px)
 };
 
 struct FrameOutput {
@@ -41,15 +55,21 @@ struct FrameOutput {
   groundplane::GroundPlaneResult ground;
   groundplane::StructureLabelingResult labels;
   detector::RoiResult rois;
+  std::vector<cv::Rect2d> rois_raw;  // the ROIs' boxes in the raw left image
   detector::DetectorResult detector;
-  std::vector<FrameDetection> detections;  // accepted (score >= th_hard), by score
+  detector::ProposalResult proposals;
+  // Every template detection and every proposal that was not a duplicate, each with its
+  // decision, in the order they were decided (templates by depth score, then proposals).
+  std::vector<FrameDetection> candidates;
+  std::vector<FrameDetection> detections;  // the kept candidates, by final score
 };
 
 class FramePipeline {
  public:
   // `rig.image_size` must be set. Throws std::invalid_argument for a bad rig or config.
   // Without a bank the pipeline stops after the ROIs (template training uses that). The
-  // verifier (config.verifier.kind) reads `verifier_weights` when it is jointdeep.
+  // verifier (config.verifier.kind) reads `verifier_weights` when it is jointdeep. Proposals
+  // are made only when there is a verifier to score them.
   FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
                 std::optional<detector::TemplateBank> bank,
                 const std::string& verifier_weights = "");
@@ -59,10 +79,10 @@ class FramePipeline {
 
   // The result stays valid until the next call: its buffers are reused from frame to frame,
   // because fresh pages (first touch) cost more than some stages' work.
+  // `timing` may be null.
   const FrameOutput& Process(const StereoImages& images, TimingRecorder* timing);
 
   const stereo::Rectifier& rectifier() const { return rectifier_; }
-  bool has_verifier() const { return verifier_ != nullptr; }
 
  private:
   PipelineConfig config_;
@@ -75,6 +95,8 @@ class FramePipeline {
   std::optional<detector::UpperBodyDetector> detector_;
   std::unique_ptr<verifier::Verifier> verifier_;
   FrameOutput out_;
+  // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
+  void Decide(const StereoImages& images);
   cv::Mat gray_[2];
 };
 

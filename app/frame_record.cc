@@ -1,6 +1,7 @@
 #include "app/frame_record.h"
 
 #include <cmath>
+#include <filesystem>
 
 namespace stereoped::app {
 namespace {
@@ -24,26 +25,53 @@ nlohmann::json Box(const cv::Rect2d& b) {
 
 nlohmann::json DetectionJson(const FrameDetection& d) {
   const detector::Detection& det = d.detection;
+  const bool template_match = d.source == CandidateSource::kTemplate;
+  const bool verified = d.appearance_score >= 0;
   return {{"box", Box(d.full_body_raw)},
-          {"upper_body_box", Box(d.upper_body_raw)},
+          {"upper_body_box", template_match ? Box(d.upper_body_raw) : nlohmann::json()},
+          {"source", CandidateSourceName(d.source)},
           {"score", Number(det.score)},
-          {"detector_score", Number(d.detector_score)},
-          {"decided_by", d.decided_by},
-          {"distance", Number(det.distance)},
+          {"depth_score", Number(d.depth_score)},
+          {"appearance_score", verified ? Number(d.appearance_score) : nlohmann::json()},
+          {"decided_by", verifier::DecisionName(d.decision)},
+          {"template_distance", template_match ? Number(det.distance) : nlohmann::json()},
           {"depth_m", Number(det.depth_m)},
           {"ground_xz_m", {Number(det.ground_xz.x()), Number(det.ground_xz.y())}},
           {"template", det.template_index},
-          {"verifier_box", d.decided_by == "verifier" ? Box(d.verifier_box) : nlohmann::json()}};
+          {"verifier_box", verified ? Box(d.verifier_box) : nlohmann::json()}};
 }
 
 nlohmann::json FrameRecord(const FramePaths& frame, const FrameOutput& out) {
   nlohmann::json detections = nlohmann::json::array();
   for (const FrameDetection& d : out.detections) detections.push_back(DetectionJson(d));
+  nlohmann::json rois = nlohmann::json::array();
+  for (size_t i = 0; i < out.rois.rois.size() && i < out.rois_raw.size(); ++i) {
+    const detector::Roi& r = out.rois.rois[i];
+    rois.push_back({{"box", Box(out.rois_raw[i])},
+                    {"depth_m", Number(r.median_depth_m)},
+                    {"top_height_m", Number(r.top_height_m)},
+                    {"points", r.point_count}});
+  }
+  // Every candidate with its evidence and decision: what fit-decision fits on and what
+  // train-verifier mines hard negatives from.
+  nlohmann::json candidates = nlohmann::json::array();
+  int verified = 0;
+  for (const FrameDetection& d : out.candidates) {
+    verified += d.appearance_score >= 0 ? 1 : 0;
+    candidates.push_back({{"box", Box(d.full_body_raw)},
+                          {"source", CandidateSourceName(d.source)},
+                          {"depth_score", Number(d.depth_score)},
+                          {"appearance_score",
+                           d.appearance_score >= 0 ? Number(d.appearance_score) : nlohmann::json()},
+                          {"decided_by", verifier::DecisionName(d.decision)},
+                          {"score", Number(d.detection.score)}});
+  }
   const double valid_fraction =
       out.depth.depth_m.empty() ? 0.0
                                 : static_cast<double>(out.depth.valid_count) / out.depth.depth_m.total();
   return {{"frame", frame.annotation_name},
           {"index", frame.index},
+          {"left_image", std::filesystem::absolute(frame.left).string()},
           {"valid_depth_fraction", Number(valid_fraction)},
           {"ground",
            {{"plane", PlaneJson(out.ground.plane)},
@@ -55,7 +83,12 @@ nlohmann::json FrameRecord(const FramePaths& frame, const FrameOutput& out) {
            {{"object_points", out.labels.object_points.size()},
             {"object_cells", out.labels.object_cells},
             {"elevated_cells", out.labels.elevated_cells}}},
-          {"rois", out.rois.rois.size()},
+          {"rois", rois},
+          {"candidates",
+           {{"templates", out.detector.detections.size()},
+            {"proposals", out.proposals.proposals.size()},
+            {"verified", verified},
+            {"all", candidates}}},
           {"detections", detections}};
 }
 

@@ -14,7 +14,9 @@ void PipelineConfig::Check() const {
   labeling.Check();
   roi.Check();
   detector.Check();
+  proposals.Check();
   verifier.Check();
+  decision.Check();
 }
 
 ConfigFields BindFields(PipelineConfig* c) {
@@ -85,6 +87,10 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"roi", "max_top_height_m", &c->roi.max_top_height_m, ""},
       {"roi", "max_distance_m", &c->roi.max_distance_m, ""},
       {"roi", "width_growth", &c->roi.width_growth, ""},
+      {"roi", "extent_percentile", &c->roi.extent_percentile, "box sides/top from this percentile of the points"},
+      {"roi", "top_percentile", &c->roi.top_percentile, "box top from this percentile of the rows"},
+      {"roi", "split_valley_ratio", &c->roi.split_valley_ratio, "split at a lateral valley below this x the smaller peak, 0 = off"},
+      {"roi", "min_part_width_m", &c->roi.min_part_width_m, "narrowest part a split leaves"},
       {"detector", "side_per_person_height", &c->detector.window.side_per_person_height, "window side / person height"},
       {"detector", "head_top_fraction", &c->detector.window.head_top_fraction, "head top below window top, / side"},
       {"detector", "band_m", &c->detector.window.band_m, "depth band around the window depth"},
@@ -93,17 +99,37 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"detector", "matching_size_px", &c->detector.matching_size_px, ""},
       {"detector", "contour_sigma_fraction", &c->detector.contour_sigma_fraction, ""},
       {"detector", "max_maxima_per_roi", &c->detector.max_maxima_per_roi, ""},
+      {"detector", "max_distance_m", &c->detector.max_distance_m, "farther ROIs get proposals only"},
       {"detector", "x_offsets", &c->detector.x_offsets, "local search, / side"},
       {"detector", "y_offsets", &c->detector.y_offsets, ""},
       {"detector", "scales", &c->detector.scales, ""},
       {"detector", "min_score", &c->detector.min_score, ""},
       {"detector", "nms_iou", &c->detector.nms_iou, ""},
-      {"verifier", "kind", &c->verifier.kind, "jointdeep | hog | none"},
-      {"verifier", "th_hard", &c->verifier.th_hard, "reject below"},
-      {"verifier", "th_soft", &c->verifier.th_soft, "accept at or above without verification"},
+      {"proposals", "enabled", &c->proposals.enabled, "depth-guided appearance proposals (need a verifier)"},
+      {"proposals", "min_person_height_m", &c->proposals.min_person_height_m, "box heights clamped to a standing adult's"},
+      {"proposals", "max_person_height_m", &c->proposals.max_person_height_m, ""},
+      {"proposals", "nominal_person_height_m", &c->proposals.nominal_person_height_m, "when the points' top is below the range"},
+      {"proposals", "bin_m", &c->proposals.bin_m, "lateral profile bin"},
+      {"proposals", "person_width_m", &c->proposals.person_width_m, "lateral window summed per position"},
+      {"proposals", "min_separation_m", &c->proposals.min_separation_m, "between two proposals of one ROI"},
+      {"proposals", "min_peak_fraction", &c->proposals.min_peak_fraction, "of the ROI's strongest position"},
+      {"proposals", "max_per_roi", &c->proposals.max_per_roi, ""},
+      {"proposals", "duplicate_iou", &c->proposals.duplicate_iou, "full-body IoU of duplicates (proposals and kept detections)"},
+      {"verifier", "kind", BindEnum(&c->verifier.kind, &verifier::VerifierKindName, &verifier::ParseVerifierKind), "jointdeep | hog | none"},
       {"verifier", "candidate_scales", &c->verifier.candidates.scales, "candidate heights / box height"},
       {"verifier", "candidate_shifts_x", &c->verifier.candidates.shifts_x, "/ candidate width"},
       {"verifier", "candidate_shifts_y", &c->verifier.candidates.shifts_y, "/ candidate height"},
+      {"verifier", "proposal_candidate_scales", &c->verifier.proposal_candidates.scales, "around an appearance proposal"},
+      {"verifier", "proposal_candidate_shifts_x", &c->verifier.proposal_candidates.shifts_x, ""},
+      {"verifier", "proposal_candidate_shifts_y", &c->verifier.proposal_candidates.shifts_y, ""},
+      {"decision", "rule", BindEnum(&c->decision.rule, &verifier::DecisionRuleName, &verifier::ParseDecisionRule), "fused (logistic on depth + appearance) | paper (th_hard/th_soft)"},
+      {"decision", "th_hard", &c->decision.th_hard, "depth score below: rejected unverified"},
+      {"decision", "th_soft", &c->decision.th_soft, "paper rule: depth score at or above: kept unverified"},
+      {"decision", "fused_bias", &c->decision.fused_bias, "fused: logit(final) = bias + w_d logit(depth) + w_a logit(appearance)"},
+      {"decision", "fused_depth_weight", &c->decision.fused_depth_weight, "w_d"},
+      {"decision", "fused_appearance_weight", &c->decision.fused_appearance_weight, "w_a"},
+      {"decision", "proposal_depth_score", &c->decision.proposal_depth_score, "depth evidence of an appearance proposal"},
+      {"decision", "accept_threshold", &c->decision.accept_threshold, "fused: final score needed to be kept"},
   };
 }
 

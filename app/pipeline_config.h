@@ -5,7 +5,9 @@
 #include <string>
 
 #include "app/config_fields.h"
+#include "verifier/decision_rule.h"
 #include "verifier/verifier.h"
+#include "detector/person_proposals.h"
 #include "detector/roi_extractor.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
@@ -24,9 +26,9 @@ struct PipelineConfig {
   groundplane::StructureLabelerOptions labeling;
   detector::RoiOptions roi;
   detector::UpperBodyDetectorOptions detector;
-  // Its th_hard / th_soft split the detections: rejected below th_hard, accepted at or above
-  // th_soft, verified in between (kept as they are when the kind is "none").
+  detector::ProposalOptions proposals;
   verifier::VerifierOptions verifier;
+  verifier::DecisionOptions decision;
 
   // Runs every stage's Check(); throws std::invalid_argument naming the option.
   void Check() const;

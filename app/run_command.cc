@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -22,6 +23,7 @@
 #include "app/timing.h"
 #include "app/visualization.h"
 #include "app/idl.h"
+#include "app/miss_attribution.h"
 #include "calib/rig_io.h"
 #include "detector/template_bank_io.h"
 
@@ -52,7 +54,9 @@ struct RunArgs {
   bool save_detections = false;
   std::string log_level = "info";
   int threads = 1;
-  int repeat = 1;  // passes over the frame list (long runs)
+  int repeat = 1;  // passes over the frames (long runs)
+  std::string annotations;  // with it, misses.csv says where each missed person was lost
+  double min_height_px = 50.0;
 };
 
 std::string FramePngName(const FramePaths& frame, const char* kind) {
@@ -64,10 +68,18 @@ std::string FramePngName(const FramePaths& frame, const char* kind) {
 int RunFrames(const RunArgs& args) {
   PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
   if (!args.ground.empty()) config.ground.mode = args.ground;
-  if (!args.verifier.empty()) config.verifier.kind = args.verifier;
+  if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
   calib::StereoRig rig = calib::ReadStereoRig(args.calib);
   detector::TemplateBank bank = detector::ReadAnyTemplateBank(args.templates);
   const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
+  std::map<std::string, std::vector<IdlBox>> annotated;
+  if (!args.annotations.empty()) {
+    for (IdlFrame& f : ReadIdlFile(args.annotations)) annotated[f.name] = std::move(f.boxes);
+  }
+  EvaluationOptions miss_matching;
+  miss_matching.min_height_px = args.min_height_px;
+  std::vector<Miss> misses;
+  std::vector<int> unannotated;
   PrepareOutputDir(args.out);
   spdlog::info("sequence {}: {} frames ({}..{}), calibration {}", args.sequence, frames.size(),
                frames.front().index, frames.back().index, args.calib);
@@ -116,6 +128,16 @@ int RunFrames(const RunArgs& args) {
       spdlog::debug("[{}/{}] frame {}: {:.1f} ms", i + 1, total, frame.index, timing.LastFrameTotalMs());
       continue;
     }
+    if (!args.annotations.empty()) {
+      const auto it = annotated.find(frame.annotation_name);
+      if (it == annotated.end()) {
+        unannotated.push_back(frame.index);
+      } else {
+        const std::vector<Miss> m =
+            AttributeMisses(frame.index, it->second, out, pipeline->rectifier(), miss_matching);
+        misses.insert(misses.end(), m.begin(), m.end());
+      }
+    }
     const nlohmann::json record = FrameRecord(frame, out);
     jsonl << record.dump() << "\n";
     IdlFrame idl_frame;
@@ -126,7 +148,7 @@ int RunFrames(const RunArgs& args) {
     idl.push_back(idl_frame);
     if (args.save_detections) {
       WritePngAtomically((fs::path(args.out) / FramePngName(frame, "detections")).string(),
-                         DrawDetections(images.left, out.detections));
+                         DrawDetections(images.left, out.detections, out.rois_raw));
     }
     if (args.save_depth) {
       WritePngAtomically((fs::path(args.out) / FramePngName(frame, "disparity")).string(),
@@ -156,6 +178,20 @@ int RunFrames(const RunArgs& args) {
   WriteFileAtomically((out_dir / "detections.idl").string(), IdlText(idl, true));
   WriteFileAtomically((out_dir / "timing.csv").string(), timing.Csv());
   WriteFileAtomically((out_dir / "timing.json").string(), timing.Json());
+  if (!args.annotations.empty()) {
+    WriteFileAtomically((out_dir / "misses.csv").string(), MissesCsv(misses));
+    if (!unannotated.empty()) {
+      spdlog::warn("{}: {} frame(s) have no annotation line (first: {}); misses.csv covers the "
+                   "others", args.annotations, unannotated.size(), unannotated.front());
+    }
+    const std::vector<int> counts = CountMisses(misses);
+    std::string by_stage;
+    for (int s = 0; s < kLostAtCount; ++s) {
+      if (counts[s] > 0) by_stage += fmt::format(" {} {}", LostAtName(static_cast<LostAt>(s)), counts[s]);
+    }
+    spdlog::info("{} missed people >= {} px (misses.csv){}{}", misses.size(), args.min_height_px,
+                 misses.empty() ? "" : ", lost at:", by_stage);
+  }
   std::cout << timing.Table();
   std::cout << "processed " << timing.frame_count() << " frames in " << wall_s << " s";
   if (skipped > 0) std::cout << ", skipped " << skipped << " unreadable frame(s)";
@@ -163,6 +199,7 @@ int RunFrames(const RunArgs& args) {
             << ": detections.idl detections.jsonl timing.csv timing.json config.yaml"
             << (args.save_depth ? " disparity_*.png" : "") << (args.save_labels ? " labels_*.png" : "")
             << (args.save_detections ? " detections_*.png" : "")
+            << (args.annotations.empty() ? "" : " misses.csv")
             << "\n";
   return skipped > 0 ? kExitFramesSkipped : kExitOk;
 }
@@ -198,8 +235,9 @@ int RunRun(int argc, char** argv) {
                  "upper_body_template.yaml)")
       ->capture_default_str();
   cli.add_option("--verifier", args.verifier,
-                 "appearance verifier for the unreliable detections (th_hard <= score < th_soft): "
-                 "jointdeep, hog (OpenCV's people detector) or none; overrides the config")
+                 "appearance verifier (scores the candidates the decision rule sends it, and the "
+                 "depth-guided proposals): jointdeep, hog (OpenCV's people detector) or none; "
+                 "overrides the config")
       ->check(CLI::IsMember({"jointdeep", "hog", "none"}));
   cli.add_option("--verifier-weights", args.verifier_weights, "jointDeep weights file")
       ->capture_default_str();
@@ -216,6 +254,14 @@ int RunRun(int argc, char** argv) {
                  "passes over the frames (long runs: timing.csv gets a row per processed frame; "
                  "the detection files and pictures hold the first pass)")
       ->check(CLI::Range(1, 1000000));
+  cli.add_option("--annotations", args.annotations,
+                 "ground truth (.idl, raw left-image boxes): also write misses.csv, one row per "
+                 "annotated person >= --min-height whom no detection matches (IoU >= 0.5), with "
+                 "the stage that lost them (depth, labeling, roi, detector, th_hard, verifier, box)");
+  cli.add_option("--min-height", args.min_height_px,
+                 "with --annotations: people lower than this (px) are ignored, as in eval")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   AddLogLevelOption(cli, &args.log_level);
   return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] { return RunFrames(args); });
 }

@@ -43,7 +43,9 @@ class ScopedStageTimer {
  public:
   ScopedStageTimer(TimingRecorder* recorder, std::string stage)
       : recorder_(recorder), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
+  // A null recorder times nothing.
   ~ScopedStageTimer() {
+    if (recorder_ == nullptr) return;
     const auto end = std::chrono::steady_clock::now();
     recorder_->Add(stage_, std::chrono::duration<double, std::milli>(end - start_).count());
   }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -134,6 +135,7 @@ int RunTrainVerifier(int argc, char** argv) {
       "Runs on one core, about 5 minutes with the defaults; deterministic for given seeds.",
       "stereoped train-verifier"};
   TrainVerifierArgs args;
+  std::string eth_frames;
   const char* env = std::getenv("STEREOPED_DATA_DIR");
   args.data = env && *env ? env : "../shared/data";
   args.trainer.positive_repeats = 3;
@@ -149,6 +151,27 @@ int RunTrainVerifier(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   cli.add_option("--seed", args.trainer.seed, "seed of the SGD order and augmentation");
   cli.add_option("--init-seed", args.init_seed, "seed of the initial weights");
+  cli.add_option("--eth-frames", eth_frames,
+                 "ETH Bahnhof frames FIRST-LAST that negatives are cut from (default 1-5; a "
+                 "cross-validation fold passes its fitting frames)");
+  cli.add_option("--hard-negatives", args.data_options.hard_negative_runs,
+                 "a run folder (stereoped run) whose candidates become training negatives: the "
+                 "frame loop's own false positives; repeatable");
+  cli.add_option("--hard-negatives-annotations", args.data_options.hard_negative_annotations,
+                 ".idl of the --hard-negatives frames: candidates near its people are left out, "
+                 "and frames it lacks are skipped (without it every candidate counts: use it for "
+                 "people-free sequences only)");
+  cli.add_option("--hard-negative-repeats", args.data_options.hard_negative_repeats,
+                 "times each hard negative is shown per epoch")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
+  cli.add_option("--jitter-shift", args.data_options.jitter_shift,
+                 "positives' centre jitter, fraction of the box (the depth box is never exact)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.45));
+  cli.add_option("--jitter-scale", args.data_options.jitter_scale, "positives' scale jitter")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.45));
   cli.add_option("--data-seed", args.data_options.seed,
                  "seed of the validation split and negative windows (tests rebuild the split "
                  "with the default)");
@@ -156,6 +179,16 @@ int RunTrainVerifier(int argc, char** argv) {
   const int threads = 1;  // training time is quoted for one core
   return ParseAndRun(cli, argc, argv, args.log_level, threads, [&] {
     args.command_line = CommandLine(argc, argv);
+    if (!eth_frames.empty()) {
+      int first = 0, last = 0;
+      char dash = 0;
+      std::istringstream in(eth_frames);
+      if (!(in >> first >> dash >> last) || dash != '-' || !in.eof()) {
+        throw CLI::ValidationError("--eth-frames", "'" + eth_frames + "': expected FIRST-LAST, e.g. 1-3");
+      }
+      args.data_options.eth_first_frame = first;
+      args.data_options.eth_last_frame = last;
+    }
     args.trainer.Check();
     return Train(args);
   });

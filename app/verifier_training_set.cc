@@ -13,6 +13,7 @@
 
 #include "app/idl.h"
 #include "app/pascal_annotation.h"
+#include "app/run_records.h"
 
 namespace stereoped::app {
 namespace fs = std::filesystem;
@@ -109,6 +110,10 @@ void VerifierDataOptions::Check() const {
   if (eth_validation_min_x <= eth_train_max_x) {
     Violated("eth_validation_min_x", eth_validation_min_x, "> eth_train_max_x");
   }
+  if (eth_first_frame < 1 || eth_last_frame < eth_first_frame) {
+    Violated("eth_last_frame", eth_last_frame, ">= eth_first_frame >= 1");
+  }
+  if (hard_negative_repeats < 1) Violated("hard_negative_repeats", hard_negative_repeats, ">= 1");
   if (eth_random_per_frame < 0) Violated("eth_random_per_frame", eth_random_per_frame, ">= 0");
   if (eth_validation_per_frame < 0) {
     Violated("eth_validation_per_frame", eth_validation_per_frame, ">= 0");
@@ -123,7 +128,8 @@ void VerifierDataOptions::Check() const {
 
 std::string VerifierTrainingSet::Summary() const {
   std::ostringstream s;
-  s << "MIT crops " << mit_crops << " (" << mit_duplicates << " duplicates dropped); train "
+  s << "MIT crops " << mit_crops << " (" << mit_duplicates << " duplicates dropped); "
+    << hard_negatives << " hard negatives from runs; train "
     << train_positives << " positives + " << train_negatives << " negatives; validation "
     << validation_positives << " positives + " << validation_negatives << " negatives";
   return s.str();
@@ -177,7 +183,7 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
     const int index = FrameIndexFromName(f.name);
     for (const IdlBox& b : f.boxes) eth_people[index].push_back(b.box);
   }
-  for (int frame = 1; frame <= 5; ++frame) {
+  for (int frame = o.eth_first_frame; frame <= o.eth_last_frame; ++frame) {
     if (!eth_people.count(frame)) {
       throw std::invalid_argument(idl_path + ": no annotation line for frame " +
                                   std::to_string(frame));
@@ -214,6 +220,30 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
     for (const cv::Rect2d& w :
          NegativeWindows(cv::Rect2d(0, 0, m.cols, m.rows), people, count, o, &rng)) {
       add(validation ? &set.validation : &set.train, image, w, 0.0f, false);
+    }
+  }
+  // Hard negatives: the frame loop's own candidates away from the people.
+  std::map<std::string, std::vector<cv::Rect2d>> hard_people;
+  if (!o.hard_negative_annotations.empty()) {
+    for (const IdlFrame& f : ReadIdlFile(o.hard_negative_annotations)) {
+      for (const IdlBox& b : f.boxes) hard_people[f.name].push_back(b.box);
+      hard_people[f.name];  // a listed frame without people
+    }
+  }
+  std::map<std::string, int> hard_images;
+  for (const std::string& run : o.hard_negative_runs) {
+    for (const RecordedFrame& f : ReadRunRecords(run)) {
+      const auto people = hard_people.find(f.name);
+      if (!o.hard_negative_annotations.empty() && people == hard_people.end()) continue;
+      if (!hard_images.count(f.left_image)) hard_images[f.left_image] = add_image(f.left_image);
+      const int image = hard_images[f.left_image];
+      for (const RecordedCandidate& c : f.candidates) {
+        const cv::Rect2d w = AtAspect(c.box, 3.0);
+        if (people != hard_people.end() && !AwayFromPeople(w, people->second, o.max_iou)) continue;
+        if (!(w.height >= o.min_height_px / 2)) continue;
+        for (int r = 0; r < o.hard_negative_repeats; ++r) add(&set.train, image, w, 0.0f, r % 2 == 1);
+        ++set.hard_negatives;
+      }
     }
   }
   for (const VerifierSample& s : set.train) (s.label > 0.5f ? set.train_positives : set.train_negatives)++;

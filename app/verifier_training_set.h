@@ -6,7 +6,10 @@
 //    samples, overlapping no annotated person (IoU < max_iou with each box and with its 3:1
 //    version): random positions and sizes, and windows shifted and scaled from each person.
 //    ETH frame 0 (people, no annotation) and MIT's unverified negatives (they contain people) are
-//    not used.
+//    not used;
+//  - hard negatives (training only): the candidates of earlier runs of the frame loop (its own
+//    false positives: poles, posts, trunks, signs) away from every annotated person, each shown
+//    hard_negative_repeats times per epoch.
 // Validation is disjoint from training: a seeded fraction of the MIT crops (with their mirror
 // images), ETH windows right of a column gap (training windows lie wholly left of it), and one
 // INRIA image.
@@ -32,7 +35,11 @@ struct VerifierDataOptions {
   // ETH frames are 640 px wide; training windows lie in x < 400, validation windows in x >= 440.
   int eth_train_max_x = 400;
   int eth_validation_min_x = 440;
-  int eth_random_per_frame = 1200;       // training windows per ETH frame (frames 1-5)
+  // The ETH Bahnhof frames negatives are cut from (1-5 are annotated; a cross-validation fold
+  // uses its own).
+  int eth_first_frame = 1;
+  int eth_last_frame = 5;
+  int eth_random_per_frame = 1200;       // training windows per ETH frame
   int eth_validation_per_frame = 200;    // validation windows per ETH frame
   int inria_random_per_image = 800;      // per INRIA image
   int shifted_per_person = 12;           // windows shifted/scaled off each annotated person
@@ -42,6 +49,13 @@ struct VerifierDataOptions {
   // (x) and height (y), scale up to +-jitter_scale; the depth box is never exact.
   double jitter_shift = 0.03;
   double jitter_scale = 0.05;
+  // Run folders (stereoped run) whose candidates are hard negatives. A frame that
+  // hard_negative_annotations (.idl) lists gives only candidates away from its people (IoU <
+  // max_iou); a frame it does not list is skipped when the file is given (it may hold people
+  // nobody annotated) and taken whole when no file is given (a people-free sequence).
+  std::vector<std::string> hard_negative_runs;
+  std::string hard_negative_annotations;
+  int hard_negative_repeats = 5;
 
   void Check() const;
 };
@@ -57,7 +71,7 @@ struct VerifierTrainingSet {
   std::vector<cv::Mat> images;
   std::vector<std::string> image_paths;
   std::vector<VerifierSample> train, validation;
-  int mit_crops = 0, mit_duplicates = 0;
+  int mit_crops = 0, mit_duplicates = 0, hard_negatives = 0;
   int train_positives = 0, train_negatives = 0, validation_positives = 0,
       validation_negatives = 0;
   std::string Summary() const;

@@ -18,20 +18,32 @@ cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px) 
   return colour;
 }
 
-cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections) {
+cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections,
+                       const std::vector<cv::Rect2d>& rois_raw) {
   cv::Mat canvas = left_raw.clone();
   if (canvas.channels() == 1) cv::cvtColor(canvas, canvas, cv::COLOR_GRAY2BGR);
+  // The ROIs faintly: a thin line blended at 40 %.
+  if (!rois_raw.empty()) {
+    cv::Mat overlay = canvas.clone();
+    for (const cv::Rect2d& r : rois_raw) {
+      cv::rectangle(overlay, r, cv::Scalar(255, 220, 120), 1, cv::LINE_AA);
+    }
+    cv::addWeighted(overlay, 0.4, canvas, 0.6, 0.0, canvas);
+  }
   for (const FrameDetection& d : detections) {
-    // Green: accepted by the depth score alone; orange: decided by the verifier; red: in the
-    // unreliable band with no verifier to ask.
-    const cv::Scalar colour = d.decided_by == "detector"   ? cv::Scalar(60, 220, 60)
-                              : d.decided_by == "verifier" ? cv::Scalar(0, 160, 255)
-                                                           : cv::Scalar(40, 40, 230);
+    // Green: kept on the depth score alone; orange: decided with the verifier; red: kept
+    // unverified (no verifier).
+    const bool verified = d.decision == verifier::Decision::kAcceptedByVerifier;
+    const cv::Scalar colour = d.decision == verifier::Decision::kAcceptedByDepth ? cv::Scalar(60, 220, 60)
+                              : verified ? cv::Scalar(0, 160, 255)
+                                         : cv::Scalar(40, 40, 230);
     cv::rectangle(canvas, d.full_body_raw, colour, 2, cv::LINE_AA);
-    cv::rectangle(canvas, d.upper_body_raw, colour, 1, cv::LINE_AA);
+    if (d.source == CandidateSource::kTemplate) {
+      cv::rectangle(canvas, d.upper_body_raw, colour, 1, cv::LINE_AA);
+    }
     char text[32];
-    std::snprintf(text, sizeof(text), d.decided_by == "verifier" ? "%.2f (v)" : "%.2f",
-                  d.detection.score);
+    std::snprintf(text, sizeof(text), "%.2f%s", d.detection.score,
+                  d.source == CandidateSource::kProposal ? " (p)" : verified ? " (v)" : "");
     cv::putText(canvas, text, cv::Point(static_cast<int>(d.full_body_raw.x), static_cast<int>(d.full_body_raw.y) - 4),
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
   }

@@ -12,10 +12,11 @@ namespace stereoped::app {
 cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px);
 
 struct FrameDetection;
-// Full-body (thick) and upper-body (thin) boxes on the raw left image with their scores: green
-// when the depth score alone accepted them, orange when the verifier decided ("(v)"), red when
-// unreliable and unverified.
-cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections);
+// Full-body (thick) and upper-body (thin) boxes on the raw left image with their final scores:
+// green when the depth score alone kept them (paper rule), orange when decided with the verifier
+// ("(v)"; "(p)" for an appearance proposal), red when kept unverified; the ROIs drawn faintly.
+cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections,
+                       const std::vector<cv::Rect2d>& rois_raw = {});
 
 // The structure labels (CV_8U groundplane::StructureLabel on a grid of `stride` px) blended over
 // the rectified left image: ground green, object red, free space blue, elevated yellow, with a

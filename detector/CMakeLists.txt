@@ -5,6 +5,7 @@ stereoped_add_library(stereoped_detector
     template_bank_io.cc
     template_training.cc
     roi_extractor.cc
+    person_proposals.cc
     contour.cc
     upper_body_detector.cc
     score_calibration.cc

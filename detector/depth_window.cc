@@ -43,17 +43,20 @@ float MedianNonZero(const cv::Mat& depth, const cv::Rect& rect) {
   return values[values.size() / 2];
 }
 
+float WindowCentreDepth(const cv::Mat& depth_m, const cv::Rect2d& window,
+                        const DepthWindowOptions& options) {
+  const double c = options.centre_fraction * window.width;
+  const cv::Rect centre(static_cast<int>(std::lround(window.x + (window.width - c) / 2)),
+                        static_cast<int>(std::lround(window.y + (window.height - c) / 2)),
+                        std::max(1, static_cast<int>(std::lround(c))),
+                        std::max(1, static_cast<int>(std::lround(c))));
+  return MedianNonZero(depth_m, centre);
+}
+
 cv::Mat NormalisedWindow(const cv::Mat& depth_m, const cv::Rect2d& window, int size,
                          const DepthWindowOptions& options, float reference_depth_m) {
-  float median = reference_depth_m;
-  if (median <= 0.0f) {
-    const double c = options.centre_fraction * window.width;
-    const cv::Rect centre(static_cast<int>(std::lround(window.x + (window.width - c) / 2)),
-                          static_cast<int>(std::lround(window.y + (window.height - c) / 2)),
-                          std::max(1, static_cast<int>(std::lround(c))),
-                          std::max(1, static_cast<int>(std::lround(c))));
-    median = MedianNonZero(depth_m, centre);
-  }
+  const float median =
+      reference_depth_m > 0.0f ? reference_depth_m : WindowCentreDepth(depth_m, window, options);
   if (!(median > 0.0f)) return cv::Mat();
   const float band = std::max(static_cast<float>(options.band_m),
                               static_cast<float>(options.band_fraction) * median);

@@ -35,6 +35,12 @@ cv::Rect2d WindowForPerson(double head_x, double head_top_y, double person_heigh
 // Zeros are rejected (the predecessor's median included them).
 float MedianNonZero(const cv::Mat& depth, const cv::Rect& rect);
 
+// The window's normalising depth: the median of the non-zero depth in its central square of
+// centre_fraction of the side (0 when there is none). The one definition that templates,
+// training crops and the distance bank's choice all use.
+float WindowCentreDepth(const cv::Mat& depth_m, const cv::Rect2d& window,
+                        const DepthWindowOptions& options);
+
 // Samples `window` of `depth_m` (CV_32F, 0 invalid) on a size x size grid (nearest pixel, so
 // no depth is invented across edges), keeps depth within the band around `reference_depth_m`
 // (the window's own centre median when <= 0), and divides by that median. Pixels outside the

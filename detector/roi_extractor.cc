@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -20,6 +21,10 @@ void RoiOptions::Check() const {
   if (!(min_top_height_m >= 0 && max_top_height_m > min_top_height_m)) fail("max_top_height_m. Violated constraint: > min_top_height_m >= 0");
   if (!(max_distance_m > 0)) fail("max_distance_m. Violated constraint: > 0");
   if (!(width_growth >= 0)) fail("width_growth. Violated constraint: >= 0");
+  if (!(extent_percentile >= 0 && extent_percentile < 0.5)) fail("extent_percentile. Violated constraint: in [0, 0.5)");
+  if (!(top_percentile >= 0 && top_percentile < 0.5)) fail("top_percentile. Violated constraint: in [0, 0.5)");
+  if (!(split_valley_ratio >= 0 && split_valley_ratio < 1)) fail("split_valley_ratio. Violated constraint: in [0, 1)");
+  if (!(min_part_width_m > 0)) fail("min_part_width_m. Violated constraint: > 0");
 }
 
 cv::Point2d ProjectPoint(const stereo::RectifiedGeometry& g, const Eigen::Vector3d& p) {
@@ -38,10 +43,77 @@ RoiExtractor::RoiExtractor(const RoiOptions& options) : options_(options) {
   cells_z_ = static_cast<int>(std::ceil(options_.grid_depth_m / options_.cell_m));
 }
 
+namespace {
+
+// Splits `part` (indices into the points) at the deepest valley of its lateral mass profile,
+// recursively, into `out`.
+void SplitLaterally(const std::vector<groundplane::ObjectPoint>& points, std::vector<int> part,
+                    const RoiOptions& o, int depth, std::vector<std::vector<int>>* out) {
+  if (o.split_valley_ratio <= 0 || depth >= 3 || part.size() < 8) {
+    out->push_back(std::move(part));
+    return;
+  }
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  for (int i : part) {
+    lo = std::min(lo, points[i].ground.x());
+    hi = std::max(hi, points[i].ground.x());
+  }
+  const double bin = o.cell_m;
+  const int bins = static_cast<int>((hi - lo) / bin) + 1;
+  if (bins < 5) {
+    out->push_back(std::move(part));
+    return;
+  }
+  std::vector<double> mass(bins, 0.0);
+  for (int i : part) {
+    const float z = points[i].point.z();
+    mass[static_cast<int>((points[i].ground.x() - lo) / bin)] += z * z;
+  }
+  std::vector<double> smooth(bins);
+  for (int b = 0; b < bins; ++b) {
+    smooth[b] = (2 * mass[b] + (b > 0 ? mass[b - 1] : 0) + (b + 1 < bins ? mass[b + 1] : 0)) / 4;
+  }
+  // Running peaks from both sides.
+  std::vector<double> left(bins), right(bins);
+  for (int b = 0; b < bins; ++b) left[b] = std::max(smooth[b], b > 0 ? left[b - 1] : 0.0);
+  for (int b = bins - 1; b >= 0; --b) right[b] = std::max(smooth[b], b + 1 < bins ? right[b + 1] : 0.0);
+  const int min_bins = std::max(1, static_cast<int>(std::ceil(o.min_part_width_m / bin)));
+  int best = -1;
+  double best_ratio = o.split_valley_ratio;
+  for (int b = min_bins; b < bins - min_bins; ++b) {
+    const double peak = std::min(left[b - 1], right[b + 1]);
+    if (peak <= 0) continue;
+    const double ratio = smooth[b] / peak;
+    if (ratio < best_ratio) {
+      best_ratio = ratio;
+      best = b;
+    }
+  }
+  if (best < 0) {
+    out->push_back(std::move(part));
+    return;
+  }
+  const float cut = lo + static_cast<float>((best + 0.5) * bin);
+  std::vector<int> a, b;
+  for (int i : part) (points[i].ground.x() < cut ? a : b).push_back(i);
+  SplitLaterally(points, std::move(a), o, depth + 1, out);
+  SplitLaterally(points, std::move(b), o, depth + 1, out);
+}
+
+// The q-quantile (q in [0, 1]) of `values`, reordering them.
+float Quantile(std::vector<float>* values, double q) {
+  const size_t k = std::min(values->size() - 1, static_cast<size_t>(q * values->size()));
+  std::nth_element(values->begin(), values->begin() + k, values->end());
+  return (*values)[k];
+}
+
+}  // namespace
+
 RoiResult RoiExtractor::Extract(const RoiInput& input) const {
   RoiResult result;
   if (!input.object_points || input.object_points->empty()) return result;
   const std::vector<groundplane::ObjectPoint>& points = *input.object_points;
+  result.point_roi.assign(points.size(), -1);
   const double f = input.geometry.f_px;
   const float area_scale = static_cast<float>(input.point_stride_px * input.point_stride_px / (f * f));
   const float inv_cell = static_cast<float>(1.0 / options_.cell_m);
@@ -69,26 +141,34 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
     const int label = labels.at<int>(cell_of[i] / cells_x_, cell_of[i] % cells_x_);
     if (label > 0) members[label].push_back(static_cast<int>(i));
   }
+  std::vector<std::vector<int>> parts;
   for (int c = 1; c < n; ++c) {
     if (stats.at<int>(c, cv::CC_STAT_AREA) < options_.min_component_cells || members[c].empty()) continue;
+    const size_t before = parts.size();
+    SplitLaterally(points, std::move(members[c]), options_, 0, &parts);
+    if (parts.size() > before + 1) ++result.splits;
+  }
+  const double q = options_.extent_percentile;
+  std::vector<float> heights, depths, us, vs;
+  for (const std::vector<int>& part : parts) {
     ++result.components;
-    std::vector<float> heights, depths;
-    double sum_x = 0, sum_z = 0, u_min = 1e9, u_max = -1e9, v_min = 1e9;
-    for (int i : members[c]) {
+    heights.clear();
+    depths.clear();
+    us.clear();
+    vs.clear();
+    double sum_x = 0, sum_z = 0;
+    for (int i : part) {
       const groundplane::ObjectPoint& p = points[i];
       heights.push_back(p.height_m);
       depths.push_back(p.point.z());
+      us.push_back(static_cast<float>(p.u));
+      vs.push_back(static_cast<float>(p.v));
       sum_x += p.ground.x();
       sum_z += p.ground.y();
-      u_min = std::min<double>(u_min, p.u);
-      u_max = std::max<double>(u_max, p.u);
-      v_min = std::min<double>(v_min, p.v);
     }
     const size_t k = heights.size();
-    std::nth_element(heights.begin(), heights.begin() + (k * 98) / 100, heights.end());
-    const double top = heights[(k * 98) / 100];
-    std::nth_element(depths.begin(), depths.begin() + k / 2, depths.end());
-    const double depth = depths[k / 2];
+    const double top = Quantile(&heights, 0.98);
+    const double depth = Quantile(&depths, 0.5);
     if (top < options_.min_top_height_m || top > options_.max_top_height_m) {
       ++result.rejected_height;
       continue;
@@ -97,6 +177,8 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
       ++result.rejected_distance;
       continue;
     }
+    const double u_min = Quantile(&us, q), u_max = Quantile(&us, 1.0 - q);
+    const double v_min = Quantile(&vs, options_.top_percentile);
     Roi roi;
     roi.ground_xz = Eigen::Vector2d(sum_x / k, sum_z / k);
     roi.top_height_m = top;
@@ -107,6 +189,7 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
     const double width = (u_max - u_min + input.point_stride_px) * (1.0 + options_.width_growth);
     const double u_centre = 0.5 * (u_min + u_max);
     roi.box = cv::Rect2d(u_centre - width / 2, v_min, width, std::max(1.0, v_bottom - v_min));
+    for (int i : part) result.point_roi[i] = static_cast<int>(result.rois.size());
     result.rois.push_back(roi);
   }
   return result;

@@ -1,8 +1,9 @@
 #pragma once
 // Regions of interest from the object points: a depth-compensated 2D histogram on the ground
-// plane, smoothed and thresholded, its connected components gated on head height and
-// distance, and each component's image box back-projected from its points with the bottom on
-// the ground plane.
+// plane, smoothed and thresholded, its connected components split where their lateral mass
+// profile has a deep valley (a person beside a pole or another person), each part gated on head
+// height and distance, and its image box back-projected from robust extents of its points with
+// the bottom on the ground plane.
 
 #include <vector>
 
@@ -30,8 +31,25 @@ struct RoiOptions {
   // component within max_distance_m (stereo depth beyond that is too coarse for a template).
   double min_top_height_m = 1.0;
   double max_top_height_m = 2.3;
-  double max_distance_m = 15.0;
+  // 20 m: a 1.75 m person is ~45 px tall there on the ETH rig (the evaluation counts people from
+  // 50 px), and the appearance proposals score people the depth templates cannot resolve. The
+  // predecessor's 15 m cut people at 13-15 m whose stereo depth read slightly beyond it.
+  double max_distance_m = 20.0;
   double width_growth = 0.2;  // the box is widened by this fraction (arms, noise)
+  // The box's sides and top come from this lower and upper percentile of the points' image
+  // columns and rows, not their extremes: one stray point would widen the box.
+  double extent_percentile = 0.02;
+  // The top from this one: 0, the highest point. The head is narrow and the template search
+  // takes the person height from the box, so a few px lost on a 60 px person cost the match
+  // (Bahnhof 1-5, depth only: 0.005 loses one 66 px person at IoU 0.45); the object band ends at
+  // labeling.object_max_m, so no point lies far above a head.
+  double top_percentile = 0.0;
+  // A component is split at the deepest valley of its lateral mass profile (ground x, bins of
+  // cell_m, area weights) when the valley holds less than this fraction of the smaller of the
+  // two peaks beside it, and both parts are at least min_part_width_m wide. A person's profile
+  // is one hump ~0.5 m wide; a pole beside them is a second, narrow one. 0 disables splitting.
+  double split_valley_ratio = 0.35;
+  double min_part_width_m = 0.15;
 
   void Check() const;
 };
@@ -53,7 +71,10 @@ struct RoiInput {
 
 struct RoiResult {
   std::vector<Roi> rois;
-  int components = 0;       // before the gates
+  // Per object point (the input's order): the index of the ROI it belongs to, -1 for none.
+  std::vector<int> point_roi;
+  int components = 0;       // parts after splitting, before the gates
+  int splits = 0;           // components split into more than one part
   int rejected_height = 0;
   int rejected_distance = 0;
 };

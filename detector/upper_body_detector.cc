@@ -17,6 +17,7 @@ void UpperBodyDetectorOptions::Check() const {
   if (matching_size_px < 8 || matching_size_px > 150) fail("matching_size_px. Violated constraint: in [8, 150]");
   if (!(contour_sigma_fraction >= 0)) fail("contour_sigma_fraction. Violated constraint: >= 0");
   if (max_maxima_per_roi < 1) fail("max_maxima_per_roi. Violated constraint: >= 1");
+  if (!(max_distance_m > 0)) fail("max_distance_m. Violated constraint: > 0");
   if (x_offsets.empty() || y_offsets.empty() || scales.empty()) fail("x_offsets/y_offsets/scales. Violated constraint: non-empty");
   for (double s : scales) {
     if (!(s > 0.3 && s < 3)) fail("scales. Violated constraint: each in (0.3, 3)");
@@ -67,6 +68,7 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
   std::vector<Detection> candidates;
   for (size_t r = 0; r < input.rois->size(); ++r) {
     const Roi& roi = (*input.rois)[r];
+    if (roi.median_depth_m > options_.max_distance_m) continue;
     const double person_height = roi.box.height;
     const double side = wo.side_per_person_height * person_height;
     if (side < 4) continue;  // too small to hold a head-and-shoulders shape
@@ -92,15 +94,12 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
           for (double dx : options_.x_offsets) {
             const cv::Rect2d window = WindowForPerson(head_x + dx * s, m.top_row + dy * s,
                                                       s / wo.side_per_person_height, wo);
-            const cv::Mat x = NormalisedWindow(input.depth_m, window, size, wo);
+            // The window's own normalising depth, which also picks the distance-bank template.
+            const float depth = WindowCentreDepth(input.depth_m, window, wo);
+            if (!(depth > 0.0f)) continue;
+            const cv::Mat x = NormalisedWindow(input.depth_m, window, size, wo, depth);
             if (x.empty()) continue;
             ++result.windows_compared;
-            // The window's own normalising depth picks the distance-bank template.
-            const double c = wo.centre_fraction * window.width;
-            const float depth = MedianNonZero(
-                input.depth_m, cv::Rect(static_cast<int>(window.x + (window.width - c) / 2),
-                                        static_cast<int>(window.y + (window.height - c) / 2),
-                                        std::max(1, static_cast<int>(c)), std::max(1, static_cast<int>(c))));
             for (int t : bank_.TemplatesFor(depth)) {
               const double d = TemplateDistance(x, matching_.mean[t], matching_.weight[t]);
               if (d < best) {

@@ -26,6 +26,11 @@ struct UpperBodyDetectorOptions {
   // Contour smoothing sigma as a fraction of the window side (the predecessor: 3 px of 40).
   double contour_sigma_fraction = 0.075;
   int max_maxima_per_roi = 6;
+  // ROIs farther than this are left to the appearance proposals: beyond ~15 m on the ETH rig
+  // (disparity < 14 px) a depth silhouette is too coarse for a template, and matching there
+  // adds confident false positives on background objects (Bahnhof 1-5 without verifier: LAMR
+  // 36.7 % with 15 m, 53.9 % with the ROIs' 20 m).
+  double max_distance_m = 15.0;
   // The local search at each maximum, in fractions of the window side / relative scales.
   std::vector<double> x_offsets = {-0.1, -0.05, 0.0, 0.05, 0.1};
   std::vector<double> y_offsets = {0.0, 0.05};

@@ -13,6 +13,7 @@ stereoped_add_library(stereoped_verifier
     window_crop.cc
     candidate_boxes.cc
     verifier.cc
+    decision_rule.cc
     jointdeep_verifier.cc
     hog_verifier.cc
     binary_metrics.cc

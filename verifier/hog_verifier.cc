@@ -18,8 +18,7 @@ void HogVerifierOptions::Check() const {
 }
 
 HogVerifier::HogVerifier(const CandidateOptions& candidates, const HogVerifierOptions& options)
-    : candidates_(candidates), options_(options) {
-  candidates_.Check();
+    : Verifier(candidates), options_(options) {
   options_.Check();
   svm_ = cv::HOGDescriptor::getDefaultPeopleDetector();
   if (svm_.size() != hog_.getDescriptorSize() + 1) {
@@ -38,18 +37,8 @@ double HogVerifier::Margin(const cv::Mat& image_bgr, const cv::Rect2d& box) cons
   return m;
 }
 
-VerifierScore HogVerifier::Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box) const {
-  VerifierScore best;
-  best.score = -1;
-  for (const cv::Rect2d& box : CandidateBoxes(full_body_box, candidates_)) {
-    const double s = 1.0 / (1.0 + std::exp(-Margin(image_bgr, box) / options_.margin_scale));
-    ++best.candidates;
-    if (s > best.score) {
-      best.score = s;
-      best.best_box = box;
-    }
-  }
-  return best;
+double HogVerifier::ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const {
+  return 1.0 / (1.0 + std::exp(-Margin(image_bgr, box) / options_.margin_scale));
 }
 
 }  // namespace stereoped::verifier

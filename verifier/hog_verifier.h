@@ -27,12 +27,11 @@ class HogVerifier : public Verifier {
   HogVerifier(const CandidateOptions& candidates, const HogVerifierOptions& options = {});
 
   std::string name() const override { return "hog"; }
-  VerifierScore Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box) const override;
+  double ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const override;
   // The SVM margin of exactly this full-body box.
   double Margin(const cv::Mat& image_bgr, const cv::Rect2d& box) const;
 
  private:
-  CandidateOptions candidates_;
   HogVerifierOptions options_;
   cv::HOGDescriptor hog_;
   std::vector<float> svm_;  // weights, then the bias

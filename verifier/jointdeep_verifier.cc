@@ -6,9 +6,8 @@ namespace stereoped::verifier {
 
 JointDeepVerifier::JointDeepVerifier(const JointDeepWeights& weights,
                                      const CandidateOptions& candidates)
-    : network_(weights.arch, weights.params), input_(weights.input), candidates_(candidates) {
+    : Verifier(candidates), network_(weights.arch, weights.params), input_(weights.input) {
   input_.Check();
-  candidates_.Check();
   input_buffer_.resize(JointDeepInputSize(input_));
   // One pass on zeros sizes every buffer now, so the first verified detection of a run does not
   // pay for allocating and first-touching them.
@@ -18,21 +17,6 @@ JointDeepVerifier::JointDeepVerifier(const JointDeepWeights& weights,
 double JointDeepVerifier::ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const {
   MakeJointDeepInput(image_bgr, box, input_, false, input_buffer_.data(), &input_scratch_);
   return network_.Forward(input_buffer_.data(), &activations_);
-}
-
-VerifierScore JointDeepVerifier::Score(const cv::Mat& image_bgr,
-                                       const cv::Rect2d& full_body_box) const {
-  VerifierScore best;
-  best.score = -1;
-  for (const cv::Rect2d& box : CandidateBoxes(full_body_box, candidates_)) {
-    const double s = ScoreBox(image_bgr, box);
-    ++best.candidates;
-    if (s > best.score) {
-      best.score = s;
-      best.best_box = box;
-    }
-  }
-  return best;
 }
 
 }  // namespace stereoped::verifier

@@ -16,9 +16,8 @@ class JointDeepVerifier : public Verifier {
   JointDeepVerifier(const JointDeepWeights& weights, const CandidateOptions& candidates);
 
   std::string name() const override { return "jointdeep"; }
-  VerifierScore Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box) const override;
   // The network's probability for exactly this box (its own aspect, no candidates).
-  double ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const;
+  double ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const override;
 
   const JointDeepNetwork& network() const { return network_; }
   const JointDeepInputOptions& input_options() const { return input_; }
@@ -26,7 +25,6 @@ class JointDeepVerifier : public Verifier {
  private:
   JointDeepNetwork network_;
   JointDeepInputOptions input_;
-  CandidateOptions candidates_;
   mutable std::vector<float> input_buffer_;
   mutable JointDeepInputScratch input_scratch_;
   mutable JointDeepActivations activations_;

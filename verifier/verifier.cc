@@ -8,29 +8,57 @@
 
 namespace stereoped::verifier {
 
+Verifier::Verifier(const CandidateOptions& candidates) : candidates_(candidates) {
+  candidates_.Check();
+}
+
 Verifier::~Verifier() = default;
 
+VerifierScore Verifier::Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box) const {
+  return Score(image_bgr, full_body_box, candidates_);
+}
+
+VerifierScore Verifier::Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box,
+                              const CandidateOptions& candidates) const {
+  VerifierScore best;
+  best.score = -1;
+  for (const cv::Rect2d& box : CandidateBoxes(full_body_box, candidates)) {
+    const double s = ScoreBox(image_bgr, box);
+    ++best.candidates;
+    if (s > best.score) {
+      best.score = s;
+      best.best_box = box;
+    }
+  }
+  return best;
+}
+
 void VerifierOptions::Check() const {
-  if (kind != "jointdeep" && kind != "hog" && kind != "none") {
-    throw std::invalid_argument("VerifierOptions::kind = '" + kind +
-                                "'. Violated constraint: one of jointdeep, hog, none");
-  }
-  if (!(th_hard >= 0 && th_hard <= 1)) {
-    throw std::invalid_argument("VerifierOptions::th_hard = " + std::to_string(th_hard) +
-                                ". Violated constraint: in [0, 1]");
-  }
-  if (!(th_soft >= th_hard && th_soft <= 1)) {
-    throw std::invalid_argument("VerifierOptions::th_soft = " + std::to_string(th_soft) +
-                                ". Violated constraint: in [th_hard, 1]");
-  }
   candidates.Check();
+  proposal_candidates.Check();
+}
+
+std::string VerifierKindName(VerifierKind kind) {
+  switch (kind) {
+    case VerifierKind::kJointDeep: return "jointdeep";
+    case VerifierKind::kHog: return "hog";
+    case VerifierKind::kNone: return "none";
+  }
+  return "none";
+}
+
+VerifierKind ParseVerifierKind(const std::string& name) {
+  if (name == "jointdeep") return VerifierKind::kJointDeep;
+  if (name == "hog") return VerifierKind::kHog;
+  if (name == "none") return VerifierKind::kNone;
+  throw std::invalid_argument("verifier kind '" + name + "': expected jointdeep, hog or none");
 }
 
 std::unique_ptr<Verifier> MakeVerifier(const VerifierOptions& options,
                                        const std::string& weights_path) {
   options.Check();
-  if (options.kind == "none") return nullptr;
-  if (options.kind == "hog") return std::make_unique<HogVerifier>(options.candidates);
+  if (options.kind == VerifierKind::kNone) return nullptr;
+  if (options.kind == VerifierKind::kHog) return std::make_unique<HogVerifier>(options.candidates);
   if (weights_path.empty()) {
     throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
   }

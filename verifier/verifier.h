@@ -1,8 +1,8 @@
 #pragma once
-// The verify step of the frame loop (the paper's Sec. V): a detection whose depth score lies in
-// [th_hard, th_soft) is unreliable; a verifier re-scores it on the colour image over a few
-// candidate boxes around the full-body box it implies, and the best candidate's score replaces
-// the detection's.
+// The verify step of the frame loop (the paper's Sec. V): a verifier scores a candidate's
+// appearance on the colour image over a few candidate boxes around the full-body box it
+// implies; the best candidate's probability is the appearance evidence that the decision rule
+// (decision_rule.h) combines with the depth evidence.
 
 #include <memory>
 #include <string>
@@ -13,22 +13,26 @@
 
 namespace stereoped::verifier {
 
+enum class VerifierKind { kJointDeep, kHog, kNone };
+
 struct VerifierOptions {
-  // jointdeep (the paper's choice) | hog (OpenCV's people detector, a baseline) | none.
-  std::string kind = "jointdeep";
-  // Detections scoring >= th_soft are accepted without verification: 0.8, the paper's best.
-  double th_soft = 0.8;
-  // Detections scoring < th_hard are rejected without verification. The paper gives no value.
-  // The depth score is a calibrated probability (detector/score_calibration.h); people it puts
-  // at 0.3-0.5 exist (partly occluded, far), so 0.3 lets the verifier decide them. On the
-  // Bahnhof frames 1-5 (weighted bank, jointDeep): th_hard 0.5 keeps 13 of 19 people, 0.3 and
-  // 0.2 keep 14, both with no false positive; 0.05 lets one background window through.
-  double th_hard = 0.3;
+  // jointdeep (the paper's choice) | hog (OpenCV's people detector, a baseline) | none. Which
+  // candidates it sees and how its score counts is the decision rule's (decision_rule.h).
+  VerifierKind kind = VerifierKind::kJointDeep;
+  // Around a template detection: its box comes from the head found in the depth.
   CandidateOptions candidates;
+  // Around an appearance proposal (detector/person_proposals.h): its height is a standing
+  // person's at the points' stereo depth, which reads long on far, thin people (the background
+  // pulls their disparity down), so taller boxes about the same centre are tried too.
+  CandidateOptions proposal_candidates = {{1.0, 1.2}, {0.0}, {0.0}, 3.0};
 
   // Throws std::invalid_argument("VerifierOptions::field = v. Violated constraint: ...").
   void Check() const;
 };
+
+// "jointdeep" | "hog" | "none"; ParseVerifierKind throws std::invalid_argument naming them.
+std::string VerifierKindName(VerifierKind kind);
+VerifierKind ParseVerifierKind(const std::string& name);
 
 struct VerifierScore {
   double score = 0;     // in [0, 1], higher = more likely a person: the best candidate's
@@ -36,16 +40,27 @@ struct VerifierScore {
   int candidates = 0;   // how many candidates were scored
 };
 
-// Score() keeps scratch buffers: one verifier per thread.
+// Scoring keeps scratch buffers: one verifier per thread.
 class Verifier {
  public:
+  explicit Verifier(const CandidateOptions& candidates);
   virtual ~Verifier();
   virtual std::string name() const = 0;
+  // The probability that exactly this box (no candidates around it) holds a person.
   // image_bgr: the raw left image, 8-bit BGR (gray and BGRA are accepted; gray has no colour
-  // information, which the jointDeep channels then miss). full_body_box: in its pixels; it may
-  // lie partly or wholly outside the image or be tiny. Throws std::invalid_argument only for an
-  // empty image, an unsupported pixel type or a non-finite box.
-  virtual VerifierScore Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box) const = 0;
+  // information, which the jointDeep channels then miss). box: in its pixels; it may lie partly
+  // or wholly outside the image or be tiny. Throws std::invalid_argument only for an empty
+  // image, an unsupported pixel type or a non-finite box.
+  virtual double ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const = 0;
+  // The best ScoreBox over the candidate boxes around `full_body_box` (the verifier's own
+  // candidate options, or `candidates`).
+  VerifierScore Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box) const;
+  VerifierScore Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box,
+                      const CandidateOptions& candidates) const;
+  const CandidateOptions& candidates() const { return candidates_; }
+
+ private:
+  CandidateOptions candidates_;
 };
 
 // The verifier `options.kind` names; nullptr for "none". jointdeep reads `weights_path` (throws

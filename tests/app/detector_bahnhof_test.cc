@@ -44,8 +44,8 @@ std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig&
 
 Recall Evaluate(const std::string& bank_path) {
   PipelineConfig config;
-  config.verifier.kind = "none";  // the depth detector alone
-  config.verifier.th_hard = 0.05;
+  config.verifier.kind = verifier::VerifierKind::kNone;  // the depth detector alone
+  config.decision.th_hard = 0.05;
   const std::vector<IdlFrame> detections = Detect(bank_path, config);
   const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
   EvaluationOptions options;
@@ -101,16 +101,16 @@ TEST(DetectorOnBahnhof, VerifierLowersFalsePositivesAtEqualRecall) {
   const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
   EvaluationOptions options;  // >= 50 px
   PipelineConfig config;
-  config.verifier.kind = "none";
+  config.verifier.kind = verifier::VerifierKind::kNone;
   const EvaluationResult without = app::Evaluate(
       annotations, Detect(data + "/templates/weighted.yaml", config), options);
-  config.verifier.kind = "jointdeep";
+  config.verifier.kind = verifier::VerifierKind::kJointDeep;
   const EvaluationResult with = app::Evaluate(
       annotations, Detect(data + "/templates/weighted.yaml", config, data + "/verifier/jointdeep.weights"),
       options);
   std::printf("weighted, th_hard %.2f: without verifier TP %d FP %d LAMR %.3f; with jointDeep TP %d "
               "FP %d LAMR %.3f\n",
-              config.verifier.th_hard, without.true_positives, without.false_positives,
+              config.decision.th_hard, without.true_positives, without.false_positives,
               without.log_average_miss_rate, with.true_positives, with.false_positives,
               with.log_average_miss_rate);
   // Measured: 14 TP / 4 FP (LAMR 0.367) without, 14 TP / 0 FP (LAMR 0.263) with.

@@ -1,7 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <algorithm>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -10,6 +13,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
+#include "app/evaluation.h"
+#include "app/idl.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
@@ -200,6 +205,63 @@ TEST_F(RunCommand, RepeatTimesEveryPassAndWritesTheFirst) {
   EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--repeat",
                     "0"}).code,
             kExitUsage);
+}
+
+// misses.csv holds exactly the annotated people >= min height whom the evaluation leaves
+// unmatched, each with a stage; detections.jsonl carries both evidences and the ROIs.
+TEST_F(RunCommand, MissesAreExactlyTheUnmatchedPeople) {
+  const std::string annotations = DataPath("eth_bahnhof/annotations/bahnhof-annot.idl");
+  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
+                               "--first", "1", "--last", "5", "--annotations", annotations});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  const std::vector<IdlFrame> truth = ReadIdlFile(annotations);
+  const std::vector<IdlFrame> detections = ReadIdlFile(out_ + "/detections.idl");
+  EvaluationOptions options;  // 50 px, as run's default --min-height
+  std::set<std::string> expected;
+  for (const IdlFrame& d : detections) {
+    const auto t = std::find_if(truth.begin(), truth.end(),
+                                [&](const IdlFrame& f) { return f.name == d.name; });
+    ASSERT_NE(t, truth.end());
+    const FrameMatchResult m = MatchFrame(t->boxes, d.boxes, options);
+    for (size_t g = 0; g < t->boxes.size(); ++g) {
+      if (m.ground_truth_ignored[g] || m.ground_truth_matched_by[g] >= 0) continue;
+      char key[96];
+      std::snprintf(key, sizeof(key), "%d,%.1f,%.1f", FrameIndexFromName(d.name),
+                    t->boxes[g].box.x, t->boxes[g].box.y);
+      expected.insert(key);
+    }
+  }
+  ASSERT_FALSE(expected.empty()) << "frames 1-5 hold people the detector misses (README)";
+  std::ifstream in(out_ + "/misses.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "frame,x1,y1,x2,y2,height_px,lost_at");
+  std::set<std::string> got;
+  const std::set<std::string> stages = {"depth", "labeling", "roi", "detector",
+                                        "th_hard", "verifier", "box"};
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 7u) << line;
+    EXPECT_GE(std::stod(cells[5]), 50.0) << line;
+    EXPECT_TRUE(stages.count(cells[6])) << line;
+    got.insert(cells[0] + "," + cells[1] + "," + cells[2]);
+  }
+  EXPECT_EQ(got, expected);
+
+  std::ifstream jsonl(out_ + "/detections.jsonl");
+  std::getline(jsonl, line);
+  const auto record = nlohmann::json::parse(line);
+  ASSERT_FALSE(record["rois"].empty());
+  EXPECT_EQ(record["rois"][0]["box"].size(), 4u);
+  for (const auto& d : record["detections"]) {
+    EXPECT_TRUE(d["depth_score"].is_number());
+    EXPECT_TRUE(d["appearance_score"].is_number()) << "the default rule verifies every detection";
+    EXPECT_EQ(d["decided_by"], "verifier");
+    EXPECT_GE(d["score"].get<double>(), 0.5);
+  }
+  EXPECT_GE(record["candidates"]["all"].size(), record["detections"].size());
 }
 
 TEST_F(RunCommand, BadCommandLineIsAUsageError) {

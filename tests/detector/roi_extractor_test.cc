@@ -55,6 +55,48 @@ TEST(RoiExtractor, OneRoiPerPersonAndGatesOnHeight) {
   }
 }
 
+TEST(RoiExtractor, SplitsAPersonFromThePoleBesideThem) {
+  const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
+  // A person 0.5 m wide and a 0.1 m pole 0.25 m to their right, touching in the 5 cm histogram
+  // (the blur joins them into one component), at 8 m.
+  const auto points = Boxes(plane, {{0.0, 8.0, 0.5, 1.75}, {0.45, 8.0, 0.1, 2.05}});
+  RoiOptions options;
+  options.split_valley_ratio = 0;  // splitting off: one component
+  const RoiResult joined = RoiExtractor(options).Extract({&points, plane, Camera(), 1});
+  ASSERT_EQ(joined.rois.size(), 1u);
+  EXPECT_EQ(joined.splits, 0);
+  const RoiResult split = RoiExtractor(RoiOptions{}).Extract({&points, plane, Camera(), 1});
+  EXPECT_EQ(split.splits, 1);
+  ASSERT_EQ(split.rois.size(), 2u);
+  // The person's part: centred on x = 0, 0.5 m (31 px at 8 m, +20 %) wide, 1.75 m tall.
+  const Roi& person = split.rois[0].ground_xz.x() < split.rois[1].ground_xz.x() ? split.rois[0] : split.rois[1];
+  EXPECT_NEAR(person.ground_xz.x(), 0.0, 0.05);
+  EXPECT_NEAR(person.top_height_m, 1.75, 0.05);
+  EXPECT_NEAR(person.box.x + person.box.width / 2, 320.0, 3.0);
+  EXPECT_LT(person.box.width, 1.3 * 0.5 * 500 / 8.0);
+  // Every point belongs to exactly the ROI whose part holds it.
+  ASSERT_EQ(split.point_roi.size(), points.size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    ASSERT_GE(split.point_roi[i], 0);
+    const Roi& roi = split.rois[split.point_roi[i]];
+    EXPECT_LT(std::abs(points[i].ground.x() - roi.ground_xz.x()), 0.35);
+  }
+}
+
+TEST(RoiExtractor, OneStrayPointDoesNotWidenTheBox) {
+  const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
+  auto points = Boxes(plane, {{0.0, 6.0, 0.5, 1.75}});
+  const RoiExtractor extractor{RoiOptions{}};
+  const double clean_width = extractor.Extract({&points, plane, Camera(), 1}).rois.at(0).box.width;
+  // A point at the person's depth but 60 px to the side, in the same histogram cell row.
+  groundplane::ObjectPoint stray = points.front();
+  stray.u += 60;
+  points.push_back(stray);
+  const RoiResult r = extractor.Extract({&points, plane, Camera(), 1});
+  ASSERT_EQ(r.rois.size(), 1u);
+  EXPECT_NEAR(r.rois[0].box.width, clean_width, 1.5);
+}
+
 TEST(RoiExtractor, NoObjectPointsGiveNoRois) {
   const RoiExtractor extractor{RoiOptions{}};
   const std::vector<groundplane::ObjectPoint> none;

@@ -58,11 +58,11 @@ TEST(CandidateBoxes, ShiftsAndScalesAtTheWindowAspect) {
 TEST(VerifierOptions, Check) {
   VerifierOptions o;
   EXPECT_NO_THROW(o.Check());
-  o.th_hard = 0.9;  // above th_soft
+  o.candidates.scales.clear();
   EXPECT_THROW(o.Check(), std::invalid_argument);
-  o = VerifierOptions{};
-  o.kind = "cnn";
-  EXPECT_THROW(o.Check(), std::invalid_argument);
+  EXPECT_EQ(ParseVerifierKind("hog"), VerifierKind::kHog);
+  EXPECT_EQ(VerifierKindName(ParseVerifierKind("jointdeep")), "jointdeep");
+  EXPECT_THROW(ParseVerifierKind("cnn"), std::invalid_argument);
 }
 
 TEST(WindowCrop, IdentityAndBorders) {

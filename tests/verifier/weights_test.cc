@@ -134,12 +134,10 @@ TEST(JointDeepWeights, FilesAndMakeVerifier) {
   const std::string good = dir + "/good.weights";
   WriteText(good, JointDeepWeightsText(w));
   EXPECT_EQ(MakeVerifier(options, good)->name(), "jointdeep");
-  options.kind = "hog";
+  options.kind = VerifierKind::kHog;
   EXPECT_EQ(MakeVerifier(options, "")->name(), "hog");
-  options.kind = "none";
+  options.kind = VerifierKind::kNone;
   EXPECT_EQ(MakeVerifier(options, ""), nullptr);
-  options.kind = "cnn";
-  EXPECT_THROW(MakeVerifier(options, good), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,128 @@
+#include "detector/person_proposals.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace stereoped::detector {
+
+void ProposalOptions::Check() const {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("ProposalOptions::" + what);
+  };
+  if (!(min_person_height_m > 0.5 && max_person_height_m >= min_person_height_m &&
+        max_person_height_m < 3.0)) {
+    fail("max_person_height_m. Violated constraint: 0.5 < min_person_height_m <= max < 3");
+  }
+  if (!(nominal_person_height_m >= min_person_height_m && nominal_person_height_m <= max_person_height_m)) {
+    fail("nominal_person_height_m. Violated constraint: in [min_person_height_m, max_person_height_m]");
+  }
+  if (!(bin_m > 0.005 && bin_m <= 0.5)) fail("bin_m. Violated constraint: in (0.005, 0.5]");
+  if (!(person_width_m >= bin_m && person_width_m <= 2.0)) fail("person_width_m. Violated constraint: in [bin_m, 2]");
+  if (!(min_separation_m > 0)) fail("min_separation_m. Violated constraint: > 0");
+  if (!(min_peak_fraction > 0 && min_peak_fraction <= 1)) fail("min_peak_fraction. Violated constraint: in (0, 1]");
+  if (max_per_roi < 1) fail("max_per_roi. Violated constraint: >= 1");
+  if (!(duplicate_iou > 0 && duplicate_iou <= 1)) fail("duplicate_iou. Violated constraint: in (0, 1]");
+}
+
+namespace {
+
+struct RoiPoints {
+  std::vector<int> indices;
+  float lo = std::numeric_limits<float>::max();
+  float hi = std::numeric_limits<float>::lowest();
+};
+
+}  // namespace
+
+ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& o) {
+  o.Check();
+  ProposalResult result;
+  if (!o.enabled || !input.object_points || !input.point_roi || !input.rois ||
+      input.rois->empty() || input.point_roi->size() != input.object_points->size()) {
+    return result;
+  }
+  const std::vector<groundplane::ObjectPoint>& points = *input.object_points;
+  std::vector<RoiPoints> per_roi(input.rois->size());
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int r = (*input.point_roi)[i];
+    if (r < 0 || r >= static_cast<int>(per_roi.size())) continue;
+    per_roi[r].indices.push_back(static_cast<int>(i));
+    per_roi[r].lo = std::min(per_roi[r].lo, points[i].ground.x());
+    per_roi[r].hi = std::max(per_roi[r].hi, points[i].ground.x());
+  }
+  const int half_window = std::max(0, static_cast<int>(std::lround(o.person_width_m / o.bin_m / 2)));
+  const int separation = std::max(1, static_cast<int>(std::lround(o.min_separation_m / o.bin_m)));
+  std::vector<double> mass, window;
+  std::vector<float> heights, depths;
+  for (size_t r = 0; r < per_roi.size(); ++r) {
+    const RoiPoints& rp = per_roi[r];
+    if (rp.indices.empty()) continue;
+    const int bins = static_cast<int>((rp.hi - rp.lo) / o.bin_m) + 1;
+    mass.assign(bins, 0.0);
+    for (int i : rp.indices) {
+      const float z = points[i].point.z();
+      mass[static_cast<int>((points[i].ground.x() - rp.lo) / o.bin_m)] += z * z;
+    }
+    window.assign(bins, 0.0);
+    double strongest = 0;
+    for (int b = 0; b < bins; ++b) {
+      for (int k = std::max(0, b - half_window); k <= std::min(bins - 1, b + half_window); ++k) {
+        window[b] += mass[k];
+      }
+      strongest = std::max(strongest, window[b]);
+    }
+    // Greedy peaks: the strongest bin first, then the next one far enough from those taken.
+    std::vector<int> order(bins);
+    for (int b = 0; b < bins; ++b) order[b] = b;
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return window[a] > window[b]; });
+    std::vector<int> peaks;
+    for (int b : order) {
+      if (static_cast<int>(peaks.size()) >= o.max_per_roi) break;
+      if (window[b] < o.min_peak_fraction * strongest) break;
+      bool near_taken = false;
+      for (int p : peaks) near_taken = near_taken || std::abs(p - b) < separation;
+      if (!near_taken) peaks.push_back(b);
+    }
+    std::sort(peaks.begin(), peaks.end());
+    for (int peak : peaks) {
+      const float centre = rp.lo + static_cast<float>((peak + 0.5) * o.bin_m);
+      const float half = static_cast<float>(o.person_width_m / 2);
+      heights.clear();
+      depths.clear();
+      for (int i : rp.indices) {
+        if (std::abs(points[i].ground.x() - centre) > half) continue;
+        heights.push_back(points[i].height_m);
+        depths.push_back(points[i].ground.y());
+      }
+      if (heights.empty()) continue;
+      const size_t top_k = std::min(heights.size() - 1, heights.size() * 98 / 100);
+      std::nth_element(heights.begin(), heights.begin() + top_k, heights.end());
+      std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+      Proposal p;
+      const double top = heights[top_k];
+      p.height_m = top < o.min_person_height_m   ? o.nominal_person_height_m
+                   : top > o.max_person_height_m ? o.max_person_height_m
+                                                 : top;
+      p.ground_xz = Eigen::Vector2d(centre, depths[depths.size() / 2]);
+      p.ground_point = PointOnPlane(input.plane, p.ground_xz);
+      const Eigen::Vector3d head = p.ground_point + p.height_m * input.plane.normal;
+      if (p.ground_point.z() <= 0.1 || head.z() <= 0.1) continue;
+      p.depth_m = p.ground_point.z();
+      const cv::Point2d foot_px = ProjectPoint(input.geometry, p.ground_point);
+      const cv::Point2d head_px = ProjectPoint(input.geometry, head);
+      const double height_px = foot_px.y - head_px.y;
+      if (!(height_px > 4)) continue;
+      const double width_px = input.full_body_aspect * height_px;
+      const double u = 0.5 * (foot_px.x + head_px.x);
+      p.full_body_box = cv::Rect2d(u - width_px / 2, head_px.y, width_px, height_px);
+      p.roi_index = static_cast<int>(r);
+      result.proposals.push_back(p);
+    }
+  }
+  return result;
+}
+
+}  // namespace stereoped::detector

@@ -1,0 +1,93 @@
+#!/usr/bin/env bash
+# Honest quality figures: everything the detector learns (template bank + score calibration,
+# jointDeep weights with their ETH negatives and hard negatives, the fused decision's weights) is
+# fitted on some frames and reported on others, both ways:
+#   fold A: fit on Bahnhof 1-3 and KITTI road 0-4, report Bahnhof 4-5 and KITTI 5-9;
+#   fold B: fit on Bahnhof 4-5 and KITTI road 5-9, report Bahnhof 1-3 and KITTI 0-4.
+# The KITTI road frames have no people: fitting uses their candidates as negatives, reporting
+# counts the detections kept on them (false positives). Each fold trains a verifier (~6 min on
+# one core); the whole script takes ~15 min. Usage: scripts/crossval.sh [OUT] (default
+# runs/crossval); the summary is OUT/summary.md. Extra train-verifier options may be given in
+# $TRAIN_VERIFIER_ARGS, another binary in $STEREOPED_BIN.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out="${1:-runs/crossval}"
+data="${STEREOPED_DATA_DIR:-$(pwd)/../shared/data}"
+bin="${STEREOPED_BIN:-./build/release/app/stereoped}"
+eth="$data/eth_bahnhof"
+seq="$eth/stereo_pairs"
+calib="$eth/calibration/stereo_calibration_bahnhof.proto.txt"
+annotations="$eth/annotations/bahnhof-annot.idl"
+kitti="$data/kitti_odometry_slam_demo"
+[ -x "$bin" ] || { echo "crossval: build first (bash scripts/build.sh release)" >&2; exit 1; }
+[ -d "$seq" ] && [ -d "$kitti" ] || { echo "crossval: data missing under $data" >&2; exit 1; }
+mkdir -p "$out"
+
+# The KITTI road pairs, split in two halves, in the ETH layout `run` reads.
+for half in 0 1; do
+  dir="$out/kitti_half$half"
+  mkdir -p "$dir"
+  for i in $(seq $((half * 5)) $((half * 5 + 4))); do
+    ln -sf "$(realpath "$kitti/image_2/$(printf %06d "$i").png")" "$dir/$(printf image_%08d_0.png "$i")"
+    ln -sf "$(realpath "$kitti/image_3/$(printf %06d "$i").png")" "$dir/$(printf image_%08d_1.png "$i")"
+  done
+done
+kitti_config="$out/kitti_ground.yaml"
+printf 'ground:\n  camera_height_m: 1.65\n' > "$kitti_config"
+
+# fold NAME FIT_FIRST FIT_LAST REPORT_FIRST REPORT_LAST KITTI_FIT_HALF KITTI_REPORT_HALF
+fold() {
+  local name=$1 ff=$2 fl=$3 rf=$4 rl=$5 kf=$6 kr=$7
+  local d="$out/fold_$name"
+  mkdir -p "$d"
+  echo "== fold $name: fit Bahnhof $ff-$fl + KITTI half $kf, report Bahnhof $rf-$rl + KITTI half $kr"
+  "$bin" train-templates --sequence "$seq" --calib "$calib" --annotations "$annotations" \
+      --first "$ff" --last "$fl" --kind weighted --out "$d/weighted.yaml" --log-level warn
+  # Mining runs: the candidates depend on the depth stages, not on the verifier's weights.
+  "$bin" run --sequence "$seq" --calib "$calib" --first "$ff" --last "$fl" \
+      --templates "$d/weighted.yaml" --out "$d/mine_bahnhof" --log-level warn > /dev/null
+  "$bin" run --sequence "$out/kitti_half$kf" --calib "$kitti/calib.txt" --config "$kitti_config" \
+      --templates "$d/weighted.yaml" --out "$d/mine_kitti" --log-level warn > /dev/null
+  "$bin" train-verifier --eth-frames "$ff-$fl" --data "$data" \
+      --hard-negatives "$d/mine_bahnhof" --hard-negatives-annotations "$annotations" \
+      --hard-negatives "$d/mine_kitti" --out "$d/jointdeep.weights" --log-level warn \
+      ${TRAIN_VERIFIER_ARGS:-}
+  # The decision's weights on the fitting frames, with this fold's bank and verifier.
+  "$bin" run --sequence "$seq" --calib "$calib" --first "$ff" --last "$fl" \
+      --templates "$d/weighted.yaml" --verifier-weights "$d/jointdeep.weights" \
+      --out "$d/fit_bahnhof" --log-level warn > /dev/null
+  "$bin" run --sequence "$out/kitti_half$kf" --calib "$kitti/calib.txt" --config "$kitti_config" \
+      --templates "$d/weighted.yaml" --verifier-weights "$d/jointdeep.weights" \
+      --out "$d/fit_kitti" --log-level warn > /dev/null
+  "$bin" fit-decision --run "$d/fit_bahnhof" --annotations "$annotations" \
+      --negative-run "$d/fit_kitti" --out "$d/decision.yaml" --log-level warn | grep fused_
+  cat "$d/decision.yaml" "$kitti_config" > "$d/decision_kitti.yaml"
+  # Reported frames: never seen by anything above.
+  for verifier in jointdeep none; do
+    "$bin" run --sequence "$seq" --calib "$calib" --first "$rf" --last "$rl" \
+        --templates "$d/weighted.yaml" --verifier "$verifier" \
+        --verifier-weights "$d/jointdeep.weights" --config "$d/decision.yaml" \
+        --annotations "$annotations" --out "$d/report_bahnhof_$verifier" --save-detections \
+        --log-level warn > /dev/null
+  done
+  "$bin" run --sequence "$out/kitti_half$kr" --calib "$kitti/calib.txt" \
+      --config "$d/decision_kitti.yaml" --templates "$d/weighted.yaml" \
+      --verifier-weights "$d/jointdeep.weights" --out "$d/report_kitti" --save-detections \
+      --log-level warn > /dev/null
+  for h in 50 100; do
+    "$bin" eval --annotations "$annotations" --min-height "$h" \
+        --detections "$d/report_bahnhof_jointdeep/detections.idl" --label "weighted+jointdeep" \
+        --detections "$d/report_bahnhof_none/detections.idl" --label "weighted" \
+        --out "$d/eval_$h" --log-level warn | sed -n '/^run /,$p' | grep -v '^outputs'
+  done
+  echo "misses (weighted+jointdeep, >= 50 px):"
+  tail -n +2 "$d/report_bahnhof_jointdeep/misses.csv"
+  local kept
+  kept=$(grep -o '(' "$d/report_kitti/detections.idl" | wc -l)
+  echo "KITTI half $kr (people-free, 5 frames): $kept kept detections (false positives)"
+}
+
+{
+  fold A 1 3 4 5 0 1
+  fold B 4 5 1 3 1 0
+} 2>&1 | tee "$out/summary.md"
