@@ -1,5 +1,7 @@
 #include "app/evaluation.h"
 
+#include "detector/box_overlap.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -19,19 +21,8 @@ void Violated(const std::string& field, double value, const std::string& constra
                               ". Violated constraint: " + constraint);
 }
 
-double Area(const cv::Rect2d& r) { return r.width > 0 && r.height > 0 ? r.width * r.height : 0.0; }
-
-double IntersectionArea(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double w = std::min(a.x + a.width, b.x + b.width) - std::max(a.x, b.x);
-  const double h = std::min(a.y + a.height, b.y + b.height) - std::max(a.y, b.y);
-  return w > 0 && h > 0 ? w * h : 0.0;
-}
-
-double IntersectionOverUnion(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = IntersectionArea(a, b);
-  const double uni = Area(a) + Area(b) - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
+using detector::BoxArea;
+using detector::IntersectionArea;
 
 // Floating FPPI values (fp / frames) are compared with the reference points with a relative
 // slack, so that 5 / 5 <= 10^0 and 1 / 10 <= 0.1 hold whatever the rounding.
@@ -97,7 +88,7 @@ FrameMatchResult MatchFrame(const std::vector<IdlBox>& ground_truth,
     double best_iou = options.iou_threshold;
     for (size_t g = 0; g < gt.size(); ++g) {
       if (result.ground_truth_ignored[g] || result.ground_truth_matched_by[g] >= 0) continue;
-      const double iou = IntersectionOverUnion(det, gt[g]);
+      const double iou = detector::IoU(det, gt[g]);
       if (iou > best_iou || (best < 0 && iou >= best_iou)) {
         best = static_cast<int>(g);
         best_iou = iou;
@@ -109,7 +100,7 @@ FrameMatchResult MatchFrame(const std::vector<IdlBox>& ground_truth,
       continue;
     }
     // Failing that, any ignore box covering enough of the detection; it may be used again.
-    const double det_area = Area(det);
+    const double det_area = BoxArea(det);
     if (det_area <= 0) continue;
     for (size_t g = 0; g < gt.size(); ++g) {
       if (!result.ground_truth_ignored[g]) continue;

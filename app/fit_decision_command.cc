@@ -12,6 +12,7 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.h"
+#include "detector/box_overlap.h"
 #include "app/decision_fit.h"
 #include "app/idl.h"
 #include "app/output_files.h"
@@ -34,11 +35,6 @@ struct FitDecisionArgs {
   std::string command_line;
 };
 
-double IoU(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area();
-  const double uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
 
 int Fit(const FitDecisionArgs& args) {
   std::map<std::string, std::vector<IdlBox>> annotated;
@@ -57,7 +53,7 @@ int Fit(const FitDecisionArgs& args) {
         if (c.appearance_score < 0) continue;  // not verified: the fused rule never saw it
         double real = 0, any = 0;
         for (const IdlBox& g : it->second) {
-          const double iou = IoU(c.box, g.box);
+          const double iou = detector::IoU(c.box, g.box);
           any = std::max(any, iou);
           if (g.box.height >= args.min_height_px) real = std::max(real, iou);
         }
@@ -85,6 +81,13 @@ int Fit(const FitDecisionArgs& args) {
   }
   const DecisionFitResult fit = FitDecision(samples, args.fit);
   const verifier::DecisionOptions decision = ApplyFit(verifier::DecisionOptions{}, fit);
+  try {
+    decision.Check();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("fit-decision: the fit on " + std::to_string(fit.samples) +
+                                " candidates (" + std::to_string(fit.positives) +
+                                " people) gives an unusable rule, nothing written: " + e.what());
+  }
   std::ostringstream yaml;
   char line[256];
   yaml << "# stereoped fit-decision: the fused rule's weights (verifier/decision_rule.h)\n"

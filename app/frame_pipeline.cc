@@ -1,5 +1,6 @@
 #include "app/frame_pipeline.h"
 
+#include "detector/box_overlap.h"
 #include <algorithm>
 
 #include <opencv2/imgproc.hpp>
@@ -7,11 +8,6 @@
 namespace stereoped::app {
 namespace {
 
-double IoU(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area();
-  const double uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
 
 }  // namespace
 
@@ -101,20 +97,25 @@ void FramePipeline::Decide(const StereoImages& images) {
   const bool has_verifier = verifier_ != nullptr;
   const double aspect = detector_->bank().full_body_aspect;
   auto decide = [&](FrameDetection* fd) {
-    verifier::DecisionResult r = verifier::DecideOnDepth(rule, fd->depth_score, has_verifier);
+    const bool proposal = fd->source == CandidateSource::kProposal;
+    // A proposal has no template score for the depth thresholds to judge: the verifier
+    // always decides it (proposals exist only with a verifier).
+    verifier::DecisionResult r =
+        proposal ? verifier::DecisionResult{verifier::Decision::kNeedsAppearance, 0.0}
+                 : verifier::DecideOnDepth(rule, fd->depth_score, has_verifier);
     if (r.decision == verifier::Decision::kNeedsAppearance) {
-      const bool proposal = fd->source == CandidateSource::kProposal;
       const verifier::VerifierScore v =
           verifier_->Score(images.left, fd->full_body_raw,
                            proposal ? config_.verifier.proposal_candidates
                                     : config_.verifier.candidates);
-      if (proposal) {
+      if (proposal && v.score >= 0) {
         // A proposal's box is the best candidate's, at the bank's aspect about its centre.
         const cv::Rect2d& b = v.best_box;
         const double w = aspect * b.height;
         fd->full_body_raw = cv::Rect2d(b.x + b.width / 2 - w / 2, b.y, w, b.height);
+        fd->detection.full_body_box = rectifier_.BoxRawToRectified(fd->full_body_raw);
       }
-      fd->appearance_score = v.score;
+      fd->appearance_score = std::max(0.0, v.score);
       fd->verifier_box = v.best_box;
       r = verifier::DecideWithAppearance(rule, fd->depth_score, v.score);
     }
@@ -146,7 +147,7 @@ void FramePipeline::Decide(const StereoImages& images) {
     for (size_t i = 0; i < templates && !duplicate; ++i) {
       const FrameDetection& t = out_.candidates[i];
       duplicate = t.decision != verifier::Decision::kRejectedByDepth &&
-                  IoU(t.full_body_raw, fd.full_body_raw) > config_.proposals.duplicate_iou;
+                  detector::IoU(t.full_body_raw, fd.full_body_raw) > config_.proposals.duplicate_iou;
     }
     if (duplicate) continue;
     fd.depth_score = rule.proposal_depth_score;
@@ -160,11 +161,16 @@ void FramePipeline::Decide(const StereoImages& images) {
   std::stable_sort(kept.begin(), kept.end(), [](const FrameDetection* a, const FrameDetection* b) {
     return a->detection.score > b->detection.score;
   });
+  // A kept proposal and a kept detection of the same person: the higher score stays. Two
+  // template detections are the detector's NMS's business, not this one's.
   for (const FrameDetection* fd : kept) {
     bool duplicate = false;
     for (const FrameDetection& k : out_.detections) {
+      const bool both_templates = k.source == CandidateSource::kTemplate &&
+                                  fd->source == CandidateSource::kTemplate;
       duplicate = duplicate ||
-                  IoU(k.full_body_raw, fd->full_body_raw) > config_.proposals.duplicate_iou;
+                  (!both_templates && detector::IoU(k.full_body_raw, fd->full_body_raw) >
+                                          config_.proposals.duplicate_iou);
     }
     if (!duplicate) out_.detections.push_back(*fd);
   }

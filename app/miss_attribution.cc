@@ -1,5 +1,6 @@
 #include "app/miss_attribution.h"
 
+#include "detector/box_overlap.h"
 #include <algorithm>
 #include <cstdio>
 
@@ -8,11 +9,6 @@
 namespace stereoped::app {
 namespace {
 
-double IoU(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area();
-  const double uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
 
 LostAt Attribute(const cv::Rect2d& person, const FrameOutput& out,
                  const stereo::Rectifier& rectifier, const MissAttributionOptions& o) {
@@ -36,14 +32,14 @@ LostAt Attribute(const cv::Rect2d& person, const FrameOutput& out,
   if (cover < o.min_roi_cover) return LostAt::kRoi;
   bool on_person = false, past_depth = false, kept = false;
   for (const FrameDetection& c : out.candidates) {
-    if (IoU(c.full_body_raw, person) < o.candidate_iou) continue;
+    if (detector::IoU(c.full_body_raw, person) < o.candidate_iou) continue;
     on_person = true;
     past_depth = past_depth || c.decision != verifier::Decision::kRejectedByDepth;
     kept = kept || verifier::IsKept(c.decision);
   }
   if (!on_person) {
     for (const FrameDetection& d : out.detections) {
-      if (IoU(d.full_body_raw, person) >= o.overlap_iou) return LostAt::kBox;
+      if (detector::IoU(d.full_body_raw, person) >= o.overlap_iou) return LostAt::kBox;
     }
     return LostAt::kDetector;
   }

@@ -155,12 +155,15 @@ int RunTrainVerifier(int argc, char** argv) {
                  "ETH Bahnhof frames FIRST-LAST that negatives are cut from (default 1-5; a "
                  "cross-validation fold passes its fitting frames)");
   cli.add_option("--hard-negatives", args.data_options.hard_negative_runs,
-                 "a run folder (stereoped run) whose candidates become training negatives: the "
-                 "frame loop's own false positives; repeatable");
+                 "a run folder (stereoped run) of annotated frames whose candidates away from the "
+                 "people become training negatives: the frame loop's own false positives; "
+                 "repeatable");
   cli.add_option("--hard-negatives-annotations", args.data_options.hard_negative_annotations,
-                 ".idl of the --hard-negatives frames: candidates near its people are left out, "
-                 "and frames it lacks are skipped (without it every candidate counts: use it for "
-                 "people-free sequences only)");
+                 ".idl of the --hard-negatives frames (required with them): candidates near its "
+                 "people are left out, and frames it lacks are skipped");
+  cli.add_option("--people-free-negatives", args.data_options.people_free_runs,
+                 "a run folder of a sequence without people (e.g. KITTI road frames): every "
+                 "candidate becomes a training negative; repeatable");
   cli.add_option("--hard-negative-repeats", args.data_options.hard_negative_repeats,
                  "times each hard negative is shown per epoch")
       ->capture_default_str()

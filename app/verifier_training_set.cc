@@ -13,6 +13,7 @@
 
 #include "app/idl.h"
 #include "app/pascal_annotation.h"
+#include "detector/box_overlap.h"
 #include "app/run_records.h"
 
 namespace stereoped::app {
@@ -30,11 +31,6 @@ cv::Mat ReadImage(const std::string& path) {
   return image;
 }
 
-double IoU(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area();
-  const double uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0;
-}
 
 cv::Rect2d AtAspect(const cv::Rect2d& box, double aspect) {
   const double w = box.height / aspect;
@@ -43,7 +39,7 @@ cv::Rect2d AtAspect(const cv::Rect2d& box, double aspect) {
 
 bool AwayFromPeople(const cv::Rect2d& w, const std::vector<cv::Rect2d>& people, double max_iou) {
   for (const cv::Rect2d& p : people) {
-    if (IoU(w, p) >= max_iou || IoU(w, AtAspect(p, 3.0)) >= max_iou) return false;
+    if (detector::IoU(w, p) >= max_iou || detector::IoU(w, AtAspect(p, 3.0)) >= max_iou) return false;
   }
   return true;
 }
@@ -230,11 +226,19 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
       hard_people[f.name];  // a listed frame without people
     }
   }
+  if (!o.hard_negative_runs.empty() && o.hard_negative_annotations.empty()) {
+    throw std::invalid_argument("hard negatives from annotated runs need their annotations "
+                                "(hard_negative_annotations); people-free runs go in "
+                                "people_free_runs");
+  }
   std::map<std::string, int> hard_images;
-  for (const std::string& run : o.hard_negative_runs) {
+  std::vector<std::pair<std::string, bool>> runs;  // folder, annotated
+  for (const std::string& r : o.hard_negative_runs) runs.emplace_back(r, true);
+  for (const std::string& r : o.people_free_runs) runs.emplace_back(r, false);
+  for (const auto& [run, annotated] : runs) {
     for (const RecordedFrame& f : ReadRunRecords(run)) {
-      const auto people = hard_people.find(f.name);
-      if (!o.hard_negative_annotations.empty() && people == hard_people.end()) continue;
+      const auto people = annotated ? hard_people.find(f.name) : hard_people.end();
+      if (annotated && people == hard_people.end()) continue;
       if (!hard_images.count(f.left_image)) hard_images[f.left_image] = add_image(f.left_image);
       const int image = hard_images[f.left_image];
       for (const RecordedCandidate& c : f.candidates) {

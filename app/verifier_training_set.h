@@ -49,12 +49,13 @@ struct VerifierDataOptions {
   // (x) and height (y), scale up to +-jitter_scale; the depth box is never exact.
   double jitter_shift = 0.03;
   double jitter_scale = 0.05;
-  // Run folders (stereoped run) whose candidates are hard negatives. A frame that
-  // hard_negative_annotations (.idl) lists gives only candidates away from its people (IoU <
-  // max_iou); a frame it does not list is skipped when the file is given (it may hold people
-  // nobody annotated) and taken whole when no file is given (a people-free sequence).
+  // Run folders (stereoped run) whose candidates are hard negatives. hard_negative_runs are
+  // annotated by hard_negative_annotations (.idl): a frame gives only candidates away from its
+  // people (IoU < max_iou), and a frame the file does not list is skipped (it may hold people
+  // nobody annotated). people_free_runs are sequences without people: every candidate counts.
   std::vector<std::string> hard_negative_runs;
   std::string hard_negative_annotations;
+  std::vector<std::string> people_free_runs;
   int hard_negative_repeats = 5;
 
   void Check() const;

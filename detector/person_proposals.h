@@ -35,7 +35,7 @@ struct ProposalOptions {
   double person_width_m = 0.5;
   double min_separation_m = 0.4;
   double min_peak_fraction = 0.5;
-  int max_per_roi = 3;
+  int max_per_roi = 2;
   // Duplicates (full-body IoU): a proposal overlapping a template detection that is verified
   // anyway by more than this is not scored, and of two kept detections overlapping by more
   // than this the lower-scored one is dropped (the frame loop applies both).

@@ -100,8 +100,9 @@ void SplitLaterally(const std::vector<groundplane::ObjectPoint>& points, std::ve
   SplitLaterally(points, std::move(b), o, depth + 1, out);
 }
 
-// The q-quantile (q in [0, 1]) of `values`, reordering them.
+// The q-quantile (q in [0, 1]) of `values`, reordering them; 0 for none.
 float Quantile(std::vector<float>* values, double q) {
+  if (values->empty()) return 0.0f;
   const size_t k = std::min(values->size() - 1, static_cast<size_t>(q * values->size()));
   std::nth_element(values->begin(), values->begin() + k, values->end());
   return (*values)[k];

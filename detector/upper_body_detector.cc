@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "detector/contour.h"
+#include "detector/box_overlap.h"
 
 namespace stereoped::detector {
 
@@ -35,11 +36,6 @@ UpperBodyDetector::UpperBodyDetector(TemplateBank bank, const UpperBodyDetectorO
 
 namespace {
 
-double IoU(const cv::Rect2d& a, const cv::Rect2d& b) {
-  const double inter = (a & b).area();
-  const double uni = a.area() + b.area() - inter;
-  return uni > 0 ? inter / uni : 0.0;
-}
 
 }  // namespace
 

@@ -50,7 +50,7 @@ fold() {
       --templates "$d/weighted.yaml" --out "$d/mine_kitti" --log-level warn > /dev/null
   "$bin" train-verifier --eth-frames "$ff-$fl" --data "$data" \
       --hard-negatives "$d/mine_bahnhof" --hard-negatives-annotations "$annotations" \
-      --hard-negatives "$d/mine_kitti" --out "$d/jointdeep.weights" --log-level warn \
+      --people-free-negatives "$d/mine_kitti" --out "$d/jointdeep.weights" --log-level warn \
       ${TRAIN_VERIFIER_ARGS:-}
   # The decision's weights on the fitting frames, with this fold's bank and verifier.
   "$bin" run --sequence "$seq" --calib "$calib" --first "$ff" --last "$fl" \
@@ -83,7 +83,7 @@ fold() {
   echo "misses (weighted+jointdeep, >= 50 px):"
   tail -n +2 "$d/report_bahnhof_jointdeep/misses.csv"
   local kept
-  kept=$(grep -o '(' "$d/report_kitti/detections.idl" | wc -l)
+  kept=$( (grep -o '(' "$d/report_kitti/detections.idl" || true) | wc -l)
   echo "KITTI half $kr (people-free, 5 frames): $kept kept detections (false positives)"
 }
 

@@ -48,8 +48,9 @@ struct DecisionOptions {
   double fused_depth_weight = 0.5;
   double fused_appearance_weight = 1.0;
   // The depth evidence of an appearance proposal (detector/person_proposals.h), which has no
-  // template score: an object of a person's size stands on the ground there. Under the paper
-  // rule it lies between th_hard and th_soft, so the verifier decides proposals.
+  // template score, in the fused logistic: an object of a person's size stands on the ground
+  // there, no more. Proposals never meet th_hard / th_soft: the verifier decides them under both
+  // rules (under the paper rule their score is the verifier's, as in its verified band).
   double proposal_depth_score = 0.5;
   // Fused rule: the final score a candidate needs to be kept; separate from th_hard, which only
   // gates what is worth verifying.

@@ -19,12 +19,14 @@ struct VerifierOptions {
   // jointdeep (the paper's choice) | hog (OpenCV's people detector, a baseline) | none. Which
   // candidates it sees and how its score counts is the decision rule's (decision_rule.h).
   VerifierKind kind = VerifierKind::kJointDeep;
-  // Around a template detection: its box comes from the head found in the depth.
-  CandidateOptions candidates;
+  // Around a template detection: its box comes from the head found in the depth. One box, 5 %
+  // taller: the fused rule verifies every candidate, and on Bahnhof 1-5 one box found the same
+  // people as four ({1, 1.1} x {0, -0.05}) at 5.3 instead of 13.8 ms per frame.
+  CandidateOptions candidates = {{1.05}, {0.0}, {0.0}, 3.0};
   // Around an appearance proposal (detector/person_proposals.h): its height is a standing
   // person's at the points' stereo depth, which reads long on far, thin people (the background
-  // pulls their disparity down), so taller boxes about the same centre are tried too.
-  CandidateOptions proposal_candidates = {{1.0, 1.2}, {0.0}, {0.0}, 3.0};
+  // pulls their disparity down), so the box is 10 % taller.
+  CandidateOptions proposal_candidates = {{1.1}, {0.0}, {0.0}, 3.0};
 
   // Throws std::invalid_argument("VerifierOptions::field = v. Violated constraint: ...").
   void Check() const;

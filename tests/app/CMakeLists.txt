@@ -24,3 +24,4 @@ stereoped_add_test(app compare_command SOURCES compare_command_test.cc
     DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)
 stereoped_add_test(app study_plot SOURCES study_plot_test.cc DEPS stereoped_app)
 stereoped_add_test(app decision_fit SOURCES decision_fit_test.cc DEPS stereoped_app)
+stereoped_add_test(app miss_attribution SOURCES miss_attribution_test.cc DEPS stereoped_app)

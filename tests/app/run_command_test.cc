@@ -261,7 +261,10 @@ TEST_F(RunCommand, MissesAreExactlyTheUnmatchedPeople) {
     EXPECT_EQ(d["decided_by"], "verifier");
     EXPECT_GE(d["score"].get<double>(), 0.5);
   }
-  EXPECT_GE(record["candidates"]["all"].size(), record["detections"].size());
+  // Kept detections are candidates with a keeping decision; the rest were rejected.
+  int kept = 0;
+  for (const auto& c : record["candidates"]["all"]) kept += c["decided_by"] == "verifier" ? 1 : 0;
+  EXPECT_GE(kept, static_cast<int>(record["detections"].size()));
 }
 
 TEST_F(RunCommand, BadCommandLineIsAUsageError) {
