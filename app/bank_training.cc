@@ -73,6 +73,41 @@ TemplateCrops CollectTemplateCrops(const std::vector<AnnotatedFrame>& frames,
   return crops;
 }
 
+std::string CalibrateBankScores(const std::vector<AnnotatedFrame>& frames,
+                                const PipelineConfig& config, const calib::StereoRig& rig,
+                                double min_height_px, detector::TemplateBank* bank) {
+  PipelineConfig calibration_config = config;
+  calibration_config.decision.th_hard = 0.0;
+  calibration_config.verifier.kind = verifier::VerifierKind::kNone;  // the depth score alone
+  calibration_config.detector.min_score = 0.0;
+  FramePipeline detector_pipeline(calibration_config, rig, *bank);
+  std::vector<double> distances;
+  std::vector<bool> is_person;
+  EvaluationOptions match_options;
+  match_options.min_height_px = min_height_px;
+  for (const AnnotatedFrame& frame : frames) {
+    const FrameOutput& out = detector_pipeline.Process(ReadStereoImages(frame.paths), nullptr);
+    std::vector<IdlBox> boxes;
+    for (const FrameDetection& d : out.detections) {
+      boxes.push_back({d.full_body_raw, d.detection.score, true});
+    }
+    const FrameMatchResult match = MatchFrame(frame.boxes, boxes, match_options);
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      if (match.detections[i] == DetectionMatch::kIgnored) continue;
+      distances.push_back(out.detections[i].detection.distance);
+      is_person.push_back(match.detections[i] == DetectionMatch::kTruePositive);
+    }
+  }
+  bank->calibration = detector::FitScoreCalibration(distances, is_person);
+  const int positives = static_cast<int>(std::count(is_person.begin(), is_person.end(), true));
+  std::ostringstream cal;
+  cal << "score calibration on " << distances.size() << " detections (" << positives
+      << " people): score = 1 / (1 + exp(-(" << bank->calibration.bias << " + "
+      << bank->calibration.slope << " * distance)))"
+      << (bank->calibration.fitted ? "" : " [not fitted: default kept]");
+  return cal.str();
+}
+
 TrainedBank TrainBankFromFrames(const std::vector<AnnotatedFrame>& frames,
                                 const PipelineConfig& config, calib::StereoRig rig,
                                 const TemplateCropOptions& crop_options,
@@ -95,39 +130,9 @@ TrainedBank TrainBankFromFrames(const std::vector<AnnotatedFrame>& frames,
   std::nth_element(aspects.begin(), aspects.begin() + aspects.size() / 2, aspects.end());
   bank.full_body_aspect = aspects[aspects.size() / 2];
 
-  // 2. Score calibration: run the detector with the new templates over the same frames and fit
-  // P(person | distance) on what it finds (ranking, and so the curves, do not change).
-  PipelineConfig calibration_config = config;
-  calibration_config.decision.th_hard = 0.0;
-  calibration_config.verifier.kind = verifier::VerifierKind::kNone;  // the depth score alone
-  calibration_config.detector.min_score = 0.0;
-  FramePipeline detector_pipeline(calibration_config, rig, bank);
-  TimingRecorder timing(FramePipeline::StageNames());
-  std::vector<double> distances;
-  std::vector<bool> is_person;
-  EvaluationOptions match_options;
-  match_options.min_height_px = crop_options.min_height_px;
-  for (const AnnotatedFrame& frame : frames) {
-    const FrameOutput& out = detector_pipeline.Process(ReadStereoImages(frame.paths), &timing);
-    std::vector<IdlBox> boxes;
-    for (const FrameDetection& d : out.detections) {
-      boxes.push_back({d.full_body_raw, d.detection.score, true});
-    }
-    const FrameMatchResult match = MatchFrame(frame.boxes, boxes, match_options);
-    for (size_t i = 0; i < boxes.size(); ++i) {
-      if (match.detections[i] == DetectionMatch::kIgnored) continue;
-      distances.push_back(out.detections[i].detection.distance);
-      is_person.push_back(match.detections[i] == DetectionMatch::kTruePositive);
-    }
-  }
-  bank.calibration = detector::FitScoreCalibration(distances, is_person);
-  const int positives = static_cast<int>(std::count(is_person.begin(), is_person.end(), true));
-  std::ostringstream cal;
-  cal << "score calibration on " << distances.size() << " detections (" << positives
-      << " people): score = 1 / (1 + exp(-(" << bank.calibration.bias << " + "
-      << bank.calibration.slope << " * distance)))"
-      << (bank.calibration.fitted ? "" : " [not fitted: default kept]");
-  trained.report.lines.push_back(cal.str());
+  // 2. Score calibration on the same frames (ranking, and so the curves, do not change).
+  trained.report.lines.push_back(
+      CalibrateBankScores(frames, config, rig, crop_options.min_height_px, &bank));
   trained.report.lines.push_back("full-body aspect (median w/h of the annotations): " +
                                  std::to_string(bank.full_body_aspect));
   return trained;

@@ -49,6 +49,14 @@ struct TrainedBank {
   int crops = 0;                            // samples trained on (mirrored included)
 };
 
+// The score calibration of `bank`: P(person | distance) fitted (Platt) on what the detector with
+// this bank finds on `frames` (matched as the evaluation matches, at min_height_px; depth score
+// alone), and a line for the report. The predecessor's template gets its calibration this way
+// too, so that every bank's scores mean the same to th_hard and the decision rule.
+std::string CalibrateBankScores(const std::vector<AnnotatedFrame>& frames,
+                                const PipelineConfig& config, const calib::StereoRig& rig,
+                                double min_height_px, detector::TemplateBank* bank);
+
 // Crops, TrainTemplateBank, the full-body aspect (median of the annotations) and the score
 // calibration: P(person | distance) fitted on what the detector with the new bank finds on the
 // same frames (matched as the evaluation matches, at options.min_height_px; depth score alone).

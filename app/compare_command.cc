@@ -310,6 +310,17 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
     v.kind = verifier::VerifierKind::kJointDeep;
     verifier::MakeVerifier(v, args.verifier_weights);  // a bad weights file fails here, not midway
   }
+  if (banks.count("rwth-single")) {
+    // The predecessor's template comes with raw distances: calibrated on the compared frames the
+    // same way our banks were on their training frames, so th_hard and the decision rule read
+    // its scores as probabilities too.
+    calib::StereoRig sized = rig;
+    if (sized.image_size.empty()) sized.image_size = ReadStereoImages(frames.front().paths).left.size();
+    const std::string line = CalibrateBankScores(frames, config, sized,
+                                                 TemplateCropOptions{}.min_height_px,
+                                                 &banks["rwth-single"]);
+    spdlog::info("rwth-single: {}", line);
+  }
   std::vector<double> min_heights = {args.min_height_px};
   if (args.min_height_px != 100.0) min_heights.push_back(100.0);
   PrepareOutputDir(args.out);

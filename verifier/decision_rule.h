@@ -41,12 +41,14 @@ struct DecisionOptions {
   double th_hard = 0.3;
   // Paper rule only: depth scores >= th_soft are accepted without verification (its best, 0.8).
   double th_soft = 0.8;
-  // Fused rule: the logistic's weights, per evidence in logit units. The defaults are fitted on
-  // ETH Bahnhof frames 1-5 and KITTI road frames 0-9 with jointDeep (README, Decision); the
-  // weights of the cross-validation folds are in the README too.
-  double fused_bias = -1.0;
-  double fused_depth_weight = 0.5;
-  double fused_appearance_weight = 1.0;
+  // Fused rule: the logistic's weights, per evidence in logit units: the fit of
+  // data/config/decision_fit.yaml (scripts/train_models.sh: Bahnhof 1-5 and the KITTI road
+  // pairs 0-9, the committed bank and jointDeep weights; a test keeps the two equal). With them
+  // a candidate needs an appearance probability of ~0.24 at depth score 0.5, ~0.13 at 0.9. The
+  // cross-validation folds' fits are in the README (Detection quality).
+  double fused_bias = 0.957402;
+  double fused_depth_weight = 0.271564;
+  double fused_appearance_weight = 0.830864;
   // The depth evidence of an appearance proposal (detector/person_proposals.h), which has no
   // template score, in the fused logistic: an object of a person's size stands on the ground
   // there, no more. Proposals never meet th_hard / th_soft: the verifier decides them under both

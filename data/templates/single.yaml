@@ -6,8 +6,8 @@ kind: single
 template_size: 150
 full_body_aspect: 3.5714285714285715e-01
 calibration:
-   bias: 5.9169595835693052e+00
-   slope: -3.7435045865515782e+01
+   bias: 6.3738732669168288e+00
+   slope: -3.8360638542544116e+01
    fitted: 1
 range_edges_m:
    []
@@ -1900,7 +1900,7 @@ templates:
             6r+tPuKsrT7irK0+v4+WPjRYgD6mRoA+
       has_weight: 0
 training_config:
-   - "stereoped train-templates --sequence /work/main/../shared/data/eth_bahnhof/stereo_pairs --calib /work/main/../shared/data/eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt --annotations /work/main/../shared/data/eth_bahnhof/annotations/bahnhof-annot.idl --first 1 --last 5 --kind single --out data/templates/single.yaml"
+   - "stereoped train-templates --sequence /work/main/../shared/data/eth_bahnhof/stereo_pairs --calib /work/main/../shared/data/eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt --annotations /work/main/../shared/data/eth_bahnhof/annotations/bahnhof-annot.idl --first 1 --last 5 --kind single --out data/templates/single.yaml --log-level warn"
    - "rectifier:"
    - "  alpha: 0  # stereoRectify free scaling, 0 = valid pixels only"
    - "  interpolation: 1  # 0 nearest, 1 linear, 2 cubic"
@@ -1971,8 +1971,12 @@ training_config:
    - "  min_component_cells: 10"
    - "  min_top_height_m: 1  # head height gate"
    - "  max_top_height_m: 2.2999999999999998"
-   - "  max_distance_m: 15"
+   - "  max_distance_m: 20"
    - "  width_growth: 0.20000000000000001"
+   - "  extent_percentile: 0.02  # box sides/top from this percentile of the points"
+   - "  top_percentile: 0  # box top from this percentile of the rows"
+   - "  split_valley_ratio: 0.34999999999999998  # split at a lateral valley below this x the smaller peak, 0 = off"
+   - "  min_part_width_m: 0.14999999999999999  # narrowest part a split leaves"
    - "detector:"
    - "  side_per_person_height: 0.33333333333333331  # window side / person height"
    - "  head_top_fraction: 0.14666666666666667  # head top below window top, / side"
@@ -1982,15 +1986,37 @@ training_config:
    - "  matching_size_px: 30"
    - "  contour_sigma_fraction: 0.074999999999999997"
    - "  max_maxima_per_roi: 6"
+   - "  max_distance_m: 15  # farther ROIs get proposals only"
    - "  x_offsets: [-0.10000000000000001, -0.050000000000000003, 0, 0.050000000000000003, 0.10000000000000001]  # local search, / side"
    - "  y_offsets: [0, 0.050000000000000003]"
    - "  scales: [0.90000000000000002, 1, 1.1000000000000001]"
    - "  min_score: 0.01"
    - "  nms_iou: 0.29999999999999999"
+   - "proposals:"
+   - "  enabled: true  # depth-guided appearance proposals (need a verifier)"
+   - "  min_person_height_m: 1.5  # box heights clamped to a standing adult\'s"
+   - "  max_person_height_m: 2"
+   - "  nominal_person_height_m: 1.75  # when the points\' top is below the range"
+   - "  bin_m: 0.050000000000000003  # lateral profile bin"
+   - "  person_width_m: 0.5  # lateral window summed per position"
+   - "  min_separation_m: 0.40000000000000002  # between two proposals of one ROI"
+   - "  min_peak_fraction: 0.5  # of the ROI\'s strongest position"
+   - "  max_per_roi: 2"
+   - "  duplicate_iou: 0.5  # full-body IoU of duplicates (proposals and kept detections)"
    - "verifier:"
    - "  kind: jointdeep  # jointdeep | hog | none"
-   - "  th_hard: 0.29999999999999999  # reject below"
-   - "  th_soft: 0.80000000000000004  # accept at or above without verification"
-   - "  candidate_scales: [1, 1.1000000000000001]  # candidate heights / box height"
+   - "  candidate_scales: [1.05]  # candidate heights / box height"
    - "  candidate_shifts_x: [0]  # / candidate width"
-   - "  candidate_shifts_y: [0, -0.050000000000000003]  # / candidate height"
+   - "  candidate_shifts_y: [0]  # / candidate height"
+   - "  proposal_candidate_scales: [1.1000000000000001]  # around an appearance proposal"
+   - "  proposal_candidate_shifts_x: [0]"
+   - "  proposal_candidate_shifts_y: [0]"
+   - "decision:"
+   - "  rule: fused  # fused (logistic on depth + appearance) | paper (th_hard/th_soft)"
+   - "  th_hard: 0.29999999999999999  # depth score below: rejected unverified"
+   - "  th_soft: 0.80000000000000004  # paper rule: depth score at or above: kept unverified"
+   - "  fused_bias: -1  # fused: logit(final) = bias + w_d logit(depth) + w_a logit(appearance)"
+   - "  fused_depth_weight: 0.5  # w_d"
+   - "  fused_appearance_weight: 1  # w_a"
+   - "  proposal_depth_score: 0.5  # depth evidence of an appearance proposal"
+   - "  accept_threshold: 0.5  # fused: final score needed to be kept"

@@ -1,4 +1,5 @@
 stereoped_add_test(app config SOURCES config_test.cc DEPS stereoped_app)
+target_compile_definitions(test_app_config PRIVATE STEREOPED_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 stereoped_add_test(app idl SOURCES idl_test.cc DEPS stereoped_app)
 stereoped_add_test(app timing SOURCES timing_test.cc DEPS stereoped_app nlohmann_json::nlohmann_json)
 stereoped_add_test(app run_command SOURCES run_command_test.cc

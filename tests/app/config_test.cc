@@ -37,6 +37,30 @@ TEST(PipelineConfig, RoundTripKeepsEveryValue) {
   EXPECT_EQ(PipelineConfigToYaml(back), PipelineConfigToYaml(config));
 }
 
+// The fused rule's defaults are the committed fit (scripts/train_models.sh writes it): a refit
+// that is not copied into DecisionOptions fails here.
+TEST(PipelineConfig, DecisionDefaultsAreTheCommittedFit) {
+  const PipelineConfig fitted =
+      LoadPipelineConfig(std::string(STEREOPED_PROJECT_DATA_DIR) + "/config/decision_fit.yaml");
+  const verifier::DecisionOptions defaults;
+  EXPECT_EQ(fitted.decision.rule, defaults.rule);
+  EXPECT_NEAR(fitted.decision.fused_bias, defaults.fused_bias, 1e-5);
+  EXPECT_NEAR(fitted.decision.fused_depth_weight, defaults.fused_depth_weight, 1e-5);
+  EXPECT_NEAR(fitted.decision.fused_appearance_weight, defaults.fused_appearance_weight, 1e-5);
+}
+
+TEST(PipelineConfig, EnumsAreParsedOnceAndNamedInTheFile) {
+  const PipelineConfig c = ParsePipelineConfig(
+      "verifier:\n  kind: hog\ndecision:\n  rule: paper\n", "test.yaml");
+  EXPECT_EQ(c.verifier.kind, verifier::VerifierKind::kHog);
+  EXPECT_EQ(c.decision.rule, verifier::DecisionRule::kPaper);
+  const std::string yaml = PipelineConfigToYaml(c);
+  EXPECT_NE(yaml.find("kind: hog"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("rule: paper"), std::string::npos) << yaml;
+  EXPECT_NE(ErrorOf("verifier:\n  kind: cnn\n").find("verifier.kind"), std::string::npos);
+  EXPECT_NE(ErrorOf("decision:\n  rule: vote\n").find("expected paper or fused"), std::string::npos);
+}
+
 TEST(PipelineConfig, PartialFileKeepsDefaults) {
   const std::string path = MakeTempDir("config") + "/config.yaml";
   WriteText(path, "disparity:\n  block_size_px: 9\n");
