@@ -42,15 +42,49 @@ if(STEREOPED_BUILD_FUZZERS)
   target_compile_options(stereoped_build_flags INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
+include(GNUInstallDirs)
 include(cmake/StereopedHelpers.cmake)
+install(TARGETS stereoped_build_flags EXPORT stereopedTargets)
 
-# Stages, bottom to top; each folder is one library and may only use those above it here.
+# Bottom to top; each folder is one library and may only use those above it here.
+# The stages:
 add_subdirectory(calib)
 add_subdirectory(stereo)
 add_subdirectory(groundplane)
 add_subdirectory(detector)
 add_subdirectory(verifier)
-add_subdirectory(app)
+# Around them, by concern:
+add_subdirectory(io)         # file formats and sources
+add_subdirectory(pipeline)   # the embeddable frame loop, its config, the decision rule
+add_subdirectory(stereoped)  # the public interface (stereoped/stereoped.h)
+add_subdirectory(eval)       # metrics
+add_subdirectory(training)   # banks, verifier, decision fit
+add_subdirectory(reports)    # comparison, studies, plots, overlays
+add_subdirectory(app)        # the subcommands
+
+# The project's own data (banks, weights, configs): installed under share/stereoped, and in the
+# build tree linked at the same place relative to the binary (bin/../share/stereoped), so that
+# io::ProjectDataDir() finds it the same way in both.
+install(DIRECTORY data/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stereoped)
+if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/stereoped)
+  file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/share)
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/data ${PROJECT_BINARY_DIR}/share/stereoped SYMBOLIC)
+endif()
+
+if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/stereoped-shared-data AND EXISTS ${STEREOPED_DATA_DIR})
+  file(CREATE_LINK ${STEREOPED_DATA_DIR} ${PROJECT_BINARY_DIR}/share/stereoped-shared-data SYMBOLIC)
+endif()
+
+# find_package(stereoped) -> stereoped::stereoped (and every library as stereoped::<name>).
+include(CMakePackageConfigHelpers)
+install(EXPORT stereopedTargets NAMESPACE stereoped:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stereoped)
+configure_package_config_file(cmake/stereopedConfig.cmake.in
+    ${PROJECT_BINARY_DIR}/stereopedConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stereoped
+    PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/stereopedConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/stereopedConfig.cmake ${PROJECT_BINARY_DIR}/stereopedConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stereoped)
 
 if(STEREOPED_BUILD_TESTS)
   enable_testing()

@@ -1,17 +1,6 @@
-stereoped_add_library(stereoped_app
+# The command line: one RunXxx(argc, argv) per subcommand, and the dispatcher.
+stereoped_add_library(stereoped_app NO_INSTALL
   SOURCES
-    config_fields.cc
-    pipeline_config.cc
-    timing.cc
-    sequence.cc
-    idl.cc
-    evaluation.cc
-    plot.cc
-    output_files.cc
-    frame_pipeline.cc
-    frame_record.cc
-    miss_attribution.cc
-    visualization.cc
     logging.cc
     subcommand.cc
     dispatcher.cc
@@ -19,26 +8,19 @@ stereoped_add_library(stereoped_app
     train_templates_command.cc
     calibrate_command.cc
     eval_command.cc
-    hog_people.cc
     hog_detect_command.cc
-    pascal_annotation.cc
-    verifier_training_set.cc
     train_verifier_command.cc
     stereo_eval_command.cc
-    annotated_frames.cc
-    bank_training.cc
-    comparison.cc
-    study_plot.cc
     compare_command.cc
-    run_records.cc
-    decision_fit.cc
     fit_decision_command.cc
-  PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo stereoped_calib opencv_core
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_objdetect yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC_DEPS stereoped_reports stereoped_training stereoped_eval stereoped_pipeline stereoped_io
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_calib3d yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
 
-target_compile_definitions(stereoped_app PRIVATE
-    STEREOPED_PROJECT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-
-add_executable(stereoped main.cc)
-target_link_libraries(stereoped PRIVATE stereoped_app stereoped_build_flags)
+# The program `stereoped` (target stereoped_cli: the name stereoped is the library's), in bin/ of
+# the build tree so that it finds its data at bin/../share/stereoped as installed.
+add_executable(stereoped_cli main.cc)
+target_link_libraries(stereoped_cli PRIVATE stereoped_app stereoped_build_flags)
+set_target_properties(stereoped_cli PROPERTIES OUTPUT_NAME stereoped
+                      RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
+install(TARGETS stereoped_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

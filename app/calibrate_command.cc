@@ -19,13 +19,16 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "app/output_files.h"
+#include "io/output_files.h"
 #include "calib/board_detection.h"
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "calib/stereo_calibration.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -85,7 +88,7 @@ std::string ListFiles(const std::vector<std::string>& files, size_t from) {
 // The rig file: what ReadOpenCvYamlRig reads, then the rectification and the figures that
 // say how good it is (readers ignore the extra keys).
 std::string RigFileText(const calib::StereoCalibrationResult& r, const CalibrateArgs& args) {
-  std::string text = calib::OpenCvYamlRigText(r.rig);
+  std::string text = io::OpenCvYamlRigText(r.rig);
   cv::FileStorage storage(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
   storage.writeComment(
       "rectification (cv::stereoRectify, CALIB_ZERO_DISPARITY, alpha 0) and quality");

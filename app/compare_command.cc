@@ -18,46 +18,47 @@
 #include <set>
 #include <sstream>
 
-#include "app/annotated_frames.h"
-#include "app/bank_training.h"
+#include "io/annotated_frames.h"
+#include "training/bank_training.h"
 #include "app/commands.h"
+#include "io/data_dirs.h"
+#include "io/jointdeep_weights_io.h"
 #include "app/subcommand.h"
-#include "app/comparison.h"
-#include "app/evaluation.h"
-#include "app/idl.h"
-#include "app/output_files.h"
-#include "app/pipeline_config.h"
-#include "app/plot.h"
-#include "app/study_plot.h"
-#include "calib/rig_io.h"
-#include "detector/template_bank_io.h"
+#include "reports/comparison.h"
+#include "eval/evaluation.h"
+#include "io/idl.h"
+#include "io/output_files.h"
+#include "pipeline/pipeline_config.h"
+#include "reports/plot.h"
+#include "reports/study_plot.h"
+#include "io/rig_io.h"
+#include "io/template_bank_io.h"
 #include "verifier/verifier.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
-
-std::string ProjectTemplatesDir() { return std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates"; }
-
-// The shared data folder: STEREOPED_DATA_DIR, else ../shared/data beside the repository.
-std::string SharedDataDir() {
-  const char* env = std::getenv("STEREOPED_DATA_DIR");
-  if (env != nullptr && *env != '\0') return env;
-  return (fs::path(STEREOPED_PROJECT_DATA_DIR).parent_path().parent_path() / "shared" / "data")
-      .lexically_normal()
-      .string();
-}
 
 struct CompareArgs {
   std::string sequence, calib, annotations, out, config;
   int first = 1, last = -1;
   double min_height_px = 50;
   std::vector<std::string> variants;  // empty: all
-  std::string templates_dir = ProjectTemplatesDir();
-  std::string rwth_template =
-      SharedDataDir() + "/rwth_upper_body_detector/strands/upper_body_template.yaml";
-  std::string verifier_weights =
-      std::string(STEREOPED_PROJECT_DATA_DIR) + "/verifier/jointdeep.weights";
+  // Empty: the installed ones (io::ProjectDataDir), and the predecessor's template from the
+  // shared data (io::SharedDataDir).
+  std::string templates_dir;
+  std::string rwth_template;
+  std::string verifier_weights;
   int passes = ComparisonRunOptions{}.passes;
   bool soft_threshold_study = false;
   bool k_study = false;
@@ -152,7 +153,7 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
   for (const double th_soft : {0.5, 0.6, 0.7, 0.8, 0.9}) {
     PipelineConfig c = config;
     c.verifier.kind = verifier::VerifierKind::kJointDeep;
-    c.decision.rule = verifier::DecisionRule::kPaper;  // the paper's study of its own rule
+    c.decision.rule = pipeline::DecisionRule::kPaper;  // the paper's study of its own rule
     c.decision.th_soft = th_soft;
     std::ostringstream label;
     label << "weighted+jointdeep th_soft " << th_soft;
@@ -201,7 +202,7 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
   PipelineConfig detect_config = config;
   detect_config.verifier.kind = verifier::VerifierKind::kNone;
   for (int k = 1; k <= 6; ++k) {
-    detector::TemplateTrainingOptions training;
+    training::TemplateTrainingOptions training;
     training.kind = detector::TemplateKind::kOrientation;
     training.k = k;
     TrainedBank trained =
@@ -212,7 +213,7 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
     trained.bank.training_config =
         "stereoped compare --k-study (as train-templates --kind orientation --k " +
         std::to_string(k) + " on the compared frames)\n" + PipelineConfigToYaml(config);
-    WriteFileAtomically((dir / "bank.yaml").string(), detector::TemplateBankText(trained.bank));
+    WriteFileAtomically((dir / "bank.yaml").string(), io::TemplateBankText(trained.bank));
     // The trainer's silhouette of a single cluster is 0 by convention; it is undefined.
     const double silhouette = k >= 2 && !trained.bank.silhouette_scores.empty()
                                   ? trained.bank.silhouette_scores.front().second
@@ -273,12 +274,20 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
   return md.str();
 }
 
-int Compare(const CompareArgs& args, const std::string& command_line) {
+int Compare(CompareArgs args, const std::string& command_line) {
   const auto start = std::chrono::steady_clock::now();
+  if (args.templates_dir.empty()) args.templates_dir = io::ProjectDataDir() + "/templates";
+  if (args.verifier_weights.empty()) {
+    args.verifier_weights = io::ProjectDataDir() + "/verifier/jointdeep.weights";
+  }
+  if (args.rwth_template.empty() && !io::SharedDataDir().empty()) {
+    args.rwth_template =
+        io::SharedDataDir() + "/rwth_upper_body_detector/strands/upper_body_template.yaml";
+  }
   // Everything that can fail on input is read and checked before any output is written.
   const PipelineConfig config =
       args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
-  const calib::StereoRig rig = calib::ReadStereoRig(args.calib);
+  const calib::StereoRig rig = io::ReadStereoRig(args.calib);
   const std::vector<IdlFrame> annotations = ReadIdlFile(args.annotations);
   const std::vector<AnnotatedFrame> frames =
       FindAnnotatedFrames(args.sequence, args.first, args.last, annotations, args.annotations);
@@ -299,16 +308,14 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
   bool needs_jointdeep = args.soft_threshold_study;
   for (const VariantSpec& s : specs) {
     if (s.bank != "hog-peer" && !banks.count(s.bank))
-      banks[s.bank] = detector::ReadAnyTemplateBank(BankPath(args, s.bank));
+      banks[s.bank] = io::ReadAnyTemplateBank(BankPath(args, s.bank));
     needs_jointdeep |= s.verifier == "jointdeep";
   }
   if (args.soft_threshold_study && !banks.count("weighted")) {
-    banks["weighted"] = detector::ReadAnyTemplateBank(BankPath(args, "weighted"));
+    banks["weighted"] = io::ReadAnyTemplateBank(BankPath(args, "weighted"));
   }
   if (needs_jointdeep) {
-    verifier::VerifierOptions v = config.verifier;
-    v.kind = verifier::VerifierKind::kJointDeep;
-    verifier::MakeVerifier(v, args.verifier_weights);  // a bad weights file fails here, not midway
+    io::ReadJointDeepWeights(args.verifier_weights);  // a bad weights file fails here, not midway
   }
   if (banks.count("rwth-single")) {
     // The predecessor's template comes with raw distances: calibrated on the compared frames the
@@ -364,10 +371,10 @@ int Compare(const CompareArgs& args, const std::string& command_line) {
      << "Matching as `stereoped eval` (IoU >= 0.5, ground truth below the min height is ignore). "
         "R@x = recall at x false positives per image; LAMR = log-average miss rate over "
         "10^-2..10^0 FPPI. Detections are those the frame loop keeps: decision rule "
-     << verifier::DecisionRuleName(config.decision.rule) << ", depth score >= th_hard = "
+     << pipeline::DecisionRuleName(config.decision.rule) << ", depth score >= th_hard = "
      << config.decision.th_hard
      << " (so the depth-only curves end where th_hard cuts them); with a verifier, "
-     << (config.decision.rule == verifier::DecisionRule::kPaper
+     << (config.decision.rule == pipeline::DecisionRule::kPaper
              ? "th_soft = " + std::to_string(config.decision.th_soft)
              : "every candidate verified, depth-guided proposals scored, final score >= " +
                    std::to_string(config.decision.accept_threshold))
@@ -474,13 +481,13 @@ int RunCompare(int argc, char** argv) {
                  "single, weighted, orientation, distance) or hog-peer (default: all)")
       ->delimiter(',');
   cli.add_option("--templates-dir", args.templates_dir,
-                 "folder of single|weighted|orientation|distance.yaml")
-      ->capture_default_str();
+                 "folder of single|weighted|orientation|distance.yaml (default: the installed "
+                 "templates/)");
   cli.add_option("--rwth-template", args.rwth_template,
-                 "the predecessor's upper_body_template.yaml (rwth-single; left out if missing)")
-      ->capture_default_str();
-  cli.add_option("--verifier-weights", args.verifier_weights, "jointDeep weights file")
-      ->capture_default_str();
+                 "the predecessor's upper_body_template.yaml (rwth-single; left out if missing; "
+                 "default: in $STEREOPED_DATA_DIR)");
+  cli.add_option("--verifier-weights", args.verifier_weights,
+                 "jointDeep weights file (default: the installed verifier/jointdeep.weights)");
   cli.add_option("--passes", args.passes,
                  "passes over the frames: detections from the first, timing from the fastest other")
       ->check(CLI::Range(1, 100))

@@ -15,12 +15,15 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "app/evaluation.h"
-#include "app/idl.h"
-#include "app/output_files.h"
-#include "app/plot.h"
+#include "eval/evaluation.h"
+#include "io/idl.h"
+#include "io/output_files.h"
+#include "reports/plot.h"
 
 namespace stereoped::app {
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 

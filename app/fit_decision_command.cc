@@ -13,14 +13,22 @@
 
 #include "app/commands.h"
 #include "detector/box_overlap.h"
-#include "app/decision_fit.h"
-#include "app/idl.h"
-#include "app/output_files.h"
-#include "app/pipeline_config.h"
-#include "app/run_records.h"
+#include "training/decision_fit.h"
+#include "io/idl.h"
+#include "io/output_files.h"
+#include "pipeline/pipeline_config.h"
+#include "io/run_records.h"
 #include "app/subcommand.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
 namespace {
 
 struct FitDecisionArgs {
@@ -80,7 +88,7 @@ int Fit(const FitDecisionArgs& args) {
                  args.annotations);
   }
   const DecisionFitResult fit = FitDecision(samples, args.fit);
-  const verifier::DecisionOptions decision = ApplyFit(verifier::DecisionOptions{}, fit);
+  const pipeline::DecisionOptions decision = ApplyFit(pipeline::DecisionOptions{}, fit);
   try {
     decision.Check();
   } catch (const std::invalid_argument& e) {

@@ -13,13 +13,16 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "app/hog_people.h"
-#include "app/idl.h"
-#include "app/output_files.h"
-#include "app/sequence.h"
-#include "app/timing.h"
+#include "reports/hog_people.h"
+#include "io/idl.h"
+#include "io/output_files.h"
+#include "io/sequence.h"
+#include "pipeline/timing.h"
 
 namespace stereoped::app {
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 

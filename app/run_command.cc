@@ -14,29 +14,33 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.h"
+#include "io/data_dirs.h"
 #include "app/subcommand.h"
-#include "app/frame_pipeline.h"
-#include "app/frame_record.h"
-#include "app/output_files.h"
-#include "app/pipeline_config.h"
-#include "app/sequence.h"
-#include "app/timing.h"
-#include "app/visualization.h"
-#include "app/idl.h"
-#include "app/miss_attribution.h"
-#include "calib/rig_io.h"
-#include "detector/template_bank_io.h"
+#include "pipeline/frame_pipeline.h"
+#include "pipeline/frame_record.h"
+#include "io/output_files.h"
+#include "pipeline/pipeline_config.h"
+#include "io/sequence.h"
+#include "pipeline/timing.h"
+#include "reports/visualization.h"
+#include "io/idl.h"
+#include "eval/miss_attribution.h"
+#include "io/rig_io.h"
+#include "io/template_bank_io.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
-// The committed bank a plain `run` detects with (the best on the Bahnhof frames; README).
-std::string DefaultTemplatesPath() { return std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/weighted.yaml"; }
-
-std::string DefaultVerifierWeightsPath() {
-  return std::string(STEREOPED_PROJECT_DATA_DIR) + "/verifier/jointdeep.weights";
-}
 
 struct RunArgs {
   std::string sequence;
@@ -48,9 +52,10 @@ struct RunArgs {
   bool save_depth = false;
   bool save_labels = false;
   std::string ground;  // overrides the config's ground.mode when set
-  std::string templates = DefaultTemplatesPath();
+  std::string templates;         // empty: the installed weighted bank
+
   std::string verifier;  // overrides the config's verifier.kind when set
-  std::string verifier_weights = DefaultVerifierWeightsPath();
+  std::string verifier_weights;  // empty: the installed jointDeep weights
   bool save_detections = false;
   std::string log_level = "info";
   int threads = 1;
@@ -65,12 +70,17 @@ std::string FramePngName(const FramePaths& frame, const char* kind) {
   return name;
 }
 
-int RunFrames(const RunArgs& args) {
+int RunFrames(RunArgs args) {
+  // The installed data (io::ProjectDataDir) unless the command line names other files.
+  if (args.templates.empty()) args.templates = io::ProjectDataDir() + "/templates/weighted.yaml";
+  if (args.verifier_weights.empty()) {
+    args.verifier_weights = io::ProjectDataDir() + "/verifier/jointdeep.weights";
+  }
   PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
   if (!args.ground.empty()) config.ground.mode = args.ground;
   if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
-  calib::StereoRig rig = calib::ReadStereoRig(args.calib);
-  detector::TemplateBank bank = detector::ReadAnyTemplateBank(args.templates);
+  calib::StereoRig rig = io::ReadStereoRig(args.calib);
+  detector::TemplateBank bank = io::ReadAnyTemplateBank(args.templates);
   const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
   std::map<std::string, std::vector<IdlBox>> annotated;
   if (!args.annotations.empty()) {
@@ -232,15 +242,14 @@ int RunRun(int argc, char** argv) {
                "write the structure labels over the rectified left image, a PNG per frame");
   cli.add_option("--templates", args.templates,
                  "template bank (from `stereoped train-templates`, or the RWTH "
-                 "upper_body_template.yaml)")
-      ->capture_default_str();
+                 "upper_body_template.yaml; default: the installed templates/weighted.yaml)");
   cli.add_option("--verifier", args.verifier,
                  "appearance verifier (scores the candidates the decision rule sends it, and the "
                  "depth-guided proposals): jointdeep, hog (OpenCV's people detector) or none; "
                  "overrides the config")
       ->check(CLI::IsMember({"jointdeep", "hog", "none"}));
-  cli.add_option("--verifier-weights", args.verifier_weights, "jointDeep weights file")
-      ->capture_default_str();
+  cli.add_option("--verifier-weights", args.verifier_weights,
+                 "jointDeep weights file (default: the installed verifier/jointdeep.weights)");
   cli.add_flag("--save-detections", args.save_detections,
                "draw the detections on the raw left image, a PNG per frame");
   cli.add_option("--ground", args.ground,

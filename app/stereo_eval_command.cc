@@ -19,13 +19,21 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "app/output_files.h"
-#include "app/pipeline_config.h"
+#include "io/output_files.h"
+#include "pipeline/pipeline_config.h"
 #include "stereo/disparity_estimator.h"
-#include "stereo/disparity_metrics.h"
-#include "stereo/kitti_disparity_io.h"
+#include "eval/disparity_metrics.h"
+#include "io/kitti_disparity_io.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -49,7 +57,7 @@ struct PairPaths {
 struct PairResult {
   std::string name;
   cv::Size size;
-  stereo::DisparityMetrics metrics;
+  eval::DisparityMetrics metrics;
   double time_ms = 0.0;
   double cpu_ms = 0.0;
 };
@@ -109,7 +117,7 @@ struct LoadedPair {
 };
 
 LoadedPair LoadPair(const PairPaths& p) {
-  LoadedPair pair{ReadGray(p.left), ReadGray(p.right), stereo::ReadKittiDisparity(p.gt)};
+  LoadedPair pair{ReadGray(p.left), ReadGray(p.right), io::ReadKittiDisparity(p.gt)};
   if (pair.right.size() != pair.left.size()) {
     throw std::invalid_argument(p.right + ": is " + std::to_string(pair.right.cols) + "x" +
                                 std::to_string(pair.right.rows) + ", its left image " + p.left +
@@ -131,10 +139,10 @@ std::string Pct(double fraction) {
   return s;
 }
 
-nlohmann::json MetricsJson(const stereo::DisparityMetrics& m) {
+nlohmann::json MetricsJson(const eval::DisparityMetrics& m) {
   nlohmann::json j;
-  for (size_t i = 0; i < stereo::kBadThresholdsPx.size(); ++i) {
-    const std::string t = std::to_string(static_cast<int>(stereo::kBadThresholdsPx[i]));
+  for (size_t i = 0; i < eval::kBadThresholdsPx.size(); ++i) {
+    const std::string t = std::to_string(static_cast<int>(eval::kBadThresholdsPx[i]));
     j["bad" + t + "_all_pct"] = 100.0 * m.bad_all[i];
     j["bad" + t + "_estimated_pct"] = 100.0 * m.bad_estimated[i];
   }
@@ -150,7 +158,7 @@ const char* kCsvHeader =
     "bad2_estimated_pct,bad3_estimated_pct,bad5_estimated_pct,mean_epe_px,time_ms,cpu_ms\n";
 
 std::string CsvRow(const std::string& name, const cv::Size& size,
-                   const stereo::DisparityMetrics& m, double time_ms, double cpu_ms) {
+                   const eval::DisparityMetrics& m, double time_ms, double cpu_ms) {
   char row[512];
   std::snprintf(row, sizeof(row), "%s,%d,%d,%lld,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f,%.3f\n",
                 name.c_str(), size.width, size.height,
@@ -162,8 +170,8 @@ std::string CsvRow(const std::string& name, const cv::Size& size,
 }
 
 // The mean over pairs of each rate (KITTI's convention: every image weighs the same).
-stereo::DisparityMetrics MeanOverPairs(const std::vector<PairResult>& results) {
-  stereo::DisparityMetrics mean;
+eval::DisparityMetrics MeanOverPairs(const std::vector<PairResult>& results) {
+  eval::DisparityMetrics mean;
   for (const PairResult& r : results) {
     for (size_t i = 0; i < mean.bad_all.size(); ++i) {
       mean.bad_all[i] += r.metrics.bad_all[i] / results.size();
@@ -217,15 +225,15 @@ int EvaluatePairs(const StereoEvalArgs& args) {
       ms = k == 0 ? run_ms : std::min(ms, run_ms);
       cpu_ms = k == 0 ? run_cpu_ms : std::min(cpu_ms, run_cpu_ms);
     }
-    PairResult r{p.name, pair.left.size(), stereo::CompareDisparity(disparity.disparity_px,
+    PairResult r{p.name, pair.left.size(), eval::CompareDisparity(disparity.disparity_px,
                                                                     pair.gt_px),
                  ms, cpu_ms};
     const std::string stem = fs::path(p.name).stem().string();
     WritePngAtomically((out / "error_maps" / (stem + ".png")).string(),
-                       stereo::DisparityErrorImage(disparity.disparity_px, pair.gt_px));
+                       eval::DisparityErrorImage(disparity.disparity_px, pair.gt_px));
     if (args.save_disparity) {
       WritePngAtomically((out / "disparity" / p.name).string(),
-                         stereo::EncodeKittiDisparity(disparity.disparity_px));
+                         io::EncodeKittiDisparity(disparity.disparity_px));
     }
     csv += CsvRow(p.name, r.size, r.metrics, ms, cpu_ms);
     spdlog::info("[{}/{}] {}: bad-3 {} % of ground truth ({} % of estimated), density {} %, "
@@ -237,8 +245,8 @@ int EvaluatePairs(const StereoEvalArgs& args) {
     results.push_back(std::move(r));
   }
 
-  const stereo::DisparityMetrics mean = MeanOverPairs(results);
-  const stereo::DisparityMetrics pooled = stereo::MetricsFromCounts(mean.counts);
+  const eval::DisparityMetrics mean = MeanOverPairs(results);
+  const eval::DisparityMetrics pooled = eval::MetricsFromCounts(mean.counts);
   double mean_ms = 0.0, mean_cpu_ms = 0.0;
   for (double t : times_ms) mean_ms += t / times_ms.size();
   for (double t : cpu_times_ms) mean_cpu_ms += t / cpu_times_ms.size();
@@ -281,7 +289,7 @@ int EvaluatePairs(const StereoEvalArgs& args) {
               results.size(), args.gt.c_str(), args.threads, args.repeat);
   std::printf("%-16s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "bad2_all", "bad3_all",
               "bad5_all", "bad3_est", "density", "epe_px", "ms_mean", "ms_p95", "cpu_ms");
-  for (const auto& [label, m] : {std::pair<const char*, const stereo::DisparityMetrics&>(
+  for (const auto& [label, m] : {std::pair<const char*, const eval::DisparityMetrics&>(
                                      "mean over pairs", mean),
                                  {"pooled pixels", pooled}}) {
     std::printf("%-16s %8s %8s %8s %8s %8s %8.3f %8.2f %8.2f %8.2f\n", label,

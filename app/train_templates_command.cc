@@ -11,19 +11,27 @@
 #include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
 
-#include "app/annotated_frames.h"
-#include "app/bank_training.h"
+#include "io/annotated_frames.h"
+#include "training/bank_training.h"
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "app/idl.h"
-#include "app/output_files.h"
-#include "app/pipeline_config.h"
-#include "app/sequence.h"
-#include "calib/rig_io.h"
-#include "detector/template_bank_io.h"
-#include "detector/template_training.h"
+#include "io/idl.h"
+#include "io/output_files.h"
+#include "pipeline/pipeline_config.h"
+#include "io/sequence.h"
+#include "io/rig_io.h"
+#include "io/template_bank_io.h"
+#include "training/template_training.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
 namespace {
 
 struct TrainArgs {
@@ -38,10 +46,10 @@ struct TrainArgs {
 
 int Train(const TrainArgs& args, const std::string& command_line) {
   PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
-  calib::StereoRig rig = calib::ReadStereoRig(args.calib);
+  calib::StereoRig rig = io::ReadStereoRig(args.calib);
   const std::vector<AnnotatedFrame> frames = FindAnnotatedFrames(
       args.sequence, args.first, args.last, ReadIdlFile(args.annotations), args.annotations);
-  detector::TemplateTrainingOptions training;
+  training::TemplateTrainingOptions training;
   training.kind = detector::TemplateKindFromName(args.kind);
   training.k = args.k;
   if (!args.ranges.empty()) {
@@ -58,11 +66,11 @@ int Train(const TrainArgs& args, const std::string& command_line) {
   TrainedBank trained =
       TrainBankFromFrames(frames, config, rig, crop_options, training, args.annotations);
   detector::TemplateBank& bank = trained.bank;
-  const detector::TemplateTrainingReport& report = trained.report;
+  const training::TemplateTrainingReport& report = trained.report;
   bank.training_config = command_line + "\n" + PipelineConfigToYaml(config);
   bank.Check(args.out);
 
-  WriteFileAtomically(args.out, detector::TemplateBankText(bank));
+  WriteFileAtomically(args.out, io::TemplateBankText(bank));
   std::cout << "trained a " << args.kind << " bank from " << trained.crops << " crops:\n";
   for (const detector::DepthTemplate& t : bank.templates) {
     std::cout << "  template '" << t.label << "': " << t.samples << " samples\n";

@@ -14,22 +14,28 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.h"
+#include "io/jointdeep_weights_io.h"
+#include "io/data_dirs.h"
 #include "app/subcommand.h"
-#include "app/output_files.h"
-#include "app/verifier_training_set.h"
-#include "verifier/binary_metrics.h"
+#include "io/output_files.h"
+#include "training/verifier_training_set.h"
+#include "eval/binary_metrics.h"
 #include "verifier/hog_verifier.h"
-#include "verifier/jointdeep_trainer.h"
+#include "training/jointdeep_trainer.h"
 #include "verifier/jointdeep_weights.h"
 
 namespace stereoped::app {
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
 namespace {
 
 struct TrainVerifierArgs {
   std::string data;
   std::string out;
   VerifierDataOptions data_options;
-  verifier::JointDeepTrainerOptions trainer;
+  training::JointDeepTrainerOptions trainer;
   uint64_t init_seed = 1;
   std::string log_level = "info";
   std::string command_line;
@@ -55,7 +61,7 @@ double HogValidationAuc(const VerifierSampleData& validation) {
     margins.push_back(static_cast<float>(hog.Margin(image, box)));
     labels.push_back(validation.label(i));
   }
-  return verifier::RocAuc(margins, labels);
+  return eval::RocAuc(margins, labels);
 }
 
 int Train(const TrainVerifierArgs& args) {
@@ -77,9 +83,9 @@ int Train(const TrainVerifierArgs& args) {
                verifier::ParamCount(weights.arch), args.trainer.learning_rate,
                args.trainer.batch_positives, args.trainer.batch_negatives, args.trainer.epochs,
                args.trainer.frozen_conv_batches, args.trainer.positive_repeats);
-  const verifier::TrainingResult result = verifier::TrainJointDeep(
+  const training::TrainingResult result = training::TrainJointDeep(
       weights.arch, initial, train, validation, args.trainer,
-      [&](const verifier::EpochReport& e) {
+      [&](const training::EpochReport& e) {
         spdlog::info("epoch {}/{}: {} batches, train loss {:.4f}, validation loss {:.4f}, "
                      "accuracy {:.4f}, AUC {:.4f} ({:.1f} s)",
                      e.epoch, args.trainer.epochs, e.batches, e.train_loss, e.validation_loss,
@@ -110,7 +116,7 @@ int Train(const TrainVerifierArgs& args) {
   t["validation_auc"] = Fixed(result.best.validation_auc, 4);
   t["hog_validation_auc"] = Fixed(hog_auc, 4);
   t["training_seconds"] = Fixed(result.seconds, 0);
-  WriteFileAtomically(args.out, verifier::JointDeepWeightsText(weights));
+  WriteFileAtomically(args.out, io::JointDeepWeightsText(weights));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "best epoch " << result.best_epoch << " of " << args.trainer.epochs
@@ -136,11 +142,11 @@ int RunTrainVerifier(int argc, char** argv) {
       "stereoped train-verifier"};
   TrainVerifierArgs args;
   std::string eth_frames;
-  const char* env = std::getenv("STEREOPED_DATA_DIR");
-  args.data = env && *env ? env : "../shared/data";
+  args.data = io::SharedDataDir();
   args.trainer.positive_repeats = 3;
   cli.add_option("--data", args.data,
-                 "the shared data folder (default: $STEREOPED_DATA_DIR, else ../shared/data)");
+                 "the shared data folder (default: $STEREOPED_DATA_DIR, else the build tree's "
+                 "link to the STEREOPED_DATA_DIR CMake variable)");
   cli.add_option("--out", args.out, "weights file to write (atomically)")->required();
   cli.add_option("--epochs", args.trainer.epochs, "epochs (the recipe: 5-9)")
       ->check(CLI::Range(1, 1000));

@@ -6,7 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "benchmarks/bench_data.h"
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
@@ -22,7 +22,7 @@ struct BahnhofDepth {
 inline const BahnhofDepth& BahnhofDepthFrame3() {
   static const BahnhofDepth frame = [] {
     cv::setNumThreads(1);
-    calib::StereoRig rig = calib::ReadStereoRig(DataPath(kBahnhofCalib));
+    calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
     rig.image_size = cv::Size(640, 480);
     const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
     const stereo::RectifiedPair pair =

@@ -6,14 +6,19 @@
 #include <opencv2/core.hpp>
 
 #include "benchmarks/bahnhof_depth.h"
+#include "io/data_dirs.h"
 #include "detector/roi_extractor.h"
-#include "detector/template_bank_io.h"
+#include "io/template_bank_io.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::detector {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 
 struct Frame {
@@ -54,7 +59,7 @@ void BM_UpperBodyDetector(benchmark::State& state, const std::string& kind) {
   const std::vector<Roi> rois =
       RoiExtractor{RoiOptions{}}.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride}).rois;
   const UpperBodyDetector detector(
-      ReadTemplateBank(std::string(STEREOPED_PROJECT_DATA_DIR) + "/templates/" + kind + ".yaml"),
+      ReadTemplateBank(stereoped::io::ProjectDataDir() + "/templates/" + kind + ".yaml"),
       UpperBodyDetectorOptions{});
   DetectorResult r;
   for (auto _ : state) r = detector.Detect({f.depth, &rois, f.plane, f.geometry});

@@ -10,6 +10,9 @@
 #include "groundplane/structure_labeler.h"
 
 namespace stereoped::groundplane {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 
 struct Frame {

@@ -6,10 +6,12 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "app/hog_people.h"
+#include "reports/hog_people.h"
 #include "benchmarks/bench_data.h"
 
 namespace stereoped::app {
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 
 void BM_HogPeople(benchmark::State& state) {

@@ -11,22 +11,30 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "app/frame_pipeline.h"
-#include "app/pipeline_config.h"
+#include "pipeline/frame_pipeline.h"
+#include "io/data_dirs.h"
+#include "pipeline/pipeline_config.h"
 #include "benchmarks/bench_data.h"
-#include "calib/rig_io.h"
-#include "detector/template_bank_io.h"
+#include "io/rig_io.h"
+#include "io/template_bank_io.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
 namespace {
 
 void BM_DefaultPipeline(benchmark::State& state) {
   cv::setNumThreads(1);
-  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   PipelineConfig config;
-  const std::string data = STEREOPED_PROJECT_DATA_DIR;
-  FramePipeline pipeline(config, rig, detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+  const std::string data = stereoped::io::ProjectDataDir();
+  FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");
   std::vector<StereoImages> frames;
   for (int f = 0; f <= 5; ++f) {

@@ -8,17 +8,19 @@
 #include <opencv2/imgproc.hpp>
 
 #include "benchmarks/bench_data.h"
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::stereo {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 
 void BM_StereoFrontEnd(benchmark::State& state) {
   cv::setNumThreads(1);
-  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   DisparityOptions options;
   options.processing_scale = state.range(0) / 100.0;
@@ -45,7 +47,7 @@ BENCHMARK(BM_StereoFrontEnd)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
 void BM_Rectify(benchmark::State& state) {
   cv::setNumThreads(1);
-  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const Rectifier rectifier(rig, RectifierOptions{});
   const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);
@@ -56,7 +58,7 @@ BENCHMARK(BM_Rectify)->Unit(benchmark::kMillisecond);
 
 void BM_Depth(benchmark::State& state) {
   cv::setNumThreads(1);
-  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const Rectifier rectifier(rig, RectifierOptions{});
   const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);

@@ -21,14 +21,16 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "app/idl.h"
+#include "io/idl.h"
 #include "benchmarks/bench_data.h"
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::stereo {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 
 struct Variant {
@@ -82,19 +84,19 @@ struct PeopleFigures {
 };
 
 PeopleFigures MeasurePeople(const Rectifier& rectifier, const DisparityEstimator& sgbm) {
-  const std::vector<app::IdlFrame> frames =
-      app::ReadIdlFile(bench::DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"));
+  const std::vector<io::IdlFrame> frames =
+      io::ReadIdlFile(bench::DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"));
   long torso = 0, torso_valid = 0, torso_on = 0, band = 0, band_on = 0;
   PeopleFigures f;
-  for (const app::IdlFrame& frame : frames) {
-    const int index = app::FrameIndexFromName(frame.name);
+  for (const io::IdlFrame& frame : frames) {
+    const int index = io::FrameIndexFromName(frame.name);
     if (index < 1 || index > 5) continue;
     const cv::Mat left = cv::imread(bench::BahnhofImage(index, 0), cv::IMREAD_GRAYSCALE);
     const cv::Mat right = cv::imread(bench::BahnhofImage(index, 1), cv::IMREAD_GRAYSCALE);
     const RectifiedPair pair = rectifier.Rectify(left, right);
     const cv::Mat d = sgbm.Compute(pair.left, pair.right).disparity_px;
     const cv::Rect image(0, 0, d.cols, d.rows);
-    for (const app::IdlBox& box : frame.boxes) {
+    for (const io::IdlBox& box : frame.boxes) {
       if (box.box.height < 50) continue;
       const cv::Rect2d b = rectifier.BoxRawToRectified(box.box);
       const cv::Rect centre =
@@ -137,7 +139,7 @@ void BM_StereoVariant(benchmark::State& state) {
   cv::setNumThreads(1);
   const Variant variant = Variants()[state.range(0)];
   state.SetLabel(variant.name);
-  calib::StereoRig rig = calib::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const Rectifier rectifier(rig, RectifierOptions{});
   const DisparityEstimator sgbm(variant.options);

@@ -2,12 +2,10 @@ stereoped_add_library(stereoped_detector
   SOURCES
     depth_window.cc
     template_bank.cc
-    template_bank_io.cc
-    template_training.cc
     roi_extractor.cc
     person_proposals.cc
     contour.cc
     upper_body_detector.cc
     score_calibration.cc
   PUBLIC_DEPS stereoped_groundplane stereoped_stereo opencv_core Eigen3::Eigen
-  PRIVATE_DEPS stereoped_calib opencv_imgproc yaml-cpp)
+  PRIVATE_DEPS opencv_imgproc)

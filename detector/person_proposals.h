@@ -14,7 +14,7 @@
 #include "detector/roi_extractor.h"
 #include "groundplane/ground_plane.h"
 #include "groundplane/structure_labeler.h"
-#include "stereo/rectifier.h"
+#include "stereo/rectified_geometry.h"
 
 namespace stereoped::detector {
 

@@ -12,7 +12,7 @@
 
 #include "groundplane/ground_plane.h"
 #include "groundplane/structure_labeler.h"
-#include "stereo/rectifier.h"
+#include "stereo/rectified_geometry.h"
 
 namespace stereoped::detector {
 

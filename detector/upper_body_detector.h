@@ -14,7 +14,7 @@
 #include "detector/roi_extractor.h"
 #include "detector/template_bank.h"
 #include "groundplane/ground_plane.h"
-#include "stereo/rectifier.h"
+#include "stereo/rectified_geometry.h"
 
 namespace stereoped::detector {
 

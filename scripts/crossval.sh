@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out="${1:-runs/crossval}"
 data="${STEREOPED_DATA_DIR:-$(pwd)/../shared/data}"
-bin="${STEREOPED_BIN:-./build/release/app/stereoped}"
+bin="${STEREOPED_BIN:-./build/release/bin/stereoped}"
 eth="$data/eth_bahnhof"
 seq="$eth/stereo_pairs"
 calib="$eth/calibration/stereo_calibration_bahnhof.proto.txt"

@@ -11,7 +11,7 @@ repeat="${1:-1000}"
 out="${2:-runs/long_run}"
 shift 2 || shift $# || true
 data="${STEREOPED_DATA_DIR:-../shared/data}"
-exe=build/release/app/stereoped
+exe=build/release/bin/stereoped
 [ -x "$exe" ] || { echo "long_run: $exe is not built (bash scripts/build.sh release)"; exit 1; }
 mkdir -p "$out"
 rss_log="$out/rss.csv"

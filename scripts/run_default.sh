@@ -13,5 +13,5 @@ if [ ! -d "$seq" ]; then
   exit 1
 fi
 out="${1:-runs/bahnhof}"
-./build/release/app/stereoped run --sequence "$seq" --calib "$calib" --out "$out" \
+./build/release/bin/stereoped run --sequence "$seq" --calib "$calib" --out "$out" \
     --save-depth "${@:2}"

@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 data="${STEREOPED_DATA_DIR:-$(pwd)/../shared/data}"
-bin="${STEREOPED_BIN:-./build/release/app/stereoped}"
+bin="${STEREOPED_BIN:-./build/release/bin/stereoped}"
 eth="$data/eth_bahnhof"
 kitti="$data/kitti_odometry_slam_demo"
 work="${1:-runs/train_models}"

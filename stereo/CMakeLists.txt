@@ -3,7 +3,5 @@ stereoped_add_library(stereoped_stereo
     rectifier.cc
     disparity_estimator.cc
     depth_projector.cc
-    disparity_metrics.cc
-    kitti_disparity_io.cc
   PUBLIC_DEPS stereoped_calib opencv_core opencv_calib3d
-  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_ximgproc)
+  PRIVATE_DEPS opencv_imgproc opencv_ximgproc)

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "calib/stereo_rig.h"
+#include "stereo/rectified_geometry.h"
 
 namespace stereoped::stereo {
 
@@ -19,19 +20,6 @@ struct RectifierOptions {
 
   // Throws std::invalid_argument naming the violated constraint.
   void Check() const;
-};
-
-// The rectified left camera: pinhole with focal f_px, principal point (cx, cy), and the baseline.
-struct RectifiedGeometry {
-  cv::Size size;
-  double f_px = 0.0;
-  double cx_px = 0.0;
-  double cy_px = 0.0;
-  double baseline_m = 0.0;
-  cv::Matx33d R1;  // rectified_from_raw_left rotation
-  cv::Matx34d P1;
-  cv::Matx34d P2;
-  cv::Matx44d Q;
 };
 
 struct RectifiedPair {

@@ -1,4 +1,4 @@
-# The verifier stage: jointDeep (network, weights file, trainer) and OpenCV's HOG baseline.
+# The verifier stage: jointDeep (network, weights file) and OpenCV's HOG baseline.
 stereoped_add_library(stereoped_verifier
   SOURCES
     jointdeep_architecture.cc
@@ -9,15 +9,11 @@ stereoped_add_library(stereoped_verifier
     jointdeep_visibility.cc
     jointdeep_network.cc
     jointdeep_input.cc
-    jointdeep_weights.cc
     window_crop.cc
     candidate_boxes.cc
     verifier.cc
-    decision_rule.cc
     jointdeep_verifier.cc
     hog_verifier.cc
-    binary_metrics.cc
-    jointdeep_trainer.cc
   PUBLIC_DEPS opencv_core
   PRIVATE_DEPS Eigen3::Eigen opencv_imgproc opencv_objdetect)
 

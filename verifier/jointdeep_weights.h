@@ -1,13 +1,6 @@
 #pragma once
-// The jointDeep weights file, a versioned text format:
-//   stereoped-jointdeep-weights 1
-//   input rows 84 / input cols 28 / input context 1.4 / input std_epsilon 1e-05   (one per line)
-//   training <key> <value ...>        how it was trained and what it measured (free-form)
-//   architecture ...                  the layer shapes (see JointDeepArchitecture)
-//   tensor <name> <d0>x<d1>...        followed by the values, row-major
-//   end
-// Reading checks the version, the architecture, every tensor's name and shape, and that every
-// value is a finite number; errors name the file, the line and what is wrong.
+// A trained jointDeep network: its shapes, its parameters, the input normalisation it was trained
+// with and how it was trained. The weights file format is io/jointdeep_weights_io.h.
 
 #include <map>
 #include <string>
@@ -18,19 +11,11 @@
 
 namespace stereoped::verifier {
 
-inline constexpr int kJointDeepWeightsVersion = 1;
-
 struct JointDeepWeights {
   JointDeepArchitecture arch = DefaultJointDeepArchitecture();
   JointDeepParams params;
   JointDeepInputOptions input;                   // the input normalisation trained with
   std::map<std::string, std::string> training;   // settings and validation figures
 };
-
-std::string JointDeepWeightsText(const JointDeepWeights& weights);
-// `source` names the text in errors (the file path). Throws std::invalid_argument.
-JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::string& source);
-// Throws std::runtime_error when `path` cannot be read, std::invalid_argument when it is bad.
-JointDeepWeights ReadJointDeepWeights(const std::string& path);
 
 }  // namespace stereoped::verifier

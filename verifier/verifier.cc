@@ -55,15 +55,14 @@ VerifierKind ParseVerifierKind(const std::string& name) {
 }
 
 std::unique_ptr<Verifier> MakeVerifier(const VerifierOptions& options,
-                                       const std::string& weights_path) {
+                                       const JointDeepWeights* weights) {
   options.Check();
   if (options.kind == VerifierKind::kNone) return nullptr;
   if (options.kind == VerifierKind::kHog) return std::make_unique<HogVerifier>(options.candidates);
-  if (weights_path.empty()) {
+  if (weights == nullptr) {
     throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
   }
-  return std::make_unique<JointDeepVerifier>(ReadJointDeepWeights(weights_path),
-                                             options.candidates);
+  return std::make_unique<JointDeepVerifier>(*weights, options.candidates);
 }
 
 }  // namespace stereoped::verifier

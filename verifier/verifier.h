@@ -65,9 +65,10 @@ class Verifier {
   CandidateOptions candidates_;
 };
 
-// The verifier `options.kind` names; nullptr for "none". jointdeep reads `weights_path` (throws
-// std::runtime_error / std::invalid_argument naming the file and the problem); hog ignores it.
+struct JointDeepWeights;
+// The verifier `options.kind` names; nullptr for "none". jointdeep needs `weights` (read by
+// io::ReadJointDeepWeights; throws std::invalid_argument without); hog ignores them.
 std::unique_ptr<Verifier> MakeVerifier(const VerifierOptions& options,
-                                       const std::string& weights_path);
+                                       const JointDeepWeights* weights);
 
 }  // namespace stereoped::verifier

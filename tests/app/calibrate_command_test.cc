@@ -11,12 +11,15 @@
 
 #include "app/commands.h"
 #include "calib/board_detection.h"
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "calib/stereo_calibration.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
@@ -93,7 +96,7 @@ TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
   EXPECT_TRUE(Contains(o.out, "verdict: good\n")) << o.out;
 
   // Read back by `run`'s reader.
-  const calib::StereoRig rig = calib::ReadStereoRig(rig_);
+  const calib::StereoRig rig = io::ReadStereoRig(rig_);
   EXPECT_EQ(rig.image_size, cv::Size(640, 480));
   EXPECT_NEAR(rig.left.fx(), 534.8, 0.02 * 534.8);       // measured 533.8
   EXPECT_NEAR(rig.baseline_m(), 0.0836, 0.02 * 0.0836);  // measured 0.0832

@@ -9,12 +9,21 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/comparison.h"
-#include "app/evaluation.h"
-#include "app/idl.h"
+#include "reports/comparison.h"
+#include "eval/evaluation.h"
+#include "io/idl.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;

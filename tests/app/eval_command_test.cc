@@ -8,10 +8,13 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/plot.h"
+#include "reports/plot.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::MakeTempDir;

@@ -6,12 +6,15 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "app/evaluation.h"
-#include "app/hog_people.h"
-#include "app/idl.h"
+#include "eval/evaluation.h"
+#include "reports/hog_people.h"
+#include "io/idl.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;

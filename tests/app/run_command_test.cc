@@ -13,11 +13,13 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
-#include "app/evaluation.h"
-#include "app/idl.h"
+#include "eval/evaluation.h"
+#include "io/idl.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;

@@ -10,10 +10,11 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "app/commands.h"
-#include "stereo/kitti_disparity_io.h"
+#include "io/kitti_disparity_io.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
@@ -99,7 +100,7 @@ TEST_F(StereoEvalCommand, TwoRealPairsWithTheDefaultConfiguration) {
   EXPECT_GT(pooled, 2.06);
   EXPECT_LT(pooled, 7.66);
   // The saved estimate is a KITTI PNG of the pair's size; the error map an RGB image of it.
-  const cv::Mat saved = stereo::ReadKittiDisparity((out / "disparity/000000_10.png").string());
+  const cv::Mat saved = io::ReadKittiDisparity((out / "disparity/000000_10.png").string());
   EXPECT_EQ(saved.size(), cv::Size(1226, 370));
   EXPECT_GT(cv::countNonZero(saved), 0.9 * saved.total());
   const cv::Mat map = cv::imread((out / "error_maps/000001_10.png").string());

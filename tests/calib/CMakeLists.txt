@@ -1,3 +1,1 @@
-stereoped_add_test(calib rig_io SOURCES rig_io_test.cc DEPS stereoped_calib opencv_calib3d)
-stereoped_add_test(calib stereo_calibration SOURCES stereo_calibration_test.cc DEPS stereoped_calib stereoped_stereo opencv_imgcodecs)
-stereoped_add_test(calib kitti_calib SOURCES kitti_calib_test.cc DEPS stereoped_calib stereoped_stereo opencv_imgcodecs opencv_imgproc)
+stereoped_add_test(calib stereo_calibration SOURCES stereo_calibration_test.cc DEPS stereoped_calib stereoped_stereo stereoped_io opencv_imgcodecs)

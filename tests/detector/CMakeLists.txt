@@ -1,5 +1,3 @@
-stereoped_add_test(detector template_training SOURCES template_training_test.cc DEPS stereoped_detector)
-stereoped_add_test(detector template_bank_io SOURCES template_bank_io_test.cc DEPS stereoped_detector)
 stereoped_add_test(detector contour SOURCES contour_test.cc DEPS stereoped_detector)
 stereoped_add_test(detector roi_extractor SOURCES roi_extractor_test.cc DEPS stereoped_detector)
 stereoped_add_test(detector score_calibration SOURCES score_calibration_test.cc DEPS stereoped_detector)

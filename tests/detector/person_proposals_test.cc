@@ -7,6 +7,8 @@
 #include "detector/roi_extractor.h"
 
 namespace stereoped::detector {
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 namespace {
 
 // Object points of upright boxes (x, z, width, height above the ground, lowest height) on a

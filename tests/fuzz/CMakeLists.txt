@@ -4,14 +4,14 @@
 set(STEREOPED_FUZZ_TARGETS
     eth_proto_rig eth_cal_rig opencv_yaml_rig idl config template_bank predecessor_template
     jointdeep_weights)
-set(STEREOPED_FUZZ_DEPS_eth_proto_rig stereoped_calib)
-set(STEREOPED_FUZZ_DEPS_eth_cal_rig stereoped_calib)
-set(STEREOPED_FUZZ_DEPS_opencv_yaml_rig stereoped_calib)
-set(STEREOPED_FUZZ_DEPS_idl stereoped_app)
-set(STEREOPED_FUZZ_DEPS_config stereoped_app)
-set(STEREOPED_FUZZ_DEPS_template_bank stereoped_detector)
-set(STEREOPED_FUZZ_DEPS_predecessor_template stereoped_detector)
-set(STEREOPED_FUZZ_DEPS_jointdeep_weights stereoped_verifier)
+set(STEREOPED_FUZZ_DEPS_eth_proto_rig stereoped_io)
+set(STEREOPED_FUZZ_DEPS_eth_cal_rig stereoped_io)
+set(STEREOPED_FUZZ_DEPS_opencv_yaml_rig stereoped_io)
+set(STEREOPED_FUZZ_DEPS_idl stereoped_io)
+set(STEREOPED_FUZZ_DEPS_config stereoped_pipeline)
+set(STEREOPED_FUZZ_DEPS_template_bank stereoped_io)
+set(STEREOPED_FUZZ_DEPS_predecessor_template stereoped_io)
+set(STEREOPED_FUZZ_DEPS_jointdeep_weights stereoped_io)
 
 foreach(target ${STEREOPED_FUZZ_TARGETS})
   if(STEREOPED_BUILD_FUZZERS)
@@ -32,11 +32,11 @@ endforeach()
 if(STEREOPED_BUILD_TESTS)
   add_executable(fuzz_seed_writer seed_writer.cc)
   target_include_directories(fuzz_seed_writer PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(fuzz_seed_writer PRIVATE stereoped_calib stereoped_detector
-      stereoped_verifier opencv_imgproc stereoped_build_flags)
+  target_link_libraries(fuzz_seed_writer PRIVATE stereoped_io stereoped_pipeline
+      opencv_imgproc stereoped_build_flags)
 endif()
 
 if(STEREOPED_BUILD_TESTS)
   stereoped_add_test(fuzz findings SOURCES findings_test.cc
-      DEPS stereoped_app stereoped_calib stereoped_detector)
+      DEPS stereoped_app stereoped_io)
 endif()

@@ -1,14 +1,14 @@
-// libFuzzer target: the run configuration reader (app::ParsePipelineConfig, the text behind
+// libFuzzer target: the run configuration reader (pipeline::ParsePipelineConfig, the text behind
 // LoadPipelineConfig: ApplyYaml over every bound field, then every stage's Check()).
-#include "app/pipeline_config.h"
+#include "pipeline/pipeline_config.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   stereoped::fuzz::ExpectParsedOrRejected([&] {
-    const stereoped::app::PipelineConfig config =
-        stereoped::app::ParsePipelineConfig(stereoped::fuzz::AsText(data, size), "fuzz.yaml");
+    const stereoped::pipeline::PipelineConfig config =
+        stereoped::pipeline::ParsePipelineConfig(stereoped::fuzz::AsText(data, size), "fuzz.yaml");
     // What was accepted must be written and read back.
-    stereoped::app::ParsePipelineConfig(stereoped::app::PipelineConfigToYaml(config), "again");
+    stereoped::pipeline::ParsePipelineConfig(stereoped::pipeline::PipelineConfigToYaml(config), "again");
   });
   return 0;
 }

@@ -1,6 +1,6 @@
-// libFuzzer target: the ETH cam1.cal / cam2.cal pair reader (calib::ReadEthCalRig). The input is
+// libFuzzer target: the ETH cam1.cal / cam2.cal pair reader (io::ReadEthCalRig). The input is
 // cam1.cal's text, a line "--", then cam2.cal's text (no separator: both files get the input).
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -10,6 +10,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string cam2 = split == std::string::npos ? text : text.substr(split + 4);
   const std::string path1 = stereoped::fuzz::WriteScratchFile("cam1.cal", cam1);
   const std::string path2 = stereoped::fuzz::WriteScratchFile("cam2.cal", cam2);
-  stereoped::fuzz::ExpectParsedOrRejected([&] { stereoped::calib::ReadEthCalRig(path1, path2); });
+  stereoped::fuzz::ExpectParsedOrRejected([&] { stereoped::io::ReadEthCalRig(path1, path2); });
   return 0;
 }

@@ -4,9 +4,9 @@
 
 #include <string>
 
-#include "app/idl.h"
-#include "calib/rig_io.h"
-#include "detector/template_bank_io.h"
+#include "io/idl.h"
+#include "io/rig_io.h"
+#include "io/template_bank_io.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped {
@@ -38,7 +38,7 @@ std::string SmallBankText() {
   t.weight = cv::Mat(8, 8, CV_32F, cv::Scalar(0.5));
   t.label = "all";
   bank.templates = {t};
-  return detector::TemplateBankText(bank);
+  return io::TemplateBankText(bank);
 }
 
 // predecessor_template: x_size * y_size overflowed int (UBSan: signed integer overflow).
@@ -46,14 +46,14 @@ TEST(FuzzFindings, HugePredecessorSizeIsAnErrorNotAnOverflow) {
   const std::string msg = ErrorOf(
       "upper_body_template.yaml",
       "upper_body_detector: {x_size: 65536, y_size: 65536, upper_body_template: [1]}",
-      [](const std::string& p) { detector::ReadPredecessorTemplate(p); });
+      [](const std::string& p) { io::ReadPredecessorTemplate(p); });
   EXPECT_NE(msg.find("x_size * y_size = 4294967296 numbers"), std::string::npos) << msg;
 }
 
 // idl: an image name with more digits than an int holds threw std::out_of_range from stoi.
 TEST(FuzzFindings, FrameIndexTooLargeForAnIntIsNotAnEthFrame) {
-  EXPECT_EQ(app::FrameIndexFromName("left/image_99999999999_0.png"), -1);
-  EXPECT_EQ(app::FrameIndexFromName("left/image_2147483647_0.png"), 2147483647);
+  EXPECT_EQ(io::FrameIndexFromName("left/image_99999999999_0.png"), -1);
+  EXPECT_EQ(io::FrameIndexFromName("left/image_2147483647_0.png"), 2147483647);
 }
 
 // template_bank: a stray ':' in a matrix made OpenCV's parser throw std::length_error, which
@@ -64,7 +64,7 @@ TEST(FuzzFindings, TemplateBankOpenCvParserErrorsAreNamed) {
   ASSERT_NE(at, std::string::npos) << text;
   text.replace(at, 14, "      :  dt: f");
   const std::string msg = ErrorOf("bank.yaml", text, [](const std::string& p) {
-    detector::ReadTemplateBank(p);
+    io::ReadTemplateBank(p);
   });
   EXPECT_NE(msg.find("template bank"), std::string::npos) << msg;
 }
@@ -76,18 +76,18 @@ TEST(FuzzFindings, HugeDeclaredMatricesAreRejectedBeforeAllocation) {
   const size_t rows = bank.find("rows: 8");
   ASSERT_NE(rows, std::string::npos);
   bank.replace(rows, 7, "rows: 2000000000");
-  std::string msg = ErrorOf("bank.yaml", bank, [](const std::string& p) { detector::ReadTemplateBank(p); });
+  std::string msg = ErrorOf("bank.yaml", bank, [](const std::string& p) { io::ReadTemplateBank(p); });
   EXPECT_NE(msg.find("mean is 8x2000000000, expected 8x8"), std::string::npos) << msg;
 
   calib::StereoRig rig;
   rig.image_size = {64, 48};
   rig.left.K = rig.right.K = cv::Matx33d(50, 0, 32, 0, 50, 24, 0, 0, 1);
   rig.t = cv::Vec3d(-0.4, 0, 0);
-  std::string yaml = calib::OpenCvYamlRigText(rig);
+  std::string yaml = io::OpenCvYamlRigText(rig);
   const size_t k2 = yaml.find("rows: 3", yaml.find("K2"));
   ASSERT_NE(k2, std::string::npos) << yaml;
   yaml.replace(k2, 7, "rows: 2000000000");
-  msg = ErrorOf("rig.yaml", yaml, [](const std::string& p) { calib::ReadOpenCvYamlRig(p); });
+  msg = ErrorOf("rig.yaml", yaml, [](const std::string& p) { io::ReadOpenCvYamlRig(p); });
   EXPECT_NE(msg.find("field K2 is not an OpenCV matrix"), std::string::npos) << msg;
 }
 
@@ -99,15 +99,15 @@ TEST(FuzzFindings, CorruptBase64InATemplateBankIsNamed) {
   ASSERT_NE(block, std::string::npos) << text;
   const size_t data_line = text.find('\n', block) + 1;
   text.insert(text.find_first_not_of(' ', data_line) + 4, "\xff%");
-  const std::string msg = ErrorOf("bank.yaml", text, [](const std::string& p) { detector::ReadTemplateBank(p); });
+  const std::string msg = ErrorOf("bank.yaml", text, [](const std::string& p) { io::ReadTemplateBank(p); });
   EXPECT_NE(msg.find("corrupt base64 data in a !!binary block"), std::string::npos) << msg;
-  EXPECT_NO_THROW(detector::ParseTemplateBank(SmallBankText(), "good"));
+  EXPECT_NO_THROW(io::ParseTemplateBank(SmallBankText(), "good"));
 }
 
 // opencv_yaml_rig: a document that is not a mapping made fs[key] assert (cv::Exception escaped).
 TEST(FuzzFindings, YamlRigThatIsNotAMappingIsNamed) {
   for (const char* text : {"%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n---\nplain text\n"}) {
-    const std::string msg = ErrorOf("rig.yaml", text, [](const std::string& p) { calib::ReadOpenCvYamlRig(p); });
+    const std::string msg = ErrorOf("rig.yaml", text, [](const std::string& p) { io::ReadOpenCvYamlRig(p); });
     EXPECT_NE(msg.find("not"), std::string::npos) << msg;
   }
 }

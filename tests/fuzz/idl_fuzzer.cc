@@ -1,12 +1,12 @@
-// libFuzzer target: the .idl annotation/detection reader (app::ParseIdl) and the frame-index
+// libFuzzer target: the .idl annotation/detection reader (io::ParseIdl) and the frame-index
 // lookup on the names it read.
-#include "app/idl.h"
+#include "io/idl.h"
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  std::vector<stereoped::app::IdlFrame> frames;
+  std::vector<stereoped::io::IdlFrame> frames;
   stereoped::fuzz::ExpectParsedOrRejected(
-      [&] { frames = stereoped::app::ParseIdl(stereoped::fuzz::AsText(data, size), "fuzz.idl"); });
-  for (const stereoped::app::IdlFrame& f : frames) stereoped::app::FrameIndexFromName(f.name);
+      [&] { frames = stereoped::io::ParseIdl(stereoped::fuzz::AsText(data, size), "fuzz.idl"); });
+  for (const stereoped::io::IdlFrame& f : frames) stereoped::io::FrameIndexFromName(f.name);
   return 0;
 }

@@ -2,7 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
@@ -10,6 +10,9 @@
 #include "tests/support/test_data.h"
 
 namespace stereoped::groundplane {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 
 const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
@@ -18,7 +21,7 @@ const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.t
 // within 2 degrees and 6 cm of the sequence's published reference plane.
 TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
   STEREOPED_REQUIRE_DATA(kCalib);
-  calib::StereoRig rig = calib::ReadStereoRig(stereoped::testing::DataPath(kCalib));
+  calib::StereoRig rig = io::ReadStereoRig(stereoped::testing::DataPath(kCalib));
   rig.image_size = cv::Size(640, 480);
   const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
   const stereo::DisparityEstimator sgbm{stereo::DisparityOptions{}};

@@ -1,8 +1,6 @@
 stereoped_add_test(stereo rectifier SOURCES rectifier_test.cc
-    DEPS stereoped_stereo opencv_features2d opencv_imgcodecs opencv_imgproc)
+    DEPS stereoped_stereo stereoped_io opencv_features2d opencv_imgcodecs opencv_imgproc)
 stereoped_add_test(stereo disparity SOURCES disparity_test.cc
-    DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)
+    DEPS stereoped_stereo stereoped_io opencv_imgcodecs opencv_imgproc)
 stereoped_add_test(stereo depth SOURCES depth_test.cc
-    DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)
-stereoped_add_test(stereo disparity_metrics SOURCES disparity_metrics_test.cc
-    DEPS stereoped_stereo opencv_imgcodecs opencv_imgproc)
+    DEPS stereoped_stereo stereoped_io opencv_imgcodecs opencv_imgproc)

@@ -5,7 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "calib/rig_io.h"
+#include "io/rig_io.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::testing {
@@ -19,7 +19,7 @@ inline std::string BahnhofImage(int frame, int camera) {
 }
 
 inline calib::StereoRig BahnhofRig() {
-  calib::StereoRig rig = calib::ReadStereoRig(DataPath(kBahnhofCalib));
+  calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   return rig;
 }

@@ -1,0 +1,24 @@
+#include "io/annotated_frames.h"
+
+#include <map>
+#include <stdexcept>
+
+namespace stereoped::io {
+
+std::vector<AnnotatedFrame> FindAnnotatedFrames(const std::string& sequence, int first, int last,
+                                                const std::vector<IdlFrame>& annotations,
+                                                const std::string& annotations_path) {
+  std::map<std::string, const std::vector<IdlBox>*> by_name;
+  for (const IdlFrame& f : annotations) by_name[f.name] = &f.boxes;
+  std::vector<AnnotatedFrame> frames;
+  for (const FramePaths& p : FindFrames(sequence, first, last)) {
+    const auto it = by_name.find(p.annotation_name);
+    if (it != by_name.end()) frames.push_back({p, *it->second});
+  }
+  if (frames.empty()) {
+    throw std::invalid_argument(annotations_path + ": annotates none of the frames of " + sequence);
+  }
+  return frames;
+}
+
+}  // namespace stereoped::io

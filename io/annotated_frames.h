@@ -1,0 +1,25 @@
+#pragma once
+// The frames of a sequence that an .idl annotation file covers, with their ground-truth boxes:
+// what template training and the comparison run on.
+
+#include <string>
+#include <vector>
+
+#include "io/idl.h"
+#include "io/sequence.h"
+
+namespace stereoped::io {
+
+struct AnnotatedFrame {
+  FramePaths paths;
+  std::vector<IdlBox> boxes;  // raw left image
+};
+
+// The frames of `sequence` with first <= index <= last (last < 0: no bound) that have a line in
+// `annotations` (read from `annotations_path`, which names it in errors), in index order.
+// Frames without a line are left out. Throws std::invalid_argument when none is annotated.
+std::vector<AnnotatedFrame> FindAnnotatedFrames(const std::string& sequence, int first, int last,
+                                                const std::vector<IdlFrame>& annotations,
+                                                const std::string& annotations_path);
+
+}  // namespace stereoped::io

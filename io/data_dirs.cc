@@ -1,0 +1,59 @@
+#include "io/data_dirs.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <stdexcept>
+#include <system_error>
+
+namespace stereoped::io {
+namespace fs = std::filesystem;
+namespace {
+
+std::string FromEnv(const char* name) {
+  const char* value = std::getenv(name);
+  return value && *value ? value : "";
+}
+
+std::string BesideProgram(const std::string& relative) {
+  const std::string dir = ProgramDir();
+  if (dir.empty()) return "";
+  std::error_code ec;
+  const fs::path candidate = fs::path(dir).parent_path() / relative;
+  return fs::is_directory(candidate, ec) ? fs::weakly_canonical(candidate, ec).string() : "";
+}
+
+std::string& PackageDataDir() {
+  static std::string dir;
+  return dir;
+}
+
+}  // namespace
+
+bool RegisterPackageDataDir(const std::string& dir) {
+  if (PackageDataDir().empty()) PackageDataDir() = dir;
+  return true;
+}
+
+std::string ProgramDir() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? "" : exe.parent_path().string();
+}
+
+std::string ProjectDataDir() {
+  if (std::string env = FromEnv("STEREOPED_SHARE_DIR"); !env.empty()) return env;
+  if (std::string dir = BesideProgram("share/stereoped"); !dir.empty()) return dir;
+  std::error_code ec;
+  if (!PackageDataDir().empty() && fs::is_directory(PackageDataDir(), ec)) return PackageDataDir();
+  throw std::runtime_error(
+      "stereoped's data (template banks, verifier weights) not found: set STEREOPED_SHARE_DIR, or "
+      "install it under PREFIX/share/stereoped beside PREFIX/bin (looked beside " +
+      ProgramDir() + ")");
+}
+
+std::string SharedDataDir() {
+  if (std::string env = FromEnv("STEREOPED_DATA_DIR"); !env.empty()) return env;
+  return BesideProgram("share/stereoped-shared-data");
+}
+
+}  // namespace stereoped::io

@@ -1,0 +1,55 @@
+#include "io/output_files.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+namespace stereoped::io {
+namespace fs = std::filesystem;
+
+void WriteFileAtomically(const std::string& path, const std::string& contents) {
+  const std::string tmp = path + ".part";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error(path + ": cannot be written (cannot create " + tmp + ")");
+    out.write(contents.data(), static_cast<std::streamsize>(contents.size()));
+    out.flush();
+    if (!out) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": write failed (disk full?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot be written (" + ec.message() + ")");
+  }
+}
+
+void WritePngAtomically(const std::string& path, const cv::Mat& image) {
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error(path + ": PNG encoding failed");
+  WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+}
+
+void PrepareOutputDir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir, ec)) {
+    throw std::runtime_error(dir + ": output folder cannot be created (" +
+                             (ec ? ec.message() : std::string("not a folder")) + ")");
+  }
+  const fs::path probe = fs::path(dir) / ".stereoped-write-test";
+  {
+    std::ofstream out(probe);
+    if (!out) throw std::runtime_error(dir + ": output folder is not writable");
+  }
+  fs::remove(probe, ec);
+}
+
+}  // namespace stereoped::io

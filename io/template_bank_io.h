@@ -1,0 +1,23 @@
+#pragma once
+// The template bank file: one versioned OpenCV YAML format for every kind (templates stored as
+// base64 matrices), and the predecessor's 150x150 template YAML as a single-kind bank.
+
+#include <string>
+
+#include "detector/template_bank.h"
+
+namespace stereoped::io {
+
+std::string TemplateBankText(const detector::TemplateBank& bank);
+// Throw std::invalid_argument naming the file and the problem: missing, truncated, wrong
+// version, wrong kind, wrong sizes.
+detector::TemplateBank ParseTemplateBank(const std::string& text, const std::string& source);
+detector::TemplateBank ReadTemplateBank(const std::string& path);
+
+// `upper_body_detector: {x_size, y_size, upper_body_template: [x_size * y_size floats]}`.
+detector::TemplateBank ReadPredecessorTemplate(const std::string& path);
+
+// Either format, told apart by the file's content.
+detector::TemplateBank ReadAnyTemplateBank(const std::string& path);
+
+}  // namespace stereoped::io

@@ -1,0 +1,12 @@
+# The embeddable frame loop: its configuration, the decision rule, timing and frame records.
+stereoped_add_library(stereoped_pipeline
+  SOURCES
+    config_fields.cc
+    pipeline_config.cc
+    decision_rule.cc
+    timing.cc
+    frame_pipeline.cc
+    frame_record.cc
+  PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo
+              stereoped_calib stereoped_io opencv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS opencv_imgproc yaml-cpp)

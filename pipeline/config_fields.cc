@@ -1,0 +1,138 @@
+#include "pipeline/config_fields.h"
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
+
+namespace stereoped::pipeline {
+namespace {
+
+std::string Where(const std::string& source, const YAML::Node& node, const std::string& name) {
+  std::string where = source;
+  if (node.Mark().line >= 0) where += ":" + std::to_string(node.Mark().line + 1);
+  return where + ": field " + name;
+}
+
+double ToFiniteDouble(const YAML::Node& node, const std::string& where) {
+  if (!node.IsScalar()) throw std::invalid_argument(where + " must be a number");
+  double value = 0.0;
+  if (!YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
+    throw std::invalid_argument(where + " = '" + node.Scalar() + "' is not a finite number");
+  }
+  return value;
+}
+
+void Assign(const YAML::Node& node, const ConfigField& field, const std::string& where) {
+  struct Visitor {
+    const YAML::Node& node;
+    const std::string& where;
+    void operator()(int* out) const {
+      int value = 0;
+      if (!node.IsScalar() || !YAML::convert<int>::decode(node, value)) {
+        throw std::invalid_argument(where + " = '" + (node.IsScalar() ? node.Scalar() : "...") +
+                                    "' is not an integer");
+      }
+      *out = value;
+    }
+    void operator()(double* out) const { *out = ToFiniteDouble(node, where); }
+    void operator()(bool* out) const {
+      bool value = false;
+      if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value)) {
+        throw std::invalid_argument(where + " must be true or false");
+      }
+      *out = value;
+    }
+    void operator()(std::string* out) const {
+      if (!node.IsScalar()) throw std::invalid_argument(where + " must be a string");
+      *out = node.Scalar();
+    }
+    void operator()(const EnumField& out) const {
+      if (!node.IsScalar()) throw std::invalid_argument(where + " must be a name");
+      try {
+        out.set(node.Scalar());
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(where + ": " + e.what());
+      }
+    }
+    void operator()(std::vector<double>* out) const {
+      if (!node.IsSequence()) throw std::invalid_argument(where + " must be a list of numbers");
+      std::vector<double> values;
+      for (const YAML::Node& item : node) values.push_back(ToFiniteDouble(item, where));
+      *out = values;
+    }
+  };
+  std::visit(Visitor{node, where}, field.target);
+}
+
+}  // namespace
+
+void ApplyYaml(const std::string& yaml_text, const std::string& source, const ConfigFields& fields) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ":" + std::to_string(e.mark.line + 1) +
+                                ": not valid YAML (" + e.msg + ")");
+  }
+  if (root.IsNull()) return;  // an empty file keeps every default
+  if (!root.IsMap()) {
+    throw std::invalid_argument(source + ": expected a mapping of sections (stereo:, ground:, ...)");
+  }
+  std::map<std::string, std::map<std::string, const ConfigField*>> index;
+  for (const ConfigField& f : fields) index[f.section][f.key] = &f;
+  for (const auto& section : root) {
+    const std::string name = section.first.as<std::string>();
+    const auto s = index.find(name);
+    if (s == index.end()) {
+      std::string known;
+      for (const auto& [k, unused] : index) known += (known.empty() ? "" : ", ") + k;
+      throw std::invalid_argument(source + ": unknown section '" + name + "' (known: " + known + ")");
+    }
+    if (!section.second.IsMap()) {
+      throw std::invalid_argument(source + ": section '" + name + "' must be a mapping");
+    }
+    for (const auto& item : section.second) {
+      const std::string key = item.first.as<std::string>();
+      const auto f = s->second.find(key);
+      if (f == s->second.end()) {
+        throw std::invalid_argument(Where(source, item.first, name + "." + key) + " is unknown");
+      }
+      Assign(item.second, *f->second, Where(source, item.second, name + "." + key));
+    }
+  }
+}
+
+std::string FieldsToYaml(const ConfigFields& fields) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  std::string section;
+  for (const ConfigField& f : fields) {
+    if (f.section != section) {
+      if (!section.empty()) out << YAML::EndMap;
+      section = f.section;
+      out << YAML::Key << section << YAML::Value << YAML::BeginMap;
+    }
+    out << YAML::Key << f.key << YAML::Value;
+    std::visit(
+        [&out](const auto& target) {
+          using T = std::decay_t<decltype(target)>;
+          if constexpr (std::is_same_v<T, EnumField>) {
+            out << target.get();
+          } else if constexpr (std::is_same_v<T, std::vector<double>*>) {
+            out << YAML::Flow << *target;
+          } else {
+            out << *target;
+          }
+        },
+        f.target);
+    if (!f.help.empty()) out << YAML::Comment(f.help);
+  }
+  if (!section.empty()) out << YAML::EndMap;
+  out << YAML::EndMap;
+  return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace stereoped::pipeline

@@ -1,0 +1,102 @@
+#include "pipeline/decision_rule.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace stereoped::pipeline {
+namespace {
+
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  throw std::invalid_argument("DecisionOptions::" + field + " = " + std::to_string(value) +
+                              ". Violated constraint: " + constraint);
+}
+
+double Clamp01(double p) { return std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 0.0; }
+
+}  // namespace
+
+void DecisionOptions::Check() const {
+  if (!(th_hard >= 0 && th_hard <= 1)) Violated("th_hard", th_hard, "in [0, 1]");
+  if (!(th_soft >= th_hard && th_soft <= 1)) Violated("th_soft", th_soft, "in [th_hard, 1]");
+  for (const auto& [name, value] : {std::pair<const char*, double>{"fused_bias", fused_bias},
+                                    {"fused_depth_weight", fused_depth_weight},
+                                    {"fused_appearance_weight", fused_appearance_weight}}) {
+    if (!(std::abs(value) <= 100)) Violated(name, value, "finite, |value| <= 100");
+  }
+  if (!(fused_appearance_weight > 0)) {
+    Violated("fused_appearance_weight", fused_appearance_weight,
+             "> 0 (appearance evidence must raise the score)");
+  }
+  if (!(fused_depth_weight >= 0)) {
+    Violated("fused_depth_weight", fused_depth_weight, ">= 0 (depth evidence must not lower it)");
+  }
+  if (!(proposal_depth_score > 0 && proposal_depth_score < 1)) {
+    Violated("proposal_depth_score", proposal_depth_score, "in (0, 1)");
+  }
+  if (!(accept_threshold > 0 && accept_threshold < 1)) {
+    Violated("accept_threshold", accept_threshold, "in (0, 1)");
+  }
+}
+
+double Logit(double p) {
+  const double q = std::clamp(Clamp01(p), 1e-6, 1.0 - 1e-6);
+  return std::log(q / (1.0 - q));
+}
+
+double Sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+double FusedLogit(const DecisionOptions& o, double depth_score, double appearance_score) {
+  return o.fused_bias + o.fused_depth_weight * Logit(depth_score) +
+         o.fused_appearance_weight * Logit(appearance_score);
+}
+
+DecisionResult DecideOnDepth(const DecisionOptions& o, double depth_score, bool has_verifier) {
+  const double s = Clamp01(depth_score);
+  if (s < o.th_hard) return {Decision::kRejectedByDepth, s};
+  if (!has_verifier) return {Decision::kUnverified, s};
+  if (o.rule == DecisionRule::kPaper && s >= o.th_soft) return {Decision::kAcceptedByDepth, s};
+  return {Decision::kNeedsAppearance, s};
+}
+
+DecisionResult DecideWithAppearance(const DecisionOptions& o, double depth_score,
+                                    double appearance_score) {
+  const double a = Clamp01(appearance_score);
+  if (o.rule == DecisionRule::kPaper) {
+    // The verifier's probability replaces the depth score and decides against th_hard.
+    return {a >= o.th_hard ? Decision::kAcceptedByVerifier : Decision::kRejectedByVerifier, a};
+  }
+  const double final_score = Sigmoid(FusedLogit(o, depth_score, a));
+  return {final_score >= o.accept_threshold ? Decision::kAcceptedByVerifier
+                                            : Decision::kRejectedByVerifier,
+          final_score};
+}
+
+bool IsKept(Decision d) {
+  return d == Decision::kAcceptedByDepth || d == Decision::kUnverified ||
+         d == Decision::kAcceptedByVerifier;
+}
+
+std::string DecisionName(Decision d) {
+  switch (d) {
+    case Decision::kRejectedByDepth: return "depth_reject";
+    case Decision::kAcceptedByDepth: return "depth";
+    case Decision::kUnverified: return "unverified";
+    case Decision::kNeedsAppearance: return "needs_appearance";
+    case Decision::kAcceptedByVerifier: return "verifier";
+    case Decision::kRejectedByVerifier: return "verifier_reject";
+  }
+  return "unknown";
+}
+
+std::string DecisionRuleName(DecisionRule rule) {
+  return rule == DecisionRule::kPaper ? "paper" : "fused";
+}
+
+DecisionRule ParseDecisionRule(const std::string& name) {
+  if (name == "paper") return DecisionRule::kPaper;
+  if (name == "fused") return DecisionRule::kFused;
+  throw std::invalid_argument("decision rule '" + name + "': expected paper or fused");
+}
+
+}  // namespace stereoped::pipeline

@@ -1,0 +1,93 @@
+#pragma once
+// The decision of the frame loop: a candidate's depth evidence (the template score, or the depth
+// evidence of an appearance proposal) and appearance evidence (a verifier's probability) become
+// one final score and a kept-or-rejected decision. Both evidences stay in every output beside
+// the final score; this is the only place that combines them.
+//
+// Two rules:
+//  - paper (Sec. V of the paper): depth score < th_hard is rejected, >= th_soft accepted on depth
+//    alone, and in between the verifier's probability replaces the score (kept when >= th_hard).
+//    The kept list then mixes two scales (depth scores above th_soft, verifier probabilities
+//    below), which is what the paper did.
+//  - fused (the default): depth score < th_hard is rejected (a bad template match is no person);
+//    every other candidate is verified, because a depth score of 0.9 on a tree trunk is as common
+//    as on a person (KITTI road frames), and the final score is a logistic on both evidences,
+//      logit(final) = bias + depth_weight * logit(depth) + appearance_weight * logit(appearance),
+//    fitted by `stereoped fit-decision` (L2-regularised logistic regression; README, Decision).
+//    Kept when final >= accept_threshold. One scale for every kept detection.
+// Without a verifier both rules keep every candidate at or above th_hard with its depth score.
+
+#include <string>
+
+namespace stereoped::pipeline {
+
+enum class DecisionRule { kPaper, kFused };
+
+// What decided a candidate: named in detections.jsonl ("decided_by") by DecisionName.
+enum class Decision {
+  kRejectedByDepth,     // depth score < th_hard: rejected before any appearance check
+  kAcceptedByDepth,     // paper rule: depth score >= th_soft, kept without verification
+  kUnverified,          // no verifier configured: kept on its depth score
+  kNeedsAppearance,     // not final: the verifier must score it (DecideOnDepth only)
+  kAcceptedByVerifier,  // kept on the combined evidence (paper: the verifier's probability)
+  kRejectedByVerifier,  // rejected on the combined evidence
+};
+
+struct DecisionOptions {
+  DecisionRule rule = DecisionRule::kFused;
+  // Depth scores below th_hard are rejected without verification (both rules). The depth score
+  // is a calibrated probability (detector/score_calibration.h); people it puts at 0.3-0.5 exist
+  // (partly occluded, far), and appearance proposals cover the people it misses entirely.
+  double th_hard = 0.3;
+  // Paper rule only: depth scores >= th_soft are accepted without verification (its best, 0.8).
+  double th_soft = 0.8;
+  // Fused rule: the logistic's weights, per evidence in logit units: the fit of
+  // data/config/decision_fit.yaml (scripts/train_models.sh: Bahnhof 1-5 and the KITTI road
+  // pairs 0-9, the committed bank and jointDeep weights; a test keeps the two equal). With them
+  // a candidate needs an appearance probability of ~0.24 at depth score 0.5, ~0.13 at 0.9. The
+  // cross-validation folds' fits are in the README (Detection quality).
+  double fused_bias = 0.957402;
+  double fused_depth_weight = 0.271564;
+  double fused_appearance_weight = 0.830864;
+  // The depth evidence of an appearance proposal (detector/person_proposals.h), which has no
+  // template score, in the fused logistic: an object of a person's size stands on the ground
+  // there, no more. Proposals never meet th_hard / th_soft: the verifier decides them under both
+  // rules (under the paper rule their score is the verifier's, as in its verified band).
+  double proposal_depth_score = 0.5;
+  // Fused rule: the final score a candidate needs to be kept; separate from th_hard, which only
+  // gates what is worth verifying.
+  double accept_threshold = 0.5;
+
+  // Throws std::invalid_argument("DecisionOptions::field = v. Violated constraint: ...").
+  void Check() const;
+};
+
+struct DecisionResult {
+  Decision decision = Decision::kRejectedByDepth;
+  double score = 0.0;  // the final score in [0, 1] (meaningless for kNeedsAppearance)
+};
+
+// The decision depth alone can make. `has_verifier` = false makes every candidate at or above
+// th_hard kUnverified with its depth score; with a verifier the paper rule accepts at th_soft
+// and the fused rule always asks for appearance (kNeedsAppearance).
+DecisionResult DecideOnDepth(const DecisionOptions& options, double depth_score, bool has_verifier);
+
+// The final decision of a candidate that DecideOnDepth sent to the verifier. Scores are
+// probabilities; values outside [0, 1] are clamped.
+DecisionResult DecideWithAppearance(const DecisionOptions& options, double depth_score,
+                                    double appearance_score);
+
+// logit(final) of the fused rule (exposed for the fit and the tests).
+double FusedLogit(const DecisionOptions& options, double depth_score, double appearance_score);
+// log(p / (1 - p)) with p clamped to [1e-6, 1 - 1e-6], so a saturated verifier stays finite.
+double Logit(double p);
+double Sigmoid(double x);
+
+bool IsKept(Decision decision);
+// "depth_reject", "depth", "unverified", "needs_appearance", "verifier", "verifier_reject".
+std::string DecisionName(Decision decision);
+// "paper" | "fused"; ParseDecisionRule throws std::invalid_argument naming the accepted values.
+std::string DecisionRuleName(DecisionRule rule);
+DecisionRule ParseDecisionRule(const std::string& name);
+
+}  // namespace stereoped::pipeline

@@ -1,0 +1,195 @@
+#include "pipeline/frame_pipeline.h"
+
+#include "detector/box_overlap.h"
+#include "io/jointdeep_weights_io.h"
+#include <algorithm>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace stereoped::pipeline {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+namespace {
+
+
+}  // namespace
+
+std::string CandidateSourceName(CandidateSource source) {
+  return source == CandidateSource::kTemplate ? "template" : "proposal";
+}
+
+FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
+                             std::optional<detector::TemplateBank> bank,
+                             const std::string& verifier_weights)
+    : config_(config),
+      rectifier_(rig, config.rectifier),
+      disparity_(config.disparity),
+      depth_(rectifier_.geometry(), config.depth),
+      ground_(config.ground),
+      labeler_(config.labeling),
+      roi_(config.roi) {
+  config_.Check();
+  if (bank) detector_.emplace(std::move(*bank), config.detector);
+  if (bank && config.verifier.kind == verifier::VerifierKind::kJointDeep) {
+    if (verifier_weights.empty()) {
+      throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
+    }
+    const verifier::JointDeepWeights weights = io::ReadJointDeepWeights(verifier_weights);
+    verifier_ = verifier::MakeVerifier(config.verifier, &weights);
+  } else if (bank) {
+    verifier_ = verifier::MakeVerifier(config.verifier, nullptr);
+  }
+}
+
+std::vector<std::string> FramePipeline::StageNames() {
+  return {"rectify", "disparity", "depth", "ground", "labeling", "roi", "detector", "verifier"};
+}
+
+const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingRecorder* timing) {
+  {
+    ScopedStageTimer t(timing, "rectify");
+    // Matching and depth need gray only; converting before the remap saves two thirds of it.
+    cv::cvtColor(images.left, gray_[0], cv::COLOR_BGR2GRAY);
+    cv::cvtColor(images.right, gray_[1], cv::COLOR_BGR2GRAY);
+    rectifier_.Rectify(gray_[0], gray_[1], &out_.rectified);
+  }
+  {
+    ScopedStageTimer t(timing, "disparity");
+    disparity_.Compute(out_.rectified.left, out_.rectified.right, &out_.disparity);
+  }
+  {
+    ScopedStageTimer t(timing, "depth");
+    depth_.Project(out_.disparity.disparity_px, &out_.depth);
+  }
+  const double f_px = rectifier_.geometry().f_px;
+  {
+    ScopedStageTimer t(timing, "ground");
+    out_.ground = ground_.Estimate({out_.depth.points, f_px});
+  }
+  {
+    ScopedStageTimer t(timing, "labeling");
+    out_.labels = labeler_.Label({out_.depth.points, f_px, out_.ground.plane});
+  }
+  {
+    ScopedStageTimer t(timing, "roi");
+    out_.rois = roi_.Extract({&out_.labels.object_points, out_.ground.plane, rectifier_.geometry(),
+                              out_.labels.stride});
+    out_.rois_raw.clear();
+    for (const detector::Roi& roi : out_.rois.rois) {
+      out_.rois_raw.push_back(rectifier_.BoxRectifiedToRaw(roi.box));
+    }
+  }
+  out_.candidates.clear();
+  out_.detections.clear();
+  out_.detector = {};
+  out_.proposals = {};
+  if (!detector_) return out_;
+  {
+    ScopedStageTimer t(timing, "detector");
+    out_.detector = detector_->Detect(
+        {out_.depth.depth_m, &out_.rois.rois, out_.ground.plane, rectifier_.geometry()});
+    // Appearance proposals only where an appearance classifier can score them.
+    if (verifier_) {
+      out_.proposals = detector::ProposePeople(
+          {&out_.labels.object_points, &out_.rois.point_roi, &out_.rois.rois, out_.ground.plane,
+           rectifier_.geometry(), detector_->bank().full_body_aspect},
+          config_.proposals);
+    }
+  }
+  {
+    ScopedStageTimer t(timing, "verifier");
+    Decide(images);
+  }
+  return out_;
+}
+
+void FramePipeline::Decide(const StereoImages& images) {
+  const pipeline::DecisionOptions& rule = config_.decision;
+  const bool has_verifier = verifier_ != nullptr;
+  const double aspect = detector_->bank().full_body_aspect;
+  auto decide = [&](FrameDetection* fd) {
+    const bool proposal = fd->source == CandidateSource::kProposal;
+    // A proposal has no template score for the depth thresholds to judge: the verifier
+    // always decides it (proposals exist only with a verifier).
+    pipeline::DecisionResult r =
+        proposal ? pipeline::DecisionResult{pipeline::Decision::kNeedsAppearance, 0.0}
+                 : pipeline::DecideOnDepth(rule, fd->depth_score, has_verifier);
+    if (r.decision == pipeline::Decision::kNeedsAppearance) {
+      const verifier::VerifierScore v =
+          verifier_->Score(images.left, fd->full_body_raw,
+                           proposal ? config_.verifier.proposal_candidates
+                                    : config_.verifier.candidates);
+      if (proposal && v.score >= 0) {
+        // A proposal's box is the best candidate's, at the bank's aspect about its centre.
+        const cv::Rect2d& b = v.best_box;
+        const double w = aspect * b.height;
+        fd->full_body_raw = cv::Rect2d(b.x + b.width / 2 - w / 2, b.y, w, b.height);
+        fd->detection.full_body_box = rectifier_.BoxRawToRectified(fd->full_body_raw);
+      }
+      fd->appearance_score = std::max(0.0, v.score);
+      fd->verifier_box = v.best_box;
+      r = pipeline::DecideWithAppearance(rule, fd->depth_score, v.score);
+    }
+    fd->decision = r.decision;
+    fd->detection.score = r.score;
+  };
+  for (const detector::Detection& d : out_.detector.detections) {
+    FrameDetection fd;
+    fd.source = CandidateSource::kTemplate;
+    fd.detection = d;
+    fd.depth_score = d.score;
+    fd.full_body_raw = rectifier_.BoxRectifiedToRaw(d.full_body_box);
+    fd.upper_body_raw = rectifier_.BoxRectifiedToRaw(d.upper_body_box);
+    decide(&fd);
+    out_.candidates.push_back(fd);
+  }
+  const size_t templates = out_.candidates.size();
+  for (const detector::Proposal& p : out_.proposals.proposals) {
+    FrameDetection fd;
+    fd.source = CandidateSource::kProposal;
+    fd.detection.full_body_box = p.full_body_box;
+    fd.detection.depth_m = p.depth_m;
+    fd.detection.ground_point = p.ground_point;
+    fd.detection.ground_xz = p.ground_xz;
+    fd.detection.roi_index = p.roi_index;
+    fd.full_body_raw = rectifier_.BoxRectifiedToRaw(p.full_body_box);
+    // A template detection that went to the verifier (or was kept) covers this person already.
+    bool duplicate = false;
+    for (size_t i = 0; i < templates && !duplicate; ++i) {
+      const FrameDetection& t = out_.candidates[i];
+      duplicate = t.decision != pipeline::Decision::kRejectedByDepth &&
+                  detector::IoU(t.full_body_raw, fd.full_body_raw) > config_.proposals.duplicate_iou;
+    }
+    if (duplicate) continue;
+    fd.depth_score = rule.proposal_depth_score;
+    decide(&fd);
+    out_.candidates.push_back(fd);
+  }
+  std::vector<const FrameDetection*> kept;
+  for (const FrameDetection& fd : out_.candidates) {
+    if (pipeline::IsKept(fd.decision)) kept.push_back(&fd);
+  }
+  std::stable_sort(kept.begin(), kept.end(), [](const FrameDetection* a, const FrameDetection* b) {
+    return a->detection.score > b->detection.score;
+  });
+  // A kept proposal and a kept detection of the same person: the higher score stays. Two
+  // template detections are the detector's NMS's business, not this one's.
+  for (const FrameDetection* fd : kept) {
+    bool duplicate = false;
+    for (const FrameDetection& k : out_.detections) {
+      const bool both_templates = k.source == CandidateSource::kTemplate &&
+                                  fd->source == CandidateSource::kTemplate;
+      duplicate = duplicate ||
+                  (!both_templates && detector::IoU(k.full_body_raw, fd->full_body_raw) >
+                                          config_.proposals.duplicate_iou);
+    }
+    if (!duplicate) out_.detections.push_back(*fd);
+  }
+}
+
+}  // namespace stereoped::pipeline

@@ -1,0 +1,103 @@
+#pragma once
+// The frame loop's stages, built once per rig and run once per frame.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "pipeline/pipeline_config.h"
+#include "io/sequence.h"
+#include "pipeline/timing.h"
+#include "calib/stereo_rig.h"
+#include "detector/person_proposals.h"
+#include "detector/roi_extractor.h"
+#include "detector/template_bank.h"
+#include "detector/upper_body_detector.h"
+#include "groundplane/ground_plane_estimator.h"
+#include "groundplane/structure_labeler.h"
+#include "stereo/depth_projector.h"
+#include "stereo/disparity_estimator.h"
+#include "stereo/rectifier.h"
+#include "pipeline/decision_rule.h"
+#include "verifier/verifier.h"
+
+namespace stereoped::pipeline {
+
+// Where a candidate came from.
+enum class CandidateSource {
+  kTemplate,  // a depth upper-body template match (detector/upper_body_detector.h)
+  kProposal,  // a depth-guided appearance proposal (detector/person_proposals.h)
+};
+std::string CandidateSourceName(CandidateSource source);  // "template" | "proposal"
+
+// A candidate as the outputs carry it: its evidence, the decision on it, and its boxes in the raw
+// left image.
+struct FrameDetection {
+  CandidateSource source = CandidateSource::kTemplate;
+  // Rectified-image boxes, depth and ground position; a proposal has no upper-body box and no
+  // template (template_index -1). detection.score is the final score.
+  detector::Detection detection;
+  cv::Rect2d full_body_raw;
+  cv::Rect2d upper_body_raw;
+  // The depth evidence: the template's calibrated score, or for a proposal the decision rule's
+  // proposal_depth_score.
+  double depth_score = 0;
+  double appearance_score = -1;  // the verifier's probability; < 0 = not verified
+  pipeline::Decision decision = pipeline::Decision::kRejectedByDepth;
+  cv::Rect2d verifier_box;  // the candidate box the verifier scored best (raw image px)
+};
+
+struct FrameOutput {
+  stereo::RectifiedPair rectified;  // 8-bit gray
+  stereo::DisparityResult disparity;
+  stereo::DepthResult depth;
+  groundplane::GroundPlaneResult ground;
+  groundplane::StructureLabelingResult labels;
+  detector::RoiResult rois;
+  std::vector<cv::Rect2d> rois_raw;  // the ROIs' boxes in the raw left image
+  detector::DetectorResult detector;
+  detector::ProposalResult proposals;
+  // Every template detection and every proposal that was not a duplicate, each with its
+  // decision, in the order they were decided (templates by depth score, then proposals).
+  std::vector<FrameDetection> candidates;
+  std::vector<FrameDetection> detections;  // the kept candidates, by final score
+};
+
+class FramePipeline {
+ public:
+  // `rig.image_size` must be set. Throws std::invalid_argument for a bad rig or config.
+  // Without a bank the pipeline stops after the ROIs (template training uses that). The
+  // verifier (config.verifier.kind) reads `verifier_weights` when it is jointdeep. Proposals
+  // are made only when there is a verifier to score them.
+  FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
+                std::optional<detector::TemplateBank> bank,
+                const std::string& verifier_weights = "");
+
+  // The timing columns, in pipeline order.
+  static std::vector<std::string> StageNames();
+
+  // The result stays valid until the next call: its buffers are reused from frame to frame,
+  // because fresh pages (first touch) cost more than some stages' work.
+  // `timing` may be null.
+  const FrameOutput& Process(const io::StereoImages& images, TimingRecorder* timing);
+
+  const stereo::Rectifier& rectifier() const { return rectifier_; }
+
+ private:
+  PipelineConfig config_;
+  stereo::Rectifier rectifier_;
+  stereo::DisparityEstimator disparity_;
+  stereo::DepthProjector depth_;
+  groundplane::GroundPlaneEstimator ground_;
+  groundplane::StructureLabeler labeler_;
+  detector::RoiExtractor roi_;
+  std::optional<detector::UpperBodyDetector> detector_;
+  std::unique_ptr<verifier::Verifier> verifier_;
+  FrameOutput out_;
+  // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
+  void Decide(const io::StereoImages& images);
+  cv::Mat gray_[2];
+};
+
+}  // namespace stereoped::pipeline

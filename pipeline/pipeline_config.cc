@@ -1,0 +1,162 @@
+#include "pipeline/pipeline_config.h"
+
+#include <stdexcept>
+
+#include "io/rig_io.h"
+
+namespace stereoped::pipeline {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+
+void PipelineConfig::Check() const {
+  rectifier.Check();
+  disparity.Check();
+  depth.Check();
+  ground.Check();
+  labeling.Check();
+  roi.Check();
+  detector.Check();
+  proposals.Check();
+  verifier.Check();
+  decision.Check();
+}
+
+ConfigFields BindFields(PipelineConfig* c) {
+  return {
+      {"rectifier", "alpha", &c->rectifier.alpha, "stereoRectify free scaling, 0 = valid pixels only"},
+      {"rectifier", "interpolation", &c->rectifier.interpolation, "0 nearest, 1 linear, 2 cubic"},
+      {"disparity", "mode", &c->disparity.mode, "sgbm | hh | sgbm_3way | hh4"},
+      {"disparity", "num_disparities_px", &c->disparity.num_disparities_px, "search range at full resolution"},
+      {"disparity", "min_disparity_px", &c->disparity.min_disparity_px, ""},
+      {"disparity", "block_size_px", &c->disparity.block_size_px, "odd"},
+      {"disparity", "p1", &c->disparity.p1, "0 = 8 * block^2"},
+      {"disparity", "p2", &c->disparity.p2, "0 = 32 * block^2"},
+      {"disparity", "uniqueness_ratio", &c->disparity.uniqueness_ratio, "%"},
+      {"disparity", "speckle_window_size", &c->disparity.speckle_window_size, "px, 0 = off"},
+      {"disparity", "speckle_range_px", &c->disparity.speckle_range_px, ""},
+      {"disparity", "disp12_max_diff_px", &c->disparity.disp12_max_diff_px, "< 0 = off"},
+      {"disparity", "pre_filter_cap", &c->disparity.pre_filter_cap, ""},
+      {"disparity", "processing_scale", &c->disparity.processing_scale, "SGBM image scale"},
+      {"disparity", "pad_left_border", &c->disparity.pad_left_border, "match the leftmost columns too"},
+      {"disparity", "lr_check_max_diff_px", &c->disparity.lr_check_max_diff_px, "full left-right check, < 0 = off"},
+      {"disparity", "median_filter_px", &c->disparity.median_filter_px, "0 = off, 3 or 5"},
+      {"disparity", "hole_filling", &c->disparity.hole_filling, "none | background | wls"},
+      {"disparity", "max_hole_width_px", &c->disparity.max_hole_width_px, "wider holes stay, 0 = no limit"},
+      {"disparity", "wls_lambda", &c->disparity.wls_lambda, "wls smoothness"},
+      {"disparity", "wls_sigma_color", &c->disparity.wls_sigma_color, "wls edge sensitivity, gray levels"},
+      {"depth", "min_disparity_px", &c->depth.min_disparity_px, "smaller disparities are invalid"},
+      {"depth", "max_depth_m", &c->depth.max_depth_m, "farther points are dropped"},
+      {"ground", "mode", &c->ground.mode, "fixed (robot) | estimated (helmet, every frame)"},
+      {"ground", "camera_height_m", &c->ground.camera_height_m, "fixed plane / first prior"},
+      {"ground", "pitch_deg", &c->ground.pitch_deg, "> 0 looks down; used when normal is empty"},
+      {"ground", "roll_deg", &c->ground.roll_deg, ""},
+      {"ground", "normal", &c->ground.normal, "[] or 3 numbers, camera frame, pointing up (-y)"},
+      {"ground", "point_stride_px", &c->ground.point_stride_px, ""},
+      {"ground", "candidate_band_m", &c->ground.candidate_band_m, "|height over prior| of candidates"},
+      {"ground", "max_range_m", &c->ground.max_range_m, ""},
+      {"ground", "occupancy_cell_m", &c->ground.occupancy_cell_m, ""},
+      {"ground", "max_cell_density", &c->ground.max_cell_density, "covered area / cell area"},
+      {"ground", "ransac_iterations", &c->ground.ransac_iterations, ""},
+      {"ground", "ransac_threshold_m", &c->ground.ransac_threshold_m, ""},
+      {"ground", "max_tilt_from_prior_deg", &c->ground.max_tilt_from_prior_deg, ""},
+      {"ground", "robust_loss_scale_m", &c->ground.robust_loss_scale_m, "Cauchy scale"},
+      {"ground", "depth_noise_per_m2", &c->ground.depth_noise_per_m2, "sigma_z = k z^2"},
+      {"ground", "max_refinement_points", &c->ground.max_refinement_points, ""},
+      {"ground", "max_refinement_iterations", &c->ground.max_refinement_iterations, ""},
+      {"ground", "use_temporal_prior", &c->ground.use_temporal_prior, ""},
+      {"ground", "prior_sigma_normal", &c->ground.prior_sigma_normal, ""},
+      {"ground", "prior_sigma_height_m", &c->ground.prior_sigma_height_m, ""},
+      {"ground", "min_inliers", &c->ground.min_inliers, ""},
+      {"ground", "max_tilt_change_deg", &c->ground.max_tilt_change_deg, "gate between frames"},
+      {"ground", "min_camera_height_m", &c->ground.min_camera_height_m, "gate"},
+      {"ground", "max_camera_height_m", &c->ground.max_camera_height_m, "gate"},
+      {"labeling", "cell_m", &c->labeling.cell_m, "grid cell on the plane"},
+      {"labeling", "grid_half_width_m", &c->labeling.grid_half_width_m, ""},
+      {"labeling", "grid_depth_m", &c->labeling.grid_depth_m, ""},
+      {"labeling", "ground_max_m", &c->labeling.ground_max_m, "band limits above the plane"},
+      {"labeling", "object_max_m", &c->labeling.object_max_m, ""},
+      {"labeling", "free_space_max_m", &c->labeling.free_space_max_m, ""},
+      {"labeling", "elevated_max_m", &c->labeling.elevated_max_m, ""},
+      {"labeling", "min_band_area_m2", &c->labeling.min_band_area_m2, "band occupied above this"},
+      {"labeling", "point_stride_px", &c->labeling.point_stride_px, ""},
+      {"roi", "cell_m", &c->roi.cell_m, "histogram bin on the plane"},
+      {"roi", "grid_half_width_m", &c->roi.grid_half_width_m, ""},
+      {"roi", "grid_depth_m", &c->roi.grid_depth_m, ""},
+      {"roi", "blur_sigma_cells", &c->roi.blur_sigma_cells, ""},
+      {"roi", "min_cell_area_m2", &c->roi.min_cell_area_m2, "occupied above this"},
+      {"roi", "min_component_cells", &c->roi.min_component_cells, ""},
+      {"roi", "min_top_height_m", &c->roi.min_top_height_m, "head height gate"},
+      {"roi", "max_top_height_m", &c->roi.max_top_height_m, ""},
+      {"roi", "max_distance_m", &c->roi.max_distance_m, ""},
+      {"roi", "width_growth", &c->roi.width_growth, ""},
+      {"roi", "extent_percentile", &c->roi.extent_percentile, "box sides/top from this percentile of the points"},
+      {"roi", "top_percentile", &c->roi.top_percentile, "box top from this percentile of the rows"},
+      {"roi", "split_valley_ratio", &c->roi.split_valley_ratio, "split at a lateral valley below this x the smaller peak, 0 = off"},
+      {"roi", "min_part_width_m", &c->roi.min_part_width_m, "narrowest part a split leaves"},
+      {"detector", "side_per_person_height", &c->detector.window.side_per_person_height, "window side / person height"},
+      {"detector", "head_top_fraction", &c->detector.window.head_top_fraction, "head top below window top, / side"},
+      {"detector", "band_m", &c->detector.window.band_m, "depth band around the window depth"},
+      {"detector", "band_fraction", &c->detector.window.band_fraction, ""},
+      {"detector", "centre_fraction", &c->detector.window.centre_fraction, "normalising median region"},
+      {"detector", "matching_size_px", &c->detector.matching_size_px, ""},
+      {"detector", "contour_sigma_fraction", &c->detector.contour_sigma_fraction, ""},
+      {"detector", "max_maxima_per_roi", &c->detector.max_maxima_per_roi, ""},
+      {"detector", "max_distance_m", &c->detector.max_distance_m, "farther ROIs get proposals only"},
+      {"detector", "x_offsets", &c->detector.x_offsets, "local search, / side"},
+      {"detector", "y_offsets", &c->detector.y_offsets, ""},
+      {"detector", "scales", &c->detector.scales, ""},
+      {"detector", "min_score", &c->detector.min_score, ""},
+      {"detector", "nms_iou", &c->detector.nms_iou, ""},
+      {"proposals", "enabled", &c->proposals.enabled, "depth-guided appearance proposals (need a verifier)"},
+      {"proposals", "min_person_height_m", &c->proposals.min_person_height_m, "box heights clamped to a standing adult's"},
+      {"proposals", "max_person_height_m", &c->proposals.max_person_height_m, ""},
+      {"proposals", "nominal_person_height_m", &c->proposals.nominal_person_height_m, "when the points' top is below the range"},
+      {"proposals", "bin_m", &c->proposals.bin_m, "lateral profile bin"},
+      {"proposals", "person_width_m", &c->proposals.person_width_m, "lateral window summed per position"},
+      {"proposals", "min_separation_m", &c->proposals.min_separation_m, "between two proposals of one ROI"},
+      {"proposals", "min_peak_fraction", &c->proposals.min_peak_fraction, "of the ROI's strongest position"},
+      {"proposals", "max_per_roi", &c->proposals.max_per_roi, ""},
+      {"proposals", "duplicate_iou", &c->proposals.duplicate_iou, "full-body IoU of duplicates (proposals and kept detections)"},
+      {"verifier", "kind", BindEnum(&c->verifier.kind, &verifier::VerifierKindName, &verifier::ParseVerifierKind), "jointdeep | hog | none"},
+      {"verifier", "candidate_scales", &c->verifier.candidates.scales, "candidate heights / box height"},
+      {"verifier", "candidate_shifts_x", &c->verifier.candidates.shifts_x, "/ candidate width"},
+      {"verifier", "candidate_shifts_y", &c->verifier.candidates.shifts_y, "/ candidate height"},
+      {"verifier", "proposal_candidate_scales", &c->verifier.proposal_candidates.scales, "around an appearance proposal"},
+      {"verifier", "proposal_candidate_shifts_x", &c->verifier.proposal_candidates.shifts_x, ""},
+      {"verifier", "proposal_candidate_shifts_y", &c->verifier.proposal_candidates.shifts_y, ""},
+      {"decision", "rule", BindEnum(&c->decision.rule, &pipeline::DecisionRuleName, &pipeline::ParseDecisionRule), "fused (logistic on depth + appearance) | paper (th_hard/th_soft)"},
+      {"decision", "th_hard", &c->decision.th_hard, "depth score below: rejected unverified"},
+      {"decision", "th_soft", &c->decision.th_soft, "paper rule: depth score at or above: kept unverified"},
+      {"decision", "fused_bias", &c->decision.fused_bias, "fused: logit(final) = bias + w_d logit(depth) + w_a logit(appearance)"},
+      {"decision", "fused_depth_weight", &c->decision.fused_depth_weight, "w_d"},
+      {"decision", "fused_appearance_weight", &c->decision.fused_appearance_weight, "w_a"},
+      {"decision", "proposal_depth_score", &c->decision.proposal_depth_score, "depth evidence of an appearance proposal"},
+      {"decision", "accept_threshold", &c->decision.accept_threshold, "fused: final score needed to be kept"},
+  };
+}
+
+PipelineConfig LoadPipelineConfig(const std::string& path) {
+  return ParsePipelineConfig(io::ReadTextFile(path), path);
+}
+
+PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source) {
+  PipelineConfig config;
+  ApplyYaml(yaml_text, source, BindFields(&config));
+  try {
+    config.Check();
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(source + ": " + e.what());
+  }
+  return config;
+}
+
+std::string PipelineConfigToYaml(const PipelineConfig& config) {
+  PipelineConfig copy = config;
+  return FieldsToYaml(BindFields(&copy));
+}
+
+}  // namespace stereoped::pipeline

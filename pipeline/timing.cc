@@ -1,0 +1,113 @@
+#include "pipeline/timing.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+#include <stdexcept>
+
+#include <nlohmann/json.hpp>
+
+namespace stereoped::pipeline {
+namespace {
+
+// Nearest-rank percentile of a sorted sample.
+double Percentile(const std::vector<double>& sorted, double p) {
+  if (sorted.empty()) return 0.0;
+  const size_t rank = static_cast<size_t>(std::ceil(p * sorted.size()));
+  return sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
+}
+
+}  // namespace
+
+TimingRecorder::TimingRecorder(std::vector<std::string> stages) : stages_(std::move(stages)) {}
+
+void TimingRecorder::BeginFrame(const std::string& frame_name) {
+  current_.assign(stages_.size() + 1, 0.0);
+  frame_names_.push_back(frame_name);
+  in_frame_ = true;
+}
+
+void TimingRecorder::Add(const std::string& stage, double ms) {
+  if (!in_frame_) return;
+  const auto it = std::find(stages_.begin(), stages_.end(), stage);
+  if (it == stages_.end()) throw std::logic_error("TimingRecorder: unknown stage " + stage);
+  current_[it - stages_.begin()] += ms;
+}
+
+void TimingRecorder::EndFrame() {
+  if (!in_frame_) return;
+  double total = 0.0;
+  for (size_t i = 0; i < stages_.size(); ++i) total += current_[i];
+  current_.back() = total;
+  rows_.push_back(current_);
+  in_frame_ = false;
+}
+
+double TimingRecorder::LastFrameTotalMs() const { return rows_.empty() ? 0.0 : rows_.back().back(); }
+
+std::vector<TimingRecorder::StageSummary> TimingRecorder::Summaries() const {
+  std::vector<StageSummary> out;
+  for (size_t s = 0; s <= stages_.size(); ++s) {
+    std::vector<double> values;
+    for (const auto& row : rows_) values.push_back(row[s]);
+    std::sort(values.begin(), values.end());
+    StageSummary summary;
+    summary.stage = s < stages_.size() ? stages_[s] : "total";
+    summary.frames = static_cast<int>(values.size());
+    if (!values.empty()) {
+      double sum = 0.0;
+      for (double v : values) sum += v;
+      summary.mean_ms = sum / values.size();
+      const size_t n = values.size();
+      summary.median_ms = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+      summary.p95_ms = Percentile(values, 0.95);
+      summary.max_ms = values.back();
+    }
+    out.push_back(summary);
+  }
+  return out;
+}
+
+std::string TimingRecorder::Csv() const {
+  std::ostringstream out;
+  out << "frame";
+  for (const std::string& s : stages_) out << "," << s << "_ms";
+  out << ",total_ms\n" << std::fixed << std::setprecision(3);
+  for (size_t f = 0; f < rows_.size(); ++f) {
+    out << frame_names_[f];
+    for (double v : rows_[f]) out << "," << v;
+    out << "\n";
+  }
+  return out.str();
+}
+
+std::string TimingRecorder::Json() const {
+  nlohmann::json stages = nlohmann::json::object();
+  for (const StageSummary& s : Summaries()) {
+    stages[s.stage] = {{"mean_ms", s.mean_ms}, {"median_ms", s.median_ms}, {"p95_ms", s.p95_ms},
+                       {"max_ms", s.max_ms}, {"frames", s.frames}};
+  }
+  nlohmann::json root = {{"frames", frame_count()}, {"stages", stages}};
+  const double total = Summaries().back().mean_ms;
+  root["fps"] = total > 0 ? 1000.0 / total : 0.0;
+  return root.dump(2) + "\n";
+}
+
+std::string TimingRecorder::Table() const {
+  std::ostringstream out;
+  out << std::left << std::setw(12) << "stage" << std::right << std::setw(10) << "mean ms"
+      << std::setw(10) << "median" << std::setw(10) << "p95" << std::setw(10) << "max" << "\n";
+  out << std::fixed << std::setprecision(2);
+  for (const StageSummary& s : Summaries()) {
+    out << std::left << std::setw(12) << s.stage << std::right << std::setw(10) << s.mean_ms
+        << std::setw(10) << s.median_ms << std::setw(10) << s.p95_ms << std::setw(10) << s.max_ms
+        << "\n";
+  }
+  const double total = Summaries().back().mean_ms;
+  out << rows_.size() << " frames, " << std::setprecision(1) << (total > 0 ? 1000.0 / total : 0.0)
+      << " fps (mean)\n";
+  return out.str();
+}
+
+}  // namespace stereoped::pipeline

@@ -1,0 +1,63 @@
+#pragma once
+// Per-frame, per-stage wall-clock timing: a scoped timer adds its lifetime to the current
+// frame's row; the recorder turns the rows into timing.csv, timing.json and a printed table.
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace stereoped::pipeline {
+
+class TimingRecorder {
+ public:
+  // `stages` fixes the column order; a total column is added at the end.
+  explicit TimingRecorder(std::vector<std::string> stages);
+
+  void BeginFrame(const std::string& frame_name);
+  void Add(const std::string& stage, double ms);  // accumulates within the current frame
+  void EndFrame();                                // total = sum of the stages
+
+  struct StageSummary {
+    std::string stage;
+    double mean_ms = 0, median_ms = 0, p95_ms = 0, max_ms = 0;
+    int frames = 0;
+  };
+  std::vector<StageSummary> Summaries() const;
+  double LastFrameTotalMs() const;
+  // The last frame's row: one value per stage, then the total; empty before the first frame.
+  std::vector<double> LastFrameMs() const { return rows_.empty() ? std::vector<double>{} : rows_.back(); }
+  int frame_count() const { return static_cast<int>(rows_.size()); }
+
+  std::string Csv() const;
+  std::string Json() const;
+  std::string Table() const;  // fixed-width table for the terminal
+
+ private:
+  std::vector<std::string> stages_;
+  std::vector<std::string> frame_names_;
+  std::vector<std::vector<double>> rows_;  // [frame][stage], last column total
+  std::vector<double> current_;
+  bool in_frame_ = false;
+};
+
+// Adds its lifetime (ms) to `stage` of the recorder's current frame.
+class ScopedStageTimer {
+ public:
+  ScopedStageTimer(TimingRecorder* recorder, std::string stage)
+      : recorder_(recorder), stage_(std::move(stage)), start_(std::chrono::steady_clock::now()) {}
+  // A null recorder times nothing.
+  ~ScopedStageTimer() {
+    if (recorder_ == nullptr) return;
+    const auto end = std::chrono::steady_clock::now();
+    recorder_->Add(stage_, std::chrono::duration<double, std::milli>(end - start_).count());
+  }
+  ScopedStageTimer(const ScopedStageTimer&) = delete;
+  ScopedStageTimer& operator=(const ScopedStageTimer&) = delete;
+
+ private:
+  TimingRecorder* recorder_;
+  std::string stage_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace stereoped::pipeline

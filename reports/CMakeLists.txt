@@ -1,0 +1,11 @@
+# What people look at: the variant comparison and its studies, plots, overlays, the HOG peer.
+stereoped_add_library(stereoped_reports
+  SOURCES
+    hog_people.cc
+    plot.cc
+    study_plot.cc
+    visualization.cc
+    comparison.cc
+  PUBLIC_DEPS stereoped_training stereoped_eval stereoped_pipeline stereoped_io opencv_core
+              opencv_objdetect
+  PRIVATE_DEPS opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)

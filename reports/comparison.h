@@ -1,0 +1,111 @@
+#pragma once
+// `stereoped compare`: every detector variant (template bank x verifier) and the appearance-only
+// HOG peer run in-process over the same annotated frames, each scored (app/evaluation.h) and
+// timed per stage, and the markdown tables of the report (the paper's Fig. 7 and Table I side by
+// side with ours).
+
+#include <string>
+#include <vector>
+
+#include "io/annotated_frames.h"
+#include "eval/evaluation.h"
+#include "reports/hog_people.h"
+#include "io/idl.h"
+#include "eval/miss_attribution.h"
+#include "pipeline/pipeline_config.h"
+#include "calib/stereo_rig.h"
+#include "detector/template_bank.h"
+
+namespace stereoped::reports {
+
+// One row of the comparison. `bank` names the template bank (rwth-single, single, weighted,
+// orientation, distance) and `verifier` the verifier (none, jointdeep, hog); the HOG peer has
+// bank "hog-peer" and verifier "none".
+struct VariantSpec {
+  std::string label;  // "weighted", "weighted+jointdeep", "hog-peer"
+  std::string bank;
+  std::string verifier;
+};
+
+// The banks in the comparison's order; "rwth-single" is the predecessor's template.
+const std::vector<std::string>& ComparisonBanks();
+// "weighted" -> {weighted, none}, "weighted+hog" -> {weighted, hog}, "hog-peer". Throws
+// std::invalid_argument naming the label and the accepted forms.
+VariantSpec ParseVariant(const std::string& label);
+// Every bank (rwth-single only when `with_rwth`) without verifier, with jointDeep and with HOG,
+// then the HOG peer.
+std::vector<VariantSpec> AllVariants(bool with_rwth);
+
+struct ComparisonRunOptions {
+  // Passes over the frames. Detections come from the first pass (exactly what `stereoped run`
+  // writes; the ground plane's temporal prior makes later passes differ). The timing is the
+  // per-stage means of the fastest later pass (by mean total), as stereo-eval times the fastest
+  // of its repeats: the first pass pays for first-touch memory (tens of ms on the first frame)
+  // that a long run never sees again, and on a shared machine the fastest pass is the one least
+  // disturbed by other processes. With 1 the first pass is timed.
+  int passes = 4;
+  // People at least this tall whom no kept detection matches are attributed to the stage that
+  // lost them (app/miss_attribution.h); the evaluation's first min height.
+  double miss_min_height_px = 50.0;
+  void Check() const;
+};
+
+// A variant's detections, per-stage mean times and evaluations.
+struct VariantRun {
+  std::string label;
+  std::vector<io::IdlFrame> detections;  // one per frame, full-body boxes in the raw left image
+  std::vector<std::string> stages;   // timing columns, the last "total"
+  std::vector<double> mean_ms;       // per column of `stages`
+  int timed_frames = 0;
+  bool has_verifier = false;              // false: the verifier column reads "-"
+  std::vector<int> miss_counts;           // per eval::LostAt (detector variants only; first pass)
+  std::vector<eval::EvaluationResult> results;  // one per min height of EvaluateRun
+
+  double MeanMs(const std::string& stage) const;  // -1 when the variant has no such stage
+};
+
+// The frame loop (app/frame_pipeline.h) with `bank` and config.verifier over `frames`. The rig
+// learns its image size from the first frame when it lacks one. Throws what the pipeline and the
+// image reader throw (std::invalid_argument naming the file).
+VariantRun RunDetectorVariant(const std::string& label, const std::vector<io::AnnotatedFrame>& frames,
+                              const pipeline::PipelineConfig& config, calib::StereoRig rig,
+                              const detector::TemplateBank& bank,
+                              const std::string& verifier_weights,
+                              const ComparisonRunOptions& options);
+
+// OpenCV's stock HOG people detector on the raw left images (as `stereoped hog-detect`); one
+// timing column "hog" (the detector on one image; reading excluded).
+VariantRun RunHogPeer(const std::string& label, const std::vector<io::AnnotatedFrame>& frames,
+                      const HogPeopleOptions& hog, const ComparisonRunOptions& options);
+
+// Fills run->results: eval::Evaluate per min height (other options at their defaults).
+void EvaluateRun(const std::vector<io::IdlFrame>& annotations,
+                 const std::vector<double>& min_heights_px, const std::string& annotations_path,
+                 VariantRun* run);
+
+// Markdown tables. `result_index` picks the min height of EvaluateRun.
+// | variant | detections | TP | FP | R@0.5 | R@1 | R@2 | LAMR |
+std::string QualityTable(const std::vector<VariantRun>& runs, size_t result_index);
+// | variant | rectify | disparity | depth | ground | labeling | roi | detector | verifier | total |
+// fps |
+std::string TimingTable(const std::vector<VariantRun>& runs);
+// | variant | missed | depth | labeling | roi | detector | th_hard | verifier | box |: where the
+// detector variants lost the people they missed (the HOG peer has no stages).
+std::string MissTable(const std::vector<VariantRun>& runs, double min_height_px);
+// The paper's Table I (ms per frame, its hardware and Kinect depth) beside ours: ground, ROI
+// (labeling + roi), detector, verifier and the total without the stereo front-end.
+std::string PaperTimingTable(const std::vector<VariantRun>& runs);
+
+// A parameter study's table, one row per run: | parameter | extra columns | R@0.5 | R@1 | R@2
+// | LAMR at each min height | verifier ms | total ms |. `values[i]` is run i's parameter;
+// each extra column is a name and one cell per run. R@x are at the first min height.
+struct StudyColumn {
+  std::string name;
+  std::vector<std::string> cells;
+};
+std::string StudyTable(const std::string& parameter, const std::vector<std::string>& values,
+                       const std::vector<StudyColumn>& extra_columns,
+                       const std::vector<VariantRun>& runs,
+                       const std::vector<double>& min_heights_px);
+
+}  // namespace stereoped::reports

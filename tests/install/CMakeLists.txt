@@ -1,0 +1,10 @@
+# cmake --install into a temporary prefix, the installed binary and examples/embed built with
+# find_package(stereoped), away from the source tree. Not under the sanitizers: the example is
+# built by the default compiler without them.
+if(NOT STEREOPED_SANITIZE)
+  add_test(NAME install/embed_example
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR} ${STEREOPED_DATA_DIR})
+  set_tests_properties(install/embed_example PROPERTIES LABELS install SKIP_RETURN_CODE 77
+                       TIMEOUT 600)
+endif()

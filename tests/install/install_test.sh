@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Installs the build tree into a temporary prefix, then, in an empty folder with neither the
+# source tree nor the shared data beside it: runs the installed `stereoped run` on copied Bahnhof
+# frames (it must find its installed bank and weights), and builds examples/embed against the
+# prefix with find_package(stereoped) and runs it on the same frames.
+# Usage: install_test.sh BUILD_DIR SOURCE_DIR DATA_DIR
+set -euo pipefail
+build=$1 src=$2 data=$3
+eth="$data/eth_bahnhof"
+if [ ! -d "$eth/stereo_pairs" ]; then
+  echo "missing test data $eth" >&2
+  [ "${CI:-}" = "true" ] && exit 1
+  exit 77  # skipped (ctest SKIP_RETURN_CODE)
+fi
+unset STEREOPED_SHARE_DIR STEREOPED_DATA_DIR
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+prefix="$tmp/prefix"
+cmake --install "$build" --prefix "$prefix" > "$tmp/install.log"
+work="$tmp/empty"
+mkdir -p "$work/seq"
+cd "$work"
+for f in 1 2; do
+  for c in 0 1; do cp "$eth/stereo_pairs/$(printf image_%08d_%d.png "$f" "$c")" seq/; done
+done
+cp "$eth/calibration/stereo_calibration_bahnhof.proto.txt" rig.proto.txt
+
+"$prefix/bin/stereoped" run --sequence seq --calib rig.proto.txt --out out --log-level warn > run.log
+[ -s out/detections.idl ] || { echo "installed run wrote no detections.idl"; exit 1; }
+boxes=$(grep -o '(' out/detections.idl | wc -l)
+[ "$boxes" -ge 4 ] || { echo "installed run: $boxes boxes on 2 Bahnhof frames"; cat out/detections.idl; exit 1; }
+
+cmake -S "$src/examples/embed" -B embed -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > embed_configure.log
+cmake --build embed -j2 > embed_build.log
+./embed/embed_example seq rig.proto.txt > lines.txt
+lines=$(wc -l < lines.txt)
+awk 'NF != 6 { bad = 1 } END { exit bad }' lines.txt || { echo "malformed lines"; cat lines.txt; exit 1; }
+[ "$lines" -eq "$boxes" ] || { echo "embed_example: $lines detections, the installed run $boxes"; cat lines.txt; exit 1; }
+echo "installed run and embed_example: $lines detections on 2 frames"

@@ -1,0 +1,5 @@
+stereoped_add_test(io rig_io SOURCES rig_io_test.cc DEPS stereoped_io opencv_calib3d)
+stereoped_add_test(io kitti_calib SOURCES kitti_calib_test.cc DEPS stereoped_io stereoped_stereo opencv_imgcodecs opencv_imgproc)
+stereoped_add_test(io idl SOURCES idl_test.cc DEPS stereoped_io)
+stereoped_add_test(io template_bank_io SOURCES template_bank_io_test.cc DEPS stereoped_io stereoped_training)
+stereoped_add_test(io weights SOURCES weights_test.cc DEPS stereoped_io stereoped_verifier)

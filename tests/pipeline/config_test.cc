@@ -1,0 +1,92 @@
+#include <gtest/gtest.h>
+
+#include "pipeline/pipeline_config.h"
+#include "io/data_dirs.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::pipeline {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+namespace {
+
+using stereoped::testing::MakeTempDir;
+using stereoped::testing::WriteText;
+
+std::string ErrorOf(const std::string& yaml) {
+  const std::string path = MakeTempDir("config") + "/config.yaml";
+  WriteText(path, yaml);
+  try {
+    LoadPipelineConfig(path);
+  } catch (const std::invalid_argument& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << "the message must name the file: " << msg;
+    return msg;
+  }
+  ADD_FAILURE() << "expected an error for:\n" << yaml;
+  return "";
+}
+
+TEST(PipelineConfig, RoundTripKeepsEveryValue) {
+  PipelineConfig config;
+  config.disparity.block_size_px = 7;
+  config.disparity.mode = "sgbm";
+  config.depth.max_depth_m = 22.5;
+  const std::string path = MakeTempDir("config") + "/config.yaml";
+  WriteText(path, PipelineConfigToYaml(config));
+  const PipelineConfig back = LoadPipelineConfig(path);
+  EXPECT_EQ(back.disparity.block_size_px, 7);
+  EXPECT_EQ(back.disparity.mode, "sgbm");
+  EXPECT_DOUBLE_EQ(back.depth.max_depth_m, 22.5);
+  EXPECT_EQ(PipelineConfigToYaml(back), PipelineConfigToYaml(config));
+}
+
+// The fused rule's defaults are the committed fit (scripts/train_models.sh writes it): a refit
+// that is not copied into DecisionOptions fails here.
+TEST(PipelineConfig, DecisionDefaultsAreTheCommittedFit) {
+  const PipelineConfig fitted =
+      LoadPipelineConfig(stereoped::io::ProjectDataDir() + "/config/decision_fit.yaml");
+  const pipeline::DecisionOptions defaults;
+  EXPECT_EQ(fitted.decision.rule, defaults.rule);
+  EXPECT_NEAR(fitted.decision.fused_bias, defaults.fused_bias, 1e-5);
+  EXPECT_NEAR(fitted.decision.fused_depth_weight, defaults.fused_depth_weight, 1e-5);
+  EXPECT_NEAR(fitted.decision.fused_appearance_weight, defaults.fused_appearance_weight, 1e-5);
+}
+
+TEST(PipelineConfig, EnumsAreParsedOnceAndNamedInTheFile) {
+  const PipelineConfig c = ParsePipelineConfig(
+      "verifier:\n  kind: hog\ndecision:\n  rule: paper\n", "test.yaml");
+  EXPECT_EQ(c.verifier.kind, verifier::VerifierKind::kHog);
+  EXPECT_EQ(c.decision.rule, pipeline::DecisionRule::kPaper);
+  const std::string yaml = PipelineConfigToYaml(c);
+  EXPECT_NE(yaml.find("kind: hog"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("rule: paper"), std::string::npos) << yaml;
+  EXPECT_NE(ErrorOf("verifier:\n  kind: cnn\n").find("verifier.kind"), std::string::npos);
+  EXPECT_NE(ErrorOf("decision:\n  rule: vote\n").find("expected paper or fused"), std::string::npos);
+}
+
+TEST(PipelineConfig, PartialFileKeepsDefaults) {
+  const std::string path = MakeTempDir("config") + "/config.yaml";
+  WriteText(path, "disparity:\n  block_size_px: 9\n");
+  const PipelineConfig c = LoadPipelineConfig(path);
+  EXPECT_EQ(c.disparity.block_size_px, 9);
+  EXPECT_EQ(c.disparity.num_disparities_px, stereo::DisparityOptions{}.num_disparities_px);
+}
+
+TEST(PipelineConfig, ErrorsNameFieldAndProblem) {
+  EXPECT_NE(ErrorOf("disparity:\n  block_size_px: five\n").find("disparity.block_size_px"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("disparity:\n  block_sise_px: 5\n").find("is unknown"), std::string::npos);
+  EXPECT_NE(ErrorOf("dispariti:\n  block_size_px: 5\n").find("unknown section"), std::string::npos);
+  EXPECT_NE(ErrorOf("depth:\n  max_depth_m: .nan\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(ErrorOf("disparity:\n  block_size_px: 4\n").find("DisparityOptions::block_size_px"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("disparity: [1, 2\n").find("not valid YAML"), std::string::npos);
+  EXPECT_NE(ErrorOf("- 1\n- 2\n").find("expected a mapping"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace stereoped::pipeline

@@ -1,0 +1,131 @@
+// The committed template banks on the annotated Bahnhof frames 1-5: recall at 1 FPPI for the
+// people at least 100 px and at least 50 px tall (EVALUATION.md matching, no aspect resize).
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "eval/evaluation.h"
+#include "io/data_dirs.h"
+#include "pipeline/frame_pipeline.h"
+#include "io/idl.h"
+#include "io/sequence.h"
+#include "io/rig_io.h"
+#include "io/template_bank_io.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::pipeline {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+namespace {
+
+using stereoped::testing::DataPath;
+
+const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
+
+struct Recall {
+  double at_100, at_50;
+};
+
+std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig& config,
+                             const std::string& verifier_weights = "") {
+  calib::StereoRig rig = io::ReadStereoRig(DataPath(kCalib));
+  rig.image_size = cv::Size(640, 480);
+  FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(bank_path), verifier_weights);
+  TimingRecorder timing(FramePipeline::StageNames());
+  std::vector<IdlFrame> detections;
+  for (const FramePaths& frame : FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 5)) {
+    const FrameOutput& out = pipeline.Process(ReadStereoImages(frame), &timing);
+    IdlFrame f;
+    f.name = frame.annotation_name;
+    for (const FrameDetection& d : out.detections) f.boxes.push_back({d.full_body_raw, d.detection.score, true});
+    detections.push_back(f);
+  }
+  return detections;
+}
+
+Recall Evaluate(const std::string& bank_path) {
+  PipelineConfig config;
+  config.verifier.kind = verifier::VerifierKind::kNone;  // the depth detector alone
+  config.decision.th_hard = 0.05;
+  const std::vector<IdlFrame> detections = Detect(bank_path, config);
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  EvaluationOptions options;
+  options.min_height_px = 100;
+  const double at_100 = eval::Evaluate(annotations, detections, options).RecallAtFppi(1.0);
+  options.min_height_px = 50;
+  const double at_50 = eval::Evaluate(annotations, detections, options).RecallAtFppi(1.0);
+  return {at_100, at_50};
+}
+
+struct BankCase {
+  std::string bank;
+  double min_at_100, min_at_50;  // measured minus a margin of about one person
+};
+
+class DetectorOnBahnhof : public ::testing::TestWithParam<BankCase> {};
+
+TEST_P(DetectorOnBahnhof, RecallAtOneFppi) {
+  STEREOPED_REQUIRE_DATA(kAnnotations);
+  const BankCase& c = GetParam();
+  const std::string bank = stereoped::io::ProjectDataDir() + "/templates/" + c.bank + ".yaml";
+  const Recall r = Evaluate(bank);
+  RecordProperty("recall_at_1fppi_100px", std::to_string(r.at_100));
+  RecordProperty("recall_at_1fppi_50px", std::to_string(r.at_50));
+  std::printf("%s: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", c.bank.c_str(), r.at_100,
+              r.at_50);
+  EXPECT_GE(r.at_100, c.min_at_100);
+  EXPECT_GE(r.at_50, c.min_at_50);
+}
+
+// Measured (10 people >= 100 px, 19 >= 50 px): single, weighted, distance 1.00 and 0.737;
+// orientation (K = 5 chosen by silhouette from 24 crops, so clusters of 2) 0.90 and 0.684.
+INSTANTIATE_TEST_SUITE_P(CommittedBanks, DetectorOnBahnhof,
+                         ::testing::Values(BankCase{"single", 0.9, 0.68}, BankCase{"weighted", 0.9, 0.68},
+                                           BankCase{"orientation", 0.8, 0.63},
+                                           BankCase{"distance", 0.9, 0.68}),
+                         [](const ::testing::TestParamInfo<BankCase>& info) { return info.param.bank; });
+
+TEST(DetectorOnBahnhof, PredecessorTemplate) {
+  const char* kTemplate = "rwth_upper_body_detector/strands/upper_body_template.yaml";
+  STEREOPED_REQUIRE_DATA(kTemplate);
+  const Recall r = Evaluate(DataPath(kTemplate));
+  std::printf("predecessor: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", r.at_100, r.at_50);
+  // Measured: 1.00 and 0.737 with this project's front-end, ROIs and search.
+  EXPECT_GE(r.at_100, 0.9);
+  EXPECT_GE(r.at_50, 0.68);
+}
+
+// The paper's claim for the verifier: fewer false positives per image at equal recall.
+TEST(DetectorOnBahnhof, VerifierLowersFalsePositivesAtEqualRecall) {
+  STEREOPED_REQUIRE_DATA(kAnnotations);
+  const std::string data = stereoped::io::ProjectDataDir();
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  EvaluationOptions options;  // >= 50 px
+  PipelineConfig config;
+  config.verifier.kind = verifier::VerifierKind::kNone;
+  const EvaluationResult without = eval::Evaluate(
+      annotations, Detect(data + "/templates/weighted.yaml", config), options);
+  config.verifier.kind = verifier::VerifierKind::kJointDeep;
+  const EvaluationResult with = eval::Evaluate(
+      annotations, Detect(data + "/templates/weighted.yaml", config, data + "/verifier/jointdeep.weights"),
+      options);
+  std::printf("weighted, th_hard %.2f: without verifier TP %d FP %d LAMR %.3f; with jointDeep TP %d "
+              "FP %d LAMR %.3f\n",
+              config.decision.th_hard, without.true_positives, without.false_positives,
+              without.log_average_miss_rate, with.true_positives, with.false_positives,
+              with.log_average_miss_rate);
+  // Measured: 14 TP / 4 FP (LAMR 0.367) without, 14 TP / 0 FP (LAMR 0.263) with.
+  EXPECT_GE(with.true_positives, without.true_positives);
+  EXPECT_LT(with.false_positives, without.false_positives);
+  EXPECT_LT(with.log_average_miss_rate, without.log_average_miss_rate);
+}
+
+}  // namespace
+}  // namespace stereoped::pipeline

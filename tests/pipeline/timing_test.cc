@@ -1,0 +1,43 @@
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "pipeline/timing.h"
+
+namespace stereoped::pipeline {
+namespace {
+
+TEST(TimingRecorder, SummarisesPerStage) {
+  TimingRecorder rec({"a", "b"});
+  for (int f = 1; f <= 20; ++f) {
+    rec.BeginFrame("frame" + std::to_string(f));
+    rec.Add("a", f);
+    rec.Add("b", 1.0);
+    rec.Add("b", 1.0);  // accumulates within a frame
+    rec.EndFrame();
+  }
+  const auto s = rec.Summaries();
+  ASSERT_EQ(s.size(), 3u);
+  EXPECT_DOUBLE_EQ(s[0].mean_ms, 10.5);
+  EXPECT_DOUBLE_EQ(s[0].median_ms, 10.5);
+  EXPECT_DOUBLE_EQ(s[0].p95_ms, 19.0);
+  EXPECT_DOUBLE_EQ(s[0].max_ms, 20.0);
+  EXPECT_DOUBLE_EQ(s[1].mean_ms, 2.0);
+  EXPECT_EQ(s[2].stage, "total");
+  EXPECT_DOUBLE_EQ(s[2].mean_ms, 12.5);
+  const auto json = nlohmann::json::parse(rec.Json());
+  EXPECT_EQ(json["frames"], 20);
+  EXPECT_DOUBLE_EQ(json["stages"]["a"]["max_ms"].get<double>(), 20.0);
+  const std::string csv = rec.Csv();
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "frame,a_ms,b_ms,total_ms");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
+}
+
+TEST(TimingRecorder, UnknownStageIsAProgrammingError) {
+  TimingRecorder rec({"a"});
+  rec.BeginFrame("f");
+  EXPECT_THROW(rec.Add("zzz", 1.0), std::logic_error);
+}
+
+}  // namespace
+}  // namespace stereoped::pipeline

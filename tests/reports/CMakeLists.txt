@@ -1,0 +1,1 @@
+stereoped_add_test(reports study_plot SOURCES study_plot_test.cc DEPS stereoped_reports)

@@ -1,0 +1,4 @@
+stereoped_add_test(training template_training SOURCES template_training_test.cc DEPS stereoped_training)
+stereoped_add_test(training trainer SOURCES trainer_test.cc DEPS stereoped_training)
+stereoped_add_test(training decision_fit SOURCES decision_fit_test.cc DEPS stereoped_training)
+stereoped_add_test(training verifier_training SOURCES verifier_training_test.cc DEPS stereoped_training stereoped_app)

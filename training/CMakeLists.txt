@@ -1,0 +1,12 @@
+# Learning from annotated frames: template banks, the verifier (training set and trainer) and the
+# fused decision rule.
+stereoped_add_library(stereoped_training
+  SOURCES
+    template_training.cc
+    bank_training.cc
+    jointdeep_trainer.cc
+    verifier_training_set.cc
+    decision_fit.cc
+  PUBLIC_DEPS stereoped_pipeline stereoped_eval stereoped_io stereoped_detector stereoped_verifier
+              opencv_core
+  PRIVATE_DEPS Eigen3::Eigen opencv_imgproc opencv_imgcodecs spdlog::spdlog)

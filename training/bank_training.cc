@@ -1,0 +1,149 @@
+#include "training/bank_training.h"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+
+#include "eval/evaluation.h"
+#include "pipeline/frame_pipeline.h"
+#include "io/sequence.h"
+#include "pipeline/timing.h"
+#include "detector/depth_window.h"
+#include "detector/score_calibration.h"
+
+namespace stereoped::training {
+using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+
+void TemplateCropOptions::Check() const {
+  auto fail = [](const std::string& what) {
+    throw std::invalid_argument("TemplateCropOptions::" + what);
+  };
+  if (!(min_height_px >= 0)) {
+    fail("min_height_px = " + std::to_string(min_height_px) + ". Violated constraint: >= 0");
+  }
+  if (!(min_valid_fraction >= 0 && min_valid_fraction <= 1)) {
+    fail("min_valid_fraction = " + std::to_string(min_valid_fraction) +
+         ". Violated constraint: in [0, 1]");
+  }
+}
+
+TemplateCrops CollectTemplateCrops(const std::vector<AnnotatedFrame>& frames,
+                                   const PipelineConfig& config, calib::StereoRig* rig,
+                                   const TemplateCropOptions& options) {
+  options.Check();
+  const detector::DepthWindowOptions& window_options = config.detector.window;
+  const int size = window_options.template_size_px;
+  TemplateCrops crops;
+  std::unique_ptr<FramePipeline> pipeline;
+  TimingRecorder timing(FramePipeline::StageNames());
+  for (const AnnotatedFrame& frame : frames) {
+    const StereoImages images = ReadStereoImages(frame.paths);
+    if (!pipeline) {
+      calib::CheckImageSize(*rig, images.left.size(), frame.paths.left);
+      if (rig->image_size.empty()) rig->image_size = images.left.size();
+      pipeline = std::make_unique<FramePipeline>(config, *rig, std::nullopt);
+    }
+    const FrameOutput& out = pipeline->Process(images, &timing);
+    for (const IdlBox& box : frame.boxes) {
+      if (box.box.height < options.min_height_px) {
+        ++crops.skipped_small;
+        continue;
+      }
+      crops.aspects.push_back(box.box.width / box.box.height);
+      const cv::Rect2d rect = pipeline->rectifier().BoxRawToRectified(box.box);
+      const cv::Rect2d window =
+          detector::WindowForPerson(rect.x + rect.width / 2, rect.y, rect.height, window_options);
+      const float depth = detector::WindowCentreDepth(out.depth.depth_m, window, window_options);
+      const cv::Mat crop =
+          detector::NormalisedWindow(out.depth.depth_m, window, size, window_options, depth);
+      if (crop.empty() || cv::countNonZero(crop) < options.min_valid_fraction * size * size) {
+        ++crops.skipped_depth;
+        continue;
+      }
+      crops.samples.push_back({crop, depth});
+      cv::Mat mirrored;
+      cv::flip(crop, mirrored, 1);  // a person facing the other way
+      crops.samples.push_back({mirrored, depth});
+    }
+  }
+  return crops;
+}
+
+std::string CalibrateBankScores(const std::vector<AnnotatedFrame>& frames,
+                                const PipelineConfig& config, const calib::StereoRig& rig,
+                                double min_height_px, detector::TemplateBank* bank) {
+  PipelineConfig calibration_config = config;
+  calibration_config.decision.th_hard = 0.0;
+  calibration_config.verifier.kind = verifier::VerifierKind::kNone;  // the depth score alone
+  calibration_config.detector.min_score = 0.0;
+  FramePipeline detector_pipeline(calibration_config, rig, *bank);
+  std::vector<double> distances;
+  std::vector<bool> is_person;
+  EvaluationOptions match_options;
+  match_options.min_height_px = min_height_px;
+  for (const AnnotatedFrame& frame : frames) {
+    const FrameOutput& out = detector_pipeline.Process(ReadStereoImages(frame.paths), nullptr);
+    std::vector<IdlBox> boxes;
+    for (const FrameDetection& d : out.detections) {
+      boxes.push_back({d.full_body_raw, d.detection.score, true});
+    }
+    const FrameMatchResult match = MatchFrame(frame.boxes, boxes, match_options);
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      if (match.detections[i] == DetectionMatch::kIgnored) continue;
+      distances.push_back(out.detections[i].detection.distance);
+      is_person.push_back(match.detections[i] == DetectionMatch::kTruePositive);
+    }
+  }
+  bank->calibration = detector::FitScoreCalibration(distances, is_person);
+  const int positives = static_cast<int>(std::count(is_person.begin(), is_person.end(), true));
+  std::ostringstream cal;
+  cal << "score calibration on " << distances.size() << " detections (" << positives
+      << " people): score = 1 / (1 + exp(-(" << bank->calibration.bias << " + "
+      << bank->calibration.slope << " * distance)))"
+      << (bank->calibration.fitted ? "" : " [not fitted: default kept]");
+  return cal.str();
+}
+
+TrainedBank TrainBankFromFrames(const std::vector<AnnotatedFrame>& frames,
+                                const PipelineConfig& config, calib::StereoRig rig,
+                                const TemplateCropOptions& crop_options,
+                                const training::TemplateTrainingOptions& training,
+                                const std::string& annotations_source) {
+  training.Check();
+  // 1. Crops of the annotated upper bodies from our own depth.
+  TemplateCrops crops = CollectTemplateCrops(frames, config, &rig, crop_options);
+  spdlog::info("{} crops from {} people in {} frames ({} below {} px, {} without depth), mirrored",
+               crops.samples.size(), crops.samples.size() / 2, frames.size(), crops.skipped_small,
+               crop_options.min_height_px, crops.skipped_depth);
+  if (crops.samples.empty()) {
+    throw std::invalid_argument(annotations_source + ": no usable annotated person");
+  }
+  TrainedBank trained;
+  trained.crops = static_cast<int>(crops.samples.size());
+  trained.bank = training::TrainTemplateBank(crops.samples, training, &trained.report);
+  detector::TemplateBank& bank = trained.bank;
+  std::vector<double>& aspects = crops.aspects;
+  std::nth_element(aspects.begin(), aspects.begin() + aspects.size() / 2, aspects.end());
+  bank.full_body_aspect = aspects[aspects.size() / 2];
+
+  // 2. Score calibration on the same frames (ranking, and so the curves, do not change).
+  trained.report.lines.push_back(
+      CalibrateBankScores(frames, config, rig, crop_options.min_height_px, &bank));
+  trained.report.lines.push_back("full-body aspect (median w/h of the annotations): " +
+                                 std::to_string(bank.full_body_aspect));
+  return trained;
+}
+
+}  // namespace stereoped::training
