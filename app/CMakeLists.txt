@@ -5,6 +5,7 @@ stereoped_add_library(stereoped_app NO_INSTALL
     subcommand.cc
     dispatcher.cc
     run_command.cc
+    run_health.cc
     train_templates_command.cc
     calibrate_command.cc
     eval_command.cc
@@ -16,6 +17,17 @@ stereoped_add_library(stereoped_app NO_INSTALL
   PUBLIC_DEPS stereoped_reports stereoped_training stereoped_eval stereoped_pipeline stereoped_io
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_calib3d yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
+
+# The version `run.json` records: git describe of the source tree at configure time.
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE STEREOPED_GIT_DESCRIBE
+                OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE git_result)
+if(NOT git_result EQUAL 0 OR STEREOPED_GIT_DESCRIBE STREQUAL "")
+  set(STEREOPED_GIT_DESCRIBE "unknown")
+endif()
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/stereoped_version.h.in
+               ${PROJECT_BINARY_DIR}/generated/stereoped_version.h @ONLY)
+target_include_directories(stereoped_app PRIVATE ${PROJECT_BINARY_DIR}/generated)
 
 # The program `stereoped` (target stereoped_cli: the name stereoped is the library's), in bin/ of
 # the build tree so that it finds its data at bin/../share/stereoped as installed.

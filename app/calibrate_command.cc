@@ -411,8 +411,9 @@ int RunCalibrate(int argc, char** argv) {
       ->required();
   cli.add_option("--board", args.board, "inner corners COLSxROWS (a board of 10x7 squares is 9x6)")
       ->capture_default_str();
-  cli.add_option("--square", args.square_m, "side of one square, metres")
-      ->capture_default_str()
+  cli.add_option("--square", args.square_m,
+                 "side of one square, metres (measure it: every length of the rig scales with it)")
+      ->required()
       ->check(CLI::PositiveNumber);
   cli.add_option("--out", args.out, "rig file to write (OpenCV YAML, e.g. rig.yaml)")->required();
   cli.add_option("--report", args.report,

@@ -9,6 +9,7 @@ enum ExitCode : int {
   kExitError = 1,         // bad input, calibration, config or output folder; nothing usable
   kExitUsage = 2,         // bad command line
   kExitFramesSkipped = 3, // the run finished but some frames were unreadable and skipped
+  kExitInterrupted = 130, // stopped by SIGINT / SIGTERM after a complete frame (128 + SIGINT)
 };
 
 // argv[0] is the subcommand's name.

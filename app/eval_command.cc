@@ -36,6 +36,7 @@ struct EvalArgs {
   double detection_height_expansion = 0.0;
   std::string recall_axis = "linear";
   std::string out;
+  bool strict = false;  // a detected frame the annotations lack is an error, not skipped
   std::string log_level = "info";
 };
 
@@ -127,7 +128,27 @@ int EvaluateRuns(const EvalArgs& args) {
     for (int k = 2; stems.count(run.stem) > 0; ++k)
       run.stem = FileStem(run.label) + "_" + std::to_string(k);
     stems.insert(run.stem);
-    const std::vector<IdlFrame> detections = ReadIdlFile(run.path);
+    std::vector<IdlFrame> detections = ReadIdlFile(run.path);
+    if (!args.strict) {
+      // Frames the annotations lack (ETH's frame 0, a run past the annotated range) are left out
+      // with one warning: a run's output is evaluated on what can be evaluated.
+      std::set<std::string> annotated;
+      for (const IdlFrame& f : annotations) annotated.insert(f.name);
+      std::vector<std::string> left_out;
+      std::vector<IdlFrame> kept;
+      for (IdlFrame& f : detections) {
+        if (annotated.count(f.name)) kept.push_back(std::move(f)); else left_out.push_back(f.name);
+      }
+      if (!left_out.empty()) {
+        std::string names;
+        for (size_t k = 0; k < left_out.size() && k < 5; ++k) names += (k ? ", " : "") + left_out[k];
+        spdlog::warn("{}: {} frame(s) have no line in {} and are left out ({}{}); --strict makes "
+                     "this an error",
+                     run.path, left_out.size(), args.annotations, names,
+                     left_out.size() > 5 ? ", ..." : "");
+      }
+      detections = std::move(kept);
+    }
     int unscored = 0;
     for (const IdlFrame& f : detections) {
       for (const IdlBox& b : f.boxes) unscored += b.has_score ? 0 : 1;
@@ -197,6 +218,9 @@ int RunEval(int argc, char** argv) {
   EvalArgs args;
   cli.add_option("--annotations", args.annotations, "ground truth .idl (e.g. bahnhof-annot.idl)")
       ->required();
+  cli.add_flag("--strict", args.strict,
+               "a frame of the detections that the annotations lack is an error (default: left "
+               "out with a warning)");
   cli.add_option("--detections", args.detections,
                  "detections .idl with a score per box; repeat for several runs")
       ->required();

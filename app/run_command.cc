@@ -1,7 +1,13 @@
 // `stereoped run`: the frame loop over a sequence, writing detections, timing and pictures.
+// Outputs stream: detections.jsonl, detections.idl and timing.csv get a complete line per frame
+// as it is done (flushed), so an interrupted or crashed run keeps every frame it finished;
+// timing.json, misses.csv and the summary come at the end, run.json at the start and the end.
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -14,33 +20,29 @@
 #include <spdlog/spdlog.h>
 
 #include "app/commands.h"
-#include "io/data_dirs.h"
+#include "app/run_health.h"
 #include "app/subcommand.h"
-#include "pipeline/frame_pipeline.h"
-#include "pipeline/frame_record.h"
+#include "eval/miss_attribution.h"
+#include "io/data_dirs.h"
+#include "io/idl.h"
 #include "io/output_files.h"
-#include "pipeline/pipeline_config.h"
+#include "io/rig_io.h"
+#include "io/run_folder.h"
 #include "io/sequence.h"
+#include "io/template_bank_io.h"
+#include "pipeline/frame_loop.h"
+#include "pipeline/frame_record.h"
+#include "pipeline/pipeline_config.h"
 #include "pipeline/timing.h"
 #include "reports/visualization.h"
-#include "io/idl.h"
-#include "eval/miss_attribution.h"
-#include "io/rig_io.h"
-#include "io/template_bank_io.h"
+#include "stereoped_version.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
-
 
 struct RunArgs {
   std::string sequence;
@@ -48,20 +50,44 @@ struct RunArgs {
   std::string out;
   std::string config;
   int first = 0;
-  int last = -1;
+  int last = -1;  // -1: to the end
   bool save_depth = false;
   bool save_labels = false;
-  std::string ground;  // overrides the config's ground.mode when set
+  std::string ground;            // overrides the config's ground.mode when set
   std::string templates;         // empty: the installed weighted bank
-
-  std::string verifier;  // overrides the config's verifier.kind when set
+  std::string verifier;          // overrides the config's verifier.kind when set
   std::string verifier_weights;  // empty: the installed jointDeep weights
   bool save_detections = false;
   std::string log_level = "info";
   int threads = 1;
-  int repeat = 1;  // passes over the frames (long runs)
-  std::string annotations;  // with it, misses.csv says where each missed person was lost
+  int repeat = 1;            // passes over the frames (long runs)
+  std::string annotations;   // with it, misses.csv says where each missed person was lost
   double min_height_px = 50.0;
+  std::string replay;        // a run.json to repeat
+  std::string config_text;   // replay: the recorded effective configuration (YAML)
+};
+
+// SIGINT / SIGTERM ask the loop to stop after the current frame.
+std::atomic<bool> g_stop{false};
+extern "C" void OnStopSignal(int) { g_stop.store(true); }
+
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop.store(false);
+    struct sigaction sa {};
+    sa.sa_handler = OnStopSignal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
 };
 
 std::string FramePngName(const FramePaths& frame, const char* kind) {
@@ -70,126 +96,231 @@ std::string FramePngName(const FramePaths& frame, const char* kind) {
   return name;
 }
 
-int RunFrames(RunArgs args) {
+std::string LocalTime(std::time_t t) {
+  char s[32];
+  std::strftime(s, sizeof(s), "%Y-%m-%dT%H:%M:%S%z", std::localtime(&t));
+  return s;
+}
+
+// Size and modification time of an input, for run.json.
+nlohmann::json InputJson(const std::string& path) {
+  std::error_code ec;
+  nlohmann::json j = {{"path", fs::absolute(path, ec).string()}};
+  if (fs::is_regular_file(path, ec)) {
+    j["bytes"] = fs::file_size(path, ec);
+    const auto mtime = fs::last_write_time(path, ec);
+    const auto sys = std::chrono::time_point_cast<std::chrono::seconds>(
+        mtime - fs::file_time_type::clock::now() + std::chrono::system_clock::now());
+    j["modified"] = LocalTime(std::chrono::system_clock::to_time_t(sys));
+  }
+  return j;
+}
+
+nlohmann::json ArgsJson(const RunArgs& a) {
+  return {{"sequence", fs::absolute(a.sequence).string()},
+          {"calib", fs::absolute(a.calib).string()},
+          {"templates", fs::absolute(a.templates).string()},
+          {"verifier_weights", fs::absolute(a.verifier_weights).string()},
+          {"annotations", a.annotations.empty() ? "" : fs::absolute(a.annotations).string()},
+          {"first", a.first},
+          {"last", a.last},
+          {"repeat", a.repeat},
+          {"min_height_px", a.min_height_px},
+          {"save_depth", a.save_depth},
+          {"save_labels", a.save_labels},
+          {"save_detections", a.save_detections},
+          {"threads", a.threads}};
+}
+
+// The arguments recorded in `path` (a run.json); --out and --log-level stay the caller's.
+RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(io::ReadTextFile(path));
+    const nlohmann::json& a = j.at("args");
+    RunArgs r;
+    r.out = caller.out;
+    r.log_level = caller.log_level;
+    r.sequence = a.at("sequence").get<std::string>();
+    r.calib = a.at("calib").get<std::string>();
+    r.templates = a.at("templates").get<std::string>();
+    r.verifier_weights = a.at("verifier_weights").get<std::string>();
+    r.annotations = a.at("annotations").get<std::string>();
+    r.first = a.at("first").get<int>();
+    r.last = a.at("last").get<int>();
+    r.repeat = a.at("repeat").get<int>();
+    r.min_height_px = a.at("min_height_px").get<double>();
+    r.save_depth = a.at("save_depth").get<bool>();
+    r.save_labels = a.at("save_labels").get<bool>();
+    r.save_detections = a.at("save_detections").get<bool>();
+    r.threads = a.at("threads").get<int>();
+    r.config_text = j.at("config").get<std::string>();
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(path + ": not a stereoped run.json (" + e.what() + ")");
+  }
+}
+
+int RunFrames(RunArgs args, const std::string& command_line) {
+  if (!args.replay.empty()) {
+    const std::string replay = args.replay;
+    args = ArgsFromRunJson(replay, args);
+    spdlog::info("replaying {}", replay);
+  }
   // The installed data (io::ProjectDataDir) unless the command line names other files.
   if (args.templates.empty()) args.templates = io::ProjectDataDir() + "/templates/weighted.yaml";
   if (args.verifier_weights.empty()) {
     args.verifier_weights = io::ProjectDataDir() + "/verifier/jointdeep.weights";
   }
-  PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  // Everything that can fail on input is read and checked before the output folder is touched.
+  PipelineConfig config = !args.config_text.empty()
+                              ? ParsePipelineConfig(args.config_text, args.replay + " (config)")
+                          : args.config.empty() ? PipelineConfig{}
+                                                : LoadPipelineConfig(args.config);
   if (!args.ground.empty()) config.ground.mode = args.ground;
   if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
-  calib::StereoRig rig = io::ReadStereoRig(args.calib);
-  detector::TemplateBank bank = io::ReadAnyTemplateBank(args.templates);
+  const calib::StereoRig rig = io::ReadStereoRig(args.calib);
+  const detector::TemplateBank bank = io::ReadAnyTemplateBank(args.templates);
   const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
   std::map<std::string, std::vector<IdlBox>> annotated;
   if (!args.annotations.empty()) {
     for (IdlFrame& f : ReadIdlFile(args.annotations)) annotated[f.name] = std::move(f.boxes);
   }
+  FrameLoop loop(config, rig, bank, args.verifier_weights);
+
+  RunFolder folder(args.out);
+  if (folder.removed() > 0) {
+    spdlog::info("{}: removed {} file(s) of an earlier run", args.out, folder.removed());
+  }
+  spdlog::info("sequence {}: {} frames ({}..{}), calibration {}", args.sequence, frames.size(),
+               frames.front().index, frames.back().index, args.calib);
+
+  const std::time_t started = std::time(nullptr);
+  nlohmann::json run = {
+      {"command", command_line},
+      {"version", STEREOPED_VERSION_DESCRIBE},
+      {"args", ArgsJson(args)},
+      {"inputs",
+       {{"calib", InputJson(args.calib)},
+        {"templates", InputJson(args.templates)},
+        {"verifier_weights", InputJson(args.verifier_weights)},
+        {"config", args.config.empty() ? nlohmann::json() : InputJson(args.config)},
+        {"annotations", args.annotations.empty() ? nlohmann::json() : InputJson(args.annotations)},
+        {"sequence",
+         {{"path", fs::absolute(args.sequence).string()},
+          {"frames", frames.size()},
+          {"first", frames.front().index},
+          {"last", frames.back().index}}}}},
+      {"source", "sequence folder"},
+      {"started", LocalTime(started)},
+      {"status", "running"},
+      {"config", PipelineConfigToYaml(config)}};
+  auto write_run_json = [&] { WriteFileAtomically(folder.Path("run.json"), run.dump(2) + "\n"); };
+  write_run_json();
+  WriteFileAtomically(folder.Path("config.yaml"), PipelineConfigToYaml(config));
+
+  std::vector<std::string> stages = {"read"};
+  for (const std::string& s : FramePipeline::StageNames()) stages.push_back(s);
+  stages.push_back("write");
+  TimingRecorder timing(stages);
+  LineFile jsonl(folder.Path("detections.jsonl"));
+  LineFile idl(folder.Path("detections.idl"));
+  LineFile timing_csv(folder.Path("timing.csv"));
+  timing_csv.WriteLine(timing.CsvHeader());
+
   EvaluationOptions miss_matching;
   miss_matching.min_height_px = args.min_height_px;
   std::vector<Miss> misses;
   std::vector<int> unannotated;
-  PrepareOutputDir(args.out);
-  spdlog::info("sequence {}: {} frames ({}..{}), calibration {}", args.sequence, frames.size(),
-               frames.front().index, frames.back().index, args.calib);
-
-  std::unique_ptr<FramePipeline> pipeline;
-  TimingRecorder timing(FramePipeline::StageNames());
-  std::ostringstream jsonl;
-  std::vector<IdlFrame> idl;
-  int skipped = 0;
+  RunHealth health(config);
+  int skipped = 0, idl_lines = 0;
+  bool interrupted = false;
+  const StopSignals signals;
   const auto start = std::chrono::steady_clock::now();
-  // With --repeat, later passes only time the frames: the detection files and pictures hold
-  // the first pass (an .idl names a frame once), timing.csv a row per processed frame.
-  const size_t total = frames.size() * static_cast<size_t>(args.repeat);
-  for (size_t i = 0; i < total; ++i) {
-    const FramePaths& frame = frames[i % frames.size()];
-    const bool first_pass = i < frames.size();
-    StereoImages images;
-    try {
-      images = ReadStereoImages(frame);
-    } catch (const std::invalid_argument& e) {
-      spdlog::error("frame {} skipped: {}", frame.index, e.what());
-      ++skipped;
-      continue;
+  for (int pass = 0; pass < args.repeat && !interrupted; ++pass) {
+    // With --repeat, later passes only time the frames: the detection files and pictures hold
+    // the first pass (an .idl names a frame once), timing.csv a row per processed frame.
+    const bool first_pass = pass == 0;
+    const auto pass_start = std::chrono::steady_clock::now();
+    size_t done = 0;
+    const FrameLoopResult r = loop.Run(
+        frames, &timing,
+        [&](const FramePaths& frame, const StereoImages& images, const FrameOutput& out) {
+          ++done;
+          folder.Keep();
+          if (!first_pass) return;
+          health.AddFrame(out, images, *loop.pipeline());
+          ScopedStageTimer t(&timing, "write");
+          if (!args.annotations.empty()) {
+            const auto it = annotated.find(frame.annotation_name);
+            if (it == annotated.end()) {
+              unannotated.push_back(frame.index);
+            } else {
+              const std::vector<Miss> m = AttributeMisses(frame.index, it->second, out,
+                                                          loop.pipeline()->rectifier(), miss_matching);
+              misses.insert(misses.end(), m.begin(), m.end());
+            }
+          }
+          jsonl.WriteLine(FrameRecord(frame, out).dump());
+          IdlFrame idl_frame;
+          idl_frame.name = frame.annotation_name;
+          for (const FrameDetection& d : out.detections) {
+            idl_frame.boxes.push_back({d.full_body_raw, d.detection.score, true});
+          }
+          idl.WriteLine(IdlLine(idl_frame, true) + ";");
+          ++idl_lines;
+          if (args.save_detections) {
+            WritePngAtomically(folder.Path(FramePngName(frame, "detections")),
+                               reports::DrawDetections(images.left, out.detections, out.rois_raw));
+          }
+          if (args.save_depth) {
+            WritePngAtomically(folder.Path(FramePngName(frame, "disparity")),
+                               reports::ColorizeDisparity(out.disparity.disparity_px,
+                                                          config.disparity.num_disparities_px));
+          }
+          if (args.save_labels) {
+            WritePngAtomically(folder.Path(FramePngName(frame, "labels")),
+                               reports::DrawStructureLabels(out.rectified.left,
+                                                            out.labels.pixel_labels, out.labels.stride));
+          }
+          spdlog::info("[{}/{}] frame {}: {} people, {} ROIs, ground {} ({:.2f} m, pitch "
+                       "{:.1f}, roll {:.1f} deg)",
+                       done, frames.size(), frame.index, out.detections.size(),
+                       out.rois.rois.size(), out.ground.status, out.ground.plane.d,
+                       out.ground.plane.pitch_deg(), out.ground.plane.roll_deg());
+        },
+        [&](const FramePaths& frame, const std::string& reason) {
+          spdlog::error("frame {} skipped: {}", frame.index, reason);
+        },
+        &g_stop,
+        [&](const FramePipeline& p, const calib::StereoRig& sized) {
+          spdlog::info("rectified: f = {:.1f} px, baseline = {:.3f} m, {}x{}",
+                       p.rectifier().geometry().f_px, p.rectifier().geometry().baseline_m,
+                       sized.image_size.width, sized.image_size.height);
+        },
+        [&] { timing_csv.WriteLine(timing.CsvRow(static_cast<size_t>(timing.frame_count() - 1))); });
+    skipped += r.skipped;
+    interrupted = r.interrupted;
+    const double pass_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - pass_start).count();
+    if (args.repeat > 1) {
+      spdlog::info("pass {}/{}: {} frames in {:.2f} s ({:.1f} fps, wall clock)", pass + 1,
+                   args.repeat, r.processed, pass_s, pass_s > 0 ? r.processed / pass_s : 0.0);
     }
-    if (!pipeline) {
-      // The rig learns its image size from the first readable frame when the file lacks it.
-      calib::CheckImageSize(rig, images.left.size(), frame.left);
-      if (rig.image_size.empty()) rig.image_size = images.left.size();
-      pipeline = std::make_unique<FramePipeline>(config, rig, bank, args.verifier_weights);
-      spdlog::info("rectified: f = {:.1f} px, baseline = {:.3f} m, {}x{}",
-                   pipeline->rectifier().geometry().f_px,
-                   pipeline->rectifier().geometry().baseline_m, rig.image_size.width,
-                   rig.image_size.height);
-    } else if (images.left.size() != rig.image_size) {
-      spdlog::error("frame {} skipped: {}: image is {}x{}, the sequence is {}x{}", frame.index,
-                    frame.left, images.left.cols, images.left.rows, rig.image_size.width,
-                    rig.image_size.height);
-      ++skipped;
-      continue;
-    }
-    timing.BeginFrame(frame.annotation_name);
-    const FrameOutput& out = pipeline->Process(images, &timing);
-    timing.EndFrame();
-
-    if (!first_pass) {
-      spdlog::debug("[{}/{}] frame {}: {:.1f} ms", i + 1, total, frame.index, timing.LastFrameTotalMs());
-      continue;
-    }
-    if (!args.annotations.empty()) {
-      const auto it = annotated.find(frame.annotation_name);
-      if (it == annotated.end()) {
-        unannotated.push_back(frame.index);
-      } else {
-        const std::vector<Miss> m =
-            AttributeMisses(frame.index, it->second, out, pipeline->rectifier(), miss_matching);
-        misses.insert(misses.end(), m.begin(), m.end());
-      }
-    }
-    const nlohmann::json record = FrameRecord(frame, out);
-    jsonl << record.dump() << "\n";
-    IdlFrame idl_frame;
-    idl_frame.name = frame.annotation_name;
-    for (const FrameDetection& d : out.detections) {
-      idl_frame.boxes.push_back({d.full_body_raw, d.detection.score, true});
-    }
-    idl.push_back(idl_frame);
-    if (args.save_detections) {
-      WritePngAtomically((fs::path(args.out) / FramePngName(frame, "detections")).string(),
-                         DrawDetections(images.left, out.detections, out.rois_raw));
-    }
-    if (args.save_depth) {
-      WritePngAtomically((fs::path(args.out) / FramePngName(frame, "disparity")).string(),
-                         ColorizeDisparity(out.disparity.disparity_px,
-                                           config.disparity.num_disparities_px));
-    }
-    if (args.save_labels) {
-      WritePngAtomically((fs::path(args.out) / FramePngName(frame, "labels")).string(),
-                         DrawStructureLabels(out.rectified.left, out.labels.pixel_labels,
-                                             out.labels.stride));
-    }
-    spdlog::info("[{}/{}] frame {}: {:.1f} ms, {} people, {} ROIs, ground {} ({:.2f} m, pitch "
-                 "{:.1f}, roll {:.1f} deg)",
-                 i + 1, frames.size(), frame.index, timing.LastFrameTotalMs(),
-                 out.detections.size(), out.rois.rois.size(), out.ground.status,
-                 out.ground.plane.d, out.ground.plane.pitch_deg(), out.ground.plane.roll_deg());
   }
-  if (!pipeline) {
-    spdlog::error("no frame of {} could be read; nothing written", args.sequence);
+  if (timing.frame_count() == 0) {
+    spdlog::error("no frame of {} could be processed (see the errors above); nothing written",
+                  args.sequence);
     return kExitError;
   }
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const fs::path out_dir(args.out);
-  WriteFileAtomically((out_dir / "config.yaml").string(), PipelineConfigToYaml(config));
-  WriteFileAtomically((out_dir / "detections.jsonl").string(), jsonl.str());
-  WriteFileAtomically((out_dir / "detections.idl").string(), IdlText(idl, true));
-  WriteFileAtomically((out_dir / "timing.csv").string(), timing.Csv());
-  WriteFileAtomically((out_dir / "timing.json").string(), timing.Json());
+  idl.CloseReplacingLastChar('.');
+  jsonl.Close();
+  timing_csv.Close();
+  WriteFileAtomically(folder.Path("timing.json"), timing.Json());
   if (!args.annotations.empty()) {
-    WriteFileAtomically((out_dir / "misses.csv").string(), MissesCsv(misses));
+    WriteFileAtomically(folder.Path("misses.csv"), MissesCsv(misses));
     if (!unannotated.empty()) {
       spdlog::warn("{}: {} frame(s) have no annotation line (first: {}); misses.csv covers the "
                    "others", args.annotations, unannotated.size(), unannotated.front());
@@ -202,15 +333,30 @@ int RunFrames(RunArgs args) {
     spdlog::info("{} missed people >= {} px (misses.csv){}{}", misses.size(), args.min_height_px,
                  misses.empty() ? "" : ", lost at:", by_stage);
   }
+  health.Report();
+  run["status"] = interrupted ? "interrupted" : "finished";
+  run["interrupted"] = interrupted;
+  run["ended"] = LocalTime(std::time(nullptr));
+  run["frames_done"] = timing.frame_count();
+  run["frames_skipped"] = skipped;
+  run["wall_s"] = wall_s;
+  write_run_json();
+
   std::cout << timing.Table();
-  std::cout << "processed " << timing.frame_count() << " frames in " << wall_s << " s";
-  if (skipped > 0) std::cout << ", skipped " << skipped << " unreadable frame(s)";
-  std::cout << "\noutputs in " << fs::absolute(out_dir).string()
-            << ": detections.idl detections.jsonl timing.csv timing.json config.yaml"
+  std::cout << "wall clock: " << timing.frame_count() << " frames in " << fmt::format("{:.2f}", wall_s)
+            << " s = " << fmt::format("{:.1f}", timing.frame_count() / std::max(wall_s, 1e-9))
+            << " fps (reading, processing, writing and logging)";
+  if (skipped > 0) std::cout << "; skipped " << skipped << " frame(s)";
+  std::cout << "\noutputs in " << fs::absolute(args.out).string()
+            << ": run.json detections.idl detections.jsonl timing.csv timing.json config.yaml"
             << (args.save_depth ? " disparity_*.png" : "") << (args.save_labels ? " labels_*.png" : "")
             << (args.save_detections ? " detections_*.png" : "")
-            << (args.annotations.empty() ? "" : " misses.csv")
-            << "\n";
+            << (args.annotations.empty() ? "" : " misses.csv") << "\n";
+  if (interrupted) {
+    spdlog::warn("interrupted after {} frames; every file holds the frames done",
+                 timing.frame_count());
+    return kExitInterrupted;
+  }
   return skipped > 0 ? kExitFramesSkipped : kExitOk;
 }
 
@@ -222,21 +368,27 @@ int RunRun(int argc, char** argv) {
       "Reads raw ETH-style pairs (image_%08d_0.png left, image_%08d_1.png right, in one folder\n"
       "or in left/ and right/), rectifies them with the rig calibration, computes SGBM disparity\n"
       "and depth, estimates the ground plane, labels structures, finds ROIs, matches depth\n"
-      "upper-body templates, and writes into --out: detections.idl (ETH format, full-body boxes\n"
-      "in the raw left image, with scores), detections.jsonl (per frame: ground plane, boxes,\n"
-      "scores, 3D positions), timing.csv, timing.json (per stage mean/median/p95/max ms) and\n"
-      "config.yaml (the effective configuration).",
+      "upper-body templates, scores candidates and depth-guided proposals with the verifier and\n"
+      "decides, and writes into --out (one run per folder: an earlier run's files are replaced,\n"
+      "a folder in use by another run is refused): detections.idl, detections.jsonl (a line per\n"
+      "frame, written as it is done), timing.csv (a row per frame), timing.json, config.yaml and\n"
+      "run.json (the command, inputs, version, frames done, whether it was interrupted).\n"
+      "Ctrl-C (SIGINT) or SIGTERM stops after the current frame with every file complete (exit\n"
+      "130). Exit codes: 0 ok, 1 bad input, 2 bad command line, 3 some frames skipped.",
       "stereoped run"};
   RunArgs args;
-  cli.add_option("--sequence", args.sequence, "folder of the stereo pairs")->required();
+  cli.add_option("--sequence", args.sequence, "folder of the stereo pairs");
   cli.add_option("--calib", args.calib,
-                 "rig calibration: OpenCV .yaml (from `stereoped calibrate`), ETH .proto.txt, or "
-                 "ETH cam1.cal (with cam2.cal beside it)")
-      ->required();
+                 "rig calibration: OpenCV .yaml (from `stereoped calibrate`), ETH .proto.txt, "
+                 "ETH cam1.cal (with cam2.cal beside it) or KITTI calib.txt");
   cli.add_option("--out", args.out, "output folder (created if missing)")->required();
+  cli.add_option("--replay", args.replay,
+                 "repeat the run recorded in this run.json (its sequence, calibration, bank, "
+                 "weights, frames and effective configuration) into --out");
   cli.add_option("--config", args.config, "YAML configuration; see config.yaml of any run");
   cli.add_option("--first", args.first, "first frame index")->check(CLI::NonNegativeNumber);
-  cli.add_option("--last", args.last, "last frame index (default: all)");
+  cli.add_option("--last", args.last, "last frame index (default: all)")
+      ->check(CLI::NonNegativeNumber);
   cli.add_flag("--save-depth", args.save_depth, "write a colour-mapped disparity PNG per frame");
   cli.add_flag("--save-labels", args.save_labels,
                "write the structure labels over the rectified left image, a PNG per frame");
@@ -251,7 +403,7 @@ int RunRun(int argc, char** argv) {
   cli.add_option("--verifier-weights", args.verifier_weights,
                  "jointDeep weights file (default: the installed verifier/jointdeep.weights)");
   cli.add_flag("--save-detections", args.save_detections,
-               "draw the detections on the raw left image, a PNG per frame");
+               "draw the detections (and, faintly, the ROIs) on the raw left image, a PNG per frame");
   cli.add_option("--ground", args.ground,
                  "ground plane: fixed (robot; the config's plane) or estimated (helmet; RANSAC + "
                  "Ceres every frame); overrides the config")
@@ -261,7 +413,7 @@ int RunRun(int argc, char** argv) {
       ->check(CLI::Range(1, 64));
   cli.add_option("--repeat", args.repeat,
                  "passes over the frames (long runs: timing.csv gets a row per processed frame; "
-                 "the detection files and pictures hold the first pass)")
+                 "the detection files and pictures hold the first pass; a log line per pass)")
       ->check(CLI::Range(1, 1000000));
   cli.add_option("--annotations", args.annotations,
                  "ground truth (.idl, raw left-image boxes): also write misses.csv, one row per "
@@ -272,7 +424,16 @@ int RunRun(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   AddLogLevelOption(cli, &args.log_level);
-  return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] { return RunFrames(args); });
+  return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] {
+    if (args.replay.empty() && (args.sequence.empty() || args.calib.empty())) {
+      throw CLI::ValidationError("--sequence and --calib", "are required (or --replay RUN_JSON)");
+    }
+    if (args.last >= 0 && args.last < args.first) {
+      throw CLI::ValidationError("--last", std::to_string(args.last) + " is before --first " +
+                                               std::to_string(args.first));
+    }
+    return RunFrames(args, CommandLine(argc, argv));
+  });
 }
 
 }  // namespace stereoped::app

@@ -70,6 +70,9 @@ int Train(const TrainArgs& args, const std::string& command_line) {
   bank.training_config = command_line + "\n" + PipelineConfigToYaml(config);
   bank.Check(args.out);
 
+  // The bank's folder is created if missing (training takes minutes; failing after them is worse).
+  const std::filesystem::path parent = std::filesystem::path(args.out).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
   WriteFileAtomically(args.out, io::TemplateBankText(bank));
   std::cout << "trained a " << args.kind << " bank from " << trained.crops << " crops:\n";
   for (const detector::DepthTemplate& t : bank.templates) {

@@ -64,10 +64,20 @@ void CheckImageSize(const StereoRig& rig, const cv::Size& size, const std::strin
   }
   for (const CameraModel* cam : {&rig.left, &rig.right}) {
     const double cx = cam->K(0, 2), cy = cam->K(1, 2);
-    if (cx <= 0 || cy <= 0 || cx >= size.width || cy >= size.height) {
+    // A principal point lies near the image centre (lens and sensor are centred to within a few
+    // per cent); one in the outer quarters means the calibration is for another image size,
+    // e.g. a 640x480 calibration used on 1920x1080 images (which would run and find nobody).
+    const bool outside = cx <= 0 || cy <= 0 || cx >= size.width || cy >= size.height;
+    const bool off_centre = std::abs(cx - size.width / 2.0) > 0.25 * size.width ||
+                            std::abs(cy - size.height / 2.0) > 0.25 * size.height;
+    if (outside || off_centre) {
       msg << image_path << ": image is " << size.width << "x" << size.height
-          << " but the principal point (" << cx << ", " << cy << ") of " << rig.source
-          << " lies outside it; the calibration is for another image size";
+          << " but the principal point (" << cx << ", " << cy << ") of " << rig.source << " lies "
+          << (outside ? "outside it" : "far from its centre")
+          << ": the calibration is for another image size (about "
+          << static_cast<int>(std::lround(2 * cx)) << "x" << static_cast<int>(std::lround(2 * cy))
+          << "?); calibrate this camera at this resolution (stereoped calibrate) or scale the "
+             "images to the calibrated size";
       throw std::invalid_argument(msg.str());
     }
   }

@@ -15,6 +15,7 @@ stereoped_add_library(stereoped_io
     pascal_annotation.cc
     annotated_frames.cc
     output_files.cc
+    run_folder.cc
     run_records.cc
     template_bank_io.cc
     kitti_disparity_io.cc

@@ -125,24 +125,28 @@ std::vector<IdlFrame> ReadIdlFile(const std::string& path) {
   return ParseIdl(io::ReadTextFile(path), path);
 }
 
-std::string IdlText(const std::vector<IdlFrame>& frames, bool with_scores) {
-  std::ostringstream out;
-  for (size_t f = 0; f < frames.size(); ++f) {
-    out << '"' << frames[f].name << '"';
-    for (size_t b = 0; b < frames[f].boxes.size(); ++b) {
-      const IdlBox& box = frames[f].boxes[b];
-      char buf[160];
-      std::snprintf(buf, sizeof(buf), "%s(%.1f, %.1f, %.1f, %.1f)", b == 0 ? ": " : ", ",
-                    box.box.x, box.box.y, box.box.x + box.box.width, box.box.y + box.box.height);
-      out << buf;
-      if (with_scores) {
-        std::snprintf(buf, sizeof(buf), ":%.4f", box.score);
-        out << buf;
-      }
+std::string IdlLine(const IdlFrame& frame, bool with_scores) {
+  std::string out = '"' + frame.name + '"';
+  for (size_t b = 0; b < frame.boxes.size(); ++b) {
+    const IdlBox& box = frame.boxes[b];
+    char buf[160];
+    std::snprintf(buf, sizeof(buf), "%s(%.1f, %.1f, %.1f, %.1f)", b == 0 ? ": " : ", ",
+                  box.box.x, box.box.y, box.box.x + box.box.width, box.box.y + box.box.height);
+    out += buf;
+    if (with_scores) {
+      std::snprintf(buf, sizeof(buf), ":%.4f", box.score);
+      out += buf;
     }
-    out << (f + 1 == frames.size() ? ".\n" : ";\n");
   }
-  return out.str();
+  return out;
+}
+
+std::string IdlText(const std::vector<IdlFrame>& frames, bool with_scores) {
+  std::string out;
+  for (size_t f = 0; f < frames.size(); ++f) {
+    out += IdlLine(frames[f], with_scores) + (f + 1 == frames.size() ? ".\n" : ";\n");
+  }
+  return out;
 }
 
 int FrameIndexFromName(const std::string& name) {

@@ -27,6 +27,9 @@ struct IdlFrame {
 std::vector<IdlFrame> ParseIdl(const std::string& text, const std::string& source);
 std::vector<IdlFrame> ReadIdlFile(const std::string& path);
 
+// One frame's line without its terminator (';' between lines, '.' after the last; a file whose
+// last line ends in ';', as a streamed file cut short does, parses too).
+std::string IdlLine(const IdlFrame& frame, bool with_scores);
 // The .idl text of `frames`, scores written on every box when `with_scores`.
 std::string IdlText(const std::vector<IdlFrame>& frames, bool with_scores);
 

@@ -261,16 +261,20 @@ JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::strin
     }
   }
   for (const char* k : {"rows", "cols", "context", "std_epsilon"}) {
-    if (!input_keys.count(k)) p.FailFile(std::string("missing 'input ") + k + "' line");
+    if (!input_keys.count(k)) p.FailFile(std::string("missing 'input ") + k + "' line (truncated?)");
   }
   if (!have_input || !have_conv || !have_pool || !have_disp) {
-    p.FailFile("missing an 'architecture input|conv|pool|max_displacement' line");
+    p.FailFile("missing an 'architecture input|conv|pool|max_displacement' line (a truncated "
+               "file? it must end with the 'end' line)");
   }
   try {
     w.arch.Check();
     w.input.Check();
   } catch (const std::invalid_argument& e) {
-    p.FailFile(e.what());
+    // A file cut short loses its last architecture lines first: say so, not only which check
+    // of the shapes failed.
+    p.FailFile(std::string("the architecture is incomplete or inconsistent (a truncated or "
+                           "edited file?): ") + e.what());
   }
   if (w.arch.input_channels != 3 || w.arch.input_rows != w.input.rows ||
       w.arch.input_cols != w.input.cols) {

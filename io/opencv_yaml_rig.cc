@@ -1,6 +1,8 @@
+#include <cmath>
 #include <stdexcept>
 
 #include <opencv2/core.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include "io/rig_io.h"
 
@@ -8,46 +10,72 @@ namespace stereoped::io {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
 namespace {
 
-cv::Mat ReadMatrix(const cv::FileStorage& fs, const std::string& path, const std::string& key,
+// OpenCV writes YAML 1.0 ("%YAML:1.0", which YAML 1.2 parsers reject); the directive and the
+// document start are dropped before yaml-cpp reads the rest. OpenCV's FileStorage is not used
+// on this untrusted input: some inputs make it hang (found by the fuzzer).
+std::string WithoutYaml10Header(const std::string& text) {
+  size_t i = 0;
+  while (i < text.size() && (text[i] == ' ' || text[i] == '\n' || text[i] == '\r')) ++i;
+  if (text.compare(i, 6, "%YAML:") == 0 || text.compare(i, 6, "%YAML ") == 0) {
+    const size_t eol = text.find('\n', i);
+    return eol == std::string::npos ? std::string() : text.substr(eol + 1);
+  }
+  return text;
+}
+
+const YAML::Node Field(const YAML::Node& root, const std::string& path, const std::string& key) {
+  const YAML::Node node = root[key];
+  if (!node || node.IsNull()) throw std::invalid_argument(path + ": missing field " + key);
+  return node;
+}
+
+double Finite(const YAML::Node& node, const std::string& where) {
+  double v = 0;
+  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
+    throw std::invalid_argument(where + " has a NaN or Inf entry or is not a number");
+  }
+  return v;
+}
+
+cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::string& key,
                    int rows, int cols_min, int cols_max) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) throw std::invalid_argument(path + ": missing field " + key);
-  // The declared shape is checked before OpenCV allocates it: a corrupt rows/cols asks for
-  // gigabytes. The exact shape is checked below.
-  const bool small = node.isMap() && node["rows"].isInt() && node["cols"].isInt() &&
-                     static_cast<int>(node["rows"]) >= 1 && static_cast<int>(node["cols"]) >= 1 &&
-                     static_cast<int>(node["rows"]) <= 16 && static_cast<int>(node["cols"]) <= 16;
-  cv::Mat m;
-  try {
-    if (small) node >> m;
-  } catch (const std::exception&) {  // cv::Exception, and std:: errors from OpenCV's parser
-    m.release();
+  const YAML::Node node = Field(root, path, key);
+  const std::string where = path + ": field " + key;
+  if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] || !node["data"].IsSequence()) {
+    throw std::invalid_argument(where + " is not an OpenCV matrix (!!opencv-matrix with rows, "
+                                "cols, dt, data)");
   }
-  if (m.empty()) {
-    throw std::invalid_argument(path + ": field " + key + " is not an OpenCV matrix (!!opencv-matrix)");
+  int r = 0, c = 0;
+  if (!YAML::convert<int>::decode(node["rows"], r) || !YAML::convert<int>::decode(node["cols"], c) ||
+      r < 1 || c < 1 || r > 16 || c > 16) {
+    throw std::invalid_argument(where + ": rows and cols must be integers in 1..16");
   }
-  m.convertTo(m, CV_64F);
+  const YAML::Node data = node["data"];
+  if (data.size() != static_cast<size_t>(r * c)) {
+    throw std::invalid_argument(where + ": data holds " + std::to_string(data.size()) +
+                                " numbers, rows x cols = " + std::to_string(r * c));
+  }
+  cv::Mat m(r, c, CV_64F);
+  for (int i = 0; i < r * c; ++i) m.at<double>(i / c, i % c) = Finite(data[i], where);
   if (m.rows == 1 && rows != 1 && m.total() == static_cast<size_t>(rows * cols_min)) {
     m = m.reshape(1, rows);
   }
   if (rows == 1 && m.cols == 1) m = m.t();
   if (m.rows != rows || m.cols < cols_min || m.cols > cols_max) {
-    throw std::invalid_argument(path + ": field " + key + " is " + std::to_string(m.rows) + "x" +
+    throw std::invalid_argument(where + " is " + std::to_string(m.rows) + "x" +
                                 std::to_string(m.cols) + ", expected " + std::to_string(rows) +
                                 "x" + std::to_string(cols_min) +
                                 (cols_max != cols_min ? "..." + std::to_string(cols_max) : ""));
   }
-  if (!cv::checkRange(m)) {
-    throw std::invalid_argument(path + ": field " + key + " has a NaN or Inf entry");
-  }
-  return m;
+  return m.clone();
 }
 
-int ReadInt(const cv::FileStorage& fs, const std::string& path, const std::string& key) {
-  const cv::FileNode node = fs[key];
-  if (node.empty() || node.isNone()) throw std::invalid_argument(path + ": missing field " + key);
-  if (!node.isInt()) throw std::invalid_argument(path + ": field " + key + " is not an integer");
-  const int value = static_cast<int>(node);
+int ReadInt(const YAML::Node& root, const std::string& path, const std::string& key) {
+  const YAML::Node node = Field(root, path, key);
+  int value = 0;
+  if (!node.IsScalar() || !YAML::convert<int>::decode(node, value)) {
+    throw std::invalid_argument(path + ": field " + key + " is not an integer");
+  }
   if (value <= 0) throw std::invalid_argument(path + ": field " + key + " must be > 0");
   return value;
 }
@@ -56,29 +84,30 @@ int ReadInt(const cv::FileStorage& fs, const std::string& path, const std::strin
 
 StereoRig ReadOpenCvYamlRig(const std::string& path) {
   const std::string text = ReadTextFile(path);
-  cv::FileStorage fs;
+  YAML::Node root;
   try {
-    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(path + ": not a readable OpenCV YAML file (" + e.err + ")");
-  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
-    throw std::invalid_argument(path + ": not a readable OpenCV YAML file (" + e.what() + ")");
+    root = YAML::Load(WithoutYaml10Header(text));
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(path + ":" + std::to_string(e.mark.line + 1) +
+                                ": not readable YAML (" + e.msg + ")");
   }
-  if (!fs.isOpened()) throw std::invalid_argument(path + ": not a readable OpenCV YAML file");
-  // fs[key] asserts (cv::Exception) on a document that is not a mapping.
-  if (!fs.root().isMap()) {
+  if (!root || root.IsNull()) {
+    throw std::invalid_argument(path + ": empty rig file (expected image_width, image_height, "
+                                "K1, D1, K2, D2, R, T)");
+  }
+  if (!root.IsMap()) {
     throw std::invalid_argument(path + ": not an OpenCV YAML rig (expected a mapping of image_width, "
                                 "image_height, K1, D1, K2, D2, R, T)");
   }
   StereoRig rig;
   rig.source = path;
-  rig.image_size = cv::Size(ReadInt(fs, path, "image_width"), ReadInt(fs, path, "image_height"));
-  rig.left.K = cv::Matx33d(ReadMatrix(fs, path, "K1", 3, 3, 3));
-  rig.left.D = ReadMatrix(fs, path, "D1", 1, 4, 8);
-  rig.right.K = cv::Matx33d(ReadMatrix(fs, path, "K2", 3, 3, 3));
-  rig.right.D = ReadMatrix(fs, path, "D2", 1, 4, 8);
-  rig.R = cv::Matx33d(ReadMatrix(fs, path, "R", 3, 3, 3));
-  const cv::Mat T = ReadMatrix(fs, path, "T", 3, 1, 1);
+  rig.image_size = cv::Size(ReadInt(root, path, "image_width"), ReadInt(root, path, "image_height"));
+  rig.left.K = cv::Matx33d(ReadMatrix(root, path, "K1", 3, 3, 3));
+  rig.left.D = ReadMatrix(root, path, "D1", 1, 4, 8);
+  rig.right.K = cv::Matx33d(ReadMatrix(root, path, "K2", 3, 3, 3));
+  rig.right.D = ReadMatrix(root, path, "D2", 1, 4, 8);
+  rig.R = cv::Matx33d(ReadMatrix(root, path, "R", 3, 3, 3));
+  const cv::Mat T = ReadMatrix(root, path, "T", 3, 1, 1);
   rig.t = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
   CheckRig(rig);
   return rig;

@@ -1,6 +1,6 @@
 #pragma once
-// ETH-style stereo sequences: image_%08d_0.png (left) and image_%08d_1.png (right), either side
-// by side in one folder or in left/ and right/ sub-folders.
+// ETH-style stereo sequences: image_%08d_0.png (left) and image_%08d_1.png (right), or the same
+// as .jpg, either side by side in one folder or in left/ and right/ sub-folders.
 
 #include <string>
 #include <vector>

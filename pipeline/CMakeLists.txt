@@ -6,6 +6,7 @@ stereoped_add_library(stereoped_pipeline
     decision_rule.cc
     timing.cc
     frame_pipeline.cc
+    frame_loop.cc
     frame_record.cc
   PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo
               stereoped_calib stereoped_io opencv_core nlohmann_json::nlohmann_json

@@ -1,5 +1,6 @@
 #include "pipeline/config_fields.h"
 
+#include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -67,6 +68,16 @@ void Assign(const YAML::Node& node, const ConfigField& field, const std::string&
   std::visit(Visitor{node, where}, field.target);
 }
 
+// The shortest text that reads back as exactly `v` (0.3, not 0.29999999999999999).
+std::string ShortestExact(double v) {
+  char buf[64];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, r.ptr);
+  // YAML reads "1e-05" as a string without a dot in the mantissa; keep it a float.
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
 }  // namespace
 
 void ApplyYaml(const std::string& yaml_text, const std::string& source, const ConfigFields& fields) {
@@ -122,7 +133,11 @@ std::string FieldsToYaml(const ConfigFields& fields) {
           if constexpr (std::is_same_v<T, EnumField>) {
             out << target.get();
           } else if constexpr (std::is_same_v<T, std::vector<double>*>) {
-            out << YAML::Flow << *target;
+            out << YAML::Flow << YAML::BeginSeq;
+            for (double v : *target) out << ShortestExact(v);
+            out << YAML::EndSeq;
+          } else if constexpr (std::is_same_v<T, double*>) {
+            out << ShortestExact(*target);
           } else {
             out << *target;
           }

@@ -35,6 +35,16 @@ void TimingRecorder::Add(const std::string& stage, double ms) {
   current_[it - stages_.begin()] += ms;
 }
 
+void TimingRecorder::AbortFrame() {
+  if (!in_frame_) return;
+  frame_names_.pop_back();
+  in_frame_ = false;
+}
+
+bool TimingRecorder::HasStage(const std::string& stage) const {
+  return std::find(stages_.begin(), stages_.end(), stage) != stages_.end();
+}
+
 void TimingRecorder::EndFrame() {
   if (!in_frame_) return;
   double total = 0.0;
@@ -69,17 +79,23 @@ std::vector<TimingRecorder::StageSummary> TimingRecorder::Summaries() const {
   return out;
 }
 
-std::string TimingRecorder::Csv() const {
+std::string TimingRecorder::CsvHeader() const {
+  std::string out = "frame";
+  for (const std::string& s : stages_) out += "," + s + "_ms";
+  return out + ",total_ms";
+}
+
+std::string TimingRecorder::CsvRow(size_t f) const {
   std::ostringstream out;
-  out << "frame";
-  for (const std::string& s : stages_) out << "," << s << "_ms";
-  out << ",total_ms\n" << std::fixed << std::setprecision(3);
-  for (size_t f = 0; f < rows_.size(); ++f) {
-    out << frame_names_[f];
-    for (double v : rows_[f]) out << "," << v;
-    out << "\n";
-  }
+  out << frame_names_.at(f) << std::fixed << std::setprecision(3);
+  for (double v : rows_.at(f)) out << "," << v;
   return out.str();
+}
+
+std::string TimingRecorder::Csv() const {
+  std::string out = CsvHeader() + "\n";
+  for (size_t f = 0; f < rows_.size(); ++f) out += CsvRow(f) + "\n";
+  return out;
 }
 
 std::string TimingRecorder::Json() const {
@@ -106,7 +122,7 @@ std::string TimingRecorder::Table() const {
   }
   const double total = Summaries().back().mean_ms;
   out << rows_.size() << " frames, " << std::setprecision(1) << (total > 0 ? 1000.0 / total : 0.0)
-      << " fps (mean)\n";
+      << " fps from the summed stages (mean)\n";
   return out.str();
 }
 

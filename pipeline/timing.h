@@ -16,6 +16,8 @@ class TimingRecorder {
   void BeginFrame(const std::string& frame_name);
   void Add(const std::string& stage, double ms);  // accumulates within the current frame
   void EndFrame();                                // total = sum of the stages
+  void AbortFrame();                              // drops the current frame (it was skipped)
+  bool HasStage(const std::string& stage) const;
 
   struct StageSummary {
     std::string stage;
@@ -29,8 +31,12 @@ class TimingRecorder {
   int frame_count() const { return static_cast<int>(rows_.size()); }
 
   std::string Csv() const;
+  std::string CsvHeader() const;          // "frame,<stage>_ms,...,total_ms"
+  std::string CsvRow(size_t frame) const;  // one frame's row, as in Csv()
   std::string Json() const;
-  std::string Table() const;  // fixed-width table for the terminal
+  // Fixed-width table for the terminal; its last line is the fps of the stages' summed time
+  // (the caller prints the wall-clock rate beside it).
+  std::string Table() const;
 
  private:
   std::vector<std::string> stages_;

@@ -20,12 +20,12 @@ fi
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 # Known and not ours: OpenCV 4.6's cv::FileStorage parser can loop forever on some corrupt input
-# (its base64 reader on a corrupt !!binary block; its YAML reader, e.g. on the 31 bytes
-# "%YAML:1.0\n---%YAML:1.0\nim\n-a"). ParseTemplateBank rejects the base64 corruptions found so
-# far (tests/fuzz/corpus/template_bank/timeout-*), but the fuzzer keeps finding new hangs inside
-# OpenCV, so the two targets that parse with FileStorage run in fork mode, where a timeout is
-# logged and saved, not fatal. Crashes, leaks, sanitizer reports and > 2 GB still fail.
-known_hangs=" template_bank opencv_yaml_rig "
+# (its base64 reader on a corrupt !!binary block). ParseTemplateBank rejects the base64
+# corruptions found so far (tests/fuzz/corpus/template_bank/timeout-*), but the fuzzer keeps
+# finding new hangs inside OpenCV, so the target that still parses with FileStorage runs in fork
+# mode, where a timeout is logged and saved, not fatal. Crashes, leaks, sanitizer reports and
+# > 2 GB still fail. (The OpenCV YAML rig is read with yaml-cpp since: no exemption.)
+known_hangs=" template_bank "
 mkdir -p "$build/fuzz-artifacts"
 status=0
 for t in "${targets[@]}"; do

@@ -14,3 +14,7 @@ stereoped_add_test(app stereo_eval_command SOURCES stereo_eval_command_test.cc
     DEPS stereoped_app stereoped_stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
 stereoped_add_test(app compare_command SOURCES compare_command_test.cc
     DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)
+stereoped_add_test(app run_safety SOURCES run_safety_test.cc
+    DEPS stereoped_io opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+target_compile_definitions(test_app_run_safety PRIVATE STEREOPED_BINARY="$<TARGET_FILE:stereoped_cli>")
+add_dependencies(test_app_run_safety stereoped_cli)

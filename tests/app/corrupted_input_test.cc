@@ -149,8 +149,8 @@ TEST_F(CorruptedInput, DamagedFramesInTheMiddleAreReportedSkippedAndCounted) {
   EXPECT_TRUE(Contains(r.err, "frame 2 skipped: " + truncated + ": cannot be decoded")) << r.log();
   EXPECT_TRUE(Contains(r.err, "frame 3 skipped: " + seq + "/" + FrameFile(3, 1) + ": empty file (0 bytes)")) << r.log();
   EXPECT_TRUE(Contains(r.err, "frame 4 skipped: " + seq + "/" + FrameFile(4, 1) + ": right image is 320x240")) << r.log();
-  EXPECT_TRUE(Contains(r.out, "processed 2 frames")) << r.log();
-  EXPECT_TRUE(Contains(r.out, "skipped 4 unreadable frame(s)")) << r.log();
+  EXPECT_TRUE(Contains(r.out, "wall clock: 2 frames in")) << r.log();
+  EXPECT_TRUE(Contains(r.out, "skipped 4 frame(s)")) << r.log();
   // Only the two whole frames are in the outputs, each once, in order.
   EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
   EXPECT_EQ(LineCount(out_ + "/timing.csv"), 3);  // header + 2 frames
@@ -177,7 +177,7 @@ TEST_F(CorruptedInput, SixteenBitAndGrayscaleImagesAreRead) {
   }
   const Outcome r = RunBinary(Args(seq, Calib()));
   ASSERT_EQ(r.code, kExitOk) << r.log();
-  EXPECT_TRUE(Contains(r.out, "processed 2 frames")) << r.log();
+  EXPECT_TRUE(Contains(r.out, "wall clock: 2 frames in")) << r.log();
   EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
   ExpectOnlyWholeOutputs(out_);
 }

@@ -171,13 +171,19 @@ TEST_F(EvalCommand, MalformedAnnotationAndMissingFilesAreErrors) {
   EXPECT_NE(r.log.find("nope.idl"), std::string::npos) << r.log;
 }
 
-TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsAnError) {
+// `run` then `eval` (the README's path): ETH's frame 0 has no annotation line. Such frames are
+// left out with one warning naming them; --strict makes it an error.
+TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsLeftOutUnlessStrict) {
   WriteText(dir_ + "/extra.idl", "\"left/image_00000077_0.png\": (10, 12, 50, 110):0.9.\n");
-  const Outcome r =
-      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl", "--out", out_});
+  Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl",
+                    "--out", out_, "--strict"});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;
   EXPECT_FALSE(fs::exists(out_));
+  r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl", "--out", out_});
+  EXPECT_EQ(r.code, kExitOk) << r.log;
+  EXPECT_NE(r.log.find("1 frame(s) have no line in"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;
 }
 
 TEST_F(EvalCommand, EmptyDetectionsGiveAZeroCurve) {

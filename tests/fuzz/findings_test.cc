@@ -88,7 +88,7 @@ TEST(FuzzFindings, HugeDeclaredMatricesAreRejectedBeforeAllocation) {
   ASSERT_NE(k2, std::string::npos) << yaml;
   yaml.replace(k2, 7, "rows: 2000000000");
   msg = ErrorOf("rig.yaml", yaml, [](const std::string& p) { io::ReadOpenCvYamlRig(p); });
-  EXPECT_NE(msg.find("field K2 is not an OpenCV matrix"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("field K2: rows and cols must be integers in 1..16"), std::string::npos) << msg;
 }
 
 // template_bank: OpenCV 4.6's base64 reader looped forever on a corrupt !!binary block (the

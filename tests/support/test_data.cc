@@ -44,4 +44,9 @@ void WriteText(const std::string& path, const std::string& text) {
   out << text;
 }
 
+std::string ProjectDataPath(const std::string& relative) {
+  const char* env = std::getenv("STEREOPED_SHARE_DIR");
+  return std::string(env && *env ? env : "data") + "/" + relative;
+}
+
 }  // namespace stereoped::testing

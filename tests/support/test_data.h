@@ -12,6 +12,9 @@ namespace stereoped::testing {
 std::string DataRoot();
 std::string DataPath(const std::string& relative);
 bool DataExists(const std::string& relative);
+// A file of the project's own data/ (banks, weights, configs), as the tests' environment points
+// at it (STEREOPED_SHARE_DIR, set by ctest).
+std::string ProjectDataPath(const std::string& relative);
 bool RunningInCi();
 // A fresh empty folder under the system temp dir, unique per call.
 std::string MakeTempDir(const std::string& tag);

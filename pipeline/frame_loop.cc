@@ -1,0 +1,67 @@
+#include "pipeline/frame_loop.h"
+
+#include <stdexcept>
+
+namespace stereoped::pipeline {
+
+FrameLoop::FrameLoop(const PipelineConfig& config, calib::StereoRig rig,
+                     std::optional<detector::TemplateBank> bank, std::string verifier_weights)
+    : config_(config), rig_(std::move(rig)), bank_(std::move(bank)),
+      verifier_weights_(std::move(verifier_weights)) {
+  config_.Check();
+}
+
+FrameLoopResult FrameLoop::Run(const std::vector<io::FramePaths>& frames, TimingRecorder* timing,
+                               const OnFrame& on_frame, const OnSkip& on_skip,
+                               const std::atomic<bool>* stop, const OnStart& on_start,
+                               const OnTimed& on_timed) {
+  FrameLoopResult result;
+  const bool time_read = timing != nullptr && timing->HasStage("read");
+  auto skip = [&](const io::FramePaths& frame, const std::string& reason) {
+    if (timing) timing->AbortFrame();
+    ++result.skipped;
+    if (on_skip) on_skip(frame, reason);
+  };
+  for (size_t i = 0; i < frames.size(); ++i) {
+    if (stop != nullptr && stop->load()) {
+      result.interrupted = true;
+      break;
+    }
+    const io::FramePaths& frame = frames[i];
+    if (timing) timing->BeginFrame(frame.annotation_name);
+    io::StereoImages images;
+    try {
+      ScopedStageTimer t(time_read ? timing : nullptr, "read");
+      images = io::ReadStereoImages(frame);
+    } catch (const std::invalid_argument& e) {
+      skip(frame, e.what());
+      continue;
+    }
+    if (!pipeline_) {
+      calib::CheckImageSize(rig_, images.left.size(), frame.left);
+      if (rig_.image_size.empty()) rig_.image_size = images.left.size();
+      pipeline_ = std::make_unique<FramePipeline>(config_, rig_, bank_, verifier_weights_);
+      if (on_start) on_start(*pipeline_, rig_);
+    } else if (images.left.size() != rig_.image_size) {
+      skip(frame, frame.left + ": image is " + std::to_string(images.left.cols) + "x" +
+                      std::to_string(images.left.rows) + ", the sequence is " +
+                      std::to_string(rig_.image_size.width) + "x" +
+                      std::to_string(rig_.image_size.height));
+      continue;
+    }
+    const FrameOutput* out = nullptr;
+    try {
+      out = &pipeline_->Process(images, timing);
+    } catch (const std::exception& e) {
+      skip(frame, std::string("processing failed: ") + e.what());
+      continue;
+    }
+    on_frame(frame, images, *out);
+    if (timing) timing->EndFrame();
+    ++result.processed;
+    if (on_timed) on_timed();
+  }
+  return result;
+}
+
+}  // namespace stereoped::pipeline

@@ -1,0 +1,65 @@
+#pragma once
+// The one frame-loop driver (run, compare, bank training and the tests use it): reads each
+// frame's pair, builds the pipeline on the first readable frame (the rig learns its image size
+// from it when the file lacks one), checks every later frame's size, processes it and hands the
+// output to the caller. A frame whose images cannot be read, whose size differs or whose
+// processing throws is skipped and reported to the caller; the loop stops early when asked.
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "calib/stereo_rig.h"
+#include "detector/template_bank.h"
+#include "io/sequence.h"
+#include "pipeline/frame_pipeline.h"
+#include "pipeline/pipeline_config.h"
+#include "pipeline/timing.h"
+
+namespace stereoped::pipeline {
+
+struct FrameLoopResult {
+  int processed = 0;
+  int skipped = 0;
+  bool interrupted = false;  // stopped by the stop flag before the last frame
+};
+
+class FrameLoop {
+ public:
+  using OnFrame = std::function<void(const io::FramePaths&, const io::StereoImages&,
+                                     const FrameOutput&)>;
+  using OnSkip = std::function<void(const io::FramePaths&, const std::string& reason)>;
+  // Called once, when the pipeline has been built on the first readable frame.
+  using OnStart = std::function<void(const FramePipeline&, const calib::StereoRig&)>;
+  // Called after a processed frame's timing row is complete.
+  using OnTimed = std::function<void()>;
+
+  // Nothing is read until Run. See FramePipeline for the bank and the weights.
+  FrameLoop(const PipelineConfig& config, calib::StereoRig rig,
+            std::optional<detector::TemplateBank> bank, std::string verifier_weights = "");
+
+  // Processes `frames` in order. The recorder (may be null) gets a row per processed frame, with
+  // the decoding as "read" when it has that stage; on_frame runs inside the row (its "write" time
+  // counts when the caller times it). Throws std::invalid_argument when the first readable frame
+  // does not fit the rig (nothing can work) and what FramePipeline's constructor throws.
+  FrameLoopResult Run(const std::vector<io::FramePaths>& frames, TimingRecorder* timing,
+                      const OnFrame& on_frame, const OnSkip& on_skip = nullptr,
+                      const std::atomic<bool>* stop = nullptr, const OnStart& on_start = nullptr,
+                      const OnTimed& on_timed = nullptr);
+
+  // Null before the first frame.
+  FramePipeline* pipeline() { return pipeline_.get(); }
+  const calib::StereoRig& rig() const { return rig_; }
+
+ private:
+  PipelineConfig config_;
+  calib::StereoRig rig_;
+  std::optional<detector::TemplateBank> bank_;
+  std::string verifier_weights_;
+  std::unique_ptr<FramePipeline> pipeline_;
+};
+
+}  // namespace stereoped::pipeline
