@@ -9,6 +9,8 @@ option(STEREOPED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEREOPED_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STEREOPED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STEREOPED_BUILD_FUZZERS "Build the parsers' libFuzzer targets (clang; the fuzz preset)" OFF)
+option(STEREOPED_NATIVE "Build every target for the build machine's CPU (-march=native); the
+       default is portable, with run-time dispatch of the verifier's hot loop" OFF)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -29,6 +31,10 @@ find_package(CLI11 REQUIRED)
 # Warnings and sanitizers go through one interface target, never through global flags.
 add_library(stereoped_build_flags INTERFACE)
 target_compile_options(stereoped_build_flags INTERFACE -Wall -Wextra -Wpedantic)
+if(STEREOPED_NATIVE)
+  # One instruction set for every target, so that no two objects disagree on Eigen's code.
+  target_compile_options(stereoped_build_flags INTERFACE -march=native)
+endif()
 if(STEREOPED_SANITIZE)
   target_compile_options(stereoped_build_flags INTERFACE
       -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -4,6 +4,7 @@ stereoped_add_library(stereoped_verifier
     jointdeep_architecture.cc
     jointdeep_params.cc
     jointdeep_conv.cc
+    conv_gemm.cc
     jointdeep_pool.cc
     jointdeep_parts.cc
     jointdeep_visibility.cc
@@ -17,38 +18,45 @@ stereoped_add_library(stereoped_verifier
   PUBLIC_DEPS opencv_core
   PRIVATE_DEPS Eigen3::Eigen opencv_imgproc opencv_objdetect)
 
-# The conv GEMM dominates the verifier's time. Optimise this target alone (never global flags):
-# -O3 always; AVX2/FMA and AVX-512 when the compiler takes the flags and the build machine runs
-# them (measured here: forward pass 0.62 ms with AVX2/FMA, 0.37 ms with AVX-512). The binary then
-# needs such a CPU; turn the options off to build for another machine. The public headers hold no
-# Eigen types, so callers built without these flags share no Eigen object layout with this library.
-include(CheckCXXCompilerFlag)
-include(CheckCXXSourceRuns)
-function(stereoped_cpu_runs result flags features)
-  set(${result} OFF PARENT_SCOPE)
-  check_cxx_compiler_flag("${flags}" ${result}_COMPILER)
-  if(NOT ${result}_COMPILER OR CMAKE_CROSSCOMPILING)
-    return()
-  endif()
-  set(test "")
-  foreach(f ${features})
-    string(APPEND test " && __builtin_cpu_supports(\"${f}\")")
-  endforeach()
-  check_cxx_source_runs("int main() { __builtin_cpu_init(); return (1 ${test}) ? 0 : 1; }"
-                        ${result}_CPU)
-  if(${result}_CPU)
-    set(${result} ON PARENT_SCOPE)
-  endif()
-endfunction()
-stereoped_cpu_runs(STEREOPED_HAVE_AVX2_FMA "-mavx2 -mfma" "avx2;fma")
-stereoped_cpu_runs(STEREOPED_HAVE_AVX512 "-mavx512f -mavx512dq" "avx512f;avx512dq")
-option(STEREOPED_VERIFIER_AVX2 "Build the verifier with -mavx2 -mfma" ${STEREOPED_HAVE_AVX2_FMA})
-option(STEREOPED_VERIFIER_AVX512 "Build the verifier with -mavx512f -mavx512dq"
-       ${STEREOPED_HAVE_AVX512})
+# Portable by default: no instruction-set flags on any target (Eigen's inline templates compiled
+# with and without them would be merged by the linker). The conv GEMM, the verifier's hot loop,
+# is compiled once more per instruction set into an object whose symbols are all local but its
+# entry points (partial link + objcopy --keep-global-symbol), and picked at run time
+# (verifier/conv_gemm.h). Measured here (verifier_benchmark): forward pass 0.36 ms on the
+# AVX-512 path. STEREOPED_NATIVE=ON (top level) builds everything for the build machine instead.
 target_compile_options(stereoped_verifier PRIVATE -O3)
-if(STEREOPED_VERIFIER_AVX2)
-  target_compile_options(stereoped_verifier PRIVATE -mavx2 -mfma)
-endif()
-if(STEREOPED_VERIFIER_AVX512)
-  target_compile_options(stereoped_verifier PRIVATE -mavx512f -mavx512dq)
+include(CheckCXXCompilerFlag)
+function(stereoped_gemm_variant suffix flags)
+  string(REPLACE " " ";" flag_list "${flags}")
+  set(lib stereoped_conv_gemm_${suffix})
+  add_library(${lib} OBJECT conv_gemm_kernel.cc)
+  target_compile_definitions(${lib} PRIVATE STEREOPED_GEMM_SUFFIX=${suffix})
+  # GCC marks statics of inline functions STB_GNU_UNIQUE, which objcopy cannot make local.
+  target_compile_options(${lib} PRIVATE -O3 -fvisibility=hidden -fvisibility-inlines-hidden
+                         $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique> ${flag_list})
+  target_link_libraries(${lib} PRIVATE Eigen3::Eigen stereoped_build_flags)
+  set(localized ${CMAKE_CURRENT_BINARY_DIR}/conv_gemm_${suffix}_local.o)
+  add_custom_command(
+      OUTPUT ${localized}
+      COMMAND ${CMAKE_LINKER} -r --force-group-allocation -o ${localized} $<TARGET_OBJECTS:${lib}>
+      COMMAND ${CMAKE_OBJCOPY} --keep-global-symbol=stereoped_conv_gemm_${suffix}
+              --keep-global-symbol=stereoped_conv_gemm_abt_${suffix} ${localized}
+      DEPENDS $<TARGET_OBJECTS:${lib}> ${lib}
+      COMMAND_EXPAND_LISTS VERBATIM
+      COMMENT "conv GEMM (${suffix}): every symbol local but the entry points")
+  target_sources(stereoped_verifier PRIVATE ${localized})
+  set_source_files_properties(${localized} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+endfunction()
+stereoped_gemm_variant(generic "")
+if(NOT STEREOPED_NATIVE)
+  check_cxx_compiler_flag("-mavx2 -mfma" STEREOPED_COMPILER_AVX2)
+  check_cxx_compiler_flag("-mavx512f -mavx512dq" STEREOPED_COMPILER_AVX512)
+  if(STEREOPED_COMPILER_AVX2)
+    stereoped_gemm_variant(avx2 "-mavx2 -mfma")
+    target_compile_definitions(stereoped_verifier PRIVATE STEREOPED_HAVE_GEMM_AVX2)
+  endif()
+  if(STEREOPED_COMPILER_AVX512)
+    stereoped_gemm_variant(avx512 "-mavx512f -mavx512dq -mavx2 -mfma")
+    target_compile_definitions(stereoped_verifier PRIVATE STEREOPED_HAVE_GEMM_AVX512)
+  endif()
 endif()

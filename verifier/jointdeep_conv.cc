@@ -4,6 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "verifier/conv_gemm.h"
+
 namespace stereoped::verifier {
 namespace {
 using RowMatrix = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
@@ -30,27 +32,18 @@ void Im2Col(const ConvGeometry& g, const float* input, float* cols_out) {
 
 void ConvTanhForward(const ConvGeometry& g, const float* cols, const float* w, const float* b,
                      float* t, float* a) {
-  const Eigen::Map<const RowMatrix> cm(cols, g.patch(), g.positions());
-  const Eigen::Map<const RowMatrix> wm(w, g.maps, g.patch());
-  const Eigen::Map<const Eigen::VectorXf> bv(b, g.maps);
-  Eigen::Map<RowMatrix> tm(t, g.maps, g.positions());
-  Eigen::Map<RowMatrix> am(a, g.maps, g.positions());
-  tm.noalias() = wm * cm;
-  tm.colwise() += bv;
-  tm = tm.array().tanh();
-  am = tm.array().abs();
+  // GEMM, bias, tanh and |.| on the best instruction set the CPU has (verifier/conv_gemm.h).
+  ConvTanhGemm(g.maps, g.positions(), g.patch(), w, cols, b, t, a);
 }
 
 void ConvTanhBackward(const ConvGeometry& g, const float* cols, const float* t, float* d_a,
                       float* d_w, float* d_b) {
-  const Eigen::Map<const RowMatrix> cm(cols, g.patch(), g.positions());
   const Eigen::Map<const RowMatrix> tm(t, g.maps, g.positions());
   Eigen::Map<RowMatrix> dm(d_a, g.maps, g.positions());
   // d|tanh u|/du = sign(t) (1 - t^2); at t = 0 the subgradient 0 is used.
   dm = dm.array() * tm.array().sign() * (1.0f - tm.array().square());
-  Eigen::Map<RowMatrix> dw(d_w, g.maps, g.patch());
   Eigen::Map<Eigen::VectorXf> db(d_b, g.maps);
-  dw.noalias() += dm * cm.transpose();
+  ConvGemmAddABt(g.maps, g.patch(), g.positions(), d_a, cols, d_w);  // dw += dm * cols^T
   // Row sums in a fixed order (Eigen's reductions peel to alignment: run-dependent rounding).
   for (int m = 0; m < g.maps; ++m) {
     const float* row = d_a + static_cast<size_t>(m) * g.positions();

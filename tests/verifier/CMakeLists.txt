@@ -1,3 +1,9 @@
 # Tests of the verifier stage.
 stereoped_add_test(verifier network SOURCES network_test.cc DEPS stereoped_verifier)
 stereoped_add_test(verifier verifier SOURCES verifier_test.cc DEPS stereoped_verifier stereoped_io opencv_imgcodecs opencv_imgproc)
+# The same suite on the portable path, whatever this machine has (the AVX2 / AVX-512 paths are
+# chosen at run time; a binary built here must run on a CPU without them).
+add_test(NAME verifier/verifier_generic_cpu COMMAND test_verifier_verifier)
+set_tests_properties(verifier/verifier_generic_cpu PROPERTIES
+    ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
+    LABELS verifier)

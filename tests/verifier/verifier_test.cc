@@ -3,6 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <vector>
+
+#include "verifier/conv_gemm.h"
+
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -198,6 +204,36 @@ TEST(HogVerifier, PersonOutscoresBackground) {
   const VerifierScore tiny = hog.Score(image, cv::Rect2d(-5, -5, 0.1, 0.3));
   EXPECT_GE(tiny.score, 0.0);
   EXPECT_LE(tiny.score, 1.0);
+}
+
+// The hot loop picks its instruction set at run time; STEREOPED_CPU forces one (ctest runs this
+// suite once more with STEREOPED_CPU=generic, so the portable path is tested on any machine).
+TEST(ConvGemm, TheForcedPathIsTakenAndEveryPathComputesTheSameProduct) {
+  const char* forced = std::getenv("STEREOPED_CPU");
+  if (forced != nullptr && *forced != '\0') EXPECT_EQ(ConvGemmPath(), forced);
+  const int m = 5, n = 37, k = 11;
+  std::vector<float> a(m * k), b(k * n), bias(m), t(m * n), abs_t(m * n), c(m * n, 0.5f);
+  for (int i = 0; i < m * k; ++i) a[i] = std::sin(0.3f * i);
+  for (int i = 0; i < k * n; ++i) b[i] = std::cos(0.7f * i);
+  for (int i = 0; i < m; ++i) bias[i] = 0.1f * i;
+  ConvTanhGemm(m, n, k, a.data(), b.data(), bias.data(), t.data(), abs_t.data());
+  for (int r = 0; r < m; ++r) {
+    for (int col = 0; col < n; ++col) {
+      double z = bias[r];
+      for (int i = 0; i < k; ++i) z += static_cast<double>(a[r * k + i]) * b[i * n + col];
+      EXPECT_NEAR(t[r * n + col], std::tanh(z), 1e-5);
+      EXPECT_FLOAT_EQ(abs_t[r * n + col], std::abs(t[r * n + col]));
+    }
+  }
+  // C += A B^T with B (n x k): here B^T is b read as n x k.
+  ConvGemmAddABt(m, n, k, a.data(), b.data(), c.data());
+  for (int r = 0; r < m; ++r) {
+    for (int col = 0; col < n; ++col) {
+      double z = 0.5;
+      for (int i = 0; i < k; ++i) z += static_cast<double>(a[r * k + i]) * b[col * k + i];
+      EXPECT_NEAR(c[r * n + col], z, 1e-4);
+    }
+  }
 }
 
 }  // namespace

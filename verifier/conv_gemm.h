@@ -1,0 +1,22 @@
+#pragma once
+// The two float GEMMs of jointDeep's convolution, on the fastest code path the running CPU has.
+// The AVX2/FMA and AVX-512 paths are this same code compiled with those instruction sets into
+// objects whose every symbol but the entry point is local (cmake: partial link, then objcopy
+// --keep-global-symbol), so their Eigen instantiations never meet the generic ones at link time:
+// the binary runs on any x86-64 CPU and picks its path at run time. STEREOPED_CPU=generic|avx2|
+// avx512 forces one (tests; comparing machines); asking for a path the CPU lacks is ignored.
+
+#include <string>
+
+namespace stereoped::verifier {
+
+// T (m x n) = tanh(A (m x k) * B (k x n) + bias (m) per row) and |T|, all row-major: the
+// convolution layer's forward pass after im2col.
+void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const float* bias,
+                  float* t, float* abs_t);
+// C (m x n) += A (m x k) * B^T, B being n x k; all row-major (the weight gradient).
+void ConvGemmAddABt(int m, int n, int k, const float* a, const float* b, float* c);
+// "avx512", "avx2" or "generic": the path these take.
+std::string ConvGemmPath();
+
+}  // namespace stereoped::verifier
