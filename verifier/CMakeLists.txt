@@ -26,6 +26,8 @@ stereoped_add_library(stereoped_verifier
 # AVX-512 path. STEREOPED_NATIVE=ON (top level) builds everything for the build machine instead.
 target_compile_options(stereoped_verifier PRIVATE -O3)
 include(CheckCXXCompilerFlag)
+# GNU ld for the partial link (ld.lld, clang's default, lacks --force-group-allocation).
+find_program(STEREOPED_GNU_LD NAMES ld.bfd ld REQUIRED)
 function(stereoped_gemm_variant suffix flags)
   string(REPLACE " " ";" flag_list "${flags}")
   set(lib stereoped_conv_gemm_${suffix})
@@ -38,7 +40,7 @@ function(stereoped_gemm_variant suffix flags)
   set(localized ${CMAKE_CURRENT_BINARY_DIR}/conv_gemm_${suffix}_local.o)
   add_custom_command(
       OUTPUT ${localized}
-      COMMAND ${CMAKE_LINKER} -r --force-group-allocation -o ${localized} $<TARGET_OBJECTS:${lib}>
+      COMMAND ${STEREOPED_GNU_LD} -r --force-group-allocation -o ${localized} $<TARGET_OBJECTS:${lib}>
       COMMAND ${CMAKE_OBJCOPY} --keep-global-symbol=stereoped_conv_gemm_${suffix}
               --keep-global-symbol=stereoped_conv_gemm_abt_${suffix} ${localized}
       DEPENDS $<TARGET_OBJECTS:${lib}> ${lib}
