@@ -46,6 +46,9 @@ namespace {
 
 struct RunArgs {
   std::string sequence;
+  // The other sources (exactly one of them, or --sequence).
+  std::string video, left_video, right_video, layout = "side-by-side";
+  int camera = -1, left_camera = -1, right_camera = -1;
   std::string calib;
   std::string out;
   std::string config;
@@ -90,7 +93,7 @@ class StopSignals {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
-std::string FramePngName(const FramePaths& frame, const char* kind) {
+std::string FramePngName(const FrameInfo& frame, const char* kind) {
   char name[64];
   std::snprintf(name, sizeof(name), "%s_%08d.png", kind, frame.index);
   return name;
@@ -116,12 +119,23 @@ nlohmann::json InputJson(const std::string& path) {
   return j;
 }
 
+std::string Absolute(const std::string& path) {
+  return path.empty() ? "" : fs::absolute(path).string();
+}
+
 nlohmann::json ArgsJson(const RunArgs& a) {
-  return {{"sequence", fs::absolute(a.sequence).string()},
-          {"calib", fs::absolute(a.calib).string()},
+  return {{"sequence", Absolute(a.sequence)},
+          {"video", Absolute(a.video)},
+          {"left_video", Absolute(a.left_video)},
+          {"right_video", Absolute(a.right_video)},
+          {"layout", a.layout},
+          {"camera", a.camera},
+          {"left_camera", a.left_camera},
+          {"right_camera", a.right_camera},
+          {"calib", Absolute(a.calib)},
           {"templates", fs::absolute(a.templates).string()},
           {"verifier_weights", fs::absolute(a.verifier_weights).string()},
-          {"annotations", a.annotations.empty() ? "" : fs::absolute(a.annotations).string()},
+          {"annotations", Absolute(a.annotations)},
           {"first", a.first},
           {"last", a.last},
           {"repeat", a.repeat},
@@ -142,6 +156,13 @@ RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
     r.out = caller.out;
     r.log_level = caller.log_level;
     r.sequence = a.at("sequence").get<std::string>();
+    r.video = a.value("video", "");
+    r.left_video = a.value("left_video", "");
+    r.right_video = a.value("right_video", "");
+    r.layout = a.value("layout", "side-by-side");
+    r.camera = a.value("camera", -1);
+    r.left_camera = a.value("left_camera", -1);
+    r.right_camera = a.value("right_camera", -1);
     r.calib = a.at("calib").get<std::string>();
     r.templates = a.at("templates").get<std::string>();
     r.verifier_weights = a.at("verifier_weights").get<std::string>();
@@ -159,6 +180,30 @@ RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
   } catch (const nlohmann::json::exception& e) {
     throw std::invalid_argument(path + ": not a stereoped run.json (" + e.what() + ")");
   }
+}
+
+// The source the command line names (exactly one).
+std::unique_ptr<FrameSource> OpenSource(const RunArgs& a) {
+  const int given = !a.sequence.empty() + !a.video.empty() + (!a.left_video.empty() || !a.right_video.empty()) +
+                    (a.camera >= 0) + (a.left_camera >= 0 || a.right_camera >= 0);
+  if (given != 1) {
+    throw CLI::ValidationError("source", "give exactly one of --sequence DIR, --video FILE, "
+                                         "--left-video A --right-video B, --camera N, "
+                                         "--left-camera N --right-camera M (or --replay)");
+  }
+  if (!a.sequence.empty()) return OpenSequence(a.sequence, a.first, a.last);
+  if (!a.video.empty()) return OpenStereoVideo(a.video, ParseStereoLayout(a.layout), a.first, a.last);
+  if (!a.left_video.empty() || !a.right_video.empty()) {
+    if (a.left_video.empty() || a.right_video.empty()) {
+      throw CLI::ValidationError("--left-video/--right-video", "both are needed");
+    }
+    return OpenVideoPair(a.left_video, a.right_video, a.first, a.last);
+  }
+  if (a.camera >= 0) return OpenStereoCamera(a.camera, ParseStereoLayout(a.layout), a.last);
+  if (a.left_camera < 0 || a.right_camera < 0) {
+    throw CLI::ValidationError("--left-camera/--right-camera", "both are needed");
+  }
+  return OpenCameraPair(a.left_camera, a.right_camera, a.last);
 }
 
 int RunFrames(RunArgs args, const std::string& command_line) {
@@ -179,9 +224,17 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                                                 : LoadPipelineConfig(args.config);
   if (!args.ground.empty()) config.ground.mode = args.ground;
   if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
+  std::unique_ptr<FrameSource> source = OpenSource(args);
+  if (args.calib.empty()) {
+    args.calib = source->CalibrationHint();
+    if (args.calib.empty()) {
+      throw CLI::ValidationError("--calib", "is required: " + source->Describe() +
+                                                " comes with no calibration (calib.txt)");
+    }
+    spdlog::info("calibration {} (found beside the frames)", args.calib);
+  }
   const calib::StereoRig rig = io::ReadStereoRig(args.calib);
   const detector::TemplateBank bank = io::ReadAnyTemplateBank(args.templates);
-  const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
   std::map<std::string, std::vector<IdlBox>> annotated;
   if (!args.annotations.empty()) {
     for (IdlFrame& f : ReadIdlFile(args.annotations)) annotated[f.name] = std::move(f.boxes);
@@ -192,8 +245,8 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   if (folder.removed() > 0) {
     spdlog::info("{}: removed {} file(s) of an earlier run", args.out, folder.removed());
   }
-  spdlog::info("sequence {}: {} frames ({}..{}), calibration {}", args.sequence, frames.size(),
-               frames.front().index, frames.back().index, args.calib);
+  spdlog::info("{}, calibration {}", source->Describe(), args.calib);
+  const std::string frames_total = source->size() >= 0 ? std::to_string(source->size()) : "?";
 
   const std::time_t started = std::time(nullptr);
   nlohmann::json run = {
@@ -206,12 +259,12 @@ int RunFrames(RunArgs args, const std::string& command_line) {
         {"verifier_weights", InputJson(args.verifier_weights)},
         {"config", args.config.empty() ? nlohmann::json() : InputJson(args.config)},
         {"annotations", args.annotations.empty() ? nlohmann::json() : InputJson(args.annotations)},
-        {"sequence",
-         {{"path", fs::absolute(args.sequence).string()},
-          {"frames", frames.size()},
-          {"first", frames.front().index},
-          {"last", frames.back().index}}}}},
-      {"source", "sequence folder"},
+        {"sequence", args.sequence.empty() ? nlohmann::json()
+                                           : nlohmann::json{{"path", fs::absolute(args.sequence).string()},
+                                                            {"frames", source->size()},
+                                                            {"first", args.first},
+                                                            {"last", args.last}}}}},
+      {"source", source->Describe()},
       {"started", LocalTime(started)},
       {"status", "running"},
       {"config", PipelineConfigToYaml(config)}};
@@ -238,21 +291,40 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   const StopSignals signals;
   const auto start = std::chrono::steady_clock::now();
   for (int pass = 0; pass < args.repeat && !interrupted; ++pass) {
+    if (pass > 0 && !source->Rewind()) {
+      spdlog::warn("{} cannot be replayed: --repeat stops after the first pass", source->Describe());
+      break;
+    }
     // With --repeat, later passes only time the frames: the detection files and pictures hold
     // the first pass (an .idl names a frame once), timing.csv a row per processed frame.
     const bool first_pass = pass == 0;
     const auto pass_start = std::chrono::steady_clock::now();
     size_t done = 0;
     const FrameLoopResult r = loop.Run(
-        frames, &timing,
-        [&](const FramePaths& frame, const StereoImages& images, const FrameOutput& out) {
+        *source, &timing,
+        [&](const FrameInfo& frame, const StereoImages& images, const FrameOutput& out) {
           ++done;
           folder.Keep();
           if (!first_pass) return;
           health.AddFrame(out, images, *loop.pipeline());
+          if (out.ground.prior_searched) {
+            // A search that confirms the configured plane is news only at info level.
+            const groundplane::GroundPlane configured = config.ground.ConfiguredPlane();
+            const groundplane::GroundPlane& found = out.ground.searched_prior;
+            const bool agrees = std::abs(found.d - configured.d) < 0.15 && found.AngleToDeg(configured) < 3.0;
+            const auto level = agrees && out.ground.search_reason == "no plane estimated yet"
+                                   ? spdlog::level::info : spdlog::level::warn;
+            spdlog::log(level, "frame {}: ground plane searched for ({}): camera height {:.2f} m, "
+                        "pitch {:.1f}, roll {:.1f} deg, then estimated {:.2f} m (configured prior: "
+                        "{:.2f} m, pitch {:.1f}, roll {:.1f} deg{})",
+                        frame.index, out.ground.search_reason, found.d, found.pitch_deg(),
+                        found.roll_deg(), out.ground.plane.d, configured.d, configured.pitch_deg(),
+                        configured.roll_deg(), agrees ? "" : "; set ground.camera_height_m etc. to "
+                                                             "the rig's if the search is wrong");
+          }
           ScopedStageTimer t(&timing, "write");
           if (!args.annotations.empty()) {
-            const auto it = annotated.find(frame.annotation_name);
+            const auto it = annotated.find(frame.name);
             if (it == annotated.end()) {
               unannotated.push_back(frame.index);
             } else {
@@ -263,7 +335,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
           }
           jsonl.WriteLine(FrameRecord(frame, out).dump());
           IdlFrame idl_frame;
-          idl_frame.name = frame.annotation_name;
+          idl_frame.name = frame.name;
           for (const FrameDetection& d : out.detections) {
             idl_frame.boxes.push_back({d.full_body_raw, d.detection.score, true});
           }
@@ -285,11 +357,11 @@ int RunFrames(RunArgs args, const std::string& command_line) {
           }
           spdlog::info("[{}/{}] frame {}: {} people, {} ROIs, ground {} ({:.2f} m, pitch "
                        "{:.1f}, roll {:.1f} deg)",
-                       done, frames.size(), frame.index, out.detections.size(),
+                       done, frames_total, frame.index, out.detections.size(),
                        out.rois.rois.size(), out.ground.status, out.ground.plane.d,
                        out.ground.plane.pitch_deg(), out.ground.plane.roll_deg());
         },
-        [&](const FramePaths& frame, const std::string& reason) {
+        [&](const FrameInfo& frame, const std::string& reason) {
           spdlog::error("frame {} skipped: {}", frame.index, reason);
         },
         &g_stop,
@@ -377,10 +449,28 @@ int RunRun(int argc, char** argv) {
       "130). Exit codes: 0 ok, 1 bad input, 2 bad command line, 3 some frames skipped.",
       "stereoped run"};
   RunArgs args;
-  cli.add_option("--sequence", args.sequence, "folder of the stereo pairs");
+  cli.add_option("--sequence", args.sequence,
+                 "folder of the stereo pairs: ETH (image_%08d_0/1.png or .jpg, or left/ and "
+                 "right/) or KITTI (image_2/ + image_3/ or image_0/ + image_1/, NNNNNN.png, with "
+                 "times.txt and calib.txt)");
+  cli.add_option("--video", args.video, "one video holding both views (see --layout)");
+  cli.add_option("--layout", args.layout, "views in one frame of --video / --camera")
+      ->check(CLI::IsMember({"side-by-side", "top-bottom"}))
+      ->capture_default_str();
+  cli.add_option("--left-video", args.left_video, "the left view's video (with --right-video)");
+  cli.add_option("--right-video", args.right_video, "the right view's video");
+  cli.add_option("--camera", args.camera,
+                 "a V4L2/UVC stereo camera /dev/videoN holding both views (see --layout); runs "
+                 "until Ctrl-C or --last")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--left-camera", args.left_camera, "the left camera /dev/videoN (with --right-camera)")
+      ->check(CLI::NonNegativeNumber);
+  cli.add_option("--right-camera", args.right_camera, "the right camera /dev/videoM")
+      ->check(CLI::NonNegativeNumber);
   cli.add_option("--calib", args.calib,
                  "rig calibration: OpenCV .yaml (from `stereoped calibrate`), ETH .proto.txt, "
-                 "ETH cam1.cal (with cam2.cal beside it) or KITTI calib.txt");
+                 "ETH cam1.cal (with cam2.cal beside it) or KITTI calib.txt (default for a KITTI "
+                 "folder: its calib.txt)");
   cli.add_option("--out", args.out, "output folder (created if missing)")->required();
   cli.add_option("--replay", args.replay,
                  "repeat the run recorded in this run.json (its sequence, calibration, bank, "
@@ -425,9 +515,7 @@ int RunRun(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   AddLogLevelOption(cli, &args.log_level);
   return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] {
-    if (args.replay.empty() && (args.sequence.empty() || args.calib.empty())) {
-      throw CLI::ValidationError("--sequence and --calib", "are required (or --replay RUN_JSON)");
-    }
+
     if (args.last >= 0 && args.last < args.first) {
       throw CLI::ValidationError("--last", std::to_string(args.last) + " is before --first " +
                                                std::to_string(args.first));

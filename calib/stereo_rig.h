@@ -25,6 +25,9 @@ struct StereoRig {
   // Size of the raw images. Empty when the file does not say (ETH files); the app then takes
   // it from the first frame and checks it with CheckImageSize().
   cv::Size image_size;
+  // The images are rectified already (KITTI's calib.txt says so): no remap, and the left
+  // camera's K is the rectified camera. The right camera must share it, at (-t) to the right.
+  bool rectified = false;
   std::string source;  // the file it was read from, for messages
 
   double baseline_m() const { return cv::norm(t); }

@@ -58,6 +58,16 @@ void GroundPlaneOptions::Check() const {
   if (!(prior_sigma_height_m > 0)) Violated("prior_sigma_height_m", prior_sigma_height_m, "> 0");
   if (min_inliers < 3) Violated("min_inliers", min_inliers, ">= 3");
   if (!(max_tilt_change_deg > 0)) Violated("max_tilt_change_deg", max_tilt_change_deg, "> 0");
+  if (!(search_max_pitch_deg >= 0 && search_max_pitch_deg <= 45)) {
+    Violated("search_max_pitch_deg", search_max_pitch_deg, "in [0, 45]");
+  }
+  if (!(search_max_roll_deg >= 0 && search_max_roll_deg <= 45)) {
+    Violated("search_max_roll_deg", search_max_roll_deg, "in [0, 45]");
+  }
+  if (!(search_step_deg >= 0.25 && search_step_deg <= 10)) {
+    Violated("search_step_deg", search_step_deg, "in [0.25, 10]");
+  }
+  if (reinit_after_fallbacks < 0) Violated("reinit_after_fallbacks", reinit_after_fallbacks, ">= 0 (0 = never)");
   if (!(min_camera_height_m >= 0 && max_camera_height_m > min_camera_height_m)) {
     Violated("max_camera_height_m", max_camera_height_m, "> min_camera_height_m >= 0");
   }
@@ -80,10 +90,58 @@ void GroundPlaneEstimator::Reset() {
   prior_ = options_.ConfiguredPlane();
   have_previous_ = false;
   frame_ = 0;
+  consecutive_fallbacks_ = 0;
+}
+
+std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points, const GroundPlaneOptions& o) {
+  if (points.empty() || points.type() != CV_32FC3) return std::nullopt;
+  // Every 8th pixel of the cloud, below the camera (y > 0: the ground is down there for any
+  // tilt in the search range) and within range.
+  std::vector<Eigen::Vector3d> below;
+  for (int v = 0; v < points.rows; v += 8) {
+    const cv::Vec3f* row = points.ptr<cv::Vec3f>(v);
+    for (int u = 0; u < points.cols; u += 8) {
+      const cv::Vec3f& p = row[u];
+      if (p[2] > 0.0f && p[2] <= o.max_range_m && p[1] > 0.0f) below.emplace_back(p[0], p[1], p[2]);
+    }
+  }
+  if (static_cast<int>(below.size()) < o.min_inliers / 4) return std::nullopt;
+  // Camera heights in 2 cm bins; a peak is the count within +-5 cm.
+  const double bin = 0.02;
+  const int bins = static_cast<int>(std::ceil((o.max_camera_height_m - o.min_camera_height_m) / bin)) + 1;
+  std::vector<int> histogram(bins);
+  double best_score = 0, best_pitch = 0, best_roll = 0, best_height = 0;
+  for (double pitch = -o.search_max_pitch_deg; pitch <= o.search_max_pitch_deg + 1e-9;
+       pitch += o.search_step_deg) {
+    for (double roll = -o.search_max_roll_deg; roll <= o.search_max_roll_deg + 1e-9;
+         roll += o.search_step_deg) {
+      const Eigen::Vector3d n = GroundPlane::FromHeightPitchRoll(1.0, pitch, roll).normal;
+      std::fill(histogram.begin(), histogram.end(), 0);
+      for (const Eigen::Vector3d& p : below) {
+        const double h = -n.dot(p);  // the camera height if p were on the ground
+        const int b = static_cast<int>((h - o.min_camera_height_m) / bin);
+        if (b >= 0 && b < bins) ++histogram[b];
+      }
+      for (int b = 0; b < bins; ++b) {
+        int peak = 0;
+        for (int k = std::max(0, b - 2); k <= std::min(bins - 1, b + 2); ++k) peak += histogram[k];
+        // Ties go to the lower surface (the larger height): the ground is below everything.
+        if (peak > best_score || (peak == best_score && peak > 0)) {
+          best_score = peak;
+          best_pitch = pitch;
+          best_roll = roll;
+          best_height = o.min_camera_height_m + (b + 0.5) * bin;
+        }
+      }
+    }
+  }
+  if (best_score < o.min_inliers / 4) return std::nullopt;
+  return GroundPlane::FromHeightPitchRoll(best_height, best_pitch, best_roll);
 }
 
 GroundPlaneResult GroundPlaneEstimator::Fallback(const std::string& why,
-                                                 const GroundPlaneResult& partial) const {
+                                                 const GroundPlaneResult& partial) {
+  ++consecutive_fallbacks_;
   GroundPlaneResult result = partial;
   result.plane = prior_;
   result.status = "fallback: " + why + (have_previous_ ? " (previous plane kept)"
@@ -102,6 +160,21 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   ++frame_;
   if (input.points.empty() || input.points.type() != CV_32FC3) {
     return Fallback("no point cloud", result);
+  }
+  // No plane of our own yet, or stuck on a wrong one: look for the ground without a prior.
+  const bool stuck = options_.reinit_after_fallbacks > 0 &&
+                     consecutive_fallbacks_ >= options_.reinit_after_fallbacks;
+  if (options_.search_prior && (!have_previous_ || stuck)) {
+    if (const std::optional<GroundPlane> found = SearchGroundPlane(input.points, options_)) {
+      result.prior_searched = true;
+      result.searched_prior = *found;
+      result.search_reason = stuck ? std::to_string(consecutive_fallbacks_) +
+                                         " consecutive fallbacks"
+                                   : "no plane estimated yet";
+      prior_ = *found;
+      have_previous_ = false;  // no tilt-change gate against the abandoned plane
+      consecutive_fallbacks_ = 0;
+    }
   }
   const double f = input.f_px > 0 ? input.f_px : 500.0;
   const int stride = options_.point_stride_px;
@@ -227,6 +300,7 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   result.estimated = true;
   prior_ = plane;
   have_previous_ = true;
+  consecutive_fallbacks_ = 0;
   return result;
 }
 

@@ -59,6 +59,19 @@ struct GroundPlaneOptions {
   double prior_sigma_normal = 0.02;  // ~1.1 degrees of tilt per frame
   double prior_sigma_height_m = 0.05;
 
+  // Search for the ground without a prior: on the first frame, and again after
+  // reinit_after_fallbacks consecutive fallbacks, every orientation within search_max_pitch_deg
+  // / search_max_roll_deg (steps of search_step_deg) is tried on the points below the camera, and
+  // the one whose camera-height histogram has the sharpest peak (the ground is the one surface
+  // that collapses to a single height) becomes the prior. A rig whose height nobody measured
+  // (KITTI's 1.65 m with the 1 m default) then finds its ground instead of locking onto a wrong
+  // plane and holding it forever. search_prior false: the configured plane is the only prior.
+  bool search_prior = true;
+  double search_max_pitch_deg = 20.0;
+  double search_max_roll_deg = 12.0;
+  double search_step_deg = 2.0;
+  int reinit_after_fallbacks = 3;
+
   // Gates: a plane outside these is rejected and the previous one kept.
   int min_inliers = 150;
   double max_tilt_change_deg = 8.0;  // between consecutive frames
@@ -79,6 +92,11 @@ struct GroundPlaneResult {
   // "fixed", "estimated", or "fallback: <why>" (the previous or configured plane is reported).
   std::string status;
   bool estimated = false;
+  // The prior was searched for on this frame (the first one, or after repeated fallbacks): the
+  // plane the search found and why it ran, for the log.
+  bool prior_searched = false;
+  GroundPlane searched_prior;
+  std::string search_reason;
   int candidate_count = 0;
   int inlier_count = 0;
   int ransac_trials = 0;
@@ -98,12 +116,19 @@ class GroundPlaneEstimator {
   const GroundPlane& prior() const { return prior_; }
 
  private:
-  GroundPlaneResult Fallback(const std::string& why, const GroundPlaneResult& partial) const;
+  GroundPlaneResult Fallback(const std::string& why, const GroundPlaneResult& partial);
 
   GroundPlaneOptions options_;
   GroundPlane prior_;
   bool have_previous_ = false;
   std::uint64_t frame_ = 0;
+  int consecutive_fallbacks_ = 0;
 };
+
+// The search above on one cloud: the plane whose orientation (within the options' search
+// ranges) gives the sharpest peak of camera heights over the points below the camera, or
+// nothing when too few points are there. Exposed for tests.
+std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points, const GroundPlaneOptions& options);
+
 
 }  // namespace stereoped::groundplane

@@ -16,10 +16,11 @@ stereoped_add_library(stereoped_io
     annotated_frames.cc
     output_files.cc
     run_folder.cc
+    frame_source.cc
     run_records.cc
     template_bank_io.cc
     kitti_disparity_io.cc
     data_dirs.cc
     jointdeep_weights_io.cc
   PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
-  PRIVATE_DEPS opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS opencv_imgcodecs opencv_imgproc opencv_videoio yaml-cpp nlohmann_json::nlohmann_json)

@@ -73,6 +73,7 @@ StereoRig ReadKittiCalibRig(const std::string& path, KittiCameraPair pair) {
   const double f = rig.left.fx();
   if (!(f > 0)) throw std::invalid_argument(path + ": " + left_name + " has focal length <= 0");
   rig.R = cv::Matx33d::eye();
+  rig.rectified = true;  // KITTI's pairs are rectified: P2/P3 are the rectified cameras
   rig.t = cv::Vec3d(-(p[0][3] - p[1][3]) / f, 0.0, 0.0);
   CheckRig(rig);
   return rig;

@@ -12,29 +12,43 @@ FrameLoop::FrameLoop(const PipelineConfig& config, calib::StereoRig rig,
 }
 
 FrameLoopResult FrameLoop::Run(const std::vector<io::FramePaths>& frames, TimingRecorder* timing,
+                               const OnFrame& on_frame, const OnSkip& on_skip) {
+  const std::unique_ptr<io::FrameSource> source = io::SourceOfFrames(frames, "frame list");
+  return Run(*source, timing, on_frame, on_skip);
+}
+
+FrameLoopResult FrameLoop::Run(io::FrameSource& source, TimingRecorder* timing,
                                const OnFrame& on_frame, const OnSkip& on_skip,
                                const std::atomic<bool>* stop, const OnStart& on_start,
                                const OnTimed& on_timed) {
   FrameLoopResult result;
   const bool time_read = timing != nullptr && timing->HasStage("read");
-  auto skip = [&](const io::FramePaths& frame, const std::string& reason) {
+  auto skip = [&](const io::FrameInfo& frame, const std::string& reason) {
     if (timing) timing->AbortFrame();
     ++result.skipped;
     if (on_skip) on_skip(frame, reason);
   };
-  for (size_t i = 0; i < frames.size(); ++i) {
+  for (;;) {
     if (stop != nullptr && stop->load()) {
       result.interrupted = true;
       break;
     }
-    const io::FramePaths& frame = frames[i];
-    if (timing) timing->BeginFrame(frame.annotation_name);
+    if (timing) timing->BeginFrame("");
+    io::FrameInfo frame;
     io::StereoImages images;
-    try {
+    std::string reason;
+    io::SourceStatus status;
+    {
       ScopedStageTimer t(time_read ? timing : nullptr, "read");
-      images = io::ReadStereoImages(frame);
-    } catch (const std::invalid_argument& e) {
-      skip(frame, e.what());
+      status = source.Next(&frame, &images, &reason);
+    }
+    if (status == io::SourceStatus::kEnd) {
+      if (timing) timing->AbortFrame();
+      break;
+    }
+    if (timing) timing->SetFrameName(frame.name, frame.timestamp_s);
+    if (status == io::SourceStatus::kSkip) {
+      skip(frame, reason);
       continue;
     }
     if (!pipeline_) {

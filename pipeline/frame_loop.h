@@ -14,6 +14,7 @@
 
 #include "calib/stereo_rig.h"
 #include "detector/template_bank.h"
+#include "io/frame_source.h"
 #include "io/sequence.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/pipeline_config.h"
@@ -29,9 +30,9 @@ struct FrameLoopResult {
 
 class FrameLoop {
  public:
-  using OnFrame = std::function<void(const io::FramePaths&, const io::StereoImages&,
+  using OnFrame = std::function<void(const io::FrameInfo&, const io::StereoImages&,
                                      const FrameOutput&)>;
-  using OnSkip = std::function<void(const io::FramePaths&, const std::string& reason)>;
+  using OnSkip = std::function<void(const io::FrameInfo&, const std::string& reason)>;
   // Called once, when the pipeline has been built on the first readable frame.
   using OnStart = std::function<void(const FramePipeline&, const calib::StereoRig&)>;
   // Called after a processed frame's timing row is complete.
@@ -45,10 +46,12 @@ class FrameLoop {
   // the decoding as "read" when it has that stage; on_frame runs inside the row (its "write" time
   // counts when the caller times it). Throws std::invalid_argument when the first readable frame
   // does not fit the rig (nothing can work) and what FramePipeline's constructor throws.
+  FrameLoopResult Run(io::FrameSource& source, TimingRecorder* timing, const OnFrame& on_frame,
+                      const OnSkip& on_skip = nullptr, const std::atomic<bool>* stop = nullptr,
+                      const OnStart& on_start = nullptr, const OnTimed& on_timed = nullptr);
+  // The same over a list of frames (what io::FindFrames found).
   FrameLoopResult Run(const std::vector<io::FramePaths>& frames, TimingRecorder* timing,
-                      const OnFrame& on_frame, const OnSkip& on_skip = nullptr,
-                      const std::atomic<bool>* stop = nullptr, const OnStart& on_start = nullptr,
-                      const OnTimed& on_timed = nullptr);
+                      const OnFrame& on_frame, const OnSkip& on_skip = nullptr);
 
   // Null before the first frame.
   FramePipeline* pipeline() { return pipeline_.get(); }

@@ -47,7 +47,7 @@ nlohmann::json DetectionJson(const FrameDetection& d) {
           {"verifier_box", verified ? Box(d.verifier_box) : nlohmann::json()}};
 }
 
-nlohmann::json FrameRecord(const FramePaths& frame, const FrameOutput& out) {
+nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
   nlohmann::json detections = nlohmann::json::array();
   for (const FrameDetection& d : out.detections) detections.push_back(DetectionJson(d));
   nlohmann::json rois = nlohmann::json::array();
@@ -75,9 +75,13 @@ nlohmann::json FrameRecord(const FramePaths& frame, const FrameOutput& out) {
   const double valid_fraction =
       out.depth.depth_m.empty() ? 0.0
                                 : static_cast<double>(out.depth.valid_count) / out.depth.depth_m.total();
-  return {{"frame", frame.annotation_name},
+  std::error_code ec;
+  const bool file = std::filesystem::exists(frame.left, ec);
+  return {{"frame", frame.name},
           {"index", frame.index},
-          {"left_image", std::filesystem::absolute(frame.left).string()},
+          {"timestamp_s", Number(frame.timestamp_s)},
+          {"timestamp_source", frame.source_time ? "source" : "wall clock"},
+          {"left_image", file ? std::filesystem::absolute(frame.left).string() : frame.left},
           {"valid_depth_fraction", Number(valid_fraction)},
           {"ground",
            {{"plane", PlaneJson(out.ground.plane)},

@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/frame_pipeline.h"
-#include "io/sequence.h"
+#include "io/frame_source.h"
 
 namespace stereoped::pipeline {
 
-nlohmann::json FrameRecord(const io::FramePaths& frame, const FrameOutput& out);
+nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out);
 
 }  // namespace stereoped::pipeline

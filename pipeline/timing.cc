@@ -22,10 +22,17 @@ double Percentile(const std::vector<double>& sorted, double p) {
 
 TimingRecorder::TimingRecorder(std::vector<std::string> stages) : stages_(std::move(stages)) {}
 
-void TimingRecorder::BeginFrame(const std::string& frame_name) {
+void TimingRecorder::BeginFrame(const std::string& frame_name, double timestamp_s) {
   current_.assign(stages_.size() + 1, 0.0);
   frame_names_.push_back(frame_name);
+  timestamps_.push_back(timestamp_s);
   in_frame_ = true;
+}
+
+void TimingRecorder::SetFrameName(const std::string& frame_name, double timestamp_s) {
+  if (!in_frame_) return;
+  frame_names_.back() = frame_name;
+  timestamps_.back() = timestamp_s;
 }
 
 void TimingRecorder::Add(const std::string& stage, double ms) {
@@ -38,6 +45,7 @@ void TimingRecorder::Add(const std::string& stage, double ms) {
 void TimingRecorder::AbortFrame() {
   if (!in_frame_) return;
   frame_names_.pop_back();
+  timestamps_.pop_back();
   in_frame_ = false;
 }
 
@@ -80,14 +88,15 @@ std::vector<TimingRecorder::StageSummary> TimingRecorder::Summaries() const {
 }
 
 std::string TimingRecorder::CsvHeader() const {
-  std::string out = "frame";
+  std::string out = "frame,timestamp_s";
   for (const std::string& s : stages_) out += "," + s + "_ms";
   return out + ",total_ms";
 }
 
 std::string TimingRecorder::CsvRow(size_t f) const {
   std::ostringstream out;
-  out << frame_names_.at(f) << std::fixed << std::setprecision(3);
+  out << frame_names_.at(f) << std::fixed << std::setprecision(6) << "," << timestamps_.at(f)
+      << std::setprecision(3);
   for (double v : rows_.at(f)) out << "," << v;
   return out.str();
 }

@@ -13,7 +13,9 @@ class TimingRecorder {
   // `stages` fixes the column order; a total column is added at the end.
   explicit TimingRecorder(std::vector<std::string> stages);
 
-  void BeginFrame(const std::string& frame_name);
+  void BeginFrame(const std::string& frame_name, double timestamp_s = 0.0);
+  // Names the current frame once it is known (a source tells only when the frame is read).
+  void SetFrameName(const std::string& frame_name, double timestamp_s);
   void Add(const std::string& stage, double ms);  // accumulates within the current frame
   void EndFrame();                                // total = sum of the stages
   void AbortFrame();                              // drops the current frame (it was skipped)
@@ -41,6 +43,7 @@ class TimingRecorder {
  private:
   std::vector<std::string> stages_;
   std::vector<std::string> frame_names_;
+  std::vector<double> timestamps_;
   std::vector<std::vector<double>> rows_;  // [frame][stage], last column total
   std::vector<double> current_;
   bool in_frame_ = false;

@@ -31,6 +31,26 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
   if (rig_.image_size.empty()) {
     throw std::invalid_argument(rig_.source + ": the rig's image size is unknown");
   }
+  if (rig_.rectified) {
+    // Rectified input: the left camera is the rectified one; no maps, no remap.
+    const double f = rig_.left.K(0, 0), cx = rig_.left.K(0, 2), cy = rig_.left.K(1, 2);
+    geometry_.size = rig_.image_size;
+    geometry_.R1 = cv::Matx33d::eye();
+    R2_ = cv::Matx33d::eye();
+    geometry_.f_px = f;
+    geometry_.cx_px = cx;
+    geometry_.cy_px = cy;
+    geometry_.baseline_m = -rig_.t[0];
+    geometry_.P1 = cv::Matx34d(f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0);
+    geometry_.P2 = cv::Matx34d(f, 0, cx, -f * geometry_.baseline_m, 0, f, cy, 0, 0, 0, 1, 0);
+    geometry_.Q = cv::Matx44d(1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, f, 0, 0, 1.0 / geometry_.baseline_m, 0);
+    if (!(geometry_.baseline_m > 0.0)) {
+      throw std::invalid_argument(rig_.source + ": the right camera is not to the right of the "
+                                  "left one (baseline " + std::to_string(geometry_.baseline_m) +
+                                  " m); swap the cameras");
+    }
+    return;
+  }
   cv::Mat R1, R2, P1, P2, Q;
   cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size,
                     rig_.R, rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
@@ -70,17 +90,24 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
                                 std::to_string(rig_.image_size.width) + "x" +
                                 std::to_string(rig_.image_size.height));
   }
+  if (rig_.rectified) {
+    left_raw.copyTo(pair->left);
+    right_raw.copyTo(pair->right);
+    return;
+  }
   cv::remap(left_raw, pair->left, left_map1_, left_map2_, options_.interpolation);
   cv::remap(right_raw, pair->right, right_map1_, right_map2_, options_.interpolation);
 }
 
 cv::Mat Rectifier::RectifyLeft(const cv::Mat& left_raw) const {
+  if (rig_.rectified) return left_raw.clone();
   cv::Mat out;
   cv::remap(left_raw, out, left_map1_, left_map2_, options_.interpolation);
   return out;
 }
 
 cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {
+  if (rig_.rectified) return raw_left_px;
   std::vector<cv::Point2d> in{raw_left_px}, out;
   // The default 5 iterations leave pixel-level errors at the corners of a wide-angle lens.
   cv::undistortPoints(in, out, rig_.left.K, rig_.left.D, geometry_.R1, geometry_.P1,
@@ -89,6 +116,7 @@ cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {
 }
 
 cv::Point2d Rectifier::RectifiedToRaw(const cv::Point2d& rectified_left_px) const {
+  if (rig_.rectified) return rectified_left_px;
   const RectifiedGeometry& g = geometry_;
   // Ray in the rectified frame, rotated back into the raw left camera, then projected with
   // the lens model.
@@ -122,6 +150,7 @@ cv::Rect2d Rectifier::BoxRawToRectified(const cv::Rect2d& raw_box) const {
 }
 
 cv::Rect2d Rectifier::BoxRectifiedToRaw(const cv::Rect2d& rectified_box) const {
+  if (rig_.rectified) return rectified_box;
   // The exact inverse of BoxRawToRectified, found by fixed-point iteration (the mapping is
   // close to the identity, so the Jacobian is close to I): boxes then survive the round trip.
   cv::Rect2d raw = MapBoxByEdgeMidpoints(

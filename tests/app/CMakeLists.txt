@@ -1,6 +1,6 @@
 # The subcommands, driven through their RunXxx functions or the real binary.
 stereoped_add_test(app run_command SOURCES run_command_test.cc
-    DEPS stereoped_app opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+    DEPS stereoped_app opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
 stereoped_add_test(app eval_command SOURCES eval_command_test.cc
     DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)
 stereoped_add_test(app calibrate_command SOURCES calibrate_command_test.cc

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include "app/commands.h"
 #include "eval/evaluation.h"
@@ -267,6 +268,70 @@ TEST_F(RunCommand, MissesAreExactlyTheUnmatchedPeople) {
   int kept = 0;
   for (const auto& c : record["candidates"]["all"]) kept += c["decided_by"] == "verifier" ? 1 : 0;
   EXPECT_GE(kept, static_cast<int>(record["detections"].size()));
+}
+
+// A KITTI odometry folder runs as it is: calib.txt found beside the frames, the rectified pairs
+// not remapped, times.txt in the outputs, and a ground plane found without knowing the rig's
+// height (the default prior is 1 m; KITTI's camera is 1.65 m above the road).
+TEST_F(RunCommand, KittiFolderWithoutCalibOrConfigFindsItsGround) {
+  const char* kKitti = "kitti_odometry_slam_demo";
+  STEREOPED_REQUIRE_DATA(kKitti);
+  const RunOutcome r = RunCli({"--sequence", DataPath(kKitti), "--out", out_, "--verifier", "none"});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  std::ifstream in(out_ + "/detections.jsonl");
+  int frames = 0, right_ground = 0;
+  double previous_time = -1;
+  for (std::string line; std::getline(in, line); ++frames) {
+    const auto record = nlohmann::json::parse(line);
+    const double h = record["ground"]["plane"]["height_m"].get<double>();
+    right_ground += record["ground"]["status"] == "estimated" && std::abs(h - 1.65) < 0.15;
+    EXPECT_EQ(record["timestamp_source"], "source");
+    EXPECT_GT(record["timestamp_s"].get<double>(), previous_time);
+    previous_time = record["timestamp_s"].get<double>();
+  }
+  EXPECT_EQ(frames, 10);
+  EXPECT_GE(right_ground, 8) << "estimated within 0.15 m of 1.65 m on >= 80 % of the frames";
+  EXPECT_NE(r.log.find("calib.txt (found beside the frames)"), std::string::npos) << r.log;
+}
+
+// One video holding both views side by side gives the folder's detections.
+TEST_F(RunCommand, SideBySideVideoGivesTheFoldersDetections) {
+  const std::string video = MakeTempDir("video") + "/bahnhof.avi";
+  {
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 14, cv::Size(1280, 480));
+    ASSERT_TRUE(writer.isOpened());
+    for (int f = 1; f <= 5; ++f) {
+      cv::Mat both;
+      cv::hconcat(cv::imread(DataPath(std::string(kPairs) + "/" + FrameFile(f, 0))),
+                  cv::imread(DataPath(std::string(kPairs) + "/" + FrameFile(f, 1))), both);
+      writer.write(both);
+    }
+  }
+  const std::string from_folder = MakeTempDir("folder-run");
+  ASSERT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", from_folder,
+                    "--first", "1", "--last", "5"}).code, kExitOk);
+  const RunOutcome r = RunCli({"--video", video, "--layout", "side-by-side", "--calib", calib(),
+                               "--out", out_});
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  const std::vector<IdlFrame> a = ReadIdlFile(from_folder + "/detections.idl");
+  const std::vector<IdlFrame> b = ReadIdlFile(out_ + "/detections.idl");
+  ASSERT_EQ(a.size(), b.size());
+  int boxes = 0, matched = 0;
+  for (size_t f = 0; f < a.size(); ++f) {
+    for (const IdlBox& x : a[f].boxes) {
+      ++boxes;
+      for (const IdlBox& y : b[f].boxes) matched += (x.box & y.box).area() / (x.box | y.box).area() >= 0.9;
+    }
+  }
+  ASSERT_GT(boxes, 10);
+  EXPECT_GE(matched, 0.9 * boxes);
+  // Bad video sources are errors naming the file.
+  const RunOutcome missing = RunCli({"--video", video + ".none", "--calib", calib(), "--out", MakeTempDir("x")});
+  EXPECT_EQ(missing.code, kExitError);
+  EXPECT_NE(missing.log.find(video + ".none: no such file"), std::string::npos) << missing.log;
+  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--video", video, "--calib", calib(), "--out",
+                    MakeTempDir("y")}).code,
+            kExitUsage) << "two sources";
 }
 
 TEST_F(RunCommand, BadCommandLineIsAUsageError) {

@@ -29,7 +29,7 @@ TEST(TimingRecorder, SummarisesPerStage) {
   EXPECT_EQ(json["frames"], 20);
   EXPECT_DOUBLE_EQ(json["stages"]["a"]["max_ms"].get<double>(), 20.0);
   const std::string csv = rec.Csv();
-  EXPECT_EQ(csv.substr(0, csv.find('\n')), "frame,a_ms,b_ms,total_ms");
+  EXPECT_EQ(csv.substr(0, csv.find('\n')), "frame,timestamp_s,a_ms,b_ms,total_ms");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
 }
 
