@@ -49,6 +49,18 @@ inline cv::Mat RenderCloud(const SyntheticScene& s, cv::Mat* truth_is_ground = n
   cv::Mat cloud(s.size, CV_32FC3, cv::Scalar(0, 0, 0));
   if (truth_is_ground) *truth_is_ground = cv::Mat::zeros(s.size, CV_8U);
   cv::RNG rng(s.seed);
+  // Each rectangle's plane once, not per pixel (the per-pixel version took 2 minutes of the
+  // sanitizer suite).
+  struct Wall {
+    Eigen::Vector3d a, m, dir;
+    double length, bottom_m, top_m;
+  };
+  std::vector<Wall> walls;
+  for (const VerticalRect& w : s.verticals) {
+    const Eigen::Vector3d a = g.ToCamera(w.x1, 0, w.z1), b = g.ToCamera(w.x2, 0, w.z2);
+    walls.push_back({a, (b - a).cross(g.up).normalized(), (b - a).normalized(), (b - a).norm(),
+                     w.bottom_m, w.top_m});
+  }
   for (int v = 0; v < s.size.height; ++v) {
     for (int u = 0; u < s.size.width; ++u) {
       const Eigen::Vector3d ray((u - s.cx) / s.f_px, (v - s.cy) / s.f_px, 1.0);
@@ -59,18 +71,16 @@ inline cv::Mat RenderCloud(const SyntheticScene& s, cv::Mat* truth_is_ground = n
         best = -s.plane.d / nr;
         ground = true;
       }
-      for (const VerticalRect& w : s.verticals) {
+      for (const Wall& w : walls) {
         // Plane through the segment, perpendicular to the ground.
-        const Eigen::Vector3d a = g.ToCamera(w.x1, 0, w.z1), b = g.ToCamera(w.x2, 0, w.z2);
-        const Eigen::Vector3d m = (b - a).cross(g.up).normalized();
-        const double denom = m.dot(ray);
+        const double denom = w.m.dot(ray);
         if (std::abs(denom) < 1e-9) continue;
-        const double t = m.dot(a) / denom;
+        const double t = w.m.dot(w.a) / denom;
         if (t <= 0 || t >= best) continue;
         const Eigen::Vector3d p = t * ray;
-        const double along = (p - a).dot((b - a).normalized());
+        const double along = (p - w.a).dot(w.dir);
         const double h = s.plane.HeightOf(p);
-        if (along < 0 || along > (b - a).norm() || h < w.bottom_m || h > w.top_m) continue;
+        if (along < 0 || along > w.length || h < w.bottom_m || h > w.top_m) continue;
         best = t;
         ground = false;
       }
