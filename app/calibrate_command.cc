@@ -19,16 +19,16 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "io/output_files.h"
 #include "calib/board_detection.h"
-#include "io/rig_io.h"
 #include "calib/stereo_calibration.h"
+#include "io/output_files.h"
+#include "io/rig_io.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -88,20 +88,20 @@ std::string ListFiles(const std::vector<std::string>& files, size_t from) {
 // The rig file: what ReadOpenCvYamlRig reads, then the rectification and the figures that
 // say how good it is (readers ignore the extra keys).
 std::string RigFileText(const calib::StereoCalibrationResult& r, const CalibrateArgs& args) {
-  std::string text = io::OpenCvYamlRigText(r.rig);
-  cv::FileStorage storage(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  storage.writeComment(
-      "rectification (cv::stereoRectify, CALIB_ZERO_DISPARITY, alpha 0) and quality");
-  storage << "R1" << cv::Mat(r.R1) << "R2" << cv::Mat(r.R2) << "P1" << cv::Mat(r.P1) << "P2"
-          << cv::Mat(r.P2) << "Q" << cv::Mat(r.Q);
-  storage << "rms_px" << r.rms_px << "median_abs_dy_px" << r.median_abs_dy_px << "baseline_m"
-          << r.baseline_m << "pairs_used" << r.used_pairs << "board" << args.board << "square_m"
-          << args.square_m;
-  std::string extra = storage.releaseAndGetString();
-  const size_t body = extra.find("---\n");
-  if (body != std::string::npos) extra = extra.substr(body + 4);
-  if (!text.empty() && text.back() != '\n') text += "\n";
-  return text + extra;
+  io::RigFileExtras extras;
+  extras.comment = "rectification (cv::stereoRectify, CALIB_ZERO_DISPARITY, alpha 0) and quality";
+  extras.matrices = {{"R1", cv::Mat(r.R1)},
+                     {"R2", cv::Mat(r.R2)},
+                     {"P1", cv::Mat(r.P1)},
+                     {"P2", cv::Mat(r.P2)},
+                     {"Q", cv::Mat(r.Q)}};
+  extras.numbers = {{"rms_px", r.rms_px},
+                    {"median_abs_dy_px", r.median_abs_dy_px},
+                    {"baseline_m", r.baseline_m},
+                    {"pairs_used", static_cast<double>(r.used_pairs)},
+                    {"square_m", args.square_m}};
+  extras.strings = {{"board", args.board}};
+  return io::OpenCvYamlRigText(r.rig, extras);
 }
 
 nlohmann::json MatJson(const cv::Mat& m) {

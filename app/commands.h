@@ -6,10 +6,10 @@ namespace stereoped::app {
 
 enum ExitCode : int {
   kExitOk = 0,
-  kExitError = 1,         // bad input, calibration, config or output folder; nothing usable
-  kExitUsage = 2,         // bad command line
-  kExitFramesSkipped = 3, // the run finished but some frames were unreadable and skipped
-  kExitInterrupted = 130, // stopped by SIGINT / SIGTERM after a complete frame (128 + SIGINT)
+  kExitError = 1,          // bad input, calibration, config or output folder; nothing usable
+  kExitUsage = 2,          // bad command line
+  kExitFramesSkipped = 3,  // the run finished but some frames were unreadable and skipped
+  kExitInterrupted = 130,  // stopped by SIGINT / SIGTERM after a complete frame (128 + SIGINT)
 };
 
 // argv[0] is the subcommand's name.

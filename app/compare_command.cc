@@ -18,34 +18,34 @@
 #include <set>
 #include <sstream>
 
-#include "io/annotated_frames.h"
-#include "training/bank_training.h"
 #include "app/commands.h"
-#include "io/data_dirs.h"
-#include "io/jointdeep_weights_io.h"
 #include "app/subcommand.h"
-#include "reports/comparison.h"
 #include "eval/evaluation.h"
+#include "io/annotated_frames.h"
+#include "io/data_dirs.h"
 #include "io/idl.h"
+#include "io/jointdeep_weights_io.h"
 #include "io/output_files.h"
-#include "pipeline/pipeline_config.h"
-#include "reports/plot.h"
-#include "reports/study_plot.h"
 #include "io/rig_io.h"
 #include "io/template_bank_io.h"
+#include "pipeline/pipeline_config.h"
+#include "reports/comparison.h"
+#include "reports/plot.h"
+#include "reports/study_plot.h"
+#include "training/bank_training.h"
 #include "verifier/verifier.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
+using namespace stereoped::training;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;      // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -322,10 +322,10 @@ int Compare(CompareArgs args, const std::string& command_line) {
     // same way our banks were on their training frames, so th_hard and the decision rule read
     // its scores as probabilities too.
     calib::StereoRig sized = rig;
-    if (sized.image_size.empty()) sized.image_size = ReadStereoImages(frames.front().paths).left.size();
-    const std::string line = CalibrateBankScores(frames, config, sized,
-                                                 TemplateCropOptions{}.min_height_px,
-                                                 &banks["rwth-single"]);
+    if (sized.image_size.empty())
+      sized.image_size = ReadStereoImages(frames.front().paths).left.size();
+    const std::string line = CalibrateBankScores(
+        frames, config, sized, TemplateCropOptions{}.min_height_px, &banks["rwth-single"]);
     spdlog::info("rwth-single: {}", line);
   }
   std::vector<double> min_heights = {args.min_height_px};
@@ -371,8 +371,8 @@ int Compare(CompareArgs args, const std::string& command_line) {
      << "Matching as `stereoped eval` (IoU >= 0.5, ground truth below the min height is ignore). "
         "R@x = recall at x false positives per image; LAMR = log-average miss rate over "
         "10^-2..10^0 FPPI. Detections are those the frame loop keeps: decision rule "
-     << pipeline::DecisionRuleName(config.decision.rule) << ", depth score >= th_hard = "
-     << config.decision.th_hard
+     << pipeline::DecisionRuleName(config.decision.rule)
+     << ", depth score >= th_hard = " << config.decision.th_hard
      << " (so the depth-only curves end where th_hard cuts them); with a verifier, "
      << (config.decision.rule == pipeline::DecisionRule::kPaper
              ? "th_soft = " + std::to_string(config.decision.th_soft)
@@ -440,7 +440,8 @@ int Compare(CompareArgs args, const std::string& command_line) {
   WriteFileAtomically((out_dir / "report.md").string(), md.str());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::cout << QualityTable(runs, 0) << "\n" << MissTable(runs, min_heights[0]) << "\n"
+  std::cout << QualityTable(runs, 0) << "\n"
+            << MissTable(runs, min_heights[0]) << "\n"
             << TimingTable(runs) << "\n";
   std::cout << runs.size() << " variants on " << frames.size() << " frames in " << wall_s
             << " s; report in " << fs::absolute(out_dir / "report.md").string() << "\n";

@@ -21,8 +21,8 @@
 #include "reports/plot.h"
 
 namespace stereoped::app {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;       // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
@@ -44,7 +44,7 @@ struct EvalArgs {
 // (what `stereoped run` and `hog-detect` write).
 std::string DefaultLabel(const std::string& path) {
   const fs::path p(path);
-  const std::string stem = p.stem().string();
+  std::string stem = p.stem().string();
   if (stem == "detections" && p.has_parent_path() && !p.parent_path().filename().empty()) {
     return p.parent_path().filename().string();
   }
@@ -137,15 +137,19 @@ int EvaluateRuns(const EvalArgs& args) {
       std::vector<std::string> left_out;
       std::vector<IdlFrame> kept;
       for (IdlFrame& f : detections) {
-        if (annotated.count(f.name)) kept.push_back(std::move(f)); else left_out.push_back(f.name);
+        if (annotated.count(f.name))
+          kept.push_back(std::move(f));
+        else
+          left_out.push_back(f.name);
       }
       if (!left_out.empty()) {
         std::string names;
-        for (size_t k = 0; k < left_out.size() && k < 5; ++k) names += (k ? ", " : "") + left_out[k];
-        spdlog::warn("{}: {} frame(s) have no line in {} and are left out ({}{}); --strict makes "
-                     "this an error",
-                     run.path, left_out.size(), args.annotations, names,
-                     left_out.size() > 5 ? ", ..." : "");
+        for (size_t k = 0; k < left_out.size() && k < 5; ++k)
+          names += (k ? ", " : "") + left_out[k];
+        spdlog::warn(
+            "{}: {} frame(s) have no line in {} and are left out ({}{}); --strict makes "
+            "this an error",
+            run.path, left_out.size(), args.annotations, names, left_out.size() > 5 ? ", ..." : "");
       }
       detections = std::move(kept);
     }

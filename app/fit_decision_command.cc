@@ -1,5 +1,8 @@
 // `stereoped fit-decision`: fits the fused decision rule's weights on runs' candidates.
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
 #include <iostream>
@@ -8,27 +11,24 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <spdlog/spdlog.h>
-
 #include "app/commands.h"
+#include "app/subcommand.h"
 #include "detector/box_overlap.h"
-#include "training/decision_fit.h"
 #include "io/idl.h"
 #include "io/output_files.h"
-#include "pipeline/pipeline_config.h"
 #include "io/run_records.h"
-#include "app/subcommand.h"
+#include "pipeline/pipeline_config.h"
+#include "training/decision_fit.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::training;     // NOLINT(google-build-using-namespace)
 namespace {
 
 struct FitDecisionArgs {
@@ -42,7 +42,6 @@ struct FitDecisionArgs {
   std::string log_level = "info";
   std::string command_line;
 };
-
 
 int Fit(const FitDecisionArgs& args) {
   std::map<std::string, std::vector<IdlBox>> annotated;

@@ -13,16 +13,16 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "reports/hog_people.h"
 #include "io/idl.h"
 #include "io/output_files.h"
 #include "io/sequence.h"
 #include "pipeline/timing.h"
+#include "reports/hog_people.h"
 
 namespace stereoped::app {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;   // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -145,7 +145,8 @@ int RunHogDetect(int argc, char** argv) {
                  "OpenCV worker threads (default 1: speed is quoted for one core)")
       ->check(CLI::Range(1, 64));
   AddLogLevelOption(cli, &args.log_level);
-  return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] { return DetectFrames(args); });
+  return ParseAndRun(cli, argc, argv, args.log_level, args.threads,
+                     [&] { return DetectFrames(args); });
 }
 
 }  // namespace stereoped::app

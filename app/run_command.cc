@@ -3,6 +3,9 @@
 // as it is done (flushed), so an interrupted or crashed run keeps every frame it finished;
 // timing.json, misses.csv and the summary come at the end, run.json at the start and the end.
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
 #include <csignal>
@@ -12,12 +15,9 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
-
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-#include <spdlog/spdlog.h>
 
 #include "app/commands.h"
 #include "app/run_health.h"
@@ -63,11 +63,11 @@ struct RunArgs {
   bool save_detections = false;
   std::string log_level = "info";
   int threads = 1;
-  int repeat = 1;            // passes over the frames (long runs)
-  std::string annotations;   // with it, misses.csv says where each missed person was lost
+  int repeat = 1;           // passes over the frames (long runs)
+  std::string annotations;  // with it, misses.csv says where each missed person was lost
   double min_height_px = 50.0;
-  std::string replay;        // a run.json to repeat
-  std::string config_text;   // replay: the recorded effective configuration (YAML)
+  std::string replay;       // a run.json to repeat
+  std::string config_text;  // replay: the recorded effective configuration (YAML)
 };
 
 // SIGINT / SIGTERM ask the loop to stop after the current frame.
@@ -90,7 +90,8 @@ class StopSignals {
   }
 
  private:
-  struct sigaction old_int_ {}, old_term_ {};
+  struct sigaction old_int_ {
+  }, old_term_{};
 };
 
 std::string FramePngName(const FrameInfo& frame, const char* kind) {
@@ -184,15 +185,18 @@ RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
 
 // The source the command line names (exactly one).
 std::unique_ptr<FrameSource> OpenSource(const RunArgs& a) {
-  const int given = !a.sequence.empty() + !a.video.empty() + (!a.left_video.empty() || !a.right_video.empty()) +
-                    (a.camera >= 0) + (a.left_camera >= 0 || a.right_camera >= 0);
+  const int given = !a.sequence.empty() + !a.video.empty() +
+                    (!a.left_video.empty() || !a.right_video.empty()) + (a.camera >= 0) +
+                    (a.left_camera >= 0 || a.right_camera >= 0);
   if (given != 1) {
-    throw CLI::ValidationError("source", "give exactly one of --sequence DIR, --video FILE, "
-                                         "--left-video A --right-video B, --camera N, "
-                                         "--left-camera N --right-camera M (or --replay)");
+    throw CLI::ValidationError("source",
+                               "give exactly one of --sequence DIR, --video FILE, "
+                               "--left-video A --right-video B, --camera N, "
+                               "--left-camera N --right-camera M (or --replay)");
   }
   if (!a.sequence.empty()) return OpenSequence(a.sequence, a.first, a.last);
-  if (!a.video.empty()) return OpenStereoVideo(a.video, ParseStereoLayout(a.layout), a.first, a.last);
+  if (!a.video.empty())
+    return OpenStereoVideo(a.video, ParseStereoLayout(a.layout), a.first, a.last);
   if (!a.left_video.empty() || !a.right_video.empty()) {
     if (a.left_video.empty() || a.right_video.empty()) {
       throw CLI::ValidationError("--left-video/--right-video", "both are needed");
@@ -222,7 +226,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                               ? ParsePipelineConfig(args.config_text, args.replay + " (config)")
                           : args.config.empty() ? PipelineConfig{}
                                                 : LoadPipelineConfig(args.config);
-  if (!args.ground.empty()) config.ground.mode = args.ground;
+  if (!args.ground.empty()) config.ground.mode = groundplane::ParseGroundMode(args.ground);
   if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
   std::unique_ptr<FrameSource> source = OpenSource(args);
   if (args.calib.empty()) {
@@ -259,11 +263,12 @@ int RunFrames(RunArgs args, const std::string& command_line) {
         {"verifier_weights", InputJson(args.verifier_weights)},
         {"config", args.config.empty() ? nlohmann::json() : InputJson(args.config)},
         {"annotations", args.annotations.empty() ? nlohmann::json() : InputJson(args.annotations)},
-        {"sequence", args.sequence.empty() ? nlohmann::json()
-                                           : nlohmann::json{{"path", fs::absolute(args.sequence).string()},
-                                                            {"frames", source->size()},
-                                                            {"first", args.first},
-                                                            {"last", args.last}}}}},
+        {"sequence", args.sequence.empty()
+                         ? nlohmann::json()
+                         : nlohmann::json{{"path", fs::absolute(args.sequence).string()},
+                                          {"frames", source->size()},
+                                          {"first", args.first},
+                                          {"last", args.last}}}}},
       {"source", source->Describe()},
       {"started", LocalTime(started)},
       {"status", "running"},
@@ -292,7 +297,8 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   const auto start = std::chrono::steady_clock::now();
   for (int pass = 0; pass < args.repeat && !interrupted; ++pass) {
     if (pass > 0 && !source->Rewind()) {
-      spdlog::warn("{} cannot be replayed: --repeat stops after the first pass", source->Describe());
+      spdlog::warn("{} cannot be replayed: --repeat stops after the first pass",
+                   source->Describe());
       break;
     }
     // With --repeat, later passes only time the frames: the detection files and pictures hold
@@ -311,16 +317,21 @@ int RunFrames(RunArgs args, const std::string& command_line) {
             // A search that confirms the configured plane is news only at info level.
             const groundplane::GroundPlane configured = config.ground.ConfiguredPlane();
             const groundplane::GroundPlane& found = out.ground.searched_prior;
-            const bool agrees = std::abs(found.d - configured.d) < 0.15 && found.AngleToDeg(configured) < 3.0;
+            const bool agrees =
+                std::abs(found.d - configured.d) < 0.15 && found.AngleToDeg(configured) < 3.0;
             const auto level = agrees && out.ground.search_reason == "no plane estimated yet"
-                                   ? spdlog::level::info : spdlog::level::warn;
-            spdlog::log(level, "frame {}: ground plane searched for ({}): camera height {:.2f} m, "
+                                   ? spdlog::level::info
+                                   : spdlog::level::warn;
+            spdlog::log(level,
+                        "frame {}: ground plane searched for ({}): camera height {:.2f} m, "
                         "pitch {:.1f}, roll {:.1f} deg, then estimated {:.2f} m (configured prior: "
                         "{:.2f} m, pitch {:.1f}, roll {:.1f} deg{})",
                         frame.index, out.ground.search_reason, found.d, found.pitch_deg(),
                         found.roll_deg(), out.ground.plane.d, configured.d, configured.pitch_deg(),
-                        configured.roll_deg(), agrees ? "" : "; set ground.camera_height_m etc. to "
-                                                             "the rig's if the search is wrong");
+                        configured.roll_deg(),
+                        agrees ? ""
+                               : "; set ground.camera_height_m etc. to "
+                                 "the rig's if the search is wrong");
           }
           ScopedStageTimer t(&timing, "write");
           if (!args.annotations.empty()) {
@@ -328,8 +339,8 @@ int RunFrames(RunArgs args, const std::string& command_line) {
             if (it == annotated.end()) {
               unannotated.push_back(frame.index);
             } else {
-              const std::vector<Miss> m = AttributeMisses(frame.index, it->second, out,
-                                                          loop.pipeline()->rectifier(), miss_matching);
+              const std::vector<Miss> m = AttributeMisses(
+                  frame.index, it->second, out, loop.pipeline()->rectifier(), miss_matching);
               misses.insert(misses.end(), m.begin(), m.end());
             }
           }
@@ -352,14 +363,15 @@ int RunFrames(RunArgs args, const std::string& command_line) {
           }
           if (args.save_labels) {
             WritePngAtomically(folder.Path(FramePngName(frame, "labels")),
-                               reports::DrawStructureLabels(out.rectified.left,
-                                                            out.labels.pixel_labels, out.labels.stride));
+                               reports::DrawStructureLabels(
+                                   out.rectified.left, out.labels.pixel_labels, out.labels.stride));
           }
-          spdlog::info("[{}/{}] frame {}: {} people, {} ROIs, ground {} ({:.2f} m, pitch "
-                       "{:.1f}, roll {:.1f} deg)",
-                       done, frames_total, frame.index, out.detections.size(),
-                       out.rois.rois.size(), out.ground.status, out.ground.plane.d,
-                       out.ground.plane.pitch_deg(), out.ground.plane.roll_deg());
+          spdlog::info(
+              "[{}/{}] frame {}: {} people, {} ROIs, ground {} ({:.2f} m, pitch "
+              "{:.1f}, roll {:.1f} deg)",
+              done, frames_total, frame.index, out.detections.size(), out.rois.rois.size(),
+              out.ground.Describe(), out.ground.plane.d, out.ground.plane.pitch_deg(),
+              out.ground.plane.roll_deg());
         },
         [&](const FrameInfo& frame, const std::string& reason) {
           spdlog::error("frame {} skipped: {}", frame.index, reason);
@@ -370,7 +382,9 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                        p.rectifier().geometry().f_px, p.rectifier().geometry().baseline_m,
                        sized.image_size.width, sized.image_size.height);
         },
-        [&] { timing_csv.WriteLine(timing.CsvRow(static_cast<size_t>(timing.frame_count() - 1))); });
+        [&] {
+          timing_csv.WriteLine(timing.CsvRow(static_cast<size_t>(timing.frame_count() - 1)));
+        });
     skipped += r.skipped;
     interrupted = r.interrupted;
     const double pass_s =
@@ -394,13 +408,16 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   if (!args.annotations.empty()) {
     WriteFileAtomically(folder.Path("misses.csv"), MissesCsv(misses));
     if (!unannotated.empty()) {
-      spdlog::warn("{}: {} frame(s) have no annotation line (first: {}); misses.csv covers the "
-                   "others", args.annotations, unannotated.size(), unannotated.front());
+      spdlog::warn(
+          "{}: {} frame(s) have no annotation line (first: {}); misses.csv covers the "
+          "others",
+          args.annotations, unannotated.size(), unannotated.front());
     }
     const std::vector<int> counts = CountMisses(misses);
     std::string by_stage;
     for (int s = 0; s < kLostAtCount; ++s) {
-      if (counts[s] > 0) by_stage += fmt::format(" {} {}", LostAtName(static_cast<LostAt>(s)), counts[s]);
+      if (counts[s] > 0)
+        by_stage += fmt::format(" {} {}", LostAtName(static_cast<LostAt>(s)), counts[s]);
     }
     spdlog::info("{} missed people >= {} px (misses.csv){}{}", misses.size(), args.min_height_px,
                  misses.empty() ? "" : ", lost at:", by_stage);
@@ -415,13 +432,15 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   write_run_json();
 
   std::cout << timing.Table();
-  std::cout << "wall clock: " << timing.frame_count() << " frames in " << fmt::format("{:.2f}", wall_s)
+  std::cout << "wall clock: " << timing.frame_count() << " frames in "
+            << fmt::format("{:.2f}", wall_s)
             << " s = " << fmt::format("{:.1f}", timing.frame_count() / std::max(wall_s, 1e-9))
             << " fps (reading, processing, writing and logging)";
   if (skipped > 0) std::cout << "; skipped " << skipped << " frame(s)";
   std::cout << "\noutputs in " << fs::absolute(args.out).string()
             << ": run.json detections.idl detections.jsonl timing.csv timing.json config.yaml"
-            << (args.save_depth ? " disparity_*.png" : "") << (args.save_labels ? " labels_*.png" : "")
+            << (args.save_depth ? " disparity_*.png" : "")
+            << (args.save_labels ? " labels_*.png" : "")
             << (args.save_detections ? " detections_*.png" : "")
             << (args.annotations.empty() ? "" : " misses.csv") << "\n";
   if (interrupted) {
@@ -463,7 +482,8 @@ int RunRun(int argc, char** argv) {
                  "a V4L2/UVC stereo camera /dev/videoN holding both views (see --layout); runs "
                  "until Ctrl-C or --last")
       ->check(CLI::NonNegativeNumber);
-  cli.add_option("--left-camera", args.left_camera, "the left camera /dev/videoN (with --right-camera)")
+  cli.add_option("--left-camera", args.left_camera,
+                 "the left camera /dev/videoN (with --right-camera)")
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--right-camera", args.right_camera, "the right camera /dev/videoM")
       ->check(CLI::NonNegativeNumber);
@@ -492,8 +512,9 @@ int RunRun(int argc, char** argv) {
       ->check(CLI::IsMember({"jointdeep", "hog", "none"}));
   cli.add_option("--verifier-weights", args.verifier_weights,
                  "jointDeep weights file (default: the installed verifier/jointdeep.weights)");
-  cli.add_flag("--save-detections", args.save_detections,
-               "draw the detections (and, faintly, the ROIs) on the raw left image, a PNG per frame");
+  cli.add_flag(
+      "--save-detections", args.save_detections,
+      "draw the detections (and, faintly, the ROIs) on the raw left image, a PNG per frame");
   cli.add_option("--ground", args.ground,
                  "ground plane: fixed (robot; the config's plane) or estimated (helmet; RANSAC + "
                  "Ceres every frame); overrides the config")
@@ -505,20 +526,20 @@ int RunRun(int argc, char** argv) {
                  "passes over the frames (long runs: timing.csv gets a row per processed frame; "
                  "the detection files and pictures hold the first pass; a log line per pass)")
       ->check(CLI::Range(1, 1000000));
-  cli.add_option("--annotations", args.annotations,
-                 "ground truth (.idl, raw left-image boxes): also write misses.csv, one row per "
-                 "annotated person >= --min-height whom no detection matches (IoU >= 0.5), with "
-                 "the stage that lost them (depth, labeling, roi, detector, th_hard, verifier, box)");
+  cli.add_option(
+      "--annotations", args.annotations,
+      "ground truth (.idl, raw left-image boxes): also write misses.csv, one row per "
+      "annotated person >= --min-height whom no detection matches (IoU >= 0.5), with "
+      "the stage that lost them (depth, labeling, roi, detector, th_hard, verifier, box)");
   cli.add_option("--min-height", args.min_height_px,
                  "with --annotations: people lower than this (px) are ignored, as in eval")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   AddLogLevelOption(cli, &args.log_level);
   return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] {
-
     if (args.last >= 0 && args.last < args.first) {
-      throw CLI::ValidationError("--last", std::to_string(args.last) + " is before --first " +
-                                               std::to_string(args.first));
+      throw CLI::ValidationError(
+          "--last", std::to_string(args.last) + " is before --first " + std::to_string(args.first));
     }
     return RunFrames(args, CommandLine(argc, argv));
   });

@@ -1,7 +1,8 @@
 #include "app/run_health.h"
 
-#include <opencv2/imgproc.hpp>
 #include <spdlog/spdlog.h>
+
+#include <opencv2/imgproc.hpp>
 
 namespace stereoped::app {
 namespace {
@@ -20,7 +21,9 @@ void RunHealth::AddFrame(const pipeline::FrameOutput& out, const io::StereoImage
   const double valid = pixels > 0 ? out.disparity.valid_count / pixels : 0.0;
   ++frames_;
   valid_sum_ += valid;
-  if (config_.ground.mode == "estimated" && out.ground.status.rfind("fallback", 0) == 0) ++fallbacks_;
+  if (config_.ground.mode == groundplane::GroundMode::kEstimated &&
+      out.ground.status == groundplane::GroundStatus::kFallback)
+    ++fallbacks_;
   if (frames_ > 1 || out.rectified.left.empty()) return;
   // The first frame with the cameras exchanged: the left file through the right camera's maps and
   // the other way round. A correct pair then matches badly (wrong maps, negative disparities);
@@ -34,13 +37,15 @@ void RunHealth::AddFrame(const pipeline::FrameOutput& out, const io::StereoImage
   first_valid_ = valid;
   first_swapped_valid_ = pixels > 0 ? swapped.valid_count / pixels : 0.0;
   swap_suspected_ = first_swapped_valid_ > 1.3 * first_valid_;
-  spdlog::debug("left-right check on the first frame: {:.1f} % valid as given, {:.1f} % exchanged", 100 * first_valid_, 100 * first_swapped_valid_);
+  spdlog::debug("left-right check on the first frame: {:.1f} % valid as given, {:.1f} % exchanged",
+                100 * first_valid_, 100 * first_swapped_valid_);
   if (swap_suspected_) {
-    spdlog::warn("the disparity of the first frame is denser with left and right exchanged "
-                 "({:.0f} % against {:.0f} % valid): the left and right images are probably "
-                 "swapped (image_*_0 must be the left camera), or the calibration's cameras are; "
-                 "exchange them and run again",
-                 100 * first_swapped_valid_, 100 * first_valid_);
+    spdlog::warn(
+        "the disparity of the first frame is denser with left and right exchanged "
+        "({:.0f} % against {:.0f} % valid): the left and right images are probably "
+        "swapped (image_*_0 must be the left camera), or the calibration's cameras are; "
+        "exchange them and run again",
+        100 * first_swapped_valid_, 100 * first_valid_);
   }
 }
 
@@ -48,17 +53,19 @@ void RunHealth::Report() const {
   if (frames_ == 0) return;
   const double mean_valid = valid_sum_ / frames_;
   if (mean_valid < kLowValidDepth) {
-    spdlog::warn("only {:.0f} % of the pixels have valid depth on average (expected >= {:.0f} "
-                 "%): check the calibration (rectified rows must align), the left/right order, "
-                 "and disparity.num_disparities_px against the nearest distance in the scene",
-                 100 * mean_valid, 100 * kLowValidDepth);
+    spdlog::warn(
+        "only {:.0f} % of the pixels have valid depth on average (expected >= {:.0f} "
+        "%): check the calibration (rectified rows must align), the left/right order, "
+        "and disparity.num_disparities_px against the nearest distance in the scene",
+        100 * mean_valid, 100 * kLowValidDepth);
   }
   if (fallbacks_ * 2 > frames_) {
-    spdlog::warn("the ground plane fell back to the previous or configured plane on {} of {} "
-                 "frames: its prior (ground.camera_height_m = {:.2f} m, pitch, roll) is probably "
-                 "wrong for this rig; set them in a --config, or use --ground fixed with the "
-                 "measured plane",
-                 fallbacks_, frames_, config_.ground.camera_height_m);
+    spdlog::warn(
+        "the ground plane fell back to the previous or configured plane on {} of {} "
+        "frames: its prior (ground.camera_height_m = {:.2f} m, pitch, roll) is probably "
+        "wrong for this rig; set them in a --config, or use --ground fixed with the "
+        "measured plane",
+        fallbacks_, frames_, config_.ground.camera_height_m);
   }
 }
 

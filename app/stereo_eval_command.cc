@@ -1,39 +1,40 @@
 // `stereoped stereo-eval`: the disparity stage, configured exactly as `run` configures it, scored
 // against KITTI-format ground truth (rectified pairs), per pair and overall.
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
-#include <ctime>
+#include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-#include <spdlog/spdlog.h>
-
 #include "app/commands.h"
 #include "app/subcommand.h"
+#include "eval/disparity_metrics.h"
+#include "io/kitti_disparity_io.h"
 #include "io/output_files.h"
 #include "pipeline/pipeline_config.h"
 #include "stereo/disparity_estimator.h"
-#include "eval/disparity_metrics.h"
-#include "io/kitti_disparity_io.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -157,13 +158,13 @@ const char* kCsvHeader =
     "pair,width,height,ground_truth_pixels,density_pct,bad2_all_pct,bad3_all_pct,bad5_all_pct,"
     "bad2_estimated_pct,bad3_estimated_pct,bad5_estimated_pct,mean_epe_px,time_ms,cpu_ms\n";
 
-std::string CsvRow(const std::string& name, const cv::Size& size,
-                   const eval::DisparityMetrics& m, double time_ms, double cpu_ms) {
+std::string CsvRow(const std::string& name, const cv::Size& size, const eval::DisparityMetrics& m,
+                   double time_ms, double cpu_ms) {
   char row[512];
-  std::snprintf(row, sizeof(row), "%s,%d,%d,%lld,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f,%.3f\n",
-                name.c_str(), size.width, size.height,
-                static_cast<long long>(m.counts.ground_truth_pixels), 100 * m.density,
-                100 * m.bad_all[0], 100 * m.bad_all[1], 100 * m.bad_all[2],
+  std::snprintf(row, sizeof(row),
+                "%s,%d,%d,%lld,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%.4f,%.3f,%.3f\n", name.c_str(),
+                size.width, size.height, static_cast<long long>(m.counts.ground_truth_pixels),
+                100 * m.density, 100 * m.bad_all[0], 100 * m.bad_all[1], 100 * m.bad_all[2],
                 100 * m.bad_estimated[0], 100 * m.bad_estimated[1], 100 * m.bad_estimated[2],
                 m.mean_epe_px, time_ms, cpu_ms);
   return row;
@@ -186,7 +187,7 @@ eval::DisparityMetrics MeanOverPairs(const std::vector<PairResult>& results) {
 
 double Percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(q * (v.size() - 1) + 0.5));
+  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::lround(q * (v.size() - 1))));
   return v[i];
 }
 
@@ -218,16 +219,15 @@ int EvaluatePairs(const StereoEvalArgs& args) {
       const double cpu_start = ThreadCpuMs();
       const auto start = std::chrono::steady_clock::now();
       estimator.Compute(pair.left, pair.right, &disparity);
-      const double run_ms = std::chrono::duration<double, std::milli>(
-                                std::chrono::steady_clock::now() - start)
-                                .count();
+      const double run_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+              .count();
       const double run_cpu_ms = ThreadCpuMs() - cpu_start;
       ms = k == 0 ? run_ms : std::min(ms, run_ms);
       cpu_ms = k == 0 ? run_cpu_ms : std::min(cpu_ms, run_cpu_ms);
     }
-    PairResult r{p.name, pair.left.size(), eval::CompareDisparity(disparity.disparity_px,
-                                                                    pair.gt_px),
-                 ms, cpu_ms};
+    PairResult r{p.name, pair.left.size(),
+                 eval::CompareDisparity(disparity.disparity_px, pair.gt_px), ms, cpu_ms};
     const std::string stem = fs::path(p.name).stem().string();
     WritePngAtomically((out / "error_maps" / (stem + ".png")).string(),
                        eval::DisparityErrorImage(disparity.disparity_px, pair.gt_px));
@@ -236,10 +236,11 @@ int EvaluatePairs(const StereoEvalArgs& args) {
                          io::EncodeKittiDisparity(disparity.disparity_px));
     }
     csv += CsvRow(p.name, r.size, r.metrics, ms, cpu_ms);
-    spdlog::info("[{}/{}] {}: bad-3 {} % of ground truth ({} % of estimated), density {} %, "
-                 "{:.1f} ms",
-                 i + 1, pairs.size(), p.name, Pct(r.metrics.bad_all[1]),
-                 Pct(r.metrics.bad_estimated[1]), Pct(r.metrics.density), ms);
+    spdlog::info(
+        "[{}/{}] {}: bad-3 {} % of ground truth ({} % of estimated), density {} %, "
+        "{:.1f} ms",
+        i + 1, pairs.size(), p.name, Pct(r.metrics.bad_all[1]), Pct(r.metrics.bad_estimated[1]),
+        Pct(r.metrics.density), ms);
     times_ms.push_back(ms);
     cpu_times_ms.push_back(cpu_ms);
     results.push_back(std::move(r));
@@ -284,14 +285,15 @@ int EvaluatePairs(const StereoEvalArgs& args) {
   WriteFileAtomically((out / "summary.json").string(), summary.dump(2) + "\n");
   WriteFileAtomically((out / "config.yaml").string(), PipelineConfigToYaml(config));
 
-  std::printf("%zu pairs (%s), disparity stage as `run` configures it, %d thread(s), time = "
-              "fastest of %d run(s)\n",
-              results.size(), args.gt.c_str(), args.threads, args.repeat);
-  std::printf("%-16s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "bad2_all", "bad3_all",
-              "bad5_all", "bad3_est", "density", "epe_px", "ms_mean", "ms_p95", "cpu_ms");
-  for (const auto& [label, m] : {std::pair<const char*, const eval::DisparityMetrics&>(
-                                     "mean over pairs", mean),
-                                 {"pooled pixels", pooled}}) {
+  std::printf(
+      "%zu pairs (%s), disparity stage as `run` configures it, %d thread(s), time = "
+      "fastest of %d run(s)\n",
+      results.size(), args.gt.c_str(), args.threads, args.repeat);
+  std::printf("%-16s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "", "bad2_all", "bad3_all", "bad5_all",
+              "bad3_est", "density", "epe_px", "ms_mean", "ms_p95", "cpu_ms");
+  for (const auto& [label, m] :
+       {std::pair<const char*, const eval::DisparityMetrics&>("mean over pairs", mean),
+        {"pooled pixels", pooled}}) {
     std::printf("%-16s %8s %8s %8s %8s %8s %8.3f %8.2f %8.2f %8.2f\n", label,
                 Pct(m.bad_all[0]).c_str(), Pct(m.bad_all[1]).c_str(), Pct(m.bad_all[2]).c_str(),
                 Pct(m.bad_estimated[1]).c_str(), Pct(m.density).c_str(), m.mean_epe_px, mean_ms,
@@ -338,7 +340,8 @@ int RunStereoEval(int argc, char** argv) {
                  "machine, where other processes only add time)")
       ->check(CLI::Range(1, 100));
   AddLogLevelOption(cli, &args.log_level);
-  return ParseAndRun(cli, argc, argv, args.log_level, args.threads, [&] { return EvaluatePairs(args); });
+  return ParseAndRun(cli, argc, argv, args.log_level, args.threads,
+                     [&] { return EvaluatePairs(args); });
 }
 
 }  // namespace stereoped::app

@@ -1,7 +1,8 @@
 #include "app/subcommand.h"
 
-#include <opencv2/core.hpp>
 #include <spdlog/spdlog.h>
+
+#include <opencv2/core.hpp>
 
 #include "app/commands.h"
 #include "app/logging.h"

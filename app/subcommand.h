@@ -3,10 +3,9 @@
 // (0 for --help), logging and OpenCV's thread count set up, and an exception from the work
 // logged and turned into exit code 1.
 
+#include <CLI/CLI.hpp>
 #include <functional>
 #include <string>
-
-#include <CLI/CLI.hpp>
 
 namespace stereoped::app {
 

@@ -1,37 +1,37 @@
 // `stereoped train-templates`: depth upper-body templates from annotated frames, through this
 // project's own front-end (so the templates match its depth), and the score calibration.
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
-#include <opencv2/core.hpp>
-#include <spdlog/spdlog.h>
-
-#include "io/annotated_frames.h"
-#include "training/bank_training.h"
 #include "app/commands.h"
 #include "app/subcommand.h"
+#include "io/annotated_frames.h"
 #include "io/idl.h"
 #include "io/output_files.h"
-#include "pipeline/pipeline_config.h"
-#include "io/sequence.h"
 #include "io/rig_io.h"
+#include "io/sequence.h"
 #include "io/template_bank_io.h"
+#include "pipeline/pipeline_config.h"
+#include "training/bank_training.h"
 #include "training/template_training.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::training;     // NOLINT(google-build-using-namespace)
 namespace {
 
 struct TrainArgs {
@@ -96,7 +96,8 @@ int RunTrainTemplates(int argc, char** argv) {
   TrainArgs args;
   cli.add_option("--sequence", args.sequence, "folder of the stereo pairs")->required();
   cli.add_option("--calib", args.calib, "rig calibration (as for `run`)")->required();
-  cli.add_option("--annotations", args.annotations, "ETH .idl ground truth (raw left image)")->required();
+  cli.add_option("--annotations", args.annotations, "ETH .idl ground truth (raw left image)")
+      ->required();
   cli.add_option("--kind", args.kind, "single | weighted | orientation | distance")
       ->check(CLI::IsMember({"single", "weighted", "orientation", "distance"}))
       ->capture_default_str();

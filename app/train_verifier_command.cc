@@ -1,33 +1,33 @@
 // `stereoped train-verifier`: trains the jointDeep verifier on the shared data and writes its
 // weights file.
 
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
+#include <opencv2/core.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-#include <opencv2/core.hpp>
-#include <spdlog/spdlog.h>
-
 #include "app/commands.h"
-#include "io/jointdeep_weights_io.h"
-#include "io/data_dirs.h"
 #include "app/subcommand.h"
-#include "io/output_files.h"
-#include "training/verifier_training_set.h"
 #include "eval/binary_metrics.h"
-#include "verifier/hog_verifier.h"
+#include "io/data_dirs.h"
+#include "io/jointdeep_weights_io.h"
+#include "io/output_files.h"
 #include "training/jointdeep_trainer.h"
+#include "training/verifier_training_set.h"
+#include "verifier/hog_verifier.h"
 #include "verifier/jointdeep_weights.h"
 
 namespace stereoped::app {
 using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
 using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
 namespace {
 
@@ -78,24 +78,26 @@ int Train(const TrainVerifierArgs& args) {
   const VerifierSampleData train(set, set.train, weights.input, data_options);
   const VerifierSampleData validation(set, set.validation, weights.input, data_options);
   const verifier::JointDeepParams initial = verifier::InitialParams(weights.arch, args.init_seed);
-  spdlog::info("jointDeep: {} parameters; SGD lr {}, batches of {} + {}, {} epochs, conv frozen "
-               "for {} batches, positives x{} per epoch",
-               verifier::ParamCount(weights.arch), args.trainer.learning_rate,
-               args.trainer.batch_positives, args.trainer.batch_negatives, args.trainer.epochs,
-               args.trainer.frozen_conv_batches, args.trainer.positive_repeats);
+  spdlog::info(
+      "jointDeep: {} parameters; SGD lr {}, batches of {} + {}, {} epochs, conv frozen "
+      "for {} batches, positives x{} per epoch",
+      verifier::ParamCount(weights.arch), args.trainer.learning_rate, args.trainer.batch_positives,
+      args.trainer.batch_negatives, args.trainer.epochs, args.trainer.frozen_conv_batches,
+      args.trainer.positive_repeats);
   const training::TrainingResult result = training::TrainJointDeep(
-      weights.arch, initial, train, validation, args.trainer,
-      [&](const training::EpochReport& e) {
-        spdlog::info("epoch {}/{}: {} batches, train loss {:.4f}, validation loss {:.4f}, "
-                     "accuracy {:.4f}, AUC {:.4f} ({:.1f} s)",
-                     e.epoch, args.trainer.epochs, e.batches, e.train_loss, e.validation_loss,
-                     e.validation_accuracy, e.validation_auc, e.seconds);
+      weights.arch, initial, train, validation, args.trainer, [&](const training::EpochReport& e) {
+        spdlog::info(
+            "epoch {}/{}: {} batches, train loss {:.4f}, validation loss {:.4f}, "
+            "accuracy {:.4f}, AUC {:.4f} ({:.1f} s)",
+            e.epoch, args.trainer.epochs, e.batches, e.train_loss, e.validation_loss,
+            e.validation_accuracy, e.validation_auc, e.seconds);
       });
   const double hog_auc = HogValidationAuc(validation);
-  spdlog::info("best epoch {}: validation loss {:.4f}, accuracy {:.4f}, AUC {:.4f}; stock HOG on "
-               "the same split: AUC {:.4f}",
-               result.best_epoch, result.best.validation_loss, result.best.validation_accuracy,
-               result.best.validation_auc, hog_auc);
+  spdlog::info(
+      "best epoch {}: validation loss {:.4f}, accuracy {:.4f}, AUC {:.4f}; stock HOG on "
+      "the same split: AUC {:.4f}",
+      result.best_epoch, result.best.validation_loss, result.best.validation_accuracy,
+      result.best.validation_auc, hog_auc);
 
   weights.params = result.best_params;
   auto& t = weights.training;
@@ -150,7 +152,8 @@ int RunTrainVerifier(int argc, char** argv) {
   cli.add_option("--out", args.out, "weights file to write (atomically)")->required();
   cli.add_option("--epochs", args.trainer.epochs, "epochs (the recipe: 5-9)")
       ->check(CLI::Range(1, 1000));
-  cli.add_option("--learning-rate", args.trainer.learning_rate, "SGD step on the batch-mean gradient (default 0.25)")
+  cli.add_option("--learning-rate", args.trainer.learning_rate,
+                 "SGD step on the batch-mean gradient (default 0.25)")
       ->check(CLI::Range(1e-6, 10.0));
   cli.add_option("--positive-repeats", args.trainer.positive_repeats,
                  "times each positive is shown per epoch, freshly jittered (default 3)")
@@ -193,7 +196,8 @@ int RunTrainVerifier(int argc, char** argv) {
       char dash = 0;
       std::istringstream in(eth_frames);
       if (!(in >> first >> dash >> last) || dash != '-' || !in.eof()) {
-        throw CLI::ValidationError("--eth-frames", "'" + eth_frames + "': expected FIRST-LAST, e.g. 1-3");
+        throw CLI::ValidationError("--eth-frames",
+                                   "'" + eth_frames + "': expected FIRST-LAST, e.g. 1-3");
       }
       args.data_options.eth_first_frame = first;
       args.data_options.eth_last_frame = last;

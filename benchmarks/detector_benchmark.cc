@@ -6,19 +6,19 @@
 #include <opencv2/core.hpp>
 
 #include "benchmarks/bahnhof_depth.h"
-#include "io/data_dirs.h"
 #include "detector/roi_extractor.h"
-#include "io/template_bank_io.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
+#include "io/data_dirs.h"
+#include "io/template_bank_io.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::detector {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
 namespace {
 
 struct Frame {
@@ -48,7 +48,8 @@ void BM_RoiExtraction(benchmark::State& state) {
   const RoiExtractor extractor{RoiOptions{}};
   size_t rois = 0;
   for (auto _ : state) {
-    rois = extractor.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride}).rois.size();
+    rois = extractor.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride})
+               .rois.size();
   }
   state.counters["rois"] = rois;
 }
@@ -57,7 +58,9 @@ BENCHMARK(BM_RoiExtraction)->Unit(benchmark::kMillisecond);
 void BM_UpperBodyDetector(benchmark::State& state, const std::string& kind) {
   const Frame& f = BahnhofFrame();
   const std::vector<Roi> rois =
-      RoiExtractor{RoiOptions{}}.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride}).rois;
+      RoiExtractor{RoiOptions{}}
+          .Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride})
+          .rois;
   const UpperBodyDetector detector(
       ReadTemplateBank(stereoped::io::ProjectDataDir() + "/templates/" + kind + ".yaml"),
       UpperBodyDetectorOptions{});
@@ -67,10 +70,14 @@ void BM_UpperBodyDetector(benchmark::State& state, const std::string& kind) {
   state.counters["windows"] = r.windows_compared;
   state.counters["detections"] = r.detections.size();
 }
-BENCHMARK_CAPTURE(BM_UpperBodyDetector, single, std::string("single"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_UpperBodyDetector, weighted, std::string("weighted"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_UpperBodyDetector, orientation, std::string("orientation"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_UpperBodyDetector, distance, std::string("distance"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, single, std::string("single"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, weighted, std::string("weighted"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, orientation, std::string("orientation"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_UpperBodyDetector, distance, std::string("distance"))
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace stereoped::detector

@@ -10,9 +10,9 @@
 #include "groundplane/structure_labeler.h"
 
 namespace stereoped::groundplane {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace {
 
 struct Frame {
@@ -21,7 +21,8 @@ struct Frame {
 };
 
 const Frame& BahnhofFrame() {
-  static const Frame frame{bench::BahnhofDepthFrame3().points, bench::BahnhofDepthFrame3().geometry.f_px};
+  static const Frame frame{bench::BahnhofDepthFrame3().points,
+                           bench::BahnhofDepthFrame3().geometry.f_px};
   return frame;
 }
 

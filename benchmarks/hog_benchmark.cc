@@ -6,11 +6,11 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
-#include "reports/hog_people.h"
 #include "benchmarks/bench_data.h"
+#include "reports/hog_people.h"
 
 namespace stereoped::app {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 

@@ -14,15 +14,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <string>
-#include <vector>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
+#include <vector>
 
-#include "io/idl.h"
 #include "benchmarks/bench_data.h"
+#include "io/idl.h"
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
@@ -30,7 +29,7 @@
 
 namespace stereoped::stereo {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;     // NOLINT(google-build-using-namespace)
 namespace {
 
 struct Variant {
@@ -42,19 +41,19 @@ std::vector<Variant> Variants() {
   DisparityOptions base;  // the foundation's SGBM as it was before issue 8
   base.processing_scale = 0.5;
   base.pad_left_border = false;
-  base.hole_filling = "none";
+  base.hole_filling = stereo::HoleFilling::kNone;
   base.max_hole_width_px = 0;
   std::vector<Variant> v;
   v.push_back({"plain", base});
   DisparityOptions o = base;
   o.pad_left_border = true;
   v.push_back({"pad", o});
-  o.hole_filling = "background";
+  o.hole_filling = stereo::HoleFilling::kBackground;
   v.push_back({"pad+background", o});
   o.max_hole_width_px = 64;
   v.push_back({"pad+background<=64px", o});
   o.max_hole_width_px = 0;
-  o.hole_filling = "wls";
+  o.hole_filling = stereo::HoleFilling::kWls;
   v.push_back({"pad+wls", o});
   o = base;
   o.pad_left_border = true;
@@ -62,7 +61,7 @@ std::vector<Variant> Variants() {
   v.push_back({"pad+lr", o});
   o = base;
   o.pad_left_border = true;
-  o.hole_filling = "background";
+  o.hole_filling = stereo::HoleFilling::kBackground;
   o.max_hole_width_px = 64;
   for (double scale : {0.45, 0.4}) {
     o.processing_scale = scale;
@@ -99,10 +98,9 @@ PeopleFigures MeasurePeople(const Rectifier& rectifier, const DisparityEstimator
     for (const io::IdlBox& box : frame.boxes) {
       if (box.box.height < 50) continue;
       const cv::Rect2d b = rectifier.BoxRawToRectified(box.box);
-      const cv::Rect centre =
-          cv::Rect(cv::Rect2d(b.x + 0.3 * b.width, b.y + 0.1 * b.height, 0.4 * b.width,
-                              0.5 * b.height)) &
-          image;
+      const cv::Rect centre = cv::Rect(cv::Rect2d(b.x + 0.3 * b.width, b.y + 0.1 * b.height,
+                                                  0.4 * b.width, 0.5 * b.height)) &
+                              image;
       if (centre.area() == 0) continue;
       std::vector<float> values;
       for (int v = centre.y; v < centre.br().y; ++v) {

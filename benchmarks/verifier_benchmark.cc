@@ -37,8 +37,8 @@ void BM_JointDeepForward(benchmark::State& state) {
   const std::vector<float> input = MakeJointDeepInput(Frame(), kPerson, w.input);
   JointDeepActivations act;
   for (auto _ : state) benchmark::DoNotOptimize(net.Forward(input.data(), &act));
-  state.counters["GFLOP/s"] = benchmark::Counter(2.0 * net.ForwardMacs(),
-                                                 benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * net.ForwardMacs(), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_JointDeepForward)->Unit(benchmark::kMicrosecond);
 

@@ -1,9 +1,8 @@
 #pragma once
 // The one rig type every calibration reader produces and every stage consumes.
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 namespace stereoped::calib {
 

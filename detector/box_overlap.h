@@ -4,7 +4,6 @@
 // width, height); an empty or negative-sized box has area 0.
 
 #include <algorithm>
-
 #include <opencv2/core.hpp>
 
 namespace stereoped::detector {

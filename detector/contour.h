@@ -1,9 +1,8 @@
 #pragma once
 // The top contour of a person-shaped depth region and its local maxima (head candidates).
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace stereoped::detector {
 
@@ -13,8 +12,8 @@ std::vector<int> TopContour(const cv::Mat& depth_m, const cv::Rect& region, floa
                             float max_depth_m);
 
 struct ContourMaximum {
-  int column;     // index into the contour
-  double top_row; // smoothed row of the contour there (image rows, smaller = higher)
+  int column;      // index into the contour
+  double top_row;  // smoothed row of the contour there (image rows, smaller = higher)
 };
 
 // Local maxima (highest points: smallest rows) of the contour after Gaussian smoothing with

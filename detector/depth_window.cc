@@ -12,14 +12,17 @@ void DepthWindowOptions::Check() const {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("DepthWindowOptions::" + what);
   };
-  if (template_size_px < 8 || template_size_px > 512) fail("template_size_px. Violated constraint: in [8, 512]");
+  if (template_size_px < 8 || template_size_px > 512)
+    fail("template_size_px. Violated constraint: in [8, 512]");
   if (!(side_per_person_height > 0.05 && side_per_person_height < 1.0)) {
     fail("side_per_person_height. Violated constraint: in (0.05, 1)");
   }
-  if (!(head_top_fraction >= 0 && head_top_fraction < 0.5)) fail("head_top_fraction. Violated constraint: in [0, 0.5)");
+  if (!(head_top_fraction >= 0 && head_top_fraction < 0.5))
+    fail("head_top_fraction. Violated constraint: in [0, 0.5)");
   if (!(band_m > 0)) fail("band_m. Violated constraint: > 0");
   if (!(band_fraction >= 0)) fail("band_fraction. Violated constraint: >= 0");
-  if (!(centre_fraction > 0 && centre_fraction <= 1)) fail("centre_fraction. Violated constraint: in (0, 1]");
+  if (!(centre_fraction > 0 && centre_fraction <= 1))
+    fail("centre_fraction. Violated constraint: in (0, 1]");
 }
 
 cv::Rect2d WindowForPerson(double head_x, double head_top_y, double person_height_px,
@@ -64,7 +67,8 @@ cv::Mat NormalisedWindow(const cv::Mat& depth_m, const cv::Rect2d& window, int s
   cv::Mat out(size, size, CV_32F);
   const double step_x = window.width / size, step_y = window.height / size;
   std::vector<int> cols(size);
-  for (int j = 0; j < size; ++j) cols[j] = static_cast<int>(std::floor(window.x + (j + 0.5) * step_x));
+  for (int j = 0; j < size; ++j)
+    cols[j] = static_cast<int>(std::floor(window.x + (j + 0.5) * step_x));
   for (int i = 0; i < size; ++i) {
     float* o = out.ptr<float>(i);
     const int v = static_cast<int>(std::floor(window.y + (i + 0.5) * step_y));

@@ -16,15 +16,21 @@ void ProposalOptions::Check() const {
         max_person_height_m < 3.0)) {
     fail("max_person_height_m. Violated constraint: 0.5 < min_person_height_m <= max < 3");
   }
-  if (!(nominal_person_height_m >= min_person_height_m && nominal_person_height_m <= max_person_height_m)) {
-    fail("nominal_person_height_m. Violated constraint: in [min_person_height_m, max_person_height_m]");
+  if (!(nominal_person_height_m >= min_person_height_m &&
+        nominal_person_height_m <= max_person_height_m)) {
+    fail(
+        "nominal_person_height_m. Violated constraint: in [min_person_height_m, "
+        "max_person_height_m]");
   }
   if (!(bin_m > 0.005 && bin_m <= 0.5)) fail("bin_m. Violated constraint: in (0.005, 0.5]");
-  if (!(person_width_m >= bin_m && person_width_m <= 2.0)) fail("person_width_m. Violated constraint: in [bin_m, 2]");
+  if (!(person_width_m >= bin_m && person_width_m <= 2.0))
+    fail("person_width_m. Violated constraint: in [bin_m, 2]");
   if (!(min_separation_m > 0)) fail("min_separation_m. Violated constraint: > 0");
-  if (!(min_peak_fraction > 0 && min_peak_fraction <= 1)) fail("min_peak_fraction. Violated constraint: in (0, 1]");
+  if (!(min_peak_fraction > 0 && min_peak_fraction <= 1))
+    fail("min_peak_fraction. Violated constraint: in (0, 1]");
   if (max_per_roi < 1) fail("max_per_roi. Violated constraint: >= 1");
-  if (!(duplicate_iou > 0 && duplicate_iou <= 1)) fail("duplicate_iou. Violated constraint: in (0, 1]");
+  if (!(duplicate_iou > 0 && duplicate_iou <= 1))
+    fail("duplicate_iou. Violated constraint: in (0, 1]");
 }
 
 namespace {
@@ -53,7 +59,8 @@ ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& 
     per_roi[r].lo = std::min(per_roi[r].lo, points[i].ground.x());
     per_roi[r].hi = std::max(per_roi[r].hi, points[i].ground.x());
   }
-  const int half_window = std::max(0, static_cast<int>(std::lround(o.person_width_m / o.bin_m / 2)));
+  const int half_window =
+      std::max(0, static_cast<int>(std::lround(o.person_width_m / o.bin_m / 2)));
   const int separation = std::max(1, static_cast<int>(std::lround(o.min_separation_m / o.bin_m)));
   std::vector<double> mass, window;
   std::vector<float> heights, depths;
@@ -77,7 +84,8 @@ ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& 
     // Greedy peaks: the strongest bin first, then the next one far enough from those taken.
     std::vector<int> order(bins);
     for (int b = 0; b < bins; ++b) order[b] = b;
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return window[a] > window[b]; });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return window[a] > window[b]; });
     std::vector<int> peaks;
     for (int b : order) {
       if (static_cast<int>(peaks.size()) >= o.max_per_roi) break;

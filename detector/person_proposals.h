@@ -6,10 +6,9 @@
 // appearance classifier then scores them; they find the people whose depth silhouette the
 // templates miss (far people with no head in the depth, people merged with a pole or a sign).
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "detector/roi_extractor.h"
 #include "groundplane/ground_plane.h"
@@ -49,8 +48,8 @@ struct Proposal {
   cv::Rect2d full_body_box;  // rectified left image px: head top to the foot on the plane
   Eigen::Vector3d ground_point = Eigen::Vector3d::Zero();  // foot on the plane, camera frame
   Eigen::Vector2d ground_xz = Eigen::Vector2d::Zero();     // GroundCoordinates of the foot
-  double depth_m = 0;    // z of the foot point
-  double height_m = 0;   // the person height the box assumes
+  double depth_m = 0;                                      // z of the foot point
+  double height_m = 0;                                     // the person height the box assumes
   int roi_index = -1;
 };
 

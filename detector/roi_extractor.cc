@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <opencv2/imgproc.hpp>
 
 namespace stereoped::detector {
 
@@ -14,16 +13,20 @@ void RoiOptions::Check() const {
   auto fail = [](const std::string& what) { throw std::invalid_argument("RoiOptions::" + what); };
   if (!(cell_m > 0)) fail("cell_m. Violated constraint: > 0");
   if (!(grid_half_width_m > 0 && grid_depth_m > 0)) fail("grid_depth_m. Violated constraint: > 0");
-  if ((2 * grid_half_width_m / cell_m) * (grid_depth_m / cell_m) > 4e7) fail("cell_m. Violated constraint: at most 4e7 cells");
+  if ((2 * grid_half_width_m / cell_m) * (grid_depth_m / cell_m) > 4e7)
+    fail("cell_m. Violated constraint: at most 4e7 cells");
   if (!(blur_sigma_cells >= 0)) fail("blur_sigma_cells. Violated constraint: >= 0");
   if (!(min_cell_area_m2 > 0)) fail("min_cell_area_m2. Violated constraint: > 0");
   if (min_component_cells < 1) fail("min_component_cells. Violated constraint: >= 1");
-  if (!(min_top_height_m >= 0 && max_top_height_m > min_top_height_m)) fail("max_top_height_m. Violated constraint: > min_top_height_m >= 0");
+  if (!(min_top_height_m >= 0)) fail("min_top_height_m. Violated constraint: >= 0");
   if (!(max_distance_m > 0)) fail("max_distance_m. Violated constraint: > 0");
   if (!(width_growth >= 0)) fail("width_growth. Violated constraint: >= 0");
-  if (!(extent_percentile >= 0 && extent_percentile < 0.5)) fail("extent_percentile. Violated constraint: in [0, 0.5)");
-  if (!(top_percentile >= 0 && top_percentile < 0.5)) fail("top_percentile. Violated constraint: in [0, 0.5)");
-  if (!(split_valley_ratio >= 0 && split_valley_ratio < 1)) fail("split_valley_ratio. Violated constraint: in [0, 1)");
+  if (!(extent_percentile >= 0 && extent_percentile < 0.5))
+    fail("extent_percentile. Violated constraint: in [0, 0.5)");
+  if (!(top_percentile >= 0 && top_percentile < 0.5))
+    fail("top_percentile. Violated constraint: in [0, 0.5)");
+  if (!(split_valley_ratio >= 0 && split_valley_ratio < 1))
+    fail("split_valley_ratio. Violated constraint: in [0, 1)");
   if (!(min_part_width_m > 0)) fail("min_part_width_m. Violated constraint: > 0");
 }
 
@@ -32,7 +35,8 @@ cv::Point2d ProjectPoint(const stereo::RectifiedGeometry& g, const Eigen::Vector
 }
 
 Eigen::Vector3d PointOnPlane(const groundplane::GroundPlane& plane, const Eigen::Vector2d& xz) {
-  const Eigen::Vector3d ex = (Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal).normalized();
+  const Eigen::Vector3d ex =
+      (Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal).normalized();
   const Eigen::Vector3d ez = plane.normal.cross(ex);
   return -plane.d * plane.normal + xz.x() * ex + xz.y() * ez;
 }
@@ -76,7 +80,8 @@ void SplitLaterally(const std::vector<groundplane::ObjectPoint>& points, std::ve
   // Running peaks from both sides.
   std::vector<double> left(bins), right(bins);
   for (int b = 0; b < bins; ++b) left[b] = std::max(smooth[b], b > 0 ? left[b - 1] : 0.0);
-  for (int b = bins - 1; b >= 0; --b) right[b] = std::max(smooth[b], b + 1 < bins ? right[b + 1] : 0.0);
+  for (int b = bins - 1; b >= 0; --b)
+    right[b] = std::max(smooth[b], b + 1 < bins ? right[b + 1] : 0.0);
   const int min_bins = std::max(1, static_cast<int>(std::ceil(o.min_part_width_m / bin)));
   int best = -1;
   double best_ratio = o.split_valley_ratio;
@@ -116,7 +121,8 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
   const std::vector<groundplane::ObjectPoint>& points = *input.object_points;
   result.point_roi.assign(points.size(), -1);
   const double f = input.geometry.f_px;
-  const float area_scale = static_cast<float>(input.point_stride_px * input.point_stride_px / (f * f));
+  const float area_scale =
+      static_cast<float>(input.point_stride_px * input.point_stride_px / (f * f));
   const float inv_cell = static_cast<float>(1.0 / options_.cell_m);
   const float x0 = static_cast<float>(options_.grid_half_width_m);
   cv::Mat histogram = cv::Mat::zeros(cells_z_, cells_x_, CV_32F);
@@ -144,7 +150,8 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
   }
   std::vector<std::vector<int>> parts;
   for (int c = 1; c < n; ++c) {
-    if (stats.at<int>(c, cv::CC_STAT_AREA) < options_.min_component_cells || members[c].empty()) continue;
+    if (stats.at<int>(c, cv::CC_STAT_AREA) < options_.min_component_cells || members[c].empty())
+      continue;
     const size_t before = parts.size();
     SplitLaterally(points, std::move(members[c]), options_, 0, &parts);
     if (parts.size() > before + 1) ++result.splits;
@@ -170,7 +177,7 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
     const size_t k = heights.size();
     const double top = Quantile(&heights, 0.98);
     const double depth = Quantile(&depths, 0.5);
-    if (top < options_.min_top_height_m || top > options_.max_top_height_m) {
+    if (top < options_.min_top_height_m) {
       ++result.rejected_height;
       continue;
     }

@@ -5,10 +5,9 @@
 // height and distance, and its image box back-projected from robust extents of its points with
 // the bottom on the ground plane.
 
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "groundplane/ground_plane.h"
 #include "groundplane/structure_labeler.h"
@@ -27,10 +26,11 @@ struct RoiOptions {
   // 1.7 m) spread over its ~0.25 m thick footprint gives ~0.02 m^2 per 5 cm cell.
   double min_cell_area_m2 = 0.002;
   int min_component_cells = 10;
-  // Gates: the highest point (98th percentile) between these heights above the ground, and the
-  // component within max_distance_m (stereo depth beyond that is too coarse for a template).
+  // Gates: the highest point (98th percentile) at least this high above the ground, and the
+  // component within max_distance_m. There is no upper height gate here: the object points
+  // stop at labeling.object_max_m, and what rises above it is labelled free space or elevated
+  // structure (PipelineConfig::Check keeps this gate inside the object band).
   double min_top_height_m = 1.0;
-  double max_top_height_m = 2.3;
   // 20 m: a 1.75 m person is ~45 px tall there on the ETH rig (the evaluation counts people from
   // 50 px), and the appearance proposals score people the depth templates cannot resolve. The
   // predecessor's 15 m cut people at 13-15 m whose stereo depth read slightly beyond it.
@@ -55,8 +55,8 @@ struct RoiOptions {
 };
 
 struct Roi {
-  cv::Rect2d box;            // rectified left image px; bottom on the ground plane
-  Eigen::Vector2d ground_xz; // ground coordinates of the component's centre, m
+  cv::Rect2d box;             // rectified left image px; bottom on the ground plane
+  Eigen::Vector2d ground_xz;  // ground coordinates of the component's centre, m
   double top_height_m = 0;
   double median_depth_m = 0;
   int point_count = 0;
@@ -73,8 +73,8 @@ struct RoiResult {
   std::vector<Roi> rois;
   // Per object point (the input's order): the index of the ROI it belongs to, -1 for none.
   std::vector<int> point_roi;
-  int components = 0;       // parts after splitting, before the gates
-  int splits = 0;           // components split into more than one part
+  int components = 0;  // parts after splitting, before the gates
+  int splits = 0;      // components split into more than one part
   int rejected_height = 0;
   int rejected_distance = 0;
 };

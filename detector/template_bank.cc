@@ -1,18 +1,21 @@
 #include "detector/template_bank.h"
 
 #include <cmath>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 namespace stereoped::detector {
 
 std::string TemplateKindName(TemplateKind kind) {
   switch (kind) {
-    case TemplateKind::kSingle: return "single";
-    case TemplateKind::kWeighted: return "weighted";
-    case TemplateKind::kOrientation: return "orientation";
-    case TemplateKind::kDistance: return "distance";
+    case TemplateKind::kSingle:
+      return "single";
+    case TemplateKind::kWeighted:
+      return "weighted";
+    case TemplateKind::kOrientation:
+      return "orientation";
+    case TemplateKind::kDistance:
+      return "distance";
   }
   return "unknown";
 }
@@ -53,27 +56,35 @@ void TemplateBank::Check(const std::string& source) const {
   for (size_t i = 0; i < templates.size(); ++i) {
     const DepthTemplate& t = templates[i];
     const std::string which = "template " + std::to_string(i);
-    if (t.mean.type() != CV_32F || t.mean.size() != size) fail(which + " is not CV_32F " + std::to_string(size.width) + "x" + std::to_string(size.height));
+    if (t.mean.type() != CV_32F || t.mean.size() != size)
+      fail(which + " is not CV_32F " + std::to_string(size.width) + "x" +
+           std::to_string(size.height));
     if (!cv::checkRange(t.mean)) fail(which + " has NaN or Inf values");
     if (!t.weight.empty()) {
-      if (t.weight.type() != CV_32F || t.weight.size() != size) fail(which + " weight does not match its mean");
+      if (t.weight.type() != CV_32F || t.weight.size() != size)
+        fail(which + " weight does not match its mean");
       double min_w = 0;
       cv::minMaxLoc(t.weight, &min_w);
-      if (!cv::checkRange(t.weight) || min_w < 0) fail(which + " weight has negative, NaN or Inf values");
+      if (!cv::checkRange(t.weight) || min_w < 0)
+        fail(which + " weight has negative, NaN or Inf values");
     }
   }
   if ((kind == TemplateKind::kSingle || kind == TemplateKind::kWeighted) && templates.size() != 1) {
     fail("of kind " + TemplateKindName(kind) + " must have exactly one template");
   }
-  if (kind == TemplateKind::kWeighted && templates[0].weight.empty()) fail("of kind weighted has no weight map");
+  if (kind == TemplateKind::kWeighted && templates[0].weight.empty())
+    fail("of kind weighted has no weight map");
   if (kind == TemplateKind::kDistance) {
-    if (range_edges_m.size() != templates.size() + 1) fail("of kind distance needs templates + 1 range edges");
+    if (range_edges_m.size() != templates.size() + 1)
+      fail("of kind distance needs templates + 1 range edges");
     for (size_t i = 0; i + 1 < range_edges_m.size(); ++i) {
       if (!(range_edges_m[i] < range_edges_m[i + 1])) fail("range edges must increase");
     }
   }
-  if (!std::isfinite(calibration.bias) || !std::isfinite(calibration.slope)) fail("calibration is not finite");
-  if (!(full_body_aspect > 0.1 && full_body_aspect < 1.5)) fail("full_body_aspect must be in (0.1, 1.5)");
+  if (!std::isfinite(calibration.bias) || !std::isfinite(calibration.slope))
+    fail("calibration is not finite");
+  if (!(full_body_aspect > 0.1 && full_body_aspect < 1.5))
+    fail("full_body_aspect must be in (0.1, 1.5)");
 }
 
 double TemplateDistance(const cv::Mat& window, const cv::Mat& mean, const cv::Mat& weight) {

@@ -3,11 +3,10 @@
 // (mean t and w = 1/sigma per pixel), orientation (k-means clusters, distance = min over them)
 // and distance (one template per depth range, chosen by the window's median depth).
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoped::detector {
 

@@ -5,8 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
-#include "detector/contour.h"
 #include "detector/box_overlap.h"
+#include "detector/contour.h"
 
 namespace stereoped::detector {
 
@@ -15,11 +15,13 @@ void UpperBodyDetectorOptions::Check() const {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("UpperBodyDetectorOptions::" + what);
   };
-  if (matching_size_px < 8 || matching_size_px > 150) fail("matching_size_px. Violated constraint: in [8, 150]");
+  if (matching_size_px < 8 || matching_size_px > 150)
+    fail("matching_size_px. Violated constraint: in [8, 150]");
   if (!(contour_sigma_fraction >= 0)) fail("contour_sigma_fraction. Violated constraint: >= 0");
   if (max_maxima_per_roi < 1) fail("max_maxima_per_roi. Violated constraint: >= 1");
   if (!(max_distance_m > 0)) fail("max_distance_m. Violated constraint: > 0");
-  if (x_offsets.empty() || y_offsets.empty() || scales.empty()) fail("x_offsets/y_offsets/scales. Violated constraint: non-empty");
+  if (x_offsets.empty() || y_offsets.empty() || scales.empty())
+    fail("x_offsets/y_offsets/scales. Violated constraint: non-empty");
   for (double s : scales) {
     if (!(s > 0.3 && s < 3)) fail("scales. Violated constraint: each in (0.3, 3)");
   }
@@ -34,10 +36,7 @@ UpperBodyDetector::UpperBodyDetector(TemplateBank bank, const UpperBodyDetectorO
   matching_ = ResizeForMatching(bank_, options_.matching_size_px);
 }
 
-namespace {
-
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, double iou) {
   std::stable_sort(detections.begin(), detections.end(),
@@ -70,15 +69,18 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
     if (side < 4) continue;  // too small to hold a head-and-shoulders shape
     const float band = std::max(static_cast<float>(wo.band_m),
                                 static_cast<float>(wo.band_fraction * roi.median_depth_m));
-    const cv::Rect region(static_cast<int>(std::floor(roi.box.x)), static_cast<int>(std::floor(roi.box.y)),
+    const cv::Rect region(static_cast<int>(std::floor(roi.box.x)),
+                          static_cast<int>(std::floor(roi.box.y)),
                           static_cast<int>(std::ceil(roi.box.width)),
                           static_cast<int>(std::ceil(std::min(roi.box.height, 2.0 * side))));
     if (region.width <= 0 || region.height <= 0) continue;
     const std::vector<int> contour =
         TopContour(input.depth_m, region, static_cast<float>(roi.median_depth_m) - band,
                    static_cast<float>(roi.median_depth_m) + band);
-    std::vector<ContourMaximum> maxima = ContourMaxima(contour, options_.contour_sigma_fraction * side);
-    if (static_cast<int>(maxima.size()) > options_.max_maxima_per_roi) maxima.resize(options_.max_maxima_per_roi);
+    std::vector<ContourMaximum> maxima =
+        ContourMaxima(contour, options_.contour_sigma_fraction * side);
+    if (static_cast<int>(maxima.size()) > options_.max_maxima_per_roi)
+      maxima.resize(options_.max_maxima_per_roi);
     result.maxima += static_cast<int>(maxima.size());
     for (const ContourMaximum& m : maxima) {
       const double head_x = region.x + m.column + 0.5;
@@ -109,7 +111,7 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
         }
       }
       if (!std::isfinite(best)) continue;
-      det.distance = best;
+      det.template_distance = best;
       det.score = bank_.calibration.Score(best);
       if (det.score < options_.min_score) continue;
       det.roi_index = static_cast<int>(r);
@@ -118,8 +120,8 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
       const double head_top = ub.y + wo.head_top_fraction * ub.height;
       const double u = ub.x + ub.width / 2, v = ub.y + ub.height / 2;
       const stereo::RectifiedGeometry& g = input.geometry;
-      const Eigen::Vector3d centre((u - g.cx_px) * det.depth_m / g.f_px, (v - g.cy_px) * det.depth_m / g.f_px,
-                                   det.depth_m);
+      const Eigen::Vector3d centre((u - g.cx_px) * det.depth_m / g.f_px,
+                                   (v - g.cy_px) * det.depth_m / g.f_px, det.depth_m);
       det.ground_point = centre - input.plane.HeightOf(centre) * input.plane.normal;
       det.ground_xz = input.plane.GroundCoordinates(det.ground_point);
       const double foot_v = ProjectPoint(g, det.ground_point).y;

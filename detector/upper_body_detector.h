@@ -4,11 +4,10 @@
 // position and scale compares the bank's templates with the normalised depth window; the best
 // distance becomes a calibrated score in [0, 1]; greedy NMS runs across all ROIs.
 
-#include <string>
-#include <vector>
-
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <string>
+#include <vector>
 
 #include "detector/depth_window.h"
 #include "detector/roi_extractor.h"
@@ -47,8 +46,9 @@ struct Detection {
   cv::Rect2d upper_body_box;  // rectified left image px
   cv::Rect2d full_body_box;   // rectified px: head top to the ground under the person
   double score = 0;           // calibrated, in [0, 1]
-  double distance = 0;        // the template distance it came from
-  double depth_m = 0;         // median depth of the window centre
+  double template_distance =
+      0;               // chamfer-style distance of the best template (lower = closer match)
+  double depth_m = 0;  // median depth of the window centre
   Eigen::Vector3d ground_point = Eigen::Vector3d::Zero();  // foot on the plane, camera frame
   Eigen::Vector2d ground_xz = Eigen::Vector2d::Zero();     // GroundCoordinates of the foot
   int template_index = -1;

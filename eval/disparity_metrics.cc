@@ -9,8 +9,9 @@ namespace {
 void CheckPair(const cv::Mat& estimate_px, const cv::Mat& ground_truth_px) {
   if (estimate_px.type() != CV_32F || ground_truth_px.type() != CV_32F ||
       estimate_px.size() != ground_truth_px.size()) {
-    throw std::invalid_argument("disparity metrics: estimate and ground truth must be CV_32F of "
-                                "one size");
+    throw std::invalid_argument(
+        "disparity metrics: estimate and ground truth must be CV_32F of "
+        "one size");
   }
 }
 
@@ -20,10 +21,9 @@ struct ErrorColour {
   unsigned char r, g, b;
 };
 constexpr ErrorColour kErrorColours[] = {
-    {0.0625f, 49, 54, 149},  {0.125f, 69, 117, 180}, {0.25f, 116, 173, 209},
-    {0.5f, 171, 217, 233},   {1.0f, 224, 243, 248},  {2.0f, 254, 224, 144},
-    {4.0f, 253, 174, 97},    {8.0f, 244, 109, 67},   {16.0f, 215, 48, 39},
-    {1e30f, 165, 0, 38},
+    {0.0625f, 49, 54, 149}, {0.125f, 69, 117, 180}, {0.25f, 116, 173, 209}, {0.5f, 171, 217, 233},
+    {1.0f, 224, 243, 248},  {2.0f, 254, 224, 144},  {4.0f, 253, 174, 97},   {8.0f, 244, 109, 67},
+    {16.0f, 215, 48, 39},   {1e30f, 165, 0, 38},
 };
 
 }  // namespace

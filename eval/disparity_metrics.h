@@ -6,7 +6,6 @@
 
 #include <array>
 #include <cstdint>
-
 #include <opencv2/core.hpp>
 
 namespace stereoped::eval {
@@ -20,7 +19,7 @@ struct DisparityErrorCounts {
   std::int64_t estimated_pixels = 0;     // ground truth > 0 and estimate > 0
   // Per kBadThresholdsPx: estimated pixels with |estimate - truth| > threshold.
   std::array<std::int64_t, 3> bad_estimated = {0, 0, 0};
-  double end_point_error_sum_px = 0.0;   // over estimated pixels
+  double end_point_error_sum_px = 0.0;  // over estimated pixels
 
   DisparityErrorCounts& operator+=(const DisparityErrorCounts& other);
 };
@@ -31,8 +30,8 @@ struct DisparityMetrics {
   // "estimated": bad over estimated pixels. 0 when the denominator is 0.
   std::array<double, 3> bad_all = {0, 0, 0};
   std::array<double, 3> bad_estimated = {0, 0, 0};
-  double density = 0.0;       // estimated / ground-truth pixels
-  double mean_epe_px = 0.0;   // mean |estimate - truth| over estimated pixels
+  double density = 0.0;      // estimated / ground-truth pixels
+  double mean_epe_px = 0.0;  // mean |estimate - truth| over estimated pixels
 };
 
 // The rates of `counts`.

@@ -1,7 +1,5 @@
 #include "eval/evaluation.h"
 
-#include "detector/box_overlap.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,9 +9,11 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "detector/box_overlap.h"
+
 namespace stereoped::eval {
 using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 namespace {
 
 void Violated(const std::string& field, double value, const std::string& constraint) {

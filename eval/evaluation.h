@@ -94,7 +94,6 @@ struct EvaluationResult {
   double log_average_miss_rate = 1.0;  // in [floor, 1]; 1 for an empty curve
 
   double RecallAtFppi(double fppi) const;
-  double MissRateAtFppi(double fppi) const { return 1.0 - RecallAtFppi(fppi); }
 };
 
 // Evaluates `detections` against `annotations`. Only the frames listed in `detections` are scored
@@ -103,7 +102,8 @@ struct EvaluationResult {
 // exactly); `detections_source` and `annotations_source` name the files in that message.
 // Detections without any frame give a zero curve (no points, recall 0, LAMR 1).
 EvaluationResult Evaluate(const std::vector<io::IdlFrame>& annotations,
-                          const std::vector<io::IdlFrame>& detections, const EvaluationOptions& options,
+                          const std::vector<io::IdlFrame>& detections,
+                          const EvaluationOptions& options,
                           const std::string& annotations_source = "annotations",
                           const std::string& detections_source = "detections");
 

@@ -1,21 +1,20 @@
 #include "eval/miss_attribution.h"
 
-#include "detector/box_overlap.h"
 #include <algorithm>
 #include <cstdio>
 
+#include "detector/box_overlap.h"
 #include "pipeline/decision_rule.h"
 
 namespace stereoped::eval {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 namespace {
-
 
 LostAt Attribute(const cv::Rect2d& person, const FrameOutput& out,
                  const stereo::Rectifier& rectifier, const MissAttributionOptions& o) {
@@ -59,13 +58,20 @@ LostAt Attribute(const cv::Rect2d& person, const FrameOutput& out,
 
 std::string LostAtName(LostAt stage) {
   switch (stage) {
-    case LostAt::kDepth: return "depth";
-    case LostAt::kLabeling: return "labeling";
-    case LostAt::kRoi: return "roi";
-    case LostAt::kDetector: return "detector";
-    case LostAt::kThHard: return "th_hard";
-    case LostAt::kVerifier: return "verifier";
-    case LostAt::kBox: return "box";
+    case LostAt::kDepth:
+      return "depth";
+    case LostAt::kLabeling:
+      return "labeling";
+    case LostAt::kRoi:
+      return "roi";
+    case LostAt::kDetector:
+      return "detector";
+    case LostAt::kThHard:
+      return "th_hard";
+    case LostAt::kVerifier:
+      return "verifier";
+    case LostAt::kBox:
+      return "box";
   }
   return "unknown";
 }
@@ -75,12 +81,14 @@ std::vector<Miss> AttributeMisses(int frame, const std::vector<IdlBox>& ground_t
                                   const EvaluationOptions& evaluation,
                                   const MissAttributionOptions& options) {
   std::vector<IdlBox> kept;
-  for (const FrameDetection& d : out.detections) kept.push_back({d.full_body_raw, d.detection.score, true});
+  for (const FrameDetection& d : out.detections)
+    kept.push_back({d.full_body_raw, d.detection.score, true});
   const FrameMatchResult match = MatchFrame(ground_truth, kept, evaluation);
   std::vector<Miss> misses;
   for (size_t g = 0; g < ground_truth.size(); ++g) {
     if (match.ground_truth_ignored[g] || match.ground_truth_matched_by[g] >= 0) continue;
-    misses.push_back({frame, ground_truth[g].box, Attribute(ground_truth[g].box, out, rectifier, options)});
+    misses.push_back(
+        {frame, ground_truth[g].box, Attribute(ground_truth[g].box, out, rectifier, options)});
   }
   return misses;
 }

@@ -2,14 +2,13 @@
 // Where each missed person was lost: for every annotated person whom no kept detection matches
 // (the evaluation's matching), the first stage of the frame loop that lost them.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
 #include "eval/evaluation.h"
-#include "pipeline/frame_pipeline.h"
 #include "io/idl.h"
+#include "pipeline/frame_pipeline.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::eval {
@@ -42,8 +41,8 @@ struct MissAttributionOptions {
 };
 
 struct Miss {
-  int frame = 0;       // frame index
-  cv::Rect2d box;      // the annotation, raw left image px
+  int frame = 0;   // frame index
+  cv::Rect2d box;  // the annotation, raw left image px
   LostAt lost_at = LostAt::kDetector;
 };
 
@@ -51,7 +50,8 @@ struct Miss {
 // of `out` leave unmatched under `evaluation` (ignore boxes and people below its min height
 // are not misses), each with the stage that lost them.
 std::vector<Miss> AttributeMisses(int frame, const std::vector<io::IdlBox>& ground_truth,
-                                  const pipeline::FrameOutput& out, const stereo::Rectifier& rectifier,
+                                  const pipeline::FrameOutput& out,
+                                  const stereo::Rectifier& rectifier,
                                   const EvaluationOptions& evaluation,
                                   const MissAttributionOptions& options = {});
 

@@ -27,7 +27,8 @@ Eigen::Vector2d GroundPlane::GroundCoordinates(const Eigen::Vector3d& point) con
 GroundPlane GroundPlane::FromHeightPitchRoll(double height_m, double pitch_deg, double roll_deg) {
   const double p = pitch_deg / kRadToDeg, r = roll_deg / kRadToDeg;
   GroundPlane plane;
-  plane.normal = Eigen::Vector3d(std::sin(r) * std::cos(p), -std::cos(r) * std::cos(p), -std::sin(p));
+  plane.normal =
+      Eigen::Vector3d(std::sin(r) * std::cos(p), -std::cos(r) * std::cos(p), -std::sin(p));
   plane.d = height_m;
   return plane;
 }

@@ -3,11 +3,10 @@
 // unit normal n pointing up (n ~ (0,-1,0)) and offset d, so height(X) = n.X + d and d is the
 // camera's height above the ground.
 
-#include <cmath>
-#include <string>
-
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <string>
 
 namespace stereoped::groundplane {
 

@@ -1,12 +1,13 @@
 #include "groundplane/ground_plane_estimator.h"
 
+#include <ceres/ceres.h>
+
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <unordered_map>
-
-#include <ceres/ceres.h>
 
 #include "groundplane/plane_refinement_cost.h"
 #include "groundplane/ransac_plane.h"
@@ -21,12 +22,37 @@ void Violated(const std::string& field, double value, const std::string& constra
 
 }  // namespace
 
-void GroundPlaneOptions::Check() const {
-  if (mode != "fixed" && mode != "estimated") {
-    throw std::invalid_argument("GroundPlaneOptions::mode = '" + mode +
-                                "'. Violated constraint: fixed or estimated");
+std::string GroundModeName(GroundMode mode) {
+  return mode == GroundMode::kFixed ? "fixed" : "estimated";
+}
+
+GroundMode ParseGroundMode(const std::string& name) {
+  if (name == "fixed") return GroundMode::kFixed;
+  if (name == "estimated") return GroundMode::kEstimated;
+  throw std::invalid_argument("ground mode '" + name + "': expected fixed or estimated");
+}
+
+std::string GroundStatusName(GroundStatus status) {
+  switch (status) {
+    case GroundStatus::kFixed:
+      return "fixed";
+    case GroundStatus::kEstimated:
+      return "estimated";
+    case GroundStatus::kFallback:
+      return "fallback";
   }
-  if (!(camera_height_m > 0 && camera_height_m < 10)) Violated("camera_height_m", camera_height_m, "in (0, 10)");
+  return "fallback";
+}
+
+std::string GroundPlaneResult::Describe() const {
+  if (status != GroundStatus::kFallback) return GroundStatusName(status);
+  return "fallback: " + fallback_reason;
+}
+
+void GroundPlaneOptions::Check() const {
+  if (!(camera_height_m > 0 && camera_height_m < 10))
+    Violated("camera_height_m", camera_height_m, "in (0, 10)");
+  if (seed < 0) Violated("seed", seed, ">= 0");
   if (!(std::abs(pitch_deg) < 60)) Violated("pitch_deg", pitch_deg, "|pitch| < 60");
   if (!(std::abs(roll_deg) < 60)) Violated("roll_deg", roll_deg, "|roll| < 60");
   if (!normal.empty()) {
@@ -67,7 +93,8 @@ void GroundPlaneOptions::Check() const {
   if (!(search_step_deg >= 0.25 && search_step_deg <= 10)) {
     Violated("search_step_deg", search_step_deg, "in [0.25, 10]");
   }
-  if (reinit_after_fallbacks < 0) Violated("reinit_after_fallbacks", reinit_after_fallbacks, ">= 0 (0 = never)");
+  if (reinit_after_fallbacks < 0)
+    Violated("reinit_after_fallbacks", reinit_after_fallbacks, ">= 0 (0 = never)");
   if (!(min_camera_height_m >= 0 && max_camera_height_m > min_camera_height_m)) {
     Violated("max_camera_height_m", max_camera_height_m, "> min_camera_height_m >= 0");
   }
@@ -108,7 +135,8 @@ std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points, const Ground
   if (static_cast<int>(below.size()) < o.min_inliers / 4) return std::nullopt;
   // Camera heights in 2 cm bins; a peak is the count within +-5 cm.
   const double bin = 0.02;
-  const int bins = static_cast<int>(std::ceil((o.max_camera_height_m - o.min_camera_height_m) / bin)) + 1;
+  const int bins =
+      static_cast<int>(std::ceil((o.max_camera_height_m - o.min_camera_height_m) / bin)) + 1;
   std::vector<int> histogram(bins);
   double best_score = 0, best_pitch = 0, best_roll = 0, best_height = 0;
   for (double pitch = -o.search_max_pitch_deg; pitch <= o.search_max_pitch_deg + 1e-9;
@@ -135,7 +163,7 @@ std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points, const Ground
       }
     }
   }
-  if (best_score < o.min_inliers / 4) return std::nullopt;
+  if (best_score < 0.25 * o.min_inliers) return std::nullopt;
   return GroundPlane::FromHeightPitchRoll(best_height, best_pitch, best_roll);
 }
 
@@ -144,17 +172,18 @@ GroundPlaneResult GroundPlaneEstimator::Fallback(const std::string& why,
   ++consecutive_fallbacks_;
   GroundPlaneResult result = partial;
   result.plane = prior_;
-  result.status = "fallback: " + why + (have_previous_ ? " (previous plane kept)"
-                                                       : " (configured plane used)");
+  result.status = GroundStatus::kFallback;
+  result.fallback_reason =
+      why + (have_previous_ ? " (previous plane kept)" : " (configured plane used)");
   result.estimated = false;
   return result;
 }
 
 GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) {
   GroundPlaneResult result;
-  if (options_.mode == "fixed") {
+  if (options_.mode == GroundMode::kFixed) {
     result.plane = prior_;
-    result.status = "fixed";
+    result.status = GroundStatus::kFixed;
     return result;
   }
   ++frame_;
@@ -168,15 +197,20 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
     if (const std::optional<GroundPlane> found = SearchGroundPlane(input.points, options_)) {
       result.prior_searched = true;
       result.searched_prior = *found;
-      result.search_reason = stuck ? std::to_string(consecutive_fallbacks_) +
-                                         " consecutive fallbacks"
-                                   : "no plane estimated yet";
+      result.search_reason = stuck
+                                 ? std::to_string(consecutive_fallbacks_) + " consecutive fallbacks"
+                                 : "no plane estimated yet";
       prior_ = *found;
       have_previous_ = false;  // no tilt-change gate against the abandoned plane
       consecutive_fallbacks_ = 0;
     }
   }
-  const double f = input.f_px > 0 ? input.f_px : 500.0;
+  if (!(input.f_px > 0)) {
+    throw std::invalid_argument(
+        "ground plane: f_px must be > 0 (the rectified focal length), got " +
+        std::to_string(input.f_px));
+  }
+  const double f = input.f_px;
   const int stride = options_.point_stride_px;
   const double pixel_area_scale = stride * stride / (f * f);
 
@@ -225,7 +259,7 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   ransac.inlier_threshold_m = options_.ransac_threshold_m;
   ransac.max_angle_to_reference_deg = options_.max_tilt_from_prior_deg;
   ransac.reference_normal = prior_.normal;
-  ransac.seed = options_.seed + static_cast<std::uint32_t>(frame_);
+  ransac.seed = static_cast<std::uint32_t>(options_.seed) + static_cast<std::uint32_t>(frame_);
   const RansacPlaneReport report = FitPlaneRansac(candidates, ransac);
   result.ransac_trials = report.trials;
   result.inlier_count = report.inlier_count;
@@ -244,7 +278,8 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   for (size_t i = 0; i < candidates.size(); ++i) {
     if (report.inlier_mask[i]) inliers.push_back(&candidates[i]);
   }
-  const size_t step = (inliers.size() + options_.max_refinement_points - 1) / options_.max_refinement_points;
+  const size_t step =
+      (inliers.size() + options_.max_refinement_points - 1) / options_.max_refinement_points;
   double normal[3] = {report.plane.normal.x(), report.plane.normal.y(), report.plane.normal.z()};
   double d = report.plane.d;
   ceres::Problem problem;
@@ -267,7 +302,8 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   }
   problem.SetManifold(normal, new ceres::SphereManifold<3>());
   ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 4 parameters: normal equations are tiny
+  solver.linear_solver_type =
+      ceres::DENSE_NORMAL_CHOLESKY;  // 4 parameters: normal equations are tiny
   solver.max_num_iterations = options_.max_refinement_iterations;
   solver.num_threads = 1;
   solver.logging_type = ceres::SILENT;
@@ -284,7 +320,8 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
     plane.d = -plane.d;
   }
   double sum_sq = 0.0;
-  for (size_t i = 0; i < inliers.size(); i += step) sum_sq += std::pow(plane.HeightOf(*inliers[i]), 2);
+  for (size_t i = 0; i < inliers.size(); i += step)
+    sum_sq += std::pow(plane.HeightOf(*inliers[i]), 2);
   result.rms_m = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
   if (!plane.IsFinite()) return Fallback("refinement diverged", result);
 
@@ -296,7 +333,7 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
     return Fallback("camera height " + std::to_string(plane.d) + " m out of bounds", result);
   }
   result.plane = plane;
-  result.status = "estimated";
+  result.status = GroundStatus::kEstimated;
   result.estimated = true;
   prior_ = plane;
   have_previous_ = true;

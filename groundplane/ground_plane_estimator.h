@@ -4,19 +4,27 @@
 // frame's plane. A failed or implausible estimate keeps the previous plane and says so.
 
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "groundplane/ground_plane.h"
 
 namespace stereoped::groundplane {
 
+// fixed: the configured plane every frame (robot); estimated: fitted every frame (helmet).
+enum class GroundMode { kFixed, kEstimated };
+std::string GroundModeName(GroundMode mode);
+GroundMode ParseGroundMode(const std::string& name);  // throws std::invalid_argument
+
+// What a frame's plane is: the configured one (fixed mode), this frame's fit, or a fallback to
+// the previous (or configured) plane because the fit failed or a gate refused it.
+enum class GroundStatus { kFixed, kEstimated, kFallback };
+std::string GroundStatusName(GroundStatus status);
+
 struct GroundPlaneOptions {
-  // "fixed": the configured plane every frame (robot); "estimated": fitted every frame (helmet).
-  std::string mode = "estimated";
+  GroundMode mode = GroundMode::kEstimated;
   // The configured plane: the fixed plane, and the estimator's first prior. Either a normal
   // (3 numbers, any length, pointing up) or, when `normal` is empty, pitch and roll.
   double camera_height_m = 1.0;
@@ -41,7 +49,7 @@ struct GroundPlaneOptions {
   int ransac_iterations = 100;
   double ransac_threshold_m = 0.05;
   double max_tilt_from_prior_deg = 12.0;
-  std::uint32_t seed = 1;
+  int seed = 1;  // RANSAC seed; frame n uses seed + n, so a run is reproducible
 
   // Ceres refinement over at most max_refinement_points inliers: point-to-plane distances in
   // units of robust_loss_scale_m (the pavement's depth noise at a few metres) under a Cauchy
@@ -83,15 +91,17 @@ struct GroundPlaneOptions {
 };
 
 struct GroundPlaneInput {
-  cv::Mat points;  // CV_32FC3 organised cloud, (0,0,0) invalid; rectified left camera frame
+  cv::Mat points;     // CV_32FC3 organised cloud, (0,0,0) invalid; rectified left camera frame
   double f_px = 0.0;  // rectified focal length, for the depth-compensating weights
 };
 
 struct GroundPlaneResult {
   GroundPlane plane;
-  // "fixed", "estimated", or "fallback: <why>" (the previous or configured plane is reported).
-  std::string status;
-  bool estimated = false;
+  GroundStatus status = GroundStatus::kFallback;
+  bool estimated = false;       // status == kEstimated
+  std::string fallback_reason;  // why, when status == kFallback, e.g. "too few candidates (...)"
+  // "fixed", "estimated" or "fallback: <why>", for the log.
+  std::string Describe() const;
   // The prior was searched for on this frame (the first one, or after repeated fallbacks): the
   // plane the search found and why it ran, for the log.
   bool prior_searched = false;
@@ -113,7 +123,6 @@ class GroundPlaneEstimator {
   GroundPlaneResult Estimate(const GroundPlaneInput& input);
   // Forget the previous frame (a new sequence).
   void Reset();
-  const GroundPlane& prior() const { return prior_; }
 
  private:
   GroundPlaneResult Fallback(const std::string& why, const GroundPlaneResult& partial);
@@ -128,7 +137,7 @@ class GroundPlaneEstimator {
 // The search above on one cloud: the plane whose orientation (within the options' search
 // ranges) gives the sharpest peak of camera heights over the points below the camera, or
 // nothing when too few points are there. Exposed for tests.
-std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points, const GroundPlaneOptions& options);
-
+std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points,
+                                             const GroundPlaneOptions& options);
 
 }  // namespace stereoped::groundplane

@@ -31,8 +31,12 @@ struct PointToPlaneCost {
 // 1/sigma_normal and the offset difference by 1/sigma_d.
 struct PlanePriorCost {
   PlanePriorCost(const double* prior_normal, double prior_d, double sigma_normal, double sigma_d)
-      : nx(prior_normal[0]), ny(prior_normal[1]), nz(prior_normal[2]), d0(prior_d),
-        inv_sigma_n(1.0 / sigma_normal), inv_sigma_d(1.0 / sigma_d) {}
+      : nx(prior_normal[0]),
+        ny(prior_normal[1]),
+        nz(prior_normal[2]),
+        d0(prior_d),
+        inv_sigma_n(1.0 / sigma_normal),
+        inv_sigma_d(1.0 / sigma_d) {}
 
   template <typename T>
   bool operator()(const T* normal, const T* d, T* residual) const {

@@ -2,10 +2,9 @@
 // RANSAC for a plane through 3D points, with a report (success, trials, inliers, model) and a
 // seed for reproducible runs.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "groundplane/ground_plane.h"
 
@@ -24,8 +23,8 @@ struct RansacPlaneOptions {
 struct RansacPlaneReport {
   bool success = false;
   int trials = 0;
-  GroundPlane plane;               // normal up, d = offset
-  std::vector<bool> inlier_mask;   // over all input points, for the best model
+  GroundPlane plane;              // normal up, d = offset
+  std::vector<bool> inlier_mask;  // over all input points, for the best model
   int inlier_count = 0;
 };
 

@@ -2,17 +2,16 @@
 
 #include <array>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <opencv2/imgproc.hpp>
 
 namespace stereoped::groundplane {
 namespace {
 
 void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("StructureLabelerOptions::" + field + " = " +
-                              std::to_string(value) + ". Violated constraint: " + constraint);
+  throw std::invalid_argument("StructureLabelerOptions::" + field + " = " + std::to_string(value) +
+                              ". Violated constraint: " + constraint);
 }
 
 enum Band { kGroundBand = 0, kObjectBand = 1, kFreeBand = 2, kElevatedBand = 3, kNoBand = 4 };
@@ -53,20 +52,24 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
   cv::Mat band_of = cv::Mat(rows, cols, CV_8U, cv::Scalar(kNoBand));
   cv::Mat cell_of = cv::Mat(rows, cols, CV_32S, cv::Scalar(-1));
   std::vector<std::array<float, 4>> area(static_cast<size_t>(cells_x_) * cells_z_, {0, 0, 0, 0});
-  const double f = input.f_px > 0 ? input.f_px : 500.0;
+  if (!(input.f_px > 0)) {
+    throw std::invalid_argument(
+        "structure labelling: f_px must be > 0 (the rectified focal length), got " +
+        std::to_string(input.f_px));
+  }
+  const double f = input.f_px;
   const float area_scale = static_cast<float>(stride * stride / (f * f));
   const GroundPlane& plane = input.plane;
   const Eigen::Vector3f n = plane.normal.cast<float>();
   const float d = static_cast<float>(plane.d);
-  const Eigen::Vector3f ex = (Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal)
-                                 .normalized().cast<float>();
+  const Eigen::Vector3f ex =
+      (Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal).normalized().cast<float>();
   const Eigen::Vector3f ez = n.cross(ex);
   const float inv_cell = static_cast<float>(1.0 / options_.cell_m);
   const float x0 = static_cast<float>(options_.grid_half_width_m);
-  const float limits[4] = {static_cast<float>(options_.ground_max_m),
-                           static_cast<float>(options_.object_max_m),
-                           static_cast<float>(options_.free_space_max_m),
-                           static_cast<float>(options_.elevated_max_m)};
+  const float limits[4] = {
+      static_cast<float>(options_.ground_max_m), static_cast<float>(options_.object_max_m),
+      static_cast<float>(options_.free_space_max_m), static_cast<float>(options_.elevated_max_m)};
   int on_grid = 0;
   for (int r = 0; r < rows; ++r) {
     const cv::Vec3f* row = input.points.ptr<cv::Vec3f>(r * stride);
@@ -78,8 +81,10 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
       const Eigen::Vector3f point(p[0], p[1], p[2]);
       const float h = n.dot(point) + d;
       if (h > limits[3]) continue;
-      const int band = h < limits[0] ? kGroundBand : h < limits[1] ? kObjectBand
-                       : h < limits[2] ? kFreeBand : kElevatedBand;
+      const int band = h < limits[0]   ? kGroundBand
+                       : h < limits[1] ? kObjectBand
+                       : h < limits[2] ? kFreeBand
+                                       : kElevatedBand;
       const int cx = static_cast<int>(std::floor((ex.dot(point) + x0) * inv_cell));
       const int cz = static_cast<int>(std::floor(ez.dot(point) * inv_cell));
       if (cx < 0 || cx >= cells_x_ || cz < 0 || cz >= cells_z_) continue;
@@ -117,12 +122,12 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
       const bool free_space = occupied[kFreeBand].at<uchar>(r, c);
       const bool elevated = occupied[kElevatedBand].at<uchar>(r, c);
       StructureLabel label = StructureLabel::kUnknown;
-      if (object && free_space && elevated) {
-        label = StructureLabel::kElevated;  // continuous from the object band up: a wall, a tree
-      } else if (object) {
-        label = StructureLabel::kObject;
-      } else if (elevated || free_space) {
-        label = StructureLabel::kElevated;  // only overhead structure (awning, branches)
+      if (object && !(free_space && elevated)) {
+        label = StructureLabel::kObject;  // a person, also under an awning (empty free space)
+      } else if (object || elevated || free_space) {
+        // Continuous from the object band up (a wall, a tree), or only overhead structure
+        // (awning, branches).
+        label = StructureLabel::kElevated;
       } else if (ground) {
         label = StructureLabel::kGround;
       }
@@ -140,19 +145,26 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
     for (int c = 0; c < cols; ++c) {
       const int cell = cell_row[c];
       if (cell < 0) continue;
-      const auto cell_label =
-          static_cast<StructureLabel>(result.cell_labels.at<uchar>(cell / cells_x_, cell % cells_x_));
+      const auto cell_label = static_cast<StructureLabel>(
+          result.cell_labels.at<uchar>(cell / cells_x_, cell % cells_x_));
       StructureLabel label;
       if (cell_label == StructureLabel::kElevated) {
         label = band_row[c] == kGroundBand ? StructureLabel::kGround : StructureLabel::kElevated;
       } else {
         switch (band_row[c]) {
-          case kGroundBand: label = StructureLabel::kGround; break;
-          case kObjectBand: label = cell_label == StructureLabel::kObject ? StructureLabel::kObject
-                                                                           : StructureLabel::kFreeSpace;
+          case kGroundBand:
+            label = StructureLabel::kGround;
             break;
-          case kFreeBand: label = StructureLabel::kFreeSpace; break;
-          default: label = StructureLabel::kElevated; break;
+          case kObjectBand:
+            label = cell_label == StructureLabel::kObject ? StructureLabel::kObject
+                                                          : StructureLabel::kClutter;
+            break;
+          case kFreeBand:
+            label = StructureLabel::kClutter;
+            break;
+          default:
+            label = StructureLabel::kElevated;
+            break;
         }
       }
       out[c] = static_cast<uchar>(label);

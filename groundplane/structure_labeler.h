@@ -6,26 +6,28 @@
 // removed; an object under an empty free-space band (a person under an awning or a sign) stays
 // an object.
 
-#include <cstdint>
-#include <vector>
-
 #include <Eigen/Core>
+#include <cstdint>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "groundplane/ground_plane.h"
 
 namespace stereoped::groundplane {
 
 enum class StructureLabel : std::uint8_t {
-  kUnknown = 0,   // no valid depth, or outside the grid
+  kUnknown = 0,  // no valid depth, or outside the grid
   kGround = 1,
   kObject = 2,
-  kFreeSpace = 3,
+  // Points that belong to no structure: object-band points of a cell too sparse to hold an
+  // object, and points in the free-space band (object_max_m to free_space_max_m) of a cell
+  // without elevated structure. (The paper's "free space" is the empty gap; no cell gets it.)
+  kClutter = 3,
   kElevated = 4,
 };
 
 struct StructureLabelerOptions {
-  double cell_m = 0.1;           // grid cell side on the plane
+  double cell_m = 0.1;              // grid cell side on the plane
   double grid_half_width_m = 10.0;  // grid covers x in [-w, w]
   double grid_depth_m = 20.0;       // and z in [0, depth]
   // Band limits (height above the plane, metres). Ground absorbs pavement noise (~0.1 m at
@@ -59,7 +61,7 @@ struct StructureLabelingInput {
 struct StructureLabelingResult {
   cv::Mat pixel_labels;  // CV_8U StructureLabel, size ceil(rows / stride) x ceil(cols / stride)
   int stride = 1;
-  cv::Mat cell_labels;   // CV_8U StructureLabel, rows = z cells (near first), cols = x cells
+  cv::Mat cell_labels;  // CV_8U StructureLabel, rows = z cells (near first), cols = x cells
   std::vector<ObjectPoint> object_points;  // object-band points of object cells
   int elevated_cells = 0;
   int object_cells = 0;

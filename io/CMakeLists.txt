@@ -19,6 +19,7 @@ stereoped_add_library(stereoped_io
     frame_source.cc
     run_records.cc
     template_bank_io.cc
+    yaml_text.cc
     kitti_disparity_io.cc
     data_dirs.cc
     jointdeep_weights_io.cc

@@ -18,8 +18,7 @@ std::vector<double> ReadNumbers(const std::string& path) {
     double value = 0.0;
     if (!ParseFiniteNumber(word, &value)) {
       throw std::invalid_argument(path + ": '" + word + "' (number " +
-                                  std::to_string(numbers.size() + 1) +
-                                  ") is not a finite number");
+                                  std::to_string(numbers.size() + 1) + ") is not a finite number");
     }
     numbers.push_back(value);
   }
@@ -45,12 +44,16 @@ StereoRig ReadEthCalRig(const std::string& cam1_path, const std::string& cam2_pa
   const std::vector<double> n1 = ReadNumbers(cam1_path);
   const std::vector<double> n2 = ReadNumbers(cam2_path);
   if (n1.size() != 13 && n1.size() != 25) {
-    throw std::invalid_argument(cam1_path + ": expected 13 numbers (K 9, distortion 4) or 25 "
-                                "(with R 9 and t 3), got " + std::to_string(n1.size()));
+    throw std::invalid_argument(cam1_path +
+                                ": expected 13 numbers (K 9, distortion 4) or 25 "
+                                "(with R 9 and t 3), got " +
+                                std::to_string(n1.size()));
   }
   if (n2.size() != 25) {
-    throw std::invalid_argument(cam2_path + ": expected 25 numbers (K 9, distortion 4, R 9, "
-                                "t 3), got " + std::to_string(n2.size()));
+    throw std::invalid_argument(cam2_path +
+                                ": expected 25 numbers (K 9, distortion 4, R 9, "
+                                "t 3), got " +
+                                std::to_string(n2.size()));
   }
   StereoRig rig;
   rig.source = cam1_path + " + " + cam2_path;

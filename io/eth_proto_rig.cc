@@ -28,7 +28,8 @@ void ReadPose(const TextProto& proto, const std::string& name, cv::Matx33d* R, c
   const std::string pose = name + ".pose.";
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) {
-      (*R)(r, c) = proto.Number(pose + "rotation.r" + std::to_string(r + 1) + std::to_string(c + 1));
+      (*R)(r, c) =
+          proto.Number(pose + "rotation.r" + std::to_string(r + 1) + std::to_string(c + 1));
     }
     (*t)[r] = proto.Number(pose + "translation.t" + std::to_string(r + 1));
   }

@@ -6,11 +6,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <regex>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <regex>
+#include <stdexcept>
 
 namespace stereoped::io {
 namespace fs = std::filesystem;
@@ -25,7 +24,9 @@ class FileSource : public FrameSource {
  public:
   FileSource(std::vector<FramePaths> frames, std::map<int, double> times, std::string describe,
              std::string calibration = "")
-      : frames_(std::move(frames)), times_(std::move(times)), describe_(std::move(describe)),
+      : frames_(std::move(frames)),
+        times_(std::move(times)),
+        describe_(std::move(describe)),
         calibration_(std::move(calibration)) {}
   std::string Describe() const override { return describe_; }
   SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
@@ -65,7 +66,8 @@ class FileSource : public FrameSource {
 bool FindKittiFrames(const fs::path& dir, int first, int last, std::vector<FramePaths>* frames,
                      std::string* layout) {
   std::error_code ec;
-  for (const auto& [l, r] : {std::pair<const char*, const char*>{"image_2", "image_3"}, {"image_0", "image_1"}}) {
+  for (const auto& [l, r] :
+       {std::pair<const char*, const char*>{"image_2", "image_3"}, {"image_0", "image_1"}}) {
     if (!fs::is_directory(dir / l, ec) || !fs::is_directory(dir / r, ec)) continue;
     static const std::regex kName(R"((\d{6})(_10)?\.png)");
     for (const fs::directory_entry& e : fs::directory_iterator(dir / l, ec)) {
@@ -74,8 +76,8 @@ bool FindKittiFrames(const fs::path& dir, int first, int last, std::vector<Frame
       if (!std::regex_match(name, m, kName)) continue;
       const int index = std::stoi(m[1]);
       if (index < first || (last >= 0 && index > last)) continue;
-      frames->push_back({index, e.path().string(), (dir / r / name).string(),
-                         std::string(l) + "/" + name});
+      frames->push_back(
+          {index, e.path().string(), (dir / r / name).string(), std::string(l) + "/" + name});
     }
     std::sort(frames->begin(), frames->end(),
               [](const FramePaths& a, const FramePaths& b) { return a.index < b.index; });
@@ -99,8 +101,13 @@ class VideoSource : public FrameSource {
   VideoSource(std::string what, std::unique_ptr<cv::VideoCapture> a,
               std::unique_ptr<cv::VideoCapture> b, StereoLayout layout, int first, int last,
               bool live)
-      : what_(std::move(what)), a_(std::move(a)), b_(std::move(b)), layout_(layout),
-        first_(first), last_(last), live_(live) {
+      : what_(std::move(what)),
+        a_(std::move(a)),
+        b_(std::move(b)),
+        layout_(layout),
+        first_(first),
+        last_(last),
+        live_(live) {
     fps_ = a_->get(cv::CAP_PROP_FPS);
     const double count = a_->get(cv::CAP_PROP_FRAME_COUNT);
     count_ = !live_ && count > 0 ? static_cast<int>(count) : -1;
@@ -126,7 +133,8 @@ class VideoSource : public FrameSource {
     if (b_) {
       if (fb.channels() == 1) cv::cvtColor(fb, fb, cv::COLOR_GRAY2BGR);
       if (fa.size() != fb.size()) {
-        *reason = what_ + ": frame " + std::to_string(frame->index) + ": the two views differ in size";
+        *reason =
+            what_ + ": frame " + std::to_string(frame->index) + ": the two views differ in size";
         return SourceStatus::kSkip;
       }
       images->left = fa;
@@ -135,7 +143,8 @@ class VideoSource : public FrameSource {
     }
     const bool sbs = layout_ == StereoLayout::kSideBySide;
     CheckSplittable(fa.cols, fa.rows);
-    const cv::Rect first_view = sbs ? cv::Rect(0, 0, fa.cols / 2, fa.rows) : cv::Rect(0, 0, fa.cols, fa.rows / 2);
+    const cv::Rect first_view =
+        sbs ? cv::Rect(0, 0, fa.cols / 2, fa.rows) : cv::Rect(0, 0, fa.cols, fa.rows / 2);
     const cv::Rect second_view = sbs ? cv::Rect(fa.cols / 2, 0, fa.cols / 2, fa.rows)
                                      : cv::Rect(0, fa.rows / 2, fa.cols, fa.rows / 2);
     images->left = fa(first_view).clone();
@@ -184,9 +193,15 @@ class VideoSource : public FrameSource {
 std::unique_ptr<cv::VideoCapture> OpenVideoFile(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": " + (fs::exists(path, ec) ? "not a regular file" : "no such file"));
+    throw std::invalid_argument(path + ": " +
+                                (fs::exists(path, ec) ? "not a regular file" : "no such file"));
   }
-  auto capture = std::make_unique<cv::VideoCapture>(path);
+  // FFmpeg first: OpenCV's default order tries GStreamer, whose plugin scan is slow, logs
+  // errors for plain files and leaks (libusb, under LeakSanitizer). Then OpenCV's own MJPEG
+  // reader for what FFmpeg does not take.
+  auto capture = std::make_unique<cv::VideoCapture>(path, cv::CAP_FFMPEG);
+  if (!capture->isOpened())
+    capture = std::make_unique<cv::VideoCapture>(path, cv::CAP_OPENCV_MJPEG);
   if (!capture->isOpened()) {
     throw std::invalid_argument(path + ": not a video this OpenCV build can read");
   }
@@ -198,7 +213,8 @@ std::unique_ptr<cv::VideoCapture> OpenDevice(int device) {
   std::error_code ec;
   if (!fs::exists(name, ec)) throw std::invalid_argument(name + ": no such camera");
   auto capture = std::make_unique<cv::VideoCapture>(device, cv::CAP_V4L2);
-  if (!capture->isOpened()) throw std::invalid_argument(name + ": the camera cannot be opened (in use? permissions?)");
+  if (!capture->isOpened())
+    throw std::invalid_argument(name + ": the camera cannot be opened (in use? permissions?)");
   return capture;
 }
 
@@ -213,7 +229,8 @@ StereoLayout ParseStereoLayout(const std::string& name) {
 }
 
 std::unique_ptr<FrameSource> SourceOfFrames(std::vector<FramePaths> frames, std::string describe) {
-  return std::make_unique<FileSource>(std::move(frames), std::map<int, double>{}, std::move(describe));
+  return std::make_unique<FileSource>(std::move(frames), std::map<int, double>{},
+                                      std::move(describe));
 }
 
 std::unique_ptr<FrameSource> OpenSequence(const std::string& dir, int first, int last) {
@@ -221,21 +238,25 @@ std::unique_ptr<FrameSource> OpenSequence(const std::string& dir, int first, int
   if (!fs::is_directory(dir, ec)) {
     std::string hint;
     const std::string ext = fs::path(dir).extension().string();
-    if (ext == ".avi" || ext == ".mp4" || ext == ".mkv" || ext == ".mov") hint = " (a video: use --video)";
+    if (ext == ".avi" || ext == ".mp4" || ext == ".mkv" || ext == ".mov")
+      hint = " (a video: use --video)";
     if (dir.rfind("/dev/video", 0) == 0) hint = " (a camera: use --camera N)";
     if (ext == ".bag") hint = " (a ROS bag: use --bag)";
-    throw std::invalid_argument(dir + ": " + (fs::exists(dir, ec) ? "not a folder" : "no such folder") + hint);
+    throw std::invalid_argument(dir + ": " +
+                                (fs::exists(dir, ec) ? "not a folder" : "no such folder") + hint);
   }
   std::vector<FramePaths> kitti;
   std::string layout;
   if (FindKittiFrames(dir, first, last, &kitti, &layout)) {
     if (kitti.empty()) {
       throw std::invalid_argument(dir + ": " + layout + " holds no NNNNNN.png pair in frames " +
-                                  std::to_string(first) + ".." + (last >= 0 ? std::to_string(last) : "end"));
+                                  std::to_string(first) + ".." +
+                                  (last >= 0 ? std::to_string(last) : "end"));
     }
     const fs::path calib = fs::path(dir) / "calib.txt";
     const fs::path times = fs::path(dir) / "times.txt";
-    std::map<int, double> t = fs::exists(times, ec) ? ReadKittiTimes(times) : std::map<int, double>{};
+    std::map<int, double> t =
+        fs::exists(times, ec) ? ReadKittiTimes(times) : std::map<int, double>{};
     const std::string describe = layout + " folder " + dir + ", " + std::to_string(kitti.size()) +
                                  " frames" + (t.empty() ? "" : ", times.txt");
     return std::make_unique<FileSource>(std::move(kitti), std::move(t), describe,
@@ -249,16 +270,16 @@ std::unique_ptr<FrameSource> OpenSequence(const std::string& dir, int first, int
 std::unique_ptr<FrameSource> OpenStereoVideo(const std::string& path, StereoLayout layout,
                                              int first, int last) {
   auto capture = OpenVideoFile(path);
-  return std::make_unique<VideoSource>("video " + path, std::move(capture), nullptr, layout,
-                                       first, last, false);
+  return std::make_unique<VideoSource>("video " + path, std::move(capture), nullptr, layout, first,
+                                       last, false);
 }
 
 std::unique_ptr<FrameSource> OpenVideoPair(const std::string& left, const std::string& right,
                                            int first, int last) {
   auto a = OpenVideoFile(left);
   auto b = OpenVideoFile(right);
-  return std::make_unique<VideoSource>("videos " + left + " + " + right, std::move(a),
-                                       std::move(b), StereoLayout::kSideBySide, first, last, false);
+  return std::make_unique<VideoSource>("videos " + left + " + " + right, std::move(a), std::move(b),
+                                       StereoLayout::kSideBySide, first, last, false);
 }
 
 std::unique_ptr<FrameSource> OpenStereoCamera(int device, StereoLayout layout, int last) {

@@ -15,8 +15,8 @@ namespace stereoped::io {
 
 struct FrameInfo {
   int index = 0;
-  std::string name;       // "left/image_00000042_0.png" (ETH), "image_2/000042.png" (KITTI), ...
-  std::string left;       // where the left image came from: a path, or "VIDEO#42"
+  std::string name;  // "left/image_00000042_0.png" (ETH), "image_2/000042.png" (KITTI), ...
+  std::string left;  // where the left image came from: a path, or "VIDEO#42"
   std::string right;
   double timestamp_s = 0;
   bool source_time = false;  // true: the source's clock; false: the wall clock at reading

@@ -93,7 +93,8 @@ std::vector<IdlFrame> ParseIdl(const std::string& text, const std::string& sourc
         const double y2 = p.Number("y2");
         p.Expect(')', "')' closing a box");
         IdlBox box;
-        box.box = cv::Rect2d(std::min(x1, x2), std::min(y1, y2), std::abs(x2 - x1), std::abs(y2 - y1));
+        box.box =
+            cv::Rect2d(std::min(x1, x2), std::min(y1, y2), std::abs(x2 - x1), std::abs(y2 - y1));
         if (p.Peek(':')) {
           p.Expect(':', "':'");
           box.score = p.Number("a score after ':'");
@@ -130,8 +131,8 @@ std::string IdlLine(const IdlFrame& frame, bool with_scores) {
   for (size_t b = 0; b < frame.boxes.size(); ++b) {
     const IdlBox& box = frame.boxes[b];
     char buf[160];
-    std::snprintf(buf, sizeof(buf), "%s(%.1f, %.1f, %.1f, %.1f)", b == 0 ? ": " : ", ",
-                  box.box.x, box.box.y, box.box.x + box.box.width, box.box.y + box.box.height);
+    std::snprintf(buf, sizeof(buf), "%s(%.1f, %.1f, %.1f, %.1f)", b == 0 ? ": " : ", ", box.box.x,
+                  box.box.y, box.box.x + box.box.width, box.box.y + box.box.height);
     out += buf;
     if (with_scores) {
       std::snprintf(buf, sizeof(buf), ":%.4f", box.score);

@@ -4,16 +4,15 @@
 // one line per frame, the last one ending in '.', boxes (x1, y1, x2, y2) in raw left-image pixels,
 // corners possibly swapped (sorted on reading), an optional ":score" per box.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoped::io {
 
 struct IdlBox {
-  cv::Rect2d box;       // x, y, width, height with sorted corners
-  double score = 1.0;   // 1 when the file gives none
+  cv::Rect2d box;      // x, y, width, height with sorted corners
+  double score = 1.0;  // 1 when the file gives none
   bool has_score = false;
 };
 

@@ -96,7 +96,8 @@ class Parser {
           Fail("tensor " + tensor + ": value " + std::to_string(got) + " is not finite");
         }
         if (got == n) {
-          Fail("tensor " + tensor + ": more than the " + std::to_string(n) + " values of its shape");
+          Fail("tensor " + tensor + ": more than the " + std::to_string(n) +
+               " values of its shape");
         }
         out[got++] = v;
         p = end;
@@ -143,9 +144,9 @@ std::string JointDeepWeightsText(const JointDeepWeights& w) {
   out << "# part: level rows cols anchor_row anchor_col fixed zero_row zero_col zero_rows "
          "zero_cols\n";
   for (const PartSpec& p : a.parts) {
-    out << "architecture part " << p.level << " " << p.rows << " " << p.cols << " "
-        << p.anchor_row << " " << p.anchor_col << " " << (p.fixed ? 1 : 0) << " " << p.zero_row
-        << " " << p.zero_col << " " << p.zero_rows << " " << p.zero_cols << "\n";
+    out << "architecture part " << p.level << " " << p.rows << " " << p.cols << " " << p.anchor_row
+        << " " << p.anchor_col << " " << (p.fixed ? 1 : 0) << " " << p.zero_row << " " << p.zero_col
+        << " " << p.zero_rows << " " << p.zero_cols << "\n";
   }
   auto links = [&out](const char* name, const std::vector<std::vector<int>>& inputs) {
     for (const std::vector<int>& in : inputs) {
@@ -171,8 +172,8 @@ JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::strin
   Parser p(text, source);
   std::vector<std::string> t = p.Next();
   if (t.size() != 2 || t[0] != kMagic) {
-    p.FailFile(std::string("not a jointDeep weights file (expected a first line '") + kMagic +
-               " " + std::to_string(kJointDeepWeightsVersion) + "')");
+    p.FailFile(std::string("not a jointDeep weights file (expected a first line '") + kMagic + " " +
+               std::to_string(kJointDeepWeightsVersion) + "')");
   }
   if (p.Int(t[1], "version") != kJointDeepWeightsVersion) {
     p.Fail("weights format version " + t[1] + ", this build reads version " +
@@ -187,16 +188,22 @@ JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::strin
   for (t = p.Next(); !t.empty() && t[0] != "tensor"; t = p.Next()) {
     const std::string& kind = t[0];
     auto need = [&](size_t n) {
-      if (t.size() != n) p.Fail("'" + kind + " " + (t.size() > 1 ? t[1] : "") + "' needs " +
-                                std::to_string(n - 1) + " fields");
+      if (t.size() != n)
+        p.Fail("'" + kind + " " + (t.size() > 1 ? t[1] : "") + "' needs " + std::to_string(n - 1) +
+               " fields");
     };
     if (kind == "input") {
       need(3);
-      if (t[1] == "rows") w.input.rows = p.Int(t[2], "input rows");
-      else if (t[1] == "cols") w.input.cols = p.Int(t[2], "input cols");
-      else if (t[1] == "context") w.input.context = p.Double(t[2], "input context");
-      else if (t[1] == "std_epsilon") w.input.std_epsilon = p.Double(t[2], "input std_epsilon");
-      else p.Fail("unknown input field '" + t[1] + "'");
+      if (t[1] == "rows")
+        w.input.rows = p.Int(t[2], "input rows");
+      else if (t[1] == "cols")
+        w.input.cols = p.Int(t[2], "input cols");
+      else if (t[1] == "context")
+        w.input.context = p.Double(t[2], "input context");
+      else if (t[1] == "std_epsilon")
+        w.input.std_epsilon = p.Double(t[2], "input std_epsilon");
+      else
+        p.Fail("unknown input field '" + t[1] + "'");
       input_keys.insert(t[1]);
     } else if (kind == "training") {
       if (t.size() < 2) p.Fail("'training' needs a key");
@@ -261,11 +268,13 @@ JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::strin
     }
   }
   for (const char* k : {"rows", "cols", "context", "std_epsilon"}) {
-    if (!input_keys.count(k)) p.FailFile(std::string("missing 'input ") + k + "' line (truncated?)");
+    if (!input_keys.count(k))
+      p.FailFile(std::string("missing 'input ") + k + "' line (truncated?)");
   }
   if (!have_input || !have_conv || !have_pool || !have_disp) {
-    p.FailFile("missing an 'architecture input|conv|pool|max_displacement' line (a truncated "
-               "file? it must end with the 'end' line)");
+    p.FailFile(
+        "missing an 'architecture input|conv|pool|max_displacement' line (a truncated "
+        "file? it must end with the 'end' line)");
   }
   try {
     w.arch.Check();
@@ -274,7 +283,8 @@ JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::strin
     // A file cut short loses its last architecture lines first: say so, not only which check
     // of the shapes failed.
     p.FailFile(std::string("the architecture is incomplete or inconsistent (a truncated or "
-                           "edited file?): ") + e.what());
+                           "edited file?): ") +
+               e.what());
   }
   if (w.arch.input_channels != 3 || w.arch.input_rows != w.input.rows ||
       w.arch.input_cols != w.input.cols) {
@@ -302,7 +312,8 @@ JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::strin
     p.Values(target->size, t[1], target->data);
   }
   for (const ParamTensor& e : expected) {
-    if (!seen.count(e.name)) p.FailFile("missing tensor '" + e.name + "' (" + ShapeText(e.shape) + ")");
+    if (!seen.count(e.name))
+      p.FailFile("missing tensor '" + e.name + "' (" + ShapeText(e.shape) + ")");
   }
   if (t.empty() || t[0] != "end") {
     if (t.empty()) p.FailFile("file ends without the 'end' line (truncated?)");

@@ -19,7 +19,8 @@ inline constexpr int kJointDeepWeightsVersion = 1;
 
 std::string JointDeepWeightsText(const verifier::JointDeepWeights& weights);
 // `source` names the text in errors (the file path). Throws std::invalid_argument.
-verifier::JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::string& source);
+verifier::JointDeepWeights ParseJointDeepWeights(const std::string& text,
+                                                 const std::string& source);
 // Throws std::runtime_error when `path` cannot be read, std::invalid_argument when it is bad.
 verifier::JointDeepWeights ReadJointDeepWeights(const std::string& path);
 

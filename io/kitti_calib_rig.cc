@@ -28,8 +28,8 @@ std::map<std::string, std::vector<double>> ReadKittiMatrices(const std::string& 
     while (in >> word) {
       double value = 0.0;
       if (!ParseFiniteNumber(word, &value)) {
-        throw std::invalid_argument(path + ":" + std::to_string(line_number) + ": " + name +
-                                    ": '" + word + "' is not a finite number");
+        throw std::invalid_argument(path + ":" + std::to_string(line_number) + ": " + name + ": '" +
+                                    word + "' is not a finite number");
       }
       values.push_back(value);
     }
@@ -53,8 +53,7 @@ StereoRig ReadKittiCalibRig(const std::string& path, KittiCameraPair pair) {
                                   "rectified 3x4 projections P0..P3 as 'P2: 12 numbers')");
     }
     if (it->second.size() != 12) {
-      throw std::invalid_argument(path + ": " + name + " has " +
-                                  std::to_string(it->second.size()) +
+      throw std::invalid_argument(path + ": " + name + " has " + std::to_string(it->second.size()) +
                                   " numbers, expected 12 (a 3x4 projection matrix, row-major)");
     }
     p[i] = it->second;

@@ -2,9 +2,8 @@
 // KITTI's disparity PNG format (Stereo 2012 / 2015 ground truth and submissions): 16-bit
 // single-channel PNG, disparity = value / 256 px, 0 = no disparity.
 
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 namespace stereoped::io {
 

@@ -1,27 +1,18 @@
-#include <cmath>
-#include <stdexcept>
-
-#include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
+#include <opencv2/core.hpp>
+#include <stdexcept>
+
 #include "io/rig_io.h"
+#include "io/yaml_text.h"
 
 namespace stereoped::io {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
 namespace {
 
-// OpenCV writes YAML 1.0 ("%YAML:1.0", which YAML 1.2 parsers reject); the directive and the
-// document start are dropped before yaml-cpp reads the rest. OpenCV's FileStorage is not used
-// on this untrusted input: some inputs make it hang (found by the fuzzer).
-std::string WithoutYaml10Header(const std::string& text) {
-  size_t i = 0;
-  while (i < text.size() && (text[i] == ' ' || text[i] == '\n' || text[i] == '\r')) ++i;
-  if (text.compare(i, 6, "%YAML:") == 0 || text.compare(i, 6, "%YAML ") == 0) {
-    const size_t eol = text.find('\n', i);
-    return eol == std::string::npos ? std::string() : text.substr(eol + 1);
-  }
-  return text;
-}
+// OpenCV's FileStorage is not used on this untrusted input: some inputs make it hang (found by
+// the fuzzer); yaml-cpp reads it after the YAML 1.0 directive is dropped.
 
 const YAML::Node Field(const YAML::Node& root, const std::string& path, const std::string& key) {
   const YAML::Node node = root[key];
@@ -41,23 +32,25 @@ cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::s
                    int rows, int cols_min, int cols_max) {
   const YAML::Node node = Field(root, path, key);
   const std::string where = path + ": field " + key;
-  if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] || !node["data"].IsSequence()) {
-    throw std::invalid_argument(where + " is not an OpenCV matrix (!!opencv-matrix with rows, "
+  if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] ||
+      !node["data"].IsSequence()) {
+    throw std::invalid_argument(where +
+                                " is not an OpenCV matrix (!!opencv-matrix with rows, "
                                 "cols, dt, data)");
   }
   int r = 0, c = 0;
-  if (!YAML::convert<int>::decode(node["rows"], r) || !YAML::convert<int>::decode(node["cols"], c) ||
-      r < 1 || c < 1 || r > 16 || c > 16) {
+  if (!YAML::convert<int>::decode(node["rows"], r) ||
+      !YAML::convert<int>::decode(node["cols"], c) || r < 1 || c < 1 || r > 16 || c > 16) {
     throw std::invalid_argument(where + ": rows and cols must be integers in 1..16");
   }
   const YAML::Node data = node["data"];
-  if (data.size() != static_cast<size_t>(r * c)) {
+  if (data.size() != static_cast<size_t>(r) * c) {
     throw std::invalid_argument(where + ": data holds " + std::to_string(data.size()) +
                                 " numbers, rows x cols = " + std::to_string(r * c));
   }
   cv::Mat m(r, c, CV_64F);
   for (int i = 0; i < r * c; ++i) m.at<double>(i / c, i % c) = Finite(data[i], where);
-  if (m.rows == 1 && rows != 1 && m.total() == static_cast<size_t>(rows * cols_min)) {
+  if (m.rows == 1 && rows != 1 && m.total() == static_cast<size_t>(rows) * cols_min) {
     m = m.reshape(1, rows);
   }
   if (rows == 1 && m.cols == 1) m = m.t();
@@ -92,16 +85,19 @@ StereoRig ReadOpenCvYamlRig(const std::string& path) {
                                 ": not readable YAML (" + e.msg + ")");
   }
   if (!root || root.IsNull()) {
-    throw std::invalid_argument(path + ": empty rig file (expected image_width, image_height, "
+    throw std::invalid_argument(path +
+                                ": empty rig file (expected image_width, image_height, "
                                 "K1, D1, K2, D2, R, T)");
   }
   if (!root.IsMap()) {
-    throw std::invalid_argument(path + ": not an OpenCV YAML rig (expected a mapping of image_width, "
+    throw std::invalid_argument(path +
+                                ": not an OpenCV YAML rig (expected a mapping of image_width, "
                                 "image_height, K1, D1, K2, D2, R, T)");
   }
   StereoRig rig;
   rig.source = path;
-  rig.image_size = cv::Size(ReadInt(root, path, "image_width"), ReadInt(root, path, "image_height"));
+  rig.image_size =
+      cv::Size(ReadInt(root, path, "image_width"), ReadInt(root, path, "image_height"));
   rig.left.K = cv::Matx33d(ReadMatrix(root, path, "K1", 3, 3, 3));
   rig.left.D = ReadMatrix(root, path, "D1", 1, 4, 8);
   rig.right.K = cv::Matx33d(ReadMatrix(root, path, "K2", 3, 3, 3));
@@ -113,14 +109,47 @@ StereoRig ReadOpenCvYamlRig(const std::string& path) {
   return rig;
 }
 
-std::string OpenCvYamlRigText(const StereoRig& rig) {
-  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs.writeComment("stereoped stereo rig: x_right = R * x_left + T (metres)");
-  fs << "image_width" << rig.image_size.width << "image_height" << rig.image_size.height;
-  fs << "K1" << cv::Mat(rig.left.K) << "D1" << rig.left.D;
-  fs << "K2" << cv::Mat(rig.right.K) << "D2" << rig.right.D;
-  fs << "R" << cv::Mat(rig.R) << "T" << cv::Mat(rig.t);
-  return fs.releaseAndGetString();
+namespace {
+
+void EmitMatrix(YAML::Emitter* out, const std::string& key, const cv::Mat& m) {
+  cv::Mat d;
+  m.convertTo(d, CV_64F);
+  *out << YAML::Key << key << YAML::Value << YAML::SecondaryTag("opencv-matrix") << YAML::BeginMap;
+  *out << YAML::Key << "rows" << YAML::Value << d.rows;
+  *out << YAML::Key << "cols" << YAML::Value << d.cols;
+  *out << YAML::Key << "dt" << YAML::Value << "d";
+  *out << YAML::Key << "data" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (int r = 0; r < d.rows; ++r) {
+    for (int c = 0; c < d.cols; ++c) *out << d.at<double>(r, c);
+  }
+  *out << YAML::EndSeq << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string OpenCvYamlRigText(const StereoRig& rig, const RigFileExtras& extras) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::Comment("stereoped stereo rig: x_right = R * x_left + T (metres)");
+  out << YAML::BeginMap;
+  out << YAML::Key << "image_width" << YAML::Value << rig.image_size.width;
+  out << YAML::Key << "image_height" << YAML::Value << rig.image_size.height;
+  EmitMatrix(&out, "K1", cv::Mat(rig.left.K));
+  EmitMatrix(&out, "D1", rig.left.D);
+  EmitMatrix(&out, "K2", cv::Mat(rig.right.K));
+  EmitMatrix(&out, "D2", rig.right.D);
+  EmitMatrix(&out, "R", cv::Mat(rig.R));
+  EmitMatrix(&out, "T", cv::Mat(rig.t));
+  if (!extras.comment.empty()) out << YAML::Newline << YAML::Comment(extras.comment);
+  for (const auto& [key, m] : extras.matrices) EmitMatrix(&out, key, m);
+  for (const auto& [key, v] : extras.numbers) out << YAML::Key << key << YAML::Value << v;
+  // Quoted: OpenCV's parser reads an unquoted "9x6" as the number 9 and fails on the rest.
+  for (const auto& [key, v] : extras.strings) {
+    out << YAML::Key << key << YAML::Value << YAML::DoubleQuoted << v;
+  }
+  out << YAML::EndMap;
+  if (!out.good()) throw std::logic_error("rig YAML: " + out.GetLastError());
+  return "%YAML:1.0\n---\n" + std::string(out.c_str()) + "\n";
 }
 
 }  // namespace stereoped::io

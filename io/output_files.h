@@ -2,10 +2,9 @@
 // Output files are written whole or not at all: to a temporary name beside the target, then
 // renamed, so a crash or a full disk never leaves a half-written file under the final name.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoped::io {
 

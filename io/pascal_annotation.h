@@ -2,10 +2,9 @@
 // PASCAL annotation files (INRIA Person: "# PASCAL Annotation Version 1.00"): the object boxes.
 //   Bounding box for object 1 "PASperson" (Xmin, Ymin) - (Xmax, Ymax) : (173, 74) - (322, 598)
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoped::io {
 

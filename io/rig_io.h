@@ -2,7 +2,10 @@
 // Calibration file readers and writers, all into calib::StereoRig. Every reader checks the rig
 // (CheckRig) and throws std::invalid_argument naming the file and the problem.
 
+#include <opencv2/core.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "calib/stereo_rig.h"
 
@@ -18,13 +21,22 @@ calib::StereoRig ReadEthProtoRig(const std::string& path);
 // the ETH sequences; cam2.cal must have them). The image size is not in the files.
 calib::StereoRig ReadEthCalRig(const std::string& cam1_path, const std::string& cam2_path);
 
-// OpenCV FileStorage YAML as written by WriteOpenCvYamlRig / `stereoped calibrate`:
-// image_width, image_height, K1, D1, K2, D2, R, T (x_right = R x_left + T, metres).
+// OpenCV FileStorage YAML as written by OpenCvYamlRigText / `stereoped calibrate` (or by OpenCV):
+// image_width, image_height, K1, D1, K2, D2, R, T (x_right = R x_left + T, metres). Read with
+// yaml-cpp, never with cv::FileStorage (which hangs on some corrupt input).
 calib::StereoRig ReadOpenCvYamlRig(const std::string& path);
 
-// The YAML text of `rig` in the format ReadOpenCvYamlRig reads (extra matrices such as the
-// rectified P1/P2/Q may be appended by the caller with cv::FileStorage).
-std::string OpenCvYamlRigText(const calib::StereoRig& rig);
+// Keys appended to a rig file after the rig (readers ignore them), in this order.
+struct RigFileExtras {
+  std::string comment;
+  std::vector<std::pair<std::string, cv::Mat>> matrices;  // as !!opencv-matrix, doubles
+  std::vector<std::pair<std::string, double>> numbers;
+  std::vector<std::pair<std::string, std::string>> strings;
+};
+
+// The YAML text of `rig` in the format ReadOpenCvYamlRig reads, written with yaml-cpp in
+// OpenCV's layout (%YAML:1.0, !!opencv-matrix), so cv::FileStorage reads it too.
+std::string OpenCvYamlRigText(const calib::StereoRig& rig, const RigFileExtras& extras = {});
 
 // KITTI's calib.txt (object, tracking, raw and stereo benchmarks): lines "P0: 12 numbers" ..
 // "P3:", the rectified 3x4 projections of the gray (P0 left, P1 right) and colour (P2, P3)

@@ -12,8 +12,8 @@ namespace fs = std::filesystem;
 std::string ReadTextFile(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": " + (fs::exists(path, ec) ? "not a regular file"
-                                                                    : "no such file"));
+    throw std::invalid_argument(path + ": " +
+                                (fs::exists(path, ec) ? "not a regular file" : "no such file"));
   }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::invalid_argument(path + ": cannot be opened for reading");
@@ -41,7 +41,8 @@ StereoRig ReadStereoRig(const std::string& path) {
         text.find("P2:") != std::string::npos && text.find("P3:") != std::string::npos;
     return ReadKittiCalibRig(path, color ? KittiCameraPair::kColor : KittiCameraPair::kGray);
   }
-  throw std::invalid_argument(path + ": unknown calibration format (expected an OpenCV .yaml, "
+  throw std::invalid_argument(path +
+                              ": unknown calibration format (expected an OpenCV .yaml, "
                               "an ETH cam1.cal/cam2.cal pair, an ETH .proto.txt file or a "
                               "KITTI calib.txt)");
 }

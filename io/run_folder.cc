@@ -65,7 +65,8 @@ RunFolder::~RunFolder() {
   std::error_code ec;
   if (!keep_) {
     for (const fs::directory_entry& e : fs::directory_iterator(dir_, ec)) {
-      if (e.is_regular_file(ec) && IsRunOutput(e.path().filename().string())) fs::remove(e.path(), ec);
+      if (e.is_regular_file(ec) && IsRunOutput(e.path().filename().string()))
+        fs::remove(e.path(), ec);
     }
   }
   if (lock_fd_ >= 0) {
@@ -75,7 +76,9 @@ RunFolder::~RunFolder() {
   if (created_ && !keep_ && fs::is_empty(dir_, ec)) fs::remove(dir_, ec);
 }
 
-std::string RunFolder::Path(const std::string& name) const { return (fs::path(dir_) / name).string(); }
+std::string RunFolder::Path(const std::string& name) const {
+  return (fs::path(dir_) / name).string();
+}
 
 LineFile::LineFile(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "wb");
@@ -102,7 +105,8 @@ void LineFile::WriteLine(const std::string& line) {
   if (!file_) throw std::runtime_error(path_ + ": written after it was closed");
   std::string whole = line;
   whole += '\n';
-  if (std::fwrite(whole.data(), 1, whole.size(), file_) != whole.size() || std::fflush(file_) != 0) {
+  if (std::fwrite(whole.data(), 1, whole.size(), file_) != whole.size() ||
+      std::fflush(file_) != 0) {
     throw std::runtime_error(path_ + ": write failed (" + std::strerror(errno) + "; disk full?)");
   }
 }

@@ -2,16 +2,15 @@
 // Reading a run's detections.jsonl back: every frame's candidates with their evidence, for the
 // tools that learn from runs (fit-decision, train-verifier's hard negatives).
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoped::io {
 
 struct RecordedCandidate {
-  cv::Rect2d box;               // full-body box, raw left image px
-  std::string source;           // "template" | "proposal"
+  cv::Rect2d box;      // full-body box, raw left image px
+  std::string source;  // "template" | "proposal"
   double depth_score = 0;
   double appearance_score = -1;  // < 0: not verified
   std::string decided_by;
@@ -19,7 +18,7 @@ struct RecordedCandidate {
 };
 
 struct RecordedFrame {
-  std::string name;        // the annotation name ("left/image_00000001_0.png")
+  std::string name;  // the annotation name ("left/image_00000001_0.png")
   int index = 0;
   std::string left_image;  // path as the run read it
   std::vector<RecordedCandidate> candidates;

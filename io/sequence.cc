@@ -4,10 +4,9 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <stdexcept>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "io/rig_io.h"
 
@@ -18,7 +17,8 @@ namespace fs = std::filesystem;
 std::vector<FramePaths> FindFrames(const std::string& dir, int first, int last) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
-    throw std::invalid_argument(dir + ": " + (fs::exists(dir, ec) ? "not a folder" : "no such folder"));
+    throw std::invalid_argument(dir + ": " +
+                                (fs::exists(dir, ec) ? "not a folder" : "no such folder"));
   }
   const bool split = fs::is_directory(fs::path(dir) / "left", ec);
   const fs::path left_dir = split ? fs::path(dir) / "left" : fs::path(dir);
@@ -33,24 +33,29 @@ std::vector<FramePaths> FindFrames(const std::string& dir, int first, int last) 
     const int index = std::stoi(match[1]);
     if (index < first || (last >= 0 && index > last)) continue;
     char right_name[64];
-    std::snprintf(right_name, sizeof(right_name), "image_%08d_1.%s", index,
-                  match[2].str().c_str());
-    frames.push_back({index, entry.path().string(), (right_dir / right_name).string(),
-                      "left/" + name});
+    std::snprintf(right_name, sizeof(right_name), "image_%08d_1.%s", index, match[2].str().c_str());
+    frames.push_back(
+        {index, entry.path().string(), (right_dir / right_name).string(), "left/" + name});
   }
-  if (ec) throw std::invalid_argument(left_dir.string() + ": cannot be listed (" + ec.message() + ")");
+  if (ec)
+    throw std::invalid_argument(left_dir.string() + ": cannot be listed (" + ec.message() + ")");
   std::sort(frames.begin(), frames.end(),
             [](const FramePaths& a, const FramePaths& b) { return a.index < b.index; });
   if (frames.empty()) {
-    std::string range = "frames " + std::to_string(first) + ".." + (last >= 0 ? std::to_string(last) : "end");
+    std::string range =
+        "frames " + std::to_string(first) + ".." + (last >= 0 ? std::to_string(last) : "end");
     // Say what is there instead: other image types, or frames outside the range.
     int other_types = 0, out_of_range = 0;
-    static const std::regex kAnyLeft(R"(image_(\d{8})_0\.(png|jpg|jpeg|ppm|bmp|tif|tiff))", std::regex::icase);
+    static const std::regex kAnyLeft(R"(image_(\d{8})_0\.(png|jpg|jpeg|ppm|bmp|tif|tiff))",
+                                     std::regex::icase);
     for (const fs::directory_entry& entry : fs::directory_iterator(left_dir, ec)) {
       std::smatch m;
       const std::string name = entry.path().filename().string();
       if (!std::regex_match(name, m, kAnyLeft)) continue;
-      if (!std::regex_match(name, kLeftName)) ++other_types; else ++out_of_range;
+      if (!std::regex_match(name, kLeftName))
+        ++other_types;
+      else
+        ++out_of_range;
     }
     std::string hint;
     if (other_types > 0) {
@@ -59,8 +64,10 @@ std::vector<FramePaths> FindFrames(const std::string& dir, int first, int last) 
     } else if (out_of_range > 0) {
       hint = "; it holds " + std::to_string(out_of_range) + " left images outside the range";
     }
-    throw std::invalid_argument(left_dir.string() + ": no left images image_NNNNNNNN_0.png or "
-                                ".jpg (" + range + ")" + hint);
+    throw std::invalid_argument(left_dir.string() +
+                                ": no left images image_NNNNNNNN_0.png or "
+                                ".jpg (" +
+                                range + ")" + hint);
   }
   return frames;
 }
@@ -77,7 +84,9 @@ void StripPngColourProfile(std::string* bytes) {
   std::string out = bytes->substr(0, 8);
   size_t i = 8;
   while (i + 12 <= bytes->size()) {
-    const auto b = [&](size_t k) { return static_cast<uint32_t>(static_cast<unsigned char>((*bytes)[k])); };
+    const auto b = [&](size_t k) {
+      return static_cast<uint32_t>(static_cast<unsigned char>((*bytes)[k]));
+    };
     const uint32_t length = b(i) << 24 | b(i + 1) << 16 | b(i + 2) << 8 | b(i + 3);
     if (length > bytes->size() - i - 12) return;  // malformed: decode as it is
     if (bytes->compare(i + 4, 4, "iCCP") != 0) out.append(*bytes, i, length + 12);
@@ -89,7 +98,8 @@ void StripPngColourProfile(std::string* bytes) {
 cv::Mat ReadImage(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": " + (fs::exists(path, ec) ? "not a regular file" : "no such file"));
+    throw std::invalid_argument(path + ": " +
+                                (fs::exists(path, ec) ? "not a regular file" : "no such file"));
   }
   // Decode from memory so that a truncated or corrupt file is one clear error, not a partial image.
   std::string bytes = io::ReadTextFile(path);
@@ -97,9 +107,9 @@ cv::Mat ReadImage(const std::string& path) {
   StripPngColourProfile(&bytes);
   cv::Mat image;
   try {
-    image = cv::imdecode(cv::Mat(1, static_cast<int>(bytes.size()), CV_8U,
-                                 const_cast<char*>(bytes.data())),
-                         cv::IMREAD_COLOR);
+    image = cv::imdecode(
+        cv::Mat(1, static_cast<int>(bytes.size()), CV_8U, const_cast<char*>(bytes.data())),
+        cv::IMREAD_COLOR);
   } catch (const cv::Exception& e) {
     throw std::invalid_argument(path + ": cannot be decoded as an image (" + e.err + ")");
   }
@@ -116,11 +126,10 @@ StereoImages ReadStereoImages(const FramePaths& frame) {
   images.left = ReadImage(frame.left);
   images.right = ReadImage(frame.right);
   if (images.left.size() != images.right.size()) {
-    throw std::invalid_argument(frame.right + ": right image is " +
-                                std::to_string(images.right.cols) + "x" +
-                                std::to_string(images.right.rows) + " but the left image " +
-                                frame.left + " is " + std::to_string(images.left.cols) + "x" +
-                                std::to_string(images.left.rows));
+    throw std::invalid_argument(
+        frame.right + ": right image is " + std::to_string(images.right.cols) + "x" +
+        std::to_string(images.right.rows) + " but the left image " + frame.left + " is " +
+        std::to_string(images.left.cols) + "x" + std::to_string(images.left.rows));
   }
   return images;
 }

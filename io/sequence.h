@@ -2,10 +2,9 @@
 // ETH-style stereo sequences: image_%08d_0.png (left) and image_%08d_1.png (right), or the same
 // as .jpg, either side by side in one folder or in left/ and right/ sub-folders.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 namespace stereoped::io {
 
@@ -24,7 +23,7 @@ struct FramePaths {
 std::vector<FramePaths> FindFrames(const std::string& dir, int first, int last);
 
 struct StereoImages {
-  cv::Mat left;   // CV_8UC3 BGR
+  cv::Mat left;  // CV_8UC3 BGR
   cv::Mat right;
 };
 

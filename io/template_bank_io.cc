@@ -1,200 +1,243 @@
 #include "io/template_bank_io.h"
 
-#include <cmath>
-#include <limits>
-#include <sstream>
-#include <stdexcept>
-
-#include <opencv2/core.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <opencv2/core.hpp>
+#include <sstream>
+#include <stdexcept>
+#include <type_traits>
+#include <vector>
+
 #include "io/rig_io.h"
+#include "io/yaml_text.h"
 
 namespace stereoped::io {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-
-std::string TemplateBankText(const TemplateBank& bank) {
-  cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY |
-                                  cv::FileStorage::BASE64);
-  fs.writeComment("stereoped depth template bank");
-  fs << "stereoped_template_bank" << TemplateBank::kFormatVersion;
-  fs << "kind" << TemplateKindName(bank.kind);
-  fs << "template_size" << bank.template_size();
-  fs << "full_body_aspect" << bank.full_body_aspect;
-  fs << "calibration" << "{" << "bias" << bank.calibration.bias << "slope" << bank.calibration.slope
-     << "fitted" << static_cast<int>(bank.calibration.fitted) << "}";
-  fs << "range_edges_m" << "[";
-  for (double e : bank.range_edges_m) fs << (std::isfinite(e) ? e : -1.0);  // -1 = +inf
-  fs << "]";
-  fs << "silhouette_scores" << "[";
-  for (const auto& [k, s] : bank.silhouette_scores) fs << "{" << "k" << k << "score" << s << "}";
-  fs << "]";
-  fs << "templates" << "[";
-  for (const DepthTemplate& t : bank.templates) {
-    fs << "{" << "label" << t.label << "samples" << t.samples << "mean" << t.mean;
-    fs << "has_weight" << static_cast<int>(!t.weight.empty());
-    if (!t.weight.empty()) fs << "weight" << t.weight;
-    fs << "}";
-  }
-  fs << "]";
-  // One string per line: FileStorage refuses strings beyond a few kilobytes.
-  fs << "training_config" << "[";
-  std::istringstream lines(bank.training_config);
-  for (std::string line; std::getline(lines, line);) fs << line;
-  fs << "]";
-  return fs.releaseAndGetString();
-}
 
 namespace {
 
-cv::FileNode Required(const cv::FileNode& node, const std::string& source,
-                      const std::string& key) {
-  cv::FileNode result = node[key];
-  if (result.empty() || result.isNone()) {
+// Template matrices are stored as OpenCV stores a CV_32F matrix in base64 (so OpenCV's
+// FileStorage still reads the file): !!opencv-matrix {rows, cols, dt: f, data: !!binary}, the
+// binary holding a 24-byte header (the dt string "1f", space padded) and the little-endian
+// floats row by row. Written and read with yaml-cpp; OpenCV's base64 reader hangs on some corrupt
+// blocks (found by the fuzzer) and is not used on these files.
+constexpr size_t kBinaryHeaderBytes = 24;
+
+void EmitMatrix(YAML::Emitter* out, const cv::Mat& m) {
+  CV_Assert(m.type() == CV_32F && m.isContinuous());
+  std::vector<unsigned char> bytes(kBinaryHeaderBytes, ' ');
+  bytes[0] = '1';
+  bytes[1] = 'f';
+  const auto* data = m.ptr<unsigned char>();
+  bytes.insert(bytes.end(), data, data + m.total() * sizeof(float));
+  *out << YAML::SecondaryTag("opencv-matrix") << YAML::BeginMap;
+  *out << YAML::Key << "rows" << YAML::Value << m.rows;
+  *out << YAML::Key << "cols" << YAML::Value << m.cols;
+  *out << YAML::Key << "dt" << YAML::Value << "f";
+  *out << YAML::Key << "data" << YAML::Value << YAML::Binary(bytes.data(), bytes.size());
+  *out << YAML::EndMap;
+}
+
+const YAML::Node Required(const YAML::Node& node, const std::string& source,
+                          const std::string& key) {
+  const YAML::Node result = node[key];
+  if (!result || result.IsNull()) {
     throw std::invalid_argument(source + ": template bank has no field '" + key + "'");
   }
   return result;
 }
 
-// Reads a template matrix after checking its declared shape, so that a corrupt rows/cols fails
-// here instead of making OpenCV allocate gigabytes.
-void ReadTemplateMatrix(const cv::FileNode& node, int size, const std::string& source,
-                        const std::string& what, cv::Mat* out) {
-  if (!node.isMap() || !node["rows"].isInt() || !node["cols"].isInt()) {
+template <typename T>
+T Scalar(const YAML::Node& node, const std::string& source, const std::string& what) {
+  T v{};
+  if (!node || !node.IsScalar() || !YAML::convert<T>::decode(node, v)) {
+    throw std::invalid_argument(source + ": template bank field '" + what + "' is not a " +
+                                (std::is_same_v<T, std::string> ? "string" : "number"));
+  }
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(v)) {
+      throw std::invalid_argument(source + ": template bank field '" + what + "' is not finite");
+    }
+  }
+  return v;
+}
+
+// Checks the declared shape before decoding, so that a corrupt rows/cols fails here instead of
+// allocating gigabytes.
+cv::Mat ReadMatrix(const YAML::Node& node, int size, const std::string& source,
+                   const std::string& what) {
+  if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"]) {
     throw std::invalid_argument(source + ": " + what + " is not an OpenCV matrix");
   }
-  const int rows = static_cast<int>(node["rows"]), cols = static_cast<int>(node["cols"]);
+  const int rows = Scalar<int>(node["rows"], source, what + " rows");
+  const int cols = Scalar<int>(node["cols"], source, what + " cols");
   if (rows != size || cols != size) {
     throw std::invalid_argument(source + ": " + what + " is " + std::to_string(cols) + "x" +
                                 std::to_string(rows) + ", expected " + std::to_string(size) + "x" +
                                 std::to_string(size));
   }
-  node >> *out;
-}
-
-// OpenCV 4.6's base64 reader can loop forever on a corrupt !!binary block (found by fuzzing), so
-// the blocks' lines are checked to hold base64 characters only before OpenCV sees them.
-void CheckBase64Block(const std::string& data, int line_no, const std::string& source) {
-  // OpenCV's layout: a 24-byte header (the dt string, e.g. "1f", space padded; 32 base64
-  // characters), then the values; base64 comes in groups of 4.
-  static const std::string kAlphabet =
-      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string header;
-  for (size_t i = 0; i + 3 < 32 && i + 3 < data.size(); i += 4) {
-    unsigned v = 0;
-    for (size_t k = 0; k < 4; ++k) v = (v << 6) | static_cast<unsigned>(kAlphabet.find(data[i + k]) & 63);
-    header += {static_cast<char>(v >> 16), static_cast<char>((v >> 8) & 255), static_cast<char>(v & 255)};
+  if (node["dt"] && Scalar<std::string>(node["dt"], source, what + " dt") != "f") {
+    throw std::invalid_argument(source + ": " + what + " must hold 32-bit floats (dt: f)");
   }
-  const size_t dt_end = header.find(' ');
-  if (data.size() < 32 || data.size() % 4 != 0 || header.size() != 24 || dt_end == 0 ||
-      dt_end == std::string::npos || header.find_first_not_of(' ', dt_end) != std::string::npos ||
-      header.substr(0, dt_end).find_first_not_of("0123456789ucwsifdh") != std::string::npos) {
-    throw std::invalid_argument(source + ":" + std::to_string(line_no) +
-                                ": corrupt base64 data in a !!binary block");
+  // yaml-cpp 0.7's base64 decoder indexes its table with a plain (signed) char: a byte >= 0x80
+  // reads out of bounds (found by the findings test). The alphabet is checked first.
+  const YAML::Node data = node["data"];
+  if (!data.IsScalar() ||
+      data.Scalar().find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                      "0123456789+/= \t\r\n") != std::string::npos) {
+    throw std::invalid_argument(source + ": " + what + ": data is not base64 binary");
   }
-}
-
-void CheckBase64Blocks(const std::string& text, const std::string& source) {
-  size_t block_indent = std::string::npos;  // indentation of the current !!binary key, if any
-  int line_no = 0, block_line = 0;
-  std::string block;  // the current block's base64 characters
-  for (size_t start = 0; start < text.size();) {
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++line_no;
-    const size_t indent = line.find_first_not_of(' ');
-    if (indent == std::string::npos) continue;
-    if (block_indent != std::string::npos && indent > block_indent) {
-      if (line.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/= \r") !=
-          std::string::npos) {
-        throw std::invalid_argument(source + ":" + std::to_string(line_no) +
-                                    ": corrupt base64 data in a !!binary block");
-      }
-      for (char c : line) {
-        if (c != ' ' && c != '\r') block += c;
-      }
-      continue;
-    }
-    if (block_indent != std::string::npos) CheckBase64Block(block, block_line, source);
-    block.clear();
-    block_line = line_no;
-    block_indent = line.find("!!binary") != std::string::npos ? indent : std::string::npos;
+  YAML::Binary binary;
+  if (!YAML::convert<YAML::Binary>::decode(data, binary)) {
+    throw std::invalid_argument(source + ": " + what + ": data is not base64 binary");
   }
-  if (block_indent != std::string::npos) CheckBase64Block(block, block_line, source);
+  const size_t expected = kBinaryHeaderBytes + static_cast<size_t>(size) * size * sizeof(float);
+  const std::string header(reinterpret_cast<const char*>(binary.data()),
+                           std::min(binary.size(), kBinaryHeaderBytes));
+  if (binary.size() != expected || header.compare(0, 2, "1f") != 0 ||
+      header.find_first_not_of(' ', 2) != std::string::npos) {
+    throw std::invalid_argument(source + ": " + what + ": binary data holds " +
+                                std::to_string(binary.size()) + " bytes, expected " +
+                                std::to_string(expected) + " (a \"1f\" header and " +
+                                std::to_string(size * size) + " floats)");
+  }
+  cv::Mat m(size, size, CV_32F);
+  std::memcpy(m.data, binary.data() + kBinaryHeaderBytes, m.total() * sizeof(float));
+  if (cv::checkRange(m) == false) {
+    throw std::invalid_argument(source + ": " + what + " holds a NaN or infinite value");
+  }
+  return m;
 }
 
 }  // namespace
 
-TemplateBank ParseTemplateBank(const std::string& text, const std::string& source) {
-  CheckBase64Blocks(text, source);
-  cv::FileStorage fs;
-  try {
-    fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(source + ": not a readable template bank (" + e.err + ")");
-  } catch (const std::exception& e) {  // OpenCV's parser also throws std::length_error & co.
-    throw std::invalid_argument(source + ": not a readable template bank (" + e.what() + ")");
+std::string TemplateBankText(const TemplateBank& bank) {
+  YAML::Emitter out;
+  out.SetDoublePrecision(17);
+  out << YAML::Comment("stereoped depth template bank") << YAML::BeginMap;
+  out << YAML::Key << "stereoped_template_bank" << YAML::Value << TemplateBank::kFormatVersion;
+  out << YAML::Key << "kind" << YAML::Value << TemplateKindName(bank.kind);
+  out << YAML::Key << "template_size" << YAML::Value << bank.template_size();
+  out << YAML::Key << "full_body_aspect" << YAML::Value << bank.full_body_aspect;
+  out << YAML::Key << "calibration" << YAML::Value << YAML::BeginMap;
+  out << YAML::Key << "bias" << YAML::Value << bank.calibration.bias;
+  out << YAML::Key << "slope" << YAML::Value << bank.calibration.slope;
+  out << YAML::Key << "fitted" << YAML::Value << static_cast<int>(bank.calibration.fitted);
+  out << YAML::EndMap;
+  out << YAML::Key << "range_edges_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+  for (double e : bank.range_edges_m) out << (std::isfinite(e) ? e : -1.0);  // -1 = +inf
+  out << YAML::EndSeq;
+  out << YAML::Key << "silhouette_scores" << YAML::Value << YAML::BeginSeq;
+  for (const auto& [k, score] : bank.silhouette_scores) {
+    out << YAML::Flow << YAML::BeginMap << YAML::Key << "k" << YAML::Value << k << YAML::Key
+        << "score" << YAML::Value << score << YAML::EndMap;
   }
-  if (!fs.isOpened()) throw std::invalid_argument(source + ": not a readable template bank");
+  out << YAML::EndSeq;
+  out << YAML::Key << "templates" << YAML::Value << YAML::BeginSeq;
+  for (const DepthTemplate& t : bank.templates) {
+    out << YAML::BeginMap;
+    out << YAML::Key << "label" << YAML::Value << t.label;
+    out << YAML::Key << "samples" << YAML::Value << t.samples;
+    out << YAML::Key << "mean" << YAML::Value;
+    EmitMatrix(&out, t.mean);
+    out << YAML::Key << "has_weight" << YAML::Value << static_cast<int>(!t.weight.empty());
+    if (!t.weight.empty()) {
+      out << YAML::Key << "weight" << YAML::Value;
+      EmitMatrix(&out, t.weight);
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
+  // One string per line (as the OpenCV-written banks hold it).
+  out << YAML::Key << "training_config" << YAML::Value << YAML::BeginSeq;
+  std::istringstream lines(bank.training_config);
+  for (std::string line; std::getline(lines, line);) out << line;
+  out << YAML::EndSeq;
+  out << YAML::EndMap;
+  if (!out.good()) throw std::logic_error("template bank YAML: " + out.GetLastError());
+  return "%YAML:1.0\n---\n" + std::string(out.c_str()) + "\n";
+}
+
+TemplateBank ParseTemplateBank(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(WithoutYaml10Header(text));
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": not a readable template bank (" + e.msg + ", line " +
+                                std::to_string(e.mark.line + 1) + ")");
+  }
+  if (!root.IsMap()) throw std::invalid_argument(source + ": not a readable template bank");
   TemplateBank bank;
   try {
-    const cv::FileNode root = fs.root();
-    const int version = static_cast<int>(Required(root, source, "stereoped_template_bank"));
+    const int version =
+        Scalar<int>(Required(root, source, "stereoped_template_bank"), source, "version");
     if (version != TemplateBank::kFormatVersion) {
-      throw std::invalid_argument(source + ": template bank format version " + std::to_string(version) +
-                                  ", this program reads version " +
+      throw std::invalid_argument(source + ": template bank format version " +
+                                  std::to_string(version) + ", this program reads version " +
                                   std::to_string(TemplateBank::kFormatVersion));
     }
     try {
-      bank.kind = TemplateKindFromName(static_cast<std::string>(Required(root, source, "kind")));
+      bank.kind =
+          TemplateKindFromName(Scalar<std::string>(Required(root, source, "kind"), source, "kind"));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(source + ": " + e.what());
     }
-    bank.full_body_aspect = static_cast<double>(Required(root, source, "full_body_aspect"));
-    const cv::FileNode cal = Required(root, source, "calibration");
-    bank.calibration.bias = static_cast<double>(cal["bias"]);
-    bank.calibration.slope = static_cast<double>(cal["slope"]);
-    bank.calibration.fitted = static_cast<int>(cal["fitted"]) != 0;
-    for (const cv::FileNode& e : root["range_edges_m"]) {
-      const double v = static_cast<double>(e);
-      bank.range_edges_m.push_back(v < 0 ? std::numeric_limits<double>::infinity() : v);
-    }
-    for (const cv::FileNode& s : root["silhouette_scores"]) {
-      bank.silhouette_scores.emplace_back(static_cast<int>(s["k"]), static_cast<double>(s["score"]));
-    }
-    const int size = static_cast<int>(Required(root, source, "template_size"));
-    for (const cv::FileNode& t : Required(root, source, "templates")) {
-      DepthTemplate dt;
-      dt.label = static_cast<std::string>(t["label"]);
-      dt.samples = static_cast<int>(t["samples"]);
-      ReadTemplateMatrix(t["mean"], size, source, "template '" + dt.label + "' mean", &dt.mean);
-      if (static_cast<int>(t["has_weight"]) != 0) {
-        ReadTemplateMatrix(t["weight"], size, source, "template '" + dt.label + "' weight", &dt.weight);
+    bank.full_body_aspect =
+        Scalar<double>(Required(root, source, "full_body_aspect"), source, "full_body_aspect");
+    const YAML::Node cal = Required(root, source, "calibration");
+    bank.calibration.bias = Scalar<double>(cal["bias"], source, "calibration.bias");
+    bank.calibration.slope = Scalar<double>(cal["slope"], source, "calibration.slope");
+    bank.calibration.fitted = Scalar<int>(cal["fitted"], source, "calibration.fitted") != 0;
+    const YAML::Node edges = root["range_edges_m"];
+    if (edges && edges.IsSequence()) {
+      for (const YAML::Node& e : edges) {
+        const double v = Scalar<double>(e, source, "range_edges_m");
+        bank.range_edges_m.push_back(v < 0 ? std::numeric_limits<double>::infinity() : v);
       }
-      if (dt.mean.rows != size || dt.mean.cols != size) {
-        throw std::invalid_argument(source + ": template '" + dt.label + "' is " +
-                                    std::to_string(dt.mean.cols) + "x" + std::to_string(dt.mean.rows) +
-                                    ", expected " + std::to_string(size) + "x" + std::to_string(size));
+    }
+    const YAML::Node scores = root["silhouette_scores"];
+    if (scores && scores.IsSequence()) {
+      for (const YAML::Node& sc : scores) {
+        bank.silhouette_scores.emplace_back(
+            Scalar<int>(sc["k"], source, "silhouette_scores.k"),
+            Scalar<double>(sc["score"], source, "silhouette_scores.score"));
+      }
+    }
+    const int size = Scalar<int>(Required(root, source, "template_size"), source, "template_size");
+    if (size < 1 || size > 1024) {
+      throw std::invalid_argument(source + ": template_size " + std::to_string(size) +
+                                  " outside 1..1024");
+    }
+    const YAML::Node templates = Required(root, source, "templates");
+    if (!templates.IsSequence()) {
+      throw std::invalid_argument(source + ": templates must be a list");
+    }
+    for (const YAML::Node& t : templates) {
+      DepthTemplate dt;
+      dt.label = Scalar<std::string>(t["label"], source, "template label");
+      dt.samples = Scalar<int>(t["samples"], source, "template '" + dt.label + "' samples");
+      dt.mean = ReadMatrix(t["mean"], size, source, "template '" + dt.label + "' mean");
+      if (t["has_weight"] && Scalar<int>(t["has_weight"], source, "has_weight") != 0) {
+        dt.weight = ReadMatrix(t["weight"], size, source, "template '" + dt.label + "' weight");
       }
       bank.templates.push_back(dt);
     }
-    const cv::FileNode config = root["training_config"];
-    if (config.isSeq()) {
-      for (const cv::FileNode& line : config) {
-        bank.training_config += (bank.training_config.empty() ? "" : "\n") + static_cast<std::string>(line);
+    const YAML::Node config = root["training_config"];
+    if (config && config.IsSequence()) {
+      for (const YAML::Node& line : config) {
+        bank.training_config += (bank.training_config.empty() ? "" : "\n") +
+                                Scalar<std::string>(line, source, "training_config");
       }
-    } else if (config.isString()) {
-      bank.training_config = static_cast<std::string>(config);
+    } else if (config && config.IsScalar()) {
+      bank.training_config = config.Scalar();
     }
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(source + ": malformed template bank (" + e.err + ")");
-  } catch (const std::invalid_argument&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw std::invalid_argument(source + ": malformed template bank (" + e.what() + ")");
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(source + ": malformed template bank (" + e.msg + ")");
   }
   bank.Check(source);
   return bank;
@@ -213,7 +256,8 @@ TemplateBank ReadPredecessorTemplate(const std::string& path) {
   }
   const YAML::Node node = root["upper_body_detector"];
   if (!node || !node["x_size"] || !node["y_size"] || !node["upper_body_template"]) {
-    throw std::invalid_argument(path + ": expected upper_body_detector: {x_size, y_size, "
+    throw std::invalid_argument(path +
+                                ": expected upper_body_detector: {x_size, y_size, "
                                 "upper_body_template}");
   }
   int w = 0, h = 0;
@@ -249,9 +293,11 @@ TemplateBank ReadPredecessorTemplate(const std::string& path) {
 
 TemplateBank ReadAnyTemplateBank(const std::string& path) {
   const std::string text = io::ReadTextFile(path);
-  if (text.find("stereoped_template_bank") != std::string::npos) return ParseTemplateBank(text, path);
+  if (text.find("stereoped_template_bank") != std::string::npos)
+    return ParseTemplateBank(text, path);
   if (text.find("upper_body_template") != std::string::npos) return ReadPredecessorTemplate(path);
-  throw std::invalid_argument(path + ": neither a stereoped template bank nor an RWTH "
+  throw std::invalid_argument(path +
+                              ": neither a stereoped template bank nor an RWTH "
                               "upper_body_template.yaml");
 }
 

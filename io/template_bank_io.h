@@ -1,6 +1,7 @@
 #pragma once
-// The template bank file: one versioned OpenCV YAML format for every kind (templates stored as
-// base64 matrices), and the predecessor's 150x150 template YAML as a single-kind bank.
+// The template bank file: one versioned YAML format for every kind, read and written with
+// yaml-cpp (templates stored as OpenCV base64 matrices, so OpenCV can still read a bank), and the
+// predecessor's 150x150 template YAML as a single-kind bank.
 
 #include <string>
 

@@ -40,8 +40,7 @@ std::vector<Token> Tokenize(const std::string& text, const std::string& source) 
     } else if (c == '"' || c == '\'') {
       const size_t end = text.find(c, i + 1);
       if (end == std::string::npos) {
-        throw std::invalid_argument(source + ":" + std::to_string(line) +
-                                    ": unterminated string");
+        throw std::invalid_argument(source + ":" + std::to_string(line) + ": unterminated string");
       }
       tokens.push_back({Token::kString, text.substr(i + 1, end - i - 1), line});
       for (size_t k = i; k < end; ++k) line += text[k] == '\n';
@@ -56,8 +55,8 @@ std::vector<Token> Tokenize(const std::string& text, const std::string& source) 
       }
       tokens.push_back({Token::kWord, text.substr(start, i - start), line});
     } else {
-      throw std::invalid_argument(source + ":" + std::to_string(line) +
-                                  ": unexpected character '" + std::string(1, c) + "'");
+      throw std::invalid_argument(source + ":" + std::to_string(line) + ": unexpected character '" +
+                                  std::string(1, c) + "'");
     }
   }
   return tokens;

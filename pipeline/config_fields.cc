@@ -1,12 +1,12 @@
 #include "pipeline/config_fields.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <stdexcept>
-
-#include <yaml-cpp/yaml.h>
 
 namespace stereoped::pipeline {
 namespace {
@@ -80,7 +80,8 @@ std::string ShortestExact(double v) {
 
 }  // namespace
 
-void ApplyYaml(const std::string& yaml_text, const std::string& source, const ConfigFields& fields) {
+void ApplyYaml(const std::string& yaml_text, const std::string& source,
+               const ConfigFields& fields) {
   YAML::Node root;
   try {
     root = YAML::Load(yaml_text);
@@ -90,7 +91,8 @@ void ApplyYaml(const std::string& yaml_text, const std::string& source, const Co
   }
   if (root.IsNull()) return;  // an empty file keeps every default
   if (!root.IsMap()) {
-    throw std::invalid_argument(source + ": expected a mapping of sections (stereo:, ground:, ...)");
+    throw std::invalid_argument(source +
+                                ": expected a mapping of sections (stereo:, ground:, ...)");
   }
   std::map<std::string, std::map<std::string, const ConfigField*>> index;
   for (const ConfigField& f : fields) index[f.section][f.key] = &f;
@@ -100,7 +102,8 @@ void ApplyYaml(const std::string& yaml_text, const std::string& source, const Co
     if (s == index.end()) {
       std::string known;
       for (const auto& [k, unused] : index) known += (known.empty() ? "" : ", ") + k;
-      throw std::invalid_argument(source + ": unknown section '" + name + "' (known: " + known + ")");
+      throw std::invalid_argument(source + ": unknown section '" + name + "' (known: " + known +
+                                  ")");
     }
     if (!section.second.IsMap()) {
       throw std::invalid_argument(source + ": section '" + name + "' must be a mapping");

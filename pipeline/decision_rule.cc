@@ -79,12 +79,18 @@ bool IsKept(Decision d) {
 
 std::string DecisionName(Decision d) {
   switch (d) {
-    case Decision::kRejectedByDepth: return "depth_reject";
-    case Decision::kAcceptedByDepth: return "depth";
-    case Decision::kUnverified: return "unverified";
-    case Decision::kNeedsAppearance: return "needs_appearance";
-    case Decision::kAcceptedByVerifier: return "verifier";
-    case Decision::kRejectedByVerifier: return "verifier_reject";
+    case Decision::kRejectedByDepth:
+      return "depth_reject";
+    case Decision::kAcceptedByDepth:
+      return "depth";
+    case Decision::kUnverified:
+      return "unverified";
+    case Decision::kNeedsAppearance:
+      return "needs_appearance";
+    case Decision::kAcceptedByVerifier:
+      return "verifier";
+    case Decision::kRejectedByVerifier:
+      return "verifier_reject";
   }
   return "unknown";
 }

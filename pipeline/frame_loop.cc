@@ -6,7 +6,9 @@ namespace stereoped::pipeline {
 
 FrameLoop::FrameLoop(const PipelineConfig& config, calib::StereoRig rig,
                      std::optional<detector::TemplateBank> bank, std::string verifier_weights)
-    : config_(config), rig_(std::move(rig)), bank_(std::move(bank)),
+    : config_(config),
+      rig_(std::move(rig)),
+      bank_(std::move(bank)),
       verifier_weights_(std::move(verifier_weights)) {
   config_.Check();
 }

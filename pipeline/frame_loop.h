@@ -30,8 +30,8 @@ struct FrameLoopResult {
 
 class FrameLoop {
  public:
-  using OnFrame = std::function<void(const io::FrameInfo&, const io::StereoImages&,
-                                     const FrameOutput&)>;
+  using OnFrame =
+      std::function<void(const io::FrameInfo&, const io::StereoImages&, const FrameOutput&)>;
   using OnSkip = std::function<void(const io::FrameInfo&, const std::string& reason)>;
   // Called once, when the pipeline has been built on the first readable frame.
   using OnStart = std::function<void(const FramePipeline&, const calib::StereoRig&)>;

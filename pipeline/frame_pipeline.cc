@@ -1,23 +1,20 @@
 #include "pipeline/frame_pipeline.h"
 
-#include "detector/box_overlap.h"
-#include "io/jointdeep_weights_io.h"
 #include <algorithm>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
-#include <opencv2/imgproc.hpp>
+#include "detector/box_overlap.h"
+#include "io/jointdeep_weights_io.h"
 
 namespace stereoped::pipeline {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-namespace {
-
-
-}  // namespace
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+namespace {}                             // namespace
 
 std::string CandidateSourceName(CandidateSource source) {
   return source == CandidateSource::kTemplate ? "template" : "proposal";
@@ -77,8 +74,8 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
   }
   {
     ScopedStageTimer t(timing, "roi");
-    out_.rois = roi_.Extract({&out_.labels.object_points, out_.ground.plane, rectifier_.geometry(),
-                              out_.labels.stride});
+    out_.rois = roi_.Extract(
+        {&out_.labels.object_points, out_.ground.plane, rectifier_.geometry(), out_.labels.stride});
     out_.rois_raw.clear();
     for (const detector::Roi& roi : out_.rois.rois) {
       out_.rois_raw.push_back(rectifier_.BoxRectifiedToRaw(roi.box));
@@ -120,10 +117,9 @@ void FramePipeline::Decide(const StereoImages& images) {
         proposal ? pipeline::DecisionResult{pipeline::Decision::kNeedsAppearance, 0.0}
                  : pipeline::DecideOnDepth(rule, fd->depth_score, has_verifier);
     if (r.decision == pipeline::Decision::kNeedsAppearance) {
-      const verifier::VerifierScore v =
-          verifier_->Score(images.left, fd->full_body_raw,
-                           proposal ? config_.verifier.proposal_candidates
-                                    : config_.verifier.candidates);
+      const verifier::VerifierScore v = verifier_->Score(
+          images.left, fd->full_body_raw,
+          proposal ? config_.verifier.proposal_candidates : config_.verifier.candidates);
       if (proposal && v.score >= 0) {
         // A proposal's box is the best candidate's, at the bank's aspect about its centre.
         const cv::Rect2d& b = v.best_box;
@@ -162,8 +158,9 @@ void FramePipeline::Decide(const StereoImages& images) {
     bool duplicate = false;
     for (size_t i = 0; i < templates && !duplicate; ++i) {
       const FrameDetection& t = out_.candidates[i];
-      duplicate = t.decision != pipeline::Decision::kRejectedByDepth &&
-                  detector::IoU(t.full_body_raw, fd.full_body_raw) > config_.proposals.duplicate_iou;
+      duplicate =
+          t.decision != pipeline::Decision::kRejectedByDepth &&
+          detector::IoU(t.full_body_raw, fd.full_body_raw) > config_.proposals.duplicate_iou;
     }
     if (duplicate) continue;
     fd.depth_score = rule.proposal_depth_score;
@@ -182,11 +179,11 @@ void FramePipeline::Decide(const StereoImages& images) {
   for (const FrameDetection* fd : kept) {
     bool duplicate = false;
     for (const FrameDetection& k : out_.detections) {
-      const bool both_templates = k.source == CandidateSource::kTemplate &&
-                                  fd->source == CandidateSource::kTemplate;
-      duplicate = duplicate ||
-                  (!both_templates && detector::IoU(k.full_body_raw, fd->full_body_raw) >
-                                          config_.proposals.duplicate_iou);
+      const bool both_templates =
+          k.source == CandidateSource::kTemplate && fd->source == CandidateSource::kTemplate;
+      duplicate =
+          duplicate || (!both_templates && detector::IoU(k.full_body_raw, fd->full_body_raw) >
+                                               config_.proposals.duplicate_iou);
     }
     if (!duplicate) out_.detections.push_back(*fd);
   }

@@ -6,9 +6,6 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/pipeline_config.h"
-#include "io/sequence.h"
-#include "pipeline/timing.h"
 #include "calib/stereo_rig.h"
 #include "detector/person_proposals.h"
 #include "detector/roi_extractor.h"
@@ -16,10 +13,13 @@
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
+#include "io/sequence.h"
+#include "pipeline/decision_rule.h"
+#include "pipeline/pipeline_config.h"
+#include "pipeline/timing.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
-#include "pipeline/decision_rule.h"
 #include "verifier/verifier.h"
 
 namespace stereoped::pipeline {

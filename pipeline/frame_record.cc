@@ -4,12 +4,12 @@
 #include <filesystem>
 
 namespace stereoped::pipeline {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
 namespace {
 
 // JSON has no NaN; a non-finite number (never expected) is written as null, not as garbage.
@@ -40,7 +40,7 @@ nlohmann::json DetectionJson(const FrameDetection& d) {
           {"depth_score", Number(d.depth_score)},
           {"appearance_score", verified ? Number(d.appearance_score) : nlohmann::json()},
           {"decided_by", pipeline::DecisionName(d.decision)},
-          {"template_distance", template_match ? Number(det.distance) : nlohmann::json()},
+          {"template_distance", template_match ? Number(det.template_distance) : nlohmann::json()},
           {"depth_m", Number(det.depth_m)},
           {"ground_xz_m", {Number(det.ground_xz.x()), Number(det.ground_xz.y())}},
           {"template", det.template_index},
@@ -73,8 +73,9 @@ nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
                           {"score", Number(d.detection.score)}});
   }
   const double valid_fraction =
-      out.depth.depth_m.empty() ? 0.0
-                                : static_cast<double>(out.depth.valid_count) / out.depth.depth_m.total();
+      out.depth.depth_m.empty()
+          ? 0.0
+          : static_cast<double>(out.depth.valid_count) / out.depth.depth_m.total();
   std::error_code ec;
   const bool file = std::filesystem::exists(frame.left, ec);
   return {{"frame", frame.name},
@@ -85,7 +86,10 @@ nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
           {"valid_depth_fraction", Number(valid_fraction)},
           {"ground",
            {{"plane", PlaneJson(out.ground.plane)},
-            {"status", out.ground.status},
+            {"status", groundplane::GroundStatusName(out.ground.status)},
+            {"fallback_reason", out.ground.status == groundplane::GroundStatus::kFallback
+                                    ? nlohmann::json(out.ground.fallback_reason)
+                                    : nlohmann::json()},
             {"candidates", out.ground.candidate_count},
             {"inliers", out.ground.inlier_count},
             {"rms_m", Number(out.ground.rms_m)}}},

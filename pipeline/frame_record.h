@@ -1,12 +1,11 @@
 #pragma once
 // One frame's line of detections.jsonl.
 
+#include <nlohmann/json.hpp>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "pipeline/frame_pipeline.h"
 #include "io/frame_source.h"
+#include "pipeline/frame_pipeline.h"
 
 namespace stereoped::pipeline {
 

@@ -4,17 +4,17 @@
 
 #include <string>
 
-#include "pipeline/config_fields.h"
-#include "pipeline/decision_rule.h"
-#include "verifier/verifier.h"
 #include "detector/person_proposals.h"
 #include "detector/roi_extractor.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
+#include "pipeline/config_fields.h"
+#include "pipeline/decision_rule.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
+#include "verifier/verifier.h"
 
 namespace stereoped::pipeline {
 

@@ -3,10 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
-
-#include <nlohmann/json.hpp>
 
 namespace stereoped::pipeline {
 namespace {
@@ -62,7 +61,9 @@ void TimingRecorder::EndFrame() {
   in_frame_ = false;
 }
 
-double TimingRecorder::LastFrameTotalMs() const { return rows_.empty() ? 0.0 : rows_.back().back(); }
+double TimingRecorder::LastFrameTotalMs() const {
+  return rows_.empty() ? 0.0 : rows_.back().back();
+}
 
 std::vector<TimingRecorder::StageSummary> TimingRecorder::Summaries() const {
   std::vector<StageSummary> out;
@@ -110,8 +111,11 @@ std::string TimingRecorder::Csv() const {
 std::string TimingRecorder::Json() const {
   nlohmann::json stages = nlohmann::json::object();
   for (const StageSummary& s : Summaries()) {
-    stages[s.stage] = {{"mean_ms", s.mean_ms}, {"median_ms", s.median_ms}, {"p95_ms", s.p95_ms},
-                       {"max_ms", s.max_ms}, {"frames", s.frames}};
+    stages[s.stage] = {{"mean_ms", s.mean_ms},
+                       {"median_ms", s.median_ms},
+                       {"p95_ms", s.p95_ms},
+                       {"max_ms", s.max_ms},
+                       {"frames", s.frames}};
   }
   nlohmann::json root = {{"frames", frame_count()}, {"stages", stages}};
   const double total = Summaries().back().mean_ms;
@@ -122,7 +126,8 @@ std::string TimingRecorder::Json() const {
 std::string TimingRecorder::Table() const {
   std::ostringstream out;
   out << std::left << std::setw(12) << "stage" << std::right << std::setw(10) << "mean ms"
-      << std::setw(10) << "median" << std::setw(10) << "p95" << std::setw(10) << "max" << "\n";
+      << std::setw(10) << "median" << std::setw(10) << "p95" << std::setw(10) << "max"
+      << "\n";
   out << std::fixed << std::setprecision(2);
   for (const StageSummary& s : Summaries()) {
     out << std::left << std::setw(12) << s.stage << std::right << std::setw(10) << s.mean_ms

@@ -29,11 +29,13 @@ class TimingRecorder {
   std::vector<StageSummary> Summaries() const;
   double LastFrameTotalMs() const;
   // The last frame's row: one value per stage, then the total; empty before the first frame.
-  std::vector<double> LastFrameMs() const { return rows_.empty() ? std::vector<double>{} : rows_.back(); }
+  std::vector<double> LastFrameMs() const {
+    return rows_.empty() ? std::vector<double>{} : rows_.back();
+  }
   int frame_count() const { return static_cast<int>(rows_.size()); }
 
   std::string Csv() const;
-  std::string CsvHeader() const;          // "frame,<stage>_ms,...,total_ms"
+  std::string CsvHeader() const;           // "frame,<stage>_ms,...,total_ms"
   std::string CsvRow(size_t frame) const;  // one frame's row, as in Csv()
   std::string Json() const;
   // Fixed-width table for the terminal; its last line is the fps of the stages' summed time

@@ -7,14 +7,14 @@
 #include <string>
 #include <vector>
 
-#include "io/annotated_frames.h"
-#include "eval/evaluation.h"
-#include "reports/hog_people.h"
-#include "io/idl.h"
-#include "eval/miss_attribution.h"
-#include "pipeline/pipeline_config.h"
 #include "calib/stereo_rig.h"
 #include "detector/template_bank.h"
+#include "eval/evaluation.h"
+#include "eval/miss_attribution.h"
+#include "io/annotated_frames.h"
+#include "io/idl.h"
+#include "pipeline/pipeline_config.h"
+#include "reports/hog_people.h"
 
 namespace stereoped::reports {
 
@@ -54,11 +54,11 @@ struct ComparisonRunOptions {
 struct VariantRun {
   std::string label;
   std::vector<io::IdlFrame> detections;  // one per frame, full-body boxes in the raw left image
-  std::vector<std::string> stages;   // timing columns, the last "total"
-  std::vector<double> mean_ms;       // per column of `stages`
+  std::vector<std::string> stages;       // timing columns, the last "total"
+  std::vector<double> mean_ms;           // per column of `stages`
   int timed_frames = 0;
-  bool has_verifier = false;              // false: the verifier column reads "-"
-  std::vector<int> miss_counts;           // per eval::LostAt (detector variants only; first pass)
+  bool has_verifier = false;     // false: the verifier column reads "-"
+  std::vector<int> miss_counts;  // per eval::LostAt (detector variants only; first pass)
   std::vector<eval::EvaluationResult> results;  // one per min height of EvaluateRun
 
   double MeanMs(const std::string& stage) const;  // -1 when the variant has no such stage
@@ -67,7 +67,8 @@ struct VariantRun {
 // The frame loop (app/frame_pipeline.h) with `bank` and config.verifier over `frames`. The rig
 // learns its image size from the first frame when it lacks one. Throws what the pipeline and the
 // image reader throw (std::invalid_argument naming the file).
-VariantRun RunDetectorVariant(const std::string& label, const std::vector<io::AnnotatedFrame>& frames,
+VariantRun RunDetectorVariant(const std::string& label,
+                              const std::vector<io::AnnotatedFrame>& frames,
                               const pipeline::PipelineConfig& config, calib::StereoRig rig,
                               const detector::TemplateBank& bank,
                               const std::string& verifier_weights,

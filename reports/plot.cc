@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 namespace stereoped::reports {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;    // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace {
 

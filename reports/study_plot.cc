@@ -9,7 +9,7 @@
 #include "reports/plot.h"
 
 namespace stereoped::reports {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;    // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace {
 

@@ -1,21 +1,19 @@
 #include "reports/visualization.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <opencv2/imgproc.hpp>
 
 #include "pipeline/frame_pipeline.h"
 
-#include <algorithm>
-
-#include <opencv2/imgproc.hpp>
-
 namespace stereoped::reports {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 
 cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px) {
   cv::Mat scaled, colour;
@@ -41,7 +39,8 @@ cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection
     // Green: kept on the depth score alone; orange: decided with the verifier; red: kept
     // unverified (no verifier).
     const bool verified = d.decision == pipeline::Decision::kAcceptedByVerifier;
-    const cv::Scalar colour = d.decision == pipeline::Decision::kAcceptedByDepth ? cv::Scalar(60, 220, 60)
+    const cv::Scalar colour = d.decision == pipeline::Decision::kAcceptedByDepth
+                                  ? cv::Scalar(60, 220, 60)
                               : verified ? cv::Scalar(0, 160, 255)
                                          : cv::Scalar(40, 40, 230);
     cv::rectangle(canvas, d.full_body_raw, colour, 2, cv::LINE_AA);
@@ -50,9 +49,13 @@ cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection
     }
     char text[32];
     std::snprintf(text, sizeof(text), "%.2f%s", d.detection.score,
-                  d.source == CandidateSource::kProposal ? " (p)" : verified ? " (v)" : "");
-    cv::putText(canvas, text, cv::Point(static_cast<int>(d.full_body_raw.x), static_cast<int>(d.full_body_raw.y) - 4),
-                cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
+                  d.source == CandidateSource::kProposal ? " (p)"
+                  : verified                             ? " (v)"
+                                                         : "");
+    cv::putText(
+        canvas, text,
+        cv::Point(static_cast<int>(d.full_body_raw.x), static_cast<int>(d.full_body_raw.y) - 4),
+        cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1, cv::LINE_AA);
   }
   return canvas;
 }
@@ -64,22 +67,25 @@ cv::Mat DrawStructureLabels(const cv::Mat& rectified_left, const cv::Mat& labels
   } else {
     canvas = rectified_left.clone();
   }
-  static const cv::Vec3b kColours[5] = {{0, 0, 0}, {60, 200, 60}, {40, 40, 230}, {230, 140, 40},
-                                        {0, 220, 240}};
+  static const cv::Vec3b kColours[5] = {
+      {0, 0, 0}, {60, 200, 60}, {40, 40, 230}, {230, 140, 40}, {0, 220, 240}};
   cv::Mat colour(labels.size(), CV_8UC3, cv::Scalar(0, 0, 0));
   for (int r = 0; r < labels.rows; ++r) {
-    for (int c = 0; c < labels.cols; ++c) colour.at<cv::Vec3b>(r, c) = kColours[std::min<int>(labels.at<uchar>(r, c), 4)];
+    for (int c = 0; c < labels.cols; ++c)
+      colour.at<cv::Vec3b>(r, c) = kColours[std::min<int>(labels.at<uchar>(r, c), 4)];
   }
   cv::Mat up;
-  cv::resize(colour, up, cv::Size(labels.cols * stride, labels.rows * stride), 0, 0, cv::INTER_NEAREST);
+  cv::resize(colour, up, cv::Size(labels.cols * stride, labels.rows * stride), 0, 0,
+             cv::INTER_NEAREST);
   up = up(cv::Rect(0, 0, std::min(up.cols, canvas.cols), std::min(up.rows, canvas.rows)));
   cv::Mat mask = labels > 0;
-  cv::resize(mask, mask, cv::Size(labels.cols * stride, labels.rows * stride), 0, 0, cv::INTER_NEAREST);
+  cv::resize(mask, mask, cv::Size(labels.cols * stride, labels.rows * stride), 0, 0,
+             cv::INTER_NEAREST);
   mask = mask(cv::Rect(0, 0, up.cols, up.rows));
   cv::Mat roi = canvas(cv::Rect(0, 0, up.cols, up.rows)), blended;
   cv::addWeighted(roi, 0.5, up, 0.5, 0.0, blended);
   blended.copyTo(roi, mask);
-  const char* names[5] = {"", "ground", "object", "free space", "elevated"};
+  const char* names[5] = {"", "ground", "object", "clutter", "elevated"};
   for (int i = 1; i <= 4; ++i) {
     const cv::Point at(8, 8 + 20 * i);
     cv::rectangle(canvas, cv::Rect(at.x, at.y - 12, 14, 14), cv::Scalar(kColours[i]), cv::FILLED);

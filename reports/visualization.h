@@ -1,9 +1,8 @@
 #pragma once
 // Pictures for people: colour-mapped disparity and overlays.
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "pipeline/frame_pipeline.h"
 
@@ -16,12 +15,13 @@ cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px);
 // Full-body (thick) and upper-body (thin) boxes on the raw left image with their final scores:
 // green when the depth score alone kept them (paper rule), orange when decided with the verifier
 // ("(v)"; "(p)" for an appearance proposal), red when kept unverified; the ROIs drawn faintly.
-cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<pipeline::FrameDetection>& detections,
+cv::Mat DrawDetections(const cv::Mat& left_raw,
+                       const std::vector<pipeline::FrameDetection>& detections,
                        const std::vector<cv::Rect2d>& rois_raw = {});
 
 // The structure labels (CV_8U groundplane::StructureLabel on a grid of `stride` px) blended over
-// the rectified left image: ground green, object red, free space blue, elevated yellow, with a
-// legend.
+// the rectified left image: ground green, object red, clutter (sparse or free-space-band points)
+// blue, elevated yellow, with a legend.
 cv::Mat DrawStructureLabels(const cv::Mat& rectified_left, const cv::Mat& labels, int stride);
 
 }  // namespace stereoped::reports

@@ -19,13 +19,10 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
-# Known and not ours: OpenCV 4.6's cv::FileStorage parser can loop forever on some corrupt input
-# (its base64 reader on a corrupt !!binary block). ParseTemplateBank rejects the base64
-# corruptions found so far (tests/fuzz/corpus/template_bank/timeout-*), but the fuzzer keeps
-# finding new hangs inside OpenCV, so the target that still parses with FileStorage runs in fork
-# mode, where a timeout is logged and saved, not fatal. Crashes, leaks, sanitizer reports and
-# > 2 GB still fail. (The OpenCV YAML rig is read with yaml-cpp since: no exemption.)
-known_hangs=" template_bank "
+# No exemptions: every parser is read with yaml-cpp or our own code, and a timeout fails like
+# a crash. (OpenCV 4.6's cv::FileStorage looped forever on corrupt base64 blocks, see
+# tests/fuzz/corpus/template_bank/timeout-*; nothing reads untrusted input with it any more.)
+known_hangs=" "
 mkdir -p "$build/fuzz-artifacts"
 status=0
 for t in "${targets[@]}"; do

@@ -9,6 +9,7 @@ packages=(
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev   # the asan build and the libFuzzer targets (tests/fuzz/)
+  clang-format clang-tidy python3   # the style gate (scripts/check_style.sh)
 )
 
 missing=()

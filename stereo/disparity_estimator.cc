@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/edge_filter.hpp>
+#include <stdexcept>
 
 namespace stereoped::stereo {
 namespace {
@@ -17,17 +16,66 @@ void Violated(const std::string& field, double value, const std::string& constra
 
 }  // namespace
 
-int SgbmModeFromName(const std::string& mode) {
-  if (mode == "sgbm") return cv::StereoSGBM::MODE_SGBM;
-  if (mode == "hh") return cv::StereoSGBM::MODE_HH;
-  if (mode == "sgbm_3way") return cv::StereoSGBM::MODE_SGBM_3WAY;
-  if (mode == "hh4") return cv::StereoSGBM::MODE_HH4;
-  throw std::invalid_argument("DisparityOptions::mode = '" + mode +
-                              "'. Violated constraint: one of sgbm, hh, sgbm_3way, hh4");
+namespace {
+
+int OpenCvMode(SgbmMode mode) {
+  switch (mode) {
+    case SgbmMode::kSgbm:
+      return cv::StereoSGBM::MODE_SGBM;
+    case SgbmMode::kHh:
+      return cv::StereoSGBM::MODE_HH;
+    case SgbmMode::kSgbm3Way:
+      return cv::StereoSGBM::MODE_SGBM_3WAY;
+    case SgbmMode::kHh4:
+      return cv::StereoSGBM::MODE_HH4;
+  }
+  return cv::StereoSGBM::MODE_SGBM_3WAY;
+}
+
+}  // namespace
+
+std::string SgbmModeName(SgbmMode mode) {
+  switch (mode) {
+    case SgbmMode::kSgbm:
+      return "sgbm";
+    case SgbmMode::kHh:
+      return "hh";
+    case SgbmMode::kSgbm3Way:
+      return "sgbm_3way";
+    case SgbmMode::kHh4:
+      return "hh4";
+  }
+  return "sgbm_3way";
+}
+
+SgbmMode ParseSgbmMode(const std::string& name) {
+  if (name == "sgbm") return SgbmMode::kSgbm;
+  if (name == "hh") return SgbmMode::kHh;
+  if (name == "sgbm_3way") return SgbmMode::kSgbm3Way;
+  if (name == "hh4") return SgbmMode::kHh4;
+  throw std::invalid_argument("SGBM mode '" + name + "': expected sgbm, hh, sgbm_3way or hh4");
+}
+
+std::string HoleFillingName(HoleFilling filling) {
+  switch (filling) {
+    case HoleFilling::kNone:
+      return "none";
+    case HoleFilling::kBackground:
+      return "background";
+    case HoleFilling::kWls:
+      return "wls";
+  }
+  return "none";
+}
+
+HoleFilling ParseHoleFilling(const std::string& name) {
+  if (name == "none") return HoleFilling::kNone;
+  if (name == "background") return HoleFilling::kBackground;
+  if (name == "wls") return HoleFilling::kWls;
+  throw std::invalid_argument("hole filling '" + name + "': expected none, background or wls");
 }
 
 void DisparityOptions::Check() const {
-  SgbmModeFromName(mode);
   if (num_disparities_px < 16) Violated("num_disparities_px", num_disparities_px, ">= 16");
   if (min_disparity_px < 0) Violated("min_disparity_px", min_disparity_px, ">= 0");
   if (block_size_px < 1 || block_size_px % 2 == 0 || block_size_px > 31) {
@@ -40,18 +88,16 @@ void DisparityOptions::Check() const {
   }
   if (speckle_window_size < 0) Violated("speckle_window_size", speckle_window_size, ">= 0");
   if (speckle_range_px < 0) Violated("speckle_range_px", speckle_range_px, ">= 0");
-  if (pre_filter_cap < 1 || pre_filter_cap > 63) Violated("pre_filter_cap", pre_filter_cap, "in [1, 63]");
+  if (pre_filter_cap < 1 || pre_filter_cap > 63)
+    Violated("pre_filter_cap", pre_filter_cap, "in [1, 63]");
   if (!(processing_scale > 0.1 && processing_scale <= 1.0)) {
     Violated("processing_scale", processing_scale, "in (0.1, 1]");
   }
   if (median_filter_px != 0 && median_filter_px != 3 && median_filter_px != 5) {
     Violated("median_filter_px", median_filter_px, "0 (off), 3 or 5");
   }
-  if (hole_filling != "none" && hole_filling != "background" && hole_filling != "wls") {
-    throw std::invalid_argument("DisparityOptions::hole_filling = '" + hole_filling +
-                                "'. Violated constraint: one of none, background, wls");
-  }
-  if (max_hole_width_px < 0) Violated("max_hole_width_px", max_hole_width_px, ">= 0 (0 = no limit)");
+  if (max_hole_width_px < 0)
+    Violated("max_hole_width_px", max_hole_width_px, ">= 0 (0 = no limit)");
   if (!(wls_lambda > 0)) Violated("wls_lambda", wls_lambda, "> 0");
   if (!(wls_sigma_color > 0)) Violated("wls_sigma_color", wls_sigma_color, "> 0");
 }
@@ -125,7 +171,7 @@ DisparityEstimator::DisparityEstimator(const DisparityOptions& options) : option
       options_.p1 > 0 ? options_.p1 : 8 * block * block,
       options_.p2 > 0 ? options_.p2 : 32 * block * block, options_.disp12_max_diff_px,
       options_.pre_filter_cap, options_.uniqueness_ratio, options_.speckle_window_size,
-      options_.speckle_range_px, SgbmModeFromName(options_.mode));
+      options_.speckle_range_px, OpenCvMode(options_.mode));
 }
 
 DisparityResult DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right) const {
@@ -137,8 +183,9 @@ DisparityResult DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& 
 void DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right,
                                  DisparityResult* result) const {
   if (left.empty() || left.size() != right.size() || left.type() != right.type()) {
-    throw std::invalid_argument("DisparityEstimator: left and right must be non-empty images of "
-                                "one size and type");
+    throw std::invalid_argument(
+        "DisparityEstimator: left and right must be non-empty images of "
+        "one size and type");
   }
   cv::Mat left_gray = left, right_gray = right;
   if (left.channels() == 3) {
@@ -171,9 +218,9 @@ void DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right,
       options_.max_hole_width_px > 0
           ? std::max(1, static_cast<int>(std::lround(options_.max_hole_width_px * s)))
           : 0;
-  if (options_.hole_filling == "background") {
+  if (options_.hole_filling == HoleFilling::kBackground) {
     FillHolesWithBackground(max_hole_px, &target);
-  } else if (options_.hole_filling == "wls") {
+  } else if (options_.hole_filling == HoleFilling::kWls) {
     FillHolesWithWls(left_gray, options_.wls_lambda, options_.wls_sigma_color, max_hole_px,
                      &target);
   }

@@ -1,17 +1,26 @@
 #pragma once
 // Dense disparity from a rectified pair with OpenCV's semi-global block matching.
 
-#include <string>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
+#include <string>
 
 namespace stereoped::stereo {
 
+// cv::StereoSGBM's modes: sgbm (5 directions), hh (8 directions, full DP, slow and memory
+// hungry), sgbm_3way (3 directions, the fastest on one core), hh4.
+enum class SgbmMode { kSgbm, kHh, kSgbm3Way, kHh4 };
+std::string SgbmModeName(SgbmMode mode);
+// Throws std::invalid_argument naming the accepted names.
+SgbmMode ParseSgbmMode(const std::string& name);
+
+// Post-filling of invalid disparities (see DisparityOptions::hole_filling).
+enum class HoleFilling { kNone, kBackground, kWls };
+std::string HoleFillingName(HoleFilling filling);
+HoleFilling ParseHoleFilling(const std::string& name);
+
 struct DisparityOptions {
-  // cv::StereoSGBM mode: "sgbm" (5 directions), "hh" (8 directions, full DP, slow and memory
-  // hungry), "sgbm_3way" (3 directions, the fastest on one core), "hh4".
-  std::string mode = "sgbm_3way";
+  SgbmMode mode = SgbmMode::kSgbm3Way;
   // Disparity search range at full resolution, px. 128 px on the ETH rig (f 504 px, B 0.40 m)
   // reaches down to 1.6 m, closer than anyone walks up to the platform.
   int num_disparities_px = 128;
@@ -22,10 +31,10 @@ struct DisparityOptions {
   // Smoothness penalties; 0 selects OpenCV's recommended 8 * channels * block^2 and 32 * ...
   int p1 = 0;
   int p2 = 0;
-  int uniqueness_ratio = 10;     // % margin the best cost must win by
-  int speckle_window_size = 100; // px; 0 disables speckle filtering
+  int uniqueness_ratio = 10;      // % margin the best cost must win by
+  int speckle_window_size = 100;  // px; 0 disables speckle filtering
   int speckle_range_px = 2;
-  int disp12_max_diff_px = 1;    // left-right consistency check inside SGBM; < 0 disables
+  int disp12_max_diff_px = 1;  // left-right consistency check inside SGBM; < 0 disables
   int pre_filter_cap = 63;
   // SGBM runs on images scaled by this factor and its disparity is brought back to full
   // resolution: 0.5 quarters the cost of the matcher, the dominant stage of the frame loop.
@@ -55,7 +64,7 @@ struct DisparityOptions {
   // Off by default: "background" takes KITTI bad-3 from 6.9 to 5.4-5.5 %, but on Bahnhof it
   // also closes gaps bounded by a person on both sides (arm and torso), so more pixels beside
   // people take their disparity (5.4 -> 6.6 %; "wls" 8.2 %; stereo_variants_benchmark).
-  std::string hole_filling = "none";
+  HoleFilling hole_filling = HoleFilling::kNone;
   // Holes wider than this (px at full resolution) stay invalid: a wide hole is usually a
   // texture-less surface (sky, a blank wall) whose depth nothing in the image supports. 0 = fill
   // every hole.
@@ -80,7 +89,7 @@ class DisparityEstimator {
   // `left` and `right` are rectified images of the same size, 8-bit gray or BGR.
   DisparityResult Compute(const cv::Mat& left, const cv::Mat& right) const;
   // The same into `out`, reusing its buffers across frames.
-  void Compute(const cv::Mat& left, const cv::Mat& right, DisparityResult* out) const;
+  void Compute(const cv::Mat& left, const cv::Mat& right, DisparityResult* result) const;
   const DisparityOptions& options() const { return options_; }
 
  private:

@@ -93,7 +93,8 @@ FrameResult Detector::Process(const cv::Mat& left, const cv::Mat& right, double 
   if (timing) {
     const std::vector<std::string> stages = pipeline::FramePipeline::StageNames();
     const std::vector<double> ms = timing->LastFrameMs();
-    for (size_t i = 0; i < stages.size() && i < ms.size(); ++i) result.timing.push_back({stages[i], ms[i]});
+    for (size_t i = 0; i < stages.size() && i < ms.size(); ++i)
+      result.timing.push_back({stages[i], ms[i]});
   }
   return result;
 }

@@ -12,10 +12,9 @@
 // buffers, the ground plane's temporal prior and the verifier's scratch between frames.
 
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "calib/stereo_rig.h"
 #include "io/data_dirs.h"
@@ -34,14 +33,14 @@ struct DetectorOptions {
 
 // One person found in a frame.
 struct Person {
-  cv::Rect2d box;                 // full body, raw (unrectified) left image px
-  double score = 0;               // the decision rule's final score, in [0, 1]
-  double depth_score = 0;         // the depth evidence (template match, or a proposal's)
-  double appearance_score = -1;   // the verifier's probability; -1 when not verified
-  double depth_m = 0;             // distance along the optical axis, metres
-  double ground_x_m = 0;          // position of the feet on the ground plane, metres (x right,
-  double ground_z_m = 0;          // z ahead; GroundPlane::GroundCoordinates)
-  std::string source;             // "template" | "proposal"
+  cv::Rect2d box;                // full body, raw (unrectified) left image px
+  double score = 0;              // the decision rule's final score, in [0, 1]
+  double depth_score = 0;        // the depth evidence (template match, or a proposal's)
+  double appearance_score = -1;  // the verifier's probability; -1 when not verified
+  double depth_m = 0;            // distance along the optical axis, metres
+  double ground_x_m = 0;         // position of the feet on the ground plane, metres (x right,
+  double ground_z_m = 0;         // z ahead; GroundPlane::GroundCoordinates)
+  std::string source;            // "template" | "proposal"
 };
 
 struct StageTime {
@@ -51,10 +50,10 @@ struct StageTime {
 
 struct FrameResult {
   double timestamp_s = 0;
-  std::vector<Person> people;        // by score, highest first
-  bool ground_estimated = false;     // false: a fixed or fallback plane
+  std::vector<Person> people;     // by score, highest first
+  bool ground_estimated = false;  // false: a fixed or fallback plane
   double camera_height_m = 0, pitch_deg = 0, roll_deg = 0;
-  std::vector<StageTime> timing;     // filled when Process is asked for it
+  std::vector<StageTime> timing;  // filled when Process is asked for it
 };
 
 class Detector {

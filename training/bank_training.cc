@@ -9,22 +9,22 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "eval/evaluation.h"
-#include "pipeline/frame_pipeline.h"
-#include "io/sequence.h"
-#include "pipeline/timing.h"
 #include "detector/depth_window.h"
 #include "detector/score_calibration.h"
+#include "eval/evaluation.h"
+#include "io/sequence.h"
+#include "pipeline/frame_pipeline.h"
+#include "pipeline/timing.h"
 
 namespace stereoped::training {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 
 void TemplateCropOptions::Check() const {
   auto fail = [](const std::string& what) {
@@ -102,7 +102,7 @@ std::string CalibrateBankScores(const std::vector<AnnotatedFrame>& frames,
     const FrameMatchResult match = MatchFrame(frame.boxes, boxes, match_options);
     for (size_t i = 0; i < boxes.size(); ++i) {
       if (match.detections[i] == DetectionMatch::kIgnored) continue;
-      distances.push_back(out.detections[i].detection.distance);
+      distances.push_back(out.detections[i].detection.template_distance);
       is_person.push_back(match.detections[i] == DetectionMatch::kTruePositive);
     }
   }

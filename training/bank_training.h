@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "io/annotated_frames.h"
-#include "pipeline/pipeline_config.h"
 #include "calib/stereo_rig.h"
 #include "detector/template_bank.h"
+#include "io/annotated_frames.h"
+#include "pipeline/pipeline_config.h"
 #include "training/template_training.h"
 
 namespace stereoped::training {

@@ -1,10 +1,9 @@
 #include "training/decision_fit.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-
-#include <Eigen/Dense>
 
 namespace stereoped::training {
 using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)

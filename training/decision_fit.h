@@ -15,7 +15,7 @@
 namespace stereoped::training {
 
 struct DecisionSample {
-  double depth_score = 0;       // a proposal's is the rule's proposal_depth_score
+  double depth_score = 0;  // a proposal's is the rule's proposal_depth_score
   double appearance_score = 0;
   bool person = false;
 };
@@ -31,7 +31,7 @@ struct DecisionFitOptions {
 struct DecisionFitResult {
   double bias = 0, depth_weight = 0, appearance_weight = 0;
   int samples = 0, positives = 0;
-  double mean_log_loss = 0;     // of the fitted rule on the samples
+  double mean_log_loss = 0;           // of the fitted rule on the samples
   bool depth_weight_clamped = false;  // the fit wanted a negative depth weight; 0 was used
   int iterations = 0;
 };

@@ -11,7 +11,7 @@
 
 namespace stereoped::training {
 using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
 namespace {
 
 [[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
@@ -69,7 +69,8 @@ TrainingResult TrainJointDeep(const JointDeepArchitecture& arch, const JointDeep
   options.Check();
   const auto start = std::chrono::steady_clock::now();
   std::vector<int> positives, negatives;
-  for (int i = 0; i < train.size(); ++i) (train.label(i) > 0.5f ? positives : negatives).push_back(i);
+  for (int i = 0; i < train.size(); ++i)
+    (train.label(i) > 0.5f ? positives : negatives).push_back(i);
   if (positives.empty() || negatives.empty()) {
     throw std::invalid_argument("TrainJointDeep: the training set needs positives and negatives (" +
                                 std::to_string(positives.size()) + " and " +
@@ -102,9 +103,9 @@ TrainingResult TrainJointDeep(const JointDeepArchitecture& arch, const JointDeep
     EpochReport report;
     report.epoch = epoch;
     for (size_t p = 0; p < epoch_positives.size(); p += options.batch_positives) {
-      std::vector<int> batch(epoch_positives.begin() + p,
-                             epoch_positives.begin() +
-                                 std::min(epoch_positives.size(), p + options.batch_positives));
+      std::vector<int> batch(
+          epoch_positives.begin() + p,
+          epoch_positives.begin() + std::min(epoch_positives.size(), p + options.batch_positives));
       for (int k = 0; k < options.batch_negatives; ++k) {
         if (next_negative >= negatives.size()) {
           std::shuffle(negatives.begin(), negatives.end(), rng);

@@ -25,29 +25,29 @@ class TrainingData {
 };
 
 struct JointDeepTrainerOptions {
-  int epochs = 9;                 // the recipe: 5-9 epochs
+  int epochs = 9;  // the recipe: 5-9 epochs
   // SGD step on the batch-mean gradient. The recipe's 0.025 barely moves this network from its
   // initialisation here (measured: after 2 epochs of 148 batches it still calls everything
   // background, validation accuracy 0.82 = the negative share); 0.25 converges in ~3 epochs.
   double learning_rate = 0.25;
-  int batch_positives = 10;       // the recipe's mini-batch: 10 positives + 50 negatives
+  int batch_positives = 10;  // the recipe's mini-batch: 10 positives + 50 negatives
   int batch_negatives = 50;
-  int frozen_conv_batches = 10;   // conv1 frozen for the first 10 mini-batches (the recipe)
+  int frozen_conv_batches = 10;  // conv1 frozen for the first 10 mini-batches (the recipe)
   // Each epoch shows every positive this many times (each time with a fresh random
   // augmentation); the negatives cycle through their shuffled list. 1 is one pass over the
   // positives; more gives more updates per epoch on a small positive set.
   int positive_repeats = 1;
-  uint64_t seed = 1;              // shuffling and augmentation
+  uint64_t seed = 1;  // shuffling and augmentation
 
   // Throws std::invalid_argument("JointDeepTrainerOptions::field = v. Violated constraint: ...").
   void Check() const;
 };
 
 struct EpochReport {
-  int epoch = 0;               // 1-based
+  int epoch = 0;  // 1-based
   int batches = 0;
-  double train_loss = 0;       // mean cross-entropy over the epoch's training samples
-  double validation_loss = 0;  // mean cross-entropy
+  double train_loss = 0;           // mean cross-entropy over the epoch's training samples
+  double validation_loss = 0;      // mean cross-entropy
   double validation_accuracy = 0;  // at probability 0.5
   double validation_auc = 0;
   double seconds = 0;
@@ -67,12 +67,14 @@ struct ValidationFigures {
 };
 
 // The network's figures on `data` (no augmentation).
-ValidationFigures EvaluateJointDeep(const verifier::JointDeepNetwork& network, const TrainingData& data);
+ValidationFigures EvaluateJointDeep(const verifier::JointDeepNetwork& network,
+                                    const TrainingData& data);
 
 // Trains from `initial`; `on_epoch` (may be empty) is called after each epoch, for progress.
 // Throws std::invalid_argument when a set lacks positives or negatives.
-TrainingResult TrainJointDeep(const verifier::JointDeepArchitecture& arch, const verifier::JointDeepParams& initial,
-                              const TrainingData& train, const TrainingData& validation,
+TrainingResult TrainJointDeep(const verifier::JointDeepArchitecture& arch,
+                              const verifier::JointDeepParams& initial, const TrainingData& train,
+                              const TrainingData& validation,
                               const JointDeepTrainerOptions& options,
                               const std::function<void(const EpochReport&)>& on_epoch = {});
 

@@ -1,11 +1,10 @@
 #include "training/template_training.h"
 
 #include <cmath>
-#include <sstream>
-#include <stdexcept>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <stdexcept>
 
 namespace stereoped::training {
 using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
@@ -21,7 +20,8 @@ void TemplateTrainingOptions::Check() const {
   if (cluster_feature_size < 4) fail("cluster_feature_size. Violated constraint: >= 4");
   if (range_edges_m.size() < 2) fail("range_edges_m. Violated constraint: at least 2 edges");
   for (size_t i = 0; i + 1 < range_edges_m.size(); ++i) {
-    if (!(range_edges_m[i] < range_edges_m[i + 1])) fail("range_edges_m. Violated constraint: increasing");
+    if (!(range_edges_m[i] < range_edges_m[i + 1]))
+      fail("range_edges_m. Violated constraint: increasing");
   }
   if (min_samples_per_range < 1) fail("min_samples_per_range. Violated constraint: >= 1");
 }
@@ -114,8 +114,8 @@ TemplateBank TrainTemplateBank(const std::vector<TrainingSample>& samples,
   switch (options.kind) {
     case TemplateKind::kSingle:
     case TemplateKind::kWeighted: {
-      bank.templates.push_back(MakeTemplate(all, options.kind == TemplateKind::kWeighted,
-                                            options.sigma_floor, "all"));
+      bank.templates.push_back(
+          MakeTemplate(all, options.kind == TemplateKind::kWeighted, options.sigma_floor, "all"));
       rep.lines.push_back(TemplateKindName(options.kind) + ": 1 template from " +
                           std::to_string(all.size()) + " crops");
       break;
@@ -158,9 +158,10 @@ TemplateBank TrainTemplateBank(const std::vector<TrainingSample>& samples,
           if (best_labels[i] == c) members.push_back(&samples[i].window);
         }
         if (members.empty()) continue;
-        bank.templates.push_back(MakeTemplate(members, false, options.sigma_floor,
-                                              "cluster " + std::to_string(c)));
-        rep.lines.push_back("cluster " + std::to_string(c) + ": " + std::to_string(members.size()) + " crops");
+        bank.templates.push_back(
+            MakeTemplate(members, false, options.sigma_floor, "cluster " + std::to_string(c)));
+        rep.lines.push_back("cluster " + std::to_string(c) + ": " + std::to_string(members.size()) +
+                            " crops");
       }
       rep.lines.push_back("chosen K = " + std::to_string(best_k) + " (highest silhouette)");
       break;

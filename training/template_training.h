@@ -3,10 +3,9 @@
 
 #include <cstdint>
 #include <limits>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "detector/template_bank.h"
 
@@ -36,7 +35,7 @@ struct TemplateTrainingOptions {
 };
 
 struct TrainingSample {
-  cv::Mat window;    // CV_32F, template_size^2, normalised depth
+  cv::Mat window;      // CV_32F, template_size^2, normalised depth
   double depth_m = 0;  // the normalising median depth
 };
 
@@ -55,7 +54,7 @@ struct TemplateTrainingReport {
 
 // Throws std::invalid_argument when there are no samples or the options are bad.
 detector::TemplateBank TrainTemplateBank(const std::vector<TrainingSample>& samples,
-                               const TemplateTrainingOptions& options,
-                               TemplateTrainingReport* report);
+                                         const TemplateTrainingOptions& options,
+                                         TemplateTrainingReport* report);
 
 }  // namespace stereoped::training

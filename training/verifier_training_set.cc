@@ -5,21 +5,20 @@
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <stdexcept>
 #include <unordered_map>
 
-#include <opencv2/imgcodecs.hpp>
-
+#include "detector/box_overlap.h"
 #include "io/idl.h"
 #include "io/pascal_annotation.h"
-#include "detector/box_overlap.h"
 #include "io/run_records.h"
 
 namespace stereoped::training {
 using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -34,7 +33,6 @@ cv::Mat ReadImage(const std::string& path) {
   return image;
 }
 
-
 cv::Rect2d AtAspect(const cv::Rect2d& box, double aspect) {
   const double w = box.height / aspect;
   return {box.x + box.width / 2 - w / 2, box.y, w, box.height};
@@ -42,7 +40,8 @@ cv::Rect2d AtAspect(const cv::Rect2d& box, double aspect) {
 
 bool AwayFromPeople(const cv::Rect2d& w, const std::vector<cv::Rect2d>& people, double max_iou) {
   for (const cv::Rect2d& p : people) {
-    if (detector::IoU(w, p) >= max_iou || detector::IoU(w, AtAspect(p, 3.0)) >= max_iou) return false;
+    if (detector::IoU(w, p) >= max_iou || detector::IoU(w, AtAspect(p, 3.0)) >= max_iou)
+      return false;
   }
   return true;
 }
@@ -117,20 +116,23 @@ void VerifierDataOptions::Check() const {
   if (eth_validation_per_frame < 0) {
     Violated("eth_validation_per_frame", eth_validation_per_frame, ">= 0");
   }
-  if (inria_random_per_image < 0) Violated("inria_random_per_image", inria_random_per_image, ">= 0");
+  if (inria_random_per_image < 0)
+    Violated("inria_random_per_image", inria_random_per_image, ">= 0");
   if (shifted_per_person < 0) Violated("shifted_per_person", shifted_per_person, ">= 0");
   if (!(max_iou > 0 && max_iou < 1)) Violated("max_iou", max_iou, "in (0, 1)");
   if (!(min_height_px >= 8)) Violated("min_height_px", min_height_px, ">= 8");
-  if (!(jitter_shift >= 0 && jitter_shift < 0.5)) Violated("jitter_shift", jitter_shift, "in [0, 0.5)");
-  if (!(jitter_scale >= 0 && jitter_scale < 0.5)) Violated("jitter_scale", jitter_scale, "in [0, 0.5)");
+  if (!(jitter_shift >= 0 && jitter_shift < 0.5))
+    Violated("jitter_shift", jitter_shift, "in [0, 0.5)");
+  if (!(jitter_scale >= 0 && jitter_scale < 0.5))
+    Violated("jitter_scale", jitter_scale, "in [0, 0.5)");
 }
 
 std::string VerifierTrainingSet::Summary() const {
   std::ostringstream s;
   s << "MIT crops " << mit_crops << " (" << mit_duplicates << " duplicates dropped); "
-    << hard_negatives << " hard negatives from runs; train "
-    << train_positives << " positives + " << train_negatives << " negatives; validation "
-    << validation_positives << " positives + " << validation_negatives << " negatives";
+    << hard_negatives << " hard negatives from runs; train " << train_positives << " positives + "
+    << train_negatives << " negatives; validation " << validation_positives << " positives + "
+    << validation_negatives << " negatives";
   return s.str();
 }
 
@@ -145,7 +147,9 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
     return static_cast<int>(set.images.size()) - 1;
   };
   auto add = [](std::vector<VerifierSample>* to, int image, const cv::Rect2d& box, float label,
-                bool mirror) { to->push_back({image, box, label, mirror}); };
+                bool mirror) {
+    to->push_back({image, box, label, mirror});
+  };
 
   // Positives: unique MIT crops, split by crop.
   const std::string mit_dir = (root / "mit_pedestrian_crops/pos_64x128").string();
@@ -230,9 +234,10 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
     }
   }
   if (!o.hard_negative_runs.empty() && o.hard_negative_annotations.empty()) {
-    throw std::invalid_argument("hard negatives from annotated runs need their annotations "
-                                "(hard_negative_annotations); people-free runs go in "
-                                "people_free_runs");
+    throw std::invalid_argument(
+        "hard negatives from annotated runs need their annotations "
+        "(hard_negative_annotations); people-free runs go in "
+        "people_free_runs");
   }
   std::map<std::string, int> hard_images;
   std::vector<std::pair<std::string, bool>> runs;  // folder, annotated
@@ -248,12 +253,14 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
         const cv::Rect2d w = AtAspect(c.box, 3.0);
         if (people != hard_people.end() && !AwayFromPeople(w, people->second, o.max_iou)) continue;
         if (!(w.height >= o.min_height_px / 2)) continue;
-        for (int r = 0; r < o.hard_negative_repeats; ++r) add(&set.train, image, w, 0.0f, r % 2 == 1);
+        for (int r = 0; r < o.hard_negative_repeats; ++r)
+          add(&set.train, image, w, 0.0f, r % 2 == 1);
         ++set.hard_negatives;
       }
     }
   }
-  for (const VerifierSample& s : set.train) (s.label > 0.5f ? set.train_positives : set.train_negatives)++;
+  for (const VerifierSample& s : set.train)
+    (s.label > 0.5f ? set.train_positives : set.train_negatives)++;
   for (const VerifierSample& s : set.validation) {
     (s.label > 0.5f ? set.validation_positives : set.validation_negatives)++;
   }

@@ -15,20 +15,19 @@
 // INRIA image.
 
 #include <cstdint>
+#include <opencv2/core.hpp>
 #include <random>
 #include <string>
 #include <vector>
 
-#include <opencv2/core.hpp>
-
-#include "verifier/jointdeep_input.h"
 #include "training/jointdeep_trainer.h"
+#include "verifier/jointdeep_input.h"
 
 namespace stereoped::training {
 
 struct VerifierDataOptions {
-  std::string data_root;           // the shared data folder (../shared/data)
-  uint64_t seed = 1;               // the split and the negative windows
+  std::string data_root;  // the shared data folder (../shared/data)
+  uint64_t seed = 1;      // the split and the negative windows
   // Fraction of the unique MIT crops kept for validation: 0.2 leaves ~740 crops to train on and
   // ~185 (370 with mirrors) to measure with.
   double validation_fraction = 0.2;
@@ -39,12 +38,12 @@ struct VerifierDataOptions {
   // uses its own).
   int eth_first_frame = 1;
   int eth_last_frame = 5;
-  int eth_random_per_frame = 1200;       // training windows per ETH frame
-  int eth_validation_per_frame = 200;    // validation windows per ETH frame
-  int inria_random_per_image = 800;      // per INRIA image
-  int shifted_per_person = 12;           // windows shifted/scaled off each annotated person
-  double max_iou = 0.3;                  // a negative overlaps every person less than this
-  double min_height_px = 40;             // smallest negative window
+  int eth_random_per_frame = 1200;     // training windows per ETH frame
+  int eth_validation_per_frame = 200;  // validation windows per ETH frame
+  int inria_random_per_image = 800;    // per INRIA image
+  int shifted_per_person = 12;         // windows shifted/scaled off each annotated person
+  double max_iou = 0.3;                // a negative overlaps every person less than this
+  double min_height_px = 40;           // smallest negative window
   // Training augmentation of positives: centre shifts up to +-jitter_shift of the box's width
   // (x) and height (y), scale up to +-jitter_scale; the depth box is never exact.
   double jitter_shift = 0.03;
@@ -62,9 +61,9 @@ struct VerifierDataOptions {
 };
 
 struct VerifierSample {
-  int image = 0;      // index into VerifierTrainingSet::images
-  cv::Rect2d box;     // full-body window in that image
-  float label = 0;    // 1 person, 0 background
+  int image = 0;    // index into VerifierTrainingSet::images
+  cv::Rect2d box;   // full-body window in that image
+  float label = 0;  // 1 person, 0 background
   bool mirror = false;
 };
 
@@ -73,8 +72,7 @@ struct VerifierTrainingSet {
   std::vector<std::string> image_paths;
   std::vector<VerifierSample> train, validation;
   int mit_crops = 0, mit_duplicates = 0, hard_negatives = 0;
-  int train_positives = 0, train_negatives = 0, validation_positives = 0,
-      validation_negatives = 0;
+  int train_positives = 0, train_negatives = 0, validation_positives = 0, validation_negatives = 0;
   std::string Summary() const;
 };
 

@@ -27,7 +27,8 @@ void CandidateOptions::Check() const {
   for (double s : shifts_x) {
     if (!(std::abs(s) <= 1.0)) Violated("shifts_x[]", s, "in [-1, 1]");
   }
-  if (!(aspect >= 0.5 && aspect <= 10.0)) Violated("aspect", aspect, "in [0.5, 10]");
+  if (!(height_per_width >= 0.5 && height_per_width <= 10.0))
+    Violated("height_per_width", height_per_width, "in [0.5, 10]");
   if (count() > 64) Violated("count()", count(), "<= 64 candidates");
 }
 
@@ -36,7 +37,7 @@ std::vector<cv::Rect2d> CandidateBoxes(const cv::Rect2d& box, const CandidateOpt
   std::vector<cv::Rect2d> out;
   out.reserve(o.count());
   for (double scale : o.scales) {
-    const double h = box.height * scale, w = h / o.aspect;
+    const double h = box.height * scale, w = h / o.height_per_width;
     for (double sy : o.shifts_y) {
       for (double sx : o.shifts_x) {
         const double x = cx + sx * w, y = cy + sy * h;

@@ -2,9 +2,8 @@
 // The boxes a verifier scores around one detection: the full-body box the depth detector implies
 // may miss the head or the feet, so a few shifted and scaled boxes at the 84x28 (3:1) aspect.
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace stereoped::verifier {
 
@@ -17,12 +16,11 @@ struct CandidateOptions {
   std::vector<double> shifts_y = {0.0, -0.05};
   // Horizontal offsets, fractions of the candidate's width.
   std::vector<double> shifts_x = {0.0};
-  // Height / width of every candidate: the network's window is 84x28.
-  double aspect = 3.0;
+  // Height / width of every candidate (the inverse of the banks' width / height aspects): the
+  // network's window is 84x28.
+  double height_per_width = 3.0;
 
-  int count() const {
-    return static_cast<int>(scales.size() * shifts_y.size() * shifts_x.size());
-  }
+  int count() const { return static_cast<int>(scales.size() * shifts_y.size() * shifts_x.size()); }
   // Throws std::invalid_argument("CandidateOptions::field = v. Violated constraint: ...").
   void Check() const;
 };

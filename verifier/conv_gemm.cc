@@ -4,14 +4,17 @@
 #include <cstring>
 
 extern "C" {
-void stereoped_conv_gemm_generic(int m, int n, int k, const float* a, const float* b, const float* bias, float* t, float* abs_t);
+void stereoped_conv_gemm_generic(int m, int n, int k, const float* a, const float* b,
+                                 const float* bias, float* t, float* abs_t);
 void stereoped_conv_gemm_abt_generic(int m, int n, int k, const float* a, const float* b, float* c);
 #ifdef STEREOPED_HAVE_GEMM_AVX2
-void stereoped_conv_gemm_avx2(int m, int n, int k, const float* a, const float* b, const float* bias, float* t, float* abs_t);
+void stereoped_conv_gemm_avx2(int m, int n, int k, const float* a, const float* b,
+                              const float* bias, float* t, float* abs_t);
 void stereoped_conv_gemm_abt_avx2(int m, int n, int k, const float* a, const float* b, float* c);
 #endif
 #ifdef STEREOPED_HAVE_GEMM_AVX512
-void stereoped_conv_gemm_avx512(int m, int n, int k, const float* a, const float* b, const float* bias, float* t, float* abs_t);
+void stereoped_conv_gemm_avx512(int m, int n, int k, const float* a, const float* b,
+                                const float* bias, float* t, float* abs_t);
 void stereoped_conv_gemm_abt_avx512(int m, int n, int k, const float* a, const float* b, float* c);
 #endif
 }
@@ -35,7 +38,8 @@ Path Choose() {
   };
   __builtin_cpu_init();
 #ifdef STEREOPED_HAVE_GEMM_AVX512
-  if (allowed("avx512") && __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) {
+  if (allowed("avx512") && __builtin_cpu_supports("avx512f") &&
+      __builtin_cpu_supports("avx512dq")) {
     return {"avx512", stereoped_conv_gemm_avx512, stereoped_conv_gemm_abt_avx512};
   }
 #endif
@@ -54,8 +58,8 @@ const Path& Chosen() {
 
 }  // namespace
 
-void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const float* bias,
-                  float* t, float* abs_t) {
+void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* t,
+                  float* abs_t) {
   Chosen().ab(m, n, k, a, b, bias, t, abs_t);
 }
 

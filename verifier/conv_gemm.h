@@ -12,8 +12,8 @@ namespace stereoped::verifier {
 
 // T (m x n) = tanh(A (m x k) * B (k x n) + bias (m) per row) and |T|, all row-major: the
 // convolution layer's forward pass after im2col.
-void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const float* bias,
-                  float* t, float* abs_t);
+void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* t,
+                  float* abs_t);
 // C (m x n) += A (m x k) * B^T, B being n x k; all row-major (the weight gradient).
 void ConvGemmAddABt(int m, int n, int k, const float* a, const float* b, float* c);
 // "avx512", "avx2" or "generic": the path these take.

@@ -1,9 +1,8 @@
 #include "verifier/hog_verifier.h"
 
 #include <cmath>
-#include <stdexcept>
-
 #include <opencv2/imgproc.hpp>
+#include <stdexcept>
 
 #include "verifier/window_crop.h"
 
@@ -11,9 +10,9 @@ namespace stereoped::verifier {
 
 void HogVerifierOptions::Check() const {
   if (!(margin_scale > 0 && margin_scale < 100)) {
-    throw std::invalid_argument("HogVerifierOptions::margin_scale = " +
-                                std::to_string(margin_scale) +
-                                ". Violated constraint: in (0, 100)");
+    throw std::invalid_argument(
+        "HogVerifierOptions::margin_scale = " + std::to_string(margin_scale) +
+        ". Violated constraint: in (0, 100)");
   }
 }
 
@@ -33,7 +32,8 @@ double HogVerifier::Margin(const cv::Mat& image_bgr, const cv::Rect2d& box) cons
   const cv::Mat crop = CropWindow(image_bgr, window, hog_.winSize);
   hog_.compute(crop, descriptor_, hog_.blockStride, cv::Size(0, 0));
   double m = svm_.back();
-  for (size_t i = 0; i < descriptor_.size(); ++i) m += static_cast<double>(svm_[i]) * descriptor_[i];
+  for (size_t i = 0; i < descriptor_.size(); ++i)
+    m += static_cast<double>(svm_[i]) * descriptor_[i];
   return m;
 }
 

@@ -6,10 +6,9 @@
 // is mapped to [0, 1] by the logistic function, score = 1 / (1 + exp(-m / margin_scale)), so
 // m = 0 gives 0.5; only the order of scores matters for ROC curves.
 
+#include <opencv2/objdetect.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/objdetect.hpp>
 
 #include "verifier/verifier.h"
 

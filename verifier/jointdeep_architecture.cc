@@ -77,8 +77,9 @@ void JointDeepArchitecture::Check() const {
     }
     if (p.zero_rows < 0 || p.zero_cols < 0 || p.zero_row < 0 || p.zero_col < 0 ||
         p.zero_row + p.zero_rows > p.rows || p.zero_col + p.zero_cols > p.cols) {
-      Violated(name + ".zero rectangle", std::to_string(p.zero_rows) + "x" +
-                   std::to_string(p.zero_cols), "inside the filter");
+      Violated(name + ".zero rectangle",
+               std::to_string(p.zero_rows) + "x" + std::to_string(p.zero_cols),
+               "inside the filter");
     }
   }
   for (int level = 1; level <= 3; ++level) {
@@ -122,35 +123,35 @@ JointDeepArchitecture DefaultJointDeepArchitecture() {
     return p;
   };
   // Level 1 (parts 1-6 of the paper), on the 19x5 grid.
-  a.parts.push_back(part(1, 3, 3, 1, 0));    // 1 left head-shoulder
-  a.parts.push_back(part(1, 3, 3, 1, 2));    // 2 right head-shoulder
-  a.parts.push_back(part(1, 6, 3, 4, 0));    // 3 left torso
-  a.parts.push_back(part(1, 6, 3, 4, 2));    // 4 right torso
-  a.parts.push_back(part(1, 7, 2, 12, 0));   // 5 left leg
-  a.parts.push_back(part(1, 7, 2, 12, 3));   // 6 right leg
+  a.parts.push_back(part(1, 3, 3, 1, 0));   // 1 left head-shoulder
+  a.parts.push_back(part(1, 3, 3, 1, 2));   // 2 right head-shoulder
+  a.parts.push_back(part(1, 6, 3, 4, 0));   // 3 left torso
+  a.parts.push_back(part(1, 6, 3, 4, 2));   // 4 right torso
+  a.parts.push_back(part(1, 7, 2, 12, 0));  // 5 left leg
+  a.parts.push_back(part(1, 7, 2, 12, 3));  // 6 right leg
   // Level 2 (7-13).
-  a.parts.push_back(part(2, 3, 5, 1, 0));    // 7 head-shoulder
-  a.parts.push_back(part(2, 9, 2, 1, 0));    // 8 left upper body
-  a.parts.push_back(part(2, 9, 2, 1, 3));    // 9 right upper body
-  a.parts.push_back(part(2, 6, 5, 4, 0));    // 10 torso
-  a.parts.push_back(part(2, 12, 2, 7, 0));   // 11 left lower body
-  a.parts.push_back(part(2, 12, 2, 7, 3));   // 12 right lower body
-  a.parts.push_back(part(2, 7, 5, 12, 0));   // 13 legs
+  a.parts.push_back(part(2, 3, 5, 1, 0));   // 7 head-shoulder
+  a.parts.push_back(part(2, 9, 2, 1, 0));   // 8 left upper body
+  a.parts.push_back(part(2, 9, 2, 1, 3));   // 9 right upper body
+  a.parts.push_back(part(2, 6, 5, 4, 0));   // 10 torso
+  a.parts.push_back(part(2, 12, 2, 7, 0));  // 11 left lower body
+  a.parts.push_back(part(2, 12, 2, 7, 3));  // 12 right lower body
+  a.parts.push_back(part(2, 7, 5, 12, 0));  // 13 legs
   // Level 3 (14-20).
-  a.parts.push_back(part(3, 3, 5, 0, 0));    // 14 head-shoulder
-  a.parts.push_back(part(3, 9, 5, 1, 0));    // 15 upper body
-  a.parts.push_back(part(3, 15, 2, 3, 0));   // 16 left half
-  a.parts.push_back(part(3, 15, 2, 3, 3));   // 17 right half
-  PartSpec root = part(3, 19, 5, 0, 0);      // 18 whole window
+  a.parts.push_back(part(3, 3, 5, 0, 0));   // 14 head-shoulder
+  a.parts.push_back(part(3, 9, 5, 1, 0));   // 15 upper body
+  a.parts.push_back(part(3, 15, 2, 3, 0));  // 16 left half
+  a.parts.push_back(part(3, 15, 2, 3, 3));  // 17 right half
+  PartSpec root = part(3, 19, 5, 0, 0);     // 18 whole window
   root.fixed = true;
   a.parts.push_back(root);
-  PartSpec left = part(3, 15, 5, 2, 0);      // 19 left side visible: lower right corner zero
+  PartSpec left = part(3, 15, 5, 2, 0);  // 19 left side visible: lower right corner zero
   left.zero_row = 8;
   left.zero_col = 3;
   left.zero_rows = 7;
   left.zero_cols = 2;
   a.parts.push_back(left);
-  PartSpec right = part(3, 15, 5, 2, 0);     // 20 right side visible: lower left corner zero
+  PartSpec right = part(3, 15, 5, 2, 0);  // 20 right side visible: lower left corner zero
   right.zero_row = 8;
   right.zero_col = 0;
   right.zero_rows = 7;
@@ -158,7 +159,8 @@ JointDeepArchitecture DefaultJointDeepArchitecture() {
   a.parts.push_back(right);
   // JOINTDEEP.md's connections, 1-based there, 0-based within the level here.
   a.level2_inputs = {{0, 1}, {0, 2}, {1, 3}, {2, 3}, {2, 4}, {3, 5}, {4, 5}};
-  a.level3_inputs = {{0}, {0, 1, 2, 3}, {1, 4}, {2, 5}, {0, 1, 2, 3, 4, 5, 6}, {0, 1, 4}, {0, 2, 5}};
+  a.level3_inputs = {{0},       {0, 1, 2, 3}, {1, 4}, {2, 5}, {0, 1, 2, 3, 4, 5, 6},
+                     {0, 1, 4}, {0, 2, 5}};
   return a;
 }
 

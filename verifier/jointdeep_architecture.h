@@ -11,12 +11,12 @@ namespace stereoped::verifier {
 
 // One part filter on the pooled grid.
 struct PartSpec {
-  int level = 1;          // 1, 2 or 3: which visibility layer its score feeds
-  int rows = 1;           // filter height on the pooled grid, cells
-  int cols = 1;           // filter width, cells
-  int anchor_row = 0;     // top-left cell of the filter at zero displacement
+  int level = 1;       // 1, 2 or 3: which visibility layer its score feeds
+  int rows = 1;        // filter height on the pooled grid, cells
+  int cols = 1;        // filter width, cells
+  int anchor_row = 0;  // top-left cell of the filter at zero displacement
   int anchor_col = 0;
-  bool fixed = false;     // never moves and has no deformation cost (the whole-window root part)
+  bool fixed = false;  // never moves and has no deformation cost (the whole-window root part)
   // A rectangle of filter cells whose weights are kept at zero (occlusion-shaped parts);
   // zero_rows = 0 means none.
   int zero_row = 0, zero_col = 0, zero_rows = 0, zero_cols = 0;
@@ -28,11 +28,11 @@ struct PartSpec {
 
 struct JointDeepArchitecture {
   int input_channels = 3;
-  int input_rows = 84;   // the window, rows x cols = 3:1 (full body)
+  int input_rows = 84;  // the window, rows x cols = 3:1 (full body)
   int input_cols = 28;
   int conv_maps = 64;
-  int kernel = 9;        // conv kernel side, valid convolution
-  int pool = 4;          // average pooling side and stride
+  int kernel = 9;  // conv kernel side, valid convolution
+  int pool = 4;    // average pooling side and stride
   // A part searches +-max_displacement cells around its anchor (clipped to its detection map):
   // 2 cells = 8 px of the 84x28 window, the scale of a limb's movement.
   int max_displacement = 2;

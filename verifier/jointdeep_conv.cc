@@ -1,8 +1,7 @@
 #include "verifier/jointdeep_conv.h"
 
-#include <cstring>
-
 #include <Eigen/Core>
+#include <cstring>
 
 #include "verifier/conv_gemm.h"
 

@@ -14,8 +14,8 @@ struct ConvGeometry {
 
   int out_rows() const { return rows - kernel + 1; }
   int out_cols() const { return cols - kernel + 1; }
-  int patch() const { return channels * kernel * kernel; }    // GEMM inner dimension
-  int positions() const { return out_rows() * out_cols(); }   // GEMM columns
+  int patch() const { return channels * kernel * kernel; }   // GEMM inner dimension
+  int positions() const { return out_rows() * out_cols(); }  // GEMM columns
 };
 
 // input: channels x rows x cols. cols_out: patch() x positions(), row-major; row (c, ky, kx),

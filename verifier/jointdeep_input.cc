@@ -1,13 +1,12 @@
 #include "verifier/jointdeep_input.h"
 
-#include "verifier/window_crop.h"
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
-#include <opencv2/imgproc.hpp>
+#include "verifier/window_crop.h"
 
 namespace stereoped::verifier {
 namespace {
@@ -42,15 +41,14 @@ void JointDeepInputOptions::Check() const {
   if (!(std_epsilon > 0 && std_epsilon < 1)) Violated("std_epsilon", std_epsilon, "in (0, 1)");
 }
 
-void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
-                        const JointDeepInputOptions& o, bool mirror, float* out) {
+void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const JointDeepInputOptions& o,
+                        bool mirror, float* out) {
   JointDeepInputScratch scratch;
   MakeJointDeepInput(image, box, o, mirror, out, &scratch);
 }
 
-void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
-                        const JointDeepInputOptions& o, bool mirror, float* out,
-                        JointDeepInputScratch* t) {
+void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const JointDeepInputOptions& o,
+                        bool mirror, float* out, JointDeepInputScratch* t) {
   const int mr = o.margin_rows(), mc = o.margin_cols();
   const int ctx_rows = o.rows + 2 * mr, ctx_cols = o.cols + 2 * mc;
   // The box maps onto the central rows x cols; the context crop extends it by the margins.

@@ -8,15 +8,14 @@
 // window is kept, so resizing and gradients see real pixels at the window border. Parts of the
 // crop outside the image repeat the image border.
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 namespace stereoped::verifier {
 
 struct JointDeepInputOptions {
-  int rows = 84;   // window rows; even (half-size tiles); the network's input_rows
-  int cols = 28;   // window cols; even
+  int rows = 84;  // window rows; even (half-size tiles); the network's input_rows
+  int cols = 28;  // window cols; even
   // The crop is enlarged 1.4x (the reference); the margin is rounded to an even number of window
   // pixels per side: 16 rows and 6 cols for 84x28.
   double context = 1.4;
@@ -46,9 +45,8 @@ void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
 struct JointDeepInputScratch {
   cv::Mat crop, crop_f, yuv, planes[3], half, gx, gy, magnitude, edge_max;
 };
-void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
-                        const JointDeepInputOptions& options, bool mirror, float* out,
-                        JointDeepInputScratch* scratch);
+void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const JointDeepInputOptions& o,
+                        bool mirror, float* out, JointDeepInputScratch* t);
 std::vector<float> MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
                                       const JointDeepInputOptions& options, bool mirror = false);
 

@@ -14,13 +14,13 @@ namespace stereoped::verifier {
 // Everything the backward pass needs from one forward pass; reuse one per thread to avoid
 // reallocating (the im2col matrix is 1.5 MB for the default network).
 struct JointDeepActivations {
-  std::vector<float> input;      // channels x rows x cols (a copy, so the caller may reuse theirs)
-  std::vector<float> cols;       // im2col matrix
-  std::vector<float> conv_t;     // tanh(z + b), maps x positions
-  std::vector<float> conv_a;     // |tanh(z + b)|
-  std::vector<float> pooled;     // grid rows x grid cols x maps
+  std::vector<float> input;   // channels x rows x cols (a copy, so the caller may reuse theirs)
+  std::vector<float> cols;    // im2col matrix
+  std::vector<float> conv_t;  // tanh(z + b), maps x positions
+  std::vector<float> conv_a;  // |tanh(z + b)|
+  std::vector<float> pooled;  // grid rows x grid cols x maps
   std::vector<PartOutput> parts;
-  std::vector<float> scores;     // part scores s
+  std::vector<float> scores;  // part scores s
   VisibilityOutput visibility;
   // Backward's gradient buffers, kept to avoid a 0.4 MB allocation per sample.
   mutable std::vector<float> d_conv, d_pooled;

@@ -27,7 +27,7 @@ struct JointDeepParams {
 
 // A named view of one tensor, for files, optimisers and gradient checks.
 struct ParamTensor {
-  std::string name;          // "conv_w", "part_w.3", ...
+  std::string name;  // "conv_w", "part_w.3", ...
   std::vector<int> shape;
   float* data = nullptr;
   size_t size = 0;

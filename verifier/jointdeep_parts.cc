@@ -81,8 +81,8 @@ void PartBackward(const PartSpec& spec, const PartGrid& grid, const float* poole
   for (int i = 0; i < spec.rows; ++i) {
     for (int j = 0; j < spec.cols; ++j) {
       if (spec.IsZeroed(i, j)) continue;
-      const size_t p = (static_cast<size_t>(out.best_row + i) * grid.cols + out.best_col + j) *
-                       grid.maps;
+      const size_t p =
+          (static_cast<size_t>(out.best_row + i) * grid.cols + out.best_col + j) * grid.maps;
       const size_t q = (static_cast<size_t>(i) * spec.cols + j) * grid.maps;
       for (int m = 0; m < grid.maps; ++m) {
         d_w[q + m] += d_score * pooled[p + m];

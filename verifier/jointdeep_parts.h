@@ -9,8 +9,8 @@
 namespace stereoped::verifier {
 
 struct PartGrid {
-  int maps = 64;   // pooled maps
-  int rows = 19;   // pooled grid
+  int maps = 64;  // pooled maps
+  int rows = 19;  // pooled grid
   int cols = 5;
   int max_displacement = 2;
 };

@@ -14,8 +14,8 @@ namespace stereoped::verifier {
 struct JointDeepWeights {
   JointDeepArchitecture arch = DefaultJointDeepArchitecture();
   JointDeepParams params;
-  JointDeepInputOptions input;                   // the input normalisation trained with
-  std::map<std::string, std::string> training;   // settings and validation figures
+  JointDeepInputOptions input;                  // the input normalisation trained with
+  std::map<std::string, std::string> training;  // settings and validation figures
 };
 
 }  // namespace stereoped::verifier

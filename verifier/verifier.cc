@@ -40,9 +40,12 @@ void VerifierOptions::Check() const {
 
 std::string VerifierKindName(VerifierKind kind) {
   switch (kind) {
-    case VerifierKind::kJointDeep: return "jointdeep";
-    case VerifierKind::kHog: return "hog";
-    case VerifierKind::kNone: return "none";
+    case VerifierKind::kJointDeep:
+      return "jointdeep";
+    case VerifierKind::kHog:
+      return "hog";
+    case VerifierKind::kNone:
+      return "none";
   }
   return "none";
 }

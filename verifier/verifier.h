@@ -5,9 +5,8 @@
 // (decision_rule.h) combines with the depth evidence.
 
 #include <memory>
-#include <string>
-
 #include <opencv2/core.hpp>
+#include <string>
 
 #include "verifier/candidate_boxes.h"
 

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
-
-#include <opencv2/imgproc.hpp>
 
 namespace stereoped::verifier {
 
@@ -43,8 +42,8 @@ void CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size, c
   // Shrinking by k >= 2: area-average by the integer k first (OpenCV's fast path), so that the
   // bilinear warp that follows shrinks by less than 2 and does not alias.
   cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
-  const int k = std::min({std::max(1, static_cast<int>(std::floor(std::min(sx, sy)))),
-                          image.cols, image.rows});
+  const int k = std::min(
+      {std::max(1, static_cast<int>(std::floor(std::min(sx, sy)))), image.cols, image.rows});
   if (k >= 2) {
     // Whole k x k blocks: widen the ROI to a multiple of k inside the image where possible.
     roi.width = std::max(k, (roi.width + k - 1) / k * k);

@@ -4,9 +4,8 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
-#include <string>
-
 #include <opencv2/imgcodecs.hpp>
+#include <string>
 
 #include "stereoped/stereoped.h"
 

@@ -11,15 +11,16 @@
 
 #include "app/commands.h"
 #include "calib/board_detection.h"
-#include "io/rig_io.h"
 #include "calib/stereo_calibration.h"
+#include "io/rig_io.h"
 #include "stereo/rectifier.h"
+#include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
@@ -29,28 +30,17 @@ const char* kSet = "opencv_samples/stereo_calib_chessboard";
 const std::vector<std::string> kIds = {"01", "02", "03", "04", "05", "06", "07",
                                        "08", "09", "11", "12", "13", "14"};
 
-struct Outcome {
-  int code;
-  std::string out;  // stdout: the summary
-  std::string log;  // stderr: spdlog
-};
+using Outcome = stereoped::testing::CliOutcome;
 
 Outcome RunCli(std::vector<std::string> args) {
-  args.insert(args.begin(), "calibrate");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int code = RunCalibrate(static_cast<int>(argv.size()), argv.data());
-  const std::string out = ::testing::internal::GetCapturedStdout();
-  return {code, out, ::testing::internal::GetCapturedStderr()};
+  return stereoped::testing::RunCaptured(&RunCalibrate, "calibrate", std::move(args));
 }
 
 std::string Set(const std::string& file = "") { return DataPath(std::string(kSet) + "/" + file); }
 
 // A folder with copies of the sample pairs `ids`.
 std::string CopyPairs(const std::vector<std::string>& ids) {
-  const std::string dir = MakeTempDir("chessboard");
+  std::string dir = MakeTempDir("chessboard");
   for (const std::string& id : ids) {
     for (const char* side : {"left", "right"}) {
       const std::string name = std::string(side) + id + ".jpg";
@@ -171,7 +161,7 @@ TEST_F(CalibrateCommand, NoMatchingImagesNamesThePattern) {
 }
 
 TEST_F(CalibrateCommand, DifferentCountsNameTheUnmatchedFiles) {
-  const std::string dir = CopyPairs({"01", "02", "03", "04"});
+  std::string dir = CopyPairs({"01", "02", "03", "04"});
   fs::remove(dir + "/right04.jpg");
   const Outcome o = RunCli(Args(dir));
   EXPECT_EQ(o.code, kExitError);
@@ -182,7 +172,7 @@ TEST_F(CalibrateCommand, DifferentCountsNameTheUnmatchedFiles) {
 }
 
 TEST_F(CalibrateCommand, DifferentImageSizesNameTheFile) {
-  const std::string dir = CopyPairs({"01", "02", "03"});
+  std::string dir = CopyPairs({"01", "02", "03"});
   cv::Mat small;
   cv::resize(cv::imread(dir + "/right02.jpg"), small, cv::Size(320, 240));
   cv::imwrite(dir + "/right02.jpg", small);
@@ -193,7 +183,7 @@ TEST_F(CalibrateCommand, DifferentImageSizesNameTheFile) {
 }
 
 TEST_F(CalibrateCommand, BoardGivenAsSquaresIsFoundInNoPair) {
-  const std::string dir = CopyPairs({"01", "02", "03"});
+  std::string dir = CopyPairs({"01", "02", "03"});
   const Outcome o = RunCli(Args(dir, "10x7"));
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "10x7 chessboard (inner corners) was found in no pair")) << o.log;
@@ -203,7 +193,7 @@ TEST_F(CalibrateCommand, BoardGivenAsSquaresIsFoundInNoPair) {
 
 TEST_F(CalibrateCommand, TooSmallBoardSizeIsRejected) {
   // 8x6 on the 9x6 board: findChessboardCorners finds 8x6 sub-grids, the probe finds 9x6.
-  const std::string dir = CopyPairs({"02", "03", "04"});
+  std::string dir = CopyPairs({"02", "03", "04"});
   const Outcome o = RunCli(Args(dir, "8x6"));
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "more inner corners than --board 8x6")) << o.log;
@@ -212,7 +202,7 @@ TEST_F(CalibrateCommand, TooSmallBoardSizeIsRejected) {
 }
 
 TEST_F(CalibrateCommand, PairWithoutTheBoardIsSkippedAndNamed) {
-  const std::string dir = CopyPairs(kIds);
+  std::string dir = CopyPairs(kIds);
   cv::imwrite(dir + "/right05.jpg", cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
   const Outcome o = RunCli(Args(dir));
   ASSERT_EQ(o.code, kExitOk) << o.log;

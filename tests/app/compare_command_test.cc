@@ -9,21 +9,22 @@
 #include <vector>
 
 #include "app/commands.h"
-#include "reports/comparison.h"
 #include "eval/evaluation.h"
 #include "io/idl.h"
+#include "reports/comparison.h"
+#include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;      // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
@@ -33,24 +34,13 @@ const char* kPairs = "eth_bahnhof/stereo_pairs";
 const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
 const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
 
-struct Outcome {
-  int code;
-  std::string out;
-  std::string log;
-};
+using Outcome = stereoped::testing::CliOutcome;
 
 Outcome Compare(std::vector<std::string> args) {
-  std::vector<std::string> all = {
-      "compare",        "--sequence",    DataPath(kPairs),      "--calib",
-      DataPath(kCalib), "--annotations", DataPath(kAnnotations)};
+  std::vector<std::string> all = {"--sequence",     DataPath(kPairs), "--calib",
+                                  DataPath(kCalib), "--annotations",  DataPath(kAnnotations)};
   all.insert(all.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : all) argv.push_back(a.data());
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int code = RunCompare(static_cast<int>(argv.size()), argv.data());
-  const std::string out = ::testing::internal::GetCapturedStdout();
-  return {code, out, ::testing::internal::GetCapturedStderr()};
+  return stereoped::testing::RunCaptured(&RunCompare, "compare", std::move(all));
 }
 
 std::string ReadText(const std::string& path) {

@@ -9,14 +9,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
 #include "tests/support/test_data.h"
@@ -74,7 +73,8 @@ std::string FrameFile(int index, int camera) {
 std::vector<std::string> Files(const std::string& dir) {
   std::vector<std::string> names;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    names.push_back(e.path().filename().string());
   return names;
 }
 
@@ -117,10 +117,11 @@ class CorruptedInput : public ::testing::Test {
   }
   // A sequence folder with copies of the Bahnhof pairs `frames`.
   static std::string Sequence(const std::vector<int>& frames) {
-    const std::string dir = MakeTempDir("corrupt-seq");
+    std::string dir = MakeTempDir("corrupt-seq");
     for (int f : frames) {
       for (int cam : {0, 1}) {
-        fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(f, cam)), dir + "/" + FrameFile(f, cam));
+        fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(f, cam)),
+                      dir + "/" + FrameFile(f, cam));
       }
     }
     return dir;
@@ -145,10 +146,15 @@ TEST_F(CorruptedInput, DamagedFramesInTheMiddleAreReportedSkippedAndCounted) {
 
   const Outcome r = RunBinary(Args(seq, Calib()));
   ASSERT_EQ(r.code, kExitFramesSkipped) << r.log();
-  EXPECT_TRUE(Contains(r.err, "frame 1 skipped: " + seq + "/" + FrameFile(1, 1) + ": no such file")) << r.log();
+  EXPECT_TRUE(Contains(r.err, "frame 1 skipped: " + seq + "/" + FrameFile(1, 1) + ": no such file"))
+      << r.log();
   EXPECT_TRUE(Contains(r.err, "frame 2 skipped: " + truncated + ": cannot be decoded")) << r.log();
-  EXPECT_TRUE(Contains(r.err, "frame 3 skipped: " + seq + "/" + FrameFile(3, 1) + ": empty file (0 bytes)")) << r.log();
-  EXPECT_TRUE(Contains(r.err, "frame 4 skipped: " + seq + "/" + FrameFile(4, 1) + ": right image is 320x240")) << r.log();
+  EXPECT_TRUE(
+      Contains(r.err, "frame 3 skipped: " + seq + "/" + FrameFile(3, 1) + ": empty file (0 bytes)"))
+      << r.log();
+  EXPECT_TRUE(Contains(
+      r.err, "frame 4 skipped: " + seq + "/" + FrameFile(4, 1) + ": right image is 320x240"))
+      << r.log();
   EXPECT_TRUE(Contains(r.out, "wall clock: 2 frames in")) << r.log();
   EXPECT_TRUE(Contains(r.out, "skipped 4 frame(s)")) << r.log();
   // Only the two whole frames are in the outputs, each once, in order.
@@ -196,10 +202,11 @@ TEST_F(CorruptedInput, AllFramesDamagedIsAnErrorWithNothingWritten) {
 
 TEST_F(CorruptedInput, NanAndInfInCalibrationAreRejected) {
   const std::string seq = Sequence({1});
-  const std::string dir = MakeTempDir("corrupt-calib");
+  std::string dir = MakeTempDir("corrupt-calib");
   // ETH proto text with the left focal length NaN.
-  const std::string proto = std::regex_replace(ReadAll(Calib()), std::regex(R"(k11:\s*[-+0-9.eE]+)"),
-                                               "k11: nan", std::regex_constants::format_first_only);
+  const std::string proto =
+      std::regex_replace(ReadAll(Calib()), std::regex(R"(k11:\s*[-+0-9.eE]+)"), "k11: nan",
+                         std::regex_constants::format_first_only);
   ASSERT_NE(proto, ReadAll(Calib()));
   WriteText(dir + "/nan.proto.txt", proto);
   Outcome r = RunBinary(Args(seq, dir + "/nan.proto.txt"));
@@ -210,11 +217,14 @@ TEST_F(CorruptedInput, NanAndInfInCalibrationAreRejected) {
   // OpenCV YAML with an infinite translation.
   const std::string yaml =
       "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n"
-      "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n"
+      "K1: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 320., 0., 500., "
+      "240., 0., 0., 1. ]\n"
       "D1: !!opencv-matrix\n   rows: 1\n   cols: 4\n   dt: d\n   data: [ 0., 0., 0., 0. ]\n"
-      "K2: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 320., 0., 500., 240., 0., 0., 1. ]\n"
+      "K2: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 500., 0., 320., 0., 500., "
+      "240., 0., 0., 1. ]\n"
       "D2: !!opencv-matrix\n   rows: 1\n   cols: 4\n   dt: d\n   data: [ 0., 0., 0., 0. ]\n"
-      "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]\n"
+      "R: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n   data: [ 1., 0., 0., 0., 1., 0., "
+      "0., 0., 1. ]\n"
       "T: !!opencv-matrix\n   rows: 3\n   cols: 1\n   dt: d\n   data: [ -.Inf, 0., 0. ]\n";
   WriteText(dir + "/inf.yaml", yaml);
   r = RunBinary(Args(seq, dir + "/inf.yaml"));
@@ -227,15 +237,17 @@ TEST_F(CorruptedInput, NanAndInfInCalibrationAreRejected) {
             "500 0 320\n0 500 240\n0 0 1\n0 0 0 0\n1 0 0\n0 1 0\n0 0 1\n-0.4 0 0\n");
   r = RunBinary(Args(seq, dir + "/cam1.cal"));
   EXPECT_EQ(r.code, kExitError) << r.log();
-  EXPECT_TRUE(Contains(r.err, dir + "/cam1.cal: 'inf' (number 10) is not a finite number")) << r.log();
+  EXPECT_TRUE(Contains(r.err, dir + "/cam1.cal: 'inf' (number 10) is not a finite number"))
+      << r.log();
   EXPECT_TRUE(Files(out_).empty());
 }
 
 TEST_F(CorruptedInput, ConfigWithWrongTypesIsRejectedNamingTheField) {
   const std::string seq = Sequence({1});
-  const std::string dir = MakeTempDir("corrupt-config");
+  std::string dir = MakeTempDir("corrupt-config");
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"detector:\n  min_score: high\n", ":2: field detector.min_score = 'high' is not a finite number"},
+      {"detector:\n  min_score: high\n",
+       ":2: field detector.min_score = 'high' is not a finite number"},
       {"detector:\n  scales: 1.0\n", ":2: field detector.scales must be a list of numbers"},
       {"detector: [0.1, 0.8]\n", ": section 'detector' must be a mapping"},
       {"detector:\n  min_score: 0.1\n   nms_iou: 0.5\n", ":3: not valid YAML"},
@@ -261,7 +273,8 @@ TEST_F(CorruptedInput, OutputFolderThatCannotBeWritten) {
   EXPECT_TRUE(Contains(r.err, "/proc/self: output folder is not writable")) << r.log();
   r = RunBinary({"--sequence", seq, "--calib", Calib(), "--out", "/proc/self/stereoped-out"});
   EXPECT_EQ(r.code, kExitError) << r.log();
-  EXPECT_TRUE(Contains(r.err, "/proc/self/stereoped-out: output folder cannot be created")) << r.log();
+  EXPECT_TRUE(Contains(r.err, "/proc/self/stereoped-out: output folder cannot be created"))
+      << r.log();
   if (::geteuid() != 0) {  // permissions bind everyone but root
     const std::string locked = MakeTempDir("corrupt-locked");
     fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec);

@@ -9,32 +9,22 @@
 
 #include "app/commands.h"
 #include "reports/plot.h"
+#include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;       // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::MakeTempDir;
 using stereoped::testing::WriteText;
 
-struct Outcome {
-  int code;
-  std::string out;
-  std::string log;
-};
+using Outcome = stereoped::testing::CliOutcome;
 
 Outcome Eval(std::vector<std::string> args) {
-  args.insert(args.begin(), "eval");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int code = RunEval(static_cast<int>(argv.size()), argv.data());
-  const std::string out = ::testing::internal::GetCapturedStdout();
-  return {code, out, ::testing::internal::GetCapturedStderr()};
+  return stereoped::testing::RunCaptured(&RunEval, "eval", std::move(args));
 }
 
 nlohmann::json ReadJson(const std::string& path) {
@@ -46,7 +36,7 @@ int CountColor(const cv::Mat& img, const cv::Scalar& bgr) {
   int n = 0;
   for (int y = 0; y < img.rows; ++y) {
     for (int x = 0; x < img.cols; ++x) {
-      const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+      const cv::Vec3b& p = img.at<cv::Vec3b>(y, x);
       n += p[0] == bgr[0] && p[1] == bgr[1] && p[2] == bgr[2];
     }
   }
@@ -175,8 +165,8 @@ TEST_F(EvalCommand, MalformedAnnotationAndMissingFilesAreErrors) {
 // left out with one warning naming them; --strict makes it an error.
 TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsLeftOutUnlessStrict) {
   WriteText(dir_ + "/extra.idl", "\"left/image_00000077_0.png\": (10, 12, 50, 110):0.9.\n");
-  Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl",
-                    "--out", out_, "--strict"});
+  Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl", "--out",
+                    out_, "--strict"});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;
   EXPECT_FALSE(fs::exists(out_));

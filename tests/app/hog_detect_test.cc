@@ -7,13 +7,14 @@
 
 #include "app/commands.h"
 #include "eval/evaluation.h"
-#include "reports/hog_people.h"
 #include "io/idl.h"
+#include "reports/hog_people.h"
+#include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;       // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
@@ -24,15 +25,9 @@ const char* kLeft1 = "eth_bahnhof/stereo_pairs/image_00000001_0.png";
 const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
 
 int RunHog(std::vector<std::string> args, std::string* log) {
-  args.insert(args.begin(), "hog-detect");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int code = RunHogDetect(static_cast<int>(argv.size()), argv.data());
-  ::testing::internal::GetCapturedStdout();
-  *log = ::testing::internal::GetCapturedStderr();
-  return code;
+  auto outcome = stereoped::testing::RunCaptured(&RunHogDetect, "hog-detect", std::move(args));
+  *log = outcome.log;
+  return outcome.code;
 }
 
 TEST(HogDetect, OneBahnhofFrameGivesParseableScoredDetections) {

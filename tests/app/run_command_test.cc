@@ -1,25 +1,25 @@
 #include <gtest/gtest.h>
 
-#include <filesystem>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
-
 #include "app/commands.h"
 #include "eval/evaluation.h"
 #include "io/idl.h"
+#include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;    // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
@@ -29,20 +29,10 @@ using stereoped::testing::MakeTempDir;
 const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
 const char* kPairs = "eth_bahnhof/stereo_pairs";
 
-struct RunOutcome {
-  int code;
-  std::string log;
-};
+using RunOutcome = stereoped::testing::CliOutcome;
 
 RunOutcome RunCli(std::vector<std::string> args) {
-  args.insert(args.begin(), "run");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int code = RunRun(static_cast<int>(argv.size()), argv.data());
-  ::testing::internal::GetCapturedStdout();
-  return {code, ::testing::internal::GetCapturedStderr()};
+  return stereoped::testing::RunCaptured(&RunRun, "run", std::move(args));
 }
 
 std::string FrameFile(int index, int camera) {
@@ -53,10 +43,11 @@ std::string FrameFile(int index, int camera) {
 
 // A sequence folder with copies of Bahnhof frames `frames`.
 std::string MakeSequence(const std::vector<int>& frames) {
-  const std::string dir = MakeTempDir("seq");
+  std::string dir = MakeTempDir("seq");
   for (int f : frames) {
-    for (int cam : {0, 1}) fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(f, cam)),
-                                         dir + "/" + FrameFile(f, cam));
+    for (int cam : {0, 1})
+      fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(f, cam)),
+                    dir + "/" + FrameFile(f, cam));
   }
   return dir;
 }
@@ -64,7 +55,8 @@ std::string MakeSequence(const std::vector<int>& frames) {
 std::vector<std::string> Files(const std::string& dir) {
   std::vector<std::string> names;
   std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    names.push_back(e.path().filename().string());
   return names;
 }
 
@@ -78,10 +70,7 @@ int LineCount(const std::string& path) {
 class RunCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!stereoped::testing::DataExists(kCalib)) {
-      if (stereoped::testing::RunningInCi()) FAIL() << "missing " << DataPath(kCalib);
-      GTEST_SKIP() << "missing test data " << DataPath(kCalib);
-    }
+    STEREOPED_REQUIRE_DATA(kCalib);
     out_ = MakeTempDir("out");
   }
   std::string calib() const { return DataPath(kCalib); }
@@ -90,10 +79,11 @@ class RunCommand : public ::testing::Test {
 
 TEST_F(RunCommand, WritesOutputsForEveryFrame) {
   const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
-                            "--first", "1", "--last", "2", "--save-depth", "--save-labels"});
+                               "--first", "1", "--last", "2", "--save-depth", "--save-labels"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
-  for (const char* f : {"timing.csv", "timing.json", "config.yaml", "detections.jsonl",
-                        "disparity_00000001.png", "disparity_00000002.png", "labels_00000002.png"}) {
+  for (const char* f :
+       {"timing.csv", "timing.json", "config.yaml", "detections.jsonl", "disparity_00000001.png",
+        "disparity_00000002.png", "labels_00000002.png"}) {
     EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
   }
   EXPECT_EQ(LineCount(out_ + "/timing.csv"), 3);
@@ -112,18 +102,18 @@ TEST_F(RunCommand, WritesOutputsForEveryFrame) {
   EXPECT_GT(timing["stages"]["disparity"]["mean_ms"].get<double>(), 0.0);
   for (const auto& name : Files(out_)) EXPECT_EQ(name.find(".part"), std::string::npos) << name;
   // The saved config reproduces the run.
-  const RunOutcome again = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out",
-                                MakeTempDir("out"), "--first", "1", "--last", "1", "--config",
-                                out_ + "/config.yaml"});
+  const RunOutcome again =
+      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", MakeTempDir("out"),
+              "--first", "1", "--last", "1", "--config", out_ + "/config.yaml"});
   EXPECT_EQ(again.code, kExitOk) << again.log;
 }
 
 TEST_F(RunCommand, FixedGroundComesFromTheConfig) {
   const std::string config = MakeTempDir("config") + "/config.yaml";
   stereoped::testing::WriteText(config, "ground:\n  camera_height_m: 1.25\n  pitch_deg: 2.0\n");
-  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
-                               "--first", "1", "--last", "1", "--config", config, "--ground",
-                               "fixed"});
+  const RunOutcome r =
+      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--first", "1",
+              "--last", "1", "--config", config, "--ground", "fixed"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   std::ifstream in(out_ + "/detections.jsonl");
   std::string line;
@@ -133,7 +123,8 @@ TEST_F(RunCommand, FixedGroundComesFromTheConfig) {
   EXPECT_DOUBLE_EQ(record["ground"]["plane"]["height_m"].get<double>(), 1.25);
   EXPECT_NEAR(record["ground"]["plane"]["pitch_deg"].get<double>(), 2.0, 1e-9);
   EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--ground",
-                    "flying"}).code,
+                    "flying"})
+                .code,
             kExitUsage);
 }
 
@@ -205,9 +196,10 @@ TEST_F(RunCommand, RepeatTimesEveryPassAndWritesTheFirst) {
   EXPECT_EQ(LineCount(out_ + "/timing.csv"), 1 + 3 * 2);
   EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
   EXPECT_EQ(LineCount(out_ + "/detections.idl"), 2);  // an .idl names a frame once
-  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--repeat",
-                    "0"}).code,
-            kExitUsage);
+  EXPECT_EQ(
+      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--repeat", "0"})
+          .code,
+      kExitUsage);
 }
 
 // misses.csv holds exactly the annotated people >= min height whom the evaluation leaves
@@ -229,8 +221,8 @@ TEST_F(RunCommand, MissesAreExactlyTheUnmatchedPeople) {
     for (size_t g = 0; g < t->boxes.size(); ++g) {
       if (m.ground_truth_ignored[g] || m.ground_truth_matched_by[g] >= 0) continue;
       char key[96];
-      std::snprintf(key, sizeof(key), "%d,%.1f,%.1f", FrameIndexFromName(d.name),
-                    t->boxes[g].box.x, t->boxes[g].box.y);
+      std::snprintf(key, sizeof(key), "%d,%.1f,%.1f", FrameIndexFromName(d.name), t->boxes[g].box.x,
+                    t->boxes[g].box.y);
       expected.insert(key);
     }
   }
@@ -240,7 +232,7 @@ TEST_F(RunCommand, MissesAreExactlyTheUnmatchedPeople) {
   std::getline(in, line);
   EXPECT_EQ(line, "frame,x1,y1,x2,y2,height_px,lost_at");
   std::set<std::string> got;
-  const std::set<std::string> stages = {"depth", "labeling", "roi", "detector",
+  const std::set<std::string> stages = {"depth",   "labeling", "roi", "detector",
                                         "th_hard", "verifier", "box"};
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
@@ -276,7 +268,8 @@ TEST_F(RunCommand, MissesAreExactlyTheUnmatchedPeople) {
 TEST_F(RunCommand, KittiFolderWithoutCalibOrConfigFindsItsGround) {
   const char* kKitti = "kitti_odometry_slam_demo";
   STEREOPED_REQUIRE_DATA(kKitti);
-  const RunOutcome r = RunCli({"--sequence", DataPath(kKitti), "--out", out_, "--verifier", "none"});
+  const RunOutcome r =
+      RunCli({"--sequence", DataPath(kKitti), "--out", out_, "--verifier", "none"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   std::ifstream in(out_ + "/detections.jsonl");
   int frames = 0, right_ground = 0;
@@ -298,7 +291,8 @@ TEST_F(RunCommand, KittiFolderWithoutCalibOrConfigFindsItsGround) {
 TEST_F(RunCommand, SideBySideVideoGivesTheFoldersDetections) {
   const std::string video = MakeTempDir("video") + "/bahnhof.avi";
   {
-    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 14, cv::Size(1280, 480));
+    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 14,
+                           cv::Size(1280, 480));
     ASSERT_TRUE(writer.isOpened());
     for (int f = 1; f <= 5; ++f) {
       cv::Mat both;
@@ -309,9 +303,11 @@ TEST_F(RunCommand, SideBySideVideoGivesTheFoldersDetections) {
   }
   const std::string from_folder = MakeTempDir("folder-run");
   ASSERT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", from_folder,
-                    "--first", "1", "--last", "5"}).code, kExitOk);
-  const RunOutcome r = RunCli({"--video", video, "--layout", "side-by-side", "--calib", calib(),
-                               "--out", out_});
+                    "--first", "1", "--last", "5"})
+                .code,
+            kExitOk);
+  const RunOutcome r =
+      RunCli({"--video", video, "--layout", "side-by-side", "--calib", calib(), "--out", out_});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   const std::vector<IdlFrame> a = ReadIdlFile(from_folder + "/detections.idl");
   const std::vector<IdlFrame> b = ReadIdlFile(out_ + "/detections.idl");
@@ -320,25 +316,30 @@ TEST_F(RunCommand, SideBySideVideoGivesTheFoldersDetections) {
   for (size_t f = 0; f < a.size(); ++f) {
     for (const IdlBox& x : a[f].boxes) {
       ++boxes;
-      for (const IdlBox& y : b[f].boxes) matched += (x.box & y.box).area() / (x.box | y.box).area() >= 0.9;
+      for (const IdlBox& y : b[f].boxes)
+        matched += (x.box & y.box).area() / (x.box | y.box).area() >= 0.9;
     }
   }
   ASSERT_GT(boxes, 10);
   EXPECT_GE(matched, 0.9 * boxes);
   // Bad video sources are errors naming the file.
-  const RunOutcome missing = RunCli({"--video", video + ".none", "--calib", calib(), "--out", MakeTempDir("x")});
+  const RunOutcome missing =
+      RunCli({"--video", video + ".none", "--calib", calib(), "--out", MakeTempDir("x")});
   EXPECT_EQ(missing.code, kExitError);
   EXPECT_NE(missing.log.find(video + ".none: no such file"), std::string::npos) << missing.log;
   EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--video", video, "--calib", calib(), "--out",
-                    MakeTempDir("y")}).code,
-            kExitUsage) << "two sources";
+                    MakeTempDir("y")})
+                .code,
+            kExitUsage)
+      << "two sources";
 }
 
 TEST_F(RunCommand, BadCommandLineIsAUsageError) {
   EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs)}).code, kExitUsage);
-  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--first",
-                 "-3"}).code,
-            kExitUsage);
+  EXPECT_EQ(
+      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--first", "-3"})
+          .code,
+      kExitUsage);
 }
 
 TEST_F(RunCommand, UnwritableOutputFolder) {

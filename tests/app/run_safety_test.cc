@@ -3,8 +3,8 @@
 // nothing, a calibration for another image size, swapped cameras, replay from run.json, and the
 // smaller mistakes of issue 14, each with the message and exit code the README documents.
 
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -12,18 +12,17 @@
 
 #include <algorithm>
 #include <chrono>
-#include <functional>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include "app/commands.h"
 #include "io/idl.h"
@@ -66,8 +65,10 @@ class Child {
     argv.push_back(nullptr);
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 1, (logs_ + "/out").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&actions, 2, (logs_ + "/err").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 1, (logs_ + "/out").c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, 2, (logs_ + "/err").c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
     EXPECT_EQ(posix_spawn(&pid_, argv[0], &actions, nullptr, argv.data(), environ), 0);
     posix_spawn_file_actions_destroy(&actions);
   }
@@ -128,8 +129,8 @@ class RunSafety : public ::testing::Test {
     out_ = MakeTempDir("run-safety") + "/out";
   }
   std::vector<std::string> Args(const std::vector<std::string>& extra) const {
-    std::vector<std::string> a = {"run", "--sequence", DataPath(kPairs), "--calib",
-                                  DataPath(kCalib), "--out", out_};
+    std::vector<std::string> a = {
+        "run", "--sequence", DataPath(kPairs), "--calib", DataPath(kCalib), "--out", out_};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
   }
@@ -171,7 +172,8 @@ TEST_F(RunSafety, SecondRunIntoAFolderInUseFailsAtOnceAndTheFirstIsUntouched) {
   first.Signal(SIGTERM);
   EXPECT_EQ(first.Wait(), kExitInterrupted) << first.log();
   for (const std::string& line : Lines(out_ + "/detections.jsonl")) {
-    EXPECT_EQ(nlohmann::json::parse(line)["index"].get<int>() <= 2, true) << "frame 3 is not the first run's";
+    EXPECT_EQ(nlohmann::json::parse(line)["index"].get<int>() <= 2, true)
+        << "frame 3 is not the first run's";
   }
 }
 
@@ -191,7 +193,8 @@ TEST_F(RunSafety, AShorterSecondRunLeavesOnlyItsOwnFiles) {
 TEST_F(RunSafety, ARunThatProducesNothingLeavesNoFolder) {
   const std::string seq = MakeTempDir("empty-frames");
   for (int cam : {0, 1}) WriteText(seq + "/" + FrameFile(1, cam), "not a png");
-  const Outcome r = RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kCalib), "--out", out_});
+  const Outcome r =
+      RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kCalib), "--out", out_});
   EXPECT_EQ(r.code, kExitError) << r.log();
   EXPECT_NE(r.err.find("cannot be decoded"), std::string::npos) << r.log();
   EXPECT_FALSE(fs::exists(out_)) << "the folder it created is gone";
@@ -205,7 +208,8 @@ TEST_F(RunSafety, ACalibrationForAnotherImageSizeIsAnError) {
                cv::Size(1920, 1080));
     cv::imwrite(seq + "/" + FrameFile(1, cam), big);
   }
-  const Outcome r = RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kCalib), "--out", out_});
+  const Outcome r =
+      RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kCalib), "--out", out_});
   EXPECT_EQ(r.code, kExitError) << r.log();
   EXPECT_NE(r.err.find("the calibration is for another image size (about 6"), std::string::npos)
       << r.log();
@@ -216,11 +220,10 @@ TEST_F(RunSafety, SwappedCamerasAreNamedAtWarnLevel) {
   const std::string seq = MakeTempDir("swapped");
   fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(1, 0)), seq + "/" + FrameFile(1, 1));
   fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(1, 1)), seq + "/" + FrameFile(1, 0));
-  const Outcome r = RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kCalib), "--out", out_,
-                         "--log-level", "warn"});
+  const Outcome r = RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kCalib), "--out",
+                                  out_, "--log-level", "warn"});
   EXPECT_EQ(r.code, kExitOk) << r.log();
-  EXPECT_NE(r.err.find("left and right images are probably swapped"), std::string::npos)
-      << r.log();
+  EXPECT_NE(r.err.find("left and right images are probably swapped"), std::string::npos) << r.log();
   const Outcome ok = RunStereoped(Args({"--first", "1", "--last", "1", "--log-level", "warn"}));
   EXPECT_EQ(ok.err.find("swapped"), std::string::npos) << "no false alarm: " << ok.log();
   EXPECT_EQ(ok.err.find("libpng"), std::string::npos) << "no raw libpng warnings: " << ok.log();
@@ -268,20 +271,21 @@ TEST_F(RunSafety, SmallerMistakesGetMessagesAUserCanActOn) {
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.err.find(dir + "/plain.yaml: missing field K1"), std::string::npos) << r.log();
   // A truncated weights file says so.
-  const std::string weights = ReadAll(stereoped::testing::ProjectDataPath("verifier/jointdeep.weights"));
+  const std::string weights =
+      ReadAll(stereoped::testing::ProjectDataPath("verifier/jointdeep.weights"));
   WriteText(dir + "/cut.weights", weights.substr(0, 600));
   r = RunStereoped({"run", "--sequence", jpg, "--calib", DataPath(kCalib), "--out", out_ + "2",
-           "--verifier-weights", dir + "/cut.weights"});
+                    "--verifier-weights", dir + "/cut.weights"});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.log();
   // train-templates creates the bank's folder; calibrate wants the square size.
   r = RunStereoped({"train-templates", "--sequence", DataPath(kPairs), "--calib", DataPath(kCalib),
-           "--annotations", DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"), "--first",
-           "1", "--last", "2", "--out", dir + "/banks/new/x.yaml"});
+                    "--annotations", DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"),
+                    "--first", "1", "--last", "2", "--out", dir + "/banks/new/x.yaml"});
   EXPECT_EQ(r.code, kExitOk) << r.log();
   EXPECT_TRUE(fs::exists(dir + "/banks/new/x.yaml"));
   r = RunStereoped({"calibrate", "--left", "l*.png", "--right", "r*.png", "--board", "9x6", "--out",
-           dir + "/rig.yaml"});
+                    dir + "/rig.yaml"});
   EXPECT_EQ(r.code, kExitUsage);
   EXPECT_NE((r.out + r.err).find("--square"), std::string::npos) << r.log();
 }

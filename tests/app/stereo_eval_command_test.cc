@@ -2,15 +2,15 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-
 #include "app/commands.h"
 #include "io/kitti_disparity_io.h"
+#include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
@@ -22,30 +22,17 @@ using stereoped::testing::MakeTempDir;
 
 const char* kKitti = "kitti_stereo2012_m3n_fast_pd/data/";
 
-struct Outcome {
-  int code;
-  std::string out;
-  std::string log;
-};
+using Outcome = stereoped::testing::CliOutcome;
 
 Outcome StereoEval(std::vector<std::string> args) {
-  args.insert(args.begin(), "stereo-eval");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int code = RunStereoEval(static_cast<int>(argv.size()), argv.data());
-  const std::string out = ::testing::internal::GetCapturedStdout();
-  return {code, out, ::testing::internal::GetCapturedStderr()};
+  return stereoped::testing::RunCaptured(&RunStereoEval, "stereo-eval", std::move(args));
 }
 
 // A KITTI-layout copy of pairs 000000 and 000001 in a temp folder, to corrupt at will.
 class StereoEvalCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!stereoped::testing::DataExists(std::string(kKitti) + "disp_noc/000001_10.png")) {
-      GTEST_SKIP() << "missing test data " << DataPath(kKitti);
-    }
+    STEREOPED_REQUIRE_DATA(std::string(kKitti) + "disp_noc/000001_10.png");
     dir_ = MakeTempDir("stereo_eval");
     for (const char* sub : {"image_0", "image_1", "disp_noc"}) {
       fs::create_directories(fs::path(dir_) / sub);
@@ -56,8 +43,8 @@ class StereoEvalCommand : public ::testing::Test {
     }
   }
   std::vector<std::string> Args(const std::string& out) const {
-    return {"--left", dir_ + "/image_0", "--right", dir_ + "/image_1", "--gt",
-            dir_ + "/disp_noc", "--out", out};
+    return {"--left", dir_ + "/image_0",  "--right", dir_ + "/image_1",
+            "--gt",   dir_ + "/disp_noc", "--out",   out};
   }
   std::string dir_;
 };
@@ -68,9 +55,9 @@ TEST_F(StereoEvalCommand, TwoRealPairsWithTheDefaultConfiguration) {
   const Outcome r = StereoEval(args);
   ASSERT_EQ(r.code, kExitOk) << r.log;
   const fs::path out(dir_ + "/out");
-  for (const char* f : {"pairs.csv", "summary.json", "config.yaml", "error_maps/000000_10.png",
-                        "error_maps/000001_10.png", "disparity/000000_10.png",
-                        "disparity/000001_10.png"}) {
+  for (const char* f :
+       {"pairs.csv", "summary.json", "config.yaml", "error_maps/000000_10.png",
+        "error_maps/000001_10.png", "disparity/000000_10.png", "disparity/000001_10.png"}) {
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
   }
   std::ifstream in((out / "summary.json").string());
@@ -146,7 +133,8 @@ TEST_F(StereoEvalCommand, BadConfigAndCommandLine) {
   args.push_back(config);
   const Outcome r = StereoEval(args);
   EXPECT_EQ(r.code, kExitError);
-  EXPECT_NE(r.log.find("DisparityOptions::hole_filling"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("disparity.hole_filling"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("expected none, background or wls"), std::string::npos) << r.log;
   EXPECT_EQ(StereoEval({"--left", dir_}).code, kExitUsage);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
@@ -70,21 +71,26 @@ TEST_F(SampleSet, FindsTheBoardInEveryImage) {
 TEST_F(SampleSet, CalibratesLikeOpenCvsOwnResult) {
   const StereoCalibrationResult r = CalibrateStereo(Samples().pairs, kImageSize, {});
   EXPECT_EQ(r.used_pairs, 13);
-  EXPECT_LT(r.rms_px, 0.21);  // measured 0.197 px (issue: < 0.5)
+  // Tolerances are the requirements (and OpenCV's reference result), not today's figures:
+  // measured rms 0.197 px, f 533.8 / 537.0 px, B 0.0832 m, |dy| median 0.081 / max 0.64 px.
+  EXPECT_LE(r.rms_px, StereoCalibrationOptions{}.max_good_rms_px);  // "good" as calibrate says
   EXPECT_TRUE(r.good);
   // OpenCV's stereo_calib result in intrinsics.yml: f = 534.8 px; measured 533.8 (left) and
   // 537.0 (right). The rectified focal length (alpha 0 keeps only valid pixels) is 515.6 px.
   EXPECT_NEAR(r.rig.left.fx(), 534.8, 0.02 * 534.8);
   EXPECT_NEAR(r.rig.right.fx(), 534.8, 0.02 * 534.8);
-  EXPECT_NEAR(r.focal_px, 515.6, 0.5);
-  EXPECT_NEAR(r.baseline_m, 0.0836, 0.02 * 0.0836);  // measured 0.0832 m
-  EXPECT_LT(r.median_abs_dy_px, 0.1);                // measured 0.081 px (issue: < 0.3)
-  EXPECT_LT(r.max_abs_dy_px, 0.7);                   // measured 0.64 px
-  // 2 atan(320 / 515.6) = 63.6 deg (measured 63.6 x 49.9).
-  EXPECT_NEAR(r.fov_horizontal_deg, 63.6, 0.2);
-  EXPECT_NEAR(r.fov_vertical_deg, 49.9, 0.2);
-  EXPECT_GT(r.coverage_left, 0.42);   // measured 0.431
-  EXPECT_GT(r.coverage_right, 0.42);  // measured 0.430
+  // alpha 0 crops to valid pixels, so the rectified focal length exceeds neither raw one.
+  EXPECT_LE(r.focal_px, std::max(r.rig.left.fx(), r.rig.right.fx()));
+  EXPECT_GT(r.focal_px, 0.9 * std::min(r.rig.left.fx(), r.rig.right.fx()));
+  EXPECT_NEAR(r.baseline_m, 0.0836, 0.02 * 0.0836);
+  EXPECT_LT(r.median_abs_dy_px, 0.3);  // rows agree after rectification
+  EXPECT_LT(r.max_abs_dy_px, 1.0);
+  // The field of view follows from the rectified focal length and the 640x480 image.
+  EXPECT_NEAR(r.fov_horizontal_deg, 2 * std::atan(320.0 / r.focal_px) * 180 / CV_PI, 1.0);
+  EXPECT_NEAR(r.fov_vertical_deg, 2 * std::atan(240.0 / r.focal_px) * 180 / CV_PI, 1.0);
+  // No coverage warning on OpenCV's own sample set.
+  EXPECT_GE(r.coverage_left, StereoCalibrationOptions{}.min_coverage);
+  EXPECT_GE(r.coverage_right, StereoCalibrationOptions{}.min_coverage);
   for (const PairReport& p : r.pairs) {
     EXPECT_TRUE(p.used) << p.left_name;
     EXPECT_FALSE(p.outlier) << p.left_name << " " << p.rms_px;

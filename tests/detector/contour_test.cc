@@ -1,10 +1,9 @@
+#include "detector/contour.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
-
 #include <opencv2/imgproc.hpp>
-
-#include "detector/contour.h"
 
 namespace stereoped::detector {
 namespace {
@@ -16,7 +15,8 @@ cv::Mat TwoPeople() {
     cv::circle(depth, cv::Point(cx, 40), 14, cv::Scalar(5.0f), cv::FILLED);
     cv::rectangle(depth, cv::Rect(cx - 35, 58, 70, 142), cv::Scalar(5.0f), cv::FILLED);
   }
-  cv::rectangle(depth, cv::Rect(0, 150, 240, 50), cv::Scalar(12.0f), cv::FILLED);  // background wall
+  cv::rectangle(depth, cv::Rect(0, 150, 240, 50), cv::Scalar(12.0f),
+                cv::FILLED);  // background wall
   return depth;
 }
 
@@ -24,10 +24,10 @@ TEST(Contour, TopContourFindsTheHighestPixelInTheBand) {
   const cv::Mat depth = TwoPeople();
   const std::vector<int> contour = TopContour(depth, cv::Rect(0, 0, 240, 200), 4.5f, 5.5f);
   ASSERT_EQ(contour.size(), 240u);
-  EXPECT_EQ(contour[70], 26);    // head top
-  EXPECT_EQ(contour[40], 58);    // shoulder
-  EXPECT_EQ(contour[5], -1);     // only the wall, outside the band
-  EXPECT_EQ(contour[120], -1);   // between the people
+  EXPECT_EQ(contour[70], 26);   // head top
+  EXPECT_EQ(contour[40], 58);   // shoulder
+  EXPECT_EQ(contour[5], -1);    // only the wall, outside the band
+  EXPECT_EQ(contour[120], -1);  // between the people
 }
 
 TEST(Contour, TwoHeadsGiveTwoMaxima) {

@@ -1,13 +1,14 @@
+#include "detector/person_proposals.h"
+
 #include <gtest/gtest.h>
 
 #include <array>
 #include <stdexcept>
 
-#include "detector/person_proposals.h"
 #include "detector/roi_extractor.h"
 
 namespace stereoped::detector {
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 namespace {
 

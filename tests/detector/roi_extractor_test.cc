@@ -1,10 +1,11 @@
+#include "detector/roi_extractor.h"
+
 #include <gtest/gtest.h>
 
-#include "detector/roi_extractor.h"
 #include "detector/upper_body_detector.h"
 
 namespace stereoped::detector {
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 namespace {
 
@@ -18,7 +19,8 @@ std::vector<groundplane::ObjectPoint> Boxes(const groundplane::GroundPlane& plan
     for (double x = b[0] - b[2] / 2; x <= b[0] + b[2] / 2; x += step) {
       for (double h = 0.25; h <= b[3]; h += step) {
         const Eigen::Vector3d p = PointOnPlane(plane, Eigen::Vector2d(x, b[1])) + h * plane.normal;
-        const int u = static_cast<int>(500 * p.x() / p.z() + 320), v = static_cast<int>(500 * p.y() / p.z() + 240);
+        const int u = static_cast<int>(500 * p.x() / p.z() + 320),
+                  v = static_cast<int>(500 * p.y() / p.z() + 240);
         points.push_back({p.cast<float>(), plane.GroundCoordinates(p).cast<float>(),
                           static_cast<float>(h), u, v});
       }
@@ -39,13 +41,14 @@ stereo::RectifiedGeometry Camera() {
 
 TEST(RoiExtractor, OneRoiPerPersonAndGatesOnHeight) {
   const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
-  const auto points = Boxes(plane, {{-1.0, 5.0, 0.5, 1.75}, {1.5, 9.0, 0.5, 1.6},  // two people
-                                    {0.0, 7.0, 0.3, 0.6},                           // a bollard
-                                    {3.0, 6.0, 0.3, 3.5}});                         // a pole top
+  const auto points = Boxes(plane, {{-1.0, 5.0, 0.5, 1.75},
+                                    {1.5, 9.0, 0.5, 1.6},    // two people
+                                    {0.0, 7.0, 0.3, 0.6}});  // a bollard
+  // (No pole: what rises above labeling.object_max_m is elevated structure, never object points.)
   const RoiExtractor extractor{RoiOptions{}};
   const RoiResult r = extractor.Extract({&points, plane, Camera(), 1});
-  EXPECT_EQ(r.components, 4);
-  EXPECT_EQ(r.rejected_height, 2);
+  EXPECT_EQ(r.components, 3);
+  EXPECT_EQ(r.rejected_height, 1);
   ASSERT_EQ(r.rois.size(), 2u);
   for (const Roi& roi : r.rois) {
     const bool near = roi.median_depth_m < 7;
@@ -71,7 +74,8 @@ TEST(RoiExtractor, SplitsAPersonFromThePoleBesideThem) {
   EXPECT_EQ(split.splits, 1);
   ASSERT_EQ(split.rois.size(), 2u);
   // The person's part: centred on x = 0, 0.5 m (31 px at 8 m, +20 %) wide, 1.75 m tall.
-  const Roi& person = split.rois[0].ground_xz.x() < split.rois[1].ground_xz.x() ? split.rois[0] : split.rois[1];
+  const Roi& person =
+      split.rois[0].ground_xz.x() < split.rois[1].ground_xz.x() ? split.rois[0] : split.rois[1];
   EXPECT_NEAR(person.ground_xz.x(), 0.0, 0.05);
   EXPECT_NEAR(person.top_height_m, 1.75, 0.05);
   EXPECT_NEAR(person.box.x + person.box.width / 2, 320.0, 3.0);
@@ -114,12 +118,15 @@ TEST(UpperBodyDetector, EmptyRoiAndEmptyDepthGiveNoDetections) {
   const UpperBodyDetector detector(bank, UpperBodyDetectorOptions{});
   const std::vector<Roi> rois(1);  // a zero-sized ROI
   const cv::Mat depth(480, 640, CV_32F, cv::Scalar(0));
-  EXPECT_TRUE(detector.Detect({depth, &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
-  EXPECT_TRUE(detector.Detect({cv::Mat(), &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
+  EXPECT_TRUE(
+      detector.Detect({depth, &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
+  EXPECT_TRUE(
+      detector.Detect({cv::Mat(), &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
   std::vector<Roi> big(1);
   big[0].box = cv::Rect2d(100, 100, 80, 200);
   big[0].median_depth_m = 5;
-  EXPECT_TRUE(detector.Detect({depth, &big, groundplane::GroundPlane{}, Camera()}).detections.empty())
+  EXPECT_TRUE(
+      detector.Detect({depth, &big, groundplane::GroundPlane{}, Camera()}).detections.empty())
       << "no depth in the ROI";
 }
 

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "detector/score_calibration.h"
+
+#include <gtest/gtest.h>
 
 namespace stereoped::detector {
 namespace {
@@ -23,7 +23,8 @@ TEST(ScoreCalibration, FitsAMonotonicProbability) {
 }
 
 TEST(ScoreCalibration, SeparableDataStaysFinite) {
-  const ScoreCalibration c = FitScoreCalibration({0.1, 0.12, 0.3, 0.35}, {true, true, false, false});
+  const ScoreCalibration c =
+      FitScoreCalibration({0.1, 0.12, 0.3, 0.35}, {true, true, false, false});
   ASSERT_TRUE(c.fitted);
   EXPECT_TRUE(std::isfinite(c.bias) && std::isfinite(c.slope));
   EXPECT_GT(c.Score(0.1), 0.5);

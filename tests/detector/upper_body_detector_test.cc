@@ -3,16 +3,16 @@
 // detector (a sign flipped in the window offset, a distance bank that always takes its first
 // template) fails here.
 
+#include "detector/upper_body_detector.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
-
 #include <opencv2/imgproc.hpp>
 
 #include "detector/depth_window.h"
 #include "detector/roi_extractor.h"
-#include "detector/upper_body_detector.h"
 
 namespace stereoped::detector {
 namespace {
@@ -29,25 +29,35 @@ stereo::RectifiedGeometry Camera() {
   return g;
 }
 
-groundplane::GroundPlane Level() { return groundplane::GroundPlane::FromHeightPitchRoll(kCameraHeight, 0, 0); }
+groundplane::GroundPlane Level() {
+  return groundplane::GroundPlane::FromHeightPitchRoll(kCameraHeight, 0, 0);
+}
 
 // A person's front as a depth silhouette: a round head (0.22 m), a neck, shoulders 0.46 m wide
 // and a body down to the ground, all at depth z, standing at lateral x (metres), `height` tall.
 // Background: no depth. Returns the head top's image point.
 cv::Point2d RenderPerson(cv::Mat* depth, double x, double z, double height = 1.75) {
   const auto u = [&](double X) { return kCx + kF * X / z; };
-  const auto v = [&](double h) { return kCy + kF * (kCameraHeight - h) / z; };  // height above ground
+  const auto v = [&](double h) {
+    return kCy + kF * (kCameraHeight - h) / z;
+  };  // height above ground
   const float d = static_cast<float>(z);
   const double head_r = 0.11;
-  const cv::Point head(static_cast<int>(std::lround(u(x))), static_cast<int>(std::lround(v(height - head_r))));
-  cv::circle(*depth, head, static_cast<int>(std::lround(kF * head_r / z)), cv::Scalar(d), cv::FILLED);
+  const cv::Point head(static_cast<int>(std::lround(u(x))),
+                       static_cast<int>(std::lround(v(height - head_r))));
+  cv::circle(*depth, head, static_cast<int>(std::lround(kF * head_r / z)), cv::Scalar(d),
+             cv::FILLED);
   cv::rectangle(*depth, cv::Point(static_cast<int>(u(x - 0.06)), static_cast<int>(v(height - 0.2))),
-                cv::Point(static_cast<int>(u(x + 0.06)), static_cast<int>(v(height - 0.27))), cv::Scalar(d), cv::FILLED);
+                cv::Point(static_cast<int>(u(x + 0.06)), static_cast<int>(v(height - 0.27))),
+                cv::Scalar(d), cv::FILLED);
   // Shoulders and torso, then the legs.
-  cv::rectangle(*depth, cv::Point(static_cast<int>(u(x - 0.23)), static_cast<int>(v(height - 0.27))),
-                cv::Point(static_cast<int>(u(x + 0.23)), static_cast<int>(v(0.9))), cv::Scalar(d), cv::FILLED);
+  cv::rectangle(*depth,
+                cv::Point(static_cast<int>(u(x - 0.23)), static_cast<int>(v(height - 0.27))),
+                cv::Point(static_cast<int>(u(x + 0.23)), static_cast<int>(v(0.9))), cv::Scalar(d),
+                cv::FILLED);
   cv::rectangle(*depth, cv::Point(static_cast<int>(u(x - 0.17)), static_cast<int>(v(0.9))),
-                cv::Point(static_cast<int>(u(x + 0.17)), static_cast<int>(v(0.02))), cv::Scalar(d), cv::FILLED);
+                cv::Point(static_cast<int>(u(x + 0.17)), static_cast<int>(v(0.02))), cv::Scalar(d),
+                cv::FILLED);
   return {u(x), v(height)};
 }
 
@@ -92,7 +102,9 @@ TEST(UpperBodyDetector, FindsARenderedPersonWithTheBoxOnHim) {
     const double side = kF * 1.75 / z / 3.0;  // the window is a third of the person
     // The window is centred on the head, its top above the head by head_top_fraction.
     EXPECT_NEAR(d.upper_body_box.x + d.upper_body_box.width / 2, head.x, 0.08 * side) << x;
-    EXPECT_NEAR(d.upper_body_box.y + wo.head_top_fraction * d.upper_body_box.height, head.y, 0.1 * side) << x;
+    EXPECT_NEAR(d.upper_body_box.y + wo.head_top_fraction * d.upper_body_box.height, head.y,
+                0.1 * side)
+        << x;
     EXPECT_NEAR(d.upper_body_box.width, side, 0.12 * side);
     // The full body runs from the head top down to the ground under the person.
     EXPECT_NEAR(d.full_body_box.br().y, kCy + kF * kCameraHeight / z, 3.0) << x;
@@ -100,7 +112,7 @@ TEST(UpperBodyDetector, FindsARenderedPersonWithTheBoxOnHim) {
     EXPECT_NEAR(d.ground_xz.x(), x, 0.05);
     // Not 0: the search steps (5 % of the window in position, 10 % in scale) and the ROI's box
     // height do not land exactly where the template was cut; a mismatched template reads > 0.3.
-    EXPECT_LT(d.distance, 0.1);
+    EXPECT_LT(d.template_distance, 0.1);
     EXPECT_GT(d.score, 0.8);
   }
 }
@@ -131,8 +143,8 @@ TEST(UpperBodyDetector, DistanceBankUsesTheTemplateOfTheWindowsDepth) {
   ASSERT_FALSE(rf.detections.empty());
   EXPECT_EQ(rn.detections[0].template_index, 0);
   EXPECT_EQ(rf.detections[0].template_index, 1);
-  EXPECT_LT(rn.detections[0].distance, 0.05);
-  EXPECT_GT(rf.detections[0].distance, 5 * rn.detections[0].distance + 0.02)
+  EXPECT_LT(rn.detections[0].template_distance, 0.05);
+  EXPECT_GT(rf.detections[0].template_distance, 5 * rn.detections[0].template_distance + 0.02)
       << "the far person is compared with the far template, which he does not match";
 }
 
@@ -163,7 +175,8 @@ TEST(SuppressNonMaxima, KeepsTheBestOfOverlappingBoxesAndAllSeparateOnes) {
     return d;
   };
   // 0 and 1 overlap by IoU 0.6 (shift 10 of 40: 30*40 / (2*1600 - 1200)); 2 stands apart.
-  const std::vector<Detection> kept = SuppressNonMaxima({det(0, 0.7), det(10, 0.9), det(200, 0.5)}, 0.3);
+  const std::vector<Detection> kept =
+      SuppressNonMaxima({det(0, 0.7), det(10, 0.9), det(200, 0.5)}, 0.3);
   ASSERT_EQ(kept.size(), 2u);
   EXPECT_DOUBLE_EQ(kept[0].score, 0.9);
   EXPECT_DOUBLE_EQ(kept[1].score, 0.5);
@@ -184,11 +197,12 @@ TEST(DepthWindow, MedianIgnoresZerosAndTheWindowIsNormalisedWithinItsBand) {
   EXPECT_FLOAT_EQ(WindowCentreDepth(depth, window, wo), 5.0f);
   const cv::Mat x = NormalisedWindow(depth, window, 40, wo);
   ASSERT_EQ(x.rows, 40);
-  EXPECT_FLOAT_EQ(x.at<float>(15, 15), 1.0f);                    // 5 m / 5 m
-  EXPECT_NEAR(x.at<float>(15, 11), 5.4f / 5.0f, 1e-6);           // in the band
+  EXPECT_FLOAT_EQ(x.at<float>(15, 15), 1.0f);           // 5 m / 5 m
+  EXPECT_NEAR(x.at<float>(15, 11), 5.4f / 5.0f, 1e-6);  // in the band
   EXPECT_FLOAT_EQ(x.at<float>(20, 20), 0.0f) << "9 m is background";
   EXPECT_FLOAT_EQ(x.at<float>(2, 2), 0.0f);
-  EXPECT_TRUE(NormalisedWindow(depth, cv::Rect2d(0, 0, 10, 10), 40, wo).empty()) << "no centre depth";
+  EXPECT_TRUE(NormalisedWindow(depth, cv::Rect2d(0, 0, 10, 10), 40, wo).empty())
+      << "no centre depth";
 }
 
 }  // namespace

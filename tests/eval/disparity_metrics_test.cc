@@ -1,18 +1,18 @@
-#include <gtest/gtest.h>
+#include "eval/disparity_metrics.h"
 
-#include <string>
+#include <gtest/gtest.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
-#include "stereo/disparity_estimator.h"
-#include "eval/disparity_metrics.h"
 #include "io/kitti_disparity_io.h"
+#include "stereo/disparity_estimator.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::eval {
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace {
 
 using stereoped::testing::DataPath;
@@ -60,7 +60,7 @@ TEST(DisparityMetrics, ErrorImageColoursByKittiScale) {
   est.at<float>(0, 0) = 30.05f;  // |e| / 3 < 1/16: the darkest blue
   est.at<float>(0, 1) = 90.0f;   // 60 px off: the darkest red
   gt.at<float>(0, 3) = 0.0f;
-  est.at<float>(0, 3) = 12.0f;   // an estimate without ground truth: dark gray
+  est.at<float>(0, 3) = 12.0f;  // an estimate without ground truth: dark gray
   const cv::Mat image = DisparityErrorImage(est, gt);
   ASSERT_EQ(image.type(), CV_8UC3);
   EXPECT_EQ(image.at<cv::Vec3b>(0, 0), cv::Vec3b(149, 54, 49));
@@ -71,8 +71,8 @@ TEST(DisparityMetrics, ErrorImageColoursByKittiScale) {
 
 TEST(KittiDisparityIo, RoundTripKeepsValuesToAQuarterOfAHundredthOfAPixel) {
   cv::Mat d(3, 4, CV_32F);
-  const float values[12] = {0.0f, -3.0f, 0.001f, 1.0f, 12.34567f, 100.5f,
-                            255.99f, 300.0f, 0.0f, 64.0f, 7.25f, 0.5f};
+  const float values[12] = {0.0f,    -3.0f,  0.001f, 1.0f,  12.34567f, 100.5f,
+                            255.99f, 300.0f, 0.0f,   64.0f, 7.25f,     0.5f};
   for (int i = 0; i < 12; ++i) d.at<float>(i / 4, i % 4) = values[i];
   const std::string path = MakeTempDir("kitti_io") + "/d.png";
   WriteKittiDisparity(path, d);
@@ -125,8 +125,8 @@ TEST(HoleFilling, BackgroundTakesTheFartherNeighbourAndRespectsTheWidthLimit) {
   cv::Mat d = (cv::Mat_<float>(1, 12) << 0, 0, 10, 0, 0, 30, 30, 0, 0, 0, 0, 20);
   cv::Mat limited = d.clone();
   FillHolesWithBackground(0, &d);
-  const cv::Mat expected = (cv::Mat_<float>(1, 12) << 10, 10, 10, 10, 10, 30, 30, 20, 20, 20,
-                            20, 20);
+  const cv::Mat expected =
+      (cv::Mat_<float>(1, 12) << 10, 10, 10, 10, 10, 30, 30, 20, 20, 20, 20, 20);
   EXPECT_EQ(cv::countNonZero(d != expected), 0) << d;
   FillHolesWithBackground(2, &limited);
   const cv::Mat expected_limited =
@@ -172,8 +172,8 @@ TEST(Disparity, PaddingMatchesTheLeftBorder) {
 
 TEST(DisparityOptions, CheckRejectsBadPostFilterValues) {
   DisparityOptions o;
-  o.hole_filling = "inpaint";
-  EXPECT_THROW(o.Check(), std::invalid_argument);
+  EXPECT_THROW(stereo::ParseHoleFilling("inpaint"), std::invalid_argument);
+  EXPECT_EQ(stereo::ParseHoleFilling("wls"), stereo::HoleFilling::kWls);
   o = DisparityOptions{};
   o.median_filter_px = 4;
   EXPECT_THROW(o.Check(), std::invalid_argument);

@@ -1,18 +1,18 @@
 // Each stage of the miss attribution, in order, on a synthetic frame: an ideal rig (no
 // distortion, parallel cameras) so that raw and rectified boxes coincide.
 
-#include <gtest/gtest.h>
-
 #include "eval/miss_attribution.h"
 
+#include <gtest/gtest.h>
+
 namespace stereoped::eval {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 namespace {
 
 stereo::Rectifier IdealRectifier() {
@@ -33,7 +33,8 @@ struct Frame {
     out.labels.stride = 2;
     for (int v = static_cast<int>(box.y); v < box.y + box.height; v += 2) {
       for (int u = static_cast<int>(box.x); u < box.x + box.width; u += 2) {
-        out.labels.object_points.push_back({Eigen::Vector3f(0, 0, 6), Eigen::Vector2f(0, 6), 1.0f, u, v});
+        out.labels.object_points.push_back(
+            {Eigen::Vector3f(0, 0, 6), Eigen::Vector2f(0, 6), 1.0f, u, v});
       }
     }
     detector::Roi roi;
@@ -106,8 +107,8 @@ TEST(MissAttribution, MatchedAndIgnoredPeopleAreNoMisses) {
   Frame f(kPerson);
   f.AddCandidate(kPerson, pipeline::Decision::kAcceptedByVerifier, true);
   const cv::Rect2d small(500, 200, 15, 40);  // below 50 px: ignore
-  const std::vector<Miss> misses = AttributeMisses(
-      1, {{kPerson, 1.0, false}, {small, 1.0, false}}, f.out, rectifier, EvaluationOptions{});
+  const std::vector<Miss> misses = AttributeMisses(1, {{kPerson, 1.0, false}, {small, 1.0, false}},
+                                                   f.out, rectifier, EvaluationOptions{});
   EXPECT_TRUE(misses.empty());
   EXPECT_EQ(CountMisses(misses), std::vector<int>(kLostAtCount, 0));
 }

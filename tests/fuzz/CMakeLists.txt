@@ -39,4 +39,6 @@ endif()
 if(STEREOPED_BUILD_TESTS)
   stereoped_add_test(fuzz findings SOURCES findings_test.cc
       DEPS stereoped_app stereoped_io)
+  target_compile_definitions(test_fuzz_findings PRIVATE
+      STEREOPED_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 endif()

@@ -8,7 +8,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const stereoped::pipeline::PipelineConfig config =
         stereoped::pipeline::ParsePipelineConfig(stereoped::fuzz::AsText(data, size), "fuzz.yaml");
     // What was accepted must be written and read back.
-    stereoped::pipeline::ParsePipelineConfig(stereoped::pipeline::PipelineConfigToYaml(config), "again");
+    stereoped::pipeline::ParsePipelineConfig(stereoped::pipeline::PipelineConfigToYaml(config),
+                                             "again");
   });
   return 0;
 }

@@ -31,7 +31,8 @@ TEST(FuzzCorpus, EveryInputIsParsedOrRejected) {
     const std::string data = bytes.str();
     // Undocumented exceptions escape the target and fail this test; crashes and sanitizer
     // reports (asan build) end it.
-    EXPECT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(data.data()), data.size()), 0);
+    EXPECT_EQ(LLVMFuzzerTestOneInput(reinterpret_cast<const uint8_t*>(data.data()), data.size()),
+              0);
   }
 }
 

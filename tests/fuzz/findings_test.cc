@@ -43,10 +43,10 @@ std::string SmallBankText() {
 
 // predecessor_template: x_size * y_size overflowed int (UBSan: signed integer overflow).
 TEST(FuzzFindings, HugePredecessorSizeIsAnErrorNotAnOverflow) {
-  const std::string msg = ErrorOf(
-      "upper_body_template.yaml",
-      "upper_body_detector: {x_size: 65536, y_size: 65536, upper_body_template: [1]}",
-      [](const std::string& p) { io::ReadPredecessorTemplate(p); });
+  const std::string msg =
+      ErrorOf("upper_body_template.yaml",
+              "upper_body_detector: {x_size: 65536, y_size: 65536, upper_body_template: [1]}",
+              [](const std::string& p) { io::ReadPredecessorTemplate(p); });
   EXPECT_NE(msg.find("x_size * y_size = 4294967296 numbers"), std::string::npos) << msg;
 }
 
@@ -57,16 +57,17 @@ TEST(FuzzFindings, FrameIndexTooLargeForAnIntIsNotAnEthFrame) {
 }
 
 // template_bank: a stray ':' in a matrix made OpenCV's parser throw std::length_error, which
-// escaped as an uncaught exception (std::terminate) instead of a named error.
-TEST(FuzzFindings, TemplateBankOpenCvParserErrorsAreNamed) {
+// escaped as an uncaught exception (std::terminate) instead of a named error. Banks are read
+// with yaml-cpp since; its parse errors are named with the line.
+TEST(FuzzFindings, TemplateBankParserErrorsAreNamed) {
   std::string text = SmallBankText();
-  const size_t at = text.find("         dt: f");
+  const size_t at = text.find("rows: 8");
   ASSERT_NE(at, std::string::npos) << text;
-  text.replace(at, 14, "      :  dt: f");
-  const std::string msg = ErrorOf("bank.yaml", text, [](const std::string& p) {
-    io::ReadTemplateBank(p);
-  });
-  EXPECT_NE(msg.find("template bank"), std::string::npos) << msg;
+  text.replace(at, 7, "rows: [8");
+  const std::string msg =
+      ErrorOf("bank.yaml", text, [](const std::string& p) { io::ReadTemplateBank(p); });
+  EXPECT_NE(msg.find("not a readable template bank"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line "), std::string::npos) << msg;
 }
 
 // template_bank and opencv_yaml_rig: a corrupt rows/cols made OpenCV allocate tens of GB
@@ -76,7 +77,8 @@ TEST(FuzzFindings, HugeDeclaredMatricesAreRejectedBeforeAllocation) {
   const size_t rows = bank.find("rows: 8");
   ASSERT_NE(rows, std::string::npos);
   bank.replace(rows, 7, "rows: 2000000000");
-  std::string msg = ErrorOf("bank.yaml", bank, [](const std::string& p) { io::ReadTemplateBank(p); });
+  std::string msg =
+      ErrorOf("bank.yaml", bank, [](const std::string& p) { io::ReadTemplateBank(p); });
   EXPECT_NE(msg.find("mean is 8x2000000000, expected 8x8"), std::string::npos) << msg;
 
   calib::StereoRig rig;
@@ -88,26 +90,36 @@ TEST(FuzzFindings, HugeDeclaredMatricesAreRejectedBeforeAllocation) {
   ASSERT_NE(k2, std::string::npos) << yaml;
   yaml.replace(k2, 7, "rows: 2000000000");
   msg = ErrorOf("rig.yaml", yaml, [](const std::string& p) { io::ReadOpenCvYamlRig(p); });
-  EXPECT_NE(msg.find("field K2: rows and cols must be integers in 1..16"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("field K2: rows and cols must be integers in 1..16"), std::string::npos)
+      << msg;
 }
 
 // template_bank: OpenCV 4.6's base64 reader looped forever on a corrupt !!binary block (the
-// input is corpus/template_bank/timeout-base64.yaml); such blocks are rejected before OpenCV.
+// inputs are corpus/template_bank/timeout-*.yaml); banks are read with yaml-cpp since.
 TEST(FuzzFindings, CorruptBase64InATemplateBankIsNamed) {
   std::string text = SmallBankText();
-  const size_t block = text.find("!!binary |");
+  const size_t block = text.find("!!binary");
   ASSERT_NE(block, std::string::npos) << text;
-  const size_t data_line = text.find('\n', block) + 1;
-  text.insert(text.find_first_not_of(' ', data_line) + 4, "\xff%");
-  const std::string msg = ErrorOf("bank.yaml", text, [](const std::string& p) { io::ReadTemplateBank(p); });
-  EXPECT_NE(msg.find("corrupt base64 data in a !!binary block"), std::string::npos) << msg;
+  const size_t data = text.find_first_of("\"|", block) + 2;
+  text.insert(text.find_first_not_of(" \n", data) + 4, "\xff%");
+  std::string msg =
+      ErrorOf("bank.yaml", text, [](const std::string& p) { io::ReadTemplateBank(p); });
+  EXPECT_NE(msg.find("mean: data is not base64 binary"), std::string::npos) << msg;
   EXPECT_NO_THROW(io::ParseTemplateBank(SmallBankText(), "good"));
+  // The OpenCV-written corpus inputs that hung FileStorage fail with a message, at once.
+  for (const char* name : {"timeout-base64.yaml", "timeout-base64-header.yaml"}) {
+    const std::string path = std::string(STEREOPED_FUZZ_CORPUS_DIR) + "/template_bank/" + name;
+    msg = ErrorOf(name, io::ReadTextFile(path),
+                  [](const std::string& p) { io::ReadTemplateBank(p); });
+    EXPECT_NE(msg.find(name), std::string::npos) << msg;
+  }
 }
 
 // opencv_yaml_rig: a document that is not a mapping made fs[key] assert (cv::Exception escaped).
 TEST(FuzzFindings, YamlRigThatIsNotAMappingIsNamed) {
   for (const char* text : {"%YAML:1.0\n---\n- 1\n- 2\n", "%YAML:1.0\n---\nplain text\n"}) {
-    const std::string msg = ErrorOf("rig.yaml", text, [](const std::string& p) { io::ReadOpenCvYamlRig(p); });
+    const std::string msg =
+        ErrorOf("rig.yaml", text, [](const std::string& p) { io::ReadOpenCvYamlRig(p); });
     EXPECT_NE(msg.find("not"), std::string::npos) << msg;
   }
 }

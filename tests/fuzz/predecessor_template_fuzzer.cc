@@ -4,9 +4,8 @@
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string path = stereoped::fuzz::WriteScratchFile(
-      "upper_body_template.yaml", stereoped::fuzz::AsText(data, size));
-  stereoped::fuzz::ExpectParsedOrRejected(
-      [&] { stereoped::io::ReadPredecessorTemplate(path); });
+  const std::string path = stereoped::fuzz::WriteScratchFile("upper_body_template.yaml",
+                                                             stereoped::fuzz::AsText(data, size));
+  stereoped::fuzz::ExpectParsedOrRejected([&] { stereoped::io::ReadPredecessorTemplate(path); });
   return 0;
 }

@@ -6,10 +6,9 @@
 #include <fstream>
 #include <iostream>
 #include <limits>
-#include <string>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "io/jointdeep_weights_io.h"
 #include "io/rig_io.h"

@@ -3,8 +3,7 @@
 #include "tests/fuzz/fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  stereoped::fuzz::ExpectParsedOrRejected([&] {
-    stereoped::io::ParseTemplateBank(stereoped::fuzz::AsText(data, size), "fuzz.yaml");
-  });
+  stereoped::fuzz::ExpectParsedOrRejected(
+      [&] { stereoped::io::ParseTemplateBank(stereoped::fuzz::AsText(data, size), "fuzz.yaml"); });
   return 0;
 }

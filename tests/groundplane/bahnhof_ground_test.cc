@@ -2,17 +2,17 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "io/rig_io.h"
 #include "groundplane/ground_plane_estimator.h"
+#include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::groundplane {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace {
 
 const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
@@ -39,12 +39,13 @@ TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
         projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
     GroundPlaneEstimator estimator{GroundPlaneOptions{}};  // fresh: no previous frame
     const GroundPlaneResult r = estimator.Estimate({depth.points, rectifier.geometry().f_px});
-    ASSERT_TRUE(r.estimated) << "frame " << frame << ": " << r.status;
+    ASSERT_TRUE(r.estimated) << "frame " << frame << ": " << r.Describe();
     const double angle = r.plane.AngleToDeg(reference);
-    std::printf("frame %d: height %.3f m pitch %.2f roll %.2f deg, %.2f deg from reference, "
-                "%d inliers of %d candidates, rms %.3f m\n",
-                frame, r.plane.d, r.plane.pitch_deg(), r.plane.roll_deg(), angle, r.inlier_count,
-                r.candidate_count, r.rms_m);
+    std::printf(
+        "frame %d: height %.3f m pitch %.2f roll %.2f deg, %.2f deg from reference, "
+        "%d inliers of %d candidates, rms %.3f m\n",
+        frame, r.plane.d, r.plane.pitch_deg(), r.plane.roll_deg(), angle, r.inlier_count,
+        r.candidate_count, r.rms_m);
     EXPECT_LT(angle, 2.0) << "frame " << frame;
     EXPECT_NEAR(r.plane.d, reference.d, 0.06) << "frame " << frame;
   }

@@ -17,11 +17,11 @@ using stereoped::testing::SyntheticScene;
 SyntheticScene ClutteredScene(double height, double pitch, double roll, unsigned seed) {
   SyntheticScene s;
   s.plane = GroundPlane::FromHeightPitchRoll(height, pitch, roll);
-  s.verticals = {{-6, 4, -2, 14, 0, 6},     // building front on the left
-                 {2.5, 3, 4, 12, 0, 5},      // wall on the right
-                 {-1.2, 6, -0.6, 6, 0, 1.8}, // a person-sized box
-                 {0.5, 8, 1.5, 8.3, 0, 1.0}, // a crate
-                 {-4, 16, 4, 16, 0, 8}};     // the end of the street
+  s.verticals = {{-6, 4, -2, 14, 0, 6},       // building front on the left
+                 {2.5, 3, 4, 12, 0, 5},       // wall on the right
+                 {-1.2, 6, -0.6, 6, 0, 1.8},  // a person-sized box
+                 {0.5, 8, 1.5, 8.3, 0, 1.0},  // a crate
+                 {-4, 16, 4, 16, 0, 8}};      // the end of the street
   s.outlier_fraction = 0.25;
   s.seed = seed;
   return s;
@@ -61,8 +61,8 @@ TEST(GroundPlaneEstimator, RecoversKnownPlanesAmongOutliers) {
         options.roll_deg = roll - 2.0;
         GroundPlaneEstimator estimator(options);
         const GroundPlaneResult r = estimator.Estimate({cloud, scene.f_px});
-        SCOPED_TRACE(::testing::Message() << "h " << height << " pitch " << pitch << " roll " << roll
-                                        << " outliers " << outliers);
+        SCOPED_TRACE(::testing::Message() << "h " << height << " pitch " << pitch << " roll "
+                                          << roll << " outliers " << outliers);
         EXPECT_GT(outliers, 0.35);
         if (outliers > 0.9) {
           // Looking up from 2 m, the first ground is 8 m away: too little to fit to 0.3 deg.
@@ -72,7 +72,7 @@ TEST(GroundPlaneEstimator, RecoversKnownPlanesAmongOutliers) {
           continue;
         }
         ++scored;
-        ASSERT_TRUE(r.estimated) << r.status << " candidates " << r.candidate_count;
+        ASSERT_TRUE(r.estimated) << r.Describe() << " candidates " << r.candidate_count;
         EXPECT_LT(r.plane.AngleToDeg(scene.plane), 0.3);
         const double height_error = std::abs(r.plane.d - height);
         EXPECT_LT(height_error, 0.02);
@@ -99,21 +99,23 @@ TEST(GroundPlaneEstimator, IsReproducibleWithASeed) {
 
 TEST(GroundPlaneEstimator, FixedModeReturnsTheConfiguredPlane) {
   GroundPlaneOptions options;
-  options.mode = "fixed";
+  options.mode = GroundMode::kFixed;
   options.camera_height_m = 0.964;
   options.normal = {0.00897, -0.99953, -0.02929};
   GroundPlaneEstimator estimator(options);
   const GroundPlaneResult r = estimator.Estimate({cv::Mat(), 500});
-  EXPECT_EQ(r.status, "fixed");
+  EXPECT_EQ(r.status, GroundStatus::kFixed);
   EXPECT_NEAR(r.plane.pitch_deg(), 1.68, 0.01);
   EXPECT_DOUBLE_EQ(r.plane.d, 0.964);
 }
 
 TEST(GroundPlaneEstimator, NoDepthFallsBackWithoutNaN) {
   GroundPlaneEstimator estimator{GroundPlaneOptions{}};
-  const GroundPlaneResult r = estimator.Estimate({cv::Mat(480, 640, CV_32FC3, cv::Scalar(0, 0, 0)), 500});
+  const GroundPlaneResult r =
+      estimator.Estimate({cv::Mat(480, 640, CV_32FC3, cv::Scalar(0, 0, 0)), 500});
   EXPECT_FALSE(r.estimated);
-  EXPECT_NE(r.status.find("fallback"), std::string::npos);
+  EXPECT_EQ(r.status, GroundStatus::kFallback);
+  EXPECT_FALSE(r.fallback_reason.empty());
   EXPECT_TRUE(r.plane.IsFinite());
   EXPECT_DOUBLE_EQ(r.plane.d, GroundPlaneOptions{}.camera_height_m);
 }
@@ -122,13 +124,13 @@ TEST(GroundPlaneEstimator, WallFillingTheImageKeepsThePreviousPlane) {
   GroundPlaneEstimator estimator{GroundPlaneOptions{}};
   const SyntheticScene good = ClutteredScene(1.0, 2.0, 0.0, 9);
   const GroundPlaneResult first = estimator.Estimate({RenderCloud(good), 500});
-  ASSERT_TRUE(first.estimated) << first.status;
+  ASSERT_TRUE(first.estimated) << first.Describe();
   SyntheticScene wall;
   wall.plane = good.plane;
   wall.verticals = {{-20, 1.5, 20, 1.5, -5, 20}};  // a wall 1.5 m ahead covers everything
   const GroundPlaneResult r = estimator.Estimate({RenderCloud(wall), 500});
   EXPECT_FALSE(r.estimated);
-  EXPECT_NE(r.status.find("previous plane kept"), std::string::npos) << r.status;
+  EXPECT_NE(r.fallback_reason.find("previous plane kept"), std::string::npos) << r.Describe();
   EXPECT_EQ(r.plane.normal, first.plane.normal);
   EXPECT_TRUE(r.plane.IsFinite());
 }
@@ -141,16 +143,15 @@ TEST(GroundPlaneEstimator, TemporalPriorTracksAMovingHelmet) {
     const double pitch = 2.0 * frame, roll = -1.0 * frame;  // the head turns 2 deg per frame
     const SyntheticScene scene = ClutteredScene(1.6, pitch, roll, 100 + frame);
     const GroundPlaneResult r = estimator.Estimate({RenderCloud(scene), 500});
-    ASSERT_TRUE(r.estimated) << "frame " << frame << ": " << r.status;
+    ASSERT_TRUE(r.estimated) << "frame " << frame << ": " << r.Describe();
     EXPECT_LT(r.plane.AngleToDeg(scene.plane), 0.3) << "frame " << frame;
   }
 }
 
 TEST(GroundPlaneOptions, CheckNamesTheField) {
   GroundPlaneOptions o;
-  o.mode = "magic";
-  EXPECT_THROW(o.Check(), std::invalid_argument);
-  o = GroundPlaneOptions{};
+  EXPECT_THROW(ParseGroundMode("magic"), std::invalid_argument);
+  EXPECT_EQ(ParseGroundMode(GroundModeName(GroundMode::kFixed)), GroundMode::kFixed);
   o.normal = {0, 1, 0};
   try {
     o.Check();

@@ -1,6 +1,6 @@
-#include <gtest/gtest.h>
-
 #include "groundplane/ground_plane.h"
+
+#include <gtest/gtest.h>
 
 namespace stereoped::groundplane {
 namespace {

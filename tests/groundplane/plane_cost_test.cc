@@ -1,9 +1,9 @@
-#include <gtest/gtest.h>
-
 #include <ceres/gradient_checker.h>
 #include <ceres/manifold.h>
-#include <opencv2/core.hpp>
+#include <gtest/gtest.h>
+
 #include <Eigen/Core>
+#include <opencv2/core.hpp>
 
 #include "groundplane/plane_refinement_cost.h"
 
@@ -31,7 +31,8 @@ TEST(PlaneRefinementCost, PointToPlaneJacobian) {
     const double point[3] = {rng.uniform(-5.0, 5.0), rng.uniform(0.5, 1.5), rng.uniform(1.0, 15.0)};
     Eigen::Vector3d n(rng.uniform(-0.2, 0.2), -1.0, rng.uniform(-0.2, 0.2));
     n.normalize();
-    ExpectJacobiansMatchNumeric(PointToPlaneCost::Create(point, 0.03), n.data(), rng.uniform(0.5, 2.0));
+    ExpectJacobiansMatchNumeric(PointToPlaneCost::Create(point, 0.03), n.data(),
+                                rng.uniform(0.5, 2.0));
   }
 }
 

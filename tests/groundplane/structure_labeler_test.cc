@@ -1,6 +1,10 @@
+#include "groundplane/structure_labeler.h"
+
 #include <gtest/gtest.h>
 
-#include "groundplane/structure_labeler.h"
+#include <cmath>
+#include <vector>
+
 #include "tests/groundplane/synthetic_scene.h"
 
 namespace stereoped::groundplane {
@@ -28,10 +32,10 @@ TEST(StructureLabeler, WallAwningAndPeople) {
   SyntheticScene s;
   s.plane = GroundPlane::FromHeightPitchRoll(1.0, 3.0, 0.0);
   s.verticals = {
-      {-4, 5, -4, 15, 0, 6},          // building wall on the left (side-on)
-      {-3.4, 8, -2.9, 8, 0, 1.75},    // a person walking 0.6 m beside the wall
-      {1.0, 7, 1.5, 7, 0, 1.8},       // a person under an awning
-      {-0.5, 6, 0.0, 6, 0, 1.7},      // a person in the open
+      {-4, 5, -4, 15, 0, 6},        // building wall on the left (side-on)
+      {-3.4, 8, -2.9, 8, 0, 1.75},  // a person walking 0.6 m beside the wall
+      {1.0, 7, 1.5, 7, 0, 1.8},     // a person under an awning
+      {-0.5, 6, 0.0, 6, 0, 1.7},    // a person in the open
   };
   s.plates = {{0.5, 6.5, 2.0, 8.0, 2.8}};  // awning over the second person
   s.depth_noise_per_m2 = 0.0005;
@@ -47,11 +51,34 @@ TEST(StructureLabeler, WallAwningAndPeople) {
   EXPECT_EQ(LabelAt(r, s, 0.0, 0.0, 3.0), StructureLabel::kGround) << "ground";
   EXPECT_EQ(LabelAt(r, s, 2.5, 0.0, 4.0), StructureLabel::kGround) << "ground";
   EXPECT_EQ(LabelAt(r, s, 1.25, 2.8, 6.6), StructureLabel::kElevated) << "awning";
-  // The object points are the people: every one lies within a person's footprint.
+  // The object points are the people: every one lies on a person's footprint, none on the wall
+  // or the awning, and each person gives points. Tolerance: the depth noise (3 sigma = 3 k z^2,
+  // 0.1 m at 8 m) plus one labelling cell (0.1 m).
   ASSERT_GT(r.object_points.size(), 500u);
+  const GroundFrame g(s.plane);
+  std::vector<int> per_person(3, 0);
+  int stray = 0;
   for (const ObjectPoint& p : r.object_points) {
-    ASSERT_TRUE(p.height_m >= 0.2f && p.height_m < 2.1f);
+    const Eigen::Vector3d q = g.FromCamera(p.point.cast<double>());
+    int owner = -1;
+    for (int k = 0; k < 3; ++k) {
+      const auto& person = s.verticals[k + 1];
+      const double tol = 3 * s.depth_noise_per_m2 * person.z1 * person.z1 + 0.1;
+      if (q.x() > person.x1 - tol && q.x() < person.x2 + tol && std::abs(q.z() - person.z1) < tol &&
+          q.y() < person.top_m + tol) {
+        owner = k;
+      }
+    }
+    if (owner < 0) {
+      ++stray;
+      continue;
+    }
+    ++per_person[owner];
   }
+  // Measured: 13 of 3105 stray points, all where the wall ends at 15 m (depth noise 0.11 m
+  // there pushes its last points into a cell of their own, too thin to show the elevated band).
+  EXPECT_LT(stray, 0.01 * r.object_points.size()) << stray << " object points on no person";
+  for (int k = 0; k < 3; ++k) EXPECT_GT(per_person[k], 50) << "person " << k;
 }
 
 TEST(StructureLabeler, EmptyCloudIsAFailedResult) {

@@ -3,12 +3,11 @@
 // vertical rectangles (walls, box faces, people) and horizontal plates (awnings), seen by a
 // 640x480 pinhole camera with stereo-like depth noise and random outlier pixels.
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
-#include <vector>
-
-#include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "groundplane/ground_plane.h"
 
@@ -41,7 +40,14 @@ struct GroundFrame {
     ez = up.cross(ex);
     foot = -p.d * up;
   }
-  Eigen::Vector3d ToCamera(double x, double h, double z) const { return foot + x * ex + h * up + z * ez; }
+  Eigen::Vector3d ToCamera(double x, double h, double z) const {
+    return foot + x * ex + h * up + z * ez;
+  }
+  // (x, h, z) of a camera-frame point.
+  Eigen::Vector3d FromCamera(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = p - foot;
+    return {q.dot(ex), q.dot(up), q.dot(ez)};
+  }
 };
 
 inline cv::Mat RenderCloud(const SyntheticScene& s, cv::Mat* truth_is_ground = nullptr) {
@@ -90,7 +96,8 @@ inline cv::Mat RenderCloud(const SyntheticScene& s, cv::Mat* truth_is_ground = n
         const Eigen::Vector3d p = t * ray - g.foot;
         const double x = p.dot(g.ex), z = p.dot(g.ez);
         if (x < std::min(pl.x1, pl.x2) || x > std::max(pl.x1, pl.x2) ||
-            z < std::min(pl.z1, pl.z2) || z > std::max(pl.z1, pl.z2)) continue;
+            z < std::min(pl.z1, pl.z2) || z > std::max(pl.z1, pl.z2))
+          continue;
         best = t;
         ground = false;
       }

@@ -1,15 +1,15 @@
 // The frame sources on real data: KITTI folders with times.txt and calib.txt, one video with both
 // views (side by side, top and bottom), two videos, and the errors of bad sources.
 
+#include "io/frame_source.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
-#include "io/frame_source.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::io {
@@ -23,7 +23,8 @@ const char* kPairs = "eth_bahnhof/stereo_pairs";
 
 std::vector<StereoImages> BahnhofPairs(int first, int last) {
   std::vector<StereoImages> pairs;
-  for (const FramePaths& f : FindFrames(DataPath(kPairs), first, last)) pairs.push_back(ReadStereoImages(f));
+  for (const FramePaths& f : FindFrames(DataPath(kPairs), first, last))
+    pairs.push_back(ReadStereoImages(f));
   return pairs;
 }
 
@@ -32,17 +33,21 @@ std::string WriteVideo(const std::vector<StereoImages>& pairs, const std::string
                        int view /* -1 both (layout), 0 left, 1 right */,
                        StereoLayout layout = StereoLayout::kSideBySide) {
   const cv::Size one = pairs.front().left.size();
-  const cv::Size size = view >= 0 ? one
+  const cv::Size size = view >= 0                             ? one
                         : layout == StereoLayout::kSideBySide ? cv::Size(2 * one.width, one.height)
                                                               : cv::Size(one.width, 2 * one.height);
   cv::VideoWriter writer(path, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 14, size);
   EXPECT_TRUE(writer.isOpened()) << path;
   for (const StereoImages& p : pairs) {
     cv::Mat frame;
-    if (view == 0) frame = p.left;
-    else if (view == 1) frame = p.right;
-    else if (layout == StereoLayout::kSideBySide) cv::hconcat(p.left, p.right, frame);
-    else cv::vconcat(p.left, p.right, frame);
+    if (view == 0)
+      frame = p.left;
+    else if (view == 1)
+      frame = p.right;
+    else if (layout == StereoLayout::kSideBySide)
+      cv::hconcat(p.left, p.right, frame);
+    else
+      cv::vconcat(p.left, p.right, frame);
     writer.write(frame);
   }
   return path;
@@ -75,7 +80,7 @@ TEST(FrameSource, KittiFolderWithTimesAndCalibration) {
   EXPECT_EQ(info.index, 2);
   EXPECT_EQ(info.name, "image_2/000002.png");
   EXPECT_TRUE(info.source_time);
-  EXPECT_GT(info.timestamp_s, 0.1);   // times.txt: 0.0, 0.1036, 0.2072, ...
+  EXPECT_GT(info.timestamp_s, 0.1);  // times.txt: 0.0, 0.1036, 0.2072, ...
   EXPECT_LT(info.timestamp_s, 0.3);
   EXPECT_EQ(images.left.type(), CV_8UC3);
   EXPECT_EQ(images.left.size(), images.right.size());
@@ -97,7 +102,8 @@ TEST(FrameSource, VideosGiveTheSamePairsAsTheFolder) {
   auto tb = OpenStereoVideo(WriteVideo(pairs, dir + "/tb.avi", -1, StereoLayout::kTopBottom),
                             StereoLayout::kTopBottom);
   ExpectSameFrames(*tb, pairs);
-  auto two = OpenVideoPair(WriteVideo(pairs, dir + "/l.avi", 0), WriteVideo(pairs, dir + "/r.avi", 1));
+  auto two =
+      OpenVideoPair(WriteVideo(pairs, dir + "/l.avi", 0), WriteVideo(pairs, dir + "/r.avi", 1));
   ExpectSameFrames(*two, pairs);
   // A frame range.
   auto range = OpenStereoVideo(dir + "/sbs.avi", StereoLayout::kSideBySide, 1, 1);
@@ -114,16 +120,20 @@ TEST(FrameSource, BadSourcesNameTheFileAndTheProblem) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message([&] { OpenStereoVideo(dir + "/none.avi", StereoLayout::kSideBySide); })
-                .find(dir + "/none.avi: no such file"),
+  EXPECT_NE(message([&] {
+              OpenStereoVideo(dir + "/none.avi", StereoLayout::kSideBySide);
+            }).find(dir + "/none.avi: no such file"),
             std::string::npos);
   stereoped::testing::WriteText(dir + "/text.avi", "not a video");
-  EXPECT_NE(message([&] { OpenStereoVideo(dir + "/text.avi", StereoLayout::kSideBySide); })
-                .find("not a video"),
+  EXPECT_NE(message([&] {
+              OpenStereoVideo(dir + "/text.avi", StereoLayout::kSideBySide);
+            }).find("not a video"),
             std::string::npos);
-  EXPECT_NE(message([&] { OpenSequence(dir + "/text.avi"); }).find("use --video"), std::string::npos);
-  EXPECT_NE(message([&] { OpenStereoCamera(99, StereoLayout::kSideBySide); })
-                .find("/dev/video99: no such camera"),
+  EXPECT_NE(message([&] { OpenSequence(dir + "/text.avi"); }).find("use --video"),
+            std::string::npos);
+  EXPECT_NE(message([&] {
+              OpenStereoCamera(99, StereoLayout::kSideBySide);
+            }).find("/dev/video99: no such camera"),
             std::string::npos);
   EXPECT_THROW(ParseStereoLayout("diagonal"), std::invalid_argument);
   // A video whose width cannot hold two views side by side.
@@ -134,8 +144,9 @@ TEST(FrameSource, BadSourcesNameTheFileAndTheProblem) {
     ASSERT_TRUE(w.isOpened());
     w.write(cv::Mat(480, 641, CV_8UC3, cv::Scalar(10, 20, 30)));
   }
-  EXPECT_NE(message([&] { OpenStereoVideo(dir + "/odd.avi", StereoLayout::kSideBySide); })
-                .find(dir + "/odd.avi: frames are 641x480, an odd width"),
+  EXPECT_NE(message([&] {
+              OpenStereoVideo(dir + "/odd.avi", StereoLayout::kSideBySide);
+            }).find(dir + "/odd.avi: frames are 641x480, an odd width"),
             std::string::npos);
 }
 

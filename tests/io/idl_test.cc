@@ -1,6 +1,7 @@
+#include "io/idl.h"
+
 #include <gtest/gtest.h>
 
-#include "io/idl.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::io {

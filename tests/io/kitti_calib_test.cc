@@ -1,17 +1,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <string>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "io/rig_io.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::io {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
 namespace {
 

@@ -1,10 +1,10 @@
+#include "io/rig_io.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
-
 #include <opencv2/calib3d.hpp>
 
-#include "io/rig_io.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::io {

@@ -1,10 +1,11 @@
+#include "io/template_bank_io.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 
-#include "io/template_bank_io.h"
-#include "training/template_training.h"
 #include "tests/support/test_data.h"
+#include "training/template_training.h"
 
 namespace stereoped::io {
 using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
@@ -33,8 +34,8 @@ TemplateBank SmallBank(TemplateKind kind) {
 }
 
 TEST(TemplateBankIo, RoundTripEveryKind) {
-  for (TemplateKind kind : {TemplateKind::kSingle, TemplateKind::kWeighted, TemplateKind::kOrientation,
-                            TemplateKind::kDistance}) {
+  for (TemplateKind kind : {TemplateKind::kSingle, TemplateKind::kWeighted,
+                            TemplateKind::kOrientation, TemplateKind::kDistance}) {
     TemplateBank bank = SmallBank(kind);
     bank.calibration = {1.5, -12.0, true};
     bank.full_body_aspect = 0.36;
@@ -77,7 +78,7 @@ std::string ErrorReading(const std::string& text) {
   try {
     ReadAnyTemplateBank(path);
   } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
+    std::string msg = e.what();
     EXPECT_NE(msg.find(path), std::string::npos) << msg;
     return msg;
   }
@@ -93,14 +94,16 @@ TEST(TemplateBankIo, BadFilesGiveClearErrors) {
   wrong_kind.replace(wrong_kind.find("kind: weighted"), 14, "kind: magical");
   EXPECT_NE(ErrorReading(wrong_kind).find("magical"), std::string::npos);
   std::string wrong_version = good;
-  wrong_version.replace(wrong_version.find("stereoped_template_bank: 1"), 26, "stereoped_template_bank: 9");
+  wrong_version.replace(wrong_version.find("stereoped_template_bank: 1"), 26,
+                        "stereoped_template_bank: 9");
   EXPECT_NE(ErrorReading(wrong_version).find("version 9"), std::string::npos);
   std::string wrong_size = good;
   wrong_size.replace(wrong_size.find("template_size: 16"), 17, "template_size: 20");
   EXPECT_NE(ErrorReading(wrong_size).find("expected 20x20"), std::string::npos);
-  EXPECT_NE(ErrorReading("upper_body_detector: {x_size: 150, y_size: 150, upper_body_template: [1, 2]}")
-                .find("must hold x_size * y_size"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorReading("upper_body_detector: {x_size: 150, y_size: 150, upper_body_template: [1, 2]}")
+          .find("must hold x_size * y_size"),
+      std::string::npos);
   EXPECT_NE(ErrorReading("hello: world\n").find("neither"), std::string::npos);
 }
 

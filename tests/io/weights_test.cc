@@ -5,10 +5,10 @@
 #include <fstream>
 #include <string>
 
+#include "io/jointdeep_weights_io.h"
 #include "tests/support/test_data.h"
 #include "tests/verifier/tiny_network.h"
 #include "verifier/jointdeep_network.h"
-#include "io/jointdeep_weights_io.h"
 #include "verifier/jointdeep_weights.h"
 #include "verifier/verifier.h"
 
@@ -66,7 +66,8 @@ TEST(JointDeepWeights, RoundTripIsExact) {
 
 TEST(JointDeepWeights, BadFilesAreNamed) {
   const std::string good = JointDeepWeightsText(TinyWeights());
-  EXPECT_NE(ErrorOf("hello\n").find("bad.weights: not a jointDeep weights file"), std::string::npos);
+  EXPECT_NE(ErrorOf("hello\n").find("bad.weights: not a jointDeep weights file"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("").find("not a jointDeep weights file"), std::string::npos);
   EXPECT_NE(ErrorOf(Replace(good, "stereoped-jointdeep-weights 1", "stereoped-jointdeep-weights 7"))
                 .find("version 7"),

@@ -1,16 +1,16 @@
 #include <gtest/gtest.h>
 
-#include "pipeline/pipeline_config.h"
 #include "io/data_dirs.h"
+#include "pipeline/pipeline_config.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::pipeline {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
 namespace {
 
 using stereoped::testing::MakeTempDir;
@@ -22,7 +22,7 @@ std::string ErrorOf(const std::string& yaml) {
   try {
     LoadPipelineConfig(path);
   } catch (const std::invalid_argument& e) {
-    const std::string msg = e.what();
+    std::string msg = e.what();
     EXPECT_NE(msg.find(path), std::string::npos) << "the message must name the file: " << msg;
     return msg;
   }
@@ -33,13 +33,13 @@ std::string ErrorOf(const std::string& yaml) {
 TEST(PipelineConfig, RoundTripKeepsEveryValue) {
   PipelineConfig config;
   config.disparity.block_size_px = 7;
-  config.disparity.mode = "sgbm";
+  config.disparity.mode = SgbmMode::kSgbm;
   config.depth.max_depth_m = 22.5;
   const std::string path = MakeTempDir("config") + "/config.yaml";
   WriteText(path, PipelineConfigToYaml(config));
   const PipelineConfig back = LoadPipelineConfig(path);
   EXPECT_EQ(back.disparity.block_size_px, 7);
-  EXPECT_EQ(back.disparity.mode, "sgbm");
+  EXPECT_EQ(back.disparity.mode, SgbmMode::kSgbm);
   EXPECT_DOUBLE_EQ(back.depth.max_depth_m, 22.5);
   EXPECT_EQ(PipelineConfigToYaml(back), PipelineConfigToYaml(config));
 }
@@ -57,15 +57,16 @@ TEST(PipelineConfig, DecisionDefaultsAreTheCommittedFit) {
 }
 
 TEST(PipelineConfig, EnumsAreParsedOnceAndNamedInTheFile) {
-  const PipelineConfig c = ParsePipelineConfig(
-      "verifier:\n  kind: hog\ndecision:\n  rule: paper\n", "test.yaml");
+  const PipelineConfig c =
+      ParsePipelineConfig("verifier:\n  kind: hog\ndecision:\n  rule: paper\n", "test.yaml");
   EXPECT_EQ(c.verifier.kind, verifier::VerifierKind::kHog);
   EXPECT_EQ(c.decision.rule, pipeline::DecisionRule::kPaper);
   const std::string yaml = PipelineConfigToYaml(c);
   EXPECT_NE(yaml.find("kind: hog"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("rule: paper"), std::string::npos) << yaml;
   EXPECT_NE(ErrorOf("verifier:\n  kind: cnn\n").find("verifier.kind"), std::string::npos);
-  EXPECT_NE(ErrorOf("decision:\n  rule: vote\n").find("expected paper or fused"), std::string::npos);
+  EXPECT_NE(ErrorOf("decision:\n  rule: vote\n").find("expected paper or fused"),
+            std::string::npos);
 }
 
 TEST(PipelineConfig, PartialFileKeepsDefaults) {
@@ -81,11 +82,35 @@ TEST(PipelineConfig, ErrorsNameFieldAndProblem) {
             std::string::npos);
   EXPECT_NE(ErrorOf("disparity:\n  block_sise_px: 5\n").find("is unknown"), std::string::npos);
   EXPECT_NE(ErrorOf("dispariti:\n  block_size_px: 5\n").find("unknown section"), std::string::npos);
-  EXPECT_NE(ErrorOf("depth:\n  max_depth_m: .nan\n").find("not a finite number"), std::string::npos);
+  EXPECT_NE(ErrorOf("depth:\n  max_depth_m: .nan\n").find("not a finite number"),
+            std::string::npos);
   EXPECT_NE(ErrorOf("disparity:\n  block_size_px: 4\n").find("DisparityOptions::block_size_px"),
             std::string::npos);
   EXPECT_NE(ErrorOf("disparity: [1, 2\n").find("not valid YAML"), std::string::npos);
   EXPECT_NE(ErrorOf("- 1\n- 2\n").find("expected a mapping"), std::string::npos);
+}
+
+TEST(PipelineConfig, EveryFieldHasHelpText) {
+  PipelineConfig c;
+  for (const ConfigField& f : BindFields(&c)) {
+    EXPECT_FALSE(f.help.empty()) << f.section << "." << f.key << " has no help text";
+  }
+}
+
+TEST(PipelineConfig, OptionsOfTwoStagesAreCheckedTogether) {
+  // The ROI head-height gate outside the object band would pass or reject every ROI.
+  EXPECT_NE(ErrorOf("roi:\n  min_top_height_m: 2.2\n").find("roi.min_top_height_m must lie inside"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("labeling:\n  object_max_m: 0.9\n").find("labeling.object_max_m"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("detector:\n  max_distance_m: 25\n").find("no ROIs that far"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("roi:\n  grid_depth_m: 12\n").find("beyond the occupancy grids"),
+            std::string::npos);
+  // Both moved together is a valid configuration.
+  const std::string path = MakeTempDir("config") + "/config.yaml";
+  WriteText(path, "labeling:\n  object_max_m: 2.4\nroi:\n  min_top_height_m: 1.2\n");
+  EXPECT_DOUBLE_EQ(LoadPipelineConfig(path).roi.min_top_height_m, 1.2);
 }
 
 }  // namespace

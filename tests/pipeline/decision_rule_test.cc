@@ -1,9 +1,9 @@
+#include "pipeline/decision_rule.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
-
-#include "pipeline/decision_rule.h"
 
 namespace stereoped::pipeline {
 namespace {
@@ -77,8 +77,8 @@ TEST(DecisionRule, FusedVerifiesEvenAConfidentDepthScore) {
 TEST(DecisionRule, FusedScoreIsTheLogisticOfBothEvidences) {
   const DecisionOptions o = Fused();
   const double s = 0.6, a = 0.9;
-  const double expected = 1.0 / (1.0 + std::exp(-(-1.0 + 0.5 * std::log(s / (1 - s)) +
-                                                   2.0 * std::log(a / (1 - a)))));
+  const double expected =
+      1.0 / (1.0 + std::exp(-(-1.0 + 0.5 * std::log(s / (1 - s)) + 2.0 * std::log(a / (1 - a)))));
   const DecisionResult r = DecideWithAppearance(o, s, a);
   EXPECT_NEAR(r.score, expected, 1e-12);
   EXPECT_EQ(r.decision, Decision::kAcceptedByVerifier);

@@ -7,21 +7,21 @@
 
 #include "eval/evaluation.h"
 #include "io/data_dirs.h"
-#include "pipeline/frame_pipeline.h"
 #include "io/idl.h"
-#include "io/sequence.h"
 #include "io/rig_io.h"
+#include "io/sequence.h"
 #include "io/template_bank_io.h"
+#include "pipeline/frame_pipeline.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::pipeline {
-using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 namespace {
 
 using stereoped::testing::DataPath;
@@ -44,7 +44,8 @@ std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig&
     const FrameOutput& out = pipeline.Process(ReadStereoImages(frame), &timing);
     IdlFrame f;
     f.name = frame.annotation_name;
-    for (const FrameDetection& d : out.detections) f.boxes.push_back({d.full_body_raw, d.detection.score, true});
+    for (const FrameDetection& d : out.detections)
+      f.boxes.push_back({d.full_body_raw, d.detection.score, true});
     detections.push_back(f);
   }
   return detections;
@@ -86,17 +87,18 @@ TEST_P(DetectorOnBahnhof, RecallAtOneFppi) {
 
 // Measured (10 people >= 100 px, 19 >= 50 px): single, weighted, distance 1.00 and 0.737;
 // orientation (K = 5 chosen by silhouette from 24 crops, so clusters of 2) 0.90 and 0.684.
-INSTANTIATE_TEST_SUITE_P(CommittedBanks, DetectorOnBahnhof,
-                         ::testing::Values(BankCase{"single", 0.9, 0.68}, BankCase{"weighted", 0.9, 0.68},
-                                           BankCase{"orientation", 0.8, 0.63},
-                                           BankCase{"distance", 0.9, 0.68}),
-                         [](const ::testing::TestParamInfo<BankCase>& info) { return info.param.bank; });
+INSTANTIATE_TEST_SUITE_P(
+    CommittedBanks, DetectorOnBahnhof,
+    ::testing::Values(BankCase{"single", 0.9, 0.68}, BankCase{"weighted", 0.9, 0.68},
+                      BankCase{"orientation", 0.8, 0.63}, BankCase{"distance", 0.9, 0.68}),
+    [](const ::testing::TestParamInfo<BankCase>& info) { return info.param.bank; });
 
 TEST(DetectorOnBahnhof, PredecessorTemplate) {
   const char* kTemplate = "rwth_upper_body_detector/strands/upper_body_template.yaml";
   STEREOPED_REQUIRE_DATA(kTemplate);
   const Recall r = Evaluate(DataPath(kTemplate));
-  std::printf("predecessor: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", r.at_100, r.at_50);
+  std::printf("predecessor: recall at 1 FPPI %.3f (>= 100 px), %.3f (>= 50 px)\n", r.at_100,
+              r.at_50);
   // Measured: 1.00 and 0.737 with this project's front-end, ROIs and search.
   EXPECT_GE(r.at_100, 0.9);
   EXPECT_GE(r.at_50, 0.68);
@@ -110,17 +112,19 @@ TEST(DetectorOnBahnhof, VerifierLowersFalsePositivesAtEqualRecall) {
   EvaluationOptions options;  // >= 50 px
   PipelineConfig config;
   config.verifier.kind = verifier::VerifierKind::kNone;
-  const EvaluationResult without = eval::Evaluate(
-      annotations, Detect(data + "/templates/weighted.yaml", config), options);
+  const EvaluationResult without =
+      eval::Evaluate(annotations, Detect(data + "/templates/weighted.yaml", config), options);
   config.verifier.kind = verifier::VerifierKind::kJointDeep;
   const EvaluationResult with = eval::Evaluate(
-      annotations, Detect(data + "/templates/weighted.yaml", config, data + "/verifier/jointdeep.weights"),
+      annotations,
+      Detect(data + "/templates/weighted.yaml", config, data + "/verifier/jointdeep.weights"),
       options);
-  std::printf("weighted, th_hard %.2f: without verifier TP %d FP %d LAMR %.3f; with jointDeep TP %d "
-              "FP %d LAMR %.3f\n",
-              config.decision.th_hard, without.true_positives, without.false_positives,
-              without.log_average_miss_rate, with.true_positives, with.false_positives,
-              with.log_average_miss_rate);
+  std::printf(
+      "weighted, th_hard %.2f: without verifier TP %d FP %d LAMR %.3f; with jointDeep TP %d "
+      "FP %d LAMR %.3f\n",
+      config.decision.th_hard, without.true_positives, without.false_positives,
+      without.log_average_miss_rate, with.true_positives, with.false_positives,
+      with.log_average_miss_rate);
   // Measured: 14 TP / 4 FP (LAMR 0.367) without, 14 TP / 0 FP (LAMR 0.263) with.
   EXPECT_GE(with.true_positives, without.true_positives);
   EXPECT_LT(with.false_positives, without.false_positives);

@@ -1,8 +1,8 @@
+#include "pipeline/timing.h"
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
-
-#include "pipeline/timing.h"
 
 namespace stereoped::pipeline {
 namespace {

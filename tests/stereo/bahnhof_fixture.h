@@ -1,9 +1,8 @@
 #pragma once
 // The Bahnhof rig and frames, shared by the stereo tests.
 
-#include <string>
-
 #include <opencv2/imgcodecs.hpp>
+#include <string>
 
 #include "io/rig_io.h"
 #include "tests/support/test_data.h"

@@ -1,9 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <vector>
-
 #include <opencv2/imgcodecs.hpp>
+#include <vector>
 
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
@@ -12,7 +11,7 @@
 
 namespace stereoped::stereo {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;     // NOLINT(google-build-using-namespace)
 namespace {
 
 using stereoped::testing::BahnhofImage;
@@ -58,8 +57,9 @@ TEST(DepthProjector, BahnhofPavementLiesBelowCamera) {
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
   const cv::Vec3f n(0.00897f, -0.99953f, -0.02929f);
   for (int frame = 0; frame <= 5; ++frame) {
-    const RectifiedPair pair = rectifier.Rectify(cv::imread(BahnhofImage(frame, 0), cv::IMREAD_GRAYSCALE),
-                                                 cv::imread(BahnhofImage(frame, 1), cv::IMREAD_GRAYSCALE));
+    const RectifiedPair pair =
+        rectifier.Rectify(cv::imread(BahnhofImage(frame, 0), cv::IMREAD_GRAYSCALE),
+                          cv::imread(BahnhofImage(frame, 1), cv::IMREAD_GRAYSCALE));
     const DepthResult depth = projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
     // Lower centre of the image: open pavement between the platform and the people.
     std::vector<float> below;
@@ -79,8 +79,8 @@ TEST(DepthProjector, BahnhofPavementLiesBelowCamera) {
     const cv::Mat lower = depth.depth_m(cv::Rect(0, 240, 640, 240));
     const double valid = static_cast<double>(cv::countNonZero(lower)) / lower.total();
     RecordProperty("lower_half_valid_frame" + std::to_string(frame), std::to_string(valid));
-    std::printf("frame %d: pavement %.3f m below camera, lower half %.1f %% valid\n", frame,
-                median, 100 * valid);
+    std::printf("frame %d: pavement %.3f m below camera, lower half %.1f %% valid\n", frame, median,
+                100 * valid);
     EXPECT_GT(valid, 0.60) << "frame " << frame;
   }
 }

@@ -2,10 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
 #include "stereo/disparity_estimator.h"
 #include "tests/support/test_data.h"
@@ -60,7 +59,7 @@ TEST(Disparity, AloeAgainstGroundTruth) {
   RecordProperty("aloe_density", std::to_string(density));
   std::printf("Aloe: %.1f %% of valid pixels within 2 px, density %.1f %%\n", 100 * share,
               100 * density);
-  EXPECT_GT(share, 0.95);  // measured 97.1 %
+  EXPECT_GT(share, 0.95);    // measured 97.1 %
   EXPECT_GT(density, 0.65);  // measured 68.2 %
 }
 
@@ -93,9 +92,10 @@ TEST(DisparityOptions, CheckRejectsBadValues) {
   DisparityOptions o;
   o.block_size_px = 4;
   EXPECT_THROW(o.Check(), std::invalid_argument);
-  o = DisparityOptions{};
-  o.mode = "fast";
-  EXPECT_THROW(o.Check(), std::invalid_argument);
+  EXPECT_THROW(ParseSgbmMode("fast"), std::invalid_argument);
+  for (SgbmMode m : {SgbmMode::kSgbm, SgbmMode::kHh, SgbmMode::kSgbm3Way, SgbmMode::kHh4}) {
+    EXPECT_EQ(ParseSgbmMode(SgbmModeName(m)), m);
+  }
   o = DisparityOptions{};
   o.processing_scale = 0.0;
   EXPECT_THROW(o.Check(), std::invalid_argument);

@@ -1,12 +1,12 @@
 #include "tests/support/test_data.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-
-#include <unistd.h>
 
 namespace stereoped::testing {
 namespace fs = std::filesystem;
@@ -16,7 +16,9 @@ std::string DataRoot() {
   return STEREOPED_DATA_DIR_COMPILED;
 }
 
-std::string DataPath(const std::string& relative) { return (fs::path(DataRoot()) / relative).string(); }
+std::string DataPath(const std::string& relative) {
+  return (fs::path(DataRoot()) / relative).string();
+}
 
 bool DataExists(const std::string& relative) {
   std::error_code ec;
@@ -30,9 +32,9 @@ bool RunningInCi() {
 
 std::string MakeTempDir(const std::string& tag) {
   static std::atomic<int> counter{0};
-  const fs::path dir = fs::temp_directory_path() /
-                       ("stereoped-test-" + tag + "-" + std::to_string(getpid()) + "-" +
-                        std::to_string(counter++));
+  const fs::path dir =
+      fs::temp_directory_path() /
+      ("stereoped-test-" + tag + "-" + std::to_string(getpid()) + "-" + std::to_string(counter++));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir.string();

@@ -2,9 +2,9 @@
 // Access to the shared real data (../shared/data) from tests. A test whose data is missing
 // fails under CI=true and skips elsewhere, naming the missing path.
 
-#include <string>
-
 #include <gtest/gtest.h>
+
+#include <string>
 
 namespace stereoped::testing {
 
@@ -22,12 +22,12 @@ void WriteText(const std::string& path, const std::string& text);
 
 }  // namespace stereoped::testing
 
-#define STEREOPED_REQUIRE_DATA(relative)                                                   \
-  do {                                                                                     \
-    if (!::stereoped::testing::DataExists(relative)) {                                     \
-      if (::stereoped::testing::RunningInCi()) {                                           \
-        FAIL() << "missing test data " << ::stereoped::testing::DataPath(relative);        \
-      }                                                                                    \
-      GTEST_SKIP() << "missing test data " << ::stereoped::testing::DataPath(relative);    \
-    }                                                                                      \
+#define STEREOPED_REQUIRE_DATA(relative)                                                \
+  do {                                                                                  \
+    if (!::stereoped::testing::DataExists(relative)) {                                  \
+      if (::stereoped::testing::RunningInCi()) {                                        \
+        FAIL() << "missing test data " << ::stereoped::testing::DataPath(relative);     \
+      }                                                                                 \
+      GTEST_SKIP() << "missing test data " << ::stereoped::testing::DataPath(relative); \
+    }                                                                                   \
   } while (0)

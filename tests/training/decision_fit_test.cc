@@ -1,9 +1,9 @@
+#include "training/decision_fit.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <stdexcept>
-
-#include "training/decision_fit.h"
 
 namespace stereoped::training {
 using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)

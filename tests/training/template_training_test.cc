@@ -1,9 +1,10 @@
+#include "training/template_training.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "detector/template_bank.h"
-#include "training/template_training.h"
 
 namespace stereoped::training {
 using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
@@ -118,7 +119,8 @@ TEST(DistanceBank, SelectsByDepthAndFallsBackWhenARangeIsThin) {
   EXPECT_EQ(bank.templates[0].samples, 10);
   EXPECT_EQ(bank.templates[1].samples, 10);
   EXPECT_EQ(bank.templates[2].samples, 22) << "the thin range uses the template of all crops";
-  EXPECT_NE(bank.templates[2].label.find("only 2 crops"), std::string::npos) << bank.templates[2].label;
+  EXPECT_NE(bank.templates[2].label.find("only 2 crops"), std::string::npos)
+      << bank.templates[2].label;
   EXPECT_EQ(bank.TemplatesFor(1.0), std::vector<int>{0});
   EXPECT_EQ(bank.TemplatesFor(4.0), std::vector<int>{1});
   EXPECT_EQ(bank.TemplatesFor(6.99), std::vector<int>{1});

@@ -5,13 +5,13 @@
 #include <random>
 #include <vector>
 
-#include "tests/verifier/tiny_network.h"
 #include "eval/binary_metrics.h"
+#include "tests/verifier/tiny_network.h"
 #include "training/jointdeep_trainer.h"
 
 namespace stereoped::training {
 using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
 namespace {
 
 TEST(BinaryMetrics, AucAndAccuracyKnownAnswers) {
@@ -42,8 +42,10 @@ class BarData : public TrainingData {
     const int n = a_.input_channels * a_.input_rows * a_.input_cols;
     for (int k = 0; k < n; ++k) out[k] = noise(g);
     int col = -1;
-    if (labels_[i] > 0.5f) col = 2;
-    else if (i % 2 == 1) col = a_.input_cols - 3;
+    if (labels_[i] > 0.5f)
+      col = 2;
+    else if (i % 2 == 1)
+      col = a_.input_cols - 3;
     if (col >= 0) {
       for (int r = 2; r < a_.input_rows - 2; ++r) out[r * a_.input_cols + col] += 3.0f;
     }
@@ -66,8 +68,9 @@ TEST(JointDeepTrainer, LearnsASyntheticTaskDeterministically) {
   options.positive_repeats = 2;
   options.learning_rate = 1.0;  // a tiny network on an easy task: larger steps
   int calls = 0;
-  const TrainingResult r = TrainJointDeep(arch, initial, train, validation, options,
-                                          [&calls](const EpochReport& e) { EXPECT_EQ(e.epoch, ++calls); });
+  const TrainingResult r =
+      TrainJointDeep(arch, initial, train, validation, options,
+                     [&calls](const EpochReport& e) { EXPECT_EQ(e.epoch, ++calls); });
   EXPECT_EQ(calls, 6);
   ASSERT_EQ(r.epochs.size(), 6u);
   EXPECT_EQ(r.epochs[0].batches, 2 * 100 / 5);
@@ -78,7 +81,8 @@ TEST(JointDeepTrainer, LearnsASyntheticTaskDeterministically) {
   EXPECT_LT(r.best.validation_loss, 0.5 * start.loss);
   EXPECT_GT(r.best.validation_auc, 0.95);
   EXPECT_GT(r.best.validation_accuracy, 0.9);
-  const ValidationFigures best = EvaluateJointDeep(JointDeepNetwork(arch, r.best_params), validation);
+  const ValidationFigures best =
+      EvaluateJointDeep(JointDeepNetwork(arch, r.best_params), validation);
   EXPECT_DOUBLE_EQ(best.auc, r.best.validation_auc);
   // The constraints hold on the result; the same seed gives the same weights.
   JointDeepParams constrained = r.best_params;

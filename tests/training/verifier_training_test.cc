@@ -7,23 +7,24 @@
 #include <string>
 #include <vector>
 
-#include "io/jointdeep_weights_io.h"
 #include "app/commands.h"
+#include "eval/binary_metrics.h"
 #include "io/data_dirs.h"
 #include "io/idl.h"
+#include "io/jointdeep_weights_io.h"
 #include "io/pascal_annotation.h"
-#include "training/verifier_training_set.h"
+#include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
-#include "eval/binary_metrics.h"
 #include "training/jointdeep_trainer.h"
+#include "training/verifier_training_set.h"
 #include "verifier/jointdeep_verifier.h"
 #include "verifier/jointdeep_weights.h"
 
 namespace stereoped::training {
 using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::app;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
+using namespace stereoped::app;       // NOLINT(google-build-using-namespace)
 namespace {
 using stereoped::testing::DataPath;
 using stereoped::testing::DataRoot;
@@ -31,15 +32,10 @@ using stereoped::testing::DataRoot;
 const std::string kWeights = stereoped::io::ProjectDataDir() + "/verifier/jointdeep.weights";
 
 int RunCli(std::vector<std::string> args, std::string* log) {
-  args.insert(args.begin(), "train-verifier");
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  ::testing::internal::CaptureStderr();
-  ::testing::internal::CaptureStdout();
-  const int code = RunTrainVerifier(static_cast<int>(argv.size()), argv.data());
-  ::testing::internal::GetCapturedStdout();
-  *log = ::testing::internal::GetCapturedStderr();
-  return code;
+  auto outcome =
+      stereoped::testing::RunCaptured(&RunTrainVerifier, "train-verifier", std::move(args));
+  *log = outcome.log;
+  return outcome.code;
 }
 
 TEST(PascalAnnotation, ReadsInriaBoxes) {
@@ -50,9 +46,10 @@ TEST(PascalAnnotation, ReadsInriaBoxes) {
   EXPECT_EQ(boxes[0], cv::Rect2d(173, 74, 149, 524));  // (173, 74) - (322, 598)
   EXPECT_THROW(ParsePascalBoxes("no header\n", "x.txt"), std::invalid_argument);
   try {
-    ParsePascalBoxes("# PASCAL Annotation Version 1.00\nBounding box for object 1 \"PASperson\" "
-                     "(Xmin, Ymin) - (Xmax, Ymax) : (1, 2) - (x, 4)\n",
-                     "x.txt");
+    ParsePascalBoxes(
+        "# PASCAL Annotation Version 1.00\nBounding box for object 1 \"PASperson\" "
+        "(Xmin, Ymin) - (Xmax, Ymax) : (1, 2) - (x, 4)\n",
+        "x.txt");
     FAIL() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("x.txt: line 2"), std::string::npos) << e.what();
@@ -84,7 +81,8 @@ TEST(VerifierTrainingSet, DisjointSplitAwayFromPeople) {
   for (const VerifierSample& s : set.validation) {
     const std::string& path = set.image_paths[s.image];
     if (s.label > 0.5f) EXPECT_FALSE(train_images.count(s.image));
-    if (path.find("eth_bahnhof") != std::string::npos) EXPECT_GE(s.box.x, options.eth_validation_min_x);
+    if (path.find("eth_bahnhof") != std::string::npos)
+      EXPECT_GE(s.box.x, options.eth_validation_min_x);
     validation_images.insert(s.image);
   }
   for (const VerifierSample& s : set.train) {
@@ -137,8 +135,9 @@ TEST(TrainVerifierCommand, UsageAndDataErrors) {
   EXPECT_EQ(RunCli({"--out", "/tmp/x.weights", "--epochs", "0"}, &log), kExitUsage);
   EXPECT_EQ(RunCli({"--help"}, &log), kExitOk);
   const std::string missing = stereoped::testing::MakeTempDir("nodata") + "/none";
-  EXPECT_EQ(RunCli({"--data", missing, "--out", stereoped::testing::MakeTempDir("tv") + "/w"}, &log),
-            kExitError);
+  EXPECT_EQ(
+      RunCli({"--data", missing, "--out", stereoped::testing::MakeTempDir("tv") + "/w"}, &log),
+      kExitError);
   EXPECT_NE(log.find(missing), std::string::npos) << log;
 }
 

@@ -145,8 +145,8 @@ void CheckPartGradient(const PartSpec& spec, unsigned seed) {
   const PartOutput out = PartForward(spec, grid, pooled.data(), w.data(), b[0], deform.data());
   std::vector<float> d_pooled(pooled.size(), 0.f), d_w(w.size(), 0.f), d_b(1, 0.f),
       d_deform(4, 0.f);
-  PartBackward(spec, grid, pooled.data(), w.data(), out, r, d_pooled.data(), d_w.data(),
-               d_b.data(), d_deform.data());
+  PartBackward(spec, grid, pooled.data(), w.data(), out, r, d_pooled.data(), d_w.data(), d_b.data(),
+               d_deform.data());
   ExpectGradient(loss, pooled.data(), pooled.size(), d_pooled.data(), "part pooled");
   ExpectGradient(loss, b.data(), 1, d_b.data(), "part b");
   ExpectGradient(loss, deform.data(), 4, d_deform.data(), "part deform");
@@ -270,7 +270,8 @@ TEST(JointDeepNetwork, FullGradient) {
     std::vector<const std::vector<float>*> layers = {&grad.conv_w, &grad.deform_w, &grad.vis2_w,
                                                      &grad.vis3_w};
     std::vector<float> all_parts;
-    for (const std::vector<float>& w : grad.part_w) all_parts.insert(all_parts.end(), w.begin(), w.end());
+    for (const std::vector<float>& w : grad.part_w)
+      all_parts.insert(all_parts.end(), w.begin(), w.end());
     layers.push_back(&all_parts);
     for (const std::vector<float>* v : layers) {
       float largest = 0;

@@ -4,19 +4,14 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <vector>
-
-#include "verifier/conv_gemm.h"
-
-#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include "tests/support/test_data.h"
 #include "verifier/candidate_boxes.h"
+#include "verifier/conv_gemm.h"
 #include "verifier/hog_verifier.h"
 #include "verifier/jointdeep_input.h"
 #include "verifier/jointdeep_verifier.h"
@@ -143,9 +138,9 @@ TEST(JointDeepInput, AwkwardBoxesGiveFiniteInputs) {
   const cv::Mat image = RandomImage(120, 160, CV_8UC3, 3);
   const JointDeepInputOptions o;
   for (const cv::Rect2d& box :
-       {cv::Rect2d(-20, -40, 30, 90), cv::Rect2d(150, 100, 30, 90),    // partly outside
-        cv::Rect2d(-1000, 5000, 30, 90),                                // wholly outside
-        cv::Rect2d(50, 50, 0.2, 0.6), cv::Rect2d(50, 50, 0, 0),         // tiny, empty
+       {cv::Rect2d(-20, -40, 30, 90), cv::Rect2d(150, 100, 30, 90),          // partly outside
+        cv::Rect2d(-1000, 5000, 30, 90),                                     // wholly outside
+        cv::Rect2d(50, 50, 0.2, 0.6), cv::Rect2d(50, 50, 0, 0),              // tiny, empty
         cv::Rect2d(50, 50, -5, -15), cv::Rect2d(-500, -900, 2000, 6000)}) {  // negative, huge
     const std::vector<float> in = MakeJointDeepInput(image, box, o);
     EXPECT_TRUE(AllFinite(in)) << box;
@@ -153,8 +148,8 @@ TEST(JointDeepInput, AwkwardBoxesGiveFiniteInputs) {
   EXPECT_THROW(MakeJointDeepInput(image, cv::Rect2d(0, 0, INFINITY, 3), o), std::invalid_argument);
   // A flat image: luma and gradients have zero variance, and standardisation gives zeros, not
   // NaN (the tiled half-size channel is not flat: Y, U, V and the zero tile differ).
-  const std::vector<float> flat =
-      MakeJointDeepInput(cv::Mat(60, 60, CV_8UC3, cv::Scalar::all(9)), cv::Rect2d(10, 5, 15, 45), o);
+  const std::vector<float> flat = MakeJointDeepInput(cv::Mat(60, 60, CV_8UC3, cv::Scalar::all(9)),
+                                                     cv::Rect2d(10, 5, 15, 45), o);
   EXPECT_TRUE(AllFinite(flat));
   for (size_t i = 0; i < 84 * 28; ++i) {
     ASSERT_EQ(flat[i], 0.f);                // luma
@@ -194,8 +189,8 @@ TEST(HogVerifier, PersonOutscoresBackground) {
   const cv::Rect2d person(173, 74, 149, 524);  // the annotation, (173, 74) - (322, 598)
   const VerifierScore p = hog.Score(image, person);
   EXPECT_GT(p.score, 0.5);
-  for (const cv::Rect2d& bg : {cv::Rect2d(0, 0, 60, 180), cv::Rect2d(330, 300, 100, 300),
-                               cv::Rect2d(10, 400, 70, 210)}) {
+  for (const cv::Rect2d& bg :
+       {cv::Rect2d(0, 0, 60, 180), cv::Rect2d(330, 300, 100, 300), cv::Rect2d(10, 400, 70, 210)}) {
     EXPECT_LT(hog.Score(image, bg).score, p.score) << bg;
   }
   cv::Mat gray;
