@@ -15,7 +15,7 @@
 
 namespace stereoped::stereo {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;     // NOLINT(google-build-using-namespace)
 namespace {
 
 void BM_StereoFrontEnd(benchmark::State& state) {
@@ -64,11 +64,23 @@ void BM_Depth(benchmark::State& state) {
   const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);
   const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1), cv::IMREAD_GRAYSCALE);
   const RectifiedPair pair = rectifier.Rectify(left, right);
-  const cv::Mat disparity = DisparityEstimator(DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
+  const cv::Mat disparity =
+      DisparityEstimator(DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
   for (auto _ : state) benchmark::DoNotOptimize(projector.Project(disparity).points.data);
 }
 BENCHMARK(BM_Depth)->Unit(benchmark::kMillisecond);
+
+// One detection's boxes to the raw image and back (the frame loop maps every ROI, detection and
+// proposal; issue 17: it cost ~26 us per box).
+void BM_BoxRectifiedToRaw(benchmark::State& state) {
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  rig.image_size = cv::Size(640, 480);
+  const Rectifier rectifier(rig, RectifierOptions{});
+  const cv::Rect2d box(300.5, 120.25, 45.0, 130.0);
+  for (auto _ : state) benchmark::DoNotOptimize(rectifier.BoxRectifiedToRaw(box));
+}
+BENCHMARK(BM_BoxRectifiedToRaw)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace stereoped::stereo

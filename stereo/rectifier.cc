@@ -2,12 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <opencv2/calib3d.hpp>
-#include <opencv2/imgproc.hpp>
 
 namespace stereoped::stereo {
 
@@ -18,9 +17,9 @@ void RectifierOptions::Check() const {
   }
   if (interpolation != cv::INTER_NEAREST && interpolation != cv::INTER_LINEAR &&
       interpolation != cv::INTER_CUBIC) {
-    throw std::invalid_argument("RectifierOptions::interpolation = " +
-                                std::to_string(interpolation) +
-                                ". Violated constraint: nearest (0), linear (1) or cubic (2)");
+    throw std::invalid_argument(
+        "RectifierOptions::interpolation = " + std::to_string(interpolation) +
+        ". Violated constraint: nearest (0), linear (1) or cubic (2)");
   }
 }
 
@@ -43,17 +42,19 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
     geometry_.baseline_m = -rig_.t[0];
     geometry_.P1 = cv::Matx34d(f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0);
     geometry_.P2 = cv::Matx34d(f, 0, cx, -f * geometry_.baseline_m, 0, f, cy, 0, 0, 0, 1, 0);
-    geometry_.Q = cv::Matx44d(1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, f, 0, 0, 1.0 / geometry_.baseline_m, 0);
+    geometry_.Q =
+        cv::Matx44d(1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, f, 0, 0, 1.0 / geometry_.baseline_m, 0);
     if (!(geometry_.baseline_m > 0.0)) {
-      throw std::invalid_argument(rig_.source + ": the right camera is not to the right of the "
-                                  "left one (baseline " + std::to_string(geometry_.baseline_m) +
-                                  " m); swap the cameras");
+      throw std::invalid_argument(rig_.source +
+                                  ": the right camera is not to the right of the "
+                                  "left one (baseline " +
+                                  std::to_string(geometry_.baseline_m) + " m); swap the cameras");
     }
     return;
   }
   cv::Mat R1, R2, P1, P2, Q;
-  cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size,
-                    rig_.R, rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
+  cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size, rig_.R,
+                    rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
                     rig_.image_size);
   geometry_.size = rig_.image_size;
   geometry_.R1 = cv::Matx33d(R1);
@@ -67,7 +68,8 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
   // P2(0,3) = -f * B for a horizontal rig.
   geometry_.baseline_m = -geometry_.P2(0, 3) / geometry_.P2(0, 0);
   if (!(geometry_.baseline_m > 0.0)) {
-    throw std::invalid_argument(rig_.source + ": the right camera is not to the right of the left "
+    throw std::invalid_argument(rig_.source +
+                                ": the right camera is not to the right of the left "
                                 "one after rectification (baseline " +
                                 std::to_string(geometry_.baseline_m) + " m); swap the cameras");
   }
@@ -75,6 +77,39 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
                               left_map1_, left_map2_);
   cv::initUndistortRectifyMap(rig_.right.K, rig_.right.D, R2, P2, rig_.image_size, CV_16SC2,
                               right_map1_, right_map2_);
+  BuildRawToRectifiedGrid();
+}
+
+void Rectifier::BuildRawToRectifiedGrid() {
+  // Raw left pixels on a kGridStepPx lattice over the image and a quarter of it beyond each side
+  // (full-body boxes reach below the image), mapped once with the iterative undistortion.
+  const cv::Size s = rig_.image_size;
+  grid_origin_ = cv::Point2d(-0.25 * s.width, -0.25 * s.height);
+  grid_cols_ = static_cast<int>(std::ceil(1.5 * s.width / kGridStepPx)) + 1;
+  grid_rows_ = static_cast<int>(std::ceil(1.5 * s.height / kGridStepPx)) + 1;
+  std::vector<cv::Point2d> raw;
+  raw.reserve(static_cast<size_t>(grid_cols_) * grid_rows_);
+  for (int r = 0; r < grid_rows_; ++r) {
+    for (int c = 0; c < grid_cols_; ++c) {
+      raw.emplace_back(grid_origin_.x + c * kGridStepPx, grid_origin_.y + r * kGridStepPx);
+    }
+  }
+  cv::undistortPoints(raw, raw_to_rectified_, rig_.left.K, rig_.left.D, geometry_.R1, geometry_.P1,
+                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 50, 1e-9));
+}
+
+cv::Point2d Rectifier::RawToRectifiedFast(const cv::Point2d& raw_left_px) const {
+  if (rig_.rectified) return raw_left_px;
+  const double gx = (raw_left_px.x - grid_origin_.x) / kGridStepPx;
+  const double gy = (raw_left_px.y - grid_origin_.y) / kGridStepPx;
+  const int c = static_cast<int>(std::floor(gx)), r = static_cast<int>(std::floor(gy));
+  if (!(c >= 0 && r >= 0 && c + 1 < grid_cols_ && r + 1 < grid_rows_)) {
+    return RawToRectified(raw_left_px);  // beyond the lattice: the exact mapping
+  }
+  const double fx = gx - c, fy = gy - r;
+  const cv::Point2d* row0 = &raw_to_rectified_[static_cast<size_t>(r) * grid_cols_ + c];
+  const cv::Point2d* row1 = row0 + grid_cols_;
+  return (1 - fy) * ((1 - fx) * row0[0] + fx * row0[1]) + fy * ((1 - fx) * row1[0] + fx * row1[1]);
 }
 
 RectifiedPair Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw) const {
@@ -99,13 +134,6 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
   cv::remap(right_raw, pair->right, right_map1_, right_map2_, options_.interpolation);
 }
 
-cv::Mat Rectifier::RectifyLeft(const cv::Mat& left_raw) const {
-  if (rig_.rectified) return left_raw.clone();
-  cv::Mat out;
-  cv::remap(left_raw, out, left_map1_, left_map2_, options_.interpolation);
-  return out;
-}
-
 cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {
   if (rig_.rectified) return raw_left_px;
   std::vector<cv::Point2d> in{raw_left_px}, out;
@@ -119,15 +147,22 @@ cv::Point2d Rectifier::RectifiedToRaw(const cv::Point2d& rectified_left_px) cons
   if (rig_.rectified) return rectified_left_px;
   const RectifiedGeometry& g = geometry_;
   // Ray in the rectified frame, rotated back into the raw left camera, then projected with
-  // the lens model.
+  // the lens model: OpenCV's (cv::projectPoints) radial k1..k6 and tangential p1, p2, in closed
+  // form (a cv::projectPoints call per point cost ~5 us of setup).
   const cv::Vec3d ray_rect((rectified_left_px.x - g.cx_px) / g.f_px,
                            (rectified_left_px.y - g.cy_px) / g.f_px, 1.0);
-  const cv::Vec3d ray_raw = g.R1.t() * ray_rect;
-  std::vector<cv::Point3d> points{cv::Point3d(ray_raw[0], ray_raw[1], ray_raw[2])};
-  std::vector<cv::Point2d> projected;
-  cv::projectPoints(points, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), rig_.left.K, rig_.left.D,
-                    projected);
-  return projected[0];
+  const cv::Vec3d ray = g.R1.t() * ray_rect;
+  const double x = ray[0] / ray[2], y = ray[1] / ray[2];
+  const cv::Mat& D = rig_.left.D;
+  double k[8] = {0, 0, 0, 0, 0, 0, 0, 0};  // k1 k2 p1 p2 k3 k4 k5 k6
+  for (int i = 0; i < static_cast<int>(std::min<size_t>(D.total(), 8)); ++i) k[i] = D.at<double>(i);
+  const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+  const double radial =
+      (1 + k[0] * r2 + k[1] * r4 + k[4] * r6) / (1 + k[5] * r2 + k[6] * r4 + k[7] * r6);
+  const double xd = x * radial + 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
+  const double yd = y * radial + k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y;
+  const cv::Matx33d& K = rig_.left.K;
+  return {K(0, 0) * xd + K(0, 1) * yd + K(0, 2), K(1, 1) * yd + K(1, 2)};
 }
 
 namespace {
@@ -146,7 +181,7 @@ cv::Rect2d MapBoxByEdgeMidpoints(const cv::Rect2d& box, MapFn map) {
 
 cv::Rect2d Rectifier::BoxRawToRectified(const cv::Rect2d& raw_box) const {
   return MapBoxByEdgeMidpoints(raw_box,
-                               [this](const cv::Point2d& p) { return RawToRectified(p); });
+                               [this](const cv::Point2d& p) { return RawToRectifiedFast(p); });
 }
 
 cv::Rect2d Rectifier::BoxRectifiedToRaw(const cv::Rect2d& rectified_box) const {

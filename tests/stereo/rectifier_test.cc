@@ -1,19 +1,19 @@
+#include "stereo/rectifier.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <vector>
 
-#include "stereo/rectifier.h"
 #include "tests/stereo/bahnhof_fixture.h"
 
 namespace stereoped::stereo {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
+using namespace stereoped::io;     // NOLINT(google-build-using-namespace)
 namespace {
 
 using stereoped::testing::BahnhofImage;
@@ -100,6 +100,44 @@ TEST(Rectifier, BoxRoundTripWithinHalfPixel) {
     EXPECT_NEAR(p.x, box.x, 1e-3);
     EXPECT_NEAR(p.y, box.y, 1e-3);
   }
+}
+
+// The closed-form lens model of RectifiedToRaw is OpenCV's, with all 8 coefficients, and the
+// lattice behind the box mapping stays within a few hundredths of a pixel of the exact one.
+TEST(Rectifier, ClosedFormLensModelAndBoxLatticeAgreeWithOpenCv) {
+  StereoRig rig;
+  rig.image_size = {640, 480};
+  rig.left.K = cv::Matx33d(510, 0, 330, 0, 505, 236, 0, 0, 1);
+  rig.right.K = cv::Matx33d(508, 0, 318, 0, 507, 244, 0, 0, 1);
+  rig.left.D = (cv::Mat_<double>(1, 8) << -0.28, 0.09, 0.0012, -0.0009, -0.01, 0.02, -0.01, 0.004);
+  rig.right.D = (cv::Mat_<double>(1, 5) << -0.25, 0.07, 0.0, 0.001, 0.0);
+  cv::Rodrigues(cv::Vec3d(0.01, -0.02, 0.005), rig.R);
+  rig.t = cv::Vec3d(-0.4, 0.003, 0.002);
+  const Rectifier rectifier(rig, RectifierOptions{});
+  const RectifiedGeometry& g = rectifier.geometry();
+  cv::RNG rng(3);
+  double worst_box_px = 0;
+  for (int i = 0; i < 100; ++i) {
+    const cv::Point2d p(rng.uniform(0.0, 640.0), rng.uniform(0.0, 480.0));
+    const cv::Vec3d ray =
+        g.R1.t() * cv::Vec3d((p.x - g.cx_px) / g.f_px, (p.y - g.cy_px) / g.f_px, 1);
+    std::vector<cv::Point2d> projected;
+    cv::projectPoints(std::vector<cv::Point3d>{{ray[0], ray[1], ray[2]}}, cv::Vec3d(), cv::Vec3d(),
+                      rig.left.K, rig.left.D, projected);
+    const cv::Point2d raw = rectifier.RectifiedToRaw(p);
+    EXPECT_NEAR(raw.x, projected[0].x, 1e-6);
+    EXPECT_NEAR(raw.y, projected[0].y, 1e-6);
+    // Box edges through the lattice against the exact point mapping of the same midpoints.
+    const cv::Rect2d box(raw.x, raw.y, rng.uniform(10.0, 100.0), rng.uniform(30.0, 250.0));
+    const cv::Rect2d mapped = rectifier.BoxRawToRectified(box);
+    const double cy = box.y + box.height / 2, cx = box.x + box.width / 2;
+    worst_box_px =
+        std::max({worst_box_px, std::abs(mapped.x - rectifier.RawToRectified({box.x, cy}).x),
+                  std::abs(mapped.y - rectifier.RawToRectified({cx, box.y}).y),
+                  std::abs(mapped.br().y - rectifier.RawToRectified({cx, box.br().y}).y)});
+  }
+  RecordProperty("worst_box_lattice_error_px", std::to_string(worst_box_px));
+  EXPECT_LT(worst_box_px, 0.05);
 }
 
 TEST(RectifierOptions, CheckNamesTheField) {
