@@ -97,8 +97,12 @@ cv::Mat ReadMatrix(const YAML::Node& node, int size, const std::string& source,
     throw std::invalid_argument(source + ": " + what + ": data is not base64 binary");
   }
   const size_t expected = kBinaryHeaderBytes + static_cast<size_t>(size) * size * sizeof(float);
-  const std::string header(reinterpret_cast<const char*>(binary.data()),
-                           std::min(binary.size(), kBinaryHeaderBytes));
+  // YAML::Binary::data() indexes element 0, undefined on an empty block (found by the fuzzer):
+  // the size is checked first.
+  const std::string header =
+      binary.size() == expected
+          ? std::string(reinterpret_cast<const char*>(binary.data()), kBinaryHeaderBytes)
+          : std::string();
   if (binary.size() != expected || header.compare(0, 2, "1f") != 0 ||
       header.find_first_not_of(' ', 2) != std::string::npos) {
     throw std::invalid_argument(source + ": " + what + ": binary data holds " +
