@@ -1,10 +1,15 @@
 // The whole default frame loop (FramePipeline: rectify ... verifier + decision) on the Bahnhof
 // frames 0-5, one core, images decoded beforehand. One iteration is one frame, cycling through
 // the six; run with --benchmark_repetitions=N and read the median. Budget (issue 12): <= 20 ms
-// median per frame.
+// median per frame. BM_AllocationsPerFrame counts heap allocations per frame (issue 17).
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <cstddef>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -16,6 +21,53 @@
 #include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/pipeline_config.h"
+
+// Heap allocations are counted by interposing glibc's allocator in this program: operator new,
+// cv::fastMalloc (posix_memalign) and Eigen all end in these. Only BM_AllocationsPerFrame reads
+// the counters; elsewhere the cost is one relaxed atomic add per call.
+extern "C" {
+void* __libc_malloc(size_t size);
+void* __libc_calloc(size_t count, size_t size);
+void* __libc_realloc(void* p, size_t size);
+void* __libc_memalign(size_t alignment, size_t size);
+}
+
+namespace {
+std::atomic<long long> g_allocations{0};
+std::atomic<long long> g_allocated_bytes{0};
+void Count(size_t bytes) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  g_allocated_bytes.fetch_add(static_cast<long long>(bytes), std::memory_order_relaxed);
+}
+}  // namespace
+
+extern "C" {
+void* malloc(size_t size) {
+  Count(size);
+  return __libc_malloc(size);
+}
+void* calloc(size_t count, size_t size) {
+  Count(count * size);
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, size_t size) {
+  Count(size);
+  return __libc_realloc(p, size);
+}
+int posix_memalign(void** out, size_t alignment, size_t size) {
+  Count(size);
+  *out = __libc_memalign(alignment, size);
+  return *out != nullptr ? 0 : ENOMEM;
+}
+void* aligned_alloc(size_t alignment, size_t size) {
+  Count(size);
+  return __libc_memalign(alignment, size);
+}
+void* memalign(size_t alignment, size_t size) {
+  Count(size);
+  return __libc_memalign(alignment, size);
+}
+}
 
 namespace stereoped::app {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -53,6 +105,52 @@ void BM_DefaultPipeline(benchmark::State& state) {
   state.counters["kept_per_frame"] = benchmark::Counter(kept, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_DefaultPipeline)->Unit(benchmark::kMillisecond)->Iterations(60);
+
+// Heap allocations per frame in steady state (after every frame was seen once), and the first
+// frame's time against the steady-state median (issue 17: zero allocations; first <= 2x).
+void BM_AllocationsPerFrame(benchmark::State& state) {
+  cv::setNumThreads(1);
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  rig.image_size = cv::Size(640, 480);
+  const std::string data = stereoped::io::ProjectDataDir();
+  FramePipeline pipeline(PipelineConfig{}, rig,
+                         io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                         data + "/verifier/jointdeep.weights");
+  std::vector<StereoImages> frames;
+  for (int f = 0; f <= 5; ++f) {
+    frames.push_back(
+        {cv::imread(bench::BahnhofImage(f, 0)), cv::imread(bench::BahnhofImage(f, 1))});
+  }
+  const long long first_allocations = g_allocations.load();
+  const auto first_start = std::chrono::steady_clock::now();
+  pipeline.Process(frames[0], nullptr);
+  const double first_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - first_start)
+          .count();
+  const long long first_frame_allocations = g_allocations.load() - first_allocations;
+  for (size_t f = 1; f < frames.size(); ++f) pipeline.Process(frames[f], nullptr);
+  size_t i = 0;
+  long long allocations = 0, bytes = 0;
+  std::vector<double> ms;
+  for (auto _ : state) {
+    const long long a0 = g_allocations.load(), b0 = g_allocated_bytes.load();
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(pipeline.Process(frames[i++ % frames.size()], nullptr));
+    ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    allocations += g_allocations.load() - a0;
+    bytes += g_allocated_bytes.load() - b0;
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["allocations_per_frame"] =
+      benchmark::Counter(static_cast<double>(allocations), benchmark::Counter::kAvgIterations);
+  state.counters["allocated_MB_per_frame"] =
+      benchmark::Counter(static_cast<double>(bytes) / 1e6, benchmark::Counter::kAvgIterations);
+  state.counters["first_frame_allocations"] = static_cast<double>(first_frame_allocations);
+  state.counters["first_frame_ms"] = first_ms;
+  state.counters["first_over_median"] = ms.empty() ? 0.0 : first_ms / ms[ms.size() / 2];
+}
+BENCHMARK(BM_AllocationsPerFrame)->Unit(benchmark::kMillisecond)->Iterations(60);
 
 }  // namespace
 }  // namespace stereoped::app
