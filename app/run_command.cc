@@ -49,6 +49,8 @@ struct RunArgs {
   // The other sources (exactly one of them, or --sequence).
   std::string video, left_video, right_video, layout = "side-by-side";
   int camera = -1, left_camera = -1, right_camera = -1;
+  std::string bag, left_topic, right_topic;
+  double stamp_tolerance_s = 0.005;
   std::string calib;
   std::string out;
   std::string config;
@@ -133,6 +135,10 @@ nlohmann::json ArgsJson(const RunArgs& a) {
           {"camera", a.camera},
           {"left_camera", a.left_camera},
           {"right_camera", a.right_camera},
+          {"bag", Absolute(a.bag)},
+          {"left_topic", a.left_topic},
+          {"right_topic", a.right_topic},
+          {"stamp_tolerance_s", a.stamp_tolerance_s},
           {"calib", Absolute(a.calib)},
           {"templates", fs::absolute(a.templates).string()},
           {"verifier_weights", fs::absolute(a.verifier_weights).string()},
@@ -164,6 +170,10 @@ RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
     r.camera = a.value("camera", -1);
     r.left_camera = a.value("left_camera", -1);
     r.right_camera = a.value("right_camera", -1);
+    r.bag = a.value("bag", "");
+    r.left_topic = a.value("left_topic", "");
+    r.right_topic = a.value("right_topic", "");
+    r.stamp_tolerance_s = a.value("stamp_tolerance_s", 0.005);
     r.calib = a.at("calib").get<std::string>();
     r.templates = a.at("templates").get<std::string>();
     r.verifier_weights = a.at("verifier_weights").get<std::string>();
@@ -187,12 +197,18 @@ RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
 std::unique_ptr<FrameSource> OpenSource(const RunArgs& a) {
   const int given = !a.sequence.empty() + !a.video.empty() +
                     (!a.left_video.empty() || !a.right_video.empty()) + (a.camera >= 0) +
-                    (a.left_camera >= 0 || a.right_camera >= 0);
+                    (a.left_camera >= 0 || a.right_camera >= 0) + !a.bag.empty();
   if (given != 1) {
     throw CLI::ValidationError("source",
                                "give exactly one of --sequence DIR, --video FILE, "
                                "--left-video A --right-video B, --camera N, "
-                               "--left-camera N --right-camera M (or --replay)");
+                               "--left-camera N --right-camera M, --bag FILE (or --replay)");
+  }
+  if (!a.bag.empty()) {
+    if (a.left_topic.empty() || a.right_topic.empty()) {
+      throw CLI::ValidationError("--bag", "needs --left-topic and --right-topic");
+    }
+    return OpenBag(a.bag, a.left_topic, a.right_topic, a.stamp_tolerance_s, a.first, a.last);
   }
   if (!a.sequence.empty()) return OpenSequence(a.sequence, a.first, a.last);
   if (!a.video.empty())
@@ -487,6 +503,15 @@ int RunRun(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.add_option("--right-camera", args.right_camera, "the right camera /dev/videoM")
       ->check(CLI::NonNegativeNumber);
+  cli.add_option("--bag", args.bag,
+                 "a ROS 1 bag (no ROS master needed): sensor_msgs/Image or CompressedImage on "
+                 "--left-topic and --right-topic, paired by header stamp");
+  cli.add_option("--left-topic", args.left_topic, "the left images' topic in --bag");
+  cli.add_option("--right-topic", args.right_topic, "the right images' topic in --bag");
+  cli.add_option("--stamp-tolerance", args.stamp_tolerance_s,
+                 "largest left-right header stamp difference of a pair, seconds")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   cli.add_option("--calib", args.calib,
                  "rig calibration: OpenCV .yaml (from `stereoped calibrate`), ETH .proto.txt, "
                  "ETH cam1.cal (with cam2.cal beside it) or KITTI calib.txt (default for a KITTI "

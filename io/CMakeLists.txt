@@ -25,3 +25,49 @@ stereoped_add_library(stereoped_io
     jointdeep_weights_io.cc
   PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
   PRIVATE_DEPS opencv_imgcodecs opencv_imgproc opencv_videoio yaml-cpp nlohmann_json::nlohmann_json)
+
+# ROS 1 bags (`run --bag`), when Debian's librosbag-dev and libsensor-msgs-dev are installed.
+# Its headers include pluginlib, class_loader, rcpputils, rcutils and ament_index_cpp, each
+# installed under its own folder of /usr/include.
+find_path(STEREOPED_ROSBAG_INCLUDE rosbag/bag.h)
+find_path(STEREOPED_SENSOR_MSGS_INCLUDE sensor_msgs/Image.h)
+find_path(STEREOPED_PLUGINLIB_INCLUDE pluginlib/class_loader.hpp PATH_SUFFIXES pluginlib)
+find_path(STEREOPED_CLASS_LOADER_INCLUDE class_loader/multi_library_class_loader.hpp
+    PATH_SUFFIXES class_loader)
+find_path(STEREOPED_RCPPUTILS_INCLUDE rcpputils/shared_library.hpp PATH_SUFFIXES rcpputils)
+find_path(STEREOPED_RCUTILS_INCLUDE rcutils/shared_library.h PATH_SUFFIXES rcutils)
+find_path(STEREOPED_AMENT_INDEX_INCLUDE ament_index_cpp/get_package_prefix.hpp
+    PATH_SUFFIXES ament_index_cpp)
+set(_stereoped_ros_libraries rosbag_storage roscpp_serialization rostime cpp_common
+    console_bridge boost_filesystem class_loader)
+set(STEREOPED_ROSBAG_FOUND ON)
+foreach(v STEREOPED_ROSBAG_INCLUDE STEREOPED_SENSOR_MSGS_INCLUDE STEREOPED_PLUGINLIB_INCLUDE
+          STEREOPED_CLASS_LOADER_INCLUDE STEREOPED_RCPPUTILS_INCLUDE STEREOPED_RCUTILS_INCLUDE
+          STEREOPED_AMENT_INDEX_INCLUDE)
+  if(NOT ${v})
+    set(STEREOPED_ROSBAG_FOUND OFF)
+  endif()
+endforeach()
+set(_stereoped_ros_library_paths)
+foreach(lib IN LISTS _stereoped_ros_libraries)
+  find_library(STEREOPED_ROS_LIB_${lib} ${lib})
+  if(NOT STEREOPED_ROS_LIB_${lib})
+    set(STEREOPED_ROSBAG_FOUND OFF)
+  endif()
+  list(APPEND _stereoped_ros_library_paths ${STEREOPED_ROS_LIB_${lib}})
+endforeach()
+set(STEREOPED_ROSBAG_FOUND ${STEREOPED_ROSBAG_FOUND} PARENT_SCOPE)
+set(STEREOPED_ROS_LIBRARIES ${_stereoped_ros_library_paths} PARENT_SCOPE)
+if(STEREOPED_ROSBAG_FOUND)
+  message(STATUS "stereoped: ROS 1 bag source enabled (rosbag_storage)")
+  target_sources(stereoped_io PRIVATE bag_source.cc)
+  # SYSTEM: the ROS headers are not ours to warn about.
+  target_include_directories(stereoped_io SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
+      ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}
+      ${STEREOPED_CLASS_LOADER_INCLUDE} ${STEREOPED_RCPPUTILS_INCLUDE}
+      ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})
+  target_link_libraries(stereoped_io PRIVATE ${_stereoped_ros_library_paths})
+else()
+  message(STATUS "stereoped: no ROS 1 bag source (install librosbag-dev libsensor-msgs-dev)")
+  target_sources(stereoped_io PRIVATE bag_source_unavailable.cc)
+endif()

@@ -71,4 +71,15 @@ std::unique_ptr<FrameSource> OpenVideoPair(const std::string& left, const std::s
 std::unique_ptr<FrameSource> OpenStereoCamera(int device, StereoLayout layout, int last = -1);
 std::unique_ptr<FrameSource> OpenCameraPair(int left_device, int right_device, int last = -1);
 
+// A ROS 1 bag (read with rosbag_storage, no ROS master): sensor_msgs/Image (mono8, bgr8, rgb8,
+// bgra8, rgba8) or sensor_msgs/CompressedImage on the two topics, paired by header stamp
+// within `tolerance_s`; an image without a partner in time is skipped and named. Throws
+// std::invalid_argument naming the file for a missing or unreadable bag, a topic not in it, or
+// topics without messages; and for every bag when this build has no ROS support
+// (BagSupportBuiltIn()).
+std::unique_ptr<FrameSource> OpenBag(const std::string& path, const std::string& left_topic,
+                                     const std::string& right_topic, double tolerance_s = 0.005,
+                                     int first = 0, int last = -1);
+bool BagSupportBuiltIn();
+
 }  // namespace stereoped::io

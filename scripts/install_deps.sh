@@ -10,6 +10,9 @@ packages=(
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev   # the asan build and the libFuzzer targets (tests/fuzz/)
   clang-format clang-tidy python3   # the style gate (scripts/check_style.sh)
+  # ROS 1 bags (`run --bag`): rosbag_storage and the headers its headers include
+  librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev
+  librcutils-dev libament-index-cpp-dev
 )
 
 missing=()

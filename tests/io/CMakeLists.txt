@@ -4,3 +4,11 @@ stereoped_add_test(io idl SOURCES idl_test.cc DEPS stereoped_io)
 stereoped_add_test(io template_bank_io SOURCES template_bank_io_test.cc DEPS stereoped_io stereoped_training)
 stereoped_add_test(io weights SOURCES weights_test.cc DEPS stereoped_io stereoped_verifier)
 stereoped_add_test(io frame_source SOURCES frame_source_test.cc DEPS stereoped_io opencv_videoio opencv_imgcodecs)
+if(STEREOPED_ROSBAG_FOUND)
+  stereoped_add_test(io bag_source SOURCES bag_source_test.cc
+      DEPS stereoped_io opencv_imgcodecs ${STEREOPED_ROS_LIBRARIES})
+  target_include_directories(test_io_bag_source SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
+      ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}
+      ${STEREOPED_CLASS_LOADER_INCLUDE} ${STEREOPED_RCPPUTILS_INCLUDE}
+      ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})
+endif()

@@ -1,0 +1,216 @@
+// The ROS 1 bag source (io/frame_source.h: OpenBag). Built when rosbag_storage is found;
+// otherwise io/bag_source_unavailable.cc says so.
+
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/CompressedImage.h>
+#include <sensor_msgs/Image.h>
+
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "io/frame_source.h"
+
+namespace stereoped::io {
+namespace {
+
+struct StampedImage {
+  cv::Mat image;  // 8-bit BGR
+  double stamp_s = 0;
+};
+
+// The image of one message as 8-bit BGR; empty with `why` set when it cannot be used.
+cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* why) {
+  if (const auto compressed = m.instantiate<sensor_msgs::CompressedImage>()) {
+    *stamp_s = compressed->header.stamp.toSec();
+    cv::Mat image = cv::imdecode(compressed->data, cv::IMREAD_COLOR);
+    if (image.empty()) *why = "compressed image (" + compressed->format + ") does not decode";
+    return image;
+  }
+  const auto raw = m.instantiate<sensor_msgs::Image>();
+  if (!raw) {
+    *why = "message type " + m.getDataType() +
+           ", expected sensor_msgs/Image or sensor_msgs/CompressedImage";
+    return {};
+  }
+  *stamp_s = raw->header.stamp.toSec();
+  const std::string& e = raw->encoding;
+  const int channels = e == "mono8"                     ? 1
+                       : (e == "bgr8" || e == "rgb8")   ? 3
+                       : (e == "bgra8" || e == "rgba8") ? 4
+                                                        : 0;
+  if (channels == 0) {
+    *why = "encoding " + e + " (this reader takes mono8, bgr8, rgb8, bgra8, rgba8)";
+    return {};
+  }
+  const size_t row_bytes = static_cast<size_t>(raw->width) * channels;
+  if (raw->width == 0 || raw->height == 0 || raw->step < row_bytes ||
+      raw->data.size() < static_cast<size_t>(raw->step) * raw->height) {
+    *why = "image " + std::to_string(raw->width) + "x" + std::to_string(raw->height) +
+           " with step " + std::to_string(raw->step) + " does not fit its " +
+           std::to_string(raw->data.size()) + " data bytes";
+    return {};
+  }
+  const cv::Mat view(static_cast<int>(raw->height), static_cast<int>(raw->width), CV_8UC(channels),
+                     const_cast<uint8_t*>(raw->data.data()), raw->step);
+  cv::Mat bgr;
+  if (e == "mono8") cv::cvtColor(view, bgr, cv::COLOR_GRAY2BGR);
+  if (e == "bgr8") bgr = view.clone();
+  if (e == "rgb8") cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
+  if (e == "bgra8") cv::cvtColor(view, bgr, cv::COLOR_BGRA2BGR);
+  if (e == "rgba8") cv::cvtColor(view, bgr, cv::COLOR_RGBA2BGR);
+  return bgr;
+}
+
+class BagSource : public FrameSource {
+ public:
+  BagSource(std::string path, std::string left, std::string right, double tolerance_s, int first,
+            int last)
+      : path_(std::move(path)),
+        left_(std::move(left)),
+        right_(std::move(right)),
+        tolerance_s_(tolerance_s),
+        first_(first),
+        last_(last) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path_, ec)) {
+      throw std::invalid_argument(path_ + ": no such file");
+    }
+    try {
+      bag_.open(path_, rosbag::bagmode::Read);
+    } catch (const rosbag::BagException& e) {
+      throw std::invalid_argument(path_ + ": not a readable ROS 1 bag (" + e.what() + ")");
+    }
+    std::set<std::string> topics;
+    {
+      rosbag::View all(bag_);
+      for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
+    }
+    for (const std::string& t : {left_, right_}) {
+      if (topics.count(t) == 0) {
+        std::string have;
+        for (const std::string& x : topics) have += (have.empty() ? "" : ", ") + x;
+        throw std::invalid_argument(path_ + ": no topic " + t + " in the bag (it has: " +
+                                    (have.empty() ? "no topics at all" : have) + ")");
+      }
+    }
+    if (left_ == right_) throw std::invalid_argument(path_ + ": the two topics are the same");
+    Rewind();
+  }
+
+  std::string Describe() const override {
+    return "ROS bag " + path_ + " (" + left_ + " + " + right_ + ")";
+  }
+
+  SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
+    while (true) {
+      if (last_ >= 0 && index_ > last_) return SourceStatus::kEnd;
+      // Pair the oldest pending images; drop whichever has no partner within the tolerance.
+      if (left_pending_ && right_pending_) {
+        const double dt = left_pending_->stamp_s - right_pending_->stamp_s;
+        if (std::abs(dt) <= tolerance_s_) {
+          const int index = index_++;
+          StampedImage l = std::move(*left_pending_), r = std::move(*right_pending_);
+          left_pending_.reset();
+          right_pending_.reset();
+          if (index < first_) continue;
+          frame->index = index;
+          frame->name = "frame " + std::to_string(index);
+          frame->left = path_ + "#" + left_ + "@" + std::to_string(l.stamp_s);
+          frame->right = path_ + "#" + right_ + "@" + std::to_string(r.stamp_s);
+          frame->timestamp_s = l.stamp_s;
+          frame->source_time = true;
+          images->left = std::move(l.image);
+          images->right = std::move(r.image);
+          return SourceStatus::kFrame;
+        }
+        auto& older = dt < 0 ? left_pending_ : right_pending_;
+        *reason = path_ + ": " + (dt < 0 ? left_ : right_) + " image at " +
+                  std::to_string(older->stamp_s) + " s has no partner within " +
+                  std::to_string(tolerance_s_) + " s (nearest " + std::to_string(std::abs(dt)) +
+                  " s)";
+        older.reset();
+        return SourceStatus::kSkip;
+      }
+      if (it_ == view_->end()) {
+        if (left_pending_ || right_pending_) {
+          *reason =
+              path_ + ": the last " + (left_pending_ ? left_ : right_) + " image has no partner";
+          left_pending_.reset();
+          right_pending_.reset();
+          return SourceStatus::kSkip;
+        }
+        return SourceStatus::kEnd;
+      }
+      const rosbag::MessageInstance m = *it_;
+      ++it_;
+      const bool is_left = m.getTopic() == left_;
+      StampedImage s;
+      std::string why;
+      try {
+        s.image = Decode(m, &s.stamp_s, &why);
+      } catch (const std::exception& e) {  // rosbag's deserialisation of a corrupt message
+        why = e.what();
+      }
+      if (s.image.empty()) {
+        *reason = path_ + ": " + m.getTopic() + " message at " +
+                  std::to_string(m.getTime().toSec()) + " s: " + why;
+        return SourceStatus::kSkip;
+      }
+      std::optional<StampedImage>& slot = is_left ? left_pending_ : right_pending_;
+      if (slot) {  // a newer image on the same topic before a partner came: the older has none
+        *reason = path_ + ": " + m.getTopic() + " image at " + std::to_string(slot->stamp_s) +
+                  " s has no partner within " + std::to_string(tolerance_s_) +
+                  " s (the next one on its topic came first)";
+        slot = std::move(s);
+        return SourceStatus::kSkip;
+      }
+      slot = std::move(s);
+    }
+  }
+
+  bool Rewind() override {
+    view_ = std::make_unique<rosbag::View>(
+        bag_, rosbag::TopicQuery(std::vector<std::string>{left_, right_}));
+    if (view_->size() == 0) {
+      throw std::invalid_argument(path_ + ": topics " + left_ + " and " + right_ +
+                                  " hold no messages");
+    }
+    it_ = view_->begin();
+    index_ = 0;
+    left_pending_.reset();
+    right_pending_.reset();
+    return true;
+  }
+
+ private:
+  std::string path_, left_, right_;
+  double tolerance_s_;
+  int first_, last_;
+  rosbag::Bag bag_;
+  std::unique_ptr<rosbag::View> view_;
+  rosbag::View::iterator it_;
+  int index_ = 0;
+  std::optional<StampedImage> left_pending_, right_pending_;
+};
+
+}  // namespace
+
+bool BagSupportBuiltIn() { return true; }
+
+std::unique_ptr<FrameSource> OpenBag(const std::string& path, const std::string& left_topic,
+                                     const std::string& right_topic, double tolerance_s, int first,
+                                     int last) {
+  if (!(tolerance_s >= 0)) throw std::invalid_argument("bag stamp tolerance must be >= 0 s");
+  return std::make_unique<BagSource>(path, left_topic, right_topic, tolerance_s, first, last);
+}
+
+}  // namespace stereoped::io
