@@ -79,19 +79,30 @@ using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 namespace {
 
-void BM_DefaultPipeline(benchmark::State& state) {
+// The default pipeline on the Bahnhof rig, one core.
+FramePipeline DefaultPipeline() {
   cv::setNumThreads(1);
   calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
-  PipelineConfig config;
   const std::string data = stereoped::io::ProjectDataDir();
-  FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
-                         data + "/verifier/jointdeep.weights");
+  return FramePipeline(PipelineConfig{}, rig,
+                       io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                       data + "/verifier/jointdeep.weights");
+}
+
+// Bahnhof frames 0-5, decoded.
+std::vector<StereoImages> BahnhofFrames() {
   std::vector<StereoImages> frames;
   for (int f = 0; f <= 5; ++f) {
     frames.push_back(
         {cv::imread(bench::BahnhofImage(f, 0)), cv::imread(bench::BahnhofImage(f, 1))});
   }
+  return frames;
+}
+
+void BM_DefaultPipeline(benchmark::State& state) {
+  FramePipeline pipeline = DefaultPipeline();
+  const std::vector<StereoImages> frames = BahnhofFrames();
   for (const StereoImages& f : frames) pipeline.Process(f, nullptr);  // first touch, priors
   size_t i = 0;
   double verified = 0, kept = 0;
@@ -109,18 +120,8 @@ BENCHMARK(BM_DefaultPipeline)->Unit(benchmark::kMillisecond)->Iterations(60);
 // Heap allocations per frame in steady state (after every frame was seen once), and the first
 // frame's time against the steady-state median (issue 17: zero allocations; first <= 2x).
 void BM_AllocationsPerFrame(benchmark::State& state) {
-  cv::setNumThreads(1);
-  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
-  rig.image_size = cv::Size(640, 480);
-  const std::string data = stereoped::io::ProjectDataDir();
-  FramePipeline pipeline(PipelineConfig{}, rig,
-                         io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
-                         data + "/verifier/jointdeep.weights");
-  std::vector<StereoImages> frames;
-  for (int f = 0; f <= 5; ++f) {
-    frames.push_back(
-        {cv::imread(bench::BahnhofImage(f, 0)), cv::imread(bench::BahnhofImage(f, 1))});
-  }
+  FramePipeline pipeline = DefaultPipeline();
+  const std::vector<StereoImages> frames = BahnhofFrames();
   const long long first_allocations = g_allocations.load();
   const auto first_start = std::chrono::steady_clock::now();
   pipeline.Process(frames[0], nullptr);

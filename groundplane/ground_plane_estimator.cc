@@ -175,7 +175,6 @@ GroundPlaneResult GroundPlaneEstimator::Fallback(const std::string& why,
   result.status = GroundStatus::kFallback;
   result.fallback_reason =
       why + (have_previous_ ? " (previous plane kept)" : " (configured plane used)");
-  result.estimated = false;
   return result;
 }
 
@@ -334,7 +333,6 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   }
   result.plane = plane;
   result.status = GroundStatus::kEstimated;
-  result.estimated = true;
   prior_ = plane;
   have_previous_ = true;
   consecutive_fallbacks_ = 0;

@@ -98,7 +98,7 @@ struct GroundPlaneInput {
 struct GroundPlaneResult {
   GroundPlane plane;
   GroundStatus status = GroundStatus::kFallback;
-  bool estimated = false;       // status == kEstimated
+  bool estimated() const { return status == GroundStatus::kEstimated; }
   std::string fallback_reason;  // why, when status == kFallback, e.g. "too few candidates (...)"
   // "fixed", "estimated" or "fallback: <why>", for the log.
   std::string Describe() const;

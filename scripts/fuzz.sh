@@ -22,7 +22,6 @@ export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"
 # No exemptions: every parser is read with yaml-cpp or our own code, and a timeout fails like
 # a crash. (OpenCV 4.6's cv::FileStorage looped forever on corrupt base64 blocks, see
 # tests/fuzz/corpus/template_bank/timeout-*; nothing reads untrusted input with it any more.)
-known_hangs=" "
 mkdir -p "$build/fuzz-artifacts"
 status=0
 for t in "${targets[@]}"; do
@@ -31,24 +30,14 @@ for t in "${targets[@]}"; do
   work="$build/fuzz-corpus/$t"
   mkdir -p "$work"
   log="$build/fuzz-artifacts/$t.log"
-  extra=()
-  [[ "$known_hangs" == *" $t "* ]] && extra=(-fork=1 -ignore_timeouts=1 -ignore_ooms=0 -ignore_crashes=0)
   code=0
   "$exe" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
-      "${extra[@]}" -artifact_prefix="$build/fuzz-artifacts/$t-" "$work" "tests/fuzz/corpus/$t" \
+      -artifact_prefix="$build/fuzz-artifacts/$t-" "$work" "tests/fuzz/corpus/$t" \
       >"$log" 2>&1 || code=$?
-  # Fork mode exits non-zero after an ignored timeout; only timeouts are forgiven there.
-  if [ $code -ne 0 ] && [ ${#extra[@]} -gt 0 ] &&
-     grep -o 'oom/timeout/crash: [0-9/]*' "$log" | tail -1 | grep -q 'crash: 0/[0-9]*/0$' &&
-     ! grep -q 'ERROR: AddressSanitizer\|ERROR: LeakSanitizer\|runtime error:\|deadly signal' "$log"; then
-    code=0
-  fi
   if [ $code -eq 0 ]; then
     runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
     [ -n "$runs" ] || runs=$(grep -o '^#[0-9]*: cov' "$log" | tail -1 | tr -dc '0-9' || true)
-    hangs=$(grep -o 'oom/timeout/crash: [0-9]*/[0-9]*' "$log" | tail -1 | sed 's|.*/||' || true)
-    echo "fuzz $t: ${seconds}s, ${runs:-?} inputs, $(find "$work" -type f | wc -l) in the corpus, no crash" \
-         "$([ "${hangs:-0}" -gt 0 ] && echo "($hangs known OpenCV FileStorage hang(s), saved in $build/fuzz-artifacts)")"
+    echo "fuzz $t: ${seconds}s, ${runs:-?} inputs, $(find "$work" -type f | wc -l) in the corpus, no crash"
   else
     echo "fuzz $t: FAILED (log $log)"
     grep -E 'ERROR|SUMMARY|Test unit written|==[0-9]+==' "$log" | head -20 || true

@@ -74,7 +74,7 @@ FrameResult Detector::Process(const cv::Mat& left, const cv::Mat& right, double 
   if (timing) timing->EndFrame();
   FrameResult result;
   result.timestamp_s = timestamp_s;
-  result.ground_estimated = out.ground.estimated;
+  result.ground_estimated = out.ground.estimated();
   result.camera_height_m = out.ground.plane.camera_height_m();
   result.pitch_deg = out.ground.plane.pitch_deg();
   result.roll_deg = out.ground.plane.roll_deg();

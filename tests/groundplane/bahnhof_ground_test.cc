@@ -39,7 +39,7 @@ TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
         projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
     GroundPlaneEstimator estimator{GroundPlaneOptions{}};  // fresh: no previous frame
     const GroundPlaneResult r = estimator.Estimate({depth.points, rectifier.geometry().f_px});
-    ASSERT_TRUE(r.estimated) << "frame " << frame << ": " << r.Describe();
+    ASSERT_TRUE(r.estimated()) << "frame " << frame << ": " << r.Describe();
     const double angle = r.plane.AngleToDeg(reference);
     std::printf(
         "frame %d: height %.3f m pitch %.2f roll %.2f deg, %.2f deg from reference, "

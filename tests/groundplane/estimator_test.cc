@@ -72,7 +72,7 @@ TEST(GroundPlaneEstimator, RecoversKnownPlanesAmongOutliers) {
           continue;
         }
         ++scored;
-        ASSERT_TRUE(r.estimated) << r.Describe() << " candidates " << r.candidate_count;
+        ASSERT_TRUE(r.estimated()) << r.Describe() << " candidates " << r.candidate_count;
         EXPECT_LT(r.plane.AngleToDeg(scene.plane), 0.3);
         const double height_error = std::abs(r.plane.d - height);
         EXPECT_LT(height_error, 0.02);
@@ -113,7 +113,7 @@ TEST(GroundPlaneEstimator, NoDepthFallsBackWithoutNaN) {
   GroundPlaneEstimator estimator{GroundPlaneOptions{}};
   const GroundPlaneResult r =
       estimator.Estimate({cv::Mat(480, 640, CV_32FC3, cv::Scalar(0, 0, 0)), 500});
-  EXPECT_FALSE(r.estimated);
+  EXPECT_FALSE(r.estimated());
   EXPECT_EQ(r.status, GroundStatus::kFallback);
   EXPECT_FALSE(r.fallback_reason.empty());
   EXPECT_TRUE(r.plane.IsFinite());
@@ -124,12 +124,12 @@ TEST(GroundPlaneEstimator, WallFillingTheImageKeepsThePreviousPlane) {
   GroundPlaneEstimator estimator{GroundPlaneOptions{}};
   const SyntheticScene good = ClutteredScene(1.0, 2.0, 0.0, 9);
   const GroundPlaneResult first = estimator.Estimate({RenderCloud(good), 500});
-  ASSERT_TRUE(first.estimated) << first.Describe();
+  ASSERT_TRUE(first.estimated()) << first.Describe();
   SyntheticScene wall;
   wall.plane = good.plane;
   wall.verticals = {{-20, 1.5, 20, 1.5, -5, 20}};  // a wall 1.5 m ahead covers everything
   const GroundPlaneResult r = estimator.Estimate({RenderCloud(wall), 500});
-  EXPECT_FALSE(r.estimated);
+  EXPECT_FALSE(r.estimated());
   EXPECT_NE(r.fallback_reason.find("previous plane kept"), std::string::npos) << r.Describe();
   EXPECT_EQ(r.plane.normal, first.plane.normal);
   EXPECT_TRUE(r.plane.IsFinite());
@@ -143,7 +143,7 @@ TEST(GroundPlaneEstimator, TemporalPriorTracksAMovingHelmet) {
     const double pitch = 2.0 * frame, roll = -1.0 * frame;  // the head turns 2 deg per frame
     const SyntheticScene scene = ClutteredScene(1.6, pitch, roll, 100 + frame);
     const GroundPlaneResult r = estimator.Estimate({RenderCloud(scene), 500});
-    ASSERT_TRUE(r.estimated) << "frame " << frame << ": " << r.Describe();
+    ASSERT_TRUE(r.estimated()) << "frame " << frame << ": " << r.Describe();
     EXPECT_LT(r.plane.AngleToDeg(scene.plane), 0.3) << "frame " << frame;
   }
 }
