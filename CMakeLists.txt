@@ -27,6 +27,7 @@ find_package(spdlog REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
 
 # Warnings and sanitizers go through one interface target, never through global flags.
 add_library(stereoped_build_flags INTERFACE)

@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <optional>
 #include <sstream>
 
@@ -26,6 +27,7 @@
 #include "io/data_dirs.h"
 #include "io/idl.h"
 #include "io/output_files.h"
+#include "io/prefetching_source.h"
 #include "io/rig_io.h"
 #include "io/run_folder.h"
 #include "io/sequence.h"
@@ -245,6 +247,12 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   if (!args.ground.empty()) config.ground.mode = groundplane::ParseGroundMode(args.ground);
   if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
   std::unique_ptr<FrameSource> source = OpenSource(args);
+  if (args.threads >= 2) {
+    // One core reads and decodes the next pair while the other processes this one; OpenCV's
+    // workers within a stage get what is left (a second one would compete with the reader).
+    source = io::Prefetch(std::move(source));
+    cv::setNumThreads(args.threads - 1);
+  }
   if (args.calib.empty()) {
     args.calib = source->CalibrationHint();
     if (args.calib.empty()) {
@@ -308,6 +316,8 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   std::vector<int> unannotated;
   RunHealth health(config);
   int skipped = 0, idl_lines = 0;
+  double reader_ms = 0;  // --threads 2: the reader thread's reading and decoding
+  int reader_frames = 0;
   bool interrupted = false;
   const StopSignals signals;
   const auto start = std::chrono::steady_clock::now();
@@ -327,6 +337,10 @@ int RunFrames(RunArgs args, const std::string& command_line) {
         [&](const FrameInfo& frame, const StereoImages& images, const FrameOutput& out) {
           ++done;
           folder.Keep();
+          if (frame.read_ms >= 0) {
+            reader_ms += frame.read_ms;
+            ++reader_frames;
+          }
           if (!first_pass) return;
           health.AddFrame(out, images, *loop.pipeline());
           if (out.ground.prior_searched) {
@@ -453,6 +467,12 @@ int RunFrames(RunArgs args, const std::string& command_line) {
             << " s = " << fmt::format("{:.1f}", timing.frame_count() / std::max(wall_s, 1e-9))
             << " fps (reading, processing, writing and logging)";
   if (skipped > 0) std::cout << "; skipped " << skipped << " frame(s)";
+  if (reader_frames > 0) {
+    std::cout << fmt::format(
+        "\nreader thread: {:.2f} ms per frame reading and decoding, beside the processing (the "
+        "read column is the wait for it)",
+        reader_ms / reader_frames);
+  }
   std::cout << "\noutputs in " << fs::absolute(args.out).string()
             << ": run.json detections.idl detections.jsonl timing.csv timing.json config.yaml"
             << (args.save_depth ? " disparity_*.png" : "")
@@ -545,7 +565,9 @@ int RunRun(int argc, char** argv) {
                  "Ceres every frame); overrides the config")
       ->check(CLI::IsMember({"fixed", "estimated"}));
   cli.add_option("--threads", args.threads,
-                 "OpenCV worker threads (default 1: the real-time budget is one core)")
+                 "1 (default: the real-time budget is one core): everything on one thread. 2 or "
+                 "more: the next pair is read and decoded on its own thread while this one is "
+                 "processed (same outputs, same order), and OpenCV gets N-1 workers")
       ->check(CLI::Range(1, 64));
   cli.add_option("--repeat", args.repeat,
                  "passes over the frames (long runs: timing.csv gets a row per processed frame; "

@@ -17,6 +17,7 @@ stereoped_add_library(stereoped_io
     output_files.cc
     run_folder.cc
     frame_source.cc
+    prefetching_source.cc
     run_records.cc
     template_bank_io.cc
     yaml_text.cc
@@ -24,7 +25,8 @@ stereoped_add_library(stereoped_io
     data_dirs.cc
     jointdeep_weights_io.cc
   PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
-  PRIVATE_DEPS opencv_imgcodecs opencv_imgproc opencv_videoio yaml-cpp nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS opencv_imgcodecs opencv_imgproc opencv_videoio yaml-cpp nlohmann_json::nlohmann_json
+    Threads::Threads)
 
 # ROS 1 bags (`run --bag`), when Debian's librosbag-dev and libsensor-msgs-dev are installed.
 # Its headers include pluginlib, class_loader, rcpputils, rcutils and ament_index_cpp, each

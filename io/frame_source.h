@@ -20,6 +20,8 @@ struct FrameInfo {
   std::string right;
   double timestamp_s = 0;
   bool source_time = false;  // true: the source's clock; false: the wall clock at reading
+  // Set by Prefetch: what reading and decoding the pair took on the reader thread (ms).
+  double read_ms = -1;
 };
 
 enum class SourceStatus {

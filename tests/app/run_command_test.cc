@@ -149,6 +149,41 @@ TEST_F(RunCommand, BrokenFrameInTheMiddleIsSkippedAndCounted) {
   EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
 }
 
+// Every line of a detections.jsonl, without its timestamp (the wall clock when it was read).
+std::vector<nlohmann::json> RecordsWithoutTime(const std::string& path) {
+  std::vector<nlohmann::json> records;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json r = nlohmann::json::parse(line);
+    r.erase("timestamp_s");
+    records.push_back(std::move(r));
+  }
+  return records;
+}
+
+TEST_F(RunCommand, TwoThreadsGiveTheSameOutputsInTheSameOrder) {
+  // Six frames with a broken one in the middle: the reader thread's skip arrives in its place.
+  const std::string seq = MakeSequence({0, 1, 2, 3, 4, 5});
+  fs::resize_file(seq + "/" + FrameFile(3, 0), 1000);
+  const std::string one = MakeTempDir("one-thread");
+  const RunOutcome a = RunCli({"--sequence", seq, "--calib", calib(), "--out", one});
+  ASSERT_EQ(a.code, kExitFramesSkipped) << a.log << a.out;
+  const RunOutcome b =
+      RunCli({"--sequence", seq, "--calib", calib(), "--out", out_, "--threads", "2"});
+  ASSERT_EQ(b.code, kExitFramesSkipped) << b.log;
+  EXPECT_NE(b.log.find("frame 3 skipped"), std::string::npos) << b.log;
+  const std::vector<nlohmann::json> ra = RecordsWithoutTime(one + "/detections.jsonl");
+  ASSERT_EQ(ra.size(), 5u);
+  EXPECT_TRUE(ra.front().contains("detections")) << ra.front().dump();
+  EXPECT_EQ(RecordsWithoutTime(out_ + "/detections.jsonl"), ra);
+  std::ifstream ia(one + "/detections.idl"), ib(out_ + "/detections.idl");
+  std::stringstream sa, sb;
+  sa << ia.rdbuf();
+  sb << ib.rdbuf();
+  EXPECT_EQ(sb.str(), sa.str());
+  EXPECT_EQ(LineCount(out_ + "/timing.csv"), 6);
+}
+
 TEST_F(RunCommand, ZeroByteAndSizeMismatch) {
   const std::string seq = MakeSequence({1, 2});
   { std::ofstream(seq + "/" + FrameFile(1, 0), std::ios::trunc); }

@@ -4,6 +4,7 @@ stereoped_add_test(io idl SOURCES idl_test.cc DEPS stereoped_io)
 stereoped_add_test(io template_bank_io SOURCES template_bank_io_test.cc DEPS stereoped_io stereoped_training)
 stereoped_add_test(io weights SOURCES weights_test.cc DEPS stereoped_io stereoped_verifier)
 stereoped_add_test(io frame_source SOURCES frame_source_test.cc DEPS stereoped_io opencv_videoio opencv_imgcodecs)
+stereoped_add_test(io prefetching_source SOURCES prefetching_source_test.cc DEPS stereoped_io)
 if(STEREOPED_ROSBAG_FOUND)
   stereoped_add_test(io bag_source SOURCES bag_source_test.cc
       DEPS stereoped_io opencv_imgcodecs ${STEREOPED_ROS_LIBRARIES})
