@@ -112,15 +112,17 @@ std::string Subtitle(const CompareArgs& args, size_t frames, double min_height) 
   return s.str();
 }
 
-void WritePlots(const std::vector<VariantRun>& runs, size_t result_index, const std::string& stem,
-                const std::string& subtitle, const fs::path& out_dir) {
+// Adds the recall and the miss-rate plot of `runs` to `plots` (drawn together at the end).
+void AddPlots(const std::vector<VariantRun>& runs, size_t result_index, const std::string& stem,
+              const std::string& subtitle, const fs::path& out_dir,
+              std::vector<PlotRequest>* plots) {
   std::vector<PlotSeries> series;
   for (const VariantRun& r : runs)
     series.push_back(MakePlotSeries(r.label, r.results[result_index]));
-  WritePngAtomically((out_dir / ("recall_fppi_" + stem + ".png")).string(),
-                     PlotRecallVsFppi(series, subtitle));
-  WritePngAtomically((out_dir / ("miss_rate_fppi_" + stem + ".png")).string(),
-                     PlotMissRateVsFppi(series, subtitle));
+  plots->push_back(
+      RecallVsFppiPlot((out_dir / ("recall_fppi_" + stem + ".png")).string(), series, subtitle));
+  plots->push_back(MissRateVsFppiPlot((out_dir / ("miss_rate_fppi_" + stem + ".png")).string(),
+                                      series, subtitle));
 }
 
 nlohmann::json VariantSummary(const VariantRun& run, const std::vector<double>& min_heights,
@@ -147,7 +149,8 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
                                const std::vector<IdlFrame>& annotations,
                                const detector::TemplateBank& weighted,
                                const std::vector<double>& min_heights,
-                               const ComparisonRunOptions& run_options, const fs::path& out_dir) {
+                               const ComparisonRunOptions& run_options, const fs::path& out_dir,
+                               std::vector<PlotRequest>* plots) {
   std::vector<VariantRun> runs;
   std::vector<std::string> values;
   for (const double th_soft : {0.5, 0.6, 0.7, 0.8, 0.9}) {
@@ -175,7 +178,8 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
     runs.push_back(std::move(run));
   }
   if (runs.empty()) return "## Soft threshold study\n\nEvery threshold lies below th_hard.\n\n";
-  WritePlots(runs, 0, "soft_threshold", Subtitle(args, frames.size(), min_heights[0]), out_dir);
+  AddPlots(runs, 0, "soft_threshold", Subtitle(args, frames.size(), min_heights[0]), out_dir,
+           plots);
   std::ostringstream md;
   md << "## Soft threshold study (the paper's Fig. 8)\n\n"
      << "Weighted bank with jointDeep under the paper's decision rule; detections scoring in "
@@ -193,7 +197,8 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
 std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
                    const calib::StereoRig& rig, const std::vector<AnnotatedFrame>& frames,
                    const std::vector<IdlFrame>& annotations, const std::vector<double>& min_heights,
-                   const ComparisonRunOptions& run_options, const fs::path& out_dir) {
+                   const ComparisonRunOptions& run_options, const fs::path& out_dir,
+                   std::vector<PlotRequest>* plots) {
   std::vector<VariantRun> runs;
   std::vector<std::string> values;
   StudyColumn templates{"templates", {}}, silhouette_cells{"silhouette", {}};
@@ -243,7 +248,7 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
     runs.push_back(std::move(run));
   }
   const std::string subtitle = Subtitle(args, frames.size(), min_heights[0]);
-  WritePlots(runs, 0, "k_study", subtitle, out_dir);
+  AddPlots(runs, 0, "k_study", subtitle, out_dir, plots);
   ParameterPanel lamr_panel{"log-average miss rate (%)", 0.0, 100.0, {}};
   for (size_t h = 0; h < min_heights.size(); ++h) {
     std::ostringstream l;
@@ -258,10 +263,9 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
   }
   ParameterPanel silhouette_panel{
       "mean silhouette", s_lo, s_hi, {{"silhouette (trainer)", silhouettes}}};
-  WritePngAtomically((out_dir / "k_study.png").string(),
-                     PlotAgainstParameter("Orientation templates: number K", subtitle,
-                                          "number of orientation templates K", ks,
-                                          {lamr_panel, silhouette_panel}));
+  plots->push_back(
+      ParameterPlot((out_dir / "k_study.png").string(), "Orientation templates: number K", subtitle,
+                    "number of orientation templates K", ks, {lamr_panel, silhouette_panel}));
   std::ostringstream md;
   md << "## Number of orientation templates (the paper's Fig. 6)\n\n"
      << "Orientation banks trained in-process on these frames for each K (as `stereoped "
@@ -332,6 +336,7 @@ int Compare(CompareArgs args, const std::string& command_line) {
   if (args.min_height_px != 100.0) min_heights.push_back(100.0);
   PrepareOutputDir(args.out);
   const fs::path out_dir(args.out);
+  std::vector<PlotRequest> plots;  // drawn together, by one matplotlib process, at the end
   spdlog::info("comparing {} variants on {} annotated frames ({}..{})", specs.size(), frames.size(),
                frames.front().paths.index, frames.back().paths.index);
 
@@ -388,7 +393,7 @@ int Compare(CompareArgs args, const std::string& command_line) {
        << QualityTable(runs, i) << "\n"
        << "![recall against FPPI](recall_fppi_" << tag << ".png)\n"
        << "![miss rate against FPPI](miss_rate_fppi_" << tag << ".png)\n\n";
-    WritePlots(runs, i, tag, Subtitle(args, frames.size(), min_heights[i]), out_dir);
+    AddPlots(runs, i, tag, Subtitle(args, frames.size(), min_heights[i]), out_dir, &plots);
   }
   // With every variant one plot holds up to 16 curves; one plot per verifier (each with the HOG
   // peer) keeps them readable.
@@ -401,8 +406,9 @@ int Compare(CompareArgs args, const std::string& command_line) {
       }
       if (group.empty()) continue;
       const std::string stem = MinHeightTag(min_heights[0]) + "_verifier_" + verifier;
-      WritePlots(group, 0, stem,
-                 Subtitle(args, frames.size(), min_heights[0]) + ", verifier " + verifier, out_dir);
+      AddPlots(group, 0, stem,
+               Subtitle(args, frames.size(), min_heights[0]) + ", verifier " + verifier, out_dir,
+               &plots);
       md << " " << verifier << " ([recall](recall_fppi_" << stem
          << ".png), [miss rate](miss_rate_fppi_" << stem << ".png))";
     }
@@ -426,10 +432,10 @@ int Compare(CompareArgs args, const std::string& command_line) {
      << PaperTimingTable(runs) << "\n";
   if (args.soft_threshold_study) {
     md << SoftThresholdStudy(args, config, rig, frames, annotations, banks.at("weighted"),
-                             min_heights, run_options, out_dir);
+                             min_heights, run_options, out_dir, &plots);
   }
   if (args.k_study)
-    md << KStudy(args, config, rig, frames, annotations, min_heights, run_options, out_dir);
+    md << KStudy(args, config, rig, frames, annotations, min_heights, run_options, out_dir, &plots);
   md << "## Template banks\n\n";
   for (const auto& [name, bank] : banks) {
     md << "- " << name << " (`" << BankPath(args, name) << "`, " << bank.templates.size()
@@ -437,6 +443,7 @@ int Compare(CompareArgs args, const std::string& command_line) {
   }
   md << "\n";
 
+  WarnIfNotDrawn(DrawPlots(plots));
   WriteFileAtomically((out_dir / "report.md").string(), md.str());
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -195,13 +195,14 @@ int EvaluateRuns(const EvalArgs& args) {
   std::snprintf(subtitle, sizeof(subtitle), "%s, %s, people >= %g px, aspect-ratio resize %s",
                 fs::path(args.annotations).filename().string().c_str(), frames.c_str(),
                 options.min_height_px, options.resize_to_aspect_ratio ? "on" : "off");
-  WritePngAtomically((out / "recall_fppi.png").string(), PlotRecallVsFppi(series, subtitle, plot));
-  WritePngAtomically((out / "miss_rate_fppi.png").string(),
-                     PlotMissRateVsFppi(series, subtitle, plot));
+  WarnIfNotDrawn(DrawPlots(
+      {RecallVsFppiPlot((out / "recall_fppi.png").string(), series, subtitle, plot),
+       MissRateVsFppiPlot((out / "miss_rate_fppi.png").string(), series, subtitle, plot)}));
 
   std::cout << Table(runs, options);
   std::cout << "outputs in " << fs::absolute(out).string()
-            << ": <run>.curve.csv <run>.summary.json recall_fppi.png miss_rate_fppi.png\n";
+            << ": <run>.curve.csv <run>.summary.json recall_fppi.png miss_rate_fppi.png (and their "
+               ".plot.json)\n";
   return kExitOk;
 }
 

@@ -15,6 +15,12 @@ void AddLogLevelOption(CLI::App& cli, std::string* log_level) {
       ->capture_default_str();
 }
 
+void WarnIfNotDrawn(const reports::PlotsDrawn& plots) {
+  if (plots.problem.empty()) return;
+  spdlog::warn("plots: {}; the data is kept beside each PNG as .plot.json, to draw later: {}",
+               plots.problem, plots.redraw);
+}
+
 std::string CommandLine(int argc, char** argv) {
   std::string line = "stereoped";
   for (int i = 0; i < argc; ++i) line += std::string(" ") + argv[i];

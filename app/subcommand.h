@@ -7,17 +7,23 @@
 #include <functional>
 #include <string>
 
+#include "reports/matplotlib_plots.h"
+
 namespace stereoped::app {
 
 void AddLogLevelOption(CLI::App& cli, std::string* log_level);
 
-// Parses argv into `cli`'s options, then runs `body` with logging at `log_level` and `threads`
-// OpenCV threads (both read after parsing, so they may be bound to parsed options). `body` may
-// throw CLI::ValidationError for a combination of options that is wrong (exit code 2).
 // "stereoped <subcommand> <arguments>", for the records a command writes (argv[0] is the
 // subcommand's name).
 std::string CommandLine(int argc, char** argv);
 
+// Logs, at warn level, why plots were not drawn and how to draw them later; nothing when they
+// were.
+void WarnIfNotDrawn(const reports::PlotsDrawn& plots);
+
+// Parses argv into `cli`'s options, then runs `body` with logging at `log_level` and `threads`
+// OpenCV threads (both read after parsing, so they may be bound to parsed options). `body` may
+// throw CLI::ValidationError for a combination of options that is wrong (exit code 2).
 int ParseAndRun(CLI::App& cli, int argc, char** argv, const std::string& log_level,
                 const int& threads, const std::function<int()>& body);
 

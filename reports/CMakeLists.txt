@@ -2,6 +2,7 @@
 stereoped_add_library(stereoped_reports
   SOURCES
     hog_people.cc
+    matplotlib_plots.cc
     plot.cc
     study_plot.cc
     visualization.cc

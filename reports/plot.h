@@ -1,13 +1,14 @@
 #pragma once
-// Evaluation plots drawn with OpenCV (no plotting library): recall against false positives per
-// image (the seed paper's axes) and miss rate against FPPI on log-log axes (the Caltech
-// benchmark's), several runs per plot, each labelled with its log-average miss rate.
+// Evaluation plots: recall against false positives per image (the seed paper's axes) and miss
+// rate against FPPI on log-log axes (the Caltech benchmark's), several runs per plot, each
+// labelled with its log-average miss rate. Each is a PlotRequest: its data as JSON, drawn by
+// matplotlib (reports/matplotlib_plots.h).
 
-#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
 #include "eval/evaluation.h"
+#include "reports/matplotlib_plots.h"
 
 namespace stereoped::reports {
 
@@ -21,9 +22,6 @@ struct PlotSeries {
 PlotSeries MakePlotSeries(const std::string& label, const eval::EvaluationResult& result);
 
 struct PlotOptions {
-  // 900x650 px reads well at 100 % zoom and in a README.
-  int width_px = 900;
-  int height_px = 650;
   // FPPI axis range of both plots (log scale): 10^-2 is where the log-average miss rate starts,
   // 10^1 shows the curve's tail beyond its last reference point (10^0).
   double fppi_min = 0.01;
@@ -36,19 +34,17 @@ struct PlotOptions {
   double linear_fppi_max = 2.5;
   // Miss-rate plot: the lowest miss rate shown (log axis up to 1); 0.05 as in the Caltech plots.
   double miss_rate_min = 0.05;
-  int line_thickness_px = 2;
 
+  // Throws std::invalid_argument("PlotOptions::field = v. Violated constraint: ...").
   void Check() const;
 };
 
-// Each returns a CV_8UC3 BGR image of options.width_px x options.height_px. `subtitle` (may be
-// empty) is printed under the title, e.g. the annotation file and matching setting.
-cv::Mat PlotRecallVsFppi(const std::vector<PlotSeries>& series, const std::string& subtitle,
-                         const PlotOptions& options = PlotOptions{});
-cv::Mat PlotMissRateVsFppi(const std::vector<PlotSeries>& series, const std::string& subtitle,
-                           const PlotOptions& options = PlotOptions{});
-
-// The colour (BGR) of the i-th series; distinct for the first 10, then repeating.
-cv::Scalar SeriesColor(size_t index);
+// `subtitle` (may be empty) is printed under the title, e.g. the annotation file and matching.
+PlotRequest RecallVsFppiPlot(const std::string& png_path, const std::vector<PlotSeries>& series,
+                             const std::string& subtitle,
+                             const PlotOptions& options = PlotOptions{});
+PlotRequest MissRateVsFppiPlot(const std::string& png_path, const std::vector<PlotSeries>& series,
+                               const std::string& subtitle,
+                               const PlotOptions& options = PlotOptions{});
 
 }  // namespace stereoped::reports

@@ -1,11 +1,13 @@
 #pragma once
 // A parameter study's plot (the paper's Fig. 6: log-average miss rate and silhouette score
 // against the number of templates K): one or more stacked panels sharing the parameter axis,
-// each with its own y range and a labelled line per series, drawn with OpenCV.
+// each with its own y range and a labelled line per series; drawn by matplotlib
+// (reports/matplotlib_plots.h).
 
-#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include "reports/matplotlib_plots.h"
 
 namespace stereoped::reports {
 
@@ -21,19 +23,10 @@ struct ParameterPanel {
   std::vector<ParameterSeries> series;
 };
 
-struct ParameterPlotOptions {
-  // 900 px wide as the evaluation plots; 300 px per panel keeps two panels under 700 px.
-  int width_px = 900;
-  int panel_height_px = 300;
-  // Throws std::invalid_argument("ParameterPlotOptions::field = v. Violated constraint: ...").
-  void Check() const;
-};
-
-// CV_8UC3 BGR. Throws std::invalid_argument when x is empty, a series' length differs from x's,
+// Throws std::invalid_argument when x or panels is empty, a series' length differs from x's,
 // or a panel's y range is empty or not finite.
-cv::Mat PlotAgainstParameter(const std::string& title, const std::string& subtitle,
-                             const std::string& x_label, const std::vector<double>& x,
-                             const std::vector<ParameterPanel>& panels,
-                             const ParameterPlotOptions& options = ParameterPlotOptions{});
+PlotRequest ParameterPlot(const std::string& png_path, const std::string& title,
+                          const std::string& subtitle, const std::string& x_label,
+                          const std::vector<double>& x, const std::vector<ParameterPanel>& panels);
 
 }  // namespace stereoped::reports

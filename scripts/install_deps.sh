@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev   # the asan build and the libFuzzer targets (tests/fuzz/)
   clang-format clang-tidy python3   # the style gate (scripts/check_style.sh)
+  python3-matplotlib   # the plots (data/plots/stereoped_plot.py)
   # ROS 1 bags (`run --bag`): rosbag_storage and the headers its headers include
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev
   librcutils-dev libament-index-cpp-dev

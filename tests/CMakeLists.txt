@@ -2,7 +2,8 @@ add_library(stereoped_test_support STATIC support/test_data.cc support/cli_captu
 target_include_directories(stereoped_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(stereoped_test_support PRIVATE
     STEREOPED_DATA_DIR_COMPILED="${STEREOPED_DATA_DIR}")
-target_link_libraries(stereoped_test_support PUBLIC GTest::gtest stereoped_build_flags)
+target_link_libraries(stereoped_test_support PUBLIC GTest::gtest stereoped_build_flags
+    PRIVATE opencv_imgcodecs)
 
 add_subdirectory(calib)
 add_subdirectory(stereo)

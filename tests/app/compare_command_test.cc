@@ -3,7 +3,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -99,10 +98,7 @@ TEST_F(CompareCommand, TwoFramesThreeVariantsWriteTheReportPlotsAndSummaries) {
   EXPECT_NE(md.find("(paper 22)"), std::string::npos);
   for (const std::string tag : {"mh50", "mh100"}) {
     for (const std::string kind : {"recall_fppi_", "miss_rate_fppi_"}) {
-      const cv::Mat png = cv::imread(out + "/" + kind + tag + ".png");
-      ASSERT_FALSE(png.empty()) << kind << tag;
-      EXPECT_EQ(png.cols, 900);
-      EXPECT_EQ(png.rows, 650);
+      stereoped::testing::ExpectPlotDrawn(out + "/" + kind + tag + ".png");
       EXPECT_NE(md.find(kind + tag + ".png"), std::string::npos) << "the report shows it";
     }
   }
@@ -142,8 +138,8 @@ TEST_F(CompareCommand, SoftThresholdStudyWritesItsTableAndPlot) {
   const std::string md = ReadText(out + "/report.md");
   const std::vector<std::string> expected = {"0.50", "0.60", "0.70", "0.80", "0.90"};
   EXPECT_EQ(RowLabels(md, "## Soft threshold study"), expected) << md;
-  EXPECT_FALSE(cv::imread(out + "/recall_fppi_soft_threshold.png").empty());
-  EXPECT_FALSE(cv::imread(out + "/miss_rate_fppi_soft_threshold.png").empty());
+  stereoped::testing::ExpectPlotDrawn(out + "/recall_fppi_soft_threshold.png");
+  stereoped::testing::ExpectPlotDrawn(out + "/miss_rate_fppi_soft_threshold.png");
   ASSERT_TRUE(fs::exists(out + "/soft_threshold/weighted_jointdeep_th_soft_0.5/detections.idl"));
 }
 
@@ -155,10 +151,12 @@ TEST_F(CompareCommand, KStudyTrainsSixBanksAndPlotsLamrAndSilhouette) {
   const std::string md = ReadText(out + "/report.md");
   const std::vector<std::string> expected = {"1", "2", "3", "4", "5", "6"};
   EXPECT_EQ(RowLabels(md, "## Number of orientation templates"), expected) << md;
-  const cv::Mat plot = cv::imread(out + "/k_study.png");
-  ASSERT_FALSE(plot.empty());
-  EXPECT_EQ(plot.cols, 900);
-  EXPECT_EQ(plot.rows, 750) << "two 300 px panels";
+  stereoped::testing::ExpectPlotDrawn(out + "/k_study.png");
+  // Two panels: LAMR per min height, and the silhouette.
+  std::ifstream spec_in(out + "/k_study.plot.json");
+  const nlohmann::json spec = nlohmann::json::parse(spec_in);
+  ASSERT_EQ(spec["panels"].size(), 2u);
+  EXPECT_EQ(spec["x"], nlohmann::json({1, 2, 3, 4, 5, 6}));
   for (int k = 1; k <= 6; ++k) {
     const std::string dir = out + "/k_study/orientation_k" + std::to_string(k);
     std::ifstream in(dir + "/summary.json");

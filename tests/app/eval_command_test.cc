@@ -3,19 +3,14 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
-#include "reports/plot.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::app {
-using namespace stereoped::io;       // NOLINT(google-build-using-namespace)
-using namespace stereoped::eval;     // NOLINT(google-build-using-namespace)
-using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::MakeTempDir;
@@ -30,17 +25,6 @@ Outcome Eval(std::vector<std::string> args) {
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
-}
-
-int CountColor(const cv::Mat& img, const cv::Scalar& bgr) {
-  int n = 0;
-  for (int y = 0; y < img.rows; ++y) {
-    for (int x = 0; x < img.cols; ++x) {
-      const cv::Vec3b& p = img.at<cv::Vec3b>(y, x);
-      n += p[0] == bgr[0] && p[1] == bgr[1] && p[2] == bgr[2];
-    }
-  }
-  return n;
 }
 
 class EvalCommand : public ::testing::Test {
@@ -75,8 +59,8 @@ TEST_F(EvalCommand, WritesCurvesSummariesAndPlots) {
       Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl", "--detections",
             dir_ + "/poor.idl", "--label", "good run", "--label", "poor", "--out", out_});
   ASSERT_EQ(r.code, kExitOk) << r.log;
-  for (const char* f : {"good_run.curve.csv", "good_run.summary.json", "poor.curve.csv",
-                        "poor.summary.json", "recall_fppi.png", "miss_rate_fppi.png"}) {
+  for (const char* f :
+       {"good_run.curve.csv", "good_run.summary.json", "poor.curve.csv", "poor.summary.json"}) {
     EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
   }
   for (const auto& e : fs::directory_iterator(out_)) {
@@ -115,13 +99,13 @@ TEST_F(EvalCommand, WritesCurvesSummariesAndPlots) {
   EXPECT_EQ(rows[1], "0.9,0,1,0.333333,0,1");
   EXPECT_EQ(rows[2], "0.5,1,1,0.333333,0.333333,0.666667");
 
-  for (const char* png : {"recall_fppi.png", "miss_rate_fppi.png"}) {
-    const cv::Mat img = cv::imread(out_ + "/" + png, cv::IMREAD_COLOR);
-    ASSERT_FALSE(img.empty()) << png;
-    EXPECT_EQ(img.size(), cv::Size(PlotOptions{}.width_px, PlotOptions{}.height_px));
-    // Both runs are drawn (and in the legend) in their own colours.
-    EXPECT_GT(CountColor(img, SeriesColor(0)), 100) << png;
-    EXPECT_GT(CountColor(img, SeriesColor(1)), 100) << png;
+  for (const char* plot : {"recall_fppi", "miss_rate_fppi"}) {
+    // Both runs are in the plot's data, with their log-average miss rates.
+    const nlohmann::json spec = ReadJson(out_ + "/" + plot + ".plot.json");
+    ASSERT_EQ(spec["series"].size(), 2u) << plot;
+    EXPECT_EQ(spec["series"][1]["label"].get<std::string>().rfind("poor (LAMR ", 0), 0u)
+        << spec["series"][1]["label"];
+    stereoped::testing::ExpectPlotDrawn(out_ + "/" + plot + ".png");
   }
   EXPECT_NE(r.out.find("good run"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("aspect-ratio resize off"), std::string::npos) << r.out;
@@ -185,7 +169,7 @@ TEST_F(EvalCommand, EmptyDetectionsGiveAZeroCurve) {
   EXPECT_EQ(s["counts"]["frames"], 0);
   EXPECT_DOUBLE_EQ(s["recall_at_fppi"]["1"].get<double>(), 0.0);
   EXPECT_DOUBLE_EQ(s["log_average_miss_rate"].get<double>(), 1.0);
-  EXPECT_FALSE(cv::imread(out_ + "/recall_fppi.png").empty());
+  stereoped::testing::ExpectPlotDrawn(out_ + "/recall_fppi.png");
 }
 
 TEST_F(EvalCommand, BadCommandLinesAreUsageErrors) {

@@ -6,7 +6,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+#include <vector>
 
 namespace stereoped::testing {
 namespace fs = std::filesystem;
@@ -28,6 +30,37 @@ bool DataExists(const std::string& relative) {
 bool RunningInCi() {
   const char* ci = std::getenv("CI");
   return ci && std::string(ci) == "true";
+}
+
+bool MatplotlibAvailable() {
+  // The interpreters reports::DrawPlots tries, in its order.
+  static const bool available = [] {
+    const char* env = std::getenv("STEREOPED_PYTHON");
+    const std::vector<std::string> pythons =
+        env != nullptr && *env != 0 ? std::vector<std::string>{env}
+                                    : std::vector<std::string>{"python3", "/usr/bin/python3"};
+    for (const std::string& python : pythons) {
+      const std::string check = python + " -c 'import matplotlib' >/dev/null 2>&1";
+      if (std::system(check.c_str()) == 0) return true;
+    }
+    return false;
+  }();
+  return available;
+}
+
+void ExpectPlotDrawn(const std::string& png_path) {
+  std::filesystem::path spec(png_path);
+  spec.replace_extension(".plot.json");
+  EXPECT_TRUE(std::filesystem::exists(spec)) << spec << ": the plot's data";
+  if (!MatplotlibAvailable()) {
+    EXPECT_FALSE(RunningInCi()) << "python3-matplotlib is missing: " << png_path << " not drawn";
+    return;
+  }
+  const cv::Mat png = cv::imread(png_path, cv::IMREAD_COLOR);
+  ASSERT_FALSE(png.empty()) << png_path;
+  EXPECT_GE(png.cols, 800) << png_path;
+  EXPECT_GE(png.rows, 300) << png_path;
+  EXPECT_FALSE(std::filesystem::exists(png_path + ".part")) << png_path;
 }
 
 std::string MakeTempDir(const std::string& tag) {

@@ -16,6 +16,11 @@ bool DataExists(const std::string& relative);
 // at it (STEREOPED_SHARE_DIR, set by ctest).
 std::string ProjectDataPath(const std::string& relative);
 bool RunningInCi();
+// python3 (or $STEREOPED_PYTHON) imports matplotlib: the plots can be drawn.
+bool MatplotlibAvailable();
+// The command drew `png_path` (a PNG >= 800 px wide, its .plot.json beside it); without
+// matplotlib only the .plot.json is expected, and under CI=true that is a failure.
+void ExpectPlotDrawn(const std::string& png_path);
 // A fresh empty folder under the system temp dir, unique per call.
 std::string MakeTempDir(const std::string& tag);
 void WriteText(const std::string& path, const std::string& text);
@@ -30,4 +35,14 @@ void WriteText(const std::string& path, const std::string& text);
       }                                                                                 \
       GTEST_SKIP() << "missing test data " << ::stereoped::testing::DataPath(relative); \
     }                                                                                   \
+  } while (0)
+
+// Plots are drawn by python3-matplotlib (scripts/install_deps.sh installs it): missing, a test
+// that draws fails under CI=true and skips elsewhere.
+#define STEREOPED_REQUIRE_MATPLOTLIB()                                                      \
+  do {                                                                                      \
+    if (!::stereoped::testing::MatplotlibAvailable()) {                                     \
+      if (::stereoped::testing::RunningInCi()) FAIL() << "python3-matplotlib is missing";   \
+      GTEST_SKIP() << "python3-matplotlib is missing (apt-get install python3-matplotlib)"; \
+    }                                                                                       \
   } while (0)
