@@ -8,6 +8,7 @@ set(STEREOPED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
 option(STEREOPED_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(STEREOPED_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STEREOPED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STEREOPED_BUILD_ROS_NODE "Build stereoped_node (ROS 1) when roscpp is found" ON)
 option(STEREOPED_BUILD_FUZZERS "Build the parsers' libFuzzer targets (clang; the fuzz preset)" OFF)
 option(STEREOPED_NATIVE "Build every target for the build machine's CPU (-march=native); the
        default is portable, with run-time dispatch of the verifier's hot loop" OFF)
@@ -68,6 +69,7 @@ add_subdirectory(eval)       # metrics
 add_subdirectory(training)   # banks, verifier, decision fit
 add_subdirectory(reports)    # comparison, studies, plots, overlays
 add_subdirectory(app)        # the subcommands
+add_subdirectory(ros_node)   # the ROS 1 node, when ROS is found
 
 # The project's own data (banks, weights, configs): installed under share/stereoped, and in the
 # build tree linked at the same place relative to the binary (bin/../share/stereoped), so that

@@ -62,7 +62,7 @@ set(STEREOPED_ROSBAG_FOUND ${STEREOPED_ROSBAG_FOUND} PARENT_SCOPE)
 set(STEREOPED_ROS_LIBRARIES ${_stereoped_ros_library_paths} PARENT_SCOPE)
 if(STEREOPED_ROSBAG_FOUND)
   message(STATUS "stereoped: ROS 1 bag source enabled (rosbag_storage)")
-  target_sources(stereoped_io PRIVATE bag_source.cc)
+  target_sources(stereoped_io PRIVATE bag_source.cc ros_image.cc)
   # SYSTEM: the ROS headers are not ours to warn about.
   target_include_directories(stereoped_io SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
       ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}

@@ -10,7 +10,6 @@
 #include <filesystem>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -18,6 +17,7 @@
 #include <vector>
 
 #include "io/frame_source.h"
+#include "io/ros_image.h"
 
 namespace stereoped::io {
 namespace {
@@ -42,32 +42,7 @@ cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* w
     return {};
   }
   *stamp_s = raw->header.stamp.toSec();
-  const std::string& e = raw->encoding;
-  const int channels = e == "mono8"                     ? 1
-                       : (e == "bgr8" || e == "rgb8")   ? 3
-                       : (e == "bgra8" || e == "rgba8") ? 4
-                                                        : 0;
-  if (channels == 0) {
-    *why = "encoding " + e + " (this reader takes mono8, bgr8, rgb8, bgra8, rgba8)";
-    return {};
-  }
-  const size_t row_bytes = static_cast<size_t>(raw->width) * channels;
-  if (raw->width == 0 || raw->height == 0 || raw->step < row_bytes ||
-      raw->data.size() < static_cast<size_t>(raw->step) * raw->height) {
-    *why = "image " + std::to_string(raw->width) + "x" + std::to_string(raw->height) +
-           " with step " + std::to_string(raw->step) + " does not fit its " +
-           std::to_string(raw->data.size()) + " data bytes";
-    return {};
-  }
-  const cv::Mat view(static_cast<int>(raw->height), static_cast<int>(raw->width), CV_8UC(channels),
-                     const_cast<uint8_t*>(raw->data.data()), raw->step);
-  cv::Mat bgr;
-  if (e == "mono8") cv::cvtColor(view, bgr, cv::COLOR_GRAY2BGR);
-  if (e == "bgr8") bgr = view.clone();
-  if (e == "rgb8") cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
-  if (e == "bgra8") cv::cvtColor(view, bgr, cv::COLOR_BGRA2BGR);
-  if (e == "rgba8") cv::cvtColor(view, bgr, cv::COLOR_RGBA2BGR);
-  return bgr;
+  return RosImageToBgr(*raw, why);
 }
 
 class BagSource : public FrameSource {

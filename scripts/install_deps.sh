@@ -14,6 +14,8 @@ packages=(
   # ROS 1 bags (`run --bag`): rosbag_storage and the headers its headers include
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev
   librcutils-dev libament-index-cpp-dev
+  # The ROS 1 node (stereoped_node) and its ROS-graph test (rosmaster)
+  libroscpp-dev libmessage-filters-dev libstd-msgs-dev libvisualization-msgs-dev python3-rosmaster
 )
 
 missing=()

@@ -1,0 +1,20 @@
+<!-- stereoped_node on a stereo camera's raw images. Remap the inputs to the camera's topics:
+       roslaunch stereoped.launch rig:=/path/rig.yaml left:=/cam/left/image_raw right:=/cam/right/image_raw
+     Outputs: /stereoped/detections (MarkerArray), /stereoped/detections_json (String),
+     /stereoped/image (the left image with the people drawn). -->
+<launch>
+  <arg name="rig" />
+  <arg name="config" default="" />
+  <arg name="left" default="/stereo/left/image_raw" />
+  <arg name="right" default="/stereo/right/image_raw" />
+  <arg name="frame_id" default="stereo_left_optical" />
+  <arg name="max_stamp_difference" default="0.005" />
+  <node pkg="stereoped" type="stereoped_node" name="stereoped" output="screen" required="true">
+    <param name="rig" value="$(arg rig)" />
+    <param name="config" value="$(arg config)" />
+    <param name="frame_id" value="$(arg frame_id)" />
+    <param name="max_stamp_difference" value="$(arg max_stamp_difference)" />
+    <remap from="left/image_raw" to="$(arg left)" />
+    <remap from="right/image_raw" to="$(arg right)" />
+  </node>
+</launch>

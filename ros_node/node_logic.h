@@ -1,0 +1,64 @@
+#pragma once
+// What stereoped_node does with each synchronised left/right pair, without a ROS master (the
+// node's main only wires it to topics): convert the images, run the frame pipeline, and build the
+// three outputs. Tested with messages alone (tests/ros_node/node_logic_test.cc).
+
+#include <sensor_msgs/Image.h>
+#include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <memory>
+#include <string>
+
+#include "calib/stereo_rig.h"
+#include "detector/template_bank.h"
+#include "pipeline/frame_pipeline.h"
+#include "pipeline/pipeline_config.h"
+
+namespace stereoped::ros_node {
+
+struct NodeOptions {
+  std::string rig_file;          // any file `stereoped run --calib` reads (required)
+  std::string config_file;       // a config.yaml as `run --config` reads; empty: the defaults
+  std::string templates;         // empty: the installed weighted bank
+  std::string verifier_weights;  // empty: the installed jointDeep weights
+  // The frame of the markers: the rectified left camera's optical frame (x right, y down,
+  // z ahead), as the detections' 3D positions are.
+  std::string frame_id = "stereo_left_optical";
+  bool publish_image = true;  // the annotated left image (costs ~1 ms per frame)
+};
+
+struct NodeOutputs {
+  // DELETEALL, then per person a CUBE standing on the ground (0.6 m wide and deep, as tall as
+  // the box) and a TEXT_VIEW_FACING marker with the score above it.
+  visualization_msgs::MarkerArray markers;
+  std_msgs::String json;         // the same object as a detections.jsonl line
+  sensor_msgs::Image annotated;  // bgr8; empty when NodeOptions::publish_image is false
+  int people = 0;
+};
+
+class NodeLogic {
+ public:
+  // Reads the rig, config, bank and weights; throws std::invalid_argument naming the file.
+  explicit NodeLogic(const NodeOptions& options);
+  ~NodeLogic();
+  NodeLogic(const NodeLogic&) = delete;
+  NodeLogic& operator=(const NodeLogic&) = delete;
+
+  // One pair. Throws std::invalid_argument for an unsupported encoding, a pair whose sizes
+  // differ or a size the rig does not have (the message names the topic side and the sizes).
+  NodeOutputs Process(const sensor_msgs::Image& left, const sensor_msgs::Image& right);
+
+  int frames() const { return frames_; }
+
+ private:
+  NodeOptions options_;
+  pipeline::PipelineConfig config_;
+  calib::StereoRig rig_;
+  detector::TemplateBank bank_;
+  std::string weights_;
+  std::unique_ptr<pipeline::FramePipeline> pipeline_;
+  int frames_ = 0;
+};
+
+}  // namespace stereoped::ros_node

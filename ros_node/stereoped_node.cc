@@ -1,0 +1,89 @@
+// stereoped_node: the detector as a ROS 1 node. Subscribes to a synchronised left/right pair of
+// raw images and publishes, per pair, the people as visualization_msgs/MarkerArray (boxes in 3D
+// standing on the ground), as std_msgs/String (the detections.jsonl object) and drawn on the left
+// image. Parameters (private): ~rig (required), ~config, ~templates, ~verifier_weights,
+// ~frame_id, ~publish_image, ~queue_size, ~max_stamp_difference (s; 0 = exact stamps).
+// Topics: left/image_raw, right/image_raw in; ~detections, ~detections_json, ~image out.
+
+#include <message_filters/subscriber.h>
+#include <message_filters/sync_policies/approximate_time.h>
+#include <message_filters/synchronizer.h>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <std_msgs/String.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <boost/bind/bind.hpp>
+#include <exception>
+#include <memory>
+
+#include "ros_node/node_logic.h"
+
+namespace {
+using namespace boost::placeholders;  // NOLINT(google-build-using-namespace): _1, _2
+
+using Policy =
+    message_filters::sync_policies::ApproximateTime<sensor_msgs::Image, sensor_msgs::Image>;
+
+// Runs the logic on each synchronised pair and publishes what it returns; a pair it cannot use
+// is logged and skipped (the node goes on).
+struct PairHandler {
+  stereoped::ros_node::NodeLogic* logic;
+  ros::Publisher* markers;
+  ros::Publisher* json;
+  ros::Publisher* image;
+  bool publish_image;
+
+  void OnPair(const sensor_msgs::ImageConstPtr& l, const sensor_msgs::ImageConstPtr& r) const {
+    try {
+      const stereoped::ros_node::NodeOutputs out = logic->Process(*l, *r);
+      markers->publish(out.markers);
+      json->publish(out.json);
+      if (publish_image) image->publish(out.annotated);
+      ROS_DEBUG("stereoped_node: frame %d, %d people", logic->frames(), out.people);
+    } catch (const std::exception& e) {
+      ROS_ERROR("stereoped_node: pair at %.6f skipped: %s", l->header.stamp.toSec(), e.what());
+    }
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "stereoped");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  stereoped::ros_node::NodeOptions options;
+  pnh.getParam("rig", options.rig_file);
+  pnh.getParam("config", options.config_file);
+  pnh.getParam("templates", options.templates);
+  pnh.getParam("verifier_weights", options.verifier_weights);
+  pnh.param<std::string>("frame_id", options.frame_id, options.frame_id);
+  pnh.param("publish_image", options.publish_image, options.publish_image);
+  int queue_size = 10;
+  pnh.param("queue_size", queue_size, queue_size);
+  double max_difference_s = 0.005;
+  pnh.param("max_stamp_difference", max_difference_s, max_difference_s);
+
+  std::unique_ptr<stereoped::ros_node::NodeLogic> logic;
+  try {
+    logic = std::make_unique<stereoped::ros_node::NodeLogic>(options);
+  } catch (const std::exception& e) {
+    ROS_FATAL("stereoped_node: %s", e.what());
+    return 1;
+  }
+  ros::Publisher markers = pnh.advertise<visualization_msgs::MarkerArray>("detections", 2);
+  ros::Publisher json = pnh.advertise<std_msgs::String>("detections_json", 10);
+  ros::Publisher image = pnh.advertise<sensor_msgs::Image>("image", 2);
+
+  message_filters::Subscriber<sensor_msgs::Image> left(nh, "left/image_raw", queue_size);
+  message_filters::Subscriber<sensor_msgs::Image> right(nh, "right/image_raw", queue_size);
+  message_filters::Synchronizer<Policy> sync(Policy(queue_size), left, right);
+  sync.setMaxIntervalDuration(ros::Duration(max_difference_s));
+  PairHandler handler{logic.get(), &markers, &json, &image, options.publish_image};
+  sync.registerCallback(boost::bind(&PairHandler::OnPair, &handler, _1, _2));
+  ROS_INFO("stereoped_node: rig %s; waiting for %s and %s", options.rig_file.c_str(),
+           left.getTopic().c_str(), right.getTopic().c_str());
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,12 @@
+stereoped_add_test(ros_node node_logic SOURCES node_logic_test.cc DEPS stereoped_ros_node)
+# The node on a ROS graph: runs rosmaster (python3-rosmaster); without it the test fails under
+# CI=true and skips elsewhere.
+stereoped_add_test(ros_node node_integration SOURCES node_integration_test.cc
+    DEPS stereoped_ros_node)
+target_include_directories(test_ros_node_node_integration SYSTEM PRIVATE
+    ${STEREOPED_ROSBAG_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE} ${STEREOPED_CLASS_LOADER_INCLUDE}
+    ${STEREOPED_RCPPUTILS_INCLUDE} ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})
+target_compile_definitions(test_ros_node_node_integration PRIVATE
+    STEREOPED_NODE_EXE="$<TARGET_FILE:stereoped_node>")
+add_dependencies(test_ros_node_node_integration stereoped_node)
+set_tests_properties(ros_node/node_integration PROPERTIES TIMEOUT 180)

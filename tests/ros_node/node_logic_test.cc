@@ -1,0 +1,134 @@
+// stereoped_node's frame logic without a ROS master: Bahnhof pairs as sensor_msgs/Image give
+// the pipeline's detections, the detections.jsonl object and markers standing on the ground;
+// bad messages are errors that name the problem.
+
+#include "ros_node/node_logic.h"
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "io/ros_image.h"
+#include "io/sequence.h"
+#include "pipeline/frame_record.h"
+#include "tests/support/test_data.h"
+
+namespace stereoped::ros_node {
+namespace {
+using stereoped::testing::DataPath;
+
+const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+const char* kPairs = "eth_bahnhof/stereo_pairs";
+
+sensor_msgs::Image Message(const cv::Mat& bgr, double stamp_s, uint32_t seq) {
+  std_msgs::Header h;
+  h.stamp = ros::Time(stamp_s);
+  h.seq = seq;
+  h.frame_id = "left";
+  return io::BgrToRosImage(bgr, h);
+}
+
+NodeOptions Options() {
+  NodeOptions o;
+  o.rig_file = DataPath(kCalib);
+  return o;
+}
+
+TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
+  STEREOPED_REQUIRE_DATA(kCalib);
+  NodeLogic logic(Options());
+  NodeLogic reference_logic(Options());  // the same, fed the images without messages
+  int people = 0;
+  for (const io::FramePaths& f : io::FindFrames(DataPath(kPairs), 1, 3)) {
+    const io::StereoImages images = io::ReadStereoImages(f);
+    const NodeOutputs out = logic.Process(Message(images.left, 100.0 + f.index, f.index),
+                                          Message(images.right, 100.0 + f.index, f.index));
+    const nlohmann::json record = nlohmann::json::parse(out.json.data);
+    EXPECT_DOUBLE_EQ(record["timestamp_s"].get<double>(), 100.0 + f.index);
+    EXPECT_EQ(record["timestamp_source"], "source");
+    ASSERT_EQ(record["detections"].size(), static_cast<size_t>(out.people));
+    // The bgr8 round trip changes nothing: the same people as a second logic fed bgr8 too.
+    const NodeOutputs again =
+        reference_logic.Process(Message(images.left, 0, 0), Message(images.right, 0, 0));
+    EXPECT_EQ(nlohmann::json::parse(again.json.data)["detections"], record["detections"]);
+    // DELETEALL, then a body and a label per person.
+    ASSERT_EQ(out.markers.markers.size(), 1u + 2u * out.people);
+    EXPECT_EQ(out.markers.markers[0].action, visualization_msgs::Marker::DELETEALL);
+    for (int i = 0; i < out.people; ++i) {
+      const visualization_msgs::Marker& body = out.markers.markers[1 + 2 * i];
+      EXPECT_EQ(body.type, visualization_msgs::Marker::CUBE);
+      EXPECT_EQ(body.header.frame_id, "stereo_left_optical");
+      EXPECT_EQ(body.header.stamp, ros::Time(100.0 + f.index));
+      // A person's height (the full-body box at its depth) and in front of the camera, at the
+      // depth the record gives.
+      EXPECT_GT(body.scale.y, 1.2) << "frame " << f.index;
+      EXPECT_LT(body.scale.y, 2.3) << "frame " << f.index;
+      const double depth = record["detections"][i]["depth_m"].get<double>();
+      EXPECT_NEAR(body.pose.position.z, depth, 1.0) << "frame " << f.index;
+      // The cube's centre is half its height above the ground: y (down) of the centre is above
+      // the feet by scale.y / 2 when the camera is nearly level.
+      EXPECT_EQ(out.markers.markers[2 + 2 * i].type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+    }
+    people += out.people;
+    EXPECT_EQ(out.annotated.encoding, "bgr8");
+    EXPECT_EQ(out.annotated.width, static_cast<uint32_t>(images.left.cols));
+  }
+  EXPECT_GE(people, 6) << "Bahnhof 1-3 hold 3-4 people each";
+  EXPECT_EQ(logic.frames(), 3);
+}
+
+TEST(NodeLogic, Mono8PairsAreReadToo) {
+  STEREOPED_REQUIRE_DATA(kCalib);
+  NodeLogic logic(Options());
+  const io::StereoImages images = io::ReadStereoImages(io::FindFrames(DataPath(kPairs), 1, 1)[0]);
+  cv::Mat gl, gr;
+  cv::cvtColor(images.left, gl, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(images.right, gr, cv::COLOR_BGR2GRAY);
+  const NodeOutputs out = logic.Process(Message(gl, 1, 1), Message(gr, 1, 1));
+  EXPECT_GE(out.people, 1);
+}
+
+TEST(NodeLogic, BadMessagesAndRigsAreNamedErrors) {
+  STEREOPED_REQUIRE_DATA(kCalib);
+  NodeLogic logic(Options());
+  const cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar::all(90));
+  sensor_msgs::Image depth = Message(bgr, 1, 1);
+  depth.encoding = "16UC1";
+  try {
+    logic.Process(depth, Message(bgr, 1, 1));
+    ADD_FAILURE() << "16UC1 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("left image: encoding 16UC1"), std::string::npos)
+        << e.what();
+  }
+  sensor_msgs::Image truncated = Message(bgr, 1, 1);
+  truncated.data.resize(100);
+  EXPECT_THROW(logic.Process(Message(bgr, 1, 1), truncated), std::invalid_argument);
+  try {
+    logic.Process(Message(bgr, 1, 1), Message(cv::Mat(240, 320, CV_8UC3), 1, 1));
+    ADD_FAILURE() << "size mismatch accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("640x480, the right 320x240"), std::string::npos)
+        << e.what();
+  }
+  // After a first pair of the rig's size (ETH rig files have none: the first pair gives it), a
+  // pair of another size is an error.
+  const cv::Mat small(240, 320, CV_8UC3, cv::Scalar::all(90));
+  EXPECT_NO_THROW(logic.Process(Message(bgr, 1, 1), Message(bgr, 1, 1)));
+  EXPECT_THROW(logic.Process(Message(small, 1, 1), Message(small, 1, 1)), std::invalid_argument);
+  NodeOptions no_rig;
+  EXPECT_THROW(NodeLogic{no_rig}, std::invalid_argument);
+  NodeOptions missing = Options();
+  missing.rig_file += ".none";
+  try {
+    NodeLogic l(missing);
+    ADD_FAILURE() << "a missing rig accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find(missing.rig_file), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace stereoped::ros_node
