@@ -55,6 +55,8 @@ include(cmake/StereopedHelpers.cmake)
 install(TARGETS stereoped_build_flags EXPORT stereopedTargets)
 
 # Bottom to top; each folder is one library and may only use those above it here.
+# Below everything: the helpers every library shares.
+add_subdirectory(common)
 # The stages:
 add_subdirectory(calib)
 add_subdirectory(stereo)

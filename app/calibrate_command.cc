@@ -21,6 +21,7 @@
 #include "app/subcommand.h"
 #include "calib/board_detection.h"
 #include "calib/stereo_calibration.h"
+#include "io/image_file.h"
 #include "io/output_files.h"
 #include "io/rig_io.h"
 #include "stereo/rectifier.h"
@@ -72,11 +73,7 @@ std::vector<std::string> ExpandGlob(const std::string& pattern, const char* opti
 
 std::string Name(const std::string& path) { return fs::path(path).filename().string(); }
 
-cv::Mat ReadGray(const std::string& path) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_GRAYSCALE);
-  if (image.empty()) throw std::invalid_argument(path + ": not a readable image");
-  return image;
-}
+cv::Mat ReadGray(const std::string& path) { return io::ReadImage(path, cv::IMREAD_GRAYSCALE); }
 
 std::string ListFiles(const std::vector<std::string>& files, size_t from) {
   std::string list;

@@ -14,6 +14,7 @@
 #include "app/commands.h"
 #include "app/subcommand.h"
 #include "io/idl.h"
+#include "io/image_file.h"
 #include "io/output_files.h"
 #include "io/sequence.h"
 #include "pipeline/timing.h"
@@ -37,24 +38,6 @@ struct HogArgs {
 };
 
 // Only the left image is needed, so a missing right image is no reason to skip a frame.
-cv::Mat ReadLeftImage(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": " +
-                                (fs::exists(path, ec) ? "not a regular file" : "no such file"));
-  }
-  cv::Mat image;
-  try {
-    image = cv::imread(path, cv::IMREAD_COLOR);
-  } catch (const cv::Exception& e) {
-    throw std::invalid_argument(path + ": cannot be decoded as an image (" + e.err + ")");
-  }
-  if (image.empty()) {
-    throw std::invalid_argument(path + ": cannot be decoded as an image (truncated or corrupt)");
-  }
-  return image;
-}
-
 int DetectFrames(const HogArgs& args) {
   const HogPeopleDetector detector(args.hog);
   const std::vector<FramePaths> frames = FindFrames(args.sequence, args.first, args.last);
@@ -70,7 +53,7 @@ int DetectFrames(const HogArgs& args) {
     const auto read_start = std::chrono::steady_clock::now();
     cv::Mat left;
     try {
-      left = ReadLeftImage(frame.left);
+      left = io::ReadImage(frame.left);
     } catch (const std::invalid_argument& e) {
       spdlog::error("frame {} skipped: {}", frame.index, e.what());
       ++skipped;

@@ -21,9 +21,11 @@
 #include "app/commands.h"
 #include "app/subcommand.h"
 #include "eval/disparity_metrics.h"
+#include "io/image_file.h"
 #include "io/kitti_disparity_io.h"
 #include "io/output_files.h"
 #include "pipeline/pipeline_config.h"
+#include "pipeline/timing.h"
 #include "stereo/disparity_estimator.h"
 
 namespace stereoped::app {
@@ -102,8 +104,7 @@ std::vector<PairPaths> FindPairs(const StereoEvalArgs& args) {
 
 // 8-bit gray, as the frame loop feeds the matcher (colour is converted the same way).
 cv::Mat ReadGray(const std::string& path) {
-  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw std::invalid_argument(path + ": not a readable image");
+  const cv::Mat raw = io::ReadImage(path, cv::IMREAD_UNCHANGED);
   cv::Mat eight = raw;
   if (raw.depth() == CV_16U) raw.convertTo(eight, CV_8U, 1.0 / 256.0);
   if (eight.depth() != CV_8U) throw std::invalid_argument(path + ": not an 8- or 16-bit image");
@@ -185,12 +186,6 @@ eval::DisparityMetrics MeanOverPairs(const std::vector<PairResult>& results) {
   return mean;
 }
 
-double Percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const size_t i = std::min(v.size() - 1, static_cast<size_t>(std::lround(q * (v.size() - 1))));
-  return v[i];
-}
-
 int EvaluatePairs(const StereoEvalArgs& args) {
   const PipelineConfig config =
       args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
@@ -248,9 +243,9 @@ int EvaluatePairs(const StereoEvalArgs& args) {
 
   const eval::DisparityMetrics mean = MeanOverPairs(results);
   const eval::DisparityMetrics pooled = eval::MetricsFromCounts(mean.counts);
-  double mean_ms = 0.0, mean_cpu_ms = 0.0;
-  for (double t : times_ms) mean_ms += t / times_ms.size();
-  for (double t : cpu_times_ms) mean_cpu_ms += t / cpu_times_ms.size();
+  const SampleSummary time = SummariseSample(times_ms);
+  const SampleSummary cpu = SummariseSample(cpu_times_ms);
+  const double mean_ms = time.mean, mean_cpu_ms = cpu.mean;
   csv += CsvRow("mean_over_pairs", cv::Size(0, 0), mean, mean_ms, mean_cpu_ms);
   csv += CsvRow("pooled_pixels", cv::Size(0, 0), pooled, mean_ms, mean_cpu_ms);
 
@@ -264,14 +259,10 @@ int EvaluatePairs(const StereoEvalArgs& args) {
   summary["repeat"] = args.repeat;
   summary["mean_over_pairs"] = MetricsJson(mean);
   summary["pooled_pixels"] = MetricsJson(pooled);
-  summary["time_ms"] = {{"mean", mean_ms},
-                        {"median", Percentile(times_ms, 0.5)},
-                        {"p95", Percentile(times_ms, 0.95)},
-                        {"max", Percentile(times_ms, 1.0)}};
-  summary["cpu_ms"] = {{"mean", mean_cpu_ms},
-                       {"median", Percentile(cpu_times_ms, 0.5)},
-                       {"p95", Percentile(cpu_times_ms, 0.95)},
-                       {"max", Percentile(cpu_times_ms, 1.0)}};
+  summary["time_ms"] = {
+      {"mean", time.mean}, {"median", time.median}, {"p95", time.p95}, {"max", time.max}};
+  summary["cpu_ms"] = {
+      {"mean", cpu.mean}, {"median", cpu.median}, {"p95", cpu.p95}, {"max", cpu.max}};
   nlohmann::json per_pair = nlohmann::json::array();
   for (const PairResult& r : results) {
     nlohmann::json j = MetricsJson(r.metrics);
@@ -297,7 +288,7 @@ int EvaluatePairs(const StereoEvalArgs& args) {
     std::printf("%-16s %8s %8s %8s %8s %8s %8.3f %8.2f %8.2f %8.2f\n", label,
                 Pct(m.bad_all[0]).c_str(), Pct(m.bad_all[1]).c_str(), Pct(m.bad_all[2]).c_str(),
                 Pct(m.bad_estimated[1]).c_str(), Pct(m.density).c_str(), m.mean_epe_px, mean_ms,
-                Percentile(times_ms, 0.95), mean_cpu_ms);
+                time.p95, mean_cpu_ms);
   }
   std::cout << "outputs in " << fs::absolute(out).string()
             << ": pairs.csv summary.json config.yaml error_maps/*.png"

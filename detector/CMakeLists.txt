@@ -8,4 +8,4 @@ stereoped_add_library(stereoped_detector
     upper_body_detector.cc
     score_calibration.cc
   PUBLIC_DEPS stereoped_groundplane stereoped_stereo opencv_core Eigen3::Eigen
-  PRIVATE_DEPS opencv_imgproc)
+  PRIVATE_DEPS stereoped_common opencv_imgproc)

@@ -115,7 +115,7 @@ ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& 
                    : top > o.max_person_height_m ? o.max_person_height_m
                                                  : top;
       p.ground_xz = Eigen::Vector2d(centre, depths[depths.size() / 2]);
-      p.ground_point = PointOnPlane(input.plane, p.ground_xz);
+      p.ground_point = input.plane.PointAt(p.ground_xz);
       const Eigen::Vector3d head = p.ground_point + p.height_m * input.plane.normal;
       if (p.ground_point.z() <= 0.1 || head.z() <= 0.1) continue;
       p.depth_m = p.ground_point.z();

@@ -34,13 +34,6 @@ cv::Point2d ProjectPoint(const stereo::RectifiedGeometry& g, const Eigen::Vector
   return cv::Point2d(g.f_px * p.x() / p.z() + g.cx_px, g.f_px * p.y() / p.z() + g.cy_px);
 }
 
-Eigen::Vector3d PointOnPlane(const groundplane::GroundPlane& plane, const Eigen::Vector2d& xz) {
-  const Eigen::Vector3d ex =
-      (Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal).normalized();
-  const Eigen::Vector3d ez = plane.normal.cross(ex);
-  return -plane.d * plane.normal + xz.x() * ex + xz.y() * ez;
-}
-
 RoiExtractor::RoiExtractor(const RoiOptions& options) : options_(options) {
   options_.Check();
   cells_x_ = static_cast<int>(std::ceil(2 * options_.grid_half_width_m / options_.cell_m));
@@ -192,7 +185,7 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
     roi.top_height_m = top;
     roi.median_depth_m = depth;
     roi.point_count = static_cast<int>(k);
-    const Eigen::Vector3d foot = PointOnPlane(input.plane, roi.ground_xz);
+    const Eigen::Vector3d foot = input.plane.PointAt(roi.ground_xz);
     const double v_bottom = foot.z() > 0 ? ProjectPoint(input.geometry, foot).y : v_min;
     const double width = (u_max - u_min + input.point_stride_px) * (1.0 + options_.width_growth);
     const double u_centre = 0.5 * (u_min + u_max);

@@ -91,7 +91,5 @@ class RoiExtractor {
 
 // The image pixel (rectified) of a 3D point in the rectified left camera frame.
 cv::Point2d ProjectPoint(const stereo::RectifiedGeometry& g, const Eigen::Vector3d& p);
-// The 3D point on the plane at ground coordinates (x, z).
-Eigen::Vector3d PointOnPlane(const groundplane::GroundPlane& plane, const Eigen::Vector2d& xz);
 
 }  // namespace stereoped::detector

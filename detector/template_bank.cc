@@ -4,29 +4,20 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "common/enum_names.h"
+
 namespace stereoped::detector {
 
-std::string TemplateKindName(TemplateKind kind) {
-  switch (kind) {
-    case TemplateKind::kSingle:
-      return "single";
-    case TemplateKind::kWeighted:
-      return "weighted";
-    case TemplateKind::kOrientation:
-      return "orientation";
-    case TemplateKind::kDistance:
-      return "distance";
-  }
-  return "unknown";
-}
+constexpr common::EnumName<TemplateKind> kTemplateKinds[] = {
+    {TemplateKind::kSingle, "single"},
+    {TemplateKind::kWeighted, "weighted"},
+    {TemplateKind::kOrientation, "orientation"},
+    {TemplateKind::kDistance, "distance"}};
+
+std::string TemplateKindName(TemplateKind kind) { return common::NameOf(kTemplateKinds, kind); }
 
 TemplateKind TemplateKindFromName(const std::string& name) {
-  for (TemplateKind k : {TemplateKind::kSingle, TemplateKind::kWeighted, TemplateKind::kOrientation,
-                         TemplateKind::kDistance}) {
-    if (TemplateKindName(k) == name) return k;
-  }
-  throw std::invalid_argument("template kind '" + name +
-                              "' is not one of single, weighted, orientation, distance");
+  return common::Parse(kTemplateKinds, name, "template kind");
 }
 
 double ScoreCalibration::Score(double distance) const {

@@ -6,4 +6,4 @@ stereoped_add_library(stereoped_eval
     disparity_metrics.cc
     binary_metrics.cc
   PUBLIC_DEPS stereoped_pipeline stereoped_io opencv_core
-  PRIVATE_DEPS opencv_imgproc nlohmann_json::nlohmann_json)
+  PRIVATE_DEPS stereoped_common opencv_imgproc nlohmann_json::nlohmann_json)

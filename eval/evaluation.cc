@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/options_check.h"
 #include "detector/box_overlap.h"
 
 namespace stereoped::eval {
@@ -16,11 +17,8 @@ using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 namespace {
 
-void Violated(const std::string& field, double value, const std::string& constraint) {
-  std::ostringstream v;
-  v << value;
-  throw std::invalid_argument("EvaluationOptions::" + field + " = " + v.str() +
-                              ". Violated constraint: " + constraint);
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  common::ThrowViolated("EvaluationOptions", field, value, constraint);
 }
 
 using detector::BoxArea;

@@ -5,4 +5,4 @@ stereoped_add_library(stereoped_groundplane
     ground_plane_estimator.cc
     structure_labeler.cc
   PUBLIC_DEPS opencv_core Eigen3::Eigen
-  PRIVATE_DEPS Ceres::ceres opencv_imgproc)
+  PRIVATE_DEPS stereoped_common Ceres::ceres opencv_imgproc)

@@ -18,10 +18,21 @@ double GroundPlane::AngleToDeg(const GroundPlane& other) const {
   return std::acos(std::clamp(normal.dot(other.normal), -1.0, 1.0)) * kRadToDeg;
 }
 
+void GroundPlane::Axes(Eigen::Vector3d* ex, Eigen::Vector3d* ez) const {
+  *ex = (Eigen::Vector3d::UnitX() - normal.x() * normal).normalized();
+  *ez = normal.cross(*ex);
+}
+
 Eigen::Vector2d GroundPlane::GroundCoordinates(const Eigen::Vector3d& point) const {
-  const Eigen::Vector3d ex = (Eigen::Vector3d::UnitX() - normal.x() * normal).normalized();
-  const Eigen::Vector3d ez = normal.cross(ex);
+  Eigen::Vector3d ex, ez;
+  Axes(&ex, &ez);
   return Eigen::Vector2d(ex.dot(point), ez.dot(point));
+}
+
+Eigen::Vector3d GroundPlane::PointAt(const Eigen::Vector2d& xz) const {
+  Eigen::Vector3d ex, ez;
+  Axes(&ex, &ez);
+  return -d * normal + xz.x() * ex + xz.y() * ez;
 }
 
 GroundPlane GroundPlane::FromHeightPitchRoll(double height_m, double pitch_deg, double roll_deg) {

@@ -25,6 +25,11 @@ struct GroundPlane {
   // Coordinates of the point's foot on the plane, metres: x along the camera's x axis
   // projected onto the plane, z along its forward axis (so a point ahead has z > 0).
   Eigen::Vector2d GroundCoordinates(const Eigen::Vector3d& point) const;
+  // The plane's own axes, the one definition GroundCoordinates and every ground grid use: x is
+  // the camera's x projected onto the plane, z = normal x x (ahead).
+  void Axes(Eigen::Vector3d* ex, Eigen::Vector3d* ez) const;
+  // The point of the plane at GroundCoordinates xz (its inverse on the plane).
+  Eigen::Vector3d PointAt(const Eigen::Vector2d& xz) const;
   bool IsFinite() const { return normal.allFinite() && std::isfinite(d); }
 
   // The inverse of pitch_deg/roll_deg/camera_height_m.

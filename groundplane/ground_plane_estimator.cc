@@ -9,39 +9,35 @@
 #include <string>
 #include <unordered_map>
 
+#include "common/enum_names.h"
+#include "common/options_check.h"
 #include "groundplane/plane_refinement_cost.h"
 #include "groundplane/ransac_plane.h"
 
 namespace stereoped::groundplane {
 namespace {
 
-void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("GroundPlaneOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  common::ThrowViolated("GroundPlaneOptions", field, value, constraint);
 }
 
 }  // namespace
 
-std::string GroundModeName(GroundMode mode) {
-  return mode == GroundMode::kFixed ? "fixed" : "estimated";
-}
+constexpr common::EnumName<GroundMode> kGroundModes[] = {{GroundMode::kFixed, "fixed"},
+                                                         {GroundMode::kEstimated, "estimated"}};
+constexpr common::EnumName<GroundStatus> kGroundStatuses[] = {
+    {GroundStatus::kFixed, "fixed"},
+    {GroundStatus::kEstimated, "estimated"},
+    {GroundStatus::kFallback, "fallback"}};
+
+std::string GroundModeName(GroundMode mode) { return common::NameOf(kGroundModes, mode); }
 
 GroundMode ParseGroundMode(const std::string& name) {
-  if (name == "fixed") return GroundMode::kFixed;
-  if (name == "estimated") return GroundMode::kEstimated;
-  throw std::invalid_argument("ground mode '" + name + "': expected fixed or estimated");
+  return common::Parse(kGroundModes, name, "ground mode");
 }
 
 std::string GroundStatusName(GroundStatus status) {
-  switch (status) {
-    case GroundStatus::kFixed:
-      return "fixed";
-    case GroundStatus::kEstimated:
-      return "estimated";
-    case GroundStatus::kFallback:
-      return "fallback";
-  }
-  return "fallback";
+  return common::NameOf(kGroundStatuses, status);
 }
 
 std::string GroundPlaneResult::Describe() const {

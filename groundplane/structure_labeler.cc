@@ -6,12 +6,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/options_check.h"
+
 namespace stereoped::groundplane {
 namespace {
 
-void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("StructureLabelerOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  common::ThrowViolated("StructureLabelerOptions", field, value, constraint);
 }
 
 enum Band { kGroundBand = 0, kObjectBand = 1, kFreeBand = 2, kElevatedBand = 3, kNoBand = 4 };
@@ -62,9 +63,10 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
   const GroundPlane& plane = input.plane;
   const Eigen::Vector3f n = plane.normal.cast<float>();
   const float d = static_cast<float>(plane.d);
-  const Eigen::Vector3f ex =
-      (Eigen::Vector3d::UnitX() - plane.normal.x() * plane.normal).normalized().cast<float>();
-  const Eigen::Vector3f ez = n.cross(ex);
+  Eigen::Vector3d ex_d, ez_d;
+  plane.Axes(&ex_d, &ez_d);
+  const Eigen::Vector3f ex = ex_d.cast<float>();
+  const Eigen::Vector3f ez = ez_d.cast<float>();
   const float inv_cell = static_cast<float>(1.0 / options_.cell_m);
   const float x0 = static_cast<float>(options_.grid_half_width_m);
   const float limits[4] = {

@@ -10,6 +10,7 @@ stereoped_add_library(stereoped_io
     opencv_yaml_rig.cc
     kitti_calib_rig.cc
     rig_reader.cc
+    image_file.cc
     sequence.cc
     idl.cc
     pascal_annotation.cc

@@ -86,6 +86,16 @@ class BagSource : public FrameSource {
   }
 
   SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
+    // A skipped image is named by the pair it fell before (the next index) and its stamp, not
+    // by the last pair read.
+    const auto skip = [&](double stamp_s, std::string why) {
+      frame->index = index_;
+      frame->name = "frame " + std::to_string(index_);
+      frame->timestamp_s = stamp_s;
+      frame->source_time = true;
+      *reason = std::move(why);
+      return SourceStatus::kSkip;
+    };
     while (true) {
       if (last_ >= 0 && index_ > last_) return SourceStatus::kEnd;
       // Pair the oldest pending images; drop whichever has no partner within the tolerance.
@@ -108,20 +118,20 @@ class BagSource : public FrameSource {
           return SourceStatus::kFrame;
         }
         auto& older = dt < 0 ? left_pending_ : right_pending_;
-        *reason = path_ + ": " + (dt < 0 ? left_ : right_) + " image at " +
-                  std::to_string(older->stamp_s) + " s has no partner within " +
-                  std::to_string(tolerance_s_) + " s (nearest " + std::to_string(std::abs(dt)) +
-                  " s)";
+        const double stamp_s = older->stamp_s;
         older.reset();
-        return SourceStatus::kSkip;
+        return skip(stamp_s, path_ + ": " + (dt < 0 ? left_ : right_) + " image at " +
+                                 std::to_string(stamp_s) + " s has no partner within " +
+                                 std::to_string(tolerance_s_) + " s (nearest " +
+                                 std::to_string(std::abs(dt)) + " s)");
       }
       if (it_ == view_->end()) {
         if (left_pending_ || right_pending_) {
-          *reason =
-              path_ + ": the last " + (left_pending_ ? left_ : right_) + " image has no partner";
+          const double stamp_s = (left_pending_ ? left_pending_ : right_pending_)->stamp_s;
+          const std::string topic = left_pending_ ? left_ : right_;
           left_pending_.reset();
           right_pending_.reset();
-          return SourceStatus::kSkip;
+          return skip(stamp_s, path_ + ": the last " + topic + " image has no partner");
         }
         return SourceStatus::kEnd;
       }
@@ -136,17 +146,16 @@ class BagSource : public FrameSource {
         why = e.what();
       }
       if (s.image.empty()) {
-        *reason = path_ + ": " + m.getTopic() + " message at " +
-                  std::to_string(m.getTime().toSec()) + " s: " + why;
-        return SourceStatus::kSkip;
+        return skip(m.getTime().toSec(), path_ + ": " + m.getTopic() + " message at " +
+                                             std::to_string(m.getTime().toSec()) + " s: " + why);
       }
       std::optional<StampedImage>& slot = is_left ? left_pending_ : right_pending_;
       if (slot) {  // a newer image on the same topic before a partner came: the older has none
-        *reason = path_ + ": " + m.getTopic() + " image at " + std::to_string(slot->stamp_s) +
-                  " s has no partner within " + std::to_string(tolerance_s_) +
-                  " s (the next one on its topic came first)";
+        const double stamp_s = slot->stamp_s;
         slot = std::move(s);
-        return SourceStatus::kSkip;
+        return skip(stamp_s, path_ + ": " + m.getTopic() + " image at " + std::to_string(stamp_s) +
+                                 " s has no partner within " + std::to_string(tolerance_s_) +
+                                 " s (the next one on its topic came first)");
       }
       slot = std::move(s);
     }

@@ -6,15 +6,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "io/image_file.h"
+
 namespace stereoped::io {
 
 cv::Mat ReadKittiDisparity(const std::string& path) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": no such disparity file");
-  }
-  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (raw.empty()) throw std::invalid_argument(path + ": not a readable PNG image");
+  const cv::Mat raw = ReadImage(path, cv::IMREAD_UNCHANGED);
   if (raw.depth() != CV_16U || raw.channels() != 1) {
     throw std::invalid_argument(
         path + ": is " + std::to_string(raw.elemSize1() * 8) + "-bit with " +

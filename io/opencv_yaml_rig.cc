@@ -14,23 +14,9 @@ namespace {
 // OpenCV's FileStorage is not used on this untrusted input: some inputs make it hang (found by
 // the fuzzer); yaml-cpp reads it after the YAML 1.0 directive is dropped.
 
-const YAML::Node Field(const YAML::Node& root, const std::string& path, const std::string& key) {
-  const YAML::Node node = root[key];
-  if (!node || node.IsNull()) throw std::invalid_argument(path + ": missing field " + key);
-  return node;
-}
-
-double Finite(const YAML::Node& node, const std::string& where) {
-  double v = 0;
-  if (!node.IsScalar() || !YAML::convert<double>::decode(node, v) || !std::isfinite(v)) {
-    throw std::invalid_argument(where + " has a NaN or Inf entry or is not a number");
-  }
-  return v;
-}
-
 cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::string& key,
                    int rows, int cols_min, int cols_max) {
-  const YAML::Node node = Field(root, path, key);
+  const YAML::Node node = RequiredField(root, path, key);
   const std::string where = path + ": field " + key;
   if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] ||
       !node["data"].IsSequence()) {
@@ -49,7 +35,8 @@ cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::s
                                 " numbers, rows x cols = " + std::to_string(r * c));
   }
   cv::Mat m(r, c, CV_64F);
-  for (int i = 0; i < r * c; ++i) m.at<double>(i / c, i % c) = Finite(data[i], where);
+  for (int i = 0; i < r * c; ++i)
+    m.at<double>(i / c, i % c) = ScalarField<double>(data[i], path, key);
   if (m.rows == 1 && rows != 1 && m.total() == static_cast<size_t>(rows) * cols_min) {
     m = m.reshape(1, rows);
   }
@@ -64,7 +51,7 @@ cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::s
 }
 
 int ReadInt(const YAML::Node& root, const std::string& path, const std::string& key) {
-  const YAML::Node node = Field(root, path, key);
+  const YAML::Node node = RequiredField(root, path, key);
   int value = 0;
   if (!node.IsScalar() || !YAML::convert<int>::decode(node, value)) {
     throw std::invalid_argument(path + ": field " + key + " is not an integer");

@@ -42,30 +42,6 @@ void EmitMatrix(YAML::Emitter* out, const cv::Mat& m) {
   *out << YAML::EndMap;
 }
 
-const YAML::Node Required(const YAML::Node& node, const std::string& source,
-                          const std::string& key) {
-  const YAML::Node result = node[key];
-  if (!result || result.IsNull()) {
-    throw std::invalid_argument(source + ": template bank has no field '" + key + "'");
-  }
-  return result;
-}
-
-template <typename T>
-T Scalar(const YAML::Node& node, const std::string& source, const std::string& what) {
-  T v{};
-  if (!node || !node.IsScalar() || !YAML::convert<T>::decode(node, v)) {
-    throw std::invalid_argument(source + ": template bank field '" + what + "' is not a " +
-                                (std::is_same_v<T, std::string> ? "string" : "number"));
-  }
-  if constexpr (std::is_floating_point_v<T>) {
-    if (!std::isfinite(v)) {
-      throw std::invalid_argument(source + ": template bank field '" + what + "' is not finite");
-    }
-  }
-  return v;
-}
-
 // Checks the declared shape before decoding, so that a corrupt rows/cols fails here instead of
 // allocating gigabytes.
 cv::Mat ReadMatrix(const YAML::Node& node, int size, const std::string& source,
@@ -73,14 +49,14 @@ cv::Mat ReadMatrix(const YAML::Node& node, int size, const std::string& source,
   if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"]) {
     throw std::invalid_argument(source + ": " + what + " is not an OpenCV matrix");
   }
-  const int rows = Scalar<int>(node["rows"], source, what + " rows");
-  const int cols = Scalar<int>(node["cols"], source, what + " cols");
+  const int rows = ScalarField<int>(node["rows"], source, what + " rows");
+  const int cols = ScalarField<int>(node["cols"], source, what + " cols");
   if (rows != size || cols != size) {
     throw std::invalid_argument(source + ": " + what + " is " + std::to_string(cols) + "x" +
                                 std::to_string(rows) + ", expected " + std::to_string(size) + "x" +
                                 std::to_string(size));
   }
-  if (node["dt"] && Scalar<std::string>(node["dt"], source, what + " dt") != "f") {
+  if (node["dt"] && ScalarField<std::string>(node["dt"], source, what + " dt") != "f") {
     throw std::invalid_argument(source + ": " + what + " must hold 32-bit floats (dt: f)");
   }
   // yaml-cpp 0.7's base64 decoder indexes its table with a plain (signed) char: a byte >= 0x80
@@ -178,28 +154,28 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
   TemplateBank bank;
   try {
     const int version =
-        Scalar<int>(Required(root, source, "stereoped_template_bank"), source, "version");
+        ScalarField<int>(RequiredField(root, source, "stereoped_template_bank"), source, "version");
     if (version != TemplateBank::kFormatVersion) {
       throw std::invalid_argument(source + ": template bank format version " +
                                   std::to_string(version) + ", this program reads version " +
                                   std::to_string(TemplateBank::kFormatVersion));
     }
     try {
-      bank.kind =
-          TemplateKindFromName(Scalar<std::string>(Required(root, source, "kind"), source, "kind"));
+      bank.kind = TemplateKindFromName(
+          ScalarField<std::string>(RequiredField(root, source, "kind"), source, "kind"));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(source + ": " + e.what());
     }
-    bank.full_body_aspect =
-        Scalar<double>(Required(root, source, "full_body_aspect"), source, "full_body_aspect");
-    const YAML::Node cal = Required(root, source, "calibration");
-    bank.calibration.bias = Scalar<double>(cal["bias"], source, "calibration.bias");
-    bank.calibration.slope = Scalar<double>(cal["slope"], source, "calibration.slope");
-    bank.calibration.fitted = Scalar<int>(cal["fitted"], source, "calibration.fitted") != 0;
+    bank.full_body_aspect = ScalarField<double>(RequiredField(root, source, "full_body_aspect"),
+                                                source, "full_body_aspect");
+    const YAML::Node cal = RequiredField(root, source, "calibration");
+    bank.calibration.bias = ScalarField<double>(cal["bias"], source, "calibration.bias");
+    bank.calibration.slope = ScalarField<double>(cal["slope"], source, "calibration.slope");
+    bank.calibration.fitted = ScalarField<int>(cal["fitted"], source, "calibration.fitted") != 0;
     const YAML::Node edges = root["range_edges_m"];
     if (edges && edges.IsSequence()) {
       for (const YAML::Node& e : edges) {
-        const double v = Scalar<double>(e, source, "range_edges_m");
+        const double v = ScalarField<double>(e, source, "range_edges_m");
         bank.range_edges_m.push_back(v < 0 ? std::numeric_limits<double>::infinity() : v);
       }
     }
@@ -207,25 +183,26 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
     if (scores && scores.IsSequence()) {
       for (const YAML::Node& sc : scores) {
         bank.silhouette_scores.emplace_back(
-            Scalar<int>(sc["k"], source, "silhouette_scores.k"),
-            Scalar<double>(sc["score"], source, "silhouette_scores.score"));
+            ScalarField<int>(sc["k"], source, "silhouette_scores.k"),
+            ScalarField<double>(sc["score"], source, "silhouette_scores.score"));
       }
     }
-    const int size = Scalar<int>(Required(root, source, "template_size"), source, "template_size");
+    const int size =
+        ScalarField<int>(RequiredField(root, source, "template_size"), source, "template_size");
     if (size < 1 || size > 1024) {
       throw std::invalid_argument(source + ": template_size " + std::to_string(size) +
                                   " outside 1..1024");
     }
-    const YAML::Node templates = Required(root, source, "templates");
+    const YAML::Node templates = RequiredField(root, source, "templates");
     if (!templates.IsSequence()) {
       throw std::invalid_argument(source + ": templates must be a list");
     }
     for (const YAML::Node& t : templates) {
       DepthTemplate dt;
-      dt.label = Scalar<std::string>(t["label"], source, "template label");
-      dt.samples = Scalar<int>(t["samples"], source, "template '" + dt.label + "' samples");
+      dt.label = ScalarField<std::string>(t["label"], source, "template label");
+      dt.samples = ScalarField<int>(t["samples"], source, "template '" + dt.label + "' samples");
       dt.mean = ReadMatrix(t["mean"], size, source, "template '" + dt.label + "' mean");
-      if (t["has_weight"] && Scalar<int>(t["has_weight"], source, "has_weight") != 0) {
+      if (t["has_weight"] && ScalarField<int>(t["has_weight"], source, "has_weight") != 0) {
         dt.weight = ReadMatrix(t["weight"], size, source, "template '" + dt.label + "' weight");
       }
       bank.templates.push_back(dt);
@@ -234,7 +211,7 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
     if (config && config.IsSequence()) {
       for (const YAML::Node& line : config) {
         bank.training_config += (bank.training_config.empty() ? "" : "\n") +
-                                Scalar<std::string>(line, source, "training_config");
+                                ScalarField<std::string>(line, source, "training_config");
       }
     } else if (config && config.IsScalar()) {
       bank.training_config = config.Scalar();

@@ -12,4 +12,11 @@ std::string WithoutYaml10Header(const std::string& text) {
   return text;
 }
 
+YAML::Node RequiredField(const YAML::Node& node, const std::string& source,
+                         const std::string& key) {
+  YAML::Node result = node[key];
+  if (!result || result.IsNull()) throw std::invalid_argument(source + ": missing field " + key);
+  return result;
+}
+
 }  // namespace stereoped::io

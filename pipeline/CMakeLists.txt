@@ -10,4 +10,4 @@ stereoped_add_library(stereoped_pipeline
     frame_record.cc
   PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo
               stereoped_calib stereoped_io opencv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS opencv_imgproc yaml-cpp)
+  PRIVATE_DEPS stereoped_common opencv_imgproc yaml-cpp)

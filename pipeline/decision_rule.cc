@@ -4,12 +4,14 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "common/enum_names.h"
+#include "common/options_check.h"
+
 namespace stereoped::pipeline {
 namespace {
 
 [[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("DecisionOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
+  common::ThrowViolated("DecisionOptions", field, value, constraint);
 }
 
 double Clamp01(double p) { return std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 0.0; }
@@ -77,32 +79,22 @@ bool IsKept(Decision d) {
          d == Decision::kAcceptedByVerifier;
 }
 
-std::string DecisionName(Decision d) {
-  switch (d) {
-    case Decision::kRejectedByDepth:
-      return "depth_reject";
-    case Decision::kAcceptedByDepth:
-      return "depth";
-    case Decision::kUnverified:
-      return "unverified";
-    case Decision::kNeedsAppearance:
-      return "needs_appearance";
-    case Decision::kAcceptedByVerifier:
-      return "verifier";
-    case Decision::kRejectedByVerifier:
-      return "verifier_reject";
-  }
-  return "unknown";
-}
+constexpr common::EnumName<Decision> kDecisions[] = {
+    {Decision::kRejectedByDepth, "depth_reject"},
+    {Decision::kAcceptedByDepth, "depth"},
+    {Decision::kUnverified, "unverified"},
+    {Decision::kNeedsAppearance, "needs_appearance"},
+    {Decision::kAcceptedByVerifier, "verifier"},
+    {Decision::kRejectedByVerifier, "verifier_reject"}};
+constexpr common::EnumName<DecisionRule> kDecisionRules[] = {{DecisionRule::kPaper, "paper"},
+                                                             {DecisionRule::kFused, "fused"}};
 
-std::string DecisionRuleName(DecisionRule rule) {
-  return rule == DecisionRule::kPaper ? "paper" : "fused";
-}
+std::string DecisionName(Decision d) { return common::NameOf(kDecisions, d); }
+
+std::string DecisionRuleName(DecisionRule rule) { return common::NameOf(kDecisionRules, rule); }
 
 DecisionRule ParseDecisionRule(const std::string& name) {
-  if (name == "paper") return DecisionRule::kPaper;
-  if (name == "fused") return DecisionRule::kFused;
-  throw std::invalid_argument("decision rule '" + name + "': expected paper or fused");
+  return common::Parse(kDecisionRules, name, "decision rule");
 }
 
 }  // namespace stereoped::pipeline

@@ -8,16 +8,22 @@
 #include <stdexcept>
 
 namespace stereoped::pipeline {
-namespace {
 
-// Nearest-rank percentile of a sorted sample.
-double Percentile(const std::vector<double>& sorted, double p) {
-  if (sorted.empty()) return 0.0;
-  const size_t rank = static_cast<size_t>(std::ceil(p * sorted.size()));
-  return sorted[std::min(sorted.size() - 1, rank == 0 ? 0 : rank - 1)];
+SampleSummary SummariseSample(std::vector<double> values) {
+  SampleSummary s;
+  if (values.empty()) return s;
+  std::sort(values.begin(), values.end());
+  const size_t n = values.size();
+  s.count = static_cast<int>(n);
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  s.mean = sum / static_cast<double>(n);
+  s.median = n % 2 != 0 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+  const auto rank = static_cast<size_t>(std::ceil(0.95 * static_cast<double>(n)));
+  s.p95 = values[std::min(n - 1, rank == 0 ? 0 : rank - 1)];
+  s.max = values.back();
+  return s;
 }
-
-}  // namespace
 
 TimingRecorder::TimingRecorder(std::vector<std::string> stages) : stages_(std::move(stages)) {}
 
@@ -69,20 +75,16 @@ std::vector<TimingRecorder::StageSummary> TimingRecorder::Summaries() const {
   std::vector<StageSummary> out;
   for (size_t s = 0; s <= stages_.size(); ++s) {
     std::vector<double> values;
+    values.reserve(rows_.size());
     for (const auto& row : rows_) values.push_back(row[s]);
-    std::sort(values.begin(), values.end());
+    const SampleSummary sample = SummariseSample(std::move(values));
     StageSummary summary;
     summary.stage = s < stages_.size() ? stages_[s] : "total";
-    summary.frames = static_cast<int>(values.size());
-    if (!values.empty()) {
-      double sum = 0.0;
-      for (double v : values) sum += v;
-      summary.mean_ms = sum / values.size();
-      const size_t n = values.size();
-      summary.median_ms = n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-      summary.p95_ms = Percentile(values, 0.95);
-      summary.max_ms = values.back();
-    }
+    summary.frames = sample.count;
+    summary.mean_ms = sample.mean;
+    summary.median_ms = sample.median;
+    summary.p95_ms = sample.p95;
+    summary.max_ms = sample.max;
     out.push_back(summary);
   }
   return out;

@@ -8,6 +8,15 @@
 
 namespace stereoped::pipeline {
 
+// The one definition of a timing sample's figures, for every report (timing.json, run's table,
+// stereo-eval's summary): the mean, the median (the middle value, or the mean of the middle
+// two), the nearest-rank 95th percentile and the maximum. All 0 for an empty sample.
+struct SampleSummary {
+  double mean = 0, median = 0, p95 = 0, max = 0;
+  int count = 0;
+};
+SampleSummary SummariseSample(std::vector<double> values);
+
 class TimingRecorder {
  public:
   // `stages` fixes the column order; a total column is added at the end.

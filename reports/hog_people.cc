@@ -6,15 +6,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/options_check.h"
+
 namespace stereoped::reports {
 using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
 namespace {
 
-void Violated(const std::string& field, double value, const std::string& constraint) {
-  std::ostringstream v;
-  v << value;
-  throw std::invalid_argument("HogPeopleOptions::" + field + " = " + v.str() +
-                              ". Violated constraint: " + constraint);
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  common::ThrowViolated("HogPeopleOptions", field, value, constraint);
 }
 
 }  // namespace

@@ -5,15 +5,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/options_check.h"
+
 namespace stereoped::reports {
 using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace {
 
-void Violated(const std::string& field, double value, const std::string& constraint) {
-  std::ostringstream v;
-  v << value;
-  throw std::invalid_argument("PlotOptions::" + field + " = " + v.str() +
-                              ". Violated constraint: " + constraint);
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  common::ThrowViolated("PlotOptions", field, value, constraint);
 }
 
 // "label (LAMR xx.x %)": the legend says which run is better without reading the curves.

@@ -6,12 +6,14 @@
 #include <opencv2/ximgproc/edge_filter.hpp>
 #include <stdexcept>
 
+#include "common/enum_names.h"
+#include "common/options_check.h"
+
 namespace stereoped::stereo {
 namespace {
 
-void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("DisparityOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
+[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
+  common::ThrowViolated("DisparityOptions", field, value, constraint);
 }
 
 }  // namespace
@@ -34,45 +36,24 @@ int OpenCvMode(SgbmMode mode) {
 
 }  // namespace
 
-std::string SgbmModeName(SgbmMode mode) {
-  switch (mode) {
-    case SgbmMode::kSgbm:
-      return "sgbm";
-    case SgbmMode::kHh:
-      return "hh";
-    case SgbmMode::kSgbm3Way:
-      return "sgbm_3way";
-    case SgbmMode::kHh4:
-      return "hh4";
-  }
-  return "sgbm_3way";
-}
+constexpr common::EnumName<SgbmMode> kSgbmModes[] = {{SgbmMode::kSgbm, "sgbm"},
+                                                     {SgbmMode::kHh, "hh"},
+                                                     {SgbmMode::kSgbm3Way, "sgbm_3way"},
+                                                     {SgbmMode::kHh4, "hh4"}};
+constexpr common::EnumName<HoleFilling> kHoleFillings[] = {{HoleFilling::kNone, "none"},
+                                                           {HoleFilling::kBackground, "background"},
+                                                           {HoleFilling::kWls, "wls"}};
+
+std::string SgbmModeName(SgbmMode mode) { return common::NameOf(kSgbmModes, mode); }
 
 SgbmMode ParseSgbmMode(const std::string& name) {
-  if (name == "sgbm") return SgbmMode::kSgbm;
-  if (name == "hh") return SgbmMode::kHh;
-  if (name == "sgbm_3way") return SgbmMode::kSgbm3Way;
-  if (name == "hh4") return SgbmMode::kHh4;
-  throw std::invalid_argument("SGBM mode '" + name + "': expected sgbm, hh, sgbm_3way or hh4");
+  return common::Parse(kSgbmModes, name, "SGBM mode");
 }
 
-std::string HoleFillingName(HoleFilling filling) {
-  switch (filling) {
-    case HoleFilling::kNone:
-      return "none";
-    case HoleFilling::kBackground:
-      return "background";
-    case HoleFilling::kWls:
-      return "wls";
-  }
-  return "none";
-}
+std::string HoleFillingName(HoleFilling filling) { return common::NameOf(kHoleFillings, filling); }
 
 HoleFilling ParseHoleFilling(const std::string& name) {
-  if (name == "none") return HoleFilling::kNone;
-  if (name == "background") return HoleFilling::kBackground;
-  if (name == "wls") return HoleFilling::kWls;
-  throw std::invalid_argument("hole filling '" + name + "': expected none, background or wls");
+  return common::Parse(kHoleFillings, name, "hole filling");
 }
 
 void DisparityOptions::Check() const {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/options_check.h"
 #include "eval/binary_metrics.h"
 
 namespace stereoped::training {
@@ -15,8 +16,7 @@ using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
 namespace {
 
 [[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("JointDeepTrainerOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
+  common::ThrowViolated("JointDeepTrainerOptions", field, value, constraint);
 }
 
 double SecondsSince(std::chrono::steady_clock::time_point t) {

@@ -10,8 +10,10 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "common/options_check.h"
 #include "detector/box_overlap.h"
 #include "io/idl.h"
+#include "io/image_file.h"
 #include "io/pascal_annotation.h"
 #include "io/run_records.h"
 
@@ -23,14 +25,7 @@ namespace fs = std::filesystem;
 namespace {
 
 [[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("VerifierDataOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
-}
-
-cv::Mat ReadImage(const std::string& path) {
-  cv::Mat image = cv::imread(path, cv::IMREAD_COLOR);
-  if (image.empty()) throw std::runtime_error(path + ": missing or not a readable image");
-  return image;
+  common::ThrowViolated("VerifierDataOptions", field, value, constraint);
 }
 
 cv::Rect2d AtAspect(const cv::Rect2d& box, double aspect) {
@@ -142,7 +137,7 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
   VerifierTrainingSet set;
   std::mt19937_64 rng(o.seed);
   auto add_image = [&set](const std::string& path) {
-    set.images.push_back(ReadImage(path));
+    set.images.push_back(io::ReadImage(path));
     set.image_paths.push_back(path);
     return static_cast<int>(set.images.size()) - 1;
   };
@@ -158,7 +153,7 @@ VerifierTrainingSet BuildVerifierTrainingSet(const VerifierDataOptions& o) {
   std::unordered_map<size_t, int> seen;
   std::vector<int> crops;
   for (const std::string& path : mit) {
-    const cv::Mat image = ReadImage(path);
+    const cv::Mat image = io::ReadImage(path);
     const size_t hash = std::hash<std::string>()(
         std::string(reinterpret_cast<const char*>(image.data), image.total() * image.elemSize()));
     if (seen.count(hash)) {

@@ -4,12 +4,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/options_check.h"
+
 namespace stereoped::verifier {
 namespace {
 
 [[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("CandidateOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
+  common::ThrowViolated("CandidateOptions", field, value, constraint);
 }
 
 }  // namespace

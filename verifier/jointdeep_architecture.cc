@@ -2,13 +2,14 @@
 
 #include <stdexcept>
 
+#include "common/options_check.h"
+
 namespace stereoped::verifier {
 namespace {
 
 [[noreturn]] void Violated(const std::string& field, const std::string& value,
                            const std::string& constraint) {
-  throw std::invalid_argument("JointDeepArchitecture::" + field + " = " + value +
-                              ". Violated constraint: " + constraint);
+  common::ThrowViolated("JointDeepArchitecture", field, value, constraint);
 }
 
 void CheckInputs(const std::vector<std::vector<int>>& inputs, int expected_units, int from_units,

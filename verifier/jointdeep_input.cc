@@ -6,14 +6,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "common/options_check.h"
 #include "verifier/window_crop.h"
 
 namespace stereoped::verifier {
 namespace {
 
 [[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  throw std::invalid_argument("JointDeepInputOptions::" + field + " = " + std::to_string(value) +
-                              ". Violated constraint: " + constraint);
+  common::ThrowViolated("JointDeepInputOptions", field, value, constraint);
 }
 
 int EvenMargin(double context, int side) {

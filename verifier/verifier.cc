@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "common/enum_names.h"
 #include "verifier/hog_verifier.h"
 #include "verifier/jointdeep_verifier.h"
 #include "verifier/jointdeep_weights.h"
@@ -38,23 +39,15 @@ void VerifierOptions::Check() const {
   proposal_candidates.Check();
 }
 
-std::string VerifierKindName(VerifierKind kind) {
-  switch (kind) {
-    case VerifierKind::kJointDeep:
-      return "jointdeep";
-    case VerifierKind::kHog:
-      return "hog";
-    case VerifierKind::kNone:
-      return "none";
-  }
-  return "none";
-}
+constexpr common::EnumName<VerifierKind> kVerifierKinds[] = {
+    {VerifierKind::kJointDeep, "jointdeep"},
+    {VerifierKind::kHog, "hog"},
+    {VerifierKind::kNone, "none"}};
+
+std::string VerifierKindName(VerifierKind kind) { return common::NameOf(kVerifierKinds, kind); }
 
 VerifierKind ParseVerifierKind(const std::string& name) {
-  if (name == "jointdeep") return VerifierKind::kJointDeep;
-  if (name == "hog") return VerifierKind::kHog;
-  if (name == "none") return VerifierKind::kNone;
-  throw std::invalid_argument("verifier kind '" + name + "': expected jointdeep, hog or none");
+  return common::Parse(kVerifierKinds, name, "verifier kind");
 }
 
 std::unique_ptr<Verifier> MakeVerifier(const VerifierOptions& options,

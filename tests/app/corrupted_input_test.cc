@@ -229,7 +229,7 @@ TEST_F(CorruptedInput, NanAndInfInCalibrationAreRejected) {
   WriteText(dir + "/inf.yaml", yaml);
   r = RunBinary(Args(seq, dir + "/inf.yaml"));
   EXPECT_EQ(r.code, kExitError) << r.log();
-  EXPECT_TRUE(Contains(r.err, dir + "/inf.yaml: field T has a NaN or Inf entry")) << r.log();
+  EXPECT_TRUE(Contains(r.err, dir + "/inf.yaml: field T has a NaN or Inf value")) << r.log();
 
   // ETH cam1.cal / cam2.cal with an infinite distortion coefficient.
   WriteText(dir + "/cam1.cal", "500 0 320\n0 500 240\n0 0 1\ninf 0 0 0\n");

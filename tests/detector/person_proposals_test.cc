@@ -21,7 +21,7 @@ std::vector<groundplane::ObjectPoint> Boxes(const groundplane::GroundPlane& plan
     const double step = b[1] / 500.0;
     for (double x = b[0] - b[2] / 2; x <= b[0] + b[2] / 2; x += step) {
       for (double h = b[4]; h <= b[3]; h += step) {
-        const Eigen::Vector3d p = PointOnPlane(plane, Eigen::Vector2d(x, b[1])) + h * plane.normal;
+        const Eigen::Vector3d p = plane.PointAt(Eigen::Vector2d(x, b[1])) + h * plane.normal;
         points.push_back({p.cast<float>(), plane.GroundCoordinates(p).cast<float>(),
                           static_cast<float>(h), static_cast<int>(500 * p.x() / p.z() + 320),
                           static_cast<int>(500 * p.y() / p.z() + 240)});

@@ -39,5 +39,23 @@ TEST(GroundPlane, GroundCoordinatesFollowTheCameraAxes) {
   EXPECT_GT(p.GroundCoordinates(Eigen::Vector3d(2, 0, 5)).x(), 1.5);
 }
 
+TEST(GroundPlane, PointAtIsOnThePlaneAndInvertsGroundCoordinates) {
+  const GroundPlane p = GroundPlane::FromHeightPitchRoll(1.3, 8.0, -4.0);
+  Eigen::Vector3d ex, ez;
+  p.Axes(&ex, &ez);
+  EXPECT_NEAR(ex.dot(p.normal), 0.0, 1e-12);
+  EXPECT_NEAR(ez.dot(p.normal), 0.0, 1e-12);
+  EXPECT_NEAR(ex.dot(ez), 0.0, 1e-12);
+  EXPECT_GT(ez.z(), 0.9) << "z is ahead";
+  for (const Eigen::Vector2d& xz :
+       {Eigen::Vector2d(0, 3), Eigen::Vector2d(-2.5, 11), Eigen::Vector2d(4, 0.5)}) {
+    const Eigen::Vector3d q = p.PointAt(xz);
+    EXPECT_NEAR(p.HeightOf(q), 0.0, 1e-12);
+    EXPECT_NEAR((p.GroundCoordinates(q) - xz).norm(), 0.0, 1e-12);
+    // A point above the plane has the ground coordinates of its foot.
+    EXPECT_NEAR((p.GroundCoordinates(q + 1.7 * p.normal) - xz).norm(), 0.0, 1e-12);
+  }
+}
+
 }  // namespace
 }  // namespace stereoped::groundplane

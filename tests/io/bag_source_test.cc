@@ -80,6 +80,9 @@ TEST(BagSource, PairsByStampAndSkipsTheUnmatched) {
       ++skipped;
       EXPECT_NE(reason.find("has no partner within"), std::string::npos) << reason;
       EXPECT_NE(reason.find(bag_path), std::string::npos) << reason;
+      // Named by the pair it fell before (frame 1) and its own stamp, not by the last pair.
+      EXPECT_EQ(info.index, 1);
+      EXPECT_NEAR(info.timestamp_s, 100.05, 1e-6);
       continue;
     }
     ASSERT_LT(frames, 3);

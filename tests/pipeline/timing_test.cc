@@ -33,6 +33,25 @@ TEST(TimingRecorder, SummarisesPerStage) {
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21);
 }
 
+TEST(SampleSummary, OneDefinitionOfMedianAndP95) {
+  // Unsorted input; odd count: the middle value; nearest rank: ceil(0.95 * 5) = 5th value.
+  const SampleSummary odd = SummariseSample({5, 1, 4, 2, 3});
+  EXPECT_EQ(odd.count, 5);
+  EXPECT_DOUBLE_EQ(odd.mean, 3.0);
+  EXPECT_DOUBLE_EQ(odd.median, 3.0);
+  EXPECT_DOUBLE_EQ(odd.p95, 5.0);
+  EXPECT_DOUBLE_EQ(odd.max, 5.0);
+  // Even count: the mean of the middle two; 40 values: the 38th.
+  std::vector<double> forty;
+  for (int i = 40; i >= 1; --i) forty.push_back(i);
+  const SampleSummary even = SummariseSample(forty);
+  EXPECT_DOUBLE_EQ(even.median, 20.5);
+  EXPECT_DOUBLE_EQ(even.p95, 38.0);
+  const SampleSummary none = SummariseSample({});
+  EXPECT_EQ(none.count, 0);
+  EXPECT_DOUBLE_EQ(none.p95, 0.0);
+}
+
 TEST(TimingRecorder, UnknownStageIsAProgrammingError) {
   TimingRecorder rec({"a"});
   rec.BeginFrame("f");
