@@ -21,4 +21,11 @@ std::vector<AnnotatedFrame> FindAnnotatedFrames(const std::string& sequence, int
   return frames;
 }
 
+std::vector<FramePaths> PathsOf(const std::vector<AnnotatedFrame>& frames) {
+  std::vector<FramePaths> paths;
+  paths.reserve(frames.size());
+  for (const AnnotatedFrame& f : frames) paths.push_back(f.paths);
+  return paths;
+}
+
 }  // namespace stereoped::io

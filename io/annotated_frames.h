@@ -22,4 +22,7 @@ std::vector<AnnotatedFrame> FindAnnotatedFrames(const std::string& sequence, int
                                                 const std::vector<IdlFrame>& annotations,
                                                 const std::string& annotations_path);
 
+// The frames' paths, in order (what FrameLoop::Run takes).
+std::vector<FramePaths> PathsOf(const std::vector<AnnotatedFrame>& frames);
+
 }  // namespace stereoped::io

@@ -4,6 +4,10 @@
 
 namespace stereoped::pipeline {
 
+void ThrowOnSkip(const io::FrameInfo& /*frame*/, const std::string& reason) {
+  throw std::invalid_argument(reason);
+}
+
 FrameLoop::FrameLoop(const PipelineConfig& config, calib::StereoRig rig,
                      std::optional<detector::TemplateBank> bank, std::string verifier_weights)
     : config_(config),

@@ -28,6 +28,10 @@ struct FrameLoopResult {
   bool interrupted = false;  // stopped by the stop flag before the last frame
 };
 
+// An OnSkip for callers that must see every frame (evaluation, training): throws
+// std::invalid_argument with the reason (it names the file and the problem).
+void ThrowOnSkip(const io::FrameInfo& frame, const std::string& reason);
+
 class FrameLoop {
  public:
   using OnFrame =

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "io/annotated_frames.h"
+#include "pipeline/frame_loop.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/timing.h"
 
@@ -121,36 +123,30 @@ VariantRun RunDetectorVariant(const std::string& label, const std::vector<Annota
   VariantRun run;
   run.label = label;
   run.has_verifier = config.verifier.kind != verifier::VerifierKind::kNone;
-  std::unique_ptr<FramePipeline> pipeline;
   std::vector<TimingRecorder> passes(options.passes, TimingRecorder(FramePipeline::StageNames()));
   EvaluationOptions miss_matching;
   miss_matching.min_height_px = options.miss_min_height_px;
   std::vector<Miss> misses;
+  FrameLoop loop(config, std::move(rig), bank, verifier_weights);
+  const std::vector<FramePaths> paths = PathsOf(frames);
   for (int pass = 0; pass < options.passes; ++pass) {
-    TimingRecorder& timing = passes[pass];
-    for (const AnnotatedFrame& frame : frames) {
-      const StereoImages images = ReadStereoImages(frame.paths);
-      if (!pipeline) {
-        calib::CheckImageSize(rig, images.left.size(), frame.paths.left);
-        if (rig.image_size.empty()) rig.image_size = images.left.size();
-        pipeline = std::make_unique<FramePipeline>(config, rig, bank, verifier_weights);
-      } else if (images.left.size() != rig.image_size) {
-        throw std::invalid_argument(frame.paths.left + ": image size differs from the sequence's");
-      }
-      timing.BeginFrame(frame.paths.annotation_name);
-      const FrameOutput& out = pipeline->Process(images, &timing);
-      timing.EndFrame();
-      if (pass > 0) continue;
-      const std::vector<Miss> m = AttributeMisses(frame.paths.index, frame.boxes, out,
-                                                  pipeline->rectifier(), miss_matching);
-      misses.insert(misses.end(), m.begin(), m.end());
-      IdlFrame idl;
-      idl.name = frame.paths.annotation_name;
-      for (const FrameDetection& d : out.detections) {
-        idl.boxes.push_back({d.full_body_raw, d.detection.score, true});
-      }
-      run.detections.push_back(std::move(idl));
-    }
+    size_t next = 0;  // every frame is processed (a skip throws), so frames[next] is this one
+    loop.Run(
+        paths, &passes[pass],
+        [&](const FrameInfo&, const StereoImages&, const FrameOutput& out) {
+          const AnnotatedFrame& frame = frames[next++];
+          if (pass > 0) return;
+          const std::vector<Miss> m = AttributeMisses(frame.paths.index, frame.boxes, out,
+                                                      loop.pipeline()->rectifier(), miss_matching);
+          misses.insert(misses.end(), m.begin(), m.end());
+          IdlFrame idl;
+          idl.name = frame.paths.annotation_name;
+          for (const FrameDetection& d : out.detections) {
+            idl.boxes.push_back({d.full_body_raw, d.detection.score, true});
+          }
+          run.detections.push_back(std::move(idl));
+        },
+        ThrowOnSkip);
   }
   FillFastestPassTiming(passes, &run);
   run.miss_counts = CountMisses(misses);

@@ -12,7 +12,9 @@
 #include "detector/depth_window.h"
 #include "detector/score_calibration.h"
 #include "eval/evaluation.h"
+#include "io/annotated_frames.h"
 #include "io/sequence.h"
+#include "pipeline/frame_loop.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/timing.h"
 
@@ -46,38 +48,37 @@ TemplateCrops CollectTemplateCrops(const std::vector<AnnotatedFrame>& frames,
   const detector::DepthWindowOptions& window_options = config.detector.window;
   const int size = window_options.template_size_px;
   TemplateCrops crops;
-  std::unique_ptr<FramePipeline> pipeline;
-  TimingRecorder timing(FramePipeline::StageNames());
-  for (const AnnotatedFrame& frame : frames) {
-    const StereoImages images = ReadStereoImages(frame.paths);
-    if (!pipeline) {
-      calib::CheckImageSize(*rig, images.left.size(), frame.paths.left);
-      if (rig->image_size.empty()) rig->image_size = images.left.size();
-      pipeline = std::make_unique<FramePipeline>(config, *rig, std::nullopt);
-    }
-    const FrameOutput& out = pipeline->Process(images, &timing);
-    for (const IdlBox& box : frame.boxes) {
-      if (box.box.height < options.min_height_px) {
-        ++crops.skipped_small;
-        continue;
-      }
-      crops.aspects.push_back(box.box.width / box.box.height);
-      const cv::Rect2d rect = pipeline->rectifier().BoxRawToRectified(box.box);
-      const cv::Rect2d window =
-          detector::WindowForPerson(rect.x + rect.width / 2, rect.y, rect.height, window_options);
-      const float depth = detector::WindowCentreDepth(out.depth.depth_m, window, window_options);
-      const cv::Mat crop =
-          detector::NormalisedWindow(out.depth.depth_m, window, size, window_options, depth);
-      if (crop.empty() || cv::countNonZero(crop) < options.min_valid_fraction * size * size) {
-        ++crops.skipped_depth;
-        continue;
-      }
-      crops.samples.push_back({crop, depth});
-      cv::Mat mirrored;
-      cv::flip(crop, mirrored, 1);  // a person facing the other way
-      crops.samples.push_back({mirrored, depth});
-    }
-  }
+  FrameLoop loop(config, *rig, std::nullopt);  // no bank: the loop stops after the ROIs
+  size_t next = 0;  // every frame is processed (a skip throws), so frames[next] is this one
+  loop.Run(
+      PathsOf(frames), nullptr,
+      [&](const FrameInfo&, const StereoImages&, const FrameOutput& out) {
+        const AnnotatedFrame& frame = frames[next++];
+        for (const IdlBox& box : frame.boxes) {
+          if (box.box.height < options.min_height_px) {
+            ++crops.skipped_small;
+            continue;
+          }
+          crops.aspects.push_back(box.box.width / box.box.height);
+          const cv::Rect2d rect = loop.pipeline()->rectifier().BoxRawToRectified(box.box);
+          const cv::Rect2d window = detector::WindowForPerson(rect.x + rect.width / 2, rect.y,
+                                                              rect.height, window_options);
+          const float depth =
+              detector::WindowCentreDepth(out.depth.depth_m, window, window_options);
+          const cv::Mat crop =
+              detector::NormalisedWindow(out.depth.depth_m, window, size, window_options, depth);
+          if (crop.empty() || cv::countNonZero(crop) < options.min_valid_fraction * size * size) {
+            ++crops.skipped_depth;
+            continue;
+          }
+          crops.samples.push_back({crop, depth});
+          cv::Mat mirrored;
+          cv::flip(crop, mirrored, 1);  // a person facing the other way
+          crops.samples.push_back({mirrored, depth});
+        }
+      },
+      ThrowOnSkip);
+  *rig = loop.rig();  // with the image size the first frame gave it
   return crops;
 }
 
@@ -88,24 +89,28 @@ std::string CalibrateBankScores(const std::vector<AnnotatedFrame>& frames,
   calibration_config.decision.th_hard = 0.0;
   calibration_config.verifier.kind = verifier::VerifierKind::kNone;  // the depth score alone
   calibration_config.detector.min_score = 0.0;
-  FramePipeline detector_pipeline(calibration_config, rig, *bank);
+  FrameLoop loop(calibration_config, rig, *bank);
   std::vector<double> distances;
   std::vector<bool> is_person;
   EvaluationOptions match_options;
   match_options.min_height_px = min_height_px;
-  for (const AnnotatedFrame& frame : frames) {
-    const FrameOutput& out = detector_pipeline.Process(ReadStereoImages(frame.paths), nullptr);
-    std::vector<IdlBox> boxes;
-    for (const FrameDetection& d : out.detections) {
-      boxes.push_back({d.full_body_raw, d.detection.score, true});
-    }
-    const FrameMatchResult match = MatchFrame(frame.boxes, boxes, match_options);
-    for (size_t i = 0; i < boxes.size(); ++i) {
-      if (match.detections[i] == DetectionMatch::kIgnored) continue;
-      distances.push_back(out.detections[i].detection.template_distance);
-      is_person.push_back(match.detections[i] == DetectionMatch::kTruePositive);
-    }
-  }
+  size_t next = 0;
+  loop.Run(
+      PathsOf(frames), nullptr,
+      [&](const FrameInfo&, const StereoImages&, const FrameOutput& out) {
+        const AnnotatedFrame& frame = frames[next++];
+        std::vector<IdlBox> boxes;
+        for (const FrameDetection& d : out.detections) {
+          boxes.push_back({d.full_body_raw, d.detection.score, true});
+        }
+        const FrameMatchResult match = MatchFrame(frame.boxes, boxes, match_options);
+        for (size_t i = 0; i < boxes.size(); ++i) {
+          if (match.detections[i] == DetectionMatch::kIgnored) continue;
+          distances.push_back(out.detections[i].detection.template_distance);
+          is_person.push_back(match.detections[i] == DetectionMatch::kTruePositive);
+        }
+      },
+      ThrowOnSkip);
   bank->calibration = detector::FitScoreCalibration(distances, is_person);
   const int positives = static_cast<int>(std::count(is_person.begin(), is_person.end(), true));
   std::ostringstream cal;
