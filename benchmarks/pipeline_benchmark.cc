@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
@@ -116,6 +117,51 @@ void BM_DefaultPipeline(benchmark::State& state) {
   state.counters["kept_per_frame"] = benchmark::Counter(kept, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_DefaultPipeline)->Unit(benchmark::kMillisecond)->Iterations(60);
+
+// A camera with more pixels (issue 17): the Bahnhof pairs upscaled by range(0) (1, 2, 3) with the
+// rig scaled alike, rectified into 640 px (range(1) = 1, rectifier.max_width_px) or at full
+// resolution (range(1) = 0, the default). Images decoded and upscaled beforehand.
+void BM_CameraResolution(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const double scale = static_cast<double>(state.range(0));
+  calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
+  rig.image_size = cv::Size(static_cast<int>(640 * scale), static_cast<int>(480 * scale));
+  for (calib::CameraModel* c : {&rig.left, &rig.right}) {
+    c->K(0, 0) *= scale;
+    c->K(1, 1) *= scale;
+    c->K(0, 2) = scale * (c->K(0, 2) + 0.5) - 0.5;
+    c->K(1, 2) = scale * (c->K(1, 2) + 0.5) - 0.5;
+  }
+  PipelineConfig config;
+  if (state.range(1) != 0) config.rectifier.max_width_px = 640;
+  // Without the cap the disparity range must grow with the focal length to see as near.
+  if (state.range(1) == 0) config.disparity.num_disparities_px *= static_cast<int>(scale);
+  const std::string data = stereoped::io::ProjectDataDir();
+  FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                         data + "/verifier/jointdeep.weights");
+  std::vector<StereoImages> frames = BahnhofFrames();
+  for (StereoImages& f : frames) {
+    if (scale == 1.0) continue;
+    cv::resize(f.left, f.left, cv::Size(), scale, scale, cv::INTER_CUBIC);
+    cv::resize(f.right, f.right, cv::Size(), scale, scale, cv::INTER_CUBIC);
+  }
+  for (const StereoImages& f : frames) pipeline.Process(f, nullptr);  // first touch, priors
+  size_t i = 0;
+  double kept = 0;
+  for (auto _ : state) {
+    kept += static_cast<double>(
+        pipeline.Process(frames[i++ % frames.size()], nullptr).detections.size());
+  }
+  state.counters["kept_per_frame"] = benchmark::Counter(kept, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_CameraResolution)
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({3, 1})
+    ->Args({2, 0})
+    ->Args({3, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(30);
 
 // Heap allocations per frame in steady state (after every frame was seen once), and the first
 // frame's time against the steady-state median (issue 17: zero allocations; first <= 2x).

@@ -50,6 +50,9 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"rectifier", "alpha", &c->rectifier.alpha,
        "stereoRectify free scaling, 0 = valid pixels only"},
       {"rectifier", "interpolation", &c->rectifier.interpolation, "0 nearest, 1 linear, 2 cubic"},
+      {"rectifier", "max_width_px", &c->rectifier.max_width_px,
+       "widest rectified image; wider cameras are rectified into this width, so every later "
+       "stage costs what it does at it (0: the raw width)"},
       {"disparity", "mode", BindEnum(&c->disparity.mode, &SgbmModeName, &ParseSgbmMode),
        "sgbm | hh | sgbm_3way | hh4 (OpenCV StereoSGBM modes; sgbm_3way fastest on one core)"},
       {"disparity", "num_disparities_px", &c->disparity.num_disparities_px,

@@ -11,6 +11,10 @@
 namespace stereoped::stereo {
 
 void RectifierOptions::Check() const {
+  if (max_width_px != 0 && (max_width_px < 64 || max_width_px > 16384)) {
+    throw std::invalid_argument("RectifierOptions::max_width_px = " + std::to_string(max_width_px) +
+                                ". Violated constraint: 0 (the raw width) or in [64, 16384]");
+  }
   if (!(alpha == -1.0 || (alpha >= 0.0 && alpha <= 1.0))) {
     throw std::invalid_argument("RectifierOptions::alpha = " + std::to_string(alpha) +
                                 ". Violated constraint: -1 (OpenCV default) or in [0, 1]");
@@ -30,8 +34,17 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
   if (rig_.image_size.empty()) {
     throw std::invalid_argument(rig_.source + ": the rig's image size is unknown");
   }
-  if (rig_.rectified) {
+  const int width = rig_.image_size.width;
+  const double scale = options_.max_width_px > 0 && width > options_.max_width_px
+                           ? static_cast<double>(options_.max_width_px) / width
+                           : 1.0;
+  const cv::Size out_size =
+      scale == 1.0 ? rig_.image_size
+                   : cv::Size(static_cast<int>(std::lround(width * scale)),
+                              static_cast<int>(std::lround(rig_.image_size.height * scale)));
+  if (rig_.rectified && scale == 1.0) {
     // Rectified input: the left camera is the rectified one; no maps, no remap.
+    identity_ = true;
     const double f = rig_.left.K(0, 0), cx = rig_.left.K(0, 2), cy = rig_.left.K(1, 2);
     geometry_.size = rig_.image_size;
     geometry_.R1 = cv::Matx33d::eye();
@@ -53,10 +66,27 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
     return;
   }
   cv::Mat R1, R2, P1, P2, Q;
-  cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size, rig_.R,
-                    rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
-                    rig_.image_size);
-  geometry_.size = rig_.image_size;
+  if (rig_.rectified) {
+    // Already rectified but wider than max_width_px: the maps only scale it down.
+    R1 = cv::Mat::eye(3, 3, CV_64F);
+    R2 = cv::Mat::eye(3, 3, CV_64F);
+    const double f = rig_.left.K(0, 0), cx = rig_.left.K(0, 2), cy = rig_.left.K(1, 2);
+    P1 = cv::Mat(cv::Matx34d(f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0));
+    P2 = cv::Mat(cv::Matx34d(f, 0, cx, f * rig_.t[0], 0, f, cy, 0, 0, 0, 1, 0));
+  } else {
+    cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size, rig_.R,
+                      rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
+                      rig_.image_size);
+  }
+  if (scale != 1.0) {
+    // The rectified camera at the smaller size: f, cx, cy (and f * B) scale with the image.
+    P1.rowRange(0, 2) *= scale;
+    P2.rowRange(0, 2) *= scale;
+    const double f = P1.at<double>(0, 0), cx = P1.at<double>(0, 2), cy = P1.at<double>(1, 2);
+    const double baseline = -P2.at<double>(0, 3) / P2.at<double>(0, 0);
+    Q = cv::Mat(cv::Matx44d(1, 0, 0, -cx, 0, 1, 0, -cy, 0, 0, 0, f, 0, 0, 1.0 / baseline, 0));
+  }
+  geometry_.size = out_size;
   geometry_.R1 = cv::Matx33d(R1);
   R2_ = cv::Matx33d(R2);
   geometry_.P1 = cv::Matx34d(P1);
@@ -73,10 +103,12 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
                                 "one after rectification (baseline " +
                                 std::to_string(geometry_.baseline_m) + " m); swap the cameras");
   }
-  cv::initUndistortRectifyMap(rig_.left.K, rig_.left.D, R1, P1, rig_.image_size, CV_16SC2,
-                              left_map1_, left_map2_);
-  cv::initUndistortRectifyMap(rig_.right.K, rig_.right.D, R2, P2, rig_.image_size, CV_16SC2,
-                              right_map1_, right_map2_);
+  const cv::Mat no_distortion;
+  const bool rectified = rig_.rectified;
+  cv::initUndistortRectifyMap(rig_.left.K, rectified ? no_distortion : rig_.left.D, R1, P1,
+                              out_size, CV_16SC2, left_map1_, left_map2_);
+  cv::initUndistortRectifyMap(rig_.right.K, rectified ? no_distortion : rig_.right.D, R2, P2,
+                              out_size, CV_16SC2, right_map1_, right_map2_);
   BuildRawToRectifiedGrid();
 }
 
@@ -99,7 +131,7 @@ void Rectifier::BuildRawToRectifiedGrid() {
 }
 
 cv::Point2d Rectifier::RawToRectifiedFast(const cv::Point2d& raw_left_px) const {
-  if (rig_.rectified) return raw_left_px;
+  if (identity_) return raw_left_px;
   const double gx = (raw_left_px.x - grid_origin_.x) / kGridStepPx;
   const double gy = (raw_left_px.y - grid_origin_.y) / kGridStepPx;
   const int c = static_cast<int>(std::floor(gx)), r = static_cast<int>(std::floor(gy));
@@ -125,7 +157,7 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
                                 std::to_string(rig_.image_size.width) + "x" +
                                 std::to_string(rig_.image_size.height));
   }
-  if (rig_.rectified) {
+  if (identity_) {
     left_raw.copyTo(pair->left);
     right_raw.copyTo(pair->right);
     return;
@@ -135,7 +167,7 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
 }
 
 cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {
-  if (rig_.rectified) return raw_left_px;
+  if (identity_) return raw_left_px;
   std::vector<cv::Point2d> in{raw_left_px}, out;
   // The default 5 iterations leave pixel-level errors at the corners of a wide-angle lens.
   cv::undistortPoints(in, out, rig_.left.K, rig_.left.D, geometry_.R1, geometry_.P1,
@@ -144,7 +176,7 @@ cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {
 }
 
 cv::Point2d Rectifier::RectifiedToRaw(const cv::Point2d& rectified_left_px) const {
-  if (rig_.rectified) return rectified_left_px;
+  if (identity_) return rectified_left_px;
   const RectifiedGeometry& g = geometry_;
   // Ray in the rectified frame, rotated back into the raw left camera, then projected with
   // the lens model: OpenCV's (cv::projectPoints) radial k1..k6 and tangential p1, p2, in closed
@@ -185,7 +217,7 @@ cv::Rect2d Rectifier::BoxRawToRectified(const cv::Rect2d& raw_box) const {
 }
 
 cv::Rect2d Rectifier::BoxRectifiedToRaw(const cv::Rect2d& rectified_box) const {
-  if (rig_.rectified) return rectified_box;
+  if (identity_) return rectified_box;
   // The exact inverse of BoxRawToRectified, found by fixed-point iteration (the mapping is
   // close to the identity, so the Jacobian is close to I): boxes then survive the round trip.
   cv::Rect2d raw = MapBoxByEdgeMidpoints(

@@ -18,6 +18,12 @@ struct RectifierOptions {
   double alpha = 0.0;
   // Interpolation of the remap. Linear is the accuracy/speed sweet spot for 8-bit images.
   int interpolation = cv::INTER_LINEAR;
+  // The widest rectified image (px); 0 = the raw width. A wider camera is rectified straight
+  // into a smaller image (the rectified camera's f, cx, cy scaled alike), so that every stage
+  // after it (disparity, depth, ground, labelling, ROIs, detector) costs what it costs at this
+  // width, whatever the camera; the verifier still reads the raw colour image. 640 makes a
+  // 1280x960 or 1920x1440 camera cost about what a VGA one does.
+  int max_width_px = 0;
 
   // Throws std::invalid_argument naming the violated constraint.
   void Check() const;
@@ -33,7 +39,7 @@ class Rectifier {
   // `rig.image_size` must be set. Throws std::invalid_argument for a bad rig or options.
   Rectifier(const calib::StereoRig& rig, const RectifierOptions& options);
 
-  // Remaps a raw pair; both must have the rig's image size (checked, throws).
+  // Remaps a raw pair (both of the rig's image size: checked, throws) into geometry().size.
   RectifiedPair Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw) const;
   // The same into `pair`, reusing its buffers (fresh pages cost more than the remap itself).
   void Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw, RectifiedPair* pair) const;
@@ -57,6 +63,7 @@ class Rectifier {
 
   calib::StereoRig rig_;
   RectifierOptions options_;
+  bool identity_ = false;  // rectified input at its own size: no maps, points map to themselves
   RectifiedGeometry geometry_;
   cv::Matx33d R2_;
   cv::Mat left_map1_, left_map2_, right_map1_, right_map2_;

@@ -9,3 +9,4 @@ add_test(NAME pipeline/detector_bahnhof_generic_cpu COMMAND test_pipeline_detect
 set_tests_properties(pipeline/detector_bahnhof_generic_cpu PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
     LABELS pipeline)
+stereoped_add_test(pipeline camera_resolution SOURCES camera_resolution_test.cc DEPS stereoped_pipeline stereoped_eval)
