@@ -55,8 +55,9 @@ struct RoiOptions {
 };
 
 struct Roi {
-  cv::Rect2d box;             // rectified left image px; bottom on the ground plane
-  Eigen::Vector2d ground_xz;  // ground coordinates of the component's centre, m
+  cv::Rect2d box;  // rectified left image px; bottom on the ground plane
+  Eigen::Vector2d ground_xz =
+      Eigen::Vector2d::Zero();  // the component's centre, ground coordinates, m
   double top_height_m = 0;
   double median_depth_m = 0;
   int point_count = 0;

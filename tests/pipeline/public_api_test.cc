@@ -31,7 +31,9 @@ TEST(PublicApi, FindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
     for (size_t i = 0; i < r.people.size(); ++i) {
       const Person& p = r.people[i];
       EXPECT_GE(p.score, 0.5);
-      if (i > 0) EXPECT_LE(p.score, r.people[i - 1].score) << "by score";
+      if (i > 0) {
+        EXPECT_LE(p.score, r.people[i - 1].score) << "by score";
+      }
       EXPECT_GT(p.depth_m, 3.0);
       EXPECT_LT(p.depth_m, 20.0);
       EXPECT_GT(p.box.height, 40.0);

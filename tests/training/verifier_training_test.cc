@@ -80,9 +80,12 @@ TEST(VerifierTrainingSet, DisjointSplitAwayFromPeople) {
   }
   for (const VerifierSample& s : set.validation) {
     const std::string& path = set.image_paths[s.image];
-    if (s.label > 0.5f) EXPECT_FALSE(train_images.count(s.image));
-    if (path.find("eth_bahnhof") != std::string::npos)
+    if (s.label > 0.5f) {
+      EXPECT_FALSE(train_images.count(s.image));
+    }
+    if (path.find("eth_bahnhof") != std::string::npos) {
       EXPECT_GE(s.box.x, options.eth_validation_min_x);
+    }
     validation_images.insert(s.image);
   }
   for (const VerifierSample& s : set.train) {

@@ -205,7 +205,9 @@ TEST(HogVerifier, PersonOutscoresBackground) {
 // suite once more with STEREOPED_CPU=generic, so the portable path is tested on any machine).
 TEST(ConvGemm, TheForcedPathIsTakenAndEveryPathComputesTheSameProduct) {
   const char* forced = std::getenv("STEREOPED_CPU");
-  if (forced != nullptr && *forced != '\0') EXPECT_EQ(ConvGemmPath(), forced);
+  if (forced != nullptr && *forced != '\0') {
+    EXPECT_EQ(ConvGemmPath(), forced);
+  }
   const int m = 5, n = 37, k = 11;
   std::vector<float> a(m * k), b(k * n), bias(m), t(m * n), abs_t(m * n), c(m * n, 0.5f);
   for (int i = 0; i < m * k; ++i) a[i] = std::sin(0.3f * i);
