@@ -408,9 +408,11 @@ int RunFrames(RunArgs args, const std::string& command_line) {
         },
         &g_stop,
         [&](const FramePipeline& p, const calib::StereoRig& sized) {
-          spdlog::info("rectified: f = {:.1f} px, baseline = {:.3f} m, {}x{}",
+          const cv::Size rectified = p.rectifier().geometry().size;
+          spdlog::info("rectified: f = {:.1f} px, baseline = {:.3f} m, {}x{} (raw {}x{})",
                        p.rectifier().geometry().f_px, p.rectifier().geometry().baseline_m,
-                       sized.image_size.width, sized.image_size.height);
+                       rectified.width, rectified.height, sized.image_size.width,
+                       sized.image_size.height);
         },
         [&] {
           timing_csv.WriteLine(timing.CsvRow(static_cast<size_t>(timing.frame_count() - 1)));

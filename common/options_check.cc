@@ -1,15 +1,16 @@
 #include "common/options_check.h"
 
-#include <sstream>
+#include <charconv>
 #include <stdexcept>
 
 namespace stereoped::common {
 
 void ThrowViolated(const std::string& options, const std::string& field, double value,
                    const std::string& constraint) {
-  std::ostringstream v;
-  v << value;
-  ThrowViolated(options, field, v.str(), constraint);
+  // The shortest form that reads back as the same double: 1.0000001 stays 1.0000001.
+  char text[64];
+  const std::to_chars_result r = std::to_chars(text, text + sizeof(text), value);
+  ThrowViolated(options, field, std::string(text, r.ptr), constraint);
 }
 
 void ThrowViolated(const std::string& options, const std::string& field, const std::string& value,

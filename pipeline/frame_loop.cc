@@ -73,7 +73,7 @@ FrameLoopResult FrameLoop::Run(io::FrameSource& source, TimingRecorder* timing,
     try {
       out = &pipeline_->Process(images, timing);
     } catch (const std::exception& e) {
-      skip(frame, std::string("processing failed: ") + e.what());
+      skip(frame, frame.left + ": processing failed: " + e.what());
       continue;
     }
     on_frame(frame, images, *out);

@@ -80,11 +80,14 @@ ChildResult RunChild(const std::vector<std::string>& args, double timeout_s) {
     pollfd p{fds[0], POLLIN, 0};
     const int ready = poll(&p, 1, static_cast<int>(left));
     if (ready < 0 && errno == EINTR) continue;
-    if (ready <= 0) continue;  // timeout: the deadline check above decides
+    if (ready < 0) break;      // poll itself failed: stop reading, reap the child below
+    if (ready == 0) continue;  // timeout: the deadline check above decides
     const ssize_t n = read(fds[0], buffer, sizeof(buffer));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;  // end of output: the child is done (or closed it)
-    if (r.output.size() < 65536) r.output.append(buffer, static_cast<size_t>(n));
+    // The end matters most (a traceback): keep the last 64 KiB.
+    r.output.append(buffer, static_cast<size_t>(n));
+    if (r.output.size() > 65536) r.output.erase(0, r.output.size() - 65536);
   }
   close(fds[0]);
   int status = 0;
@@ -137,12 +140,15 @@ PlotsDrawn DrawPlots(const std::vector<PlotRequest>& plots, double timeout_s) {
       result.redraw += (result.redraw.empty() ? "" : " ") + Quoted(a);
     }
     const ChildResult child = RunChild(args, timeout_s);
-    result.problem.clear();
+    // A later interpreter that cannot even start does not hide an earlier one's diagnosis.
     if (!child.started) {
-      result.problem = python + " cannot be started (" + child.start_error +
-                       "): install python3 and python3-matplotlib, or set STEREOPED_PYTHON";
+      if (result.problem.empty()) {
+        result.problem = python + " cannot be started (" + child.start_error +
+                         "): install python3 and python3-matplotlib, or set STEREOPED_PYTHON";
+      }
       continue;
     }
+    result.problem.clear();
     if (child.exit_code == kNoMatplotlib) {
       result.problem = "matplotlib is missing for " + python +
                        " (apt-get install python3-matplotlib): " + Trimmed(child.output);

@@ -1,5 +1,6 @@
 #include "ros_node/node_logic.h"
 
+#include <Eigen/Geometry>
 #include <cstdio>
 #include <stdexcept>
 
@@ -94,7 +95,14 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
     body.pose.position.x = centre.x();
     body.pose.position.y = centre.y();
     body.pose.position.z = centre.z();
-    body.pose.orientation.w = 1.0;  // the optical frame's axes: y is (nearly) the vertical
+    // The cube's y axis (its height) along the ground's up, not the camera's -y: on a camera
+    // pitched down it stands upright on the ground instead of leaning with the camera.
+    const Eigen::Quaterniond upright =
+        Eigen::Quaterniond::FromTwoVectors(-Eigen::Vector3d::UnitY(), up);
+    body.pose.orientation.x = upright.x();
+    body.pose.orientation.y = upright.y();
+    body.pose.orientation.z = upright.z();
+    body.pose.orientation.w = upright.w();
     body.scale.x = kBodyWidthM;
     body.scale.y = height_m;
     body.scale.z = kBodyWidthM;

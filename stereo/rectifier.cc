@@ -219,15 +219,18 @@ cv::Rect2d Rectifier::BoxRawToRectified(const cv::Rect2d& raw_box) const {
 cv::Rect2d Rectifier::BoxRectifiedToRaw(const cv::Rect2d& rectified_box) const {
   if (identity_) return rectified_box;
   // The exact inverse of BoxRawToRectified, found by fixed-point iteration (the mapping is
-  // close to the identity, so the Jacobian is close to I): boxes then survive the round trip.
+  // close to a scaling by f_rectified / f_raw, so the Jacobian is close to that times I, and a
+  // residual in rectified px is that many raw px divided by it): boxes survive the round trip.
   cv::Rect2d raw = MapBoxByEdgeMidpoints(
       rectified_box, [this](const cv::Point2d& p) { return RectifiedToRaw(p); });
+  const double kx = rig_.left.K(0, 0) / geometry_.f_px, ky = rig_.left.K(1, 1) / geometry_.f_px;
   for (int iteration = 0; iteration < 10; ++iteration) {
     const cv::Rect2d mapped = BoxRawToRectified(raw);
     const double dx1 = rectified_box.x - mapped.x, dy1 = rectified_box.y - mapped.y;
     const double dx2 = rectified_box.br().x - mapped.br().x;
     const double dy2 = rectified_box.br().y - mapped.br().y;
-    raw = cv::Rect2d(raw.x + dx1, raw.y + dy1, raw.width + dx2 - dx1, raw.height + dy2 - dy1);
+    raw = cv::Rect2d(raw.x + kx * dx1, raw.y + ky * dy1, raw.width + kx * (dx2 - dx1),
+                     raw.height + ky * (dy2 - dy1));
     if (std::max({std::abs(dx1), std::abs(dy1), std::abs(dx2), std::abs(dy2)}) < 1e-3) break;
   }
   return raw;

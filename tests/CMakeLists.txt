@@ -5,6 +5,7 @@ target_compile_definitions(stereoped_test_support PRIVATE
 target_link_libraries(stereoped_test_support PUBLIC GTest::gtest stereoped_build_flags
     PRIVATE opencv_imgcodecs)
 
+add_subdirectory(common)
 add_subdirectory(calib)
 add_subdirectory(stereo)
 add_subdirectory(groundplane)

@@ -97,9 +97,15 @@ TEST(CameraResolution, RectifiedIntoTheSameCameraWhateverTheResolution) {
     EXPECT_NEAR(rb.y, ra.y, 1.0) << scale;
     EXPECT_NEAR(rb.height, ra.height, 1.0) << scale;
     // And back to the big raw image.
+    // And back to the big raw image, as exactly as at 640x480 (the header's 1e-3 rectified px
+    // is 1e-3 * scale raw px).
     const cv::Rect2d back = big.BoxRectifiedToRaw(rb);
-    EXPECT_NEAR(back.y, scaled.y, 1e-2) << scale;
-    EXPECT_NEAR(back.height, scaled.height, 1e-2) << scale;
+    for (const auto& [got, want] : {std::pair{back.x, scaled.x},
+                                    {back.y, scaled.y},
+                                    {back.width, scaled.width},
+                                    {back.height, scaled.height}}) {
+      EXPECT_NEAR(got, want, 2e-3 * scale) << scale;
+    }
   }
   stereo::RectifierOptions bad;
   bad.max_width_px = 10;

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -197,6 +198,22 @@ TEST(DrawPlots, AFailingScriptIsNamedAndLeavesNoPng) {
     EXPECT_EQ(drawn.drawn, 0);
     EXPECT_NE(drawn.problem.find("apt-get install python3-matplotlib"), std::string::npos)
         << drawn.problem;
+  }
+  // One that never finishes is stopped at the timeout, and nothing is half written.
+  const std::string hangs = dir + "/python-that-hangs";
+  stereoped::testing::WriteText(hangs, "#!/bin/sh\nexec sleep 30\n");
+  fs::permissions(hangs, fs::perms::owner_all);
+  {
+    const ScopedEnv python("STEREOPED_PYTHON", hangs);
+    const auto start = std::chrono::steady_clock::now();
+    const PlotsDrawn drawn =
+        DrawPlots({RecallVsFppiPlot(dir + "/slow.png", {Series("a", {{0, 1}}, 0)}, "")}, 1.0);
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    EXPECT_LT(s, 10.0) << "stopped, not waited for";
+    EXPECT_EQ(drawn.drawn, 0);
+    EXPECT_NE(drawn.problem.find("ran longer than"), std::string::npos) << drawn.problem;
+    EXPECT_FALSE(fs::exists(dir + "/slow.png"));
   }
   // A spec the script rejects: its message comes back.
   STEREOPED_REQUIRE_MATPLOTLIB();

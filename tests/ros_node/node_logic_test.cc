@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -67,9 +68,24 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
       EXPECT_LT(body.scale.y, 2.3) << "frame " << f.index;
       const double depth = record["detections"][i]["depth_m"].get<double>();
       EXPECT_NEAR(body.pose.position.z, depth, 1.0) << "frame " << f.index;
-      // The cube's centre is half its height above the ground: y (down) of the centre is above
-      // the feet by scale.y / 2 when the camera is nearly level.
-      EXPECT_EQ(out.markers.markers[2 + 2 * i].type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+      // Standing on the ground: the centre is half its height above the plane, the label 0.2 m
+      // above its top, and the cube's height axis is the plane's up.
+      const visualization_msgs::Marker& label = out.markers.markers[2 + 2 * i];
+      EXPECT_EQ(label.type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+      const Eigen::Vector3d centre(body.pose.position.x, body.pose.position.y,
+                                   body.pose.position.z);
+      const Eigen::Vector3d top(label.pose.position.x, label.pose.position.y,
+                                label.pose.position.z);
+      const nlohmann::json& plane = record["ground"]["plane"];
+      const Eigen::Vector3d up(plane["normal"][0].get<double>(), plane["normal"][1].get<double>(),
+                               plane["normal"][2].get<double>());
+      const double height_m = plane["height_m"].get<double>();
+      EXPECT_NEAR(up.dot(centre) + height_m, body.scale.y / 2, 1e-3) << "frame " << f.index;
+      EXPECT_NEAR((top - centre).dot(up), body.scale.y / 2 + 0.2, 1e-3) << "frame " << f.index;
+      EXPECT_NEAR((top - centre).cross(up).norm(), 0.0, 1e-3) << "frame " << f.index;
+      const Eigen::Quaterniond q(body.pose.orientation.w, body.pose.orientation.x,
+                                 body.pose.orientation.y, body.pose.orientation.z);
+      EXPECT_NEAR((q * -Eigen::Vector3d::UnitY() - up).norm(), 0.0, 1e-6) << "frame " << f.index;
     }
     people += out.people;
     EXPECT_EQ(out.annotated.encoding, "bgr8");

@@ -1,0 +1,50 @@
+// The shared helpers: one options-check message (the value as it reads back) and enum tables
+// whose parse error lists every accepted word.
+
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+
+#include "common/enum_names.h"
+#include "common/options_check.h"
+
+namespace stereoped::common {
+namespace {
+
+std::string MessageOf(double value) {
+  try {
+    ThrowViolated("SomeOptions", "alpha", value, "in [0, 1]");
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(OptionsCheck, TheValueIsPrintedAsItReadsBack) {
+  EXPECT_EQ(MessageOf(0.5), "SomeOptions::alpha = 0.5. Violated constraint: in [0, 1]");
+  EXPECT_EQ(MessageOf(1.0000001), "SomeOptions::alpha = 1.0000001. Violated constraint: in [0, 1]");
+  EXPECT_EQ(MessageOf(-3), "SomeOptions::alpha = -3. Violated constraint: in [0, 1]");
+  EXPECT_EQ(MessageOf(1e-7), "SomeOptions::alpha = 1e-07. Violated constraint: in [0, 1]");
+}
+
+enum class Colour { kRed, kGreen, kBlue };
+constexpr EnumName<Colour> kColours[] = {
+    {Colour::kRed, "red"}, {Colour::kGreen, "green"}, {Colour::kBlue, "blue"}};
+
+TEST(EnumNames, NameAndParseReadOneTable) {
+  for (const EnumName<Colour>& e : kColours) {
+    EXPECT_EQ(NameOf(kColours, e.value), e.name);
+    EXPECT_EQ(Parse(kColours, e.name, "colour"), e.value);
+  }
+  try {
+    Parse(kColours, "mauve", "colour");
+    ADD_FAILURE() << "mauve parsed";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "colour 'mauve': expected red, green or blue");
+  }
+  EXPECT_THROW(NameOf(kColours, static_cast<Colour>(7)), std::logic_error);
+}
+
+}  // namespace
+}  // namespace stereoped::common
