@@ -11,8 +11,11 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "io/data_dirs.h"
+#include "io/rig_io.h"
 #include "io/ros_image.h"
 #include "io/sequence.h"
+#include "io/template_bank_io.h"
 #include "pipeline/frame_record.h"
 #include "tests/support/test_data.h"
 
@@ -40,7 +43,13 @@ NodeOptions Options() {
 TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
   STEREOPED_REQUIRE_DATA(kCalib);
   NodeLogic logic(Options());
-  NodeLogic reference_logic(Options());  // the same, fed the images without messages
+  // The frame pipeline fed the decoded images directly, without messages.
+  const std::string data = io::ProjectDataDir();
+  calib::StereoRig rig = io::ReadStereoRig(DataPath(kCalib));
+  rig.image_size = cv::Size(640, 480);
+  pipeline::FramePipeline reference(pipeline::PipelineConfig{}, rig,
+                                    io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                                    data + "/verifier/jointdeep.weights");
   int people = 0;
   for (const io::FramePaths& f : io::FindFrames(DataPath(kPairs), 1, 3)) {
     const io::StereoImages images = io::ReadStereoImages(f);
@@ -50,10 +59,10 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
     EXPECT_DOUBLE_EQ(record["timestamp_s"].get<double>(), 100.0 + f.index);
     EXPECT_EQ(record["timestamp_source"], "source");
     ASSERT_EQ(record["detections"].size(), static_cast<size_t>(out.people));
-    // The bgr8 round trip changes nothing: the same people as a second logic fed bgr8 too.
-    const NodeOutputs again =
-        reference_logic.Process(Message(images.left, 0, 0), Message(images.right, 0, 0));
-    EXPECT_EQ(nlohmann::json::parse(again.json.data)["detections"], record["detections"]);
+    // The message round trip changes nothing: the pipeline's own people for these images.
+    io::FrameInfo info;
+    const nlohmann::json direct = pipeline::FrameRecord(info, reference.Process(images, nullptr));
+    EXPECT_EQ(direct["detections"], record["detections"]) << "frame " << f.index;
     // DELETEALL, then a body and a label per person.
     ASSERT_EQ(out.markers.markers.size(), 1u + 2u * out.people);
     EXPECT_EQ(out.markers.markers[0].action, visualization_msgs::Marker::DELETEALL);
