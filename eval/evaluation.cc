@@ -17,10 +17,6 @@ using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("EvaluationOptions", field, value, constraint);
-}
-
 using detector::BoxArea;
 using detector::IntersectionArea;
 
@@ -31,23 +27,24 @@ bool AtMost(double fppi, double limit) { return fppi <= limit * (1.0 + 1e-9); }
 }  // namespace
 
 void EvaluationOptions::Check() const {
+  const common::Violation violated("EvaluationOptions");
   if (!(min_height_px >= 0) || !std::isfinite(min_height_px)) {
-    Violated("min_height_px", min_height_px, ">= 0 and finite");
+    violated("min_height_px", min_height_px, ">= 0 and finite");
   }
   if (!(iou_threshold > 0 && iou_threshold <= 1))
-    Violated("iou_threshold", iou_threshold, "in (0, 1]");
+    violated("iou_threshold", iou_threshold, "in (0, 1]");
   if (!(ignore_overlap_threshold > 0 && ignore_overlap_threshold <= 1)) {
-    Violated("ignore_overlap_threshold", ignore_overlap_threshold, "in (0, 1]");
+    violated("ignore_overlap_threshold", ignore_overlap_threshold, "in (0, 1]");
   }
   if (!(aspect_ratio > 0) || !std::isfinite(aspect_ratio)) {
-    Violated("aspect_ratio", aspect_ratio, "> 0 and finite");
+    violated("aspect_ratio", aspect_ratio, "> 0 and finite");
   }
   if (!(detection_height_expansion == 0 || detection_height_expansion >= 1) ||
       !std::isfinite(detection_height_expansion)) {
-    Violated("detection_height_expansion", detection_height_expansion, "0 (off) or >= 1");
+    violated("detection_height_expansion", detection_height_expansion, "0 (off) or >= 1");
   }
   if (!(miss_rate_floor > 0 && miss_rate_floor < 1)) {
-    Violated("miss_rate_floor", miss_rate_floor, "in (0, 1)");
+    violated("miss_rate_floor", miss_rate_floor, "in (0, 1)");
   }
 }
 

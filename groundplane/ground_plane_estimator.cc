@@ -15,14 +15,6 @@
 #include "groundplane/ransac_plane.h"
 
 namespace stereoped::groundplane {
-namespace {
-
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("GroundPlaneOptions", field, value, constraint);
-}
-
-}  // namespace
-
 constexpr common::EnumName<GroundMode> kGroundModes[] = {{GroundMode::kFixed, "fixed"},
                                                          {GroundMode::kEstimated, "estimated"}};
 constexpr common::EnumName<GroundStatus> kGroundStatuses[] = {
@@ -46,53 +38,54 @@ std::string GroundPlaneResult::Describe() const {
 }
 
 void GroundPlaneOptions::Check() const {
+  const common::Violation violated("GroundPlaneOptions");
   if (!(camera_height_m > 0 && camera_height_m < 10))
-    Violated("camera_height_m", camera_height_m, "in (0, 10)");
-  if (seed < 0) Violated("seed", seed, ">= 0");
-  if (!(std::abs(pitch_deg) < 60)) Violated("pitch_deg", pitch_deg, "|pitch| < 60");
-  if (!(std::abs(roll_deg) < 60)) Violated("roll_deg", roll_deg, "|roll| < 60");
+    violated("camera_height_m", camera_height_m, "in (0, 10)");
+  if (seed < 0) violated("seed", seed, ">= 0");
+  if (!(std::abs(pitch_deg) < 60)) violated("pitch_deg", pitch_deg, "|pitch| < 60");
+  if (!(std::abs(roll_deg) < 60)) violated("roll_deg", roll_deg, "|roll| < 60");
   if (!normal.empty()) {
-    if (normal.size() != 3) Violated("normal (size)", normal.size(), "empty or 3 numbers");
+    if (normal.size() != 3) violated("normal (size)", normal.size(), "empty or 3 numbers");
     const Eigen::Vector3d n(normal[0], normal[1], normal[2]);
-    if (!(n.norm() > 1e-6)) Violated("normal (length)", n.norm(), "> 0");
+    if (!(n.norm() > 1e-6)) violated("normal (length)", n.norm(), "> 0");
     if (!(n.normalized().y() < -0.5)) {
-      Violated("normal (y of unit normal)", n.normalized().y(),
+      violated("normal (y of unit normal)", n.normalized().y(),
                "< -0.5: up is -y in the camera frame (within 60 degrees)");
     }
   }
-  if (point_stride_px < 1) Violated("point_stride_px", point_stride_px, ">= 1");
-  if (!(candidate_band_m > 0)) Violated("candidate_band_m", candidate_band_m, "> 0");
-  if (!(max_range_m > 0)) Violated("max_range_m", max_range_m, "> 0");
-  if (!(occupancy_cell_m > 0)) Violated("occupancy_cell_m", occupancy_cell_m, "> 0");
-  if (!(max_cell_density > 0)) Violated("max_cell_density", max_cell_density, "> 0");
-  if (ransac_iterations < 1) Violated("ransac_iterations", ransac_iterations, ">= 1");
-  if (!(ransac_threshold_m > 0)) Violated("ransac_threshold_m", ransac_threshold_m, "> 0");
+  if (point_stride_px < 1) violated("point_stride_px", point_stride_px, ">= 1");
+  if (!(candidate_band_m > 0)) violated("candidate_band_m", candidate_band_m, "> 0");
+  if (!(max_range_m > 0)) violated("max_range_m", max_range_m, "> 0");
+  if (!(occupancy_cell_m > 0)) violated("occupancy_cell_m", occupancy_cell_m, "> 0");
+  if (!(max_cell_density > 0)) violated("max_cell_density", max_cell_density, "> 0");
+  if (ransac_iterations < 1) violated("ransac_iterations", ransac_iterations, ">= 1");
+  if (!(ransac_threshold_m > 0)) violated("ransac_threshold_m", ransac_threshold_m, "> 0");
   if (!(max_tilt_from_prior_deg > 0 && max_tilt_from_prior_deg <= 90)) {
-    Violated("max_tilt_from_prior_deg", max_tilt_from_prior_deg, "in (0, 90]");
+    violated("max_tilt_from_prior_deg", max_tilt_from_prior_deg, "in (0, 90]");
   }
-  if (!(robust_loss_scale_m > 0)) Violated("robust_loss_scale_m", robust_loss_scale_m, "> 0");
-  if (!(depth_noise_per_m2 >= 0)) Violated("depth_noise_per_m2", depth_noise_per_m2, ">= 0");
-  if (max_refinement_points < 3) Violated("max_refinement_points", max_refinement_points, ">= 3");
+  if (!(robust_loss_scale_m > 0)) violated("robust_loss_scale_m", robust_loss_scale_m, "> 0");
+  if (!(depth_noise_per_m2 >= 0)) violated("depth_noise_per_m2", depth_noise_per_m2, ">= 0");
+  if (max_refinement_points < 3) violated("max_refinement_points", max_refinement_points, ">= 3");
   if (max_refinement_iterations < 0) {
-    Violated("max_refinement_iterations", max_refinement_iterations, ">= 0");
+    violated("max_refinement_iterations", max_refinement_iterations, ">= 0");
   }
-  if (!(prior_sigma_normal > 0)) Violated("prior_sigma_normal", prior_sigma_normal, "> 0");
-  if (!(prior_sigma_height_m > 0)) Violated("prior_sigma_height_m", prior_sigma_height_m, "> 0");
-  if (min_inliers < 3) Violated("min_inliers", min_inliers, ">= 3");
-  if (!(max_tilt_change_deg > 0)) Violated("max_tilt_change_deg", max_tilt_change_deg, "> 0");
+  if (!(prior_sigma_normal > 0)) violated("prior_sigma_normal", prior_sigma_normal, "> 0");
+  if (!(prior_sigma_height_m > 0)) violated("prior_sigma_height_m", prior_sigma_height_m, "> 0");
+  if (min_inliers < 3) violated("min_inliers", min_inliers, ">= 3");
+  if (!(max_tilt_change_deg > 0)) violated("max_tilt_change_deg", max_tilt_change_deg, "> 0");
   if (!(search_max_pitch_deg >= 0 && search_max_pitch_deg <= 45)) {
-    Violated("search_max_pitch_deg", search_max_pitch_deg, "in [0, 45]");
+    violated("search_max_pitch_deg", search_max_pitch_deg, "in [0, 45]");
   }
   if (!(search_max_roll_deg >= 0 && search_max_roll_deg <= 45)) {
-    Violated("search_max_roll_deg", search_max_roll_deg, "in [0, 45]");
+    violated("search_max_roll_deg", search_max_roll_deg, "in [0, 45]");
   }
   if (!(search_step_deg >= 0.25 && search_step_deg <= 10)) {
-    Violated("search_step_deg", search_step_deg, "in [0.25, 10]");
+    violated("search_step_deg", search_step_deg, "in [0.25, 10]");
   }
   if (reinit_after_fallbacks < 0)
-    Violated("reinit_after_fallbacks", reinit_after_fallbacks, ">= 0 (0 = never)");
+    violated("reinit_after_fallbacks", reinit_after_fallbacks, ">= 0 (0 = never)");
   if (!(min_camera_height_m >= 0 && max_camera_height_m > min_camera_height_m)) {
-    Violated("max_camera_height_m", max_camera_height_m, "> min_camera_height_m >= 0");
+    violated("max_camera_height_m", max_camera_height_m, "> min_camera_height_m >= 0");
   }
 }
 

@@ -11,28 +11,25 @@
 namespace stereoped::groundplane {
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("StructureLabelerOptions", field, value, constraint);
-}
-
 enum Band { kGroundBand = 0, kObjectBand = 1, kFreeBand = 2, kElevatedBand = 3, kNoBand = 4 };
 
 }  // namespace
 
 void StructureLabelerOptions::Check() const {
-  if (!(cell_m > 0)) Violated("cell_m", cell_m, "> 0");
-  if (!(grid_half_width_m > 0)) Violated("grid_half_width_m", grid_half_width_m, "> 0");
-  if (!(grid_depth_m > 0)) Violated("grid_depth_m", grid_depth_m, "> 0");
+  const common::Violation violated("StructureLabelerOptions");
+  if (!(cell_m > 0)) violated("cell_m", cell_m, "> 0");
+  if (!(grid_half_width_m > 0)) violated("grid_half_width_m", grid_half_width_m, "> 0");
+  if (!(grid_depth_m > 0)) violated("grid_depth_m", grid_depth_m, "> 0");
   if ((grid_half_width_m * 2 / cell_m) * (grid_depth_m / cell_m) > 4e7) {
-    Violated("cell_m", cell_m, "a grid of at most 4e7 cells");
+    violated("cell_m", cell_m, "a grid of at most 4e7 cells");
   }
   if (!(ground_max_m > 0 && object_max_m > ground_max_m && free_space_max_m > object_max_m &&
         elevated_max_m > free_space_max_m)) {
-    Violated("object_max_m", object_max_m,
+    violated("object_max_m", object_max_m,
              "0 < ground_max_m < object_max_m < free_space_max_m < elevated_max_m");
   }
-  if (!(min_band_area_m2 > 0)) Violated("min_band_area_m2", min_band_area_m2, "> 0");
-  if (point_stride_px < 1) Violated("point_stride_px", point_stride_px, ">= 1");
+  if (!(min_band_area_m2 > 0)) violated("min_band_area_m2", min_band_area_m2, "> 0");
+  if (point_stride_px < 1) violated("point_stride_px", point_stride_px, ">= 1");
 }
 
 StructureLabeler::StructureLabeler(const StructureLabelerOptions& options) : options_(options) {

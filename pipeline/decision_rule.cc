@@ -10,34 +10,31 @@
 namespace stereoped::pipeline {
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("DecisionOptions", field, value, constraint);
-}
-
 double Clamp01(double p) { return std::isfinite(p) ? std::clamp(p, 0.0, 1.0) : 0.0; }
 
 }  // namespace
 
 void DecisionOptions::Check() const {
-  if (!(th_hard >= 0 && th_hard <= 1)) Violated("th_hard", th_hard, "in [0, 1]");
-  if (!(th_soft >= th_hard && th_soft <= 1)) Violated("th_soft", th_soft, "in [th_hard, 1]");
+  const common::Violation violated("DecisionOptions");
+  if (!(th_hard >= 0 && th_hard <= 1)) violated("th_hard", th_hard, "in [0, 1]");
+  if (!(th_soft >= th_hard && th_soft <= 1)) violated("th_soft", th_soft, "in [th_hard, 1]");
   for (const auto& [name, value] : {std::pair<const char*, double>{"fused_bias", fused_bias},
                                     {"fused_depth_weight", fused_depth_weight},
                                     {"fused_appearance_weight", fused_appearance_weight}}) {
-    if (!(std::abs(value) <= 100)) Violated(name, value, "finite, |value| <= 100");
+    if (!(std::abs(value) <= 100)) violated(name, value, "finite, |value| <= 100");
   }
   if (!(fused_appearance_weight > 0)) {
-    Violated("fused_appearance_weight", fused_appearance_weight,
+    violated("fused_appearance_weight", fused_appearance_weight,
              "> 0 (appearance evidence must raise the score)");
   }
   if (!(fused_depth_weight >= 0)) {
-    Violated("fused_depth_weight", fused_depth_weight, ">= 0 (depth evidence must not lower it)");
+    violated("fused_depth_weight", fused_depth_weight, ">= 0 (depth evidence must not lower it)");
   }
   if (!(proposal_depth_score > 0 && proposal_depth_score < 1)) {
-    Violated("proposal_depth_score", proposal_depth_score, "in (0, 1)");
+    violated("proposal_depth_score", proposal_depth_score, "in (0, 1)");
   }
   if (!(accept_threshold > 0 && accept_threshold < 1)) {
-    Violated("accept_threshold", accept_threshold, "in (0, 1)");
+    violated("accept_threshold", accept_threshold, "in (0, 1)");
   }
 }
 

@@ -10,27 +10,20 @@
 
 namespace stereoped::reports {
 using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
-namespace {
-
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("HogPeopleOptions", field, value, constraint);
-}
-
-}  // namespace
-
 void HogPeopleOptions::Check() const {
-  if (!(upscale >= 0.25 && upscale <= 8)) Violated("upscale", upscale, "in [0.25, 8]");
-  if (!std::isfinite(hit_threshold)) Violated("hit_threshold", hit_threshold, "finite");
+  const common::Violation violated("HogPeopleOptions");
+  if (!(upscale >= 0.25 && upscale <= 8)) violated("upscale", upscale, "in [0.25, 8]");
+  if (!std::isfinite(hit_threshold)) violated("hit_threshold", hit_threshold, "finite");
   if (win_stride_px < 8 || win_stride_px % 8 != 0) {
-    Violated("win_stride_px", win_stride_px, "a positive multiple of 8 (the HOG cell)");
+    violated("win_stride_px", win_stride_px, "a positive multiple of 8 (the HOG cell)");
   }
-  if (!(scale_step > 1.0 && scale_step <= 2.0)) Violated("scale_step", scale_step, "in (1, 2]");
-  if (group_threshold < 0) Violated("group_threshold", group_threshold, ">= 0");
+  if (!(scale_step > 1.0 && scale_step <= 2.0)) violated("scale_step", scale_step, "in (1, 2]");
+  if (group_threshold < 0) violated("group_threshold", group_threshold, ">= 0");
   if (!(person_height_fraction > 0 && person_height_fraction <= 1)) {
-    Violated("person_height_fraction", person_height_fraction, "in (0, 1]");
+    violated("person_height_fraction", person_height_fraction, "in (0, 1]");
   }
   if (!(person_aspect_ratio > 0 && person_aspect_ratio <= 2)) {
-    Violated("person_aspect_ratio", person_aspect_ratio, "in (0, 2]");
+    violated("person_aspect_ratio", person_aspect_ratio, "in (0, 2]");
   }
 }
 

@@ -11,10 +11,6 @@ namespace stereoped::reports {
 using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("PlotOptions", field, value, constraint);
-}
-
 // "label (LAMR xx.x %)": the legend says which run is better without reading the curves.
 std::string LegendLabel(const PlotSeries& s) {
   char lamr[48];
@@ -41,11 +37,12 @@ PlotRequest CurvePlot(const std::string& png_path, nlohmann::json spec,
 }  // namespace
 
 void PlotOptions::Check() const {
-  if (!(fppi_min > 0)) Violated("fppi_min", fppi_min, "> 0");
-  if (!(fppi_max > fppi_min)) Violated("fppi_max", fppi_max, "> fppi_min");
-  if (!(linear_fppi_max > 0)) Violated("linear_fppi_max", linear_fppi_max, "> 0");
+  const common::Violation violated("PlotOptions");
+  if (!(fppi_min > 0)) violated("fppi_min", fppi_min, "> 0");
+  if (!(fppi_max > fppi_min)) violated("fppi_max", fppi_max, "> fppi_min");
+  if (!(linear_fppi_max > 0)) violated("linear_fppi_max", linear_fppi_max, "> 0");
   if (!(miss_rate_min > 0 && miss_rate_min < 1))
-    Violated("miss_rate_min", miss_rate_min, "in (0, 1)");
+    violated("miss_rate_min", miss_rate_min, "in (0, 1)");
 }
 
 PlotSeries MakePlotSeries(const std::string& label, const EvaluationResult& result) {

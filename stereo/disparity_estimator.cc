@@ -12,14 +12,6 @@
 namespace stereoped::stereo {
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("DisparityOptions", field, value, constraint);
-}
-
-}  // namespace
-
-namespace {
-
 int OpenCvMode(SgbmMode mode) {
   switch (mode) {
     case SgbmMode::kSgbm:
@@ -57,30 +49,31 @@ HoleFilling ParseHoleFilling(const std::string& name) {
 }
 
 void DisparityOptions::Check() const {
-  if (num_disparities_px < 16) Violated("num_disparities_px", num_disparities_px, ">= 16");
-  if (min_disparity_px < 0) Violated("min_disparity_px", min_disparity_px, ">= 0");
+  const common::Violation violated("DisparityOptions");
+  if (num_disparities_px < 16) violated("num_disparities_px", num_disparities_px, ">= 16");
+  if (min_disparity_px < 0) violated("min_disparity_px", min_disparity_px, ">= 0");
   if (block_size_px < 1 || block_size_px % 2 == 0 || block_size_px > 31) {
-    Violated("block_size_px", block_size_px, "odd, in [1, 31]");
+    violated("block_size_px", block_size_px, "odd, in [1, 31]");
   }
-  if (p1 < 0) Violated("p1", p1, ">= 0");
-  if (p2 < 0 || (p2 > 0 && p2 <= p1)) Violated("p2", p2, "0 (automatic) or > p1");
+  if (p1 < 0) violated("p1", p1, ">= 0");
+  if (p2 < 0 || (p2 > 0 && p2 <= p1)) violated("p2", p2, "0 (automatic) or > p1");
   if (uniqueness_ratio < 0 || uniqueness_ratio > 100) {
-    Violated("uniqueness_ratio", uniqueness_ratio, "in [0, 100]");
+    violated("uniqueness_ratio", uniqueness_ratio, "in [0, 100]");
   }
-  if (speckle_window_size < 0) Violated("speckle_window_size", speckle_window_size, ">= 0");
-  if (speckle_range_px < 0) Violated("speckle_range_px", speckle_range_px, ">= 0");
+  if (speckle_window_size < 0) violated("speckle_window_size", speckle_window_size, ">= 0");
+  if (speckle_range_px < 0) violated("speckle_range_px", speckle_range_px, ">= 0");
   if (pre_filter_cap < 1 || pre_filter_cap > 63)
-    Violated("pre_filter_cap", pre_filter_cap, "in [1, 63]");
+    violated("pre_filter_cap", pre_filter_cap, "in [1, 63]");
   if (!(processing_scale > 0.1 && processing_scale <= 1.0)) {
-    Violated("processing_scale", processing_scale, "in (0.1, 1]");
+    violated("processing_scale", processing_scale, "in (0.1, 1]");
   }
   if (median_filter_px != 0 && median_filter_px != 3 && median_filter_px != 5) {
-    Violated("median_filter_px", median_filter_px, "0 (off), 3 or 5");
+    violated("median_filter_px", median_filter_px, "0 (off), 3 or 5");
   }
   if (max_hole_width_px < 0)
-    Violated("max_hole_width_px", max_hole_width_px, ">= 0 (0 = no limit)");
-  if (!(wls_lambda > 0)) Violated("wls_lambda", wls_lambda, "> 0");
-  if (!(wls_sigma_color > 0)) Violated("wls_sigma_color", wls_sigma_color, "> 0");
+    violated("max_hole_width_px", max_hole_width_px, ">= 0 (0 = no limit)");
+  if (!(wls_lambda > 0)) violated("wls_lambda", wls_lambda, "> 0");
+  if (!(wls_sigma_color > 0)) violated("wls_sigma_color", wls_sigma_color, "> 0");
 }
 
 namespace {

@@ -15,10 +15,6 @@ using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("JointDeepTrainerOptions", field, value, constraint);
-}
-
 double SecondsSince(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
@@ -32,15 +28,16 @@ size_t InputSize(const JointDeepArchitecture& a) {
 TrainingData::~TrainingData() = default;
 
 void JointDeepTrainerOptions::Check() const {
-  if (epochs < 1 || epochs > 1000) Violated("epochs", epochs, "in [1, 1000]");
+  const common::Violation violated("JointDeepTrainerOptions");
+  if (epochs < 1 || epochs > 1000) violated("epochs", epochs, "in [1, 1000]");
   if (!(learning_rate > 0 && learning_rate < 10)) {
-    Violated("learning_rate", learning_rate, "in (0, 10)");
+    violated("learning_rate", learning_rate, "in (0, 10)");
   }
-  if (batch_positives < 1) Violated("batch_positives", batch_positives, ">= 1");
-  if (batch_negatives < 1) Violated("batch_negatives", batch_negatives, ">= 1");
-  if (frozen_conv_batches < 0) Violated("frozen_conv_batches", frozen_conv_batches, ">= 0");
+  if (batch_positives < 1) violated("batch_positives", batch_positives, ">= 1");
+  if (batch_negatives < 1) violated("batch_negatives", batch_negatives, ">= 1");
+  if (frozen_conv_batches < 0) violated("frozen_conv_batches", frozen_conv_batches, ">= 0");
   if (positive_repeats < 1 || positive_repeats > 100) {
-    Violated("positive_repeats", positive_repeats, "in [1, 100]");
+    violated("positive_repeats", positive_repeats, "in [1, 100]");
   }
 }
 

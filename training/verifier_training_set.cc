@@ -24,10 +24,6 @@ using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("VerifierDataOptions", field, value, constraint);
-}
-
 cv::Rect2d AtAspect(const cv::Rect2d& box, double aspect) {
   const double w = box.height / aspect;
   return {box.x + box.width / 2 - w / 2, box.y, w, box.height};
@@ -96,30 +92,31 @@ std::vector<std::string> SortedFiles(const std::string& dir, const std::string& 
 cv::Rect2d MitFullBodyBox() { return {16, 19, 32, 96}; }
 
 void VerifierDataOptions::Check() const {
+  const common::Violation violated("VerifierDataOptions");
   if (data_root.empty()) throw std::invalid_argument("VerifierDataOptions::data_root is empty");
   if (!(validation_fraction > 0 && validation_fraction < 1)) {
-    Violated("validation_fraction", validation_fraction, "in (0, 1)");
+    violated("validation_fraction", validation_fraction, "in (0, 1)");
   }
   if (eth_validation_min_x <= eth_train_max_x) {
-    Violated("eth_validation_min_x", eth_validation_min_x, "> eth_train_max_x");
+    violated("eth_validation_min_x", eth_validation_min_x, "> eth_train_max_x");
   }
   if (eth_first_frame < 1 || eth_last_frame < eth_first_frame) {
-    Violated("eth_last_frame", eth_last_frame, ">= eth_first_frame >= 1");
+    violated("eth_last_frame", eth_last_frame, ">= eth_first_frame >= 1");
   }
-  if (hard_negative_repeats < 1) Violated("hard_negative_repeats", hard_negative_repeats, ">= 1");
-  if (eth_random_per_frame < 0) Violated("eth_random_per_frame", eth_random_per_frame, ">= 0");
+  if (hard_negative_repeats < 1) violated("hard_negative_repeats", hard_negative_repeats, ">= 1");
+  if (eth_random_per_frame < 0) violated("eth_random_per_frame", eth_random_per_frame, ">= 0");
   if (eth_validation_per_frame < 0) {
-    Violated("eth_validation_per_frame", eth_validation_per_frame, ">= 0");
+    violated("eth_validation_per_frame", eth_validation_per_frame, ">= 0");
   }
   if (inria_random_per_image < 0)
-    Violated("inria_random_per_image", inria_random_per_image, ">= 0");
-  if (shifted_per_person < 0) Violated("shifted_per_person", shifted_per_person, ">= 0");
-  if (!(max_iou > 0 && max_iou < 1)) Violated("max_iou", max_iou, "in (0, 1)");
-  if (!(min_height_px >= 8)) Violated("min_height_px", min_height_px, ">= 8");
+    violated("inria_random_per_image", inria_random_per_image, ">= 0");
+  if (shifted_per_person < 0) violated("shifted_per_person", shifted_per_person, ">= 0");
+  if (!(max_iou > 0 && max_iou < 1)) violated("max_iou", max_iou, "in (0, 1)");
+  if (!(min_height_px >= 8)) violated("min_height_px", min_height_px, ">= 8");
   if (!(jitter_shift >= 0 && jitter_shift < 0.5))
-    Violated("jitter_shift", jitter_shift, "in [0, 0.5)");
+    violated("jitter_shift", jitter_shift, "in [0, 0.5)");
   if (!(jitter_scale >= 0 && jitter_scale < 0.5))
-    Violated("jitter_scale", jitter_scale, "in [0, 0.5)");
+    violated("jitter_scale", jitter_scale, "in [0, 0.5)");
 }
 
 std::string VerifierTrainingSet::Summary() const {

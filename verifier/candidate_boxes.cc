@@ -7,30 +7,23 @@
 #include "common/options_check.h"
 
 namespace stereoped::verifier {
-namespace {
-
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("CandidateOptions", field, value, constraint);
-}
-
-}  // namespace
-
 void CandidateOptions::Check() const {
-  if (scales.empty()) Violated("scales.size()", 0, ">= 1");
-  if (shifts_y.empty()) Violated("shifts_y.size()", 0, ">= 1");
-  if (shifts_x.empty()) Violated("shifts_x.size()", 0, ">= 1");
+  const common::Violation violated("CandidateOptions");
+  if (scales.empty()) violated("scales.size()", 0, ">= 1");
+  if (shifts_y.empty()) violated("shifts_y.size()", 0, ">= 1");
+  if (shifts_x.empty()) violated("shifts_x.size()", 0, ">= 1");
   for (double s : scales) {
-    if (!(s >= 0.25 && s <= 4.0)) Violated("scales[]", s, "in [0.25, 4]");
+    if (!(s >= 0.25 && s <= 4.0)) violated("scales[]", s, "in [0.25, 4]");
   }
   for (double s : shifts_y) {
-    if (!(std::abs(s) <= 1.0)) Violated("shifts_y[]", s, "in [-1, 1]");
+    if (!(std::abs(s) <= 1.0)) violated("shifts_y[]", s, "in [-1, 1]");
   }
   for (double s : shifts_x) {
-    if (!(std::abs(s) <= 1.0)) Violated("shifts_x[]", s, "in [-1, 1]");
+    if (!(std::abs(s) <= 1.0)) violated("shifts_x[]", s, "in [-1, 1]");
   }
   if (!(height_per_width >= 0.5 && height_per_width <= 10.0))
-    Violated("height_per_width", height_per_width, "in [0.5, 10]");
-  if (count() > 64) Violated("count()", count(), "<= 64 candidates");
+    violated("height_per_width", height_per_width, "in [0.5, 10]");
+  if (count() > 64) violated("count()", count(), "<= 64 candidates");
 }
 
 std::vector<cv::Rect2d> CandidateBoxes(const cv::Rect2d& box, const CandidateOptions& o) {

@@ -7,22 +7,18 @@
 namespace stereoped::verifier {
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, const std::string& value,
-                           const std::string& constraint) {
-  common::ThrowViolated("JointDeepArchitecture", field, value, constraint);
-}
-
 void CheckInputs(const std::vector<std::vector<int>>& inputs, int expected_units, int from_units,
                  const std::string& name) {
+  const common::Violation violated("JointDeepArchitecture");
   if (static_cast<int>(inputs.size()) != expected_units) {
-    Violated(name + ".size()", std::to_string(inputs.size()),
+    violated(name + ".size()", std::to_string(inputs.size()),
              "one entry per unit of its level (" + std::to_string(expected_units) + ")");
   }
   for (size_t j = 0; j < inputs.size(); ++j) {
-    if (inputs[j].empty()) Violated(name + "[" + std::to_string(j) + "]", "{}", "not empty");
+    if (inputs[j].empty()) violated(name + "[" + std::to_string(j) + "]", "{}", "not empty");
     for (int i : inputs[j]) {
       if (i < 0 || i >= from_units) {
-        Violated(name + "[" + std::to_string(j) + "]", std::to_string(i),
+        violated(name + "[" + std::to_string(j) + "]", std::to_string(i),
                  "in [0, " + std::to_string(from_units) + ")");
       }
     }
@@ -45,47 +41,48 @@ int JointDeepArchitecture::FirstPart(int level) const {
 }
 
 void JointDeepArchitecture::Check() const {
-  if (input_channels < 1) Violated("input_channels", std::to_string(input_channels), ">= 1");
-  if (kernel < 1) Violated("kernel", std::to_string(kernel), ">= 1");
-  if (conv_maps < 1) Violated("conv_maps", std::to_string(conv_maps), ">= 1");
-  if (pool < 1) Violated("pool", std::to_string(pool), ">= 1");
+  const common::Violation violated("JointDeepArchitecture");
+  if (input_channels < 1) violated("input_channels", std::to_string(input_channels), ">= 1");
+  if (kernel < 1) violated("kernel", std::to_string(kernel), ">= 1");
+  if (conv_maps < 1) violated("conv_maps", std::to_string(conv_maps), ">= 1");
+  if (pool < 1) violated("pool", std::to_string(pool), ">= 1");
   if (input_rows < kernel || conv_rows() % pool != 0) {
-    Violated("input_rows", std::to_string(input_rows),
+    violated("input_rows", std::to_string(input_rows),
              ">= kernel and (input_rows - kernel + 1) divisible by pool");
   }
   if (input_cols < kernel || conv_cols() % pool != 0) {
-    Violated("input_cols", std::to_string(input_cols),
+    violated("input_cols", std::to_string(input_cols),
              ">= kernel and (input_cols - kernel + 1) divisible by pool");
   }
-  if (max_displacement < 0) Violated("max_displacement", std::to_string(max_displacement), ">= 0");
+  if (max_displacement < 0) violated("max_displacement", std::to_string(max_displacement), ">= 0");
   int last_level = 1;
   for (size_t i = 0; i < parts.size(); ++i) {
     const PartSpec& p = parts[i];
     const std::string name = "parts[" + std::to_string(i) + "]";
     if (p.level < last_level || p.level > 3) {
-      Violated(name + ".level", std::to_string(p.level), "in 1..3 and ordered by level");
+      violated(name + ".level", std::to_string(p.level), "in 1..3 and ordered by level");
     }
     last_level = p.level;
     if (p.rows < 1 || p.cols < 1 || p.rows > grid_rows() || p.cols > grid_cols()) {
-      Violated(name + ".rows x cols", std::to_string(p.rows) + "x" + std::to_string(p.cols),
+      violated(name + ".rows x cols", std::to_string(p.rows) + "x" + std::to_string(p.cols),
                "within the pooled grid " + std::to_string(grid_rows()) + "x" +
                    std::to_string(grid_cols()));
     }
     if (p.anchor_row < 0 || p.anchor_col < 0 || p.anchor_row + p.rows > grid_rows() ||
         p.anchor_col + p.cols > grid_cols()) {
-      Violated(name + ".anchor", std::to_string(p.anchor_row) + "," + std::to_string(p.anchor_col),
+      violated(name + ".anchor", std::to_string(p.anchor_row) + "," + std::to_string(p.anchor_col),
                "the filter lies inside the pooled grid at its anchor");
     }
     if (p.zero_rows < 0 || p.zero_cols < 0 || p.zero_row < 0 || p.zero_col < 0 ||
         p.zero_row + p.zero_rows > p.rows || p.zero_col + p.zero_cols > p.cols) {
-      Violated(name + ".zero rectangle",
+      violated(name + ".zero rectangle",
                std::to_string(p.zero_rows) + "x" + std::to_string(p.zero_cols),
                "inside the filter");
     }
   }
   for (int level = 1; level <= 3; ++level) {
     if (PartCount(level) < 1) {
-      Violated("parts", "no level " + std::to_string(level) + " part", ">= 1 part per level");
+      violated("parts", "no level " + std::to_string(level) + " part", ">= 1 part per level");
     }
   }
   CheckInputs(level2_inputs, PartCount(2), PartCount(1), "level2_inputs");

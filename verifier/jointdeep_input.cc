@@ -12,10 +12,6 @@
 namespace stereoped::verifier {
 namespace {
 
-[[noreturn]] void Violated(const std::string& field, double value, const std::string& constraint) {
-  common::ThrowViolated("JointDeepInputOptions", field, value, constraint);
-}
-
 int EvenMargin(double context, int side) {
   return 2 * static_cast<int>(std::lround((context - 1.0) * side / 4.0));
 }
@@ -35,10 +31,11 @@ int JointDeepInputOptions::margin_rows() const { return EvenMargin(context, rows
 int JointDeepInputOptions::margin_cols() const { return EvenMargin(context, cols); }
 
 void JointDeepInputOptions::Check() const {
-  if (rows < 4 || rows % 2 != 0) Violated("rows", rows, "even, >= 4");
-  if (cols < 4 || cols % 2 != 0) Violated("cols", cols, "even, >= 4");
-  if (!(context >= 1.0 && context <= 3.0)) Violated("context", context, "in [1, 3]");
-  if (!(std_epsilon > 0 && std_epsilon < 1)) Violated("std_epsilon", std_epsilon, "in (0, 1)");
+  const common::Violation violated("JointDeepInputOptions");
+  if (rows < 4 || rows % 2 != 0) violated("rows", rows, "even, >= 4");
+  if (cols < 4 || cols % 2 != 0) violated("cols", cols, "even, >= 4");
+  if (!(context >= 1.0 && context <= 3.0)) violated("context", context, "in [1, 3]");
+  if (!(std_epsilon > 0 && std_epsilon < 1)) violated("std_epsilon", std_epsilon, "in (0, 1)");
 }
 
 void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const JointDeepInputOptions& o,

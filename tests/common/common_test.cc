@@ -28,6 +28,23 @@ TEST(OptionsCheck, TheValueIsPrintedAsItReadsBack) {
   EXPECT_EQ(MessageOf(1e-7), "SomeOptions::alpha = 1e-07. Violated constraint: in [0, 1]");
 }
 
+TEST(OptionsCheck, ViolationNamesItsOptionsForNumbersAndWords) {
+  const Violation violated("DisparityOptions");
+  try {
+    violated("block_size_px", 4, "odd, in [1, 11]");
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "DisparityOptions::block_size_px = 4. Violated constraint: odd, in [1, 11]");
+  }
+  try {
+    violated("mode", std::string("fast"), "sgbm or sgbm3way");
+    FAIL() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "DisparityOptions::mode = fast. Violated constraint: sgbm or sgbm3way");
+  }
+}
+
 enum class Colour { kRed, kGreen, kBlue };
 constexpr EnumName<Colour> kColours[] = {
     {Colour::kRed, "red"}, {Colour::kGreen, "green"}, {Colour::kBlue, "blue"}};
