@@ -55,37 +55,53 @@ inline cv::Mat RenderCloud(const SyntheticScene& s, cv::Mat* truth_is_ground = n
   cv::Mat cloud(s.size, CV_32FC3, cv::Scalar(0, 0, 0));
   if (truth_is_ground) *truth_is_ground = cv::Mat::zeros(s.size, CV_8U);
   cv::RNG rng(s.seed);
-  // Each rectangle's plane once, not per pixel (the per-pixel version took 2 minutes of the
-  // sanitizer suite).
+  // Per rectangle and plate its constants once, and the per-pixel loop in plain doubles: the
+  // Eigen expressions are not inlined under the sanitizers, where they made this fixture 85 %
+  // of the estimator tests' time.
+  const auto dot = [](const double* a, const double* b) {
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+  };
+  const double n[3] = {s.plane.normal.x(), s.plane.normal.y(), s.plane.normal.z()};
+  const double foot[3] = {g.foot.x(), g.foot.y(), g.foot.z()};
+  const double ex[3] = {g.ex.x(), g.ex.y(), g.ex.z()}, ez[3] = {g.ez.x(), g.ez.y(), g.ez.z()};
   struct Wall {
-    Eigen::Vector3d a, m, dir;
+    double m[3];       // normal of the wall's plane (perpendicular to the ground)
+    double m_dot_a;    // m . a, a its first corner on the ground
+    double dir_dot_a;  // dir . a, dir the unit vector along the wall
+    double dir[3];
     double length, bottom_m, top_m;
   };
   std::vector<Wall> walls;
   for (const VerticalRect& w : s.verticals) {
     const Eigen::Vector3d a = g.ToCamera(w.x1, 0, w.z1), b = g.ToCamera(w.x2, 0, w.z2);
-    walls.push_back({a, (b - a).cross(g.up).normalized(), (b - a).normalized(), (b - a).norm(),
-                     w.bottom_m, w.top_m});
+    const Eigen::Vector3d m = (b - a).cross(g.up).normalized(), dir = (b - a).normalized();
+    walls.push_back({{m.x(), m.y(), m.z()},
+                     m.dot(a),
+                     dir.dot(a),
+                     {dir.x(), dir.y(), dir.z()},
+                     (b - a).norm(),
+                     w.bottom_m,
+                     w.top_m});
   }
+  const double foot_x = dot(foot, ex), foot_z = dot(foot, ez);
   for (int v = 0; v < s.size.height; ++v) {
     for (int u = 0; u < s.size.width; ++u) {
-      const Eigen::Vector3d ray((u - s.cx) / s.f_px, (v - s.cy) / s.f_px, 1.0);
+      const double ray[3] = {(u - s.cx) / s.f_px, (v - s.cy) / s.f_px, 1.0};
       double best = std::numeric_limits<double>::infinity();
       bool ground = false;
-      const double nr = s.plane.normal.dot(ray);
+      const double nr = dot(n, ray);
       if (nr < 0) {
         best = -s.plane.d / nr;
         ground = true;
       }
       for (const Wall& w : walls) {
-        // Plane through the segment, perpendicular to the ground.
-        const double denom = w.m.dot(ray);
+        // The point t * ray on the wall's plane; along the wall and its height from there.
+        const double denom = dot(w.m, ray);
         if (std::abs(denom) < 1e-9) continue;
-        const double t = w.m.dot(w.a) / denom;
+        const double t = w.m_dot_a / denom;
         if (t <= 0 || t >= best) continue;
-        const Eigen::Vector3d p = t * ray;
-        const double along = (p - w.a).dot(w.dir);
-        const double h = s.plane.HeightOf(p);
+        const double along = t * dot(w.dir, ray) - w.dir_dot_a;
+        const double h = t * nr + s.plane.d;
         if (along < 0 || along > w.length || h < w.bottom_m || h > w.top_m) continue;
         best = t;
         ground = false;
@@ -93,24 +109,25 @@ inline cv::Mat RenderCloud(const SyntheticScene& s, cv::Mat* truth_is_ground = n
       for (const HorizontalPlate& pl : s.plates) {
         const double t = (pl.height_m - s.plane.d) / nr;
         if (!(t > 0) || t >= best) continue;
-        const Eigen::Vector3d p = t * ray - g.foot;
-        const double x = p.dot(g.ex), z = p.dot(g.ez);
+        const double x = t * dot(ray, ex) - foot_x, z = t * dot(ray, ez) - foot_z;
         if (x < std::min(pl.x1, pl.x2) || x > std::max(pl.x1, pl.x2) ||
             z < std::min(pl.z1, pl.z2) || z > std::max(pl.z1, pl.z2))
           continue;
         best = t;
         ground = false;
       }
-      if (!std::isfinite(best) || best * ray.z() > s.max_range_m) continue;
-      Eigen::Vector3d p = best * ray;
+      if (!std::isfinite(best) || best * ray[2] > s.max_range_m) continue;
+      double scale = best;
       if (s.outlier_fraction > 0 && rng.uniform(0.0, 1.0) < s.outlier_fraction) {
-        p = rng.uniform(1.0, s.max_range_m) * ray;
+        scale = rng.uniform(1.0, s.max_range_m);
         ground = false;
       } else {
-        const double z = p.z();
-        p *= (z + rng.gaussian(s.depth_noise_per_m2 * z * z)) / z;
+        const double z = best * ray[2];
+        scale *= (z + rng.gaussian(s.depth_noise_per_m2 * z * z)) / z;
       }
-      cloud.at<cv::Vec3f>(v, u) = cv::Vec3f(p.x(), p.y(), p.z());
+      cloud.at<cv::Vec3f>(v, u) =
+          cv::Vec3f(static_cast<float>(scale * ray[0]), static_cast<float>(scale * ray[1]),
+                    static_cast<float>(scale * ray[2]));
       if (truth_is_ground && ground) truth_is_ground->at<uchar>(v, u) = 1;
     }
   }
