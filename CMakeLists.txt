@@ -46,8 +46,10 @@ if(STEREOPED_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "STEREOPED_BUILD_FUZZERS needs clang++ (libFuzzer): use the fuzz preset")
   endif()
-  # Coverage feedback from every library the parsers use; the targets link -fsanitize=fuzzer.
-  target_compile_options(stereoped_build_flags INTERFACE -fsanitize=fuzzer-no-link)
+  # Coverage feedback from the parsers only (cmake/fuzz_coverage.allowlist says why); the
+  # targets link -fsanitize=fuzzer.
+  target_compile_options(stereoped_build_flags INTERFACE -fsanitize=fuzzer-no-link
+      -fsanitize-coverage-allowlist=${PROJECT_SOURCE_DIR}/cmake/fuzz_coverage.allowlist)
 endif()
 
 include(GNUInstallDirs)
