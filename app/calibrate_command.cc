@@ -6,8 +6,10 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -24,6 +26,8 @@
 #include "io/image_file.h"
 #include "io/output_files.h"
 #include "io/rig_io.h"
+#include "reports/bar_plot.h"
+#include "reports/matplotlib_plots.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::app {
@@ -200,77 +204,38 @@ cv::Mat RectifiedPairPicture(const calib::StereoCalibrationResult& r, const cv::
   return canvas;
 }
 
-// Per-pair RMS reprojection error as bars: blue used, red standing out, grey skipped; the
-// median and the outlier threshold as horizontal lines.
-cv::Mat PairErrorChart(const calib::StereoCalibrationResult& r) {
-  const int n = static_cast<int>(r.pairs.size());
-  const int left_margin = 60, bottom_margin = 80, top_margin = 40;
-  const int bar = 36, gap = 12;
-  const int width = left_margin + n * (bar + gap) + gap + 20, height = 400;
-  const int plot_h = height - top_margin - bottom_margin;
-  cv::Mat chart(height, std::max(width, 420), CV_8UC3, cv::Scalar(255, 255, 255));
-  double top = r.outlier_threshold_px * 1.25;
-  for (const calib::PairReport& p : r.pairs) top = std::max(top, p.rms_px * 1.1);
-  const auto y_of = [&](double v) {
-    return top_margin + plot_h - static_cast<int>(std::lround(plot_h * v / top));
-  };
-  const int x_end = left_margin + n * (bar + gap) + gap;
-  // Grid step 1, 2 or 5 x a power of ten, at most 10 lines whatever the largest error.
-  double step = 0.1;
-  for (int k = 0; top / step > 10.0; ++k) step *= (k % 3 == 1) ? 2.5 : 2.0;
-  for (int tick = 0; tick * step <= top + 1e-9; ++tick) {
-    const double v = tick * step;
-    cv::line(chart, {left_margin, y_of(v)}, {x_end, y_of(v)}, cv::Scalar(225, 225, 225), 1);
-    std::ostringstream t;
-    t.precision(2);
-    t << v;
-    cv::putText(chart, t.str(), {8, y_of(v) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
-  }
-  cv::line(chart, {left_margin, top_margin}, {left_margin, top_margin + plot_h},
-           cv::Scalar(0, 0, 0), 1);
-  cv::line(chart, {left_margin, top_margin + plot_h}, {x_end, top_margin + plot_h},
-           cv::Scalar(0, 0, 0), 1);
+// Per-pair RMS reprojection error as bars (used, standing out, dropped; pairs without the
+// board marked), with the median of the used pairs and the outlier threshold as lines.
+reports::PlotRequest PairErrorPlot(const calib::StereoCalibrationResult& r,
+                                   const std::string& png_path) {
+  std::vector<reports::Bar> bars;
   std::vector<double> used;
-  for (int i = 0; i < n; ++i) {
-    const calib::PairReport& p = r.pairs[i];
-    const int x = left_margin + gap + i * (bar + gap);
-    const bool measured = p.rms_px > 0.0;
-    const cv::Scalar colour = !measured   ? cv::Scalar(170, 170, 170)
-                              : p.outlier ? cv::Scalar(40, 40, 220)
-                                          : cv::Scalar(200, 120, 40);
-    if (measured) {
-      cv::rectangle(chart, cv::Rect(x, y_of(p.rms_px), bar, top_margin + plot_h - y_of(p.rms_px)),
-                    colour, cv::FILLED);
+  for (const calib::PairReport& p : r.pairs) {
+    reports::Bar bar;
+    bar.label = fs::path(p.left_name).stem().string();
+    if (p.rms_px > 0.0) {
+      bar.value = p.rms_px;
+      bar.group = p.outlier ? "stands out" : p.used ? "used" : "not used";
       if (p.used) used.push_back(p.rms_px);
     } else {
-      cv::putText(chart, "skip", {x + 3, top_margin + plot_h - 6}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                  colour, 1, cv::LINE_AA);
+      bar.value = std::numeric_limits<double>::quiet_NaN();
+      bar.group = "board not found";
     }
-    // Labels run downwards under the bars, rotated by drawing into a strip and transposing.
-    cv::Mat strip(bar, bottom_margin - 10, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(strip, fs::path(p.left_name).stem().string(), {2, bar / 2 + 5},
-                cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    cv::Mat rotated;
-    cv::rotate(strip, rotated, cv::ROTATE_90_CLOCKWISE);
-    rotated.copyTo(chart(cv::Rect(x, top_margin + plot_h + 6, rotated.cols, rotated.rows)));
+    bars.push_back(bar);
   }
+  std::vector<reports::ReferenceLine> lines;
+  char text[96];
   if (!used.empty()) {
     std::nth_element(used.begin(), used.begin() + used.size() / 2, used.end());
-    const int y = y_of(used[used.size() / 2]);
-    cv::line(chart, {left_margin, y}, {x_end, y}, cv::Scalar(0, 150, 0), 1, cv::LINE_AA);
+    std::snprintf(text, sizeof(text), "median of the used pairs, %.3g px", used[used.size() / 2]);
+    lines.push_back({text, used[used.size() / 2]});
   }
-  const int y_thr = y_of(r.outlier_threshold_px);
-  for (int x = left_margin; x < x_end; x += 12) {
-    cv::line(chart, {x, y_thr}, {std::min(x + 6, x_end), y_thr}, cv::Scalar(40, 40, 220), 1);
-  }
-  std::ostringstream title;
-  title.precision(3);
-  title << "RMS reprojection error per pair (px); green: median, red dashes: stands out above "
-        << r.outlier_threshold_px;
-  cv::putText(chart, title.str(), {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1,
-              cv::LINE_AA);
-  return chart;
+  std::snprintf(text, sizeof(text), "stands out above %.3g px", r.outlier_threshold_px);
+  lines.push_back({text, r.outlier_threshold_px});
+  std::snprintf(text, sizeof(text), "%d pairs, RMS over the used pairs %.3g px",
+                static_cast<int>(r.pairs.size()), r.rms_px);
+  return reports::BarPlot(png_path, "RMS reprojection error per pair", text,
+                          "RMS reprojection error (px)", bars, lines);
 }
 
 int Calibrate(const CalibrateArgs& args) {
@@ -361,11 +326,12 @@ int Calibrate(const CalibrateArgs& args) {
   // Everything that can fail runs before the first file is written.
   const std::string rig_text = RigFileText(result, args);
   std::string report_json;
-  cv::Mat pair_picture, chart;
+  cv::Mat pair_picture;
+  reports::PlotRequest chart;
   if (!args.report.empty()) {
     report_json = ReportJson(result, args, options).dump(2) + "\n";
     pair_picture = RectifiedPairPicture(result, first_left, first_right, pairs[first_used]);
-    chart = PairErrorChart(result);
+    chart = PairErrorPlot(result, (fs::path(args.report) / "pair_errors.png").string());
     PrepareOutputDir(args.report);
   }
   const fs::path out_parent = fs::path(args.out).parent_path();
@@ -379,9 +345,10 @@ int Calibrate(const CalibrateArgs& args) {
     const fs::path dir(args.report);
     WriteFileAtomically((dir / "report.json").string(), report_json);
     WritePngAtomically((dir / "rectified_pair.png").string(), pair_picture);
-    WritePngAtomically((dir / "pair_errors.png").string(), chart);
-    spdlog::info("report in {}: report.json rectified_pair.png pair_errors.png",
-                 fs::absolute(dir).string());
+    WarnIfNotDrawn(reports::DrawPlots({chart}));
+    spdlog::info(
+        "report in {}: report.json rectified_pair.png pair_errors.png (and its .plot.json)",
+        fs::absolute(dir).string());
   }
   return kExitOk;
 }

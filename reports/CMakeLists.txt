@@ -1,6 +1,7 @@
 # What people look at: the variant comparison and its studies, plots, overlays, the HOG peer.
 stereoped_add_library(stereoped_reports
   SOURCES
+    bar_plot.cc
     hog_people.cc
     matplotlib_plots.cc
     plot.cc

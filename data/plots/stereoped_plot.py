@@ -9,6 +9,8 @@ hand to redraw a plot, e.g. after editing a label in the spec. Two kinds:
 
   "curves":    series of (x, y) points on linear or log axes (recall or miss rate against FPPI)
   "parameter": stacked panels sharing one x axis (LAMR and silhouette against K)
+  "bars":      one bar per item coloured by its group, with labelled reference lines
+               (calibrate's RMS reprojection error per pair, its median and threshold)
 
 Exit status: 0 drawn, 2 a bad spec (the message names the file), 3 matplotlib is missing.
 """
@@ -115,6 +117,43 @@ def draw_parameter(spec, path, plt, matplotlib):
     return fig
 
 
+def draw_bars(spec, path, plt, matplotlib):
+    bars = need(spec, "bars", path)
+    if not bars:
+        raise SpecError(f"{path}: no bars")
+    fig, ax = plt.subplots(figsize=(max(8.0, 0.45 * len(bars) + 3.0), 5.5), dpi=100)
+    groups = []
+    for b in bars:
+        if b.get("value") is not None and b.get("group", "") not in groups:
+            groups.append(b.get("group", ""))
+    top = max([b["value"] for b in bars if b.get("value") is not None] +
+              [line["y"] for line in spec.get("lines", [])] + [0.0])
+    top = top * 1.15 if top > 0 else 1.0
+    for gi, group in enumerate(groups):
+        xs = [i for i, b in enumerate(bars)
+              if b.get("value") is not None and b.get("group", "") == group]
+        ax.bar(xs, [bars[i]["value"] for i in xs], width=0.7, label=group,
+               color=COLOURS[gi % len(COLOURS)])
+    missing = [i for i, b in enumerate(bars) if b.get("value") is None]
+    for i in missing:
+        ax.text(i, top * 0.02, bars[i].get("group") or "no value", rotation=90, ha="center",
+                va="bottom", color="0.45", fontsize=8)
+    for li, line in enumerate(spec.get("lines", [])):
+        ax.axhline(need(line, "y", path), color="0.15", linewidth=1.3,
+                   linestyle=LINE_STYLES[(li + 1) % len(LINE_STYLES)], label=line.get("label", ""))
+    ax.set_xticks(range(len(bars)))
+    ax.set_xticklabels([b.get("label", "") for b in bars], rotation=90, fontsize=8)
+    ax.set_xlim(-0.6, len(bars) - 0.4)
+    ax.set_ylim(0, top)
+    ax.set_ylabel(spec.get("y_label", ""))
+    ax.grid(True, axis="y", color="0.85")
+    ax.set_axisbelow(True)
+    title(fig, spec)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize=9)
+    return fig
+
+
 def title(fig, spec):
     text = spec.get("title", "")
     if spec.get("subtitle"):
@@ -128,10 +167,10 @@ def draw(path, plt, matplotlib):
             spec = json.load(f)
     except (OSError, ValueError) as e:
         raise SpecError(f"{path}: {e}") from e
-    kinds = {"curves": draw_curves, "parameter": draw_parameter}
+    kinds = {"curves": draw_curves, "parameter": draw_parameter, "bars": draw_bars}
     kind = need(spec, "kind", path)
     if kind not in kinds:
-        raise SpecError(f"{path}: unknown kind \"{kind}\" (curves or parameter)")
+        raise SpecError(f"{path}: unknown kind \"{kind}\" (curves, parameter or bars)")
     png = need(spec, "png", path)
     fig = kinds[kind](spec, path, plt, matplotlib)
     # Written whole or not at all: to a temporary name, then renamed.

@@ -147,7 +147,13 @@ TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
   EXPECT_TRUE(report["warnings"].empty());
   const cv::Mat pair_png = cv::imread(report_ + "/rectified_pair.png");
   EXPECT_EQ(pair_png.size(), cv::Size(1280, 480));
-  EXPECT_FALSE(cv::imread(report_ + "/pair_errors.png").empty());
+  stereoped::testing::ExpectPlotDrawn(report_ + "/pair_errors.png");
+  std::ifstream chart_in(report_ + "/pair_errors.plot.json");
+  const nlohmann::json chart = nlohmann::json::parse(chart_in);
+  ASSERT_EQ(chart["bars"].size(), 13u);
+  EXPECT_EQ(chart["bars"][7]["label"], "left08");
+  EXPECT_EQ(chart["bars"][7]["value"], report["pairs"][7]["rms_px"]);
+  EXPECT_EQ(chart["bars"][7]["group"], "used");
 }
 
 TEST_F(CalibrateCommand, NoMatchingImagesNamesThePattern) {

@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "reports/bar_plot.h"
 #include "reports/matplotlib_plots.h"
 #include "reports/plot.h"
 #include "reports/study_plot.h"
@@ -146,6 +147,61 @@ TEST(DrawPlots, CurvesInTheirOwnColoursAndHigherValuesHigher) {
     EXPECT_GT(PixelsOf(c, kBlue).size(), 100u) << name;
     EXPECT_GT(PixelsOf(c, kOrange).size(), 100u) << name;
   }
+}
+
+TEST(PlotSpecs, BarPlotKeepsMissingValuesAndRejectsBadLines) {
+  EXPECT_THROW(BarPlot("/x/b.png", "t", "s", "y", {}, {}), std::invalid_argument);
+  EXPECT_THROW(BarPlot("/x/b.png", "t", "s", "y", {{"a", 1.0, "used"}}, {{"median", NAN}}),
+               std::invalid_argument);
+  const nlohmann::json spec =
+      nlohmann::json::parse(BarPlot("/x/b.png", "t", "s", "y",
+                                    {{"a", 1.5, "used"}, {"b", NAN, "skipped"}}, {{"median", 1.5}})
+                                .spec_json);
+  EXPECT_EQ(spec["kind"], "bars");
+  ASSERT_EQ(spec["bars"].size(), 2u);
+  EXPECT_EQ(spec["bars"][0]["value"], 1.5);
+  EXPECT_TRUE(spec["bars"][1]["value"].is_null()) << "no bar, not a bar of height 0";
+  EXPECT_EQ(spec["bars"][1]["group"], "skipped");
+  EXPECT_EQ(spec["lines"][0]["y"], 1.5);
+}
+
+// A taller value is a taller bar, and each group has its own colour.
+TEST(DrawPlots, BarsAsTallAsTheirValuesInTheirGroupsColours) {
+  STEREOPED_REQUIRE_MATPLOTLIB();
+  const std::string dir = MakeTempDir("plots");
+  const PlotRequest bars = BarPlot(dir + "/bars.png", "per pair", "synthetic", "px",
+                                   {{"p1", 1.0, "used"},
+                                    {"p2", NAN, "board not found"},
+                                    {"p3", 3.0, "used"},
+                                    {"p4", 2.0, "stands out"}},
+                                   {{"median", 2.0}});
+  const PlotsDrawn drawn = DrawPlots({bars});
+  ASSERT_EQ(drawn.problem, "");
+  const cv::Mat img = cv::imread(dir + "/bars.png", cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  EXPECT_GE(img.cols, 800);
+  // The two blue bars (group "used"): the right one (3.0) is three times as tall as the left
+  // one (1.0). A bar is a run of columns with more than 50 blue pixels each (the legend's
+  // swatch has about 10); its height is its median column's count.
+  std::vector<int> count(img.cols, 0);
+  for (const cv::Point& p : PixelsOf(img, kBlue, 4)) ++count[p.x];
+  std::vector<std::vector<int>> bars_found;
+  for (int x = 0; x < img.cols; ++x) {
+    if (count[x] <= 50) continue;
+    if (bars_found.empty() || x > bars_found.back().back() + 1 + 5) bars_found.emplace_back();
+    bars_found.back().push_back(x);
+  }
+  ASSERT_EQ(bars_found.size(), 2u) << "two blue bars";
+  std::vector<double> heights;
+  for (std::vector<int>& columns : bars_found) {
+    std::vector<int> h;
+    for (int x : columns) h.push_back(count[x]);
+    std::nth_element(h.begin(), h.begin() + h.size() / 2, h.end());
+    heights.push_back(h[h.size() / 2]);
+  }
+  EXPECT_NEAR(heights[1] / heights[0], 3.0, 0.05)
+      << "bar heights " << heights[0] << " and " << heights[1] << " px";
+  EXPECT_GT(PixelsOf(img, kOrange, 4).size(), 500u) << "the second group's bar";
 }
 
 // Sets an environment variable for one scope.
