@@ -10,6 +10,8 @@ option(STEREOPED_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(STEREOPED_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STEREOPED_BUILD_ROS_NODE "Build stereoped_node (ROS 1) when roscpp is found" ON)
 option(STEREOPED_BUILD_FUZZERS "Build the parsers' libFuzzer targets (clang; the fuzz preset)" OFF)
+option(STEREOPED_FAST_BUILD "Compile each library as a few unity units, and link with lld when
+       the compiler can (off: one object per source file, as clang-tidy reads them)" ON)
 option(STEREOPED_NATIVE "Build every target for the build machine's CPU (-march=native); the
        default is portable, with run-time dispatch of the verifier's hot loop" OFF)
 
@@ -36,6 +38,15 @@ target_compile_options(stereoped_build_flags INTERFACE -Wall -Wextra -Wpedantic)
 if(STEREOPED_NATIVE)
   # One instruction set for every target, so that no two objects disagree on Eigen's code.
   target_compile_options(stereoped_build_flags INTERFACE -march=native)
+endif()
+if(STEREOPED_FAST_BUILD)
+  # lld links the sanitizer build's tests about 4x faster than ld.bfd. Build tree only: an
+  # installed stereoped imposes no linker on its users.
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX -fuse-ld=lld STEREOPED_HAVE_LLD)
+  if(STEREOPED_HAVE_LLD)
+    target_link_options(stereoped_build_flags INTERFACE $<BUILD_INTERFACE:-fuse-ld=lld>)
+  endif()
 endif()
 if(STEREOPED_SANITIZE)
   target_compile_options(stereoped_build_flags INTERFACE

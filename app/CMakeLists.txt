@@ -17,6 +17,11 @@ stereoped_add_library(stereoped_app NO_INSTALL
   PUBLIC_DEPS stereoped_reports stereoped_training stereoped_eval stereoped_pipeline stereoped_io
   PRIVATE_DEPS opencv_imgproc opencv_imgcodecs opencv_calib3d yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
+if(STEREOPED_FAST_BUILD)
+  # CLI11 2.1 is header-only and builds its validators in every unit that includes it (about
+  # 6 s each at -O3): three unity units instead of ten copies.
+  set_target_properties(stereoped_app PROPERTIES UNITY_BUILD_BATCH_SIZE 5)
+endif()
 
 # The version `run.json` records: git describe of the source tree at configure time.
 execute_process(COMMAND git describe --always --dirty --tags

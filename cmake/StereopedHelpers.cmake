@@ -18,6 +18,11 @@ function(stereoped_add_library name)
                                             $<INSTALL_INTERFACE:include/stereoped>)
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} stereoped_build_flags)
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
+  if(STEREOPED_FAST_BUILD)
+    # A few unity units per library: each unit parses OpenCV, Eigen and JSON once for up to
+    # eight sources (the build is mostly that parsing and its template instantiations).
+    set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+  endif()
   if(ARG_NO_INSTALL)
     return()
   endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Style gate of CI: clang-format over every C++ file of the tree (no difference allowed) and
 # clang-tidy with the checks of .clang-tidy over the project's sources (no finding allowed).
-# Needs build/release/compile_commands.json (scripts/build.sh release). `--format` runs only
+# Configures build/tidy (no build: a tree without the unity build, whose compile_commands.json
+# lists every source) and reads the compile commands from there. `--format` runs only
 # the formatting check, `--fix-format` rewrites the files, `--all` also tidies the tests,
 # `--no-cache` tidies every unit, `--update-cache` records the clean units (see below).
 set -euo pipefail
@@ -23,9 +24,14 @@ rm -f /tmp/stereoped-format.$$
 echo "check_style: clang-format clean (${#files[@]} files)"
 [ "${1:-}" = "--format" ] && exit 0
 
-db=build/release/compile_commands.json
-if [ ! -f "$db" ]; then
-  echo "check_style: $db missing; run scripts/build.sh release first" >&2
+# The units as clang-tidy reads them: one per source (the build's unity units would hide them).
+# Configuring is enough; the generated headers are written at configure time.
+db=build/tidy/compile_commands.json
+mkdir -p build
+if ! cmake -S . -B build/tidy -G Ninja -DCMAKE_BUILD_TYPE=Release -DSTEREOPED_FAST_BUILD=OFF \
+     > build/tidy.configure.log 2>&1; then
+  cat build/tidy.configure.log >&2
+  echo "check_style: cannot configure build/tidy (log above)" >&2
   exit 1
 fi
 # The translation units of the libraries and the subcommands (the tests and benchmarks are
@@ -49,7 +55,7 @@ dirs = ("app|calib|common|detector|eval|groundplane|io|pipeline|reports|ros_node
 if scope == "--all":
     dirs += "|tests|benchmarks|examples"
 keep = re.compile("^" + re.escape(root) + "/(" + dirs + ")/")
-db = json.load(open(root + "/build/release/compile_commands.json"))
+db = json.load(open(root + "/build/tidy/compile_commands.json"))
 db = [e for e in db if keep.match(e["file"]) and "-fno-gnu-unique" not in e.get("command", "")]
 version = subprocess.run(["clang-tidy", "--version"], capture_output=True, text=True).stdout
 config = open(root + "/.clang-tidy", "rb").read()

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake pkg-config ninja-build lld   # Ninja and lld: the presets' generator, the linker
   libopencv-dev libopencv-contrib-dev libceres-dev libeigen3-dev libspdlog-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
