@@ -3,6 +3,7 @@ stereoped_add_library(stereoped_groundplane
     ground_plane.cc
     ransac_plane.cc
     ground_plane_estimator.cc
+    plane_refinement.cc
     structure_labeler.cc
   PUBLIC_DEPS opencv_core Eigen3::Eigen
   PRIVATE_DEPS stereoped_common Ceres::ceres opencv_imgproc)

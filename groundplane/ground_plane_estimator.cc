@@ -1,17 +1,13 @@
 #include "groundplane/ground_plane_estimator.h"
 
-#include <ceres/ceres.h>
-
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 #include "common/enum_names.h"
 #include "common/options_check.h"
-#include "groundplane/plane_refinement_cost.h"
 #include "groundplane/ransac_plane.h"
 
 namespace stereoped::groundplane {
@@ -97,8 +93,16 @@ GroundPlane GroundPlaneOptions::ConfiguredPlane() const {
   return GroundPlane::FromHeightPitchRoll(camera_height_m, pitch_deg, roll_deg);
 }
 
-GroundPlaneEstimator::GroundPlaneEstimator(const GroundPlaneOptions& options) : options_(options) {
-  options_.Check();
+namespace {
+// Options are checked before the members built from them.
+const GroundPlaneOptions& Checked(const GroundPlaneOptions& options) {
+  options.Check();
+  return options;
+}
+}  // namespace
+
+GroundPlaneEstimator::GroundPlaneEstimator(const GroundPlaneOptions& options)
+    : options_(Checked(options)), refinement_(options_.max_refinement_points) {
   Reset();
 }
 
@@ -202,16 +206,16 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   const int stride = options_.point_stride_px;
   const double pixel_area_scale = stride * stride / (f * f);
 
-  // Occupancy on the prior plane: weight = fronto-parallel area covered by the sample.
-  struct Sample {
-    Eigen::Vector3d point;
-    std::int64_t cell;
-    double height;
-  };
-  std::vector<Sample> samples;
+  // Occupancy on the prior plane: weight = fronto-parallel area covered by the sample, summed
+  // on a dense grid over the samples' cells (held by the estimator, like the lists below).
+  std::vector<Sample>& samples = scratch_.samples;
+  samples.clear();
   samples.reserve(input.points.total() / (stride * stride) + 1);
-  std::unordered_map<std::int64_t, double> occupancy;
   const double inv_cell = 1.0 / options_.occupancy_cell_m;
+  // A point this far to the side at z <= max_range_m is outside any rectified camera's view
+  // (|u - cx| / f > 4): depth garbage, and a cell index that would not fit.
+  const double max_lateral_m = 4.0 * options_.max_range_m;
+  std::int64_t x_min = 0, x_max = -1, z_min = 0, z_max = -1;
   for (int v = 0; v < input.points.rows; v += stride) {
     const cv::Vec3f* row = input.points.ptr<cv::Vec3f>(v);
     for (int u = 0; u < input.points.cols; u += stride) {
@@ -221,17 +225,34 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
       const double height = prior_.HeightOf(point);
       if (height < -1.0 || height > 3.0) continue;
       const Eigen::Vector2d g = prior_.GroundCoordinates(point);
-      const std::int64_t cell = (static_cast<std::int64_t>(std::floor(g.y() * inv_cell)) << 32) +
-                                static_cast<std::int64_t>(std::floor(g.x() * inv_cell) + (1 << 30));
-      occupancy[cell] += point.z() * point.z() * pixel_area_scale;
-      samples.push_back({point, cell, height});
+      if (!(std::abs(g.x()) <= max_lateral_m && std::abs(g.y()) <= max_lateral_m)) continue;
+      const auto cx = static_cast<std::int64_t>(std::floor(g.x() * inv_cell));
+      const auto cz = static_cast<std::int64_t>(std::floor(g.y() * inv_cell));
+      if (samples.empty()) {
+        x_min = x_max = cx;
+        z_min = z_max = cz;
+      }
+      x_min = std::min(x_min, cx);
+      x_max = std::max(x_max, cx);
+      z_min = std::min(z_min, cz);
+      z_max = std::max(z_max, cz);
+      samples.push_back({point, cx, cz, height, point.z() * point.z() * pixel_area_scale});
     }
   }
+  const std::int64_t grid_w = x_max - x_min + 1;
+  std::vector<double>& occupancy = scratch_.occupancy;
+  occupancy.assign(static_cast<size_t>(grid_w * (z_max - z_min + 1)), 0.0);
+  const auto cell_of = [&](const Sample& s) {
+    return static_cast<size_t>((s.cz - z_min) * grid_w + (s.cx - x_min));
+  };
+  for (const Sample& s : samples) occupancy[cell_of(s)] += s.weight;
   const double max_cell_weight =
       options_.max_cell_density * options_.occupancy_cell_m * options_.occupancy_cell_m;
-  std::vector<Eigen::Vector3d> candidates;
+  std::vector<Eigen::Vector3d>& candidates = scratch_.candidates;
+  candidates.clear();
   for (const Sample& s : samples) {
-    if (std::abs(s.height) < options_.candidate_band_m && occupancy[s.cell] <= max_cell_weight) {
+    if (std::abs(s.height) < options_.candidate_band_m &&
+        occupancy[cell_of(s)] <= max_cell_weight) {
       candidates.push_back(s.point);
     }
   }
@@ -257,59 +278,47 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
 
   // Refinement on the RANSAC inliers, evenly thinned (the cost is linear in their number, the
   // gain is not). Each point's residual is in units of its expected noise, which grows as z^2.
-  const auto PointSigma = [this](const Eigen::Vector3d& p) {
-    const double depth_sigma = options_.depth_noise_per_m2 * p.z() * p.z();
-    return std::sqrt(options_.robust_loss_scale_m * options_.robust_loss_scale_m +
-                     depth_sigma * depth_sigma);
-  };
-  std::vector<const Eigen::Vector3d*> inliers;
-  for (size_t i = 0; i < candidates.size(); ++i) {
-    if (report.inlier_mask[i]) inliers.push_back(&candidates[i]);
-  }
+  const size_t inliers =
+      static_cast<size_t>(std::count(report.inlier_mask.begin(), report.inlier_mask.end(), true));
   const size_t step =
-      (inliers.size() + options_.max_refinement_points - 1) / options_.max_refinement_points;
-  double normal[3] = {report.plane.normal.x(), report.plane.normal.y(), report.plane.normal.z()};
-  double d = report.plane.d;
-  ceres::Problem problem;
-  // Residuals are whitened by robust_loss_scale_m, so the Cauchy loss bends at 1 sigma: points
-  // farther off are down-weighted. The problem owns the loss (shared, deleted once).
-  ceres::LossFunction* loss = new ceres::CauchyLoss(1.0);
-  int used = 0;
-  for (size_t i = 0; i < inliers.size(); i += step) {
-    problem.AddResidualBlock(PointToPlaneCost::Create(inliers[i]->data(), PointSigma(*inliers[i])),
-                             loss, normal, &d);
-    ++used;
+      (inliers + options_.max_refinement_points - 1) / options_.max_refinement_points;
+  std::vector<const Eigen::Vector3d*>& used_points = scratch_.refinement_points;
+  std::vector<double>& sigmas = scratch_.refinement_sigmas;
+  used_points.clear();
+  sigmas.clear();
+  for (size_t i = 0, inlier = 0; i < candidates.size(); ++i) {
+    if (!report.inlier_mask[i]) continue;
+    if (inlier++ % step != 0) continue;
+    const Eigen::Vector3d& p = candidates[i];
+    const double depth_sigma = options_.depth_noise_per_m2 * p.z() * p.z();
+    used_points.push_back(&p);
+    sigmas.push_back(std::sqrt(options_.robust_loss_scale_m * options_.robust_loss_scale_m +
+                               depth_sigma * depth_sigma));
   }
-  const double prior_normal[3] = {prior_.normal.x(), prior_.normal.y(), prior_.normal.z()};
+  const int used = static_cast<int>(used_points.size());
+  refinement_.SetPoints(used_points, sigmas);
   if (options_.use_temporal_prior && have_previous_) {
-    // One block, scaled by its sigmas: a soft pull towards the previous frame's plane.
-    problem.AddResidualBlock(
-        PlanePriorCost::Create(prior_normal, prior_.d, options_.prior_sigma_normal,
-                               options_.prior_sigma_height_m),
-        nullptr, normal, &d);
+    // A soft pull towards the previous frame's plane.
+    refinement_.SetPrior(prior_, options_.prior_sigma_normal, options_.prior_sigma_height_m);
+  } else {
+    refinement_.ClearPrior();
   }
-  problem.SetManifold(normal, new ceres::SphereManifold<3>());
-  ceres::Solver::Options solver;
-  solver.linear_solver_type =
-      ceres::DENSE_NORMAL_CHOLESKY;  // 4 parameters: normal equations are tiny
-  solver.max_num_iterations = options_.max_refinement_iterations;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-  solver.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  if (options_.max_refinement_iterations > 0) ceres::Solve(solver, &problem, &summary);
-  result.refinement_iterations = static_cast<int>(summary.iterations.size());
+  Eigen::Vector3d refined_normal = report.plane.normal;
+  double refined_d = report.plane.d;
+  if (options_.max_refinement_iterations > 0) {
+    result.refinement_iterations =
+        refinement_.Solve(options_.max_refinement_iterations, &refined_normal, &refined_d);
+  }
 
   GroundPlane plane;
-  plane.normal = Eigen::Vector3d(normal[0], normal[1], normal[2]).normalized();
-  plane.d = d;
+  plane.normal = refined_normal.normalized();
+  plane.d = refined_d;
   if (plane.normal.y() > 0) {  // keep "up" up
     plane.normal = -plane.normal;
     plane.d = -plane.d;
   }
   double sum_sq = 0.0;
-  for (size_t i = 0; i < inliers.size(); i += step)
-    sum_sq += std::pow(plane.HeightOf(*inliers[i]), 2);
+  for (const Eigen::Vector3d* p : used_points) sum_sq += std::pow(plane.HeightOf(*p), 2);
   result.rms_m = used > 0 ? std::sqrt(sum_sq / used) : 0.0;
   if (!plane.IsFinite()) return Fallback("refinement diverged", result);
 

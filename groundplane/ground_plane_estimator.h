@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "groundplane/ground_plane.h"
+#include "groundplane/plane_refinement.h"
 
 namespace stereoped::groundplane {
 
@@ -127,7 +128,25 @@ class GroundPlaneEstimator {
  private:
   GroundPlaneResult Fallback(const std::string& why, const GroundPlaneResult& partial);
 
+  // One sample of the cloud: its point, occupancy cell on the prior plane, height, weight.
+  struct Sample {
+    Eigen::Vector3d point;
+    std::int64_t cx, cz;
+    double height;
+    double weight;
+  };
+  // The per-frame lists, held so that a frame reuses the previous one's memory.
+  struct Scratch {
+    std::vector<Sample> samples;
+    std::vector<double> occupancy;
+    std::vector<Eigen::Vector3d> candidates;
+    std::vector<const Eigen::Vector3d*> refinement_points;
+    std::vector<double> refinement_sigmas;
+  };
+
   GroundPlaneOptions options_;
+  PlaneRefinement refinement_;
+  Scratch scratch_;
   GroundPlane prior_;
   bool have_previous_ = false;
   std::uint64_t frame_ = 0;

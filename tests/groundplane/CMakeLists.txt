@@ -4,3 +4,4 @@ stereoped_add_test(groundplane estimator SOURCES estimator_test.cc DEPS stereope
 stereoped_add_test(groundplane structure_labeler SOURCES structure_labeler_test.cc DEPS stereoped_groundplane)
 stereoped_add_test(groundplane bahnhof_ground SOURCES bahnhof_ground_test.cc
     DEPS stereoped_groundplane stereoped_stereo stereoped_io opencv_imgcodecs)
+stereoped_add_test(groundplane plane_refinement SOURCES plane_refinement_test.cc DEPS stereoped_groundplane)

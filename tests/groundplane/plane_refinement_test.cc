@@ -1,0 +1,88 @@
+// The refinement problem is built once and refilled per frame: the points it holds beyond a
+// frame's count, and a cleared prior, must leave the answer as a problem built for that frame
+// alone would give it. Not bit for bit: the zero rows change how Ceres' dense normal equations
+// are blocked, so the sums round differently (measured: the last of 16 digits).
+
+#include "groundplane/plane_refinement.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+namespace stereoped::groundplane {
+namespace {
+
+// Points on the plane y = 1.2 (camera 1.2 m above flat ground), with 2 cm noise and a few
+// outliers 0.5 m above it, 2-12 m ahead.
+std::vector<Eigen::Vector3d> GroundPoints(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> x(-4, 4), z(2, 12);
+  std::normal_distribution<double> noise(0, 0.02);
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i < n; ++i) {
+    const double up = i % 10 == 0 ? -0.5 : noise(rng);
+    points.emplace_back(x(rng), 1.2 + up, z(rng));
+  }
+  return points;
+}
+
+struct Fit {
+  Eigen::Vector3d normal;
+  double d;
+  int iterations;
+};
+
+Fit Refine(PlaneRefinement* r, const std::vector<Eigen::Vector3d>& points,
+           const GroundPlane* prior) {
+  std::vector<const Eigen::Vector3d*> ptrs;
+  std::vector<double> sigmas;
+  for (const Eigen::Vector3d& p : points) {
+    ptrs.push_back(&p);
+    sigmas.push_back(0.05 + 0.001 * p.z() * p.z());
+  }
+  r->SetPoints(ptrs, sigmas);
+  if (prior) {
+    r->SetPrior(*prior, 0.02, 0.05);
+  } else {
+    r->ClearPrior();
+  }
+  // Start 3 degrees and 10 cm off.
+  Fit fit{Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, -1, 0), 1.1, 0};
+  fit.iterations = r->Solve(20, &fit.normal, &fit.d);
+  return fit;
+}
+
+TEST(PlaneRefinement, ARefilledProblemAnswersAsAFreshOne) {
+  const std::vector<Eigen::Vector3d> many = GroundPoints(300, 1), few = GroundPoints(120, 2);
+  const GroundPlane tilted = GroundPlane::FromHeightPitchRoll(1.25, 2.0, 0.0);
+  PlaneRefinement reused(300);
+  Refine(&reused, many, &tilted);  // a frame with more points and a prior
+  const Fit again = Refine(&reused, few, nullptr);
+  PlaneRefinement fresh(120);
+  const Fit alone = Refine(&fresh, few, nullptr);
+  EXPECT_LT((again.normal - alone.normal).norm(), 1e-12);
+  EXPECT_NEAR(again.d, alone.d, 1e-12);
+  EXPECT_EQ(again.iterations, alone.iterations);
+  // And the fit is the ground: the outliers are down-weighted by the Cauchy loss.
+  EXPECT_NEAR(alone.d / alone.normal.norm(), 1.2, 0.01);
+  EXPECT_LT(std::acos(std::min(1.0, -alone.normal.normalized().y())), 0.3 * M_PI / 180);
+}
+
+TEST(PlaneRefinement, ThePriorPullsAndTooManyPointsAreRejected) {
+  const std::vector<Eigen::Vector3d> points = GroundPoints(40, 3);
+  const GroundPlane high = GroundPlane::FromHeightPitchRoll(1.6, 0.0, 0.0);
+  PlaneRefinement r(40);
+  const Fit free_fit = Refine(&r, points, nullptr);
+  const Fit pulled = Refine(&r, points, &high);
+  EXPECT_GT(pulled.d, free_fit.d + 0.01) << "pulled towards the 1.6 m prior";
+  EXPECT_THROW(Refine(&r, GroundPoints(41, 4), nullptr), std::invalid_argument);
+  EXPECT_THROW(PlaneRefinement(0), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stereoped::groundplane
