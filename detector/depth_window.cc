@@ -32,8 +32,14 @@ cv::Rect2d WindowForPerson(double head_x, double head_top_y, double person_heigh
 }
 
 float MedianNonZero(const cv::Mat& depth, const cv::Rect& rect) {
+  WindowScratch scratch;
+  return MedianNonZero(depth, rect, &scratch);
+}
+
+float MedianNonZero(const cv::Mat& depth, const cv::Rect& rect, WindowScratch* scratch) {
   const cv::Rect r = rect & cv::Rect(0, 0, depth.cols, depth.rows);
-  std::vector<float> values;
+  std::vector<float>& values = scratch->values;
+  values.clear();
   values.reserve(r.area());
   for (int v = r.y; v < r.y + r.height; ++v) {
     const float* row = depth.ptr<float>(v);
@@ -48,29 +54,48 @@ float MedianNonZero(const cv::Mat& depth, const cv::Rect& rect) {
 
 float WindowCentreDepth(const cv::Mat& depth_m, const cv::Rect2d& window,
                         const DepthWindowOptions& options) {
+  WindowScratch scratch;
+  return WindowCentreDepth(depth_m, window, options, &scratch);
+}
+
+float WindowCentreDepth(const cv::Mat& depth_m, const cv::Rect2d& window,
+                        const DepthWindowOptions& options, WindowScratch* scratch) {
   const double c = options.centre_fraction * window.width;
   const cv::Rect centre(static_cast<int>(std::lround(window.x + (window.width - c) / 2)),
                         static_cast<int>(std::lround(window.y + (window.height - c) / 2)),
                         std::max(1, static_cast<int>(std::lround(c))),
                         std::max(1, static_cast<int>(std::lround(c))));
-  return MedianNonZero(depth_m, centre);
+  return MedianNonZero(depth_m, centre, scratch);
 }
 
 cv::Mat NormalisedWindow(const cv::Mat& depth_m, const cv::Rect2d& window, int size,
                          const DepthWindowOptions& options, float reference_depth_m) {
-  const float median =
-      reference_depth_m > 0.0f ? reference_depth_m : WindowCentreDepth(depth_m, window, options);
-  if (!(median > 0.0f)) return cv::Mat();
+  WindowScratch scratch;
+  cv::Mat out;
+  if (!NormalisedWindow(depth_m, window, size, options, reference_depth_m, &out, &scratch)) {
+    return cv::Mat();
+  }
+  return out;
+}
+
+bool NormalisedWindow(const cv::Mat& depth_m, const cv::Rect2d& window, int size,
+                      const DepthWindowOptions& options, float reference_depth_m, cv::Mat* out,
+                      WindowScratch* scratch) {
+  const float median = reference_depth_m > 0.0f
+                           ? reference_depth_m
+                           : WindowCentreDepth(depth_m, window, options, scratch);
+  if (!(median > 0.0f)) return false;
   const float band = std::max(static_cast<float>(options.band_m),
                               static_cast<float>(options.band_fraction) * median);
   const float lo = median - band, hi = median + band, inv = 1.0f / median;
-  cv::Mat out(size, size, CV_32F);
+  out->create(size, size, CV_32F);
   const double step_x = window.width / size, step_y = window.height / size;
-  std::vector<int> cols(size);
+  std::vector<int>& cols = scratch->columns;
+  cols.resize(size);
   for (int j = 0; j < size; ++j)
     cols[j] = static_cast<int>(std::floor(window.x + (j + 0.5) * step_x));
   for (int i = 0; i < size; ++i) {
-    float* o = out.ptr<float>(i);
+    float* o = out->ptr<float>(i);
     const int v = static_cast<int>(std::floor(window.y + (i + 0.5) * step_y));
     if (v < 0 || v >= depth_m.rows) {
       std::fill(o, o + size, 0.0f);
@@ -83,7 +108,7 @@ cv::Mat NormalisedWindow(const cv::Mat& depth_m, const cv::Rect2d& window, int s
       o[j] = (z >= lo && z <= hi && z > 0.0f) ? z * inv : 0.0f;
     }
   }
-  return out;
+  return true;
 }
 
 }  // namespace stereoped::detector

@@ -25,16 +25,21 @@ double ScoreCalibration::Score(double distance) const {
   return 1.0 / (1.0 + std::exp(-z));
 }
 
-std::vector<int> TemplateBank::TemplatesFor(double median_depth_m) const {
-  if (kind != TemplateKind::kDistance) {
-    std::vector<int> all(templates.size());
-    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-    return all;
-  }
+std::pair<int, int> TemplateBank::TemplateRangeFor(double median_depth_m) const {
+  const int count = static_cast<int>(templates.size());
+  if (kind != TemplateKind::kDistance) return {0, count};
   for (size_t i = 0; i + 1 < range_edges_m.size(); ++i) {
-    if (median_depth_m < range_edges_m[i + 1]) return {static_cast<int>(i)};
+    if (median_depth_m < range_edges_m[i + 1])
+      return {static_cast<int>(i), static_cast<int>(i) + 1};
   }
-  return {static_cast<int>(templates.size()) - 1};
+  return {count - 1, count};
+}
+
+std::vector<int> TemplateBank::TemplatesFor(double median_depth_m) const {
+  const auto [first, last] = TemplateRangeFor(median_depth_m);
+  std::vector<int> indices;
+  for (int t = first; t < last; ++t) indices.push_back(t);
+  return indices;
 }
 
 void TemplateBank::Check(const std::string& source) const {

@@ -61,6 +61,9 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
   const DepthWindowOptions& wo = options_.window;
   const int size = options_.matching_size_px;
   std::vector<Detection> candidates;
+  // One window's buffers for all of this frame's windows.
+  WindowScratch scratch;
+  cv::Mat x;
   for (size_t r = 0; r < input.rois->size(); ++r) {
     const Roi& roi = (*input.rois)[r];
     if (roi.median_depth_m > options_.max_distance_m) continue;
@@ -93,12 +96,12 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
             const cv::Rect2d window = WindowForPerson(head_x + dx * s, m.top_row + dy * s,
                                                       s / wo.side_per_person_height, wo);
             // The window's own normalising depth, which also picks the distance-bank template.
-            const float depth = WindowCentreDepth(input.depth_m, window, wo);
+            const float depth = WindowCentreDepth(input.depth_m, window, wo, &scratch);
             if (!(depth > 0.0f)) continue;
-            const cv::Mat x = NormalisedWindow(input.depth_m, window, size, wo, depth);
-            if (x.empty()) continue;
+            if (!NormalisedWindow(input.depth_m, window, size, wo, depth, &x, &scratch)) continue;
             ++result.windows_compared;
-            for (int t : bank_.TemplatesFor(depth)) {
+            const auto [first, last] = bank_.TemplateRangeFor(depth);
+            for (int t = first; t < last; ++t) {
               const double d = TemplateDistance(x, matching_.mean[t], matching_.weight[t]);
               if (d < best) {
                 best = d;

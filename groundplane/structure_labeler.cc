@@ -36,25 +36,51 @@ StructureLabeler::StructureLabeler(const StructureLabelerOptions& options) : opt
   options_.Check();
   cells_x_ = static_cast<int>(std::ceil(2 * options_.grid_half_width_m / options_.cell_m));
   cells_z_ = static_cast<int>(std::ceil(options_.grid_depth_m / options_.cell_m));
+  kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+}
+
+void StructureLabeler::Label(const StructureLabelingInput& input, StructureLabelingResult* result) {
+  LabelInto(input, &scratch_, result);
 }
 
 StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& input) const {
   StructureLabelingResult result;
+  Scratch scratch;
+  LabelInto(input, &scratch, &result);
+  return result;
+}
+
+void StructureLabeler::LabelInto(const StructureLabelingInput& input, Scratch* scratch,
+                                 StructureLabelingResult* result_out) const {
+  StructureLabelingResult& result = *result_out;
   const int stride = options_.point_stride_px;
   result.stride = stride;
-  if (input.points.empty() || input.points.type() != CV_32FC3) return result;
-  const int rows = (input.points.rows + stride - 1) / stride;
-  const int cols = (input.points.cols + stride - 1) / stride;
-  result.pixel_labels = cv::Mat::zeros(rows, cols, CV_8U);
-  // Per sampled pixel: its band and cell (-1 outside); then per cell the band areas.
-  cv::Mat band_of = cv::Mat(rows, cols, CV_8U, cv::Scalar(kNoBand));
-  cv::Mat cell_of = cv::Mat(rows, cols, CV_32S, cv::Scalar(-1));
-  std::vector<std::array<float, 4>> area(static_cast<size_t>(cells_x_) * cells_z_, {0, 0, 0, 0});
+  result.object_points.clear();
+  result.elevated_cells = result.object_cells = 0;
+  result.success = false;
+  if (input.points.empty() || input.points.type() != CV_32FC3) {
+    result.pixel_labels = cv::Mat();
+    result.cell_labels = cv::Mat();
+    return;
+  }
   if (!(input.f_px > 0)) {
     throw std::invalid_argument(
         "structure labelling: f_px must be > 0 (the rectified focal length), got " +
         std::to_string(input.f_px));
   }
+  const int rows = (input.points.rows + stride - 1) / stride;
+  const int cols = (input.points.cols + stride - 1) / stride;
+  result.pixel_labels.create(rows, cols, CV_8U);
+  result.pixel_labels.setTo(0);
+  // Per sampled pixel: its band and cell (-1 outside); then per cell the band areas.
+  cv::Mat& band_of = scratch->band_of;
+  cv::Mat& cell_of = scratch->cell_of;
+  band_of.create(rows, cols, CV_8U);
+  band_of.setTo(kNoBand);
+  cell_of.create(rows, cols, CV_32S);
+  cell_of.setTo(-1);
+  std::vector<std::array<float, 4>>& area = scratch->area;
+  area.assign(static_cast<size_t>(cells_x_) * cells_z_, {0, 0, 0, 0});
   const double f = input.f_px;
   const float area_scale = static_cast<float>(stride * stride / (f * f));
   const GroundPlane& plane = input.plane;
@@ -99,8 +125,8 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
   // Cell labels from the band occupancy. The free-space and elevated bands are dilated by one
   // cell: depth noise smears a wall over neighbouring cells, thinning each one's share, while a
   // person beside a wall is several cells away from it.
-  cv::Mat occupied[4];
-  for (int band = 0; band < 4; ++band) occupied[band] = cv::Mat::zeros(cells_z_, cells_x_, CV_8U);
+  cv::Mat* occupied = scratch->occupied;
+  for (int band = 0; band < 4; ++band) occupied[band].create(cells_z_, cells_x_, CV_8U);
   const float min_area = static_cast<float>(options_.min_band_area_m2);
   for (int cell = 0; cell < cells_x_ * cells_z_; ++cell) {
     const auto& a = area[cell];
@@ -110,10 +136,9 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
       occupied[band].at<uchar>(r, c) = a[band] >= min_area;
     }
   }
-  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
-  cv::dilate(occupied[kFreeBand], occupied[kFreeBand], kernel);
-  cv::dilate(occupied[kElevatedBand], occupied[kElevatedBand], kernel);
-  result.cell_labels = cv::Mat::zeros(cells_z_, cells_x_, CV_8U);
+  cv::dilate(occupied[kFreeBand], occupied[kFreeBand], kernel_);
+  cv::dilate(occupied[kElevatedBand], occupied[kElevatedBand], kernel_);
+  result.cell_labels.create(cells_z_, cells_x_, CV_8U);
   for (int r = 0; r < cells_z_; ++r) {
     for (int c = 0; c < cells_x_; ++c) {
       const bool ground = occupied[kGroundBand].at<uchar>(r, c);
@@ -140,7 +165,7 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
   for (int r = 0; r < rows; ++r) {
     const uchar* band_row = band_of.ptr<uchar>(r);
     const int* cell_row = cell_of.ptr<int>(r);
-    uchar* out = result.pixel_labels.ptr<uchar>(r);
+    uchar* labels_row = result.pixel_labels.ptr<uchar>(r);
     for (int c = 0; c < cols; ++c) {
       const int cell = cell_row[c];
       if (cell < 0) continue;
@@ -166,7 +191,7 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
             break;
         }
       }
-      out[c] = static_cast<uchar>(label);
+      labels_row[c] = static_cast<uchar>(label);
       if (label == StructureLabel::kObject) {
         const cv::Vec3f& p = input.points.at<cv::Vec3f>(r * stride, c * stride);
         const Eigen::Vector3f point(p[0], p[1], p[2]);
@@ -175,7 +200,6 @@ StructureLabelingResult StructureLabeler::Label(const StructureLabelingInput& in
       }
     }
   }
-  return result;
 }
 
 }  // namespace stereoped::groundplane

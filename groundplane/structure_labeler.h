@@ -7,6 +7,7 @@
 // an object.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
 #include <vector>
@@ -71,12 +72,28 @@ struct StructureLabelingResult {
 class StructureLabeler {
  public:
   explicit StructureLabeler(const StructureLabelerOptions& options);
+  // Into *result, reusing its buffers and this labeller's: once they have grown, a frame of the
+  // same size allocates nothing but the object points beyond the previous frame's count. A
+  // result's buffers change with the next call into it.
+  void Label(const StructureLabelingInput& input, StructureLabelingResult* result);
+  // The same into a fresh result.
   StructureLabelingResult Label(const StructureLabelingInput& input) const;
   const StructureLabelerOptions& options() const { return options_; }
 
  private:
+  // Per sampled pixel its band and cell, per cell the band areas and occupancy.
+  struct Scratch {
+    cv::Mat band_of, cell_of;
+    std::vector<std::array<float, 4>> area;
+    cv::Mat occupied[4];
+  };
+  void LabelInto(const StructureLabelingInput& input, Scratch* scratch,
+                 StructureLabelingResult* result_out) const;
+
   StructureLabelerOptions options_;
   int cells_x_ = 0, cells_z_ = 0;
+  cv::Mat kernel_;  // 3x3: the dilation of the free-space and elevated bands
+  Scratch scratch_;
 };
 
 }  // namespace stereoped::groundplane

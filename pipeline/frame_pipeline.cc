@@ -70,7 +70,7 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
   }
   {
     ScopedStageTimer t(timing, "labeling");
-    out_.labels = labeler_.Label({out_.depth.points, f_px, out_.ground.plane});
+    labeler_.Label({out_.depth.points, f_px, out_.ground.plane}, &out_.labels);
   }
   {
     ScopedStageTimer t(timing, "roi");

@@ -81,6 +81,41 @@ TEST(StructureLabeler, WallAwningAndPeople) {
   for (int k = 0; k < 3; ++k) EXPECT_GT(per_person[k], 50) << "person " << k;
 }
 
+// The pipeline labels every frame into the same result: what the previous, busier frame left
+// there must not show through.
+TEST(StructureLabeler, LabellingIntoAReusedResultEqualsAFreshOne) {
+  SyntheticScene busy;
+  busy.plane = GroundPlane::FromHeightPitchRoll(1.2, 4.0, 2.0);
+  busy.verticals = {{-4, 4, -4, 15, 0, 6}, {0, 6, 0.5, 6, 0, 1.8}, {2, 5, 2.4, 5, 0, 1.7}};
+  SyntheticScene open;
+  open.plane = GroundPlane::FromHeightPitchRoll(1.0, 2.0, 0.0);
+  open.verticals = {{-1, 8, -0.5, 8, 0, 1.75}};
+  StructureLabeler labeler{StructureLabelerOptions{}};
+  StructureLabelingResult reused;
+  labeler.Label({RenderCloud(busy), busy.f_px, busy.plane}, &reused);
+  ASSERT_TRUE(reused.success);
+  const size_t busy_points = reused.object_points.size();
+  const cv::Mat open_cloud = RenderCloud(open);
+  labeler.Label({open_cloud, open.f_px, open.plane}, &reused);
+  const StructureLabelingResult fresh = labeler.Label({open_cloud, open.f_px, open.plane});
+  ASSERT_TRUE(fresh.success);
+  EXPECT_EQ(cv::norm(reused.pixel_labels, fresh.pixel_labels, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(reused.cell_labels, fresh.cell_labels, cv::NORM_INF), 0.0);
+  EXPECT_EQ(reused.object_cells, fresh.object_cells);
+  EXPECT_EQ(reused.elevated_cells, fresh.elevated_cells);
+  ASSERT_EQ(reused.object_points.size(), fresh.object_points.size());
+  EXPECT_LT(fresh.object_points.size(), busy_points) << "one person instead of two";
+  for (size_t i = 0; i < fresh.object_points.size(); ++i) {
+    EXPECT_EQ(reused.object_points[i].u, fresh.object_points[i].u);
+    EXPECT_EQ(reused.object_points[i].v, fresh.object_points[i].v);
+  }
+  // An empty cloud afterwards leaves nothing of the frame before.
+  labeler.Label({cv::Mat(48, 64, CV_32FC3, cv::Scalar(0, 0, 0)), 500, GroundPlane{}}, &reused);
+  EXPECT_FALSE(reused.success);
+  EXPECT_TRUE(reused.object_points.empty());
+  EXPECT_EQ(reused.object_cells, 0);
+}
+
 TEST(StructureLabeler, EmptyCloudIsAFailedResult) {
   const StructureLabeler labeler{StructureLabelerOptions{}};
   const StructureLabelingResult r =
