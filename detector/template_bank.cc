@@ -35,13 +35,6 @@ std::pair<int, int> TemplateBank::TemplateRangeFor(double median_depth_m) const 
   return {count - 1, count};
 }
 
-std::vector<int> TemplateBank::TemplatesFor(double median_depth_m) const {
-  const auto [first, last] = TemplateRangeFor(median_depth_m);
-  std::vector<int> indices;
-  for (int t = first; t < last; ++t) indices.push_back(t);
-  return indices;
-}
-
 void TemplateBank::Check(const std::string& source) const {
   auto fail = [&source](const std::string& what) {
     throw std::invalid_argument(source + ": template bank " + what);

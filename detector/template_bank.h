@@ -47,10 +47,8 @@ struct TemplateBank {
   double full_body_aspect = 0.38;
   std::string training_config;  // the command and configuration that trained it
 
-  // Indices of the templates to compare a window of this median depth with: all of them, or
-  // the distance bank's one for that depth. TemplateRangeFor gives them as [first, last)
-  // without building a list (the detector asks once per window).
-  std::vector<int> TemplatesFor(double median_depth_m) const;
+  // Indices [first, last) of the templates to compare a window of this median depth with: all
+  // of them, or the distance bank's one for that depth.
   std::pair<int, int> TemplateRangeFor(double median_depth_m) const;
   // Throws std::invalid_argument naming `source` and what is inconsistent.
   void Check(const std::string& source) const;

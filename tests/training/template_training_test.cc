@@ -121,10 +121,10 @@ TEST(DistanceBank, SelectsByDepthAndFallsBackWhenARangeIsThin) {
   EXPECT_EQ(bank.templates[2].samples, 22) << "the thin range uses the template of all crops";
   EXPECT_NE(bank.templates[2].label.find("only 2 crops"), std::string::npos)
       << bank.templates[2].label;
-  EXPECT_EQ(bank.TemplatesFor(1.0), std::vector<int>{0});
-  EXPECT_EQ(bank.TemplatesFor(4.0), std::vector<int>{1});
-  EXPECT_EQ(bank.TemplatesFor(6.99), std::vector<int>{1});
-  EXPECT_EQ(bank.TemplatesFor(30.0), std::vector<int>{2});
+  EXPECT_EQ(bank.TemplateRangeFor(1.0), std::make_pair(0, 1));
+  EXPECT_EQ(bank.TemplateRangeFor(4.0), std::make_pair(1, 2));
+  EXPECT_EQ(bank.TemplateRangeFor(6.99), std::make_pair(1, 2));
+  EXPECT_EQ(bank.TemplateRangeFor(30.0), std::make_pair(2, 3));
 }
 
 TEST(TemplateTraining, RejectsNoSamplesAndBadOptions) {
