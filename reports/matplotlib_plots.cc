@@ -12,6 +12,8 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <mutex>
+#include <set>
 #include <stdexcept>
 
 #include "io/data_dirs.h"
@@ -97,6 +99,21 @@ ChildResult RunChild(const std::vector<std::string>& args, double timeout_s) {
   return r;
 }
 
+// Interpreters that could not import matplotlib are not asked again by this process: a pyenv
+// shim takes 0.4 s to fail, and a command can draw several times.
+std::mutex without_matplotlib_mutex;
+std::set<std::string> without_matplotlib;
+
+bool KnownWithoutMatplotlib(const std::string& python) {
+  const std::lock_guard<std::mutex> lock(without_matplotlib_mutex);
+  return without_matplotlib.count(python) > 0;
+}
+
+void NoteWithoutMatplotlib(const std::string& python) {
+  const std::lock_guard<std::mutex> lock(without_matplotlib_mutex);
+  without_matplotlib.insert(python);
+}
+
 std::string Trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
   const size_t cut = s.size() > 1500 ? s.size() - 1500 : 0;
@@ -132,7 +149,14 @@ PlotsDrawn DrawPlots(const std::vector<PlotRequest>& plots, double timeout_s) {
     io::WriteFileAtomically(PlotSpecPath(plot.png_path), plot.spec_json + "\n");
     specs.push_back(PlotSpecPath(plot.png_path));
   }
-  for (const std::string& python : pythons) {
+  for (size_t i = 0; i < pythons.size(); ++i) {
+    const std::string& python = pythons[i];
+    // The last interpreter is always asked, so that its diagnosis is the one reported.
+    if (i + 1 < pythons.size() && KnownWithoutMatplotlib(python)) {
+      result.problem =
+          "matplotlib is missing for " + python + " (apt-get install python3-matplotlib)";
+      continue;
+    }
     std::vector<std::string> args = {python, script};
     args.insert(args.end(), specs.begin(), specs.end());
     result.redraw.clear();
@@ -150,6 +174,7 @@ PlotsDrawn DrawPlots(const std::vector<PlotRequest>& plots, double timeout_s) {
     }
     result.problem.clear();
     if (child.exit_code == kNoMatplotlib) {
+      NoteWithoutMatplotlib(python);
       result.problem = "matplotlib is missing for " + python +
                        " (apt-get install python3-matplotlib): " + Trimmed(child.output);
       continue;

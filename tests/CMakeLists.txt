@@ -1,4 +1,5 @@
-add_library(stereoped_test_support STATIC support/test_data.cc support/cli_capture.cc)
+add_library(stereoped_test_support STATIC support/test_data.cc support/test_files.cc
+    support/cli_capture.cc support/child_process.cc)
 target_include_directories(stereoped_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(stereoped_test_support PRIVATE
     STEREOPED_DATA_DIR_COMPILED="${STEREOPED_DATA_DIR}")

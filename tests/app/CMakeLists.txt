@@ -8,13 +8,12 @@ stereoped_add_test(app calibrate_command SOURCES calibrate_command_test.cc
 stereoped_add_test(app hog_detect SOURCES hog_detect_test.cc DEPS stereoped_app)
 stereoped_add_test(app corrupted_input SOURCES corrupted_input_test.cc
     DEPS stereoped_app opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
-target_compile_definitions(test_app_corrupted_input PRIVATE STEREOPED_BINARY="$<TARGET_FILE:stereoped_cli>")
-add_dependencies(test_app_corrupted_input stereoped_cli)
 stereoped_add_test(app stereo_eval_command SOURCES stereo_eval_command_test.cc
     DEPS stereoped_app stereoped_stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
 stereoped_add_test(app compare_command SOURCES compare_command_test.cc
     DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)
 stereoped_add_test(app run_safety SOURCES run_safety_test.cc
     DEPS stereoped_io opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
-target_compile_definitions(test_app_run_safety PRIVATE STEREOPED_BINARY="$<TARGET_FILE:stereoped_cli>")
-add_dependencies(test_app_run_safety stereoped_cli)
+# corrupted_input and run_safety start the real binary.
+target_compile_definitions(test_app PRIVATE STEREOPED_BINARY="$<TARGET_FILE:stereoped_cli>")
+add_dependencies(test_app stereoped_cli)

@@ -16,6 +16,7 @@
 #include "stereo/rectifier.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::app {
 using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
@@ -23,6 +24,7 @@ using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
+using stereoped::testing::Contains;
 using stereoped::testing::DataPath;
 using stereoped::testing::MakeTempDir;
 
@@ -32,7 +34,7 @@ const std::vector<std::string> kIds = {"01", "02", "03", "04", "05", "06", "07",
 
 using Outcome = stereoped::testing::CliOutcome;
 
-Outcome RunCli(std::vector<std::string> args) {
+Outcome RunCalibrateCommand(std::vector<std::string> args) {
   return stereoped::testing::RunCaptured(&RunCalibrate, "calibrate", std::move(args));
 }
 
@@ -48,10 +50,6 @@ std::string CopyPairs(const std::vector<std::string>& ids) {
     }
   }
   return dir;
-}
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
 }
 
 class CalibrateCommand : public ::testing::Test {
@@ -80,7 +78,7 @@ class CalibrateCommand : public ::testing::Test {
 };
 
 TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
-  const Outcome o = RunCli(Args(Set()));
+  const Outcome o = RunCalibrateCommand(Args(Set()));
   ASSERT_EQ(o.code, kExitOk) << o.log;
   EXPECT_TRUE(Contains(o.out, "stereo calibration of 13 pairs (13 given)")) << o.out;
   EXPECT_TRUE(Contains(o.out, "verdict: good\n")) << o.out;
@@ -159,7 +157,7 @@ TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
 TEST_F(CalibrateCommand, NoMatchingImagesNamesThePattern) {
   std::vector<std::string> args = Args(Set());
   args[1] = Set("nothing*.png");
-  const Outcome o = RunCli(args);
+  const Outcome o = RunCalibrateCommand(args);
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "nothing*.png")) << o.log;
   EXPECT_TRUE(Contains(o.log, "no image file matches")) << o.log;
@@ -169,7 +167,7 @@ TEST_F(CalibrateCommand, NoMatchingImagesNamesThePattern) {
 TEST_F(CalibrateCommand, DifferentCountsNameTheUnmatchedFiles) {
   std::string dir = CopyPairs({"01", "02", "03", "04"});
   fs::remove(dir + "/right04.jpg");
-  const Outcome o = RunCli(Args(dir));
+  const Outcome o = RunCalibrateCommand(Args(dir));
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "matches 4 files")) << o.log;
   EXPECT_TRUE(Contains(o.log, "matches 3")) << o.log;
@@ -182,7 +180,7 @@ TEST_F(CalibrateCommand, DifferentImageSizesNameTheFile) {
   cv::Mat small;
   cv::resize(cv::imread(dir + "/right02.jpg"), small, cv::Size(320, 240));
   cv::imwrite(dir + "/right02.jpg", small);
-  const Outcome o = RunCli(Args(dir));
+  const Outcome o = RunCalibrateCommand(Args(dir));
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "right02.jpg: image is 320x240 but left01.jpg is 640x480")) << o.log;
   ExpectNothingWritten();
@@ -190,7 +188,7 @@ TEST_F(CalibrateCommand, DifferentImageSizesNameTheFile) {
 
 TEST_F(CalibrateCommand, BoardGivenAsSquaresIsFoundInNoPair) {
   std::string dir = CopyPairs({"01", "02", "03"});
-  const Outcome o = RunCli(Args(dir, "10x7"));
+  const Outcome o = RunCalibrateCommand(Args(dir, "10x7"));
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "10x7 chessboard (inner corners) was found in no pair")) << o.log;
   EXPECT_TRUE(Contains(o.log, "left01.jpg")) << o.log;
@@ -200,7 +198,7 @@ TEST_F(CalibrateCommand, BoardGivenAsSquaresIsFoundInNoPair) {
 TEST_F(CalibrateCommand, TooSmallBoardSizeIsRejected) {
   // 8x6 on the 9x6 board: findChessboardCorners finds 8x6 sub-grids, the probe finds 9x6.
   std::string dir = CopyPairs({"02", "03", "04"});
-  const Outcome o = RunCli(Args(dir, "8x6"));
+  const Outcome o = RunCalibrateCommand(Args(dir, "8x6"));
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "more inner corners than --board 8x6")) << o.log;
   EXPECT_TRUE(Contains(o.log, "Pass --board 9x6")) << o.log;
@@ -210,7 +208,7 @@ TEST_F(CalibrateCommand, TooSmallBoardSizeIsRejected) {
 TEST_F(CalibrateCommand, PairWithoutTheBoardIsSkippedAndNamed) {
   std::string dir = CopyPairs(kIds);
   cv::imwrite(dir + "/right05.jpg", cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
-  const Outcome o = RunCli(Args(dir));
+  const Outcome o = RunCalibrateCommand(Args(dir));
   ASSERT_EQ(o.code, kExitOk) << o.log;
   EXPECT_TRUE(Contains(o.out, "stereo calibration of 12 pairs (13 given)")) << o.out;
   EXPECT_TRUE(Contains(o.out, "right05.jpg: skipped, board not found in the right image")) << o.out;
@@ -224,7 +222,7 @@ TEST_F(CalibrateCommand, PairWithoutTheBoardIsSkippedAndNamed) {
 }
 
 TEST_F(CalibrateCommand, BadBoardTextIsAUsageError) {
-  const Outcome o = RunCli(Args(Set(), "9by6"));
+  const Outcome o = RunCalibrateCommand(Args(Set(), "9by6"));
   EXPECT_EQ(o.code, kExitUsage);
   EXPECT_TRUE(Contains(o.log, "9by6")) << o.log;
   ExpectNothingWritten();

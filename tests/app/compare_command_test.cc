@@ -13,6 +13,7 @@
 #include "reports/comparison.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::app {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -27,28 +28,21 @@ using namespace stereoped::reports;      // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
+using stereoped::testing::kBahnhofAnnotations;
+using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 using stereoped::testing::MakeTempDir;
-
-const char* kPairs = "eth_bahnhof/stereo_pairs";
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
-const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
+using stereoped::testing::ReadText;
 
 using Outcome = stereoped::testing::CliOutcome;
 
 Outcome Compare(std::vector<std::string> args) {
-  std::vector<std::string> all = {"--sequence",     DataPath(kPairs), "--calib",
-                                  DataPath(kCalib), "--annotations",  DataPath(kAnnotations)};
+  std::vector<std::string> all = {"--sequence",    DataPath(kBahnhofPairs),
+                                  "--calib",       DataPath(kBahnhofCalib),
+                                  "--annotations", DataPath(kBahnhofAnnotations)};
   all.insert(all.end(), args.begin(), args.end());
   return stereoped::testing::RunCaptured(&RunCompare, "compare", std::move(all));
 }
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // The markdown table rows (lines starting with "| label |") of `md` under the heading `section`
 // up to the next heading.
 std::vector<std::string> RowLabels(const std::string& md, const std::string& section) {
@@ -77,9 +71,9 @@ std::vector<std::string> RowLabels(const std::string& md, const std::string& sec
 class CompareCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    STEREOPED_REQUIRE_DATA(kPairs);
-    STEREOPED_REQUIRE_DATA(kCalib);
-    STEREOPED_REQUIRE_DATA(kAnnotations);
+    STEREOPED_REQUIRE_DATA(kBahnhofPairs);
+    STEREOPED_REQUIRE_DATA(kBahnhofCalib);
+    STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
   }
 };
 
@@ -103,7 +97,7 @@ TEST_F(CompareCommand, TwoFramesThreeVariantsWriteTheReportPlotsAndSummaries) {
     }
   }
   // Each variant's summary agrees with an evaluation of its own detections file.
-  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   for (const std::string stem : {"weighted", "weighted_hog", "hog-peer"}) {
     const std::string dir = out + "/variants/" + stem;
     const std::vector<IdlFrame> detections = ReadIdlFile(dir + "/detections.idl");

@@ -3,7 +3,6 @@
 // *.part or half-written output, and no crash (a signal or a sanitizer report fails the exit-code
 // check). run_command_test.cc covers the in-process cases; these complement them.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -18,86 +17,44 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "tests/support/child_process.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::app {
 namespace {
 namespace fs = std::filesystem;
+using stereoped::testing::Contains;
 using stereoped::testing::DataPath;
+using stereoped::testing::EthFrameName;
+using stereoped::testing::FileNames;
+using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 using stereoped::testing::MakeTempDir;
+using stereoped::testing::NonEmptyLineCount;
+using stereoped::testing::ProcessOutcome;
+using stereoped::testing::ReadText;
+using stereoped::testing::RunProcess;
 using stereoped::testing::WriteText;
 
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
-const char* kPairs = "eth_bahnhof/stereo_pairs";
-
-struct Outcome {
-  int code = -1;  // the exit code, or -1 when the process died of a signal
-  std::string out;
-  std::string err;
-  std::string log() const { return "stdout:\n" + out + "\nstderr:\n" + err; }
-};
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string Quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 // Runs `stereoped run <args>` as its own process.
-Outcome RunBinary(const std::vector<std::string>& args) {
-  const std::string logs = MakeTempDir("binary-log");
-  std::string cmd = Quote(STEREOPED_BINARY) + " run";
-  for (const std::string& a : args) cmd += " " + Quote(a);
-  cmd += " >" + Quote(logs + "/out") + " 2>" + Quote(logs + "/err");
-  const int status = std::system(cmd.c_str());
-  Outcome o;
-  o.code = (status != -1 && WIFEXITED(status)) ? WEXITSTATUS(status) : -1;
-  o.out = ReadAll(logs + "/out");
-  o.err = ReadAll(logs + "/err");
-  return o;
-}
-
-std::string FrameFile(int index, int camera) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "image_%08d_%d.png", index, camera);
-  return name;
-}
-
-std::vector<std::string> Files(const std::string& dir) {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    names.push_back(e.path().filename().string());
-  return names;
-}
-
-int LineCount(const std::string& path) {
-  std::istringstream in(ReadAll(path));
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += !line.empty();
-  return n;
-}
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
+ProcessOutcome RunBinary(const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {STEREOPED_BINARY, "run"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return RunProcess(argv);
 }
 
 // No temporary file is left and every output that exists is whole: the JSON files parse, the
 // line files end with a newline.
 void ExpectOnlyWholeOutputs(const std::string& dir) {
-  for (const std::string& name : Files(dir)) {
+  for (const std::string& name : FileNames(dir)) {
     SCOPED_TRACE(name);
     EXPECT_FALSE(Contains(name, ".part")) << "temporary file left behind";
-    const std::string text = ReadAll(dir + "/" + name);
+    const std::string text = ReadText(dir + "/" + name);
     EXPECT_FALSE(text.empty());
-    if (name == "timing.json") EXPECT_NO_THROW(nlohmann::json::parse(text));
+    if (name == "timing.json") {
+      EXPECT_NO_THROW(nlohmann::json::parse(text));
+    }
     if (name == "detections.jsonl") {
       std::istringstream in(text);
       for (std::string line; std::getline(in, line);) EXPECT_NO_THROW(nlohmann::json::parse(line));
@@ -111,8 +68,8 @@ void ExpectOnlyWholeOutputs(const std::string& dir) {
 class CorruptedInput : public ::testing::Test {
  protected:
   void SetUp() override {
-    STEREOPED_REQUIRE_DATA(kCalib);
-    STEREOPED_REQUIRE_DATA(kPairs);
+    STEREOPED_REQUIRE_DATA(kBahnhofCalib);
+    STEREOPED_REQUIRE_DATA(kBahnhofPairs);
     out_ = MakeTempDir("corrupt-out");
   }
   // A sequence folder with copies of the Bahnhof pairs `frames`.
@@ -120,8 +77,8 @@ class CorruptedInput : public ::testing::Test {
     std::string dir = MakeTempDir("corrupt-seq");
     for (int f : frames) {
       for (int cam : {0, 1}) {
-        fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(f, cam)),
-                      dir + "/" + FrameFile(f, cam));
+        fs::copy_file(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, cam)),
+                      dir + "/" + EthFrameName(f, cam));
       }
     }
     return dir;
@@ -129,7 +86,7 @@ class CorruptedInput : public ::testing::Test {
   std::vector<std::string> Args(const std::string& sequence, const std::string& calib) const {
     return {"--sequence", sequence, "--calib", calib, "--out", out_};
   }
-  static std::string Calib() { return DataPath(kCalib); }
+  static std::string Calib() { return DataPath(kBahnhofCalib); }
   std::string out_;
 };
 
@@ -137,33 +94,34 @@ TEST_F(CorruptedInput, DamagedFramesInTheMiddleAreReportedSkippedAndCounted) {
   const std::string seq = Sequence({0, 1, 2, 3, 4, 5});
   // 1: right frame missing; 2: left truncated to a third; 3: right zero bytes;
   // 4: right of another size than the left. 0 and 5 are whole.
-  fs::remove(seq + "/" + FrameFile(1, 1));
-  const std::string truncated = seq + "/" + FrameFile(2, 0);
+  fs::remove(seq + "/" + EthFrameName(1, 1));
+  const std::string truncated = seq + "/" + EthFrameName(2, 0);
   fs::resize_file(truncated, fs::file_size(truncated) / 3);
-  { std::ofstream(seq + "/" + FrameFile(3, 1), std::ios::trunc); }
-  const cv::Mat right = cv::imread(seq + "/" + FrameFile(4, 1));
-  cv::imwrite(seq + "/" + FrameFile(4, 1), right(cv::Rect(0, 0, 320, 240)));
+  { std::ofstream(seq + "/" + EthFrameName(3, 1), std::ios::trunc); }
+  const cv::Mat right = cv::imread(seq + "/" + EthFrameName(4, 1));
+  cv::imwrite(seq + "/" + EthFrameName(4, 1), right(cv::Rect(0, 0, 320, 240)));
 
-  const Outcome r = RunBinary(Args(seq, Calib()));
+  const ProcessOutcome r = RunBinary(Args(seq, Calib()));
   ASSERT_EQ(r.code, kExitFramesSkipped) << r.log();
-  EXPECT_TRUE(Contains(r.err, "frame 1 skipped: " + seq + "/" + FrameFile(1, 1) + ": no such file"))
+  EXPECT_TRUE(
+      Contains(r.err, "frame 1 skipped: " + seq + "/" + EthFrameName(1, 1) + ": no such file"))
       << r.log();
   EXPECT_TRUE(Contains(r.err, "frame 2 skipped: " + truncated + ": cannot be decoded")) << r.log();
-  EXPECT_TRUE(
-      Contains(r.err, "frame 3 skipped: " + seq + "/" + FrameFile(3, 1) + ": empty file (0 bytes)"))
+  EXPECT_TRUE(Contains(
+      r.err, "frame 3 skipped: " + seq + "/" + EthFrameName(3, 1) + ": empty file (0 bytes)"))
       << r.log();
   EXPECT_TRUE(Contains(
-      r.err, "frame 4 skipped: " + seq + "/" + FrameFile(4, 1) + ": right image is 320x240"))
+      r.err, "frame 4 skipped: " + seq + "/" + EthFrameName(4, 1) + ": right image is 320x240"))
       << r.log();
   EXPECT_TRUE(Contains(r.out, "wall clock: 2 frames in")) << r.log();
   EXPECT_TRUE(Contains(r.out, "skipped 4 frame(s)")) << r.log();
   // Only the two whole frames are in the outputs, each once, in order.
-  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
-  EXPECT_EQ(LineCount(out_ + "/timing.csv"), 3);  // header + 2 frames
-  const std::string idl = ReadAll(out_ + "/detections.idl");
-  EXPECT_TRUE(Contains(idl, FrameFile(0, 0)) && Contains(idl, FrameFile(5, 0))) << idl;
-  for (int f : {1, 2, 3, 4}) EXPECT_FALSE(Contains(idl, FrameFile(f, 0))) << idl;
-  EXPECT_EQ(nlohmann::json::parse(ReadAll(out_ + "/timing.json"))["frames"], 2);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/detections.jsonl"), 2);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/timing.csv"), 3);  // header + 2 frames
+  const std::string idl = ReadText(out_ + "/detections.idl");
+  EXPECT_TRUE(Contains(idl, EthFrameName(0, 0)) && Contains(idl, EthFrameName(5, 0))) << idl;
+  for (int f : {1, 2, 3, 4}) EXPECT_FALSE(Contains(idl, EthFrameName(f, 0))) << idl;
+  EXPECT_EQ(nlohmann::json::parse(ReadText(out_ + "/timing.json"))["frames"], 2);
   ExpectOnlyWholeOutputs(out_);
 }
 
@@ -172,32 +130,32 @@ TEST_F(CorruptedInput, SixteenBitAndGrayscaleImagesAreRead) {
   // grayscale replicated), so these frames are processed like the originals.
   const std::string seq = Sequence({1, 2});
   for (int cam : {0, 1}) {
-    const std::string path = seq + "/" + FrameFile(1, cam);
+    const std::string path = seq + "/" + EthFrameName(1, cam);
     cv::Mat wide;
     cv::imread(path).convertTo(wide, CV_16UC3, 257.0);
     ASSERT_TRUE(cv::imwrite(path, wide));
     ASSERT_EQ(cv::imread(path, cv::IMREAD_UNCHANGED).depth(), CV_16U);
-    const std::string gray_path = seq + "/" + FrameFile(2, cam);
+    const std::string gray_path = seq + "/" + EthFrameName(2, cam);
     ASSERT_TRUE(cv::imwrite(gray_path, cv::imread(gray_path, cv::IMREAD_GRAYSCALE)));
     ASSERT_EQ(cv::imread(gray_path, cv::IMREAD_UNCHANGED).channels(), 1);
   }
-  const Outcome r = RunBinary(Args(seq, Calib()));
+  const ProcessOutcome r = RunBinary(Args(seq, Calib()));
   ASSERT_EQ(r.code, kExitOk) << r.log();
   EXPECT_TRUE(Contains(r.out, "wall clock: 2 frames in")) << r.log();
-  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/detections.jsonl"), 2);
   ExpectOnlyWholeOutputs(out_);
 }
 
 TEST_F(CorruptedInput, AllFramesDamagedIsAnErrorWithNothingWritten) {
   const std::string seq = Sequence({1, 2});
-  { std::ofstream(seq + "/" + FrameFile(1, 0), std::ios::trunc); }
-  const std::string truncated = seq + "/" + FrameFile(2, 1);
+  { std::ofstream(seq + "/" + EthFrameName(1, 0), std::ios::trunc); }
+  const std::string truncated = seq + "/" + EthFrameName(2, 1);
   fs::resize_file(truncated, 100);  // the PNG signature and part of the header only
-  const Outcome r = RunBinary(Args(seq, Calib()));
+  const ProcessOutcome r = RunBinary(Args(seq, Calib()));
   EXPECT_EQ(r.code, kExitError) << r.log();
   EXPECT_TRUE(Contains(r.err, truncated + ": cannot be decoded")) << r.log();
   EXPECT_TRUE(Contains(r.err, "nothing written")) << r.log();
-  EXPECT_TRUE(Files(out_).empty());
+  EXPECT_TRUE(FileNames(out_).empty());
 }
 
 TEST_F(CorruptedInput, NanAndInfInCalibrationAreRejected) {
@@ -205,11 +163,11 @@ TEST_F(CorruptedInput, NanAndInfInCalibrationAreRejected) {
   std::string dir = MakeTempDir("corrupt-calib");
   // ETH proto text with the left focal length NaN.
   const std::string proto =
-      std::regex_replace(ReadAll(Calib()), std::regex(R"(k11:\s*[-+0-9.eE]+)"), "k11: nan",
+      std::regex_replace(ReadText(Calib()), std::regex(R"(k11:\s*[-+0-9.eE]+)"), "k11: nan",
                          std::regex_constants::format_first_only);
-  ASSERT_NE(proto, ReadAll(Calib()));
+  ASSERT_NE(proto, ReadText(Calib()));
   WriteText(dir + "/nan.proto.txt", proto);
-  Outcome r = RunBinary(Args(seq, dir + "/nan.proto.txt"));
+  ProcessOutcome r = RunBinary(Args(seq, dir + "/nan.proto.txt"));
   EXPECT_EQ(r.code, kExitError) << r.log();
   EXPECT_TRUE(Contains(r.err, dir + "/nan.proto.txt:")) << r.log();
   EXPECT_TRUE(Contains(r.err, "k11 = 'nan' is not a finite number")) << r.log();
@@ -239,7 +197,7 @@ TEST_F(CorruptedInput, NanAndInfInCalibrationAreRejected) {
   EXPECT_EQ(r.code, kExitError) << r.log();
   EXPECT_TRUE(Contains(r.err, dir + "/cam1.cal: 'inf' (number 10) is not a finite number"))
       << r.log();
-  EXPECT_TRUE(Files(out_).empty());
+  EXPECT_TRUE(FileNames(out_).empty());
 }
 
 TEST_F(CorruptedInput, ConfigWithWrongTypesIsRejectedNamingTheField) {
@@ -258,17 +216,17 @@ TEST_F(CorruptedInput, ConfigWithWrongTypesIsRejectedNamingTheField) {
     WriteText(config, cases[i].first);
     std::vector<std::string> args = Args(seq, Calib());
     args.insert(args.end(), {"--config", config});
-    const Outcome r = RunBinary(args);
+    const ProcessOutcome r = RunBinary(args);
     EXPECT_EQ(r.code, kExitError) << r.log();
     EXPECT_TRUE(Contains(r.err, config + cases[i].second)) << r.log();
   }
-  EXPECT_TRUE(Files(out_).empty());
+  EXPECT_TRUE(FileNames(out_).empty());
 }
 
 TEST_F(CorruptedInput, OutputFolderThatCannotBeWritten) {
   const std::string seq = Sequence({1});
   // A folder nobody may create files in, root included.
-  Outcome r = RunBinary({"--sequence", seq, "--calib", Calib(), "--out", "/proc/self"});
+  ProcessOutcome r = RunBinary({"--sequence", seq, "--calib", Calib(), "--out", "/proc/self"});
   EXPECT_EQ(r.code, kExitError) << r.log();
   EXPECT_TRUE(Contains(r.err, "/proc/self: output folder is not writable")) << r.log();
   r = RunBinary({"--sequence", seq, "--calib", Calib(), "--out", "/proc/self/stereoped-out"});
@@ -282,7 +240,7 @@ TEST_F(CorruptedInput, OutputFolderThatCannotBeWritten) {
     fs::permissions(locked, fs::perms::owner_all);
     EXPECT_EQ(r.code, kExitError) << r.log();
     EXPECT_TRUE(Contains(r.err, locked + ": output folder is not writable")) << r.log();
-    EXPECT_TRUE(Files(locked).empty());
+    EXPECT_TRUE(FileNames(locked).empty());
   }
   // An output that cannot be replaced at the end of the run (a folder in the file's place): a
   // clear error, and no temporary file left.

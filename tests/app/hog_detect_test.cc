@@ -11,6 +11,7 @@
 #include "reports/hog_people.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::app {
 using namespace stereoped::io;       // NOLINT(google-build-using-namespace)
@@ -19,10 +20,10 @@ using namespace stereoped::reports;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
+using stereoped::testing::kBahnhofAnnotations;
 using stereoped::testing::MakeTempDir;
 
 const char* kLeft1 = "eth_bahnhof/stereo_pairs/image_00000001_0.png";
-const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
 
 int RunHog(std::vector<std::string> args, std::string* log) {
   auto outcome = stereoped::testing::RunCaptured(&RunHogDetect, "hog-detect", std::move(args));
@@ -32,7 +33,7 @@ int RunHog(std::vector<std::string> args, std::string* log) {
 
 TEST(HogDetect, OneBahnhofFrameGivesParseableScoredDetections) {
   STEREOPED_REQUIRE_DATA(kLeft1);
-  STEREOPED_REQUIRE_DATA(kAnnotations);
+  STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
   // Only the left image: the right one is not needed.
   const std::string seq = MakeTempDir("hogseq");
   fs::copy_file(DataPath(kLeft1), seq + "/image_00000001_0.png");
@@ -55,7 +56,7 @@ TEST(HogDetect, OneBahnhofFrameGivesParseableScoredDetections) {
   // Against the annotations (people >= 50 px: 4 real, 2 ignore) it finds 3 of the 4 with 5
   // false positives (measured: 3 TP, 5 FP at the default hit threshold -0.3).
   const EvaluationResult r =
-      Evaluate(ReadIdlFile(DataPath(kAnnotations)), frames, EvaluationOptions{});
+      Evaluate(ReadIdlFile(DataPath(kBahnhofAnnotations)), frames, EvaluationOptions{});
   EXPECT_EQ(r.ground_truth, 4);
   EXPECT_GE(r.true_positives, 3);
   EXPECT_LE(r.false_positives, 6);

@@ -17,6 +17,7 @@
 #include "io/idl.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::app {
 using namespace stereoped::io;    // NOLINT(google-build-using-namespace)
@@ -24,21 +25,17 @@ using namespace stereoped::eval;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
+using stereoped::testing::EthFrameName;
+using stereoped::testing::FileNames;
+using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 using stereoped::testing::MakeTempDir;
-
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
-const char* kPairs = "eth_bahnhof/stereo_pairs";
+using stereoped::testing::NonEmptyLineCount;
 
 using RunOutcome = stereoped::testing::CliOutcome;
 
-RunOutcome RunCli(std::vector<std::string> args) {
+RunOutcome RunRunCommand(std::vector<std::string> args) {
   return stereoped::testing::RunCaptured(&RunRun, "run", std::move(args));
-}
-
-std::string FrameFile(int index, int camera) {
-  char name[64];
-  std::snprintf(name, sizeof(name), "image_%08d_%d.png", index, camera);
-  return name;
 }
 
 // A sequence folder with copies of Bahnhof frames `frames`.
@@ -46,48 +43,34 @@ std::string MakeSequence(const std::vector<int>& frames) {
   std::string dir = MakeTempDir("seq");
   for (int f : frames) {
     for (int cam : {0, 1})
-      fs::copy_file(DataPath(std::string(kPairs) + "/" + FrameFile(f, cam)),
-                    dir + "/" + FrameFile(f, cam));
+      fs::copy_file(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, cam)),
+                    dir + "/" + EthFrameName(f, cam));
   }
   return dir;
-}
-
-std::vector<std::string> Files(const std::string& dir) {
-  std::vector<std::string> names;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    names.push_back(e.path().filename().string());
-  return names;
-}
-
-int LineCount(const std::string& path) {
-  std::ifstream in(path);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += !line.empty();
-  return n;
 }
 
 class RunCommand : public ::testing::Test {
  protected:
   void SetUp() override {
-    STEREOPED_REQUIRE_DATA(kCalib);
+    STEREOPED_REQUIRE_DATA(kBahnhofCalib);
     out_ = MakeTempDir("out");
   }
-  std::string calib() const { return DataPath(kCalib); }
+  std::string calib() const { return DataPath(kBahnhofCalib); }
   std::string out_;
 };
 
 TEST_F(RunCommand, WritesOutputsForEveryFrame) {
-  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
-                               "--first", "1", "--last", "2", "--save-depth", "--save-labels"});
+  const RunOutcome r =
+      RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", out_,
+                     "--first", "1", "--last", "2", "--save-depth", "--save-labels"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   for (const char* f :
        {"timing.csv", "timing.json", "config.yaml", "detections.jsonl", "disparity_00000001.png",
         "disparity_00000002.png", "labels_00000002.png"}) {
     EXPECT_TRUE(fs::exists(out_ + "/" + f)) << f;
   }
-  EXPECT_EQ(LineCount(out_ + "/timing.csv"), 3);
-  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/timing.csv"), 3);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/detections.jsonl"), 2);
   std::ifstream jsonl_in(out_ + "/detections.jsonl");
   std::string line;
   std::getline(jsonl_in, line);
@@ -100,11 +83,11 @@ TEST_F(RunCommand, WritesOutputsForEveryFrame) {
   const auto timing = nlohmann::json::parse(json_in);
   EXPECT_EQ(timing["frames"], 2);
   EXPECT_GT(timing["stages"]["disparity"]["mean_ms"].get<double>(), 0.0);
-  for (const auto& name : Files(out_)) EXPECT_EQ(name.find(".part"), std::string::npos) << name;
+  for (const auto& name : FileNames(out_)) EXPECT_EQ(name.find(".part"), std::string::npos) << name;
   // The saved config reproduces the run.
-  const RunOutcome again =
-      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", MakeTempDir("out"),
-              "--first", "1", "--last", "1", "--config", out_ + "/config.yaml"});
+  const RunOutcome again = RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(),
+                                          "--out", MakeTempDir("out"), "--first", "1", "--last",
+                                          "1", "--config", out_ + "/config.yaml"});
   EXPECT_EQ(again.code, kExitOk) << again.log;
 }
 
@@ -112,8 +95,8 @@ TEST_F(RunCommand, FixedGroundComesFromTheConfig) {
   const std::string config = MakeTempDir("config") + "/config.yaml";
   stereoped::testing::WriteText(config, "ground:\n  camera_height_m: 1.25\n  pitch_deg: 2.0\n");
   const RunOutcome r =
-      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--first", "1",
-              "--last", "1", "--config", config, "--ground", "fixed"});
+      RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", out_,
+                     "--first", "1", "--last", "1", "--config", config, "--ground", "fixed"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   std::ifstream in(out_ + "/detections.jsonl");
   std::string line;
@@ -122,31 +105,31 @@ TEST_F(RunCommand, FixedGroundComesFromTheConfig) {
   EXPECT_EQ(record["ground"]["status"], "fixed");
   EXPECT_DOUBLE_EQ(record["ground"]["plane"]["height_m"].get<double>(), 1.25);
   EXPECT_NEAR(record["ground"]["plane"]["pitch_deg"].get<double>(), 2.0, 1e-9);
-  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--ground",
-                    "flying"})
+  EXPECT_EQ(RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", out_,
+                           "--ground", "flying"})
                 .code,
             kExitUsage);
 }
 
 TEST_F(RunCommand, MissingRightImageAloneIsAnError) {
   const std::string seq = MakeSequence({1});
-  fs::remove(seq + "/" + FrameFile(1, 1));
-  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  fs::remove(seq + "/" + EthFrameName(1, 1));
+  const RunOutcome r = RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", out_});
   EXPECT_EQ(r.code, kExitError);
-  EXPECT_NE(r.log.find(FrameFile(1, 1) + ": no such file"), std::string::npos) << r.log;
-  EXPECT_TRUE(Files(out_).empty()) << "nothing may be written when nothing was processed";
+  EXPECT_NE(r.log.find(EthFrameName(1, 1) + ": no such file"), std::string::npos) << r.log;
+  EXPECT_TRUE(FileNames(out_).empty()) << "nothing may be written when nothing was processed";
 }
 
 TEST_F(RunCommand, BrokenFrameInTheMiddleIsSkippedAndCounted) {
   const std::string seq = MakeSequence({1, 2, 3});
   // Truncate frame 2's right image to half its bytes.
-  const std::string victim = seq + "/" + FrameFile(2, 1);
+  const std::string victim = seq + "/" + EthFrameName(2, 1);
   const auto size = fs::file_size(victim);
   fs::resize_file(victim, size / 2);
-  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  const RunOutcome r = RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", out_});
   EXPECT_EQ(r.code, kExitFramesSkipped) << r.log;
   EXPECT_NE(r.log.find(victim + ": cannot be decoded"), std::string::npos) << r.log;
-  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/detections.jsonl"), 2);
 }
 
 // Every line of a detections.jsonl, without its timestamp (the wall clock when it was read).
@@ -164,12 +147,12 @@ std::vector<nlohmann::json> RecordsWithoutTime(const std::string& path) {
 TEST_F(RunCommand, TwoThreadsGiveTheSameOutputsInTheSameOrder) {
   // Six frames with a broken one in the middle: the reader thread's skip arrives in its place.
   const std::string seq = MakeSequence({0, 1, 2, 3, 4, 5});
-  fs::resize_file(seq + "/" + FrameFile(3, 0), 1000);
+  fs::resize_file(seq + "/" + EthFrameName(3, 0), 1000);
   const std::string one = MakeTempDir("one-thread");
-  const RunOutcome a = RunCli({"--sequence", seq, "--calib", calib(), "--out", one});
+  const RunOutcome a = RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", one});
   ASSERT_EQ(a.code, kExitFramesSkipped) << a.log << a.out;
   const RunOutcome b =
-      RunCli({"--sequence", seq, "--calib", calib(), "--out", out_, "--threads", "2"});
+      RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", out_, "--threads", "2"});
   ASSERT_EQ(b.code, kExitFramesSkipped) << b.log;
   EXPECT_NE(b.log.find("frame 3 skipped"), std::string::npos) << b.log;
   const std::vector<nlohmann::json> ra = RecordsWithoutTime(one + "/detections.jsonl");
@@ -181,68 +164,72 @@ TEST_F(RunCommand, TwoThreadsGiveTheSameOutputsInTheSameOrder) {
   sa << ia.rdbuf();
   sb << ib.rdbuf();
   EXPECT_EQ(sb.str(), sa.str());
-  EXPECT_EQ(LineCount(out_ + "/timing.csv"), 6);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/timing.csv"), 6);
 }
 
 TEST_F(RunCommand, ZeroByteAndSizeMismatch) {
   const std::string seq = MakeSequence({1, 2});
-  { std::ofstream(seq + "/" + FrameFile(1, 0), std::ios::trunc); }
-  const cv::Mat right = cv::imread(seq + "/" + FrameFile(2, 1));
-  cv::imwrite(seq + "/" + FrameFile(2, 1), right(cv::Rect(0, 0, 320, 240)));
-  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  { std::ofstream(seq + "/" + EthFrameName(1, 0), std::ios::trunc); }
+  const cv::Mat right = cv::imread(seq + "/" + EthFrameName(2, 1));
+  cv::imwrite(seq + "/" + EthFrameName(2, 1), right(cv::Rect(0, 0, 320, 240)));
+  const RunOutcome r = RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("empty file (0 bytes)"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("right image is 320x240 but the left image"), std::string::npos) << r.log;
-  EXPECT_TRUE(Files(out_).empty());
+  EXPECT_TRUE(FileNames(out_).empty());
 }
 
 TEST_F(RunCommand, ImageSizeOtherThanCalibration) {
   const std::string seq = MakeTempDir("seq");
   for (int cam : {0, 1}) {
-    const cv::Mat img = cv::imread(DataPath(std::string(kPairs) + "/" + FrameFile(1, cam)));
+    const cv::Mat img =
+        cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(1, cam)));
     cv::Mat small;
     cv::resize(img, small, cv::Size(200, 150));
-    cv::imwrite(seq + "/" + FrameFile(1, cam), small);
+    cv::imwrite(seq + "/" + EthFrameName(1, cam), small);
   }
-  const RunOutcome r = RunCli({"--sequence", seq, "--calib", calib(), "--out", out_});
+  const RunOutcome r = RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("calibration is for another image size"), std::string::npos) << r.log;
-  EXPECT_TRUE(Files(out_).empty());
+  EXPECT_TRUE(FileNames(out_).empty());
 }
 
 TEST_F(RunCommand, BrokenCalibrationAndEmptySequence) {
   const std::string bad = MakeTempDir("calib") + "/rig.yaml";
   stereoped::testing::WriteText(bad, "%YAML:1.0\nimage_width: 640\n");
-  RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", bad, "--out", out_});
+  RunOutcome r =
+      RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", bad, "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find(bad + ": missing field image_height"), std::string::npos) << r.log;
 
   const std::string empty = MakeTempDir("empty");
-  r = RunCli({"--sequence", empty, "--calib", calib(), "--out", out_});
+  r = RunRunCommand({"--sequence", empty, "--calib", calib(), "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("no left images"), std::string::npos) << r.log;
-  EXPECT_TRUE(Files(out_).empty());
+  EXPECT_TRUE(FileNames(out_).empty());
 }
 
 TEST_F(RunCommand, RepeatTimesEveryPassAndWritesTheFirst) {
-  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
-                               "--first", "1", "--last", "2", "--repeat", "3"});
+  const RunOutcome r =
+      RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", out_,
+                     "--first", "1", "--last", "2", "--repeat", "3"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
-  EXPECT_EQ(LineCount(out_ + "/timing.csv"), 1 + 3 * 2);
-  EXPECT_EQ(LineCount(out_ + "/detections.jsonl"), 2);
-  EXPECT_EQ(LineCount(out_ + "/detections.idl"), 2);  // an .idl names a frame once
-  EXPECT_EQ(
-      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--repeat", "0"})
-          .code,
-      kExitUsage);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/timing.csv"), 1 + 3 * 2);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/detections.jsonl"), 2);
+  EXPECT_EQ(NonEmptyLineCount(out_ + "/detections.idl"), 2);  // an .idl names a frame once
+  EXPECT_EQ(RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", out_,
+                           "--repeat", "0"})
+                .code,
+            kExitUsage);
 }
 
 // misses.csv holds exactly the annotated people >= min height whom the evaluation leaves
 // unmatched, each with a stage; detections.jsonl carries both evidences and the ROIs.
 TEST_F(RunCommand, MissesAreExactlyTheUnmatchedPeople) {
   const std::string annotations = DataPath("eth_bahnhof/annotations/bahnhof-annot.idl");
-  const RunOutcome r = RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_,
-                               "--first", "1", "--last", "5", "--annotations", annotations});
+  const RunOutcome r =
+      RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", out_,
+                     "--first", "1", "--last", "5", "--annotations", annotations});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   const std::vector<IdlFrame> truth = ReadIdlFile(annotations);
   const std::vector<IdlFrame> detections = ReadIdlFile(out_ + "/detections.idl");
@@ -304,7 +291,7 @@ TEST_F(RunCommand, KittiFolderWithoutCalibOrConfigFindsItsGround) {
   const char* kKitti = "kitti_odometry_slam_demo";
   STEREOPED_REQUIRE_DATA(kKitti);
   const RunOutcome r =
-      RunCli({"--sequence", DataPath(kKitti), "--out", out_, "--verifier", "none"});
+      RunRunCommand({"--sequence", DataPath(kKitti), "--out", out_, "--verifier", "none"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   std::ifstream in(out_ + "/detections.jsonl");
   int frames = 0, right_ground = 0;
@@ -331,18 +318,19 @@ TEST_F(RunCommand, SideBySideVideoGivesTheFoldersDetections) {
     ASSERT_TRUE(writer.isOpened());
     for (int f = 1; f <= 5; ++f) {
       cv::Mat both;
-      cv::hconcat(cv::imread(DataPath(std::string(kPairs) + "/" + FrameFile(f, 0))),
-                  cv::imread(DataPath(std::string(kPairs) + "/" + FrameFile(f, 1))), both);
+      cv::hconcat(cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, 0))),
+                  cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, 1))),
+                  both);
       writer.write(both);
     }
   }
   const std::string from_folder = MakeTempDir("folder-run");
-  ASSERT_EQ(RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", from_folder,
-                    "--first", "1", "--last", "5"})
+  ASSERT_EQ(RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out",
+                           from_folder, "--first", "1", "--last", "5"})
                 .code,
             kExitOk);
-  const RunOutcome r =
-      RunCli({"--video", video, "--layout", "side-by-side", "--calib", calib(), "--out", out_});
+  const RunOutcome r = RunRunCommand(
+      {"--video", video, "--layout", "side-by-side", "--calib", calib(), "--out", out_});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   const std::vector<IdlFrame> a = ReadIdlFile(from_folder + "/detections.idl");
   const std::vector<IdlFrame> b = ReadIdlFile(out_ + "/detections.idl");
@@ -359,29 +347,29 @@ TEST_F(RunCommand, SideBySideVideoGivesTheFoldersDetections) {
   EXPECT_GE(matched, 0.9 * boxes);
   // Bad video sources are errors naming the file.
   const RunOutcome missing =
-      RunCli({"--video", video + ".none", "--calib", calib(), "--out", MakeTempDir("x")});
+      RunRunCommand({"--video", video + ".none", "--calib", calib(), "--out", MakeTempDir("x")});
   EXPECT_EQ(missing.code, kExitError);
   EXPECT_NE(missing.log.find(video + ".none: no such file"), std::string::npos) << missing.log;
-  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs), "--video", video, "--calib", calib(), "--out",
-                    MakeTempDir("y")})
+  EXPECT_EQ(RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--video", video, "--calib",
+                           calib(), "--out", MakeTempDir("y")})
                 .code,
             kExitUsage)
       << "two sources";
 }
 
 TEST_F(RunCommand, BadCommandLineIsAUsageError) {
-  EXPECT_EQ(RunCli({"--sequence", DataPath(kPairs)}).code, kExitUsage);
-  EXPECT_EQ(
-      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", out_, "--first", "-3"})
-          .code,
-      kExitUsage);
+  EXPECT_EQ(RunRunCommand({"--sequence", DataPath(kBahnhofPairs)}).code, kExitUsage);
+  EXPECT_EQ(RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", out_,
+                           "--first", "-3"})
+                .code,
+            kExitUsage);
 }
 
 TEST_F(RunCommand, UnwritableOutputFolder) {
   const std::string file = MakeTempDir("notdir") + "/file";
   stereoped::testing::WriteText(file, "x");
-  const RunOutcome r =
-      RunCli({"--sequence", DataPath(kPairs), "--calib", calib(), "--out", file + "/sub"});
+  const RunOutcome r = RunRunCommand(
+      {"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out", file + "/sub"});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("output folder cannot be created"), std::string::npos) << r.log;
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "detector/roi_extractor.h"
+#include "tests/detector/vga_camera.h"
 
 namespace stereoped::detector {
 using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
@@ -30,30 +31,19 @@ std::vector<groundplane::ObjectPoint> Boxes(const groundplane::GroundPlane& plan
   }
   return points;
 }
-
-stereo::RectifiedGeometry Camera() {
-  stereo::RectifiedGeometry g;
-  g.f_px = 500;
-  g.cx_px = 320;
-  g.cy_px = 240;
-  g.baseline_m = 0.4;
-  g.size = cv::Size(640, 480);
-  return g;
-}
-
 struct Scene {
   groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
   std::vector<groundplane::ObjectPoint> points;
   RoiResult rois;
   ProposalResult Propose(const ProposalOptions& options = {}) const {
-    return ProposePeople({&points, &rois.point_roi, &rois.rois, plane, Camera(), 0.4}, options);
+    return ProposePeople({&points, &rois.point_roi, &rois.rois, plane, VgaCamera(), 0.4}, options);
   }
 };
 
 Scene MakeScene(const std::vector<std::array<double, 5>>& boxes) {
   Scene s;
   s.points = Boxes(s.plane, boxes);
-  s.rois = RoiExtractor(RoiOptions{}).Extract({&s.points, s.plane, Camera(), 1});
+  s.rois = RoiExtractor(RoiOptions{}).Extract({&s.points, s.plane, VgaCamera(), 1});
   return s;
 }
 
@@ -107,7 +97,8 @@ TEST(PersonProposals, DisabledOrEmptyGiveNone) {
   const std::vector<groundplane::ObjectPoint> none;
   const std::vector<int> no_roi;
   const std::vector<Roi> rois;
-  EXPECT_TRUE(ProposePeople({&none, &no_roi, &rois, s.plane, Camera(), 0.4}, {}).proposals.empty());
+  EXPECT_TRUE(
+      ProposePeople({&none, &no_roi, &rois, s.plane, VgaCamera(), 0.4}, {}).proposals.empty());
   EXPECT_TRUE(ProposePeople({}, {}).proposals.empty());
 }
 

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "detector/upper_body_detector.h"
+#include "tests/detector/vga_camera.h"
 
 namespace stereoped::detector {
 using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
@@ -28,17 +28,6 @@ std::vector<groundplane::ObjectPoint> Boxes(const groundplane::GroundPlane& plan
   }
   return points;
 }
-
-stereo::RectifiedGeometry Camera() {
-  stereo::RectifiedGeometry g;
-  g.f_px = 500;
-  g.cx_px = 320;
-  g.cy_px = 240;
-  g.baseline_m = 0.4;
-  g.size = cv::Size(640, 480);
-  return g;
-}
-
 TEST(RoiExtractor, OneRoiPerPersonAndGatesOnHeight) {
   const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
   const auto points = Boxes(plane, {{-1.0, 5.0, 0.5, 1.75},
@@ -46,7 +35,7 @@ TEST(RoiExtractor, OneRoiPerPersonAndGatesOnHeight) {
                                     {0.0, 7.0, 0.3, 0.6}});  // a bollard
   // (No pole: what rises above labeling.object_max_m is elevated structure, never object points.)
   const RoiExtractor extractor{RoiOptions{}};
-  const RoiResult r = extractor.Extract({&points, plane, Camera(), 1});
+  const RoiResult r = extractor.Extract({&points, plane, VgaCamera(), 1});
   EXPECT_EQ(r.components, 3);
   EXPECT_EQ(r.rejected_height, 1);
   ASSERT_EQ(r.rois.size(), 2u);
@@ -67,10 +56,10 @@ TEST(RoiExtractor, SplitsAPersonFromThePoleBesideThem) {
   const auto points = Boxes(plane, {{0.0, 8.0, 0.5, 1.75}, {0.45, 8.0, 0.1, 2.05}});
   RoiOptions options;
   options.split_valley_ratio = 0;  // splitting off: one component
-  const RoiResult joined = RoiExtractor(options).Extract({&points, plane, Camera(), 1});
+  const RoiResult joined = RoiExtractor(options).Extract({&points, plane, VgaCamera(), 1});
   ASSERT_EQ(joined.rois.size(), 1u);
   EXPECT_EQ(joined.splits, 0);
-  const RoiResult split = RoiExtractor(RoiOptions{}).Extract({&points, plane, Camera(), 1});
+  const RoiResult split = RoiExtractor(RoiOptions{}).Extract({&points, plane, VgaCamera(), 1});
   EXPECT_EQ(split.splits, 1);
   ASSERT_EQ(split.rois.size(), 2u);
   // The person's part: centred on x = 0, 0.5 m (31 px at 8 m, +20 %) wide, 1.75 m tall.
@@ -93,12 +82,13 @@ TEST(RoiExtractor, OneStrayPointDoesNotWidenTheBox) {
   const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
   auto points = Boxes(plane, {{0.0, 6.0, 0.5, 1.75}});
   const RoiExtractor extractor{RoiOptions{}};
-  const double clean_width = extractor.Extract({&points, plane, Camera(), 1}).rois.at(0).box.width;
+  const double clean_width =
+      extractor.Extract({&points, plane, VgaCamera(), 1}).rois.at(0).box.width;
   // A point at the person's depth but 60 px to the side, in the same histogram cell row.
   groundplane::ObjectPoint stray = points.front();
   stray.u += 60;
   points.push_back(stray);
-  const RoiResult r = extractor.Extract({&points, plane, Camera(), 1});
+  const RoiResult r = extractor.Extract({&points, plane, VgaCamera(), 1});
   ASSERT_EQ(r.rois.size(), 1u);
   EXPECT_NEAR(r.rois[0].box.width, clean_width, 1.5);
 }
@@ -106,28 +96,9 @@ TEST(RoiExtractor, OneStrayPointDoesNotWidenTheBox) {
 TEST(RoiExtractor, NoObjectPointsGiveNoRois) {
   const RoiExtractor extractor{RoiOptions{}};
   const std::vector<groundplane::ObjectPoint> none;
-  EXPECT_TRUE(extractor.Extract({&none, groundplane::GroundPlane{}, Camera(), 1}).rois.empty());
-  EXPECT_TRUE(extractor.Extract({nullptr, groundplane::GroundPlane{}, Camera(), 1}).rois.empty());
-}
-
-TEST(UpperBodyDetector, EmptyRoiAndEmptyDepthGiveNoDetections) {
-  TemplateBank bank;
-  DepthTemplate t;
-  t.mean = cv::Mat(150, 150, CV_32F, cv::Scalar(1.0f));
-  bank.templates.push_back(t);
-  const UpperBodyDetector detector(bank, UpperBodyDetectorOptions{});
-  const std::vector<Roi> rois(1);  // a zero-sized ROI
-  const cv::Mat depth(480, 640, CV_32F, cv::Scalar(0));
+  EXPECT_TRUE(extractor.Extract({&none, groundplane::GroundPlane{}, VgaCamera(), 1}).rois.empty());
   EXPECT_TRUE(
-      detector.Detect({depth, &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
-  EXPECT_TRUE(
-      detector.Detect({cv::Mat(), &rois, groundplane::GroundPlane{}, Camera()}).detections.empty());
-  std::vector<Roi> big(1);
-  big[0].box = cv::Rect2d(100, 100, 80, 200);
-  big[0].median_depth_m = 5;
-  EXPECT_TRUE(
-      detector.Detect({depth, &big, groundplane::GroundPlane{}, Camera()}).detections.empty())
-      << "no depth in the ROI";
+      extractor.Extract({nullptr, groundplane::GroundPlane{}, VgaCamera(), 1}).rois.empty());
 }
 
 }  // namespace

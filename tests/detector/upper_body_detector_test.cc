@@ -13,22 +13,12 @@
 
 #include "detector/depth_window.h"
 #include "detector/roi_extractor.h"
+#include "tests/detector/vga_camera.h"
 
 namespace stereoped::detector {
 namespace {
 
 constexpr double kF = 500.0, kCx = 320.0, kCy = 240.0, kCameraHeight = 1.0;
-
-stereo::RectifiedGeometry Camera() {
-  stereo::RectifiedGeometry g;
-  g.f_px = kF;
-  g.cx_px = kCx;
-  g.cy_px = kCy;
-  g.baseline_m = 0.4;
-  g.size = cv::Size(640, 480);
-  return g;
-}
-
 groundplane::GroundPlane Level() {
   return groundplane::GroundPlane::FromHeightPitchRoll(kCameraHeight, 0, 0);
 }
@@ -96,7 +86,7 @@ TEST(UpperBodyDetector, FindsARenderedPersonWithTheBoxOnHim) {
     const double z = 6.0;
     const cv::Point2d head = RenderPerson(&depth, x, z);
     const std::vector<Roi> rois = {RoiAround(x, z)};
-    const DetectorResult r = detector.Detect({depth, &rois, Level(), Camera()});
+    const DetectorResult r = detector.Detect({depth, &rois, Level(), VgaCamera()});
     ASSERT_EQ(r.detections.size(), 1u) << "x = " << x;
     const Detection& d = r.detections[0];
     const double side = kF * 1.75 / z / 3.0;  // the window is a third of the person
@@ -137,8 +127,8 @@ TEST(UpperBodyDetector, DistanceBankUsesTheTemplateOfTheWindowsDepth) {
   RenderPerson(&near, 0.0, 4.0);
   RenderPerson(&far, 0.0, 8.0);
   const std::vector<Roi> near_roi = {RoiAround(0.0, 4.0)}, far_roi = {RoiAround(0.0, 8.0)};
-  const DetectorResult rn = detector.Detect({near, &near_roi, Level(), Camera()});
-  const DetectorResult rf = detector.Detect({far, &far_roi, Level(), Camera()});
+  const DetectorResult rn = detector.Detect({near, &near_roi, Level(), VgaCamera()});
+  const DetectorResult rf = detector.Detect({far, &far_roi, Level(), VgaCamera()});
   ASSERT_FALSE(rn.detections.empty());
   ASSERT_FALSE(rf.detections.empty());
   EXPECT_EQ(rn.detections[0].template_index, 0);
@@ -157,14 +147,14 @@ TEST(UpperBodyDetector, TwoPeopleGiveTwoDetectionsAndRoisBeyondRangeNone) {
   RenderPerson(&depth, -1.0, 6.0);
   RenderPerson(&depth, 1.0, 6.0);
   const std::vector<Roi> rois = {RoiAround(-1.0, 6.0), RoiAround(1.0, 6.0)};
-  const DetectorResult r = detector.Detect({depth, &rois, Level(), Camera()});
+  const DetectorResult r = detector.Detect({depth, &rois, Level(), VgaCamera()});
   ASSERT_EQ(r.detections.size(), 2u);
   EXPECT_NE(r.detections[0].roi_index, r.detections[1].roi_index);
   // Beyond max_distance_m the ROI is left to the proposals.
   cv::Mat far(480, 640, CV_32F, cv::Scalar(0));
   RenderPerson(&far, 0.0, 16.0);
   const std::vector<Roi> far_roi = {RoiAround(0.0, 16.0)};
-  EXPECT_TRUE(detector.Detect({far, &far_roi, Level(), Camera()}).detections.empty());
+  EXPECT_TRUE(detector.Detect({far, &far_roi, Level(), VgaCamera()}).detections.empty());
 }
 
 TEST(SuppressNonMaxima, KeepsTheBestOfOverlappingBoxesAndAllSeparateOnes) {
@@ -203,6 +193,26 @@ TEST(DepthWindow, MedianIgnoresZerosAndTheWindowIsNormalisedWithinItsBand) {
   EXPECT_FLOAT_EQ(x.at<float>(2, 2), 0.0f);
   EXPECT_TRUE(NormalisedWindow(depth, cv::Rect2d(0, 0, 10, 10), 40, wo).empty())
       << "no centre depth";
+}
+
+TEST(UpperBodyDetector, EmptyRoiAndEmptyDepthGiveNoDetections) {
+  TemplateBank bank;
+  DepthTemplate t;
+  t.mean = cv::Mat(150, 150, CV_32F, cv::Scalar(1.0f));
+  bank.templates.push_back(t);
+  const UpperBodyDetector detector(bank, UpperBodyDetectorOptions{});
+  const std::vector<Roi> rois(1);  // a zero-sized ROI
+  const cv::Mat depth(480, 640, CV_32F, cv::Scalar(0));
+  EXPECT_TRUE(
+      detector.Detect({depth, &rois, groundplane::GroundPlane{}, VgaCamera()}).detections.empty());
+  EXPECT_TRUE(detector.Detect({cv::Mat(), &rois, groundplane::GroundPlane{}, VgaCamera()})
+                  .detections.empty());
+  std::vector<Roi> big(1);
+  big[0].box = cv::Rect2d(100, 100, 80, 200);
+  big[0].median_depth_m = 5;
+  EXPECT_TRUE(
+      detector.Detect({depth, &big, groundplane::GroundPlane{}, VgaCamera()}).detections.empty())
+      << "no depth in the ROI";
 }
 
 }  // namespace

@@ -21,8 +21,8 @@ foreach(target ${STEREOPED_FUZZ_TARGETS})
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endif()
   if(STEREOPED_BUILD_TESTS)
-    stereoped_add_test(fuzz ${target}_corpus SOURCES ${target}_fuzzer.cc corpus_replay_test.cc
-        DEPS ${STEREOPED_FUZZ_DEPS_${target}})
+    stereoped_add_test(fuzz ${target}_corpus OWN_BINARY
+        SOURCES ${target}_fuzzer.cc corpus_replay_test.cc DEPS ${STEREOPED_FUZZ_DEPS_${target}})
     target_compile_definitions(test_fuzz_${target}_corpus PRIVATE
         STEREOPED_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}")
   endif()
@@ -39,6 +39,6 @@ endif()
 if(STEREOPED_BUILD_TESTS)
   stereoped_add_test(fuzz findings SOURCES findings_test.cc
       DEPS stereoped_app stereoped_io)
-  target_compile_definitions(test_fuzz_findings PRIVATE
+  target_compile_definitions(test_fuzz PRIVATE
       STEREOPED_FUZZ_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/corpus")
 endif()

@@ -8,20 +8,20 @@
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::groundplane {
 using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace {
-
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+using stereoped::testing::kBahnhofCalib;
 
 // Estimated mode on every Bahnhof frame with no prior but a rough guess (1 m high, level):
 // within 2 degrees and 6 cm of the sequence's published reference plane.
 TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
-  STEREOPED_REQUIRE_DATA(kCalib);
-  calib::StereoRig rig = io::ReadStereoRig(stereoped::testing::DataPath(kCalib));
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
+  calib::StereoRig rig = io::ReadStereoRig(stereoped::testing::DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
   const stereo::DisparityEstimator sgbm{stereo::DisparityOptions{}};

@@ -6,7 +6,7 @@ stereoped_add_test(io weights SOURCES weights_test.cc DEPS stereoped_io stereope
 stereoped_add_test(io frame_source SOURCES frame_source_test.cc DEPS stereoped_io opencv_videoio opencv_imgcodecs)
 stereoped_add_test(io prefetching_source SOURCES prefetching_source_test.cc DEPS stereoped_io)
 if(STEREOPED_ROSBAG_FOUND)
-  stereoped_add_test(io bag_source SOURCES bag_source_test.cc
+  stereoped_add_test(io bag_source OWN_BINARY SOURCES bag_source_test.cc
       DEPS stereoped_io opencv_imgcodecs ${STEREOPED_ROS_LIBRARIES})
   target_include_directories(test_io_bag_source SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
       ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}

@@ -11,19 +11,20 @@
 #include <opencv2/videoio.hpp>
 
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::io {
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;
+using stereoped::testing::kBahnhofPairs;
 using stereoped::testing::MakeTempDir;
 
 const char* kKitti = "kitti_odometry_slam_demo";
-const char* kPairs = "eth_bahnhof/stereo_pairs";
 
 std::vector<StereoImages> BahnhofPairs(int first, int last) {
   std::vector<StereoImages> pairs;
-  for (const FramePaths& f : FindFrames(DataPath(kPairs), first, last))
+  for (const FramePaths& f : FindFrames(DataPath(kBahnhofPairs), first, last))
     pairs.push_back(ReadStereoImages(f));
   return pairs;
 }
@@ -93,7 +94,7 @@ TEST(FrameSource, KittiFolderWithTimesAndCalibration) {
 }
 
 TEST(FrameSource, VideosGiveTheSamePairsAsTheFolder) {
-  STEREOPED_REQUIRE_DATA(kPairs);
+  STEREOPED_REQUIRE_DATA(kBahnhofPairs);
   const std::vector<StereoImages> pairs = BahnhofPairs(1, 3);
   const std::string dir = MakeTempDir("videos");
   auto sbs = OpenStereoVideo(WriteVideo(pairs, dir + "/sbs.avi", -1), StereoLayout::kSideBySide);

@@ -36,7 +36,7 @@ TEST(Idl, RoundTrip) {
   EXPECT_TRUE(back[1].boxes.empty());
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string IdlErrorOf(const std::string& text) {
   try {
     ParseIdl(text, "bad.idl");
   } catch (const std::invalid_argument& e) {
@@ -46,14 +46,14 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(Idl, MalformedLinesNameFileLineAndExpectation) {
-  EXPECT_NE(ErrorOf("\"a.png\": (1, 2, 3);\n").find("bad.idl:1: expected ',' after x2"),
+  EXPECT_NE(IdlErrorOf("\"a.png\": (1, 2, 3);\n").find("bad.idl:1: expected ',' after x2"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("\"a.png\";\n\"b.png\": (1, 2, 3, x);\n").find("bad.idl:2: expected y2"),
+  EXPECT_NE(IdlErrorOf("\"a.png\";\n\"b.png\": (1, 2, 3, x);\n").find("bad.idl:2: expected y2"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("\"a.png\": (1, 2, 3, 4)\n").find("';' or '.'"), std::string::npos);
-  EXPECT_NE(ErrorOf("a.png: (1, 2, 3, 4);\n").find("quoted image name"), std::string::npos);
-  EXPECT_NE(ErrorOf("\"a.png\".\n\"b.png\";\n").find("after the final one"), std::string::npos);
-  EXPECT_NE(ErrorOf("\"a.png\";\n\"a.png\";\n").find("listed twice"), std::string::npos);
+  EXPECT_NE(IdlErrorOf("\"a.png\": (1, 2, 3, 4)\n").find("';' or '.'"), std::string::npos);
+  EXPECT_NE(IdlErrorOf("a.png: (1, 2, 3, 4);\n").find("quoted image name"), std::string::npos);
+  EXPECT_NE(IdlErrorOf("\"a.png\".\n\"b.png\";\n").find("after the final one"), std::string::npos);
+  EXPECT_NE(IdlErrorOf("\"a.png\";\n\"a.png\";\n").find("listed twice"), std::string::npos);
 }
 
 TEST(Idl, ReadsTheBahnhofAnnotations) {

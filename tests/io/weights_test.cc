@@ -29,7 +29,7 @@ JointDeepWeights TinyWeights() {
   return w;
 }
 
-std::string ErrorOf(const std::string& text) {
+std::string WeightsErrorOf(const std::string& text) {
   try {
     ParseJointDeepWeights(text, "bad.weights");
   } catch (const std::invalid_argument& e) {
@@ -66,49 +66,54 @@ TEST(JointDeepWeights, RoundTripIsExact) {
 
 TEST(JointDeepWeights, BadFilesAreNamed) {
   const std::string good = JointDeepWeightsText(TinyWeights());
-  EXPECT_NE(ErrorOf("hello\n").find("bad.weights: not a jointDeep weights file"),
+  EXPECT_NE(WeightsErrorOf("hello\n").find("bad.weights: not a jointDeep weights file"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("").find("not a jointDeep weights file"), std::string::npos);
-  EXPECT_NE(ErrorOf(Replace(good, "stereoped-jointdeep-weights 1", "stereoped-jointdeep-weights 7"))
+  EXPECT_NE(WeightsErrorOf("").find("not a jointDeep weights file"), std::string::npos);
+  EXPECT_NE(WeightsErrorOf(
+                Replace(good, "stereoped-jointdeep-weights 1", "stereoped-jointdeep-weights 7"))
                 .find("version 7"),
             std::string::npos);
   // Wrong shape: the file says 2x9 for a 2x3x3x3 conv.
-  EXPECT_NE(ErrorOf(Replace(good, "tensor conv_w 2x3x3x3", "tensor conv_w 2x9"))
+  EXPECT_NE(WeightsErrorOf(Replace(good, "tensor conv_w 2x3x3x3", "tensor conv_w 2x9"))
                 .find("tensor conv_w has shape 2x9, the architecture needs 2x3x3x3"),
             std::string::npos);
   // The architecture changed under the tensors: part 0 is 1x1 in the tensors, 2x1 here.
-  EXPECT_NE(ErrorOf(Replace(good, "architecture part 1 1 1 0 1", "architecture part 1 2 1 0 1"))
-                .find("tensor part_w.0 has shape 1x1x2, the architecture needs 2x1x2"),
-            std::string::npos);
+  EXPECT_NE(
+      WeightsErrorOf(Replace(good, "architecture part 1 1 1 0 1", "architecture part 1 2 1 0 1"))
+          .find("tensor part_w.0 has shape 1x1x2, the architecture needs 2x1x2"),
+      std::string::npos);
   // Truncated: the last tensor and 'end' missing.
   const std::string truncated = good.substr(0, good.find("tensor cls_b"));
-  EXPECT_NE(ErrorOf(truncated).find("missing tensor 'cls_b'"), std::string::npos);
-  EXPECT_NE(ErrorOf(good.substr(0, good.size() - 4)).find("without the 'end' line"),
+  EXPECT_NE(WeightsErrorOf(truncated).find("missing tensor 'cls_b'"), std::string::npos);
+  EXPECT_NE(WeightsErrorOf(good.substr(0, good.size() - 4)).find("without the 'end' line"),
             std::string::npos);
   const std::string cut = good.substr(0, good.find("tensor conv_b") - 30);
-  EXPECT_NE(ErrorOf(cut).find("tensor conv_w"), std::string::npos);
+  EXPECT_NE(WeightsErrorOf(cut).find("tensor conv_w"), std::string::npos);
   // Corrupt values.
   const size_t values = good.find('\n', good.find("tensor conv_w")) + 1;
   std::string corrupt = good;
   corrupt.replace(values, 3, "abc");
-  EXPECT_NE(ErrorOf(corrupt).find("tensor conv_w: value 0 is not a number"), std::string::npos);
+  EXPECT_NE(WeightsErrorOf(corrupt).find("tensor conv_w: value 0 is not a number"),
+            std::string::npos);
   corrupt = good;
   corrupt.replace(values, 0, "nan ");
-  EXPECT_NE(ErrorOf(corrupt).find("not finite"), std::string::npos);
+  EXPECT_NE(WeightsErrorOf(corrupt).find("not finite"), std::string::npos);
   // Unknown and duplicate tensors, bad input lines, a window that does not fit the network.
-  EXPECT_NE(ErrorOf(Replace(good, "tensor cls_w", "tensor cls_x")).find("unknown tensor 'cls_x'"),
+  EXPECT_NE(
+      WeightsErrorOf(Replace(good, "tensor cls_w", "tensor cls_x")).find("unknown tensor 'cls_x'"),
+      std::string::npos);
+  EXPECT_NE(WeightsErrorOf(Replace(good, "input rows 14", "input rows 16")).find("does not match"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(Replace(good, "input rows 14", "input rows 16")).find("does not match"),
+  EXPECT_NE(WeightsErrorOf(Replace(good, "input rows 14\n", "")).find("missing 'input rows'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(Replace(good, "input rows 14\n", "")).find("missing 'input rows'"),
-            std::string::npos);
-  EXPECT_NE(ErrorOf(Replace(good, "architecture pool 2", "architecture pool 5"))
+  EXPECT_NE(WeightsErrorOf(Replace(good, "architecture pool 2", "architecture pool 5"))
                 .find("JointDeepArchitecture::input_rows"),
             std::string::npos);
-  EXPECT_NE(ErrorOf(good + "tensor x 1\n").find("text after 'end'"), std::string::npos);
+  EXPECT_NE(WeightsErrorOf(good + "tensor x 1\n").find("text after 'end'"), std::string::npos);
   // The line number is given.
-  EXPECT_NE(ErrorOf(Replace(good, "input cols 10", "input cols ten")).find("bad.weights: line "),
-            std::string::npos);
+  EXPECT_NE(
+      WeightsErrorOf(Replace(good, "input cols 10", "input cols ten")).find("bad.weights: line "),
+      std::string::npos);
 }
 
 TEST(JointDeepWeights, FilesAndMakeVerifier) {

@@ -4,8 +4,8 @@ stereoped_add_test(pipeline decision_rule SOURCES decision_rule_test.cc DEPS ste
 stereoped_add_test(pipeline detector_bahnhof SOURCES detector_bahnhof_test.cc DEPS stereoped_pipeline stereoped_eval)
 stereoped_add_test(pipeline public_api SOURCES public_api_test.cc DEPS stereoped::stereoped stereoped_io opencv_imgcodecs)
 # The whole detector on Bahnhof with the verifier's portable path: the same people found.
-add_test(NAME pipeline/detector_bahnhof_generic_cpu COMMAND test_pipeline_detector_bahnhof
-         --gtest_filter=*VerifierLowersFalsePositives*)
+add_test(NAME pipeline/detector_bahnhof_generic_cpu COMMAND test_pipeline
+         --gtest_filter=DetectorOnBahnhof.VerifierLowersFalsePositives*)
 set_tests_properties(pipeline/detector_bahnhof_generic_cpu PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
     LABELS pipeline)

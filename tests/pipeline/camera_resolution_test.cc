@@ -16,16 +16,16 @@
 #include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::pipeline {
 namespace {
 using stereoped::testing::DataPath;
-
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
-const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
+using stereoped::testing::kBahnhofAnnotations;
+using stereoped::testing::kBahnhofCalib;
 
 calib::StereoRig BahnhofRig(double scale) {
-  calib::StereoRig rig = io::ReadStereoRig(DataPath(kCalib));
+  calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(static_cast<int>(640 * scale), static_cast<int>(480 * scale));
   for (calib::CameraModel* c : {&rig.left, &rig.right}) {
     // Pixel centres: u' = scale * (u + 0.5) - 0.5.
@@ -75,7 +75,7 @@ std::vector<io::IdlFrame> Detect(double scale, std::vector<std::vector<cv::Rect2
 }
 
 TEST(CameraResolution, RectifiedIntoTheSameCameraWhateverTheResolution) {
-  STEREOPED_REQUIRE_DATA(kCalib);
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   stereo::RectifierOptions options;
   options.max_width_px = 640;
   const stereo::Rectifier vga(BahnhofRig(1.0), options);
@@ -113,8 +113,8 @@ TEST(CameraResolution, RectifiedIntoTheSameCameraWhateverTheResolution) {
 }
 
 TEST(CameraResolution, UpscaledPairsFindTheSamePeople) {
-  STEREOPED_REQUIRE_DATA(kAnnotations);
-  const std::vector<io::IdlFrame> annotations = io::ReadIdlFile(DataPath(kAnnotations));
+  STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
+  const std::vector<io::IdlFrame> annotations = io::ReadIdlFile(DataPath(kBahnhofAnnotations));
   eval::EvaluationOptions options;
   options.min_height_px = 50;
   std::vector<std::vector<cv::Rect2d>> vga_boxes;

@@ -13,6 +13,7 @@
 #include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::pipeline {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -25,9 +26,8 @@ using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 namespace {
 
 using stereoped::testing::DataPath;
-
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
-const char* kAnnotations = "eth_bahnhof/annotations/bahnhof-annot.idl";
+using stereoped::testing::kBahnhofAnnotations;
+using stereoped::testing::kBahnhofCalib;
 
 struct Recall {
   double at_100, at_50;
@@ -35,7 +35,7 @@ struct Recall {
 
 std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig& config,
                              const std::string& verifier_weights = "") {
-  calib::StereoRig rig = io::ReadStereoRig(DataPath(kCalib));
+  calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(bank_path), verifier_weights);
   TimingRecorder timing(FramePipeline::StageNames());
@@ -56,7 +56,7 @@ Recall Evaluate(const std::string& bank_path) {
   config.verifier.kind = verifier::VerifierKind::kNone;  // the depth detector alone
   config.decision.th_hard = 0.05;
   const std::vector<IdlFrame> detections = Detect(bank_path, config);
-  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   EvaluationOptions options;
   options.min_height_px = 100;
   const double at_100 = eval::Evaluate(annotations, detections, options).RecallAtFppi(1.0);
@@ -73,7 +73,7 @@ struct BankCase {
 class DetectorOnBahnhof : public ::testing::TestWithParam<BankCase> {};
 
 TEST_P(DetectorOnBahnhof, RecallAtOneFppi) {
-  STEREOPED_REQUIRE_DATA(kAnnotations);
+  STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
   const BankCase& c = GetParam();
   const std::string bank = stereoped::io::ProjectDataDir() + "/templates/" + c.bank + ".yaml";
   const Recall r = Evaluate(bank);
@@ -106,9 +106,9 @@ TEST(DetectorOnBahnhof, PredecessorTemplate) {
 
 // The paper's claim for the verifier: fewer false positives per image at equal recall.
 TEST(DetectorOnBahnhof, VerifierLowersFalsePositivesAtEqualRecall) {
-  STEREOPED_REQUIRE_DATA(kAnnotations);
+  STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
   const std::string data = stereoped::io::ProjectDataDir();
-  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kAnnotations));
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   EvaluationOptions options;  // >= 50 px
   PipelineConfig config;
   config.verifier.kind = verifier::VerifierKind::kNone;

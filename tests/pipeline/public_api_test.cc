@@ -8,17 +8,17 @@
 #include "io/sequence.h"
 #include "stereoped/stereoped.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped {
 namespace {
 
 using stereoped::testing::DataPath;
-
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
+using stereoped::testing::kBahnhofCalib;
 
 TEST(PublicApi, FindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
-  STEREOPED_REQUIRE_DATA(kCalib);
-  Detector detector = Detector::FromRigFile(DataPath(kCalib));
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
+  Detector detector = Detector::FromRigFile(DataPath(kBahnhofCalib));
   int people = 0;
   for (const io::FramePaths& f : io::FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 2)) {
     const io::StereoImages images = io::ReadStereoImages(f);
@@ -45,9 +45,9 @@ TEST(PublicApi, FindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
 }
 
 TEST(PublicApi, BadInputIsAClearError) {
-  STEREOPED_REQUIRE_DATA(kCalib);
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   EXPECT_THROW(Detector::FromRigFile("/nonexistent/rig.yaml"), std::exception);
-  Detector detector = Detector::FromRigFile(DataPath(kCalib));
+  Detector detector = Detector::FromRigFile(DataPath(kBahnhofCalib));
   EXPECT_THROW(detector.Process(cv::Mat(), cv::Mat()), std::invalid_argument);
   const cv::Mat small(100, 100, CV_8UC3, cv::Scalar(0, 0, 0));
   EXPECT_THROW(detector.Process(small, small), std::invalid_argument);

@@ -1,7 +1,7 @@
 stereoped_add_test(ros_node node_logic SOURCES node_logic_test.cc DEPS stereoped_ros_node)
 # The node on a ROS graph: runs rosmaster (python3-rosmaster); without it the test fails under
 # CI=true and skips elsewhere.
-stereoped_add_test(ros_node node_integration SOURCES node_integration_test.cc
+stereoped_add_test(ros_node node_integration OWN_BINARY SOURCES node_integration_test.cc
     DEPS stereoped_ros_node)
 target_include_directories(test_ros_node_node_integration SYSTEM PRIVATE
     ${STEREOPED_ROSBAG_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE} ${STEREOPED_CLASS_LOADER_INCLUDE}

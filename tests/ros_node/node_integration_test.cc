@@ -26,16 +26,16 @@
 #include "io/sequence.h"
 #include "ros_node/node_logic.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 extern char** environ;  // NOLINT(readability-redundant-declaration): POSIX, for posix_spawnp
 
 namespace stereoped::ros_node {
 namespace {
 using stereoped::testing::DataPath;
+using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 using stereoped::testing::MakeTempDir;
-
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
-const char* kPairs = "eth_bahnhof/stereo_pairs";
 
 // A child process, stopped (SIGINT, then SIGKILL) when it goes out of scope.
 class Child {
@@ -77,7 +77,7 @@ bool WaitFor(double seconds, const Done& done) {
 }
 
 TEST(StereopedNode, PublishesEveryPairOfAPlayedBag) {
-  STEREOPED_REQUIRE_DATA(kCalib);
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   if (std::system("command -v rosmaster >/dev/null 2>&1") != 0) {
     if (stereoped::testing::RunningInCi()) FAIL() << "rosmaster is missing (python3-rosmaster)";
     GTEST_SKIP() << "rosmaster is missing (apt-get install python3-rosmaster)";
@@ -98,7 +98,7 @@ TEST(StereopedNode, PublishesEveryPairOfAPlayedBag) {
   ros::init(argc, argv, "stereoped_node_test", ros::init_options::NoSigintHandler);
   ASSERT_TRUE(WaitFor(20, [] { return ros::master::check(); })) << "no master at " << master;
 
-  const Child node({STEREOPED_NODE_EXE, "_rig:=" + DataPath(kCalib), "__name:=stereoped",
+  const Child node({STEREOPED_NODE_EXE, "_rig:=" + DataPath(kBahnhofCalib), "__name:=stereoped",
                     "left/image_raw:=/cam/left", "right/image_raw:=/cam/right"});
   ASSERT_TRUE(node.started());
   ros::NodeHandle nh;
@@ -115,7 +115,7 @@ TEST(StereopedNode, PublishesEveryPairOfAPlayedBag) {
 
   // The bag: three Bahnhof pairs, 0.1 s apart, as a camera driver would record them.
   const std::string bag_path = dir + "/bahnhof.bag";
-  const std::vector<io::FramePaths> frames = io::FindFrames(DataPath(kPairs), 1, 3);
+  const std::vector<io::FramePaths> frames = io::FindFrames(DataPath(kBahnhofPairs), 1, 3);
   {
     rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
     for (const io::FramePaths& f : frames) {
@@ -129,7 +129,7 @@ TEST(StereopedNode, PublishesEveryPairOfAPlayedBag) {
   }
   // What the node must say for each pair: its frame logic on the same messages.
   NodeOptions options;
-  options.rig_file = DataPath(kCalib);
+  options.rig_file = DataPath(kBahnhofCalib);
   options.publish_image = false;
   NodeLogic expected_logic(options);
   std::vector<nlohmann::json> expected;

@@ -18,13 +18,13 @@
 #include "io/template_bank_io.h"
 #include "pipeline/frame_record.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::ros_node {
 namespace {
 using stereoped::testing::DataPath;
-
-const char* kCalib = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
-const char* kPairs = "eth_bahnhof/stereo_pairs";
+using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 
 sensor_msgs::Image Message(const cv::Mat& bgr, double stamp_s, uint32_t seq) {
   std_msgs::Header h;
@@ -36,22 +36,22 @@ sensor_msgs::Image Message(const cv::Mat& bgr, double stamp_s, uint32_t seq) {
 
 NodeOptions Options() {
   NodeOptions o;
-  o.rig_file = DataPath(kCalib);
+  o.rig_file = DataPath(kBahnhofCalib);
   return o;
 }
 
 TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
-  STEREOPED_REQUIRE_DATA(kCalib);
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   NodeLogic logic(Options());
   // The frame pipeline fed the decoded images directly, without messages.
   const std::string data = io::ProjectDataDir();
-  calib::StereoRig rig = io::ReadStereoRig(DataPath(kCalib));
+  calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   pipeline::FramePipeline reference(pipeline::PipelineConfig{}, rig,
                                     io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                                     data + "/verifier/jointdeep.weights");
   int people = 0;
-  for (const io::FramePaths& f : io::FindFrames(DataPath(kPairs), 1, 3)) {
+  for (const io::FramePaths& f : io::FindFrames(DataPath(kBahnhofPairs), 1, 3)) {
     const io::StereoImages images = io::ReadStereoImages(f);
     const NodeOutputs out = logic.Process(Message(images.left, 100.0 + f.index, f.index),
                                           Message(images.right, 100.0 + f.index, f.index));
@@ -105,9 +105,10 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
 }
 
 TEST(NodeLogic, Mono8PairsAreReadToo) {
-  STEREOPED_REQUIRE_DATA(kCalib);
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   NodeLogic logic(Options());
-  const io::StereoImages images = io::ReadStereoImages(io::FindFrames(DataPath(kPairs), 1, 1)[0]);
+  const io::StereoImages images =
+      io::ReadStereoImages(io::FindFrames(DataPath(kBahnhofPairs), 1, 1)[0]);
   cv::Mat gl, gr;
   cv::cvtColor(images.left, gl, cv::COLOR_BGR2GRAY);
   cv::cvtColor(images.right, gr, cv::COLOR_BGR2GRAY);
@@ -116,7 +117,7 @@ TEST(NodeLogic, Mono8PairsAreReadToo) {
 }
 
 TEST(NodeLogic, BadMessagesAndRigsAreNamedErrors) {
-  STEREOPED_REQUIRE_DATA(kCalib);
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   NodeLogic logic(Options());
   const cv::Mat bgr(480, 640, CV_8UC3, cv::Scalar::all(90));
   sensor_msgs::Image depth = Message(bgr, 1, 1);

@@ -57,11 +57,22 @@ TEST(PascalAnnotation, ReadsInriaBoxes) {
   EXPECT_THROW(ReadPascalBoxes("/nonexistent/a.txt"), std::runtime_error);
 }
 
+// The set with the default options, as train-verifier builds it. Built once for the tests
+// that read it: 3-4 s under the sanitizers.
+const VerifierTrainingSet& DefaultSet() {
+  static const VerifierTrainingSet set = [] {
+    VerifierDataOptions options;
+    options.data_root = DataRoot();
+    return BuildVerifierTrainingSet(options);
+  }();
+  return set;
+}
+
 TEST(VerifierTrainingSet, DisjointSplitAwayFromPeople) {
   STEREOPED_REQUIRE_DATA("mit_pedestrian_crops/pos_64x128");
   VerifierDataOptions options;
   options.data_root = DataRoot();
-  const VerifierTrainingSet set = BuildVerifierTrainingSet(options);
+  const VerifierTrainingSet& set = DefaultSet();
   EXPECT_EQ(set.mit_crops + set.mit_duplicates, 924);
   EXPECT_GE(set.mit_duplicates, 3);  // the data README names 3 duplicate pairs
   EXPECT_EQ(set.train_positives + set.validation_positives, 2 * set.mit_crops);  // with mirrors
@@ -123,7 +134,7 @@ TEST(VerifierTrainingSet, CommittedWeightsOnValidationSplit) {
   VerifierDataOptions options;
   options.data_root = DataRoot();
   ASSERT_EQ(weights.training.at("data_seed"), std::to_string(options.seed));
-  const VerifierTrainingSet set = BuildVerifierTrainingSet(options);
+  const VerifierTrainingSet& set = DefaultSet();
   const VerifierSampleData validation(set, set.validation, weights.input, options);
   const verifier::JointDeepNetwork network(weights.arch, weights.params);
   const training::ValidationFigures f = training::EvaluateJointDeep(network, validation);

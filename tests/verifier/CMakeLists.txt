@@ -3,7 +3,8 @@ stereoped_add_test(verifier network SOURCES network_test.cc DEPS stereoped_verif
 stereoped_add_test(verifier verifier SOURCES verifier_test.cc DEPS stereoped_verifier stereoped_io opencv_imgcodecs opencv_imgproc)
 # The same suite on the portable path, whatever this machine has (the AVX2 / AVX-512 paths are
 # chosen at run time; a binary built here must run on a CPU without them).
-add_test(NAME verifier/verifier_generic_cpu COMMAND test_verifier_verifier)
+get_property(verifier_tests GLOBAL PROPERTY STEREOPED_TEST_COMMAND_verifier_verifier)
+add_test(NAME verifier/verifier_generic_cpu COMMAND ${verifier_tests})
 set_tests_properties(verifier/verifier_generic_cpu PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
     LABELS verifier)

@@ -1,0 +1,49 @@
+#include "tests/support/test_files.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace stereoped::testing {
+
+std::string EthFrameName(int index, int camera, const char* ext) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "image_%08d_%d.%s", index, camera, ext);
+  return name;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> ReadLines(const std::string& path) {
+  std::vector<std::string> lines;
+  std::ifstream in(path);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  return lines;
+}
+
+int NonEmptyLineCount(const std::string& path) {
+  int n = 0;
+  for (const std::string& line : ReadLines(path)) n += !line.empty();
+  return n;
+}
+
+std::vector<std::string> FileNames(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    names.push_back(e.path().filename().string());
+  }
+  return names;
+}
+
+bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+}  // namespace stereoped::testing
