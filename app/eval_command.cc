@@ -36,7 +36,8 @@ struct EvalArgs {
   double detection_height_expansion = 0.0;
   std::string recall_axis = "linear";
   std::string out;
-  bool strict = false;  // a detected frame the annotations lack is an error, not skipped
+  bool strict = false;    // a detected frame the annotations lack is an error, not skipped
+  bool no_plots = false;  // the plots' .plot.json only
   std::string log_level = "info";
 };
 
@@ -195,14 +196,20 @@ int EvaluateRuns(const EvalArgs& args) {
   std::snprintf(subtitle, sizeof(subtitle), "%s, %s, people >= %g px, aspect-ratio resize %s",
                 fs::path(args.annotations).filename().string().c_str(), frames.c_str(),
                 options.min_height_px, options.resize_to_aspect_ratio ? "on" : "off");
-  WarnIfNotDrawn(DrawPlots(
-      {RecallVsFppiPlot((out / "recall_fppi.png").string(), series, subtitle, plot),
-       MissRateVsFppiPlot((out / "miss_rate_fppi.png").string(), series, subtitle, plot)}));
+  const std::vector<PlotRequest> plots = {
+      RecallVsFppiPlot((out / "recall_fppi.png").string(), series, subtitle, plot),
+      MissRateVsFppiPlot((out / "miss_rate_fppi.png").string(), series, subtitle, plot)};
+  if (args.no_plots) {
+    WritePlotSpecs(plots);
+  } else {
+    WarnIfNotDrawn(DrawPlots(plots));
+  }
 
   std::cout << Table(runs, options);
   std::cout << "outputs in " << fs::absolute(out).string()
-            << ": <run>.curve.csv <run>.summary.json recall_fppi.png miss_rate_fppi.png (and their "
-               ".plot.json)\n";
+            << ": <run>.curve.csv <run>.summary.json "
+            << (args.no_plots ? "recall_fppi.plot.json miss_rate_fppi.plot.json (--no-plots)\n"
+                              : "recall_fppi.png miss_rate_fppi.png (and their .plot.json)\n");
   return kExitOk;
 }
 
@@ -246,6 +253,9 @@ int RunEval(int argc, char** argv) {
                  "(10^-2..10^1)")
       ->check(CLI::IsMember({"log", "linear"}));
   cli.add_option("--out", args.out, "output folder (created if missing)")->required();
+  cli.add_flag("--no-plots", args.no_plots,
+               "write the plots' data (.plot.json) but do not draw the PNGs: no python3 is "
+               "started (scripted runs, machines without matplotlib)");
   AddLogLevelOption(cli, &args.log_level);
   const int threads = 1;
   return ParseAndRun(cli, argc, argv, args.log_level, threads, [&] {

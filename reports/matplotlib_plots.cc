@@ -128,6 +128,14 @@ std::string PlotSpecPath(const std::string& png_path) {
   return p.string();
 }
 
+void WritePlotSpecs(const std::vector<PlotRequest>& plots) {
+  for (const PlotRequest& plot : plots) {
+    std::error_code ec;
+    fs::remove(plot.png_path, ec);  // an earlier run's PNG must not count as drawn
+    io::WriteFileAtomically(PlotSpecPath(plot.png_path), plot.spec_json + "\n");
+  }
+}
+
 PlotsDrawn DrawPlots(const std::vector<PlotRequest>& plots, double timeout_s) {
   PlotsDrawn result;
   if (plots.empty()) return result;
@@ -142,13 +150,9 @@ PlotsDrawn DrawPlots(const std::vector<PlotRequest>& plots, double timeout_s) {
       env_python != nullptr && *env_python != 0
           ? std::vector<std::string>{env_python}
           : std::vector<std::string>{"python3", "/usr/bin/python3"};
+  WritePlotSpecs(plots);
   std::vector<std::string> specs;
-  for (const PlotRequest& plot : plots) {
-    std::error_code ec;
-    fs::remove(plot.png_path, ec);  // an earlier run's PNG must not count as drawn
-    io::WriteFileAtomically(PlotSpecPath(plot.png_path), plot.spec_json + "\n");
-    specs.push_back(PlotSpecPath(plot.png_path));
-  }
+  for (const PlotRequest& plot : plots) specs.push_back(PlotSpecPath(plot.png_path));
   for (size_t i = 0; i < pythons.size(); ++i) {
     const std::string& python = pythons[i];
     // The last interpreter is always asked, so that its diagnosis is the one reported.

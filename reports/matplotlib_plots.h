@@ -23,7 +23,12 @@ struct PlotsDrawn {
 // "<dir>/recall_fppi.plot.json" for "<dir>/recall_fppi.png".
 std::string PlotSpecPath(const std::string& png_path);
 
-// Writes each spec to PlotSpecPath (atomically) and draws the PNGs, each written whole or not
+// Writes each spec to PlotSpecPath (atomically), and removes an earlier run's PNG of it: the
+// plots' data without drawing them (no Python started). Throws std::runtime_error when a spec
+// cannot be written.
+void WritePlotSpecs(const std::vector<PlotRequest>& plots);
+
+// Writes each spec as WritePlotSpecs does and draws the PNGs, each written whole or not
 // at all. The interpreter is $STEREOPED_PYTHON when set, else python3 on the PATH. A missing
 // interpreter, missing matplotlib, a failing script or one that runs longer than `timeout_s`
 // (killed) is not an exception: `problem` says which (the specs stay for `redraw`). Throws

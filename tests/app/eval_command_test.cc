@@ -112,14 +112,23 @@ TEST_F(EvalCommand, WritesCurvesSummariesAndPlots) {
 }
 
 TEST_F(EvalCommand, MinHeightAndAspectRatioResize) {
-  const Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl",
-                          "--min-height", "20", "--aspect-ratio-resize", "--out", out_});
+  const Outcome r =
+      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/good.idl", "--min-height",
+            "20", "--aspect-ratio-resize", "--out", out_, "--no-plots"});
   ASSERT_EQ(r.code, kExitOk) << r.log;
   const nlohmann::json good = ReadJson(out_ + "/good.summary.json");  // label from the file name
   EXPECT_EQ(good["counts"]["ground_truth"], 4) << "the 30 px person is real at 20 px";
   EXPECT_EQ(good["counts"]["true_positives"], 4);
   EXPECT_EQ(good["matching"]["aspect_ratio_resize"], true);
   EXPECT_DOUBLE_EQ(good["matching"]["min_height_px"].get<double>(), 20.0);
+  // --no-plots: the plots' data, no PNG, and the summary line says so.
+  for (const char* plot : {"recall_fppi", "miss_rate_fppi"}) {
+    EXPECT_TRUE(fs::exists(out_ + "/" + plot + ".plot.json")) << plot;
+    EXPECT_FALSE(fs::exists(out_ + "/" + plot + ".png")) << plot;
+  }
+  EXPECT_NE(r.out.find("recall_fppi.plot.json miss_rate_fppi.plot.json (--no-plots)"),
+            std::string::npos)
+      << r.out;
 }
 
 TEST_F(EvalCommand, MalformedDetectionLineIsAnErrorNamingFileAndLine) {
@@ -154,7 +163,8 @@ TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsLeftOutUnlessStrict) 
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;
   EXPECT_FALSE(fs::exists(out_));
-  r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl", "--out", out_});
+  r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl", "--out", out_,
+            "--no-plots"});
   EXPECT_EQ(r.code, kExitOk) << r.log;
   EXPECT_NE(r.log.find("1 frame(s) have no line in"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;

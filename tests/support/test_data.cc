@@ -52,7 +52,8 @@ void ExpectPlotDrawn(const std::string& png_path) {
   std::filesystem::path spec(png_path);
   spec.replace_extension(".plot.json");
   EXPECT_TRUE(std::filesystem::exists(spec)) << spec << ": the plot's data";
-  if (!MatplotlibAvailable()) {
+  // A drawn PNG answers whether matplotlib is there; asking python3 costs a second.
+  if (!std::filesystem::exists(png_path) && !MatplotlibAvailable()) {
     EXPECT_FALSE(RunningInCi()) << "python3-matplotlib is missing: " << png_path << " not drawn";
     return;
   }
