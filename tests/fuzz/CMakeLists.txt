@@ -13,21 +13,30 @@ set(STEREOPED_FUZZ_DEPS_template_bank stereoped_io)
 set(STEREOPED_FUZZ_DEPS_predecessor_template stereoped_io)
 set(STEREOPED_FUZZ_DEPS_jointdeep_weights stereoped_io)
 
+# Each target's entry point is compiled once, for its fuzzer and for its corpus replay; the
+# replay's test is compiled once for all targets (the corpus folder comes from the environment).
+if(STEREOPED_BUILD_TESTS)
+  add_library(fuzz_corpus_replay OBJECT corpus_replay_test.cc)
+  target_link_libraries(fuzz_corpus_replay PRIVATE GTest::gtest stereoped_build_flags)
+endif()
 foreach(target ${STEREOPED_FUZZ_TARGETS})
+  add_library(fuzz_${target}_entry OBJECT ${target}_fuzzer.cc)
+  target_include_directories(fuzz_${target}_entry PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(fuzz_${target}_entry PRIVATE ${STEREOPED_FUZZ_DEPS_${target}}
+                                                     stereoped_build_flags)
   if(STEREOPED_BUILD_FUZZERS)
-    add_executable(fuzz_${target} ${target}_fuzzer.cc)
-    target_include_directories(fuzz_${target} PRIVATE ${PROJECT_SOURCE_DIR})
+    add_executable(fuzz_${target} $<TARGET_OBJECTS:fuzz_${target}_entry>)
     target_link_libraries(fuzz_${target} PRIVATE ${STEREOPED_FUZZ_DEPS_${target}} stereoped_build_flags)
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endif()
   if(STEREOPED_BUILD_TESTS)
     stereoped_add_test(fuzz ${target}_corpus OWN_BINARY
-        SOURCES ${target}_fuzzer.cc corpus_replay_test.cc DEPS ${STEREOPED_FUZZ_DEPS_${target}})
-    target_compile_definitions(test_fuzz_${target}_corpus PRIVATE
-        STEREOPED_FUZZ_CORPUS="${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}")
+        SOURCES $<TARGET_OBJECTS:fuzz_${target}_entry> $<TARGET_OBJECTS:fuzz_corpus_replay>
+        DEPS ${STEREOPED_FUZZ_DEPS_${target}})
+    set_property(TEST fuzz/${target}_corpus APPEND PROPERTY ENVIRONMENT
+        "STEREOPED_FUZZ_CORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}")
   endif()
 endforeach()
-
 # The generated seeds (see seed_writer.cc); not part of the suite.
 if(STEREOPED_BUILD_TESTS)
   add_executable(fuzz_seed_writer seed_writer.cc)
