@@ -45,13 +45,12 @@ const Frame& BahnhofFrame() {
 
 void BM_RoiExtraction(benchmark::State& state) {
   const Frame& f = BahnhofFrame();
-  const RoiExtractor extractor{RoiOptions{}};
-  size_t rois = 0;
+  RoiExtractor extractor{RoiOptions{}};
+  RoiResult result;  // reused, as the pipeline does
   for (auto _ : state) {
-    rois = extractor.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride})
-               .rois.size();
+    extractor.Extract({&f.labels.object_points, f.plane, f.geometry, f.labels.stride}, &result);
   }
-  state.counters["rois"] = rois;
+  state.counters["rois"] = result.rois.size();
 }
 BENCHMARK(BM_RoiExtraction)->Unit(benchmark::kMillisecond);
 

@@ -33,79 +33,95 @@ void ProposalOptions::Check() const {
     fail("duplicate_iou. Violated constraint: in (0, 1]");
 }
 
-namespace {
-
-struct RoiPoints {
-  std::vector<int> indices;
-  float lo = std::numeric_limits<float>::max();
-  float hi = std::numeric_limits<float>::lowest();
-};
-
-}  // namespace
-
 ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& o) {
-  o.Check();
+  ProposalScratch scratch;
   ProposalResult result;
+  ProposePeople(input, o, &scratch, &result);
+  return result;
+}
+
+void ProposePeople(const ProposalInput& input, const ProposalOptions& o, ProposalScratch* scratch,
+                   ProposalResult* out) {
+  o.Check();
+  ProposalResult& result = *out;
+  result.proposals.clear();
   if (!o.enabled || !input.object_points || !input.point_roi || !input.rois ||
       input.rois->empty() || input.point_roi->size() != input.object_points->size()) {
-    return result;
+    return;
   }
+  ProposalScratch& s = *scratch;
   const std::vector<groundplane::ObjectPoint>& points = *input.object_points;
-  std::vector<RoiPoints> per_roi(input.rois->size());
+  const int rois = static_cast<int>(input.rois->size());
+  // Each ROI's points in increasing index (a counting sort by ROI), and their lateral extent.
+  s.offsets.assign(rois + 1, 0);
+  s.lo.assign(rois, std::numeric_limits<float>::max());
+  s.hi.assign(rois, std::numeric_limits<float>::lowest());
   for (size_t i = 0; i < points.size(); ++i) {
     const int r = (*input.point_roi)[i];
-    if (r < 0 || r >= static_cast<int>(per_roi.size())) continue;
-    per_roi[r].indices.push_back(static_cast<int>(i));
-    per_roi[r].lo = std::min(per_roi[r].lo, points[i].ground.x());
-    per_roi[r].hi = std::max(per_roi[r].hi, points[i].ground.x());
+    if (r < 0 || r >= rois) continue;
+    ++s.offsets[r + 1];
+    s.lo[r] = std::min(s.lo[r], points[i].ground.x());
+    s.hi[r] = std::max(s.hi[r], points[i].ground.x());
+  }
+  for (int r = 0; r < rois; ++r) s.offsets[r + 1] += s.offsets[r];
+  s.members.resize(s.offsets[rois]);
+  s.next.assign(s.offsets.begin(), s.offsets.end() - 1);
+  for (size_t i = 0; i < points.size(); ++i) {
+    const int r = (*input.point_roi)[i];
+    if (r >= 0 && r < rois) s.members[s.next[r]++] = static_cast<int>(i);
   }
   const int half_window =
       std::max(0, static_cast<int>(std::lround(o.person_width_m / o.bin_m / 2)));
   const int separation = std::max(1, static_cast<int>(std::lround(o.min_separation_m / o.bin_m)));
-  std::vector<double> mass, window;
-  std::vector<float> heights, depths;
-  for (size_t r = 0; r < per_roi.size(); ++r) {
-    const RoiPoints& rp = per_roi[r];
-    if (rp.indices.empty()) continue;
-    const int bins = static_cast<int>((rp.hi - rp.lo) / o.bin_m) + 1;
-    mass.assign(bins, 0.0);
-    for (int i : rp.indices) {
-      const float z = points[i].point.z();
-      mass[static_cast<int>((points[i].ground.x() - rp.lo) / o.bin_m)] += z * z;
+  for (int r = 0; r < rois; ++r) {
+    const int* first = s.members.data() + s.offsets[r];
+    const int* last = s.members.data() + s.offsets[r + 1];
+    if (first == last) continue;
+    const float lo = s.lo[r];
+    const int bins = static_cast<int>((s.hi[r] - lo) / o.bin_m) + 1;
+    s.mass.assign(bins, 0.0);
+    for (const int* i = first; i != last; ++i) {
+      const float z = points[*i].point.z();
+      s.mass[static_cast<int>((points[*i].ground.x() - lo) / o.bin_m)] += z * z;
     }
-    window.assign(bins, 0.0);
+    s.window.assign(bins, 0.0);
     double strongest = 0;
     for (int b = 0; b < bins; ++b) {
       for (int k = std::max(0, b - half_window); k <= std::min(bins - 1, b + half_window); ++k) {
-        window[b] += mass[k];
+        s.window[b] += s.mass[k];
       }
-      strongest = std::max(strongest, window[b]);
+      strongest = std::max(strongest, s.window[b]);
     }
     // Greedy peaks: the strongest bin first, then the next one far enough from those taken.
-    std::vector<int> order(bins);
-    for (int b = 0; b < bins; ++b) order[b] = b;
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return window[a] > window[b]; });
-    std::vector<int> peaks;
-    for (int b : order) {
-      if (static_cast<int>(peaks.size()) >= o.max_per_roi) break;
+    // Ties keep the lower bin first (what a stable sort would give, without its buffer).
+    s.order.resize(bins);
+    for (int b = 0; b < bins; ++b) s.order[b] = b;
+    const std::vector<double>& window = s.window;
+    std::sort(s.order.begin(), s.order.end(), [&](int a, int b) {
+      return window[a] > window[b] || (window[a] == window[b] && a < b);
+    });
+    s.peaks.clear();
+    for (int b : s.order) {
+      if (static_cast<int>(s.peaks.size()) >= o.max_per_roi) break;
       if (window[b] < o.min_peak_fraction * strongest) break;
       bool near_taken = false;
-      for (int p : peaks) near_taken = near_taken || std::abs(p - b) < separation;
-      if (!near_taken) peaks.push_back(b);
+      for (int p : s.peaks) near_taken = near_taken || std::abs(p - b) < separation;
+      if (!near_taken) s.peaks.push_back(b);
     }
-    std::sort(peaks.begin(), peaks.end());
-    for (int peak : peaks) {
-      const float centre = rp.lo + static_cast<float>((peak + 0.5) * o.bin_m);
+    std::sort(s.peaks.begin(), s.peaks.end());
+    for (int peak : s.peaks) {
+      const float centre = lo + static_cast<float>((peak + 0.5) * o.bin_m);
       const float half = static_cast<float>(o.person_width_m / 2);
-      heights.clear();
-      depths.clear();
-      for (int i : rp.indices) {
-        if (std::abs(points[i].ground.x() - centre) > half) continue;
-        heights.push_back(points[i].height_m);
-        depths.push_back(points[i].ground.y());
+      s.heights.clear();
+      s.depths.clear();
+      for (const int* i = first; i != last; ++i) {
+        if (std::abs(points[*i].ground.x() - centre) > half) continue;
+        s.heights.push_back(points[*i].height_m);
+        s.depths.push_back(points[*i].ground.y());
       }
-      if (heights.empty()) continue;
+      if (s.heights.empty()) continue;
+      std::vector<float>& heights = s.heights;
+      std::vector<float>& depths = s.depths;
       const size_t top_k = std::min(heights.size() - 1, heights.size() * 98 / 100);
       std::nth_element(heights.begin(), heights.begin() + top_k, heights.end());
       std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
@@ -126,11 +142,10 @@ ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& 
       const double width_px = input.full_body_aspect * height_px;
       const double u = 0.5 * (foot_px.x + head_px.x);
       p.full_body_box = cv::Rect2d(u - width_px / 2, head_px.y, width_px, height_px);
-      p.roi_index = static_cast<int>(r);
+      p.roi_index = r;
       result.proposals.push_back(p);
     }
   }
-  return result;
 }
 
 }  // namespace stereoped::detector

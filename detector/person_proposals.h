@@ -66,7 +66,17 @@ struct ProposalResult {
   std::vector<Proposal> proposals;  // by ROI, then left to right
 };
 
+// The buffers ProposePeople works in, kept by a caller that proposes every frame.
+struct ProposalScratch {
+  std::vector<int> offsets, members, next, order, peaks;  // members: point indices by ROI
+  std::vector<float> lo, hi, heights, depths;
+  std::vector<double> mass, window;
+};
+
 // Throws std::invalid_argument for bad options; an input without points gives no proposals.
 ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& options);
+// The same into `out`, reusing its vector and `scratch`: no allocation once they have grown.
+void ProposePeople(const ProposalInput& input, const ProposalOptions& options,
+                   ProposalScratch* scratch, ProposalResult* out);
 
 }  // namespace stereoped::detector

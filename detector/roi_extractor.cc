@@ -42,62 +42,6 @@ RoiExtractor::RoiExtractor(const RoiOptions& options) : options_(options) {
 
 namespace {
 
-// Splits `part` (indices into the points) at the deepest valley of its lateral mass profile,
-// recursively, into `out`.
-void SplitLaterally(const std::vector<groundplane::ObjectPoint>& points, std::vector<int> part,
-                    const RoiOptions& o, int depth, std::vector<std::vector<int>>* out) {
-  if (o.split_valley_ratio <= 0 || depth >= 3 || part.size() < 8) {
-    out->push_back(std::move(part));
-    return;
-  }
-  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
-  for (int i : part) {
-    lo = std::min(lo, points[i].ground.x());
-    hi = std::max(hi, points[i].ground.x());
-  }
-  const double bin = o.cell_m;
-  const int bins = static_cast<int>((hi - lo) / bin) + 1;
-  if (bins < 5) {
-    out->push_back(std::move(part));
-    return;
-  }
-  std::vector<double> mass(bins, 0.0);
-  for (int i : part) {
-    const float z = points[i].point.z();
-    mass[static_cast<int>((points[i].ground.x() - lo) / bin)] += z * z;
-  }
-  std::vector<double> smooth(bins);
-  for (int b = 0; b < bins; ++b) {
-    smooth[b] = (2 * mass[b] + (b > 0 ? mass[b - 1] : 0) + (b + 1 < bins ? mass[b + 1] : 0)) / 4;
-  }
-  // Running peaks from both sides.
-  std::vector<double> left(bins), right(bins);
-  for (int b = 0; b < bins; ++b) left[b] = std::max(smooth[b], b > 0 ? left[b - 1] : 0.0);
-  for (int b = bins - 1; b >= 0; --b)
-    right[b] = std::max(smooth[b], b + 1 < bins ? right[b + 1] : 0.0);
-  const int min_bins = std::max(1, static_cast<int>(std::ceil(o.min_part_width_m / bin)));
-  int best = -1;
-  double best_ratio = o.split_valley_ratio;
-  for (int b = min_bins; b < bins - min_bins; ++b) {
-    const double peak = std::min(left[b - 1], right[b + 1]);
-    if (peak <= 0) continue;
-    const double ratio = smooth[b] / peak;
-    if (ratio < best_ratio) {
-      best_ratio = ratio;
-      best = b;
-    }
-  }
-  if (best < 0) {
-    out->push_back(std::move(part));
-    return;
-  }
-  const float cut = lo + static_cast<float>((best + 0.5) * bin);
-  std::vector<int> a, b;
-  for (int i : part) (points[i].ground.x() < cut ? a : b).push_back(i);
-  SplitLaterally(points, std::move(a), o, depth + 1, out);
-  SplitLaterally(points, std::move(b), o, depth + 1, out);
-}
-
 // The q-quantile (q in [0, 1]) of `values`, reordering them; 0 for none.
 float Quantile(std::vector<float>* values, double q) {
   if (values->empty()) return 0.0f;
@@ -108,68 +52,158 @@ float Quantile(std::vector<float>* values, double q) {
 
 }  // namespace
 
-RoiResult RoiExtractor::Extract(const RoiInput& input) const {
+void RoiExtractor::SplitLaterally(const std::vector<groundplane::ObjectPoint>& points, Range range,
+                                  int depth) {
+  Scratch& s = scratch_;
+  const RoiOptions& o = options_;
+  const int count = range.end - range.begin;
+  if (o.split_valley_ratio <= 0 || depth >= 3 || count < 8) {
+    s.parts.push_back(range);
+    return;
+  }
+  const int* part = s.order.data() + range.begin;
+  float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+  for (int j = 0; j < count; ++j) {
+    lo = std::min(lo, points[part[j]].ground.x());
+    hi = std::max(hi, points[part[j]].ground.x());
+  }
+  const double bin = o.cell_m;
+  const int bins = static_cast<int>((hi - lo) / bin) + 1;
+  if (bins < 5) {
+    s.parts.push_back(range);
+    return;
+  }
+  s.mass.assign(bins, 0.0);
+  for (int j = 0; j < count; ++j) {
+    const groundplane::ObjectPoint& p = points[part[j]];
+    const float z = p.point.z();
+    s.mass[static_cast<int>((p.ground.x() - lo) / bin)] += z * z;
+  }
+  s.smooth.resize(bins);
+  for (int b = 0; b < bins; ++b) {
+    s.smooth[b] =
+        (2 * s.mass[b] + (b > 0 ? s.mass[b - 1] : 0) + (b + 1 < bins ? s.mass[b + 1] : 0)) / 4;
+  }
+  // Running peaks from both sides.
+  s.left.resize(bins);
+  s.right.resize(bins);
+  for (int b = 0; b < bins; ++b) s.left[b] = std::max(s.smooth[b], b > 0 ? s.left[b - 1] : 0.0);
+  for (int b = bins - 1; b >= 0; --b)
+    s.right[b] = std::max(s.smooth[b], b + 1 < bins ? s.right[b + 1] : 0.0);
+  const int min_bins = std::max(1, static_cast<int>(std::ceil(o.min_part_width_m / bin)));
+  int best = -1;
+  double best_ratio = o.split_valley_ratio;
+  for (int b = min_bins; b < bins - min_bins; ++b) {
+    const double peak = std::min(s.left[b - 1], s.right[b + 1]);
+    if (peak <= 0) continue;
+    const double ratio = s.smooth[b] / peak;
+    if (ratio < best_ratio) {
+      best_ratio = ratio;
+      best = b;
+    }
+  }
+  if (best < 0) {
+    s.parts.push_back(range);
+    return;
+  }
+  // The points left of the cut, then those right of it, each side in its old order.
+  const float cut = lo + static_cast<float>((best + 0.5) * bin);
+  s.split.assign(part, part + count);
+  int* out = s.order.data() + range.begin;
+  for (int i : s.split) {
+    if (points[i].ground.x() < cut) *out++ = i;
+  }
+  const int mid = static_cast<int>(out - s.order.data());
+  for (int i : s.split) {
+    if (!(points[i].ground.x() < cut)) *out++ = i;
+  }
+  SplitLaterally(points, {range.begin, mid}, depth + 1);
+  SplitLaterally(points, {mid, range.end}, depth + 1);
+}
+
+RoiResult RoiExtractor::Extract(const RoiInput& input) {
   RoiResult result;
-  if (!input.object_points || input.object_points->empty()) return result;
+  Extract(input, &result);
+  return result;
+}
+
+void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
+  RoiResult& result = *out;
+  result.rois.clear();
+  result.point_roi.clear();
+  result.components = result.splits = result.rejected_height = result.rejected_distance = 0;
+  if (!input.object_points || input.object_points->empty()) return;
   const std::vector<groundplane::ObjectPoint>& points = *input.object_points;
+  Scratch& s = scratch_;
   result.point_roi.assign(points.size(), -1);
   const double f = input.geometry.f_px;
   const float area_scale =
       static_cast<float>(input.point_stride_px * input.point_stride_px / (f * f));
   const float inv_cell = static_cast<float>(1.0 / options_.cell_m);
   const float x0 = static_cast<float>(options_.grid_half_width_m);
-  cv::Mat histogram = cv::Mat::zeros(cells_z_, cells_x_, CV_32F);
-  std::vector<int> cell_of(points.size(), -1);
+  s.histogram.create(cells_z_, cells_x_, CV_32F);
+  s.histogram.setTo(0);
+  s.cell_of.assign(points.size(), -1);
   for (size_t i = 0; i < points.size(); ++i) {
     const groundplane::ObjectPoint& p = points[i];
     const int cx = static_cast<int>(std::floor((p.ground.x() + x0) * inv_cell));
     const int cz = static_cast<int>(std::floor(p.ground.y() * inv_cell));
     if (cx < 0 || cx >= cells_x_ || cz < 0 || cz >= cells_z_) continue;
-    histogram.at<float>(cz, cx) += p.point.z() * p.point.z() * area_scale;
-    cell_of[i] = cz * cells_x_ + cx;
+    s.histogram.at<float>(cz, cx) += p.point.z() * p.point.z() * area_scale;
+    s.cell_of[i] = cz * cells_x_ + cx;
   }
   if (options_.blur_sigma_cells > 0) {
-    cv::GaussianBlur(histogram, histogram, cv::Size(0, 0), options_.blur_sigma_cells);
+    cv::GaussianBlur(s.histogram, s.histogram, cv::Size(0, 0), options_.blur_sigma_cells);
   }
-  const cv::Mat occupied = histogram > options_.min_cell_area_m2;
-  cv::Mat labels, stats, centroids;
-  const int n = cv::connectedComponentsWithStats(occupied, labels, stats, centroids, 8, CV_32S);
-  // Gather each component's points.
-  std::vector<std::vector<int>> members(n);
+  cv::compare(s.histogram, options_.min_cell_area_m2, s.occupied, cv::CMP_GT);
+  const int n =
+      cv::connectedComponentsWithStats(s.occupied, s.labels, s.stats, s.centroids, 8, CV_32S);
+  // Each component's points, in increasing index: a counting sort of the points by label.
+  s.label_of.assign(points.size(), 0);
+  s.offsets.assign(n + 1, 0);
   for (size_t i = 0; i < points.size(); ++i) {
-    if (cell_of[i] < 0) continue;
-    const int label = labels.at<int>(cell_of[i] / cells_x_, cell_of[i] % cells_x_);
-    if (label > 0) members[label].push_back(static_cast<int>(i));
+    if (s.cell_of[i] < 0) continue;
+    const int label = s.labels.at<int>(s.cell_of[i] / cells_x_, s.cell_of[i] % cells_x_);
+    s.label_of[i] = label;
+    if (label > 0) ++s.offsets[label + 1];
   }
-  std::vector<std::vector<int>> parts;
+  for (int c = 0; c < n; ++c) s.offsets[c + 1] += s.offsets[c];
+  s.order.resize(s.offsets[n]);
+  s.split.clear();
+  s.split.assign(s.offsets.begin(), s.offsets.end() - 1);  // the next free slot per label
+  for (size_t i = 0; i < points.size(); ++i) {
+    if (s.label_of[i] > 0) s.order[s.split[s.label_of[i]]++] = static_cast<int>(i);
+  }
+  s.parts.clear();
   for (int c = 1; c < n; ++c) {
-    if (stats.at<int>(c, cv::CC_STAT_AREA) < options_.min_component_cells || members[c].empty())
+    const Range component{s.offsets[c], s.offsets[c + 1]};
+    if (s.stats.at<int>(c, cv::CC_STAT_AREA) < options_.min_component_cells ||
+        component.begin == component.end)
       continue;
-    const size_t before = parts.size();
-    SplitLaterally(points, std::move(members[c]), options_, 0, &parts);
-    if (parts.size() > before + 1) ++result.splits;
+    const size_t before = s.parts.size();
+    SplitLaterally(points, component, 0);
+    if (s.parts.size() > before + 1) ++result.splits;
   }
   const double q = options_.extent_percentile;
-  std::vector<float> heights, depths, us, vs;
-  for (const std::vector<int>& part : parts) {
+  for (const Range& part : s.parts) {
     ++result.components;
-    heights.clear();
-    depths.clear();
-    us.clear();
-    vs.clear();
+    s.heights.clear();
+    s.depths.clear();
+    s.us.clear();
+    s.vs.clear();
     double sum_x = 0, sum_z = 0;
-    for (int i : part) {
-      const groundplane::ObjectPoint& p = points[i];
-      heights.push_back(p.height_m);
-      depths.push_back(p.point.z());
-      us.push_back(static_cast<float>(p.u));
-      vs.push_back(static_cast<float>(p.v));
+    for (int j = part.begin; j < part.end; ++j) {
+      const groundplane::ObjectPoint& p = points[s.order[j]];
+      s.heights.push_back(p.height_m);
+      s.depths.push_back(p.point.z());
+      s.us.push_back(static_cast<float>(p.u));
+      s.vs.push_back(static_cast<float>(p.v));
       sum_x += p.ground.x();
       sum_z += p.ground.y();
     }
-    const size_t k = heights.size();
-    const double top = Quantile(&heights, 0.98);
-    const double depth = Quantile(&depths, 0.5);
+    const size_t k = s.heights.size();
+    const double top = Quantile(&s.heights, 0.98);
+    const double depth = Quantile(&s.depths, 0.5);
     if (top < options_.min_top_height_m) {
       ++result.rejected_height;
       continue;
@@ -178,8 +212,8 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
       ++result.rejected_distance;
       continue;
     }
-    const double u_min = Quantile(&us, q), u_max = Quantile(&us, 1.0 - q);
-    const double v_min = Quantile(&vs, options_.top_percentile);
+    const double u_min = Quantile(&s.us, q), u_max = Quantile(&s.us, 1.0 - q);
+    const double v_min = Quantile(&s.vs, options_.top_percentile);
     Roi roi;
     roi.ground_xz = Eigen::Vector2d(sum_x / k, sum_z / k);
     roi.top_height_m = top;
@@ -190,10 +224,11 @@ RoiResult RoiExtractor::Extract(const RoiInput& input) const {
     const double width = (u_max - u_min + input.point_stride_px) * (1.0 + options_.width_growth);
     const double u_centre = 0.5 * (u_min + u_max);
     roi.box = cv::Rect2d(u_centre - width / 2, v_min, width, std::max(1.0, v_bottom - v_min));
-    for (int i : part) result.point_roi[i] = static_cast<int>(result.rois.size());
+    for (int j = part.begin; j < part.end; ++j) {
+      result.point_roi[s.order[j]] = static_cast<int>(result.rois.size());
+    }
     result.rois.push_back(roi);
   }
-  return result;
 }
 
 }  // namespace stereoped::detector

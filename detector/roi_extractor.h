@@ -83,11 +83,31 @@ struct RoiResult {
 class RoiExtractor {
  public:
   explicit RoiExtractor(const RoiOptions& options);
-  RoiResult Extract(const RoiInput& input) const;
+  // Into `out`, reusing its vectors and the extractor's own buffers: once they have grown, a
+  // frame allocates only inside OpenCV's blur and connected components. Not const: the buffers
+  // are the extractor's, so one extractor serves one thread.
+  void Extract(const RoiInput& input, RoiResult* out);
+  RoiResult Extract(const RoiInput& input);
 
  private:
+  // A run of `order` (point indices): one component, or one part of it after the splits.
+  struct Range {
+    int begin = 0, end = 0;
+  };
+  struct Scratch {
+    cv::Mat histogram, occupied, labels, stats, centroids;
+    std::vector<int> cell_of, label_of, offsets, order, split;
+    std::vector<Range> parts;
+    std::vector<double> mass, smooth, left, right;  // SplitLaterally's profiles
+    std::vector<float> heights, depths, us, vs;
+  };
+  // Splits order[range] at the deepest valley of its lateral mass profile, recursively (the
+  // points keep their order within each side), appending the parts to scratch_.parts.
+  void SplitLaterally(const std::vector<groundplane::ObjectPoint>& points, Range range, int depth);
+
   RoiOptions options_;
   int cells_x_ = 0, cells_z_ = 0;
+  Scratch scratch_;
 };
 
 // The image pixel (rectified) of a 3D point in the rectified left camera frame.

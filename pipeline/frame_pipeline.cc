@@ -74,8 +74,9 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
   }
   {
     ScopedStageTimer t(timing, "roi");
-    out_.rois = roi_.Extract(
-        {&out_.labels.object_points, out_.ground.plane, rectifier_.geometry(), out_.labels.stride});
+    roi_.Extract(
+        {&out_.labels.object_points, out_.ground.plane, rectifier_.geometry(), out_.labels.stride},
+        &out_.rois);
     out_.rois_raw.clear();
     for (const detector::Roi& roi : out_.rois.rois) {
       out_.rois_raw.push_back(rectifier_.BoxRectifiedToRaw(roi.box));
@@ -84,7 +85,7 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
   out_.candidates.clear();
   out_.detections.clear();
   out_.detector = {};
-  out_.proposals = {};
+  out_.proposals.proposals.clear();
   if (!detector_) return out_;
   {
     ScopedStageTimer t(timing, "detector");
@@ -92,10 +93,10 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
         {out_.depth.depth_m, &out_.rois.rois, out_.ground.plane, rectifier_.geometry()});
     // Appearance proposals only where an appearance classifier can score them.
     if (verifier_) {
-      out_.proposals = detector::ProposePeople(
+      detector::ProposePeople(
           {&out_.labels.object_points, &out_.rois.point_roi, &out_.rois.rois, out_.ground.plane,
            rectifier_.geometry(), detector_->bank().full_body_aspect},
-          config_.proposals);
+          config_.proposals, &proposal_scratch_, &out_.proposals);
     }
   }
   {

@@ -95,6 +95,7 @@ class FramePipeline {
   std::optional<detector::UpperBodyDetector> detector_;
   std::unique_ptr<verifier::Verifier> verifier_;
   FrameOutput out_;
+  detector::ProposalScratch proposal_scratch_;
   // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
   void Decide(const io::StereoImages& images);
   cv::Mat gray_[2];

@@ -102,6 +102,32 @@ TEST(PersonProposals, DisabledOrEmptyGiveNone) {
   EXPECT_TRUE(ProposePeople({}, {}).proposals.empty());
 }
 
+// The frame loop proposes into one result with one scratch: after a busy scene, a quiet one
+// gives exactly what a fresh call gives, and an empty input leaves nothing behind.
+TEST(PersonProposals, AReusedScratchAndResultGiveWhatAFreshCallGives) {
+  const Scene busy = MakeScene({{{-0.3, 7.0, 0.55, 1.75, 0.2}},
+                                {{0.3, 7.0, 0.55, 1.7, 0.2}},
+                                {{-2.0, 12.0, 0.5, 1.8, 0.2}}});
+  const Scene quiet = MakeScene({{{1.0, 9.0, 0.5, 1.6, 0.2}}});
+  ProposalScratch scratch;
+  ProposalResult reused;
+  const auto input = [](const Scene& s) {
+    return ProposalInput{&s.points, &s.rois.point_roi, &s.rois.rois, s.plane, VgaCamera(), 0.4};
+  };
+  ProposePeople(input(busy), {}, &scratch, &reused);
+  ASSERT_EQ(reused.proposals.size(), 3u);
+  ProposePeople(input(quiet), {}, &scratch, &reused);
+  const ProposalResult fresh = quiet.Propose();
+  ASSERT_EQ(reused.proposals.size(), fresh.proposals.size());
+  ASSERT_EQ(fresh.proposals.size(), 1u);
+  EXPECT_EQ(reused.proposals[0].full_body_box, fresh.proposals[0].full_body_box);
+  EXPECT_EQ(reused.proposals[0].ground_xz, fresh.proposals[0].ground_xz);
+  EXPECT_EQ(reused.proposals[0].height_m, fresh.proposals[0].height_m);
+  EXPECT_EQ(reused.proposals[0].roi_index, fresh.proposals[0].roi_index);
+  ProposePeople({}, {}, &scratch, &reused);
+  EXPECT_TRUE(reused.proposals.empty());
+}
+
 TEST(PersonProposals, OptionsAreChecked) {
   EXPECT_NO_THROW(ProposalOptions{}.Check());
   ProposalOptions o;

@@ -34,7 +34,7 @@ TEST(RoiExtractor, OneRoiPerPersonAndGatesOnHeight) {
                                     {1.5, 9.0, 0.5, 1.6},    // two people
                                     {0.0, 7.0, 0.3, 0.6}});  // a bollard
   // (No pole: what rises above labeling.object_max_m is elevated structure, never object points.)
-  const RoiExtractor extractor{RoiOptions{}};
+  RoiExtractor extractor{RoiOptions{}};
   const RoiResult r = extractor.Extract({&points, plane, VgaCamera(), 1});
   EXPECT_EQ(r.components, 3);
   EXPECT_EQ(r.rejected_height, 1);
@@ -81,7 +81,7 @@ TEST(RoiExtractor, SplitsAPersonFromThePoleBesideThem) {
 TEST(RoiExtractor, OneStrayPointDoesNotWidenTheBox) {
   const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
   auto points = Boxes(plane, {{0.0, 6.0, 0.5, 1.75}});
-  const RoiExtractor extractor{RoiOptions{}};
+  RoiExtractor extractor{RoiOptions{}};
   const double clean_width =
       extractor.Extract({&points, plane, VgaCamera(), 1}).rois.at(0).box.width;
   // A point at the person's depth but 60 px to the side, in the same histogram cell row.
@@ -93,8 +93,37 @@ TEST(RoiExtractor, OneStrayPointDoesNotWidenTheBox) {
   EXPECT_NEAR(r.rois[0].box.width, clean_width, 1.5);
 }
 
+// The frame loop extracts into one result with one extractor: after a scene with a split, an
+// open one gives exactly what a fresh extractor gives, and no points leave nothing behind.
+TEST(RoiExtractor, AReusedExtractorAndResultGiveWhatAFreshOneGives) {
+  const groundplane::GroundPlane plane = groundplane::GroundPlane::FromHeightPitchRoll(1.0, 0, 0);
+  const auto busy =
+      Boxes(plane, {{0.0, 8.0, 0.5, 1.75}, {0.45, 8.0, 0.1, 2.05}, {-3, 14, 0.6, 1.8}});
+  const auto open = Boxes(plane, {{1.5, 11.0, 0.5, 1.7}});
+  RoiExtractor reused_extractor{RoiOptions{}};
+  RoiResult reused;
+  reused_extractor.Extract({&busy, plane, VgaCamera(), 1}, &reused);
+  ASSERT_EQ(reused.splits, 1);
+  ASSERT_EQ(reused.rois.size(), 3u);
+  reused_extractor.Extract({&open, plane, VgaCamera(), 1}, &reused);
+  const RoiResult fresh = RoiExtractor(RoiOptions{}).Extract({&open, plane, VgaCamera(), 1});
+  ASSERT_EQ(fresh.rois.size(), 1u);
+  ASSERT_EQ(reused.rois.size(), fresh.rois.size());
+  EXPECT_EQ(reused.rois[0].box, fresh.rois[0].box);
+  EXPECT_EQ(reused.rois[0].ground_xz, fresh.rois[0].ground_xz);
+  EXPECT_EQ(reused.rois[0].point_count, fresh.rois[0].point_count);
+  EXPECT_EQ(reused.point_roi, fresh.point_roi);
+  EXPECT_EQ(reused.splits, fresh.splits);
+  EXPECT_EQ(reused.components, fresh.components);
+  const std::vector<groundplane::ObjectPoint> none;
+  reused_extractor.Extract({&none, plane, VgaCamera(), 1}, &reused);
+  EXPECT_TRUE(reused.rois.empty());
+  EXPECT_TRUE(reused.point_roi.empty());
+  EXPECT_EQ(reused.components, 0);
+}
+
 TEST(RoiExtractor, NoObjectPointsGiveNoRois) {
-  const RoiExtractor extractor{RoiOptions{}};
+  RoiExtractor extractor{RoiOptions{}};
   const std::vector<groundplane::ObjectPoint> none;
   EXPECT_TRUE(extractor.Extract({&none, groundplane::GroundPlane{}, VgaCamera(), 1}).rois.empty());
   EXPECT_TRUE(
