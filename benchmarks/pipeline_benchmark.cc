@@ -164,9 +164,14 @@ BENCHMARK(BM_CameraResolution)
     ->Iterations(30);
 
 // Heap allocations per frame in steady state (after every frame was seen once), and the first
-// frame's time against the steady-state median (issue 17: zero allocations; first <= 2x).
+// frame's time against the steady-state median (issue 17: zero allocations; first <= 2x), with
+// the pipeline's construction apart (it prepares the per-pixel buffers).
 void BM_AllocationsPerFrame(benchmark::State& state) {
-  FramePipeline pipeline = DefaultPipeline();
+  const auto construct_start = std::chrono::steady_clock::now();
+  FramePipeline pipeline = DefaultPipeline();  // reads the bank and the weights, too
+  const double construct_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - construct_start)
+          .count();
   const std::vector<StereoImages> frames = BahnhofFrames();
   const long long first_allocations = g_allocations.load();
   const auto first_start = std::chrono::steady_clock::now();
@@ -194,6 +199,7 @@ void BM_AllocationsPerFrame(benchmark::State& state) {
   state.counters["allocated_MB_per_frame"] =
       benchmark::Counter(static_cast<double>(bytes) / 1e6, benchmark::Counter::kAvgIterations);
   state.counters["first_frame_allocations"] = static_cast<double>(first_frame_allocations);
+  state.counters["construct_ms"] = construct_ms;
   state.counters["first_frame_ms"] = first_ms;
   state.counters["first_over_median"] = ms.empty() ? 0.0 : first_ms / ms[ms.size() / 2];
 }

@@ -41,6 +41,21 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
   } else if (bank) {
     verifier_ = verifier::MakeVerifier(config.verifier, nullptr);
   }
+  PrepareFrameBuffers(rig.image_size);
+}
+
+void FramePipeline::PrepareFrameBuffers(const cv::Size& raw_size) {
+  // A blank pair through the per-pixel stages that keep no state from frame to frame. Every frame
+  // overwrites all they write; the ground estimator, which tracks, is not run.
+  for (cv::Mat& g : gray_) {
+    g.create(raw_size, CV_8U);
+    g.setTo(0);
+  }
+  rectifier_.Rectify(gray_[0], gray_[1], &out_.rectified);
+  disparity_.Compute(out_.rectified.left, out_.rectified.right, &out_.disparity);
+  depth_.Project(out_.disparity.disparity_px, &out_.depth);
+  labeler_.Label({out_.depth.points, rectifier_.geometry().f_px, config_.ground.ConfiguredPlane()},
+                 &out_.labels);
 }
 
 std::vector<std::string> FramePipeline::StageNames() {

@@ -78,7 +78,8 @@ class FramePipeline {
   static std::vector<std::string> StageNames();
 
   // The result stays valid until the next call: its buffers are reused from frame to frame,
-  // because fresh pages (first touch) cost more than some stages' work.
+  // because fresh pages (first touch) cost more than some stages' work; the per-pixel ones are
+  // allocated and touched by the constructor.
   // `timing` may be null.
   const FrameOutput& Process(const io::StereoImages& images, TimingRecorder* timing);
 
@@ -98,6 +99,10 @@ class FramePipeline {
   detector::ProposalScratch proposal_scratch_;
   // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
   void Decide(const io::StereoImages& images);
+  // Allocates and first touches the per-pixel buffers (the stages' and SGBM's own, ~10 MB at
+  // 640x480) while the pipeline is built, so that they do not fall in its first frame: a fresh
+  // 4 KB page costs about 13 us on the machine measured (issue 17).
+  void PrepareFrameBuffers(const cv::Size& raw_size);
   cv::Mat gray_[2];
 };
 
