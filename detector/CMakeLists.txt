@@ -1,6 +1,7 @@
 stereoped_add_library(stereoped_detector
   SOURCES
     depth_window.cc
+    index_groups.cc
     template_bank.cc
     roi_extractor.cc
     person_proposals.cc

@@ -52,33 +52,21 @@ void ProposePeople(const ProposalInput& input, const ProposalOptions& o, Proposa
   ProposalScratch& s = *scratch;
   const std::vector<groundplane::ObjectPoint>& points = *input.object_points;
   const int rois = static_cast<int>(input.rois->size());
-  // Each ROI's points in increasing index (a counting sort by ROI), and their lateral extent.
-  s.offsets.assign(rois + 1, 0);
-  s.lo.assign(rois, std::numeric_limits<float>::max());
-  s.hi.assign(rois, std::numeric_limits<float>::lowest());
-  for (size_t i = 0; i < points.size(); ++i) {
-    const int r = (*input.point_roi)[i];
-    if (r < 0 || r >= rois) continue;
-    ++s.offsets[r + 1];
-    s.lo[r] = std::min(s.lo[r], points[i].ground.x());
-    s.hi[r] = std::max(s.hi[r], points[i].ground.x());
-  }
-  for (int r = 0; r < rois; ++r) s.offsets[r + 1] += s.offsets[r];
-  s.members.resize(s.offsets[rois]);
-  s.next.assign(s.offsets.begin(), s.offsets.end() - 1);
-  for (size_t i = 0; i < points.size(); ++i) {
-    const int r = (*input.point_roi)[i];
-    if (r >= 0 && r < rois) s.members[s.next[r]++] = static_cast<int>(i);
-  }
+  // Each ROI's points, in increasing index.
+  s.by_roi.Build(*input.point_roi, rois);
   const int half_window =
       std::max(0, static_cast<int>(std::lround(o.person_width_m / o.bin_m / 2)));
   const int separation = std::max(1, static_cast<int>(std::lround(o.min_separation_m / o.bin_m)));
   for (int r = 0; r < rois; ++r) {
-    const int* first = s.members.data() + s.offsets[r];
-    const int* last = s.members.data() + s.offsets[r + 1];
+    const int* first = s.by_roi.members.data() + s.by_roi.begin(r);
+    const int* last = s.by_roi.members.data() + s.by_roi.end(r);
     if (first == last) continue;
-    const float lo = s.lo[r];
-    const int bins = static_cast<int>((s.hi[r] - lo) / o.bin_m) + 1;
+    float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
+    for (const int* i = first; i != last; ++i) {
+      lo = std::min(lo, points[*i].ground.x());
+      hi = std::max(hi, points[*i].ground.x());
+    }
+    const int bins = static_cast<int>((hi - lo) / o.bin_m) + 1;
     s.mass.assign(bins, 0.0);
     for (const int* i = first; i != last; ++i) {
       const float z = points[*i].point.z();

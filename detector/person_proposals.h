@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "detector/index_groups.h"
 #include "detector/roi_extractor.h"
 #include "groundplane/ground_plane.h"
 #include "groundplane/structure_labeler.h"
@@ -68,8 +69,9 @@ struct ProposalResult {
 
 // The buffers ProposePeople works in, kept by a caller that proposes every frame.
 struct ProposalScratch {
-  std::vector<int> offsets, members, next, order, peaks;  // members: point indices by ROI
-  std::vector<float> lo, hi, heights, depths;
+  IndexGroups by_roi;  // the object points of each ROI
+  std::vector<int> order, peaks;
+  std::vector<float> heights, depths;
   std::vector<double> mass, window;
 };
 

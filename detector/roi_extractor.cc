@@ -61,7 +61,7 @@ void RoiExtractor::SplitLaterally(const std::vector<groundplane::ObjectPoint>& p
     s.parts.push_back(range);
     return;
   }
-  const int* part = s.order.data() + range.begin;
+  const int* part = s.components.members.data() + range.begin;
   float lo = std::numeric_limits<float>::max(), hi = std::numeric_limits<float>::lowest();
   for (int j = 0; j < count; ++j) {
     lo = std::min(lo, points[part[j]].ground.x());
@@ -109,11 +109,11 @@ void RoiExtractor::SplitLaterally(const std::vector<groundplane::ObjectPoint>& p
   // The points left of the cut, then those right of it, each side in its old order.
   const float cut = lo + static_cast<float>((best + 0.5) * bin);
   s.split.assign(part, part + count);
-  int* out = s.order.data() + range.begin;
+  int* out = s.components.members.data() + range.begin;
   for (int i : s.split) {
     if (points[i].ground.x() < cut) *out++ = i;
   }
-  const int mid = static_cast<int>(out - s.order.data());
+  const int mid = static_cast<int>(out - s.components.members.data());
   for (int i : s.split) {
     if (!(points[i].ground.x() < cut)) *out++ = i;
   }
@@ -158,25 +158,17 @@ void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
   cv::compare(s.histogram, options_.min_cell_area_m2, s.occupied, cv::CMP_GT);
   const int n =
       cv::connectedComponentsWithStats(s.occupied, s.labels, s.stats, s.centroids, 8, CV_32S);
-  // Each component's points, in increasing index: a counting sort of the points by label.
-  s.label_of.assign(points.size(), 0);
-  s.offsets.assign(n + 1, 0);
+  // Each component's points, in increasing index (label 0 is the background).
+  s.label_of.assign(points.size(), -1);
   for (size_t i = 0; i < points.size(); ++i) {
     if (s.cell_of[i] < 0) continue;
     const int label = s.labels.at<int>(s.cell_of[i] / cells_x_, s.cell_of[i] % cells_x_);
-    s.label_of[i] = label;
-    if (label > 0) ++s.offsets[label + 1];
+    if (label > 0) s.label_of[i] = label;
   }
-  for (int c = 0; c < n; ++c) s.offsets[c + 1] += s.offsets[c];
-  s.order.resize(s.offsets[n]);
-  s.split.clear();
-  s.split.assign(s.offsets.begin(), s.offsets.end() - 1);  // the next free slot per label
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (s.label_of[i] > 0) s.order[s.split[s.label_of[i]]++] = static_cast<int>(i);
-  }
+  s.components.Build(s.label_of, n);
   s.parts.clear();
   for (int c = 1; c < n; ++c) {
-    const Range component{s.offsets[c], s.offsets[c + 1]};
+    const Range component{s.components.begin(c), s.components.end(c)};
     if (s.stats.at<int>(c, cv::CC_STAT_AREA) < options_.min_component_cells ||
         component.begin == component.end)
       continue;
@@ -193,7 +185,7 @@ void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
     s.vs.clear();
     double sum_x = 0, sum_z = 0;
     for (int j = part.begin; j < part.end; ++j) {
-      const groundplane::ObjectPoint& p = points[s.order[j]];
+      const groundplane::ObjectPoint& p = points[s.components.members[j]];
       s.heights.push_back(p.height_m);
       s.depths.push_back(p.point.z());
       s.us.push_back(static_cast<float>(p.u));
@@ -225,7 +217,7 @@ void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
     const double u_centre = 0.5 * (u_min + u_max);
     roi.box = cv::Rect2d(u_centre - width / 2, v_min, width, std::max(1.0, v_bottom - v_min));
     for (int j = part.begin; j < part.end; ++j) {
-      result.point_roi[s.order[j]] = static_cast<int>(result.rois.size());
+      result.point_roi[s.components.members[j]] = static_cast<int>(result.rois.size());
     }
     result.rois.push_back(roi);
   }

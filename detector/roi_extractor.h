@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "detector/index_groups.h"
 #include "groundplane/ground_plane.h"
 #include "groundplane/structure_labeler.h"
 #include "stereo/rectified_geometry.h"
@@ -90,18 +91,20 @@ class RoiExtractor {
   RoiResult Extract(const RoiInput& input);
 
  private:
-  // A run of `order` (point indices): one component, or one part of it after the splits.
+  // A run of scratch_.components.members (point indices): one component, or one part of it
+  // after the splits.
   struct Range {
     int begin = 0, end = 0;
   };
   struct Scratch {
     cv::Mat histogram, occupied, labels, stats, centroids;
-    std::vector<int> cell_of, label_of, offsets, order, split;
+    std::vector<int> cell_of, label_of, split;
+    IndexGroups components;  // the points by component label
     std::vector<Range> parts;
     std::vector<double> mass, smooth, left, right;  // SplitLaterally's profiles
     std::vector<float> heights, depths, us, vs;
   };
-  // Splits order[range] at the deepest valley of its lateral mass profile, recursively (the
+  // Splits members[range] at the deepest valley of its lateral mass profile, recursively (the
   // points keep their order within each side), appending the parts to scratch_.parts.
   void SplitLaterally(const std::vector<groundplane::ObjectPoint>& points, Range range, int depth);
 

@@ -99,9 +99,9 @@ class FramePipeline {
   detector::ProposalScratch proposal_scratch_;
   // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
   void Decide(const io::StereoImages& images);
-  // Allocates and first touches the per-pixel buffers (the stages' and SGBM's own, ~10 MB at
-  // 640x480) while the pipeline is built, so that they do not fall in its first frame: a fresh
-  // 4 KB page costs about 13 us on the machine measured (issue 17).
+  // Allocates and first touches the per-pixel buffers (the stages' and SGBM's own; depth's
+  // alone are 5 MB at 640x480) while the pipeline is built, so that they do not fall in its
+  // first frame: a fresh 4 KB page cost about 13 us on the machine measured (issue 17).
   void PrepareFrameBuffers(const cv::Size& raw_size);
   cv::Mat gray_[2];
 };

@@ -31,6 +31,7 @@ using stereoped::testing::kBahnhofCalib;
 using stereoped::testing::kBahnhofPairs;
 using stereoped::testing::MakeTempDir;
 using stereoped::testing::NonEmptyLineCount;
+using stereoped::testing::ReadText;
 
 using RunOutcome = stereoped::testing::CliOutcome;
 
@@ -159,11 +160,7 @@ TEST_F(RunCommand, TwoThreadsGiveTheSameOutputsInTheSameOrder) {
   ASSERT_EQ(ra.size(), 5u);
   EXPECT_TRUE(ra.front().contains("detections")) << ra.front().dump();
   EXPECT_EQ(RecordsWithoutTime(out_ + "/detections.jsonl"), ra);
-  std::ifstream ia(one + "/detections.idl"), ib(out_ + "/detections.idl");
-  std::stringstream sa, sb;
-  sa << ia.rdbuf();
-  sb << ib.rdbuf();
-  EXPECT_EQ(sb.str(), sa.str());
+  EXPECT_EQ(ReadText(out_ + "/detections.idl"), ReadText(one + "/detections.idl"));
   EXPECT_EQ(NonEmptyLineCount(out_ + "/timing.csv"), 6);
 }
 

@@ -23,6 +23,7 @@ namespace {
 using stereoped::testing::DataPath;
 using stereoped::testing::kBahnhofAnnotations;
 using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 
 calib::StereoRig BahnhofRig(double scale) {
   calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
@@ -55,7 +56,7 @@ std::vector<io::IdlFrame> Detect(double scale, std::vector<std::vector<cv::Rect2
                          data + "/verifier/jointdeep.weights");
   EXPECT_EQ(pipeline.rectifier().geometry().size, cv::Size(640, 480)) << "scale " << scale;
   std::vector<io::IdlFrame> detections;
-  for (const io::FramePaths& frame : io::FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 5)) {
+  for (const io::FramePaths& frame : io::FindFrames(DataPath(kBahnhofPairs), 1, 5)) {
     const FrameOutput& out =
         pipeline.Process(Upscaled(io::ReadStereoImages(frame), scale), nullptr);
     io::IdlFrame f;

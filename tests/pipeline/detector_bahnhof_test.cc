@@ -28,6 +28,7 @@ namespace {
 using stereoped::testing::DataPath;
 using stereoped::testing::kBahnhofAnnotations;
 using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 
 struct Recall {
   double at_100, at_50;
@@ -40,7 +41,7 @@ std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig&
   FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(bank_path), verifier_weights);
   TimingRecorder timing(FramePipeline::StageNames());
   std::vector<IdlFrame> detections;
-  for (const FramePaths& frame : FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 5)) {
+  for (const FramePaths& frame : FindFrames(DataPath(kBahnhofPairs), 1, 5)) {
     const FrameOutput& out = pipeline.Process(ReadStereoImages(frame), &timing);
     IdlFrame f;
     f.name = frame.annotation_name;

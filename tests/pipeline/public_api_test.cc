@@ -15,12 +15,13 @@ namespace {
 
 using stereoped::testing::DataPath;
 using stereoped::testing::kBahnhofCalib;
+using stereoped::testing::kBahnhofPairs;
 
 TEST(PublicApi, FindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
   STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   Detector detector = Detector::FromRigFile(DataPath(kBahnhofCalib));
   int people = 0;
-  for (const io::FramePaths& f : io::FindFrames(DataPath("eth_bahnhof/stereo_pairs"), 1, 2)) {
+  for (const io::FramePaths& f : io::FindFrames(DataPath(kBahnhofPairs), 1, 2)) {
     const io::StereoImages images = io::ReadStereoImages(f);
     const FrameResult untimed = detector.Process(images.left, images.right, f.index * 0.1);
     EXPECT_TRUE(untimed.timing.empty());
