@@ -388,8 +388,9 @@ int RunFrames(RunArgs args, const std::string& command_line) {
           }
           if (args.save_depth) {
             WritePngAtomically(folder.Path(FramePngName(frame, "disparity")),
-                               reports::ColorizeDisparity(out.disparity.disparity_px,
-                                                          config.disparity.num_disparities_px));
+                               reports::ColorizeDisparity(
+                                   out.disparity.disparity_px,
+                                   loop.pipeline()->disparity_options().num_disparities_px));
           }
           if (args.save_labels) {
             WritePngAtomically(folder.Path(FramePngName(frame, "labels")),
@@ -413,6 +414,16 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                        p.rectifier().geometry().f_px, p.rectifier().geometry().baseline_m,
                        rectified.width, rectified.height, sized.image_size.width,
                        sized.image_size.height);
+          const stereo::DisparityOptions& d = p.disparity_options();
+          const double s = d.processing_scale;
+          const double f_b = p.rectifier().geometry().f_px * p.rectifier().geometry().baseline_m;
+          spdlog::info(
+              "matcher: scale {:.3f}{} ({}x{}), {} px search range at full resolution (nearest "
+              "depth {:.2f} m); one disparity px spans {:.2f} m at 15 m",
+              s, config.disparity.processing_scale == 0.0 ? " (auto)" : "",
+              static_cast<int>(std::lround(rectified.width * s)),
+              static_cast<int>(std::lround(rectified.height * s)), d.num_disparities_px,
+              f_b / (d.min_disparity_px + d.num_disparities_px), 15.0 * 15.0 / (f_b * s));
         },
         [&] {
           timing_csv.WriteLine(timing.CsvRow(static_cast<size_t>(timing.frame_count() - 1)));

@@ -4,6 +4,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "stereo/disparity_estimator.h"
+
 namespace stereoped::app {
 namespace {
 
@@ -12,8 +14,7 @@ constexpr double kLowValidDepth = 0.35;
 
 }  // namespace
 
-RunHealth::RunHealth(const pipeline::PipelineConfig& config)
-    : config_(config), disparity_(config.disparity) {}
+RunHealth::RunHealth(const pipeline::PipelineConfig& config) : config_(config) {}
 
 void RunHealth::AddFrame(const pipeline::FrameOutput& out, const io::StereoImages& images,
                          const pipeline::FramePipeline& pipeline) {
@@ -33,7 +34,8 @@ void RunHealth::AddFrame(const pipeline::FrameOutput& out, const io::StereoImage
   cv::cvtColor(images.right, gray[1], cv::COLOR_BGR2GRAY);
   const stereo::RectifiedPair exchanged = pipeline.rectifier().Rectify(gray[1], gray[0]);
   stereo::DisparityResult swapped;
-  disparity_.Compute(exchanged.left, exchanged.right, &swapped);
+  stereo::DisparityEstimator(pipeline.disparity_options())
+      .Compute(exchanged.left, exchanged.right, &swapped);
   first_valid_ = valid;
   first_swapped_valid_ = pixels > 0 ? swapped.valid_count / pixels : 0.0;
   swap_suspected_ = first_swapped_valid_ > 1.3 * first_valid_;

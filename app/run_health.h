@@ -8,7 +8,6 @@
 #include "io/sequence.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/pipeline_config.h"
-#include "stereo/disparity_estimator.h"
 
 namespace stereoped::app {
 
@@ -30,7 +29,6 @@ class RunHealth {
 
  private:
   pipeline::PipelineConfig config_;
-  stereo::DisparityEstimator disparity_;
   int frames_ = 0, fallbacks_ = 0;
   double valid_sum_ = 0;
   double first_valid_ = 0, first_swapped_valid_ = 0;

@@ -24,9 +24,11 @@
 #include "io/image_file.h"
 #include "io/kitti_disparity_io.h"
 #include "io/output_files.h"
+#include "io/rig_io.h"
 #include "pipeline/pipeline_config.h"
 #include "pipeline/timing.h"
 #include "stereo/disparity_estimator.h"
+#include "stereo/matcher_resolution.h"
 
 namespace stereoped::app {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -46,6 +48,7 @@ struct StereoEvalArgs {
   std::string gt;
   std::string out;
   std::string config;
+  std::string calib;
   bool save_disparity = false;
   int threads = 1;
   int repeat = 1;
@@ -186,9 +189,27 @@ eval::DisparityMetrics MeanOverPairs(const std::vector<PairResult>& results) {
   return mean;
 }
 
+// The matcher's options with `auto` resolved: from --calib's focal length and baseline (the pairs
+// are rectified already, so the left camera's f is the rectified one).
+stereo::DisparityOptions ResolvedDisparity(const PipelineConfig& config,
+                                           const StereoEvalArgs& args) {
+  if (config.disparity.IsResolved()) return config.disparity;
+  if (args.calib.empty()) {
+    throw std::invalid_argument(
+        "disparity.processing_scale or disparity.num_disparities_px is auto, which is chosen "
+        "from the rig's focal length and baseline: give --calib RIG (a KITTI calib.txt works), "
+        "or numbers for both in --config (e.g. processing_scale: 0.5, num_disparities_px: 128)");
+  }
+  const calib::StereoRig rig = io::ReadStereoRig(args.calib);
+  return stereo::ResolveForRig(config.disparity, rig.left.fx(), rig.baseline_m());
+}
+
 int EvaluatePairs(const StereoEvalArgs& args) {
   const PipelineConfig config =
       args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  const stereo::DisparityOptions disparity_options = ResolvedDisparity(config, args);
+  spdlog::info("matcher at scale {:.3f}, {} px search range at full resolution",
+               disparity_options.processing_scale, disparity_options.num_disparities_px);
   const std::vector<PairPaths> pairs = FindPairs(args);
   // Every pair is read and checked before anything is computed or written, so bad input
   // leaves the output folder untouched.
@@ -199,7 +220,7 @@ int EvaluatePairs(const StereoEvalArgs& args) {
   fs::create_directories(out / "error_maps");
   if (args.save_disparity) fs::create_directories(out / "disparity");
 
-  const stereo::DisparityEstimator estimator(config.disparity);
+  const stereo::DisparityEstimator estimator(disparity_options);
   stereo::DisparityResult disparity;
   std::vector<PairResult> results;
   std::vector<double> times_ms, cpu_times_ms;
@@ -255,6 +276,9 @@ int EvaluatePairs(const StereoEvalArgs& args) {
   summary["right"] = args.right;
   summary["ground_truth"] = args.gt;
   summary["config"] = args.config.empty() ? "defaults" : args.config;
+  summary["calib"] = args.calib;
+  summary["processing_scale"] = disparity_options.processing_scale;
+  summary["num_disparities_px"] = disparity_options.num_disparities_px;
   summary["threads"] = args.threads;
   summary["repeat"] = args.repeat;
   summary["mean_over_pairs"] = MetricsJson(mean);
@@ -321,6 +345,11 @@ int RunStereoEval(int argc, char** argv) {
       ->required();
   cli.add_option("--out", args.out, "output folder (created if missing)")->required();
   cli.add_option("--config", args.config, "YAML configuration, as for `run`");
+  cli.add_option("--calib", args.calib,
+                 "rig calibration (any format `run` reads, e.g. KITTI calib.txt): its focal "
+                 "length and baseline resolve processing_scale and num_disparities_px `auto`; "
+                 "not needed when --config gives both as numbers")
+      ->check(CLI::ExistingFile);
   cli.add_flag("--save-disparity", args.save_disparity,
                "also write each estimate as a KITTI disparity PNG into disparity/");
   cli.add_option("--threads", args.threads,

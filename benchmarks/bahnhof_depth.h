@@ -28,9 +28,10 @@ inline const BahnhofDepth& BahnhofDepthFrame3() {
     const stereo::RectifiedPair pair =
         rectifier.Rectify(cv::imread(BahnhofImage(3, 0), cv::IMREAD_GRAYSCALE),
                           cv::imread(BahnhofImage(3, 1), cv::IMREAD_GRAYSCALE));
-    const cv::Mat disparity = stereo::DisparityEstimator(stereo::DisparityOptions{})
-                                  .Compute(pair.left, pair.right)
-                                  .disparity_px;
+    const cv::Mat disparity =
+        stereo::DisparityEstimator(stereo::DisparityOptions{}, rectifier.geometry())
+            .Compute(pair.left, pair.right)
+            .disparity_px;
     const stereo::DepthResult depth =
         stereo::DepthProjector(rectifier.geometry(), stereo::DepthOptions{}).Project(disparity);
     return BahnhofDepth{rectifier.geometry(), depth.depth_m, depth.points};

@@ -119,8 +119,10 @@ void BM_DefaultPipeline(benchmark::State& state) {
 BENCHMARK(BM_DefaultPipeline)->Unit(benchmark::kMillisecond)->Iterations(60);
 
 // A camera with more pixels (issue 17): the Bahnhof pairs upscaled by range(0) (1, 2, 3) with the
-// rig scaled alike, rectified into 640 px (range(1) = 1, rectifier.max_width_px) or at full
-// resolution (range(1) = 0, the default). Images decoded and upscaled beforehand.
+// rig scaled alike, with the default configuration (range(1) = 1: rectifier.scale auto rectifies
+// them into 640x480), rectified at full resolution and matched at half scale with the range
+// grown alike (range(1) = 0), or rectified at full resolution and matched at the scale and range
+// `auto` picks (range(1) = 2). Images decoded and upscaled beforehand.
 void BM_CameraResolution(benchmark::State& state) {
   cv::setNumThreads(1);
   const double scale = static_cast<double>(state.range(0));
@@ -133,9 +135,13 @@ void BM_CameraResolution(benchmark::State& state) {
     c->K(1, 2) = scale * (c->K(1, 2) + 0.5) - 0.5;
   }
   PipelineConfig config;
-  if (state.range(1) != 0) config.rectifier.max_width_px = 640;
-  // Without the cap the disparity range must grow with the focal length to see as near.
+  if (state.range(1) != 1) config.rectifier.scale = 1.0;
+  // At full resolution the disparity range must grow with the focal length to see as near.
   if (state.range(1) == 0) config.disparity.num_disparities_px *= static_cast<int>(scale);
+  if (state.range(1) == 2) {
+    config.disparity.processing_scale = 0.0;
+    config.disparity.num_disparities_px = 0;
+  }
   const std::string data = stereoped::io::ProjectDataDir();
   FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");
@@ -160,6 +166,8 @@ BENCHMARK(BM_CameraResolution)
     ->Args({3, 1})
     ->Args({2, 0})
     ->Args({3, 0})
+    ->Args({2, 2})
+    ->Args({3, 2})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(30);
 

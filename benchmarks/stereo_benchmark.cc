@@ -25,7 +25,7 @@ void BM_StereoFrontEnd(benchmark::State& state) {
   DisparityOptions options;
   options.processing_scale = state.range(0) / 100.0;
   const Rectifier rectifier(rig, RectifierOptions{});
-  const DisparityEstimator sgbm(options);
+  const DisparityEstimator sgbm(options, rectifier.geometry());
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
   const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0));
   const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1));
@@ -64,8 +64,9 @@ void BM_Depth(benchmark::State& state) {
   const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);
   const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1), cv::IMREAD_GRAYSCALE);
   const RectifiedPair pair = rectifier.Rectify(left, right);
-  const cv::Mat disparity =
-      DisparityEstimator(DisparityOptions{}).Compute(pair.left, pair.right).disparity_px;
+  const cv::Mat disparity = DisparityEstimator(DisparityOptions{}, rectifier.geometry())
+                                .Compute(pair.left, pair.right)
+                                .disparity_px;
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
   for (auto _ : state) benchmark::DoNotOptimize(projector.Project(disparity).points.data);
 }

@@ -140,7 +140,7 @@ void BM_StereoVariant(benchmark::State& state) {
   calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const Rectifier rectifier(rig, RectifierOptions{});
-  const DisparityEstimator sgbm(variant.options);
+  const DisparityEstimator sgbm(variant.options, rectifier.geometry());
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
   const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0));
   const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1));

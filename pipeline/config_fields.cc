@@ -78,7 +78,43 @@ std::string ShortestExact(double v) {
   return s;
 }
 
+constexpr const char* kAuto = "auto";
+
 }  // namespace
+
+EnumField BindAuto(double* field) {
+  return {[field] { return *field == 0.0 ? std::string(kAuto) : ShortestExact(*field); },
+          [field](const std::string& text) {
+            if (text == kAuto) {
+              *field = 0.0;
+              return;
+            }
+            double value = 0.0;
+            const char* end = text.data() + text.size();
+            const std::from_chars_result r = std::from_chars(text.data(), end, value);
+            if (r.ec != std::errc() || r.ptr != end || !std::isfinite(value)) {
+              throw std::invalid_argument("'" + text + "' is neither auto nor a finite number");
+            }
+            *field = value;
+          }};
+}
+
+EnumField BindAuto(int* field) {
+  return {[field] { return *field == 0 ? std::string(kAuto) : std::to_string(*field); },
+          [field](const std::string& text) {
+            if (text == kAuto) {
+              *field = 0;
+              return;
+            }
+            int value = 0;
+            const char* end = text.data() + text.size();
+            const std::from_chars_result r = std::from_chars(text.data(), end, value);
+            if (r.ec != std::errc() || r.ptr != end) {
+              throw std::invalid_argument("'" + text + "' is neither auto nor an integer");
+            }
+            *field = value;
+          }};
+}
 
 void ApplyYaml(const std::string& yaml_text, const std::string& source,
                const ConfigFields& fields) {

@@ -22,6 +22,11 @@ EnumField BindEnum(E* field, std::string (*name)(E), E (*parse)(const std::strin
           [field, parse](const std::string& value) { *field = parse(value); }};
 }
 
+// A number that may also be `auto`, stored as 0 (the options' own convention for automatic).
+// Reads `auto`, or a number (0 = auto as well); writes `auto` for 0.
+EnumField BindAuto(double* field);
+EnumField BindAuto(int* field);
+
 struct ConfigField {
   std::string section;
   std::string key;

@@ -25,7 +25,7 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
                              const std::string& verifier_weights)
     : config_(config),
       rectifier_(rig, config.rectifier),
-      disparity_(config.disparity),
+      disparity_(config.disparity, rectifier_.geometry()),
       depth_(rectifier_.geometry(), config.depth),
       ground_(config.ground),
       labeler_(config.labeling),

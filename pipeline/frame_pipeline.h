@@ -84,6 +84,8 @@ class FramePipeline {
   const FrameOutput& Process(const io::StereoImages& images, TimingRecorder* timing);
 
   const stereo::Rectifier& rectifier() const { return rectifier_; }
+  // The disparity options with `auto` resolved for this rig (stereo::ResolveForRig).
+  const stereo::DisparityOptions& disparity_options() const { return disparity_.options(); }
 
  private:
   PipelineConfig config_;

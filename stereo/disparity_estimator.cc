@@ -8,6 +8,7 @@
 
 #include "common/enum_names.h"
 #include "common/options_check.h"
+#include "stereo/matcher_resolution.h"
 
 namespace stereoped::stereo {
 namespace {
@@ -50,7 +51,9 @@ HoleFilling ParseHoleFilling(const std::string& name) {
 
 void DisparityOptions::Check() const {
   const common::Violation violated("DisparityOptions");
-  if (num_disparities_px < 16) violated("num_disparities_px", num_disparities_px, ">= 16");
+  if (num_disparities_px != 0 && num_disparities_px < 16) {
+    violated("num_disparities_px", num_disparities_px, "0 (auto) or >= 16");
+  }
   if (min_disparity_px < 0) violated("min_disparity_px", min_disparity_px, ">= 0");
   if (block_size_px < 1 || block_size_px % 2 == 0 || block_size_px > 31) {
     violated("block_size_px", block_size_px, "odd, in [1, 31]");
@@ -64,8 +67,17 @@ void DisparityOptions::Check() const {
   if (speckle_range_px < 0) violated("speckle_range_px", speckle_range_px, ">= 0");
   if (pre_filter_cap < 1 || pre_filter_cap > 63)
     violated("pre_filter_cap", pre_filter_cap, "in [1, 63]");
-  if (!(processing_scale > 0.1 && processing_scale <= 1.0)) {
-    violated("processing_scale", processing_scale, "in (0.1, 1]");
+  if (!(processing_scale == 0.0 || (processing_scale > 0.1 && processing_scale <= 1.0))) {
+    violated("processing_scale", processing_scale, "0 (auto) or in (0.1, 1]");
+  }
+  if (!(auto_disparity_at_1m_px >= 1.0 && auto_disparity_at_1m_px <= 10000.0)) {
+    violated("auto_disparity_at_1m_px", auto_disparity_at_1m_px, "in [1, 10000]");
+  }
+  if (!(auto_focal_px >= 10.0 && auto_focal_px <= 100000.0)) {
+    violated("auto_focal_px", auto_focal_px, "in [10, 100000]");
+  }
+  if (!(min_depth_m >= 0.1 && min_depth_m <= 100.0)) {
+    violated("min_depth_m", min_depth_m, "in [0.1, 100]");
   }
   if (median_filter_px != 0 && median_filter_px != 3 && median_filter_px != 5) {
     violated("median_filter_px", median_filter_px, "0 (off), 3 or 5");
@@ -133,12 +145,22 @@ void FillHolesWithWls(const cv::Mat& guide_gray, double lambda, double sigma_col
   });
 }
 
+DisparityEstimator::DisparityEstimator(const DisparityOptions& options,
+                                       const RectifiedGeometry& geometry)
+    : DisparityEstimator(ResolveForRig(options, geometry.f_px, geometry.baseline_m)) {}
+
 DisparityEstimator::DisparityEstimator(const DisparityOptions& options) : options_(options) {
   options_.Check();
+  if (!options_.IsResolved()) {
+    throw std::invalid_argument(
+        "DisparityEstimator: processing_scale or num_disparities_px is auto (0); resolve them "
+        "for the rig first (stereo::ResolveForRig, or the constructor that takes the geometry)");
+  }
   const double s = options_.processing_scale;
-  // SGBM wants a multiple of 16 disparities at the scale it runs at.
+  // SGBM wants a multiple of 16 disparities at the scale it runs at (the epsilon keeps a range
+  // resolved as 48 / (1/3) from rounding up to 64).
   scaled_num_disparities_ =
-      std::max(16, static_cast<int>(std::ceil(options_.num_disparities_px * s / 16.0)) * 16);
+      std::max(16, static_cast<int>(std::ceil(options_.num_disparities_px * s / 16.0 - 1e-9)) * 16);
   const int block = options_.block_size_px;
   sgbm_ = cv::StereoSGBM::create(
       static_cast<int>(std::round(options_.min_disparity_px * s)), scaled_num_disparities_, block,

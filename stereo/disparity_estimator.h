@@ -5,6 +5,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "stereo/rectified_geometry.h"
+
 namespace stereoped::stereo {
 
 // cv::StereoSGBM's modes: sgbm (5 directions), hh (8 directions, full DP, slow and memory
@@ -22,7 +24,8 @@ HoleFilling ParseHoleFilling(const std::string& name);
 struct DisparityOptions {
   SgbmMode mode = SgbmMode::kSgbm3Way;
   // Disparity search range at full resolution, px. 128 px on the ETH rig (f 504 px, B 0.40 m)
-  // reaches down to 1.6 m, closer than anyone walks up to the platform.
+  // reaches down to 1.6 m, closer than anyone walks up to the platform. 0 = auto: the range
+  // that reaches min_depth_m (stereo/matcher_resolution.h).
   int num_disparities_px = 128;
   int min_disparity_px = 0;
   // Matching block side (odd). 5 is the usual SGBM choice: detail on far people, stable on
@@ -38,7 +41,18 @@ struct DisparityOptions {
   int pre_filter_cap = 63;
   // SGBM runs on images scaled by this factor and its disparity is brought back to full
   // resolution: 0.5 quarters the cost of the matcher, the dominant stage of the frame loop.
+  // 0 = auto: 1/n chosen from the rig so that the matcher sees as much as the ETH rig does at
+  // half scale, whatever the camera's pixel count (stereo/matcher_resolution.h).
   double processing_scale = 0.5;
+  // What `auto` keeps for every rig, at the matcher's scale:
+  //  - the disparity of a point 1 m away, px (f * scale * B): one matcher pixel spans
+  //    Z^2 / 100 m of depth, 2.25 m at 15 m (SGBM's 1/16 px steps: 0.14 m);
+  //  - the focal length, px: a 1.7 m person 15 m away spans 1.7 * 250 / 15 = 28 px.
+  // The ETH rig at half scale has 101 and 252.
+  double auto_disparity_at_1m_px = 100.0;
+  double auto_focal_px = 250.0;
+  // The nearest depth an automatic num_disparities_px reaches, m.
+  double min_depth_m = 1.6;
   // SGBM leaves the leftmost num_disparities columns without disparity (their match could lie
   // left of the right image). Padding both images on the left by the search range (edge pixels
   // replicated) lets it match them too: near the border only small disparities are right, which
@@ -74,7 +88,10 @@ struct DisparityOptions {
   double wls_lambda = 8000.0;
   double wls_sigma_color = 1.5;
 
+  // Throws std::invalid_argument naming the violated constraint; `auto` values pass.
   void Check() const;
+  // Whether processing_scale and num_disparities_px are given, not `auto`.
+  bool IsResolved() const { return processing_scale > 0.0 && num_disparities_px > 0; }
 };
 
 struct DisparityResult {
@@ -85,7 +102,10 @@ struct DisparityResult {
 
 class DisparityEstimator {
  public:
+  // `options` must be resolved (IsResolved()); throws std::invalid_argument otherwise.
   explicit DisparityEstimator(const DisparityOptions& options);
+  // Resolves `auto` values for the rectified camera first (ResolveForRig).
+  DisparityEstimator(const DisparityOptions& options, const RectifiedGeometry& geometry);
   // `left` and `right` are rectified images of the same size, 8-bit gray or BGR.
   DisparityResult Compute(const cv::Mat& left, const cv::Mat& right) const;
   // The same into `out`, reusing its buffers across frames.

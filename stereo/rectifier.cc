@@ -11,9 +11,14 @@
 namespace stereoped::stereo {
 
 void RectifierOptions::Check() const {
-  if (max_width_px != 0 && (max_width_px < 64 || max_width_px > 16384)) {
-    throw std::invalid_argument("RectifierOptions::max_width_px = " + std::to_string(max_width_px) +
-                                ". Violated constraint: 0 (the raw width) or in [64, 16384]");
+  if (!(scale == 0.0 || (scale >= 0.05 && scale <= 1.0))) {
+    throw std::invalid_argument("RectifierOptions::scale = " + std::to_string(scale) +
+                                ". Violated constraint: 0 (auto) or in [0.05, 1]");
+  }
+  if (!(auto_focal_px >= 50.0 && auto_focal_px <= 50000.0)) {
+    throw std::invalid_argument(
+        "RectifierOptions::auto_focal_px = " + std::to_string(auto_focal_px) +
+        ". Violated constraint: in [50, 50000]");
   }
   if (!(alpha == -1.0 || (alpha >= 0.0 && alpha <= 1.0))) {
     throw std::invalid_argument("RectifierOptions::alpha = " + std::to_string(alpha) +
@@ -27,6 +32,14 @@ void RectifierOptions::Check() const {
   }
 }
 
+double RectifiedScale(const RectifierOptions& options, double full_focal_px) {
+  if (options.scale > 0.0) return options.scale;
+  // Whole decimations: the rectified pixel grid is then every n-th raw pixel's.
+  constexpr long kMaxDecimation = 8;
+  const long n = std::lround(full_focal_px / options.auto_focal_px);
+  return 1.0 / static_cast<double>(std::clamp<long>(n, 1, kMaxDecimation));
+}
+
 Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& options)
     : rig_(rig), options_(options) {
   options_.Check();
@@ -34,16 +47,26 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
   if (rig_.image_size.empty()) {
     throw std::invalid_argument(rig_.source + ": the rig's image size is unknown");
   }
-  const int width = rig_.image_size.width;
-  const double scale = options_.max_width_px > 0 && width > options_.max_width_px
-                           ? static_cast<double>(options_.max_width_px) / width
-                           : 1.0;
+  cv::Mat R1, R2, P1, P2, Q;
+  if (rig_.rectified) {
+    // Already rectified: the maps (if any) only scale it down.
+    R1 = cv::Mat::eye(3, 3, CV_64F);
+    R2 = cv::Mat::eye(3, 3, CV_64F);
+    const double f = rig_.left.K(0, 0), cx = rig_.left.K(0, 2), cy = rig_.left.K(1, 2);
+    P1 = cv::Mat(cv::Matx34d(f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0));
+    P2 = cv::Mat(cv::Matx34d(f, 0, cx, f * rig_.t[0], 0, f, cy, 0, 0, 0, 1, 0));
+  } else {
+    cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size, rig_.R,
+                      rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
+                      rig_.image_size);
+  }
+  const double scale = RectifiedScale(options_, P1.at<double>(0, 0));
   const cv::Size out_size =
       scale == 1.0 ? rig_.image_size
-                   : cv::Size(static_cast<int>(std::lround(width * scale)),
+                   : cv::Size(static_cast<int>(std::lround(rig_.image_size.width * scale)),
                               static_cast<int>(std::lround(rig_.image_size.height * scale)));
   if (rig_.rectified && scale == 1.0) {
-    // Rectified input: the left camera is the rectified one; no maps, no remap.
+    // Rectified input at its own size: the left camera is the rectified one; no maps, no remap.
     identity_ = true;
     const double f = rig_.left.K(0, 0), cx = rig_.left.K(0, 2), cy = rig_.left.K(1, 2);
     geometry_.size = rig_.image_size;
@@ -64,19 +87,6 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
                                   std::to_string(geometry_.baseline_m) + " m); swap the cameras");
     }
     return;
-  }
-  cv::Mat R1, R2, P1, P2, Q;
-  if (rig_.rectified) {
-    // Already rectified but wider than max_width_px: the maps only scale it down.
-    R1 = cv::Mat::eye(3, 3, CV_64F);
-    R2 = cv::Mat::eye(3, 3, CV_64F);
-    const double f = rig_.left.K(0, 0), cx = rig_.left.K(0, 2), cy = rig_.left.K(1, 2);
-    P1 = cv::Mat(cv::Matx34d(f, 0, cx, 0, 0, f, cy, 0, 0, 0, 1, 0));
-    P2 = cv::Mat(cv::Matx34d(f, 0, cx, f * rig_.t[0], 0, f, cy, 0, 0, 0, 1, 0));
-  } else {
-    cv::stereoRectify(rig_.left.K, rig_.left.D, rig_.right.K, rig_.right.D, rig_.image_size, rig_.R,
-                      rig_.t, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, options_.alpha,
-                      rig_.image_size);
   }
   if (scale != 1.0) {
     // The rectified camera at the smaller size: f, cx, cy (and f * B) scale with the image.

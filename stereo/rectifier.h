@@ -18,12 +18,16 @@ struct RectifierOptions {
   double alpha = 0.0;
   // Interpolation of the remap. Linear is the accuracy/speed sweet spot for 8-bit images.
   int interpolation = cv::INTER_LINEAR;
-  // The widest rectified image (px); 0 = the raw width. A wider camera is rectified straight
-  // into a smaller image (the rectified camera's f, cx, cy scaled alike), so that every stage
-  // after it (disparity, depth, ground, labelling, ROIs, detector) costs what it costs at this
-  // width, whatever the camera; the verifier still reads the raw colour image. 640 makes a
-  // 1280x960 or 1920x1440 camera cost about what a VGA one does.
-  int max_width_px = 0;
+  // The rectified images' size as a fraction of the raw one, in (0, 1]; 0 = auto: 1/n, n =
+  // round(f / auto_focal_px) (at least 1, at most 8) for the full-size rectified camera's f. A
+  // camera with more pixels than the detector needs is rectified straight into a smaller image
+  // (the rectified camera's f, cx, cy scaled alike), so that every stage after it (disparity,
+  // depth, ground, labelling, ROIs, detector) costs what it costs at about auto_focal_px,
+  // whatever the camera; the verifier still reads the raw colour image. The rigs the detector was
+  // fitted on stay at full resolution (ETH 504 px, KITTI 718 px: n = 1); the ETH view at
+  // 1280x960 or 1920x1440 is rectified into 640x480.
+  double scale = 0.0;
+  double auto_focal_px = 504.0;
 
   // Throws std::invalid_argument naming the violated constraint.
   void Check() const;
@@ -33,6 +37,10 @@ struct RectifiedPair {
   cv::Mat left;  // same type as the input
   cv::Mat right;
 };
+
+// The scale of the rectified images for a full-size rectified camera of focal length
+// full_focal_px: options.scale, or what `auto` picks for it (see RectifierOptions::scale).
+double RectifiedScale(const RectifierOptions& options, double full_focal_px);
 
 class Rectifier {
  public:

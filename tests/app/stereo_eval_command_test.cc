@@ -42,9 +42,16 @@ class StereoEvalCommand : public ::testing::Test {
       }
     }
   }
-  std::vector<std::string> Args(const std::string& out) const {
-    return {"--left", dir_ + "/image_0",  "--right", dir_ + "/image_1",
-            "--gt",   dir_ + "/disp_noc", "--out",   out};
+  std::vector<std::string> Args(const std::string& out, const std::string& config = "") const {
+    std::vector<std::string> args = {"--left", dir_ + "/image_0",  "--right", dir_ + "/image_1",
+                                     "--gt",   dir_ + "/disp_noc", "--out",   out};
+    if (!config.empty()) args.insert(args.end(), {"--config", config});
+    return args;
+  }
+  std::string WriteConfig(const std::string& name, const std::string& text) const {
+    const std::string path = dir_ + "/" + name;
+    stereoped::testing::WriteText(path, text);
+    return path;
   }
   std::string dir_;
 };
@@ -125,13 +132,39 @@ TEST_F(StereoEvalCommand, MissingRightImageNamesTheFile) {
       << r.log;
 }
 
-TEST_F(StereoEvalCommand, BadConfigAndCommandLine) {
-  const std::string config = dir_ + "/bad.yaml";
-  stereoped::testing::WriteText(config, "disparity:\n  hole_filling: inpaint\n");
-  std::vector<std::string> args = Args(dir_ + "/out");
-  args.push_back("--config");
-  args.push_back(config);
+// processing_scale auto needs the rig's f and baseline: without --calib the command says so;
+// with the KITTI calib.txt of these pairs (f 721.5 px, B 0.54 m) it matches at 1/3 (the focal
+// length decides: 721.5 / 250 = 2.9, depth alone would allow 388 / 100 = 3.9) with a range that
+// reaches 1.6 m: 388 / 3 / 1.6 = 80.7 -> 96 px at that scale, 288 px at full resolution.
+TEST_F(StereoEvalCommand, AutoScaleComesFromTheRig) {
+  const std::string config = WriteConfig(
+      "auto.yaml", "disparity:\n  processing_scale: auto\n  num_disparities_px: auto\n");
+  const Outcome no_rig = StereoEval(Args(dir_ + "/no_rig", config));
+  EXPECT_EQ(no_rig.code, kExitError);
+  EXPECT_NE(no_rig.log.find("give --calib RIG"), std::string::npos) << no_rig.log;
+  EXPECT_FALSE(fs::exists(dir_ + "/no_rig/summary.json"));
+
+  const std::string calib = WriteConfig(
+      "calib.txt",
+      "P0: 7.215377e+02 0.000000e+00 6.095593e+02 0.000000e+00 0.000000e+00 7.215377e+02 "
+      "1.728540e+02 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00\n"
+      "P1: 7.215377e+02 0.000000e+00 6.095593e+02 -3.875744e+02 0.000000e+00 7.215377e+02 "
+      "1.728540e+02 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00\n");
+  std::vector<std::string> args = Args(dir_ + "/auto", config);
+  args.insert(args.end(), {"--calib", calib});
   const Outcome r = StereoEval(args);
+  ASSERT_EQ(r.code, kExitOk) << r.log;
+  std::ifstream in(dir_ + "/auto/summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_DOUBLE_EQ(s["processing_scale"].get<double>(), 1.0 / 3);
+  EXPECT_EQ(s["num_disparities_px"], 288);
+  // A coarser matcher than the default half scale, but still a dense estimate.
+  EXPECT_GT(s["pooled_pixels"]["density_pct"].get<double>(), 80.0);
+}
+
+TEST_F(StereoEvalCommand, BadConfigAndCommandLine) {
+  const std::string config = WriteConfig("bad.yaml", "disparity:\n  hole_filling: inpaint\n");
+  const Outcome r = StereoEval(Args(dir_ + "/out", config));
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("disparity.hole_filling"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("expected none, background or wls"), std::string::npos) << r.log;

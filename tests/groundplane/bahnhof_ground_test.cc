@@ -24,7 +24,7 @@ TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
   calib::StereoRig rig = io::ReadStereoRig(stereoped::testing::DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
-  const stereo::DisparityEstimator sgbm{stereo::DisparityOptions{}};
+  const stereo::DisparityEstimator sgbm{stereo::DisparityOptions{}, rectifier.geometry()};
   const stereo::DepthProjector projector(rectifier.geometry(), stereo::DepthOptions{});
   const GroundPlane reference =
       GroundPlane::FromNormalAndHeight(Eigen::Vector3d(0.00897, -0.99953, -0.02929), 0.964);

@@ -1,7 +1,7 @@
 // A camera with more pixels than the detector needs: the Bahnhof pairs upscaled 2x (1280x960) and
-// 3x (1920x1440) with the rig scaled alike, rectified into 640 px wide images
-// (rectifier.max_width_px), find the same people as the 640x480 pairs: the rectified camera is
-// the same camera, and every stage after rectification sees the same images.
+// 3x (1920x1440) with the rig scaled alike, rectified into 640x480 images by the default
+// configuration (rectifier.scale auto), find the same people as the 640x480 pairs: the rectified
+// camera is the same camera, and every stage after rectification sees the same images.
 
 #include <gtest/gtest.h>
 
@@ -48,8 +48,7 @@ io::StereoImages Upscaled(const io::StereoImages& images, double scale) {
 }
 
 std::vector<io::IdlFrame> Detect(double scale, std::vector<std::vector<cv::Rect2d>>* boxes) {
-  PipelineConfig config;
-  config.rectifier.max_width_px = 640;
+  const PipelineConfig config;  // rectifier.scale auto
   const std::string data = io::ProjectDataDir();
   FramePipeline pipeline(config, BahnhofRig(scale),
                          io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
@@ -77,8 +76,7 @@ std::vector<io::IdlFrame> Detect(double scale, std::vector<std::vector<cv::Rect2
 
 TEST(CameraResolution, RectifiedIntoTheSameCameraWhateverTheResolution) {
   STEREOPED_REQUIRE_DATA(kBahnhofCalib);
-  stereo::RectifierOptions options;
-  options.max_width_px = 640;
+  const stereo::RectifierOptions options;  // scale auto
   const stereo::Rectifier vga(BahnhofRig(1.0), options);
   for (const double scale : {2.0, 3.0}) {
     const stereo::Rectifier big(BahnhofRig(scale), options);
@@ -109,7 +107,10 @@ TEST(CameraResolution, RectifiedIntoTheSameCameraWhateverTheResolution) {
     }
   }
   stereo::RectifierOptions bad;
-  bad.max_width_px = 10;
+  bad.scale = 1.5;
+  EXPECT_THROW(bad.Check(), std::invalid_argument);
+  bad.scale = 0.0;
+  bad.auto_focal_px = 0.0;
   EXPECT_THROW(bad.Check(), std::invalid_argument);
 }
 

@@ -77,6 +77,31 @@ TEST(PipelineConfig, PartialFileKeepsDefaults) {
   EXPECT_EQ(c.disparity.num_disparities_px, stereo::DisparityOptions{}.num_disparities_px);
 }
 
+// The matcher's scale and range are numbers or auto (resolved per rig by the pipeline); auto
+// is written back as auto.
+TEST(PipelineConfig, MatcherScaleAndRangeAreAutoOrNumbers) {
+  const PipelineConfig given = ParsePipelineConfig(
+      "disparity:\n  processing_scale: 0.25\n  num_disparities_px: 96\n", "test.yaml");
+  EXPECT_DOUBLE_EQ(given.disparity.processing_scale, 0.25);
+  EXPECT_EQ(given.disparity.num_disparities_px, 96);
+  const PipelineConfig again = ParsePipelineConfig(PipelineConfigToYaml(given), "again.yaml");
+  EXPECT_DOUBLE_EQ(again.disparity.processing_scale, 0.25);
+  EXPECT_EQ(again.disparity.num_disparities_px, 96);
+  const PipelineConfig back = ParsePipelineConfig(
+      "disparity:\n  processing_scale: auto\n  num_disparities_px: auto\n", "test.yaml");
+  EXPECT_FALSE(back.disparity.IsResolved());
+  const std::string yaml = PipelineConfigToYaml(back);
+  EXPECT_NE(yaml.find("processing_scale: auto"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("num_disparities_px: auto"), std::string::npos) << yaml;
+  const std::string junk = ErrorOf("disparity:\n  processing_scale: half\n");
+  EXPECT_NE(junk.find("disparity.processing_scale"), std::string::npos) << junk;
+  EXPECT_NE(junk.find("neither auto nor a finite number"), std::string::npos) << junk;
+  EXPECT_NE(ErrorOf("disparity:\n  num_disparities_px: 1.5\n").find("neither auto nor an integer"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("disparity:\n  processing_scale: 2\n").find("processing_scale"),
+            std::string::npos);
+}
+
 TEST(PipelineConfig, ErrorsNameFieldAndProblem) {
   EXPECT_NE(ErrorOf("disparity:\n  block_size_px: five\n").find("disparity.block_size_px"),
             std::string::npos);

@@ -4,3 +4,5 @@ stereoped_add_test(stereo disparity SOURCES disparity_test.cc
     DEPS stereoped_stereo stereoped_io opencv_imgcodecs opencv_imgproc)
 stereoped_add_test(stereo depth SOURCES depth_test.cc
     DEPS stereoped_stereo stereoped_io opencv_imgcodecs opencv_imgproc)
+stereoped_add_test(stereo matcher_resolution SOURCES matcher_resolution_test.cc
+    DEPS stereoped_stereo)

@@ -53,7 +53,7 @@ TEST(DepthProjector, AllInvalidDisparityIsAFailedResult) {
 TEST(DepthProjector, BahnhofPavementLiesBelowCamera) {
   STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
   const Rectifier rectifier(BahnhofRig(), RectifierOptions{});
-  const DisparityEstimator sgbm{DisparityOptions{}};
+  const DisparityEstimator sgbm{DisparityOptions{}, rectifier.geometry()};
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
   const cv::Vec3f n(0.00897f, -0.99953f, -0.02929f);
   for (int frame = 0; frame <= 5; ++frame) {

@@ -97,7 +97,17 @@ TEST(DisparityOptions, CheckRejectsBadValues) {
     EXPECT_EQ(ParseSgbmMode(SgbmModeName(m)), m);
   }
   o = DisparityOptions{};
-  o.processing_scale = 0.0;
+  o.processing_scale = 0.05;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o.processing_scale = 0.0;  // auto
+  EXPECT_NO_THROW(o.Check());
+  o.num_disparities_px = 8;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = DisparityOptions{};
+  o.min_depth_m = 0.0;
+  EXPECT_THROW(o.Check(), std::invalid_argument);
+  o = DisparityOptions{};
+  o.auto_disparity_at_1m_px = -1.0;
   EXPECT_THROW(o.Check(), std::invalid_argument);
 }
 

@@ -151,5 +151,36 @@ TEST(RectifierOptions, CheckNamesTheField) {
   }
 }
 
+// rectifier.scale auto: the rigs the detector was fitted on stay at full resolution (ETH's
+// rectified 503.7 px, KITTI's 718.9 px round to 1); the ETH view with 2x or 3x the pixels is
+// brought back to ETH's focal length; a given scale is kept.
+TEST(RectifierOptions, AutoScaleDecimatesToAboutTheTargetFocalLength) {
+  const RectifierOptions automatic;
+  EXPECT_EQ(RectifiedScale(automatic, 503.7), 1.0);
+  EXPECT_EQ(RectifiedScale(automatic, 718.9), 1.0);
+  EXPECT_EQ(RectifiedScale(automatic, 2 * 503.7), 0.5);
+  EXPECT_EQ(RectifiedScale(automatic, 3 * 503.7), 1.0 / 3);
+  EXPECT_EQ(RectifiedScale(automatic, 100.0), 1.0);        // never upscaled
+  EXPECT_EQ(RectifiedScale(automatic, 50000.0), 1.0 / 8);  // at most 1/8
+  // Whatever the camera, the rectified focal length ends within half a step of the target.
+  for (double f = 300.0; f < 4000.0; f *= 1.07) {
+    const double rectified = f * RectifiedScale(automatic, f);
+    const double n = 1.0 / RectifiedScale(automatic, f);
+    if (n > 1) EXPECT_GE(rectified, automatic.auto_focal_px * (1.0 - 0.5 / n)) << f;
+    EXPECT_LT(rectified, automatic.auto_focal_px * (1.0 + 0.5 / n)) << f;
+  }
+  RectifierOptions given;
+  given.scale = 0.75;
+  EXPECT_EQ(RectifiedScale(given, 3 * 503.7), 0.75);
+}
+
+// The ETH pair at its own size with the default options: no scaling.
+TEST(Rectifier, EthRigKeepsItsSizeByDefault) {
+  STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
+  const Rectifier rectifier(BahnhofRig(), RectifierOptions{});
+  EXPECT_EQ(rectifier.geometry().size, cv::Size(640, 480));
+  EXPECT_NEAR(rectifier.geometry().f_px, 503.7, 0.1);
+}
+
 }  // namespace
 }  // namespace stereoped::stereo
