@@ -3,6 +3,12 @@
 // local, so that this object's Eigen code (compiled with its own instruction set) is never
 // merged with another object's.
 
+// Eigen packs a GEMM's operands into blocks it allocates per call when they exceed this many
+// bytes, on the heap, else on the stack. The conv layer's right-hand block is 243 x 1520 floats
+// (1.5 MB): on the stack it costs no allocation per verified window and touches no fresh pages
+// (under AddressSanitizer every such block was a fresh mmap, 4-5 ms of page faults per call).
+// Only this object sees the value: its Eigen code is never merged with another object's.
+#define EIGEN_STACK_ALLOCATION_LIMIT (2 * 1024 * 1024)
 #include <Eigen/Core>
 
 #define STEREOPED_CAT2(a, b) a##b
