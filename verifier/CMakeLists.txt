@@ -10,6 +10,7 @@ stereoped_add_library(stereoped_verifier
     jointdeep_visibility.cc
     jointdeep_network.cc
     jointdeep_input.cc
+    sobel3x3.cc
     window_crop.cc
     candidate_boxes.cc
     verifier.cc

@@ -72,8 +72,7 @@ void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const Joint
   for (int p = 0; p < 3; ++p) {
     cv::resize(t->planes[p], t->half, cv::Size(ctx_cols / 2, ctx_rows / 2), 0, 0, cv::INTER_AREA);
     t->half(half_window).copyTo(ch2(tiles[p]));
-    cv::Sobel(t->half, t->gx, CV_32F, 1, 0, 3);
-    cv::Sobel(t->half, t->gy, CV_32F, 0, 1, 3);
+    Sobel3x3(t->half, &t->gx, &t->gy, &t->sobel);
     cv::magnitude(t->gx, t->gy, t->magnitude);
     const cv::Mat e = t->magnitude(half_window);
     e.copyTo(ch3(tiles[p]));

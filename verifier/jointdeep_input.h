@@ -11,6 +11,8 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "verifier/sobel3x3.h"
+
 namespace stereoped::verifier {
 
 struct JointDeepInputOptions {
@@ -44,6 +46,7 @@ void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
 // re-growing them every call cost half the time in page faults). One per thread.
 struct JointDeepInputScratch {
   cv::Mat crop, crop_f, yuv, planes[3], half, gx, gy, magnitude, edge_max;
+  Sobel3x3Scratch sobel;
 };
 void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const JointDeepInputOptions& o,
                         bool mirror, float* out, JointDeepInputScratch* t);
