@@ -80,41 +80,32 @@ std::string ShortestExact(double v) {
 
 constexpr const char* kAuto = "auto";
 
+std::string NumberText(double v) { return ShortestExact(v); }
+std::string NumberText(int v) { return std::to_string(v); }
+
+// `auto` (stored as 0) or a number of T; `what` names the expected form in errors.
+template <typename T>
+EnumField BindAutoNumber(T* field, const char* what) {
+  return {[field] { return *field == T{0} ? std::string(kAuto) : NumberText(*field); },
+          [field, what](const std::string& text) {
+            if (text == kAuto) {
+              *field = T{0};
+              return;
+            }
+            T value{};
+            const char* end = text.data() + text.size();
+            const std::from_chars_result r = std::from_chars(text.data(), end, value);
+            if (r.ec != std::errc() || r.ptr != end || !std::isfinite(static_cast<double>(value))) {
+              throw std::invalid_argument("'" + text + "' is neither auto nor " + what);
+            }
+            *field = value;
+          }};
+}
+
 }  // namespace
 
-EnumField BindAuto(double* field) {
-  return {[field] { return *field == 0.0 ? std::string(kAuto) : ShortestExact(*field); },
-          [field](const std::string& text) {
-            if (text == kAuto) {
-              *field = 0.0;
-              return;
-            }
-            double value = 0.0;
-            const char* end = text.data() + text.size();
-            const std::from_chars_result r = std::from_chars(text.data(), end, value);
-            if (r.ec != std::errc() || r.ptr != end || !std::isfinite(value)) {
-              throw std::invalid_argument("'" + text + "' is neither auto nor a finite number");
-            }
-            *field = value;
-          }};
-}
-
-EnumField BindAuto(int* field) {
-  return {[field] { return *field == 0 ? std::string(kAuto) : std::to_string(*field); },
-          [field](const std::string& text) {
-            if (text == kAuto) {
-              *field = 0;
-              return;
-            }
-            int value = 0;
-            const char* end = text.data() + text.size();
-            const std::from_chars_result r = std::from_chars(text.data(), end, value);
-            if (r.ec != std::errc() || r.ptr != end) {
-              throw std::invalid_argument("'" + text + "' is neither auto nor an integer");
-            }
-            *field = value;
-          }};
-}
+EnumField BindAuto(double* field) { return BindAutoNumber(field, "a finite number"); }
+EnumField BindAuto(int* field) { return BindAutoNumber(field, "an integer"); }
 
 void ApplyYaml(const std::string& yaml_text, const std::string& source,
                const ConfigFields& fields) {
