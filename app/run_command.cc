@@ -416,7 +416,19 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                        sized.image_size.height);
           const stereo::DisparityOptions& d = p.disparity_options();
           const double s = d.processing_scale;
-          const double f_b = p.rectifier().geometry().f_px * p.rectifier().geometry().baseline_m;
+          const stereo::RectifiedGeometry& g = p.rectifier().geometry();
+          const double f_b = g.f_px * g.baseline_m;
+          // What `auto` chose, for whoever compares runs: written with the rest at the end.
+          run["rectified"] = {{"width", rectified.width},
+                              {"height", rectified.height},
+                              {"raw_width", sized.image_size.width},
+                              {"raw_height", sized.image_size.height},
+                              {"f_px", g.f_px},
+                              {"baseline_m", g.baseline_m}};
+          run["matcher"] = {{"processing_scale", s},
+                            {"num_disparities_px", d.num_disparities_px},
+                            {"scale_was_auto", config.disparity.processing_scale == 0.0},
+                            {"range_was_auto", config.disparity.num_disparities_px == 0}};
           spdlog::info(
               "matcher: scale {:.3f}{} ({}x{}), {} px search range at full resolution (nearest "
               "depth {:.2f} m); one disparity px spans {:.2f} m at 15 m",
@@ -512,7 +524,8 @@ int RunRun(int argc, char** argv) {
       "decides, and writes into --out (one run per folder: an earlier run's files are replaced,\n"
       "a folder in use by another run is refused): detections.idl, detections.jsonl (a line per\n"
       "frame, written as it is done), timing.csv (a row per frame), timing.json, config.yaml and\n"
-      "run.json (the command, inputs, version, frames done, whether it was interrupted).\n"
+      "run.json (the command, inputs, version, frames done, whether it was interrupted, the\n"
+      "rectified camera and the matcher's scale and range).\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current frame with every file complete (exit\n"
       "130). Exit codes: 0 ok, 1 bad input, 2 bad command line, 3 some frames skipped.",
       "stereoped run"};

@@ -100,6 +100,13 @@ TEST_F(RunSafety, InterruptKeepsEveryFinishedFrameComplete) {
   EXPECT_EQ(run["status"], "interrupted");
   EXPECT_EQ(run["interrupted"], true);
   EXPECT_EQ(run["frames_done"].get<size_t>(), timing.size() - 1);
+  // The rectified camera and the matcher's scale and range as the run used them.
+  EXPECT_EQ(run["rectified"]["width"], 640);
+  EXPECT_EQ(run["rectified"]["raw_height"], 480);
+  EXPECT_NEAR(run["rectified"]["f_px"].get<double>(), 503.7, 0.1);
+  EXPECT_DOUBLE_EQ(run["matcher"]["processing_scale"].get<double>(), 0.5);
+  EXPECT_EQ(run["matcher"]["num_disparities_px"], 128);
+  EXPECT_EQ(run["matcher"]["scale_was_auto"], false);
   EXPECT_TRUE(fs::exists(out_ + "/timing.json"));
 }
 
