@@ -11,6 +11,7 @@ stereoped_add_library(stereoped_verifier
     jointdeep_network.cc
     jointdeep_input.cc
     sobel3x3.cc
+    axis_aligned_warp.cc
     window_crop.cc
     candidate_boxes.cc
     verifier.cc

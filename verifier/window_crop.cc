@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "verifier/axis_aligned_warp.h"
+
 namespace stereoped::verifier {
 
 cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size) {
@@ -69,8 +71,9 @@ void CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size, c
   // (x - roi.x) fx - 0.5 of the (possibly shrunk) crop.
   const cv::Matx23d inverse(sx * fx, 0, (left + 0.5 * sx - roi.x) * fx - 0.5,  //
                             0, sy * fy, (top + 0.5 * sy - roi.y) * fy - 0.5);
-  cv::warpAffine(src, *out, inverse, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                 cv::BORDER_REPLICATE);
+  // cv::warpAffine(INTER_LINEAR | WARP_INVERSE_MAP, BORDER_REPLICATE), pixel for pixel, without
+  // its per-call buffers.
+  WarpAxisAligned(src, inverse, size, out);
 }
 
 }  // namespace stereoped::verifier
