@@ -174,6 +174,42 @@ TEST(RectifierOptions, AutoScaleDecimatesToAboutTheTargetFocalLength) {
   EXPECT_EQ(RectifiedScale(given, 3 * 503.7), 0.75);
 }
 
+// A camera that delivers rectified pairs (a KITTI-like calib.txt) with 3x KITTI's pixels: auto
+// picks 1/4 (f 2157 px / 504 = 4.3), so the maps only scale the images down, and points and
+// boxes map by the same factor.
+TEST(Rectifier, RectifiedCameraWithMorePixelsIsOnlyScaledDown) {
+  calib::StereoRig rig;
+  rig.rectified = true;
+  rig.image_size = cv::Size(3723, 1128);
+  const double f = 3 * 718.856, cx = 3 * 607.19, cy = 3 * 185.22;
+  rig.left.K = cv::Matx33d(f, 0, cx, 0, f, cy, 0, 0, 1);
+  rig.right.K = rig.left.K;
+  rig.t = cv::Vec3d(-0.532, 0, 0);
+  rig.source = "synthetic";
+  const Rectifier rectifier(rig, RectifierOptions{});
+  const RectifiedGeometry& g = rectifier.geometry();
+  EXPECT_EQ(g.size, cv::Size(931, 282));
+  EXPECT_NEAR(g.f_px, f / 4, 1e-9);
+  EXPECT_NEAR(g.cx_px, cx / 4, 1e-9);
+  EXPECT_NEAR(g.baseline_m, 0.532, 1e-12);
+  // A bright vertical stripe at raw columns [1200, 1240) lands at rectified [300, 310).
+  cv::Mat raw(rig.image_size, CV_8UC1, cv::Scalar(0));
+  raw.colRange(1200, 1240).setTo(255);
+  const RectifiedPair pair = rectifier.Rectify(raw, raw);
+  ASSERT_EQ(pair.left.size(), g.size);
+  const cv::Mat row = pair.left.row(140);
+  EXPECT_EQ(row.at<uchar>(0, 295), 0);
+  EXPECT_EQ(row.at<uchar>(0, 305), 255);
+  EXPECT_EQ(row.at<uchar>(0, 315), 0);
+  const cv::Point2d p = rectifier.RawToRectified({1200.0, 400.0});
+  EXPECT_NEAR(p.x, 300.0, 1e-6);
+  EXPECT_NEAR(p.y, 100.0, 1e-6);
+  const cv::Rect2d box =
+      rectifier.BoxRectifiedToRaw(rectifier.BoxRawToRectified({1200, 400, 80, 240}));
+  EXPECT_NEAR(box.x, 1200.0, 1e-3);
+  EXPECT_NEAR(box.height, 240.0, 1e-3);
+}
+
 // The ETH pair at its own size with the default options: no scaling.
 TEST(Rectifier, EthRigKeepsItsSizeByDefault) {
   STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
