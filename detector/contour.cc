@@ -7,8 +7,16 @@ namespace stereoped::detector {
 
 std::vector<int> TopContour(const cv::Mat& depth_m, const cv::Rect& region, float min_depth_m,
                             float max_depth_m) {
+  std::vector<int> contour;
+  TopContour(depth_m, region, min_depth_m, max_depth_m, &contour);
+  return contour;
+}
+
+void TopContour(const cv::Mat& depth_m, const cv::Rect& region, float min_depth_m,
+                float max_depth_m, std::vector<int>* contour_out) {
   const cv::Rect r = region & cv::Rect(0, 0, depth_m.cols, depth_m.rows);
-  std::vector<int> contour(std::max(0, region.width), -1);
+  std::vector<int>& contour = *contour_out;
+  contour.assign(std::max(0, region.width), -1);
   for (int v = r.y; v < r.y + r.height; ++v) {
     const float* row = depth_m.ptr<float>(v);
     for (int u = r.x; u < r.x + r.width; ++u) {
@@ -18,22 +26,32 @@ std::vector<int> TopContour(const cv::Mat& depth_m, const cv::Rect& region, floa
       }
     }
   }
-  return contour;
 }
 
 std::vector<ContourMaximum> ContourMaxima(const std::vector<int>& contour, double sigma) {
-  const int n = static_cast<int>(contour.size());
+  ContourScratch scratch;
   std::vector<ContourMaximum> maxima;
-  if (n == 0) return maxima;
+  ContourMaxima(contour, sigma, &scratch, &maxima);
+  return maxima;
+}
+
+void ContourMaxima(const std::vector<int>& contour, double sigma, ContourScratch* scratch,
+                   std::vector<ContourMaximum>* maxima_out) {
+  const int n = static_cast<int>(contour.size());
+  std::vector<ContourMaximum>& maxima = *maxima_out;
+  maxima.clear();
+  if (n == 0) return;
   // Height profile: larger = higher. Empty columns take the lowest valid row (bridged below
   // the silhouette) so that they never create a peak.
   int lowest = -1;
   for (int v : contour) lowest = std::max(lowest, v);
-  if (lowest < 0) return maxima;
-  std::vector<double> height(n);
+  if (lowest < 0) return;
+  std::vector<double>& height = scratch->height;
+  height.resize(n);
   for (int i = 0; i < n; ++i) height[i] = -(contour[i] >= 0 ? contour[i] : lowest);
   // Gaussian smoothing (normalised at the borders).
-  std::vector<double> smooth(n);
+  std::vector<double>& smooth = scratch->smooth;
+  smooth.resize(n);
   const int radius = std::max(1, static_cast<int>(std::ceil(3 * sigma)));
   for (int i = 0; i < n; ++i) {
     double sum = 0, weight = 0;
@@ -57,7 +75,6 @@ std::vector<ContourMaximum> ContourMaxima(const std::vector<int>& contour, doubl
   }
   std::sort(maxima.begin(), maxima.end(),
             [](const ContourMaximum& a, const ContourMaximum& b) { return a.top_row < b.top_row; });
-  return maxima;
 }
 
 }  // namespace stereoped::detector

@@ -39,31 +39,53 @@ UpperBodyDetector::UpperBodyDetector(TemplateBank bank, const UpperBodyDetectorO
 namespace {}  // namespace
 
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, double iou) {
-  std::stable_sort(detections.begin(), detections.end(),
-                   [](const Detection& a, const Detection& b) { return a.score > b.score; });
   std::vector<Detection> kept;
-  for (const Detection& d : detections) {
+  SuppressNonMaxima(&detections, iou, &kept);
+  return kept;
+}
+
+void SuppressNonMaxima(std::vector<Detection>* detections, double iou,
+                       std::vector<Detection>* kept) {
+  // By descending score, equal scores in their first order: an insertion sort, which is stable
+  // and, unlike std::stable_sort, needs no buffer (a frame has tens of candidates).
+  std::vector<Detection>& d = *detections;
+  for (size_t i = 1; i < d.size(); ++i) {
+    for (size_t j = i; j > 0 && d[j - 1].score < d[j].score; --j) std::swap(d[j - 1], d[j]);
+  }
+  kept->clear();
+  for (const Detection& candidate : d) {
     bool suppressed = false;
-    for (const Detection& k : kept) {
-      if (IoU(d.upper_body_box, k.upper_body_box) > iou) {
+    for (const Detection& k : *kept) {
+      if (IoU(candidate.upper_body_box, k.upper_body_box) > iou) {
         suppressed = true;
         break;
       }
     }
-    if (!suppressed) kept.push_back(d);
+    if (!suppressed) kept->push_back(candidate);
   }
-  return kept;
 }
 
 DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
+  DetectorScratch scratch;
   DetectorResult result;
-  if (input.depth_m.empty() || !input.rois) return result;
+  Detect(input, &scratch, &result);
+  return result;
+}
+
+void UpperBodyDetector::Detect(const DetectorInput& input, DetectorScratch* frame,
+                               DetectorResult* out) const {
+  DetectorResult& result = *out;
+  result.detections.clear();
+  result.windows_compared = 0;
+  result.maxima = 0;
+  if (input.depth_m.empty() || !input.rois) return;
   const DepthWindowOptions& wo = options_.window;
   const int size = options_.matching_size_px;
-  std::vector<Detection> candidates;
+  std::vector<Detection>& candidates = frame->candidates;
+  candidates.clear();
   // One window's buffers for all of this frame's windows.
-  WindowScratch scratch;
-  cv::Mat x;
+  WindowScratch& scratch = frame->window;
+  cv::Mat& x = frame->normalised_window;
   for (size_t r = 0; r < input.rois->size(); ++r) {
     const Roi& roi = (*input.rois)[r];
     if (roi.median_depth_m > options_.max_distance_m) continue;
@@ -77,11 +99,11 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
                           static_cast<int>(std::ceil(roi.box.width)),
                           static_cast<int>(std::ceil(std::min(roi.box.height, 2.0 * side))));
     if (region.width <= 0 || region.height <= 0) continue;
-    const std::vector<int> contour =
-        TopContour(input.depth_m, region, static_cast<float>(roi.median_depth_m) - band,
-                   static_cast<float>(roi.median_depth_m) + band);
-    std::vector<ContourMaximum> maxima =
-        ContourMaxima(contour, options_.contour_sigma_fraction * side);
+    TopContour(input.depth_m, region, static_cast<float>(roi.median_depth_m) - band,
+               static_cast<float>(roi.median_depth_m) + band, &frame->contour);
+    std::vector<ContourMaximum>& maxima = frame->maxima;
+    ContourMaxima(frame->contour, options_.contour_sigma_fraction * side, &frame->contour_profiles,
+                  &maxima);
     if (static_cast<int>(maxima.size()) > options_.max_maxima_per_roi)
       maxima.resize(options_.max_maxima_per_roi);
     result.maxima += static_cast<int>(maxima.size());
@@ -134,8 +156,7 @@ DetectorResult UpperBodyDetector::Detect(const DetectorInput& input) const {
       candidates.push_back(det);
     }
   }
-  result.detections = SuppressNonMaxima(std::move(candidates), options_.nms_iou);
-  return result;
+  SuppressNonMaxima(&candidates, options_.nms_iou, &result.detections);
 }
 
 }  // namespace stereoped::detector

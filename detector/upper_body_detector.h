@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "detector/contour.h"
 #include "detector/depth_window.h"
 #include "detector/roi_extractor.h"
 #include "detector/template_bank.h"
@@ -68,11 +69,24 @@ struct DetectorResult {
   int maxima = 0;
 };
 
+// The buffers a frame's detection works in, kept between frames by whoever calls Detect, so that
+// a steady stream allocates nothing here. One per thread.
+struct DetectorScratch {
+  WindowScratch window;
+  cv::Mat normalised_window;
+  std::vector<int> contour;
+  ContourScratch contour_profiles;
+  std::vector<ContourMaximum> maxima;
+  std::vector<Detection> candidates;
+};
+
 class UpperBodyDetector {
  public:
   // Throws std::invalid_argument for a bad bank or options.
   UpperBodyDetector(TemplateBank bank, const UpperBodyDetectorOptions& options);
   DetectorResult Detect(const DetectorInput& input) const;
+  // The same into `result`, reusing its and the scratch's buffers.
+  void Detect(const DetectorInput& input, DetectorScratch* frame, DetectorResult* out) const;
   const TemplateBank& bank() const { return bank_; }
 
  private:
@@ -81,7 +95,11 @@ class UpperBodyDetector {
   MatchingTemplates matching_;
 };
 
-// Greedy non-maximum suppression on upper-body IoU; keeps the higher score.
+// Greedy non-maximum suppression on upper-body IoU; keeps the higher score (of equal scores, the
+// earlier detection).
 std::vector<Detection> SuppressNonMaxima(std::vector<Detection> detections, double iou);
+// The same: sorts `detections` in place and writes the kept ones to `kept` (cleared first).
+void SuppressNonMaxima(std::vector<Detection>* detections, double iou,
+                       std::vector<Detection>* kept);
 
 }  // namespace stereoped::detector

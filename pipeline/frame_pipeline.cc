@@ -99,13 +99,16 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
   }
   out_.candidates.clear();
   out_.detections.clear();
-  out_.detector = {};
+  out_.detector.detections.clear();  // cleared, not replaced: its buffer serves the next frame
+  out_.detector.windows_compared = 0;
+  out_.detector.maxima = 0;
   out_.proposals.proposals.clear();
   if (!detector_) return out_;
   {
     ScopedStageTimer t(timing, "detector");
-    out_.detector = detector_->Detect(
-        {out_.depth.depth_m, &out_.rois.rois, out_.ground.plane, rectifier_.geometry()});
+    detector_->Detect(
+        {out_.depth.depth_m, &out_.rois.rois, out_.ground.plane, rectifier_.geometry()},
+        &detector_scratch_, &out_.detector);
     // Appearance proposals only where an appearance classifier can score them.
     if (verifier_) {
       detector::ProposePeople(

@@ -99,6 +99,7 @@ class FramePipeline {
   std::unique_ptr<verifier::Verifier> verifier_;
   FrameOutput out_;
   detector::ProposalScratch proposal_scratch_;
+  detector::DetectorScratch detector_scratch_;
   // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
   void Decide(const io::StereoImages& images);
   // Allocates and first touches the per-pixel buffers (the stages' and SGBM's own; depth's

@@ -173,6 +173,46 @@ TEST(SuppressNonMaxima, KeepsTheBestOfOverlappingBoxesAndAllSeparateOnes) {
   // Below the overlap threshold both stay.
   EXPECT_EQ(SuppressNonMaxima({det(0, 0.7), det(30, 0.9)}, 0.3).size(), 2u);
   EXPECT_TRUE(SuppressNonMaxima({}, 0.3).empty());
+  // Of two overlapping boxes with the same score the earlier one stays, in either order.
+  Detection a = det(0, 0.8), b = det(5, 0.8);
+  a.template_index = 1;
+  b.template_index = 2;
+  EXPECT_EQ(SuppressNonMaxima({a, b}, 0.3).at(0).template_index, 1);
+  EXPECT_EQ(SuppressNonMaxima({b, a}, 0.3).at(0).template_index, 2);
+}
+
+// A detector's scratch and result reused after a busy frame give exactly what fresh ones give
+// for a quieter frame, and nothing for an empty one.
+TEST(UpperBodyDetector, ReusedScratchAndResultEqualFreshOnes) {
+  const DepthWindowOptions wo;
+  TemplateBank bank;
+  bank.templates.push_back(TemplateOf(6.0, wo));
+  const UpperBodyDetector detector(bank, UpperBodyDetectorOptions{});
+  cv::Mat busy(480, 640, CV_32F, cv::Scalar(0));
+  RenderPerson(&busy, -1.0, 6.0);
+  RenderPerson(&busy, 1.0, 6.0);
+  const std::vector<Roi> busy_rois = {RoiAround(-1.0, 6.0), RoiAround(1.0, 6.0)};
+  cv::Mat quiet(480, 640, CV_32F, cv::Scalar(0));
+  RenderPerson(&quiet, 0.3, 6.5);
+  const std::vector<Roi> quiet_rois = {RoiAround(0.3, 6.5)};
+  DetectorScratch scratch;
+  DetectorResult reused;
+  detector.Detect({busy, &busy_rois, Level(), VgaCamera()}, &scratch, &reused);
+  ASSERT_EQ(reused.detections.size(), 2u);
+  detector.Detect({quiet, &quiet_rois, Level(), VgaCamera()}, &scratch, &reused);
+  const DetectorResult fresh = detector.Detect({quiet, &quiet_rois, Level(), VgaCamera()});
+  ASSERT_EQ(fresh.detections.size(), 1u);
+  ASSERT_EQ(reused.detections.size(), fresh.detections.size());
+  EXPECT_EQ(reused.detections[0].upper_body_box, fresh.detections[0].upper_body_box);
+  EXPECT_EQ(reused.detections[0].score, fresh.detections[0].score);
+  EXPECT_EQ(reused.detections[0].template_index, fresh.detections[0].template_index);
+  EXPECT_EQ(reused.windows_compared, fresh.windows_compared);
+  EXPECT_EQ(reused.maxima, fresh.maxima);
+  const std::vector<Roi> none;
+  detector.Detect({quiet, &none, Level(), VgaCamera()}, &scratch, &reused);
+  EXPECT_TRUE(reused.detections.empty());
+  EXPECT_EQ(reused.windows_compared, 0);
+  EXPECT_EQ(reused.maxima, 0);
 }
 
 TEST(DepthWindow, MedianIgnoresZerosAndTheWindowIsNormalisedWithinItsBand) {
