@@ -151,6 +151,7 @@ std::string FieldsToYaml(const ConfigFields& fields) {
   out << YAML::BeginMap;
   std::string section;
   for (const ConfigField& f : fields) {
+    if (f.retired) continue;
     if (f.section != section) {
       if (!section.empty()) out << YAML::EndMap;
       section = f.section;

@@ -32,6 +32,9 @@ struct ConfigField {
   std::string key;
   std::variant<int*, double*, bool*, std::string*, std::vector<double>*, EnumField> target;
   std::string help;  // unit and meaning, written as a comment into config.yaml
+  // A key of an earlier version, still read (so that old config.yaml and run.json files load)
+  // but never written.
+  bool retired = false;
 };
 
 using ConfigFields = std::vector<ConfigField>;

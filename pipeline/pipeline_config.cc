@@ -55,6 +55,19 @@ ConfigFields BindFields(PipelineConfig* c) {
        "that a camera with more pixels costs what one at auto_focal_px does"},
       {"rectifier", "auto_focal_px", &c->rectifier.auto_focal_px,
        "rectified focal length scale auto aims for, px (the ETH rig's 504)"},
+      // Until stop 23 (written as 0 into every config.yaml and run.json): 0, the raw width, is
+      // rectifier.scale 1; a width cap has no exact equivalent and is refused.
+      {"rectifier", "max_width_px",
+       EnumField{[] { return std::string("0"); },
+                 [c](const std::string& text) {
+                   if (text != "0") {
+                     throw std::invalid_argument(
+                         "was replaced by rectifier.scale (auto, or the rectified size as a "
+                         "fraction of the raw size); max_width_px: 0 still reads as scale: 1");
+                   }
+                   c->rectifier.scale = 1.0;
+                 }},
+       "retired: 0 reads as rectifier.scale 1", true},
       {"disparity", "mode", BindEnum(&c->disparity.mode, &SgbmModeName, &ParseSgbmMode),
        "sgbm | hh | sgbm_3way | hh4 (OpenCV StereoSGBM modes; sgbm_3way fastest on one core)"},
       {"disparity", "num_disparities_px", BindAuto(&c->disparity.num_disparities_px),

@@ -111,6 +111,8 @@ class DisparityEstimator {
   // The same into `out`, reusing its buffers across frames.
   void Compute(const cv::Mat& left, const cv::Mat& right, DisparityResult* result) const;
   const DisparityOptions& options() const { return options_; }
+  // The search range SGBM runs with, px at the processing scale (a multiple of 16).
+  int scaled_num_disparities() const { return scaled_num_disparities_; }
 
  private:
   DisparityOptions options_;

@@ -10,6 +10,9 @@ namespace {
 
 // processing_scale must stay above 0.1 (DisparityOptions::Check).
 constexpr int kMaxDecimation = 9;
+// SGBM's output holds disparity x 16 in 16 bits; far below that, a range this long means a rig
+// given in the wrong units.
+constexpr int kMaxScaledRange = 1024;
 
 }  // namespace
 
@@ -32,7 +35,18 @@ DisparityOptions ResolveForRig(const DisparityOptions& options, double f_px, dou
     // At the matcher's scale: from min_disparity up to the disparity at min_depth_m.
     const double range = f_b * s / options.min_depth_m - options.min_disparity_px * s;
     const int scaled = std::max(16, static_cast<int>(std::ceil(range / 16.0)) * 16);
-    resolved.num_disparities_px = static_cast<int>(std::lround(scaled / s));
+    if (scaled > kMaxScaledRange) {
+      throw std::invalid_argument(
+          "ResolveForRig: reaching min_depth_m = " + std::to_string(options.min_depth_m) +
+          " m would take " + std::to_string(scaled) + " disparities at the matcher's scale (f " +
+          std::to_string(f_px) + " px x baseline " + std::to_string(baseline_m) +
+          " m); more than " + std::to_string(kMaxScaledRange) +
+          " is no stereo rig this detector can use (a baseline in millimetres instead of "
+          "metres?)");
+    }
+    // Rounded down: the estimator rounds num * s up to a multiple of 16 again, and a
+    // full-resolution range rounded up (107 px at 0.3 for 32) would come back one step longer.
+    resolved.num_disparities_px = static_cast<int>(std::floor(scaled / s + 1e-9));
   }
   return resolved;
 }

@@ -34,6 +34,7 @@ void RectifierOptions::Check() const {
 
 double RectifiedScale(const RectifierOptions& options, double full_focal_px) {
   if (options.scale > 0.0) return options.scale;
+  if (!(std::isfinite(full_focal_px) && full_focal_px > 0.0)) return 1.0;  // CheckRig refuses it
   // Whole decimations: the rectified pixel grid is then every n-th raw pixel's.
   constexpr long kMaxDecimation = 8;
   const long n = std::lround(full_focal_px / options.auto_focal_px);

@@ -18,7 +18,7 @@ struct RectifierOptions {
   double alpha = 0.0;
   // Interpolation of the remap. Linear is the accuracy/speed sweet spot for 8-bit images.
   int interpolation = cv::INTER_LINEAR;
-  // The rectified images' size as a fraction of the raw one, in (0, 1]; 0 = auto: 1/n, n =
+  // The rectified images' size as a fraction of the raw one, in [0.05, 1]; 0 = auto: 1/n, n =
   // round(f / auto_focal_px) (at least 1, at most 8) for the full-size rectified camera's f. A
   // camera with more pixels than the detector needs is rectified straight into a smaller image
   // (the rectified camera's f, cx, cy scaled alike), so that every stage after it (disparity,

@@ -64,3 +64,6 @@ if(NOT STEREOPED_NATIVE)
     target_compile_definitions(stereoped_verifier PRIVATE STEREOPED_HAVE_GEMM_AVX512)
   endif()
 endif()
+# Fixed-point coordinates restated from cv::warpAffine: a fused multiply-add (STEREOPED_NATIVE,
+# other targets) could move a rounding tie and a pixel with it.
+set_source_files_properties(axis_aligned_warp.cc PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -15,7 +16,9 @@ constexpr int kTabSize = 1 << kInterBits;
 constexpr int kRoundDelta = (1 << kAbBits) / kTabSize / 2;
 constexpr int kCoefBits = 15;
 
-// cvRound of a double into int, saturated as saturate_cast<int> saturates.
+// cvRound of a double into int (what saturate_cast<int> does for values within int range;
+// beyond it this clamps, where cvRound would give INT_MIN: coordinates that far out only ever
+// read the border pixel either way).
 int RoundSaturate(double v) {
   if (!(v > std::numeric_limits<int>::min())) return std::numeric_limits<int>::min();
   if (!(v < std::numeric_limits<int>::max())) return std::numeric_limits<int>::max();
@@ -29,11 +32,14 @@ struct Tap {
   int fraction;
 };
 
-Tap SplitFixed(int fixed) {
-  const int whole = fixed >> kInterBits;
-  return {std::clamp(whole, static_cast<int>(std::numeric_limits<short>::min()),
-                     static_cast<int>(std::numeric_limits<short>::max())),
-          fixed & (kTabSize - 1)};
+// From the sum of two map terms (1/1024 px, with the rounding delta), in 64 bits so that no
+// map can overflow it.
+Tap SplitFixed(int64_t sum) {
+  const int64_t fixed = sum >> (kAbBits - kInterBits);
+  const int64_t whole = fixed >> kInterBits;
+  return {static_cast<int>(std::clamp<int64_t>(whole, std::numeric_limits<short>::min(),
+                                               std::numeric_limits<short>::max())),
+          static_cast<int>(fixed & (kTabSize - 1))};
 }
 
 }  // namespace
@@ -46,8 +52,11 @@ void WarpAxisAligned(const cv::Mat& src, const cv::Matx23d& m, cv::Size size, cv
     throw std::invalid_argument("WarpAxisAligned: the map has rotation or shear");
   }
   dst->create(size, CV_8UC3);
+  if (dst->data == src.data) {
+    throw std::invalid_argument("WarpAxisAligned: dst must not share src's pixels");
+  }
   constexpr int kAbScale = 1 << kAbBits;
-  const int x0 = RoundSaturate(m(0, 2) * kAbScale) + kRoundDelta;
+  const int64_t x0 = int64_t{RoundSaturate(m(0, 2) * kAbScale)} + kRoundDelta;
   const int last_col = src.cols - 1, last_row = src.rows - 1;
   // The columns' taps are the same on every row: computed once per chunk of columns.
   constexpr int kChunk = 256;
@@ -55,17 +64,14 @@ void WarpAxisAligned(const cv::Mat& src, const cv::Matx23d& m, cv::Size size, cv
   for (int u0 = 0; u0 < size.width; u0 += kChunk) {
     const int n = std::min(kChunk, size.width - u0);
     for (int i = 0; i < n; ++i) {
-      const int x_fixed =
-          (x0 + RoundSaturate(m(0, 0) * (u0 + i) * kAbScale)) >> (kAbBits - kInterBits);
-      const Tap tx = SplitFixed(x_fixed);
+      const Tap tx = SplitFixed(int64_t{x0} + RoundSaturate(m(0, 0) * (u0 + i) * kAbScale));
       col0[i] = 3 * std::clamp(tx.pixel, 0, last_col);
       col1[i] = 3 * std::clamp(tx.pixel + 1, 0, last_col);
       fx[i] = tx.fraction;
     }
     for (int v = 0; v < size.height; ++v) {
-      const int y_fixed = (RoundSaturate((m(1, 1) * v + m(1, 2)) * kAbScale) + kRoundDelta) >>
-                          (kAbBits - kInterBits);
-      const Tap ty = SplitFixed(y_fixed);
+      const Tap ty =
+          SplitFixed(int64_t{RoundSaturate((m(1, 1) * v + m(1, 2)) * kAbScale)} + kRoundDelta);
       const uchar* row0 = src.ptr<uchar>(std::clamp(ty.pixel, 0, last_row));
       const uchar* row1 = src.ptr<uchar>(std::clamp(ty.pixel + 1, 0, last_row));
       const int fy = ty.fraction;

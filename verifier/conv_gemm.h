@@ -5,6 +5,8 @@
 // --keep-global-symbol), so their Eigen instantiations never meet the generic ones at link time:
 // the binary runs on any x86-64 CPU and picks its path at run time. STEREOPED_CPU=generic|avx2|
 // avx512 forces one (tests; comparing machines); asking for a path the CPU lacks is ignored.
+// Each call packs its operands on the calling thread's stack (up to 2 MB, the jointDeep layer
+// 1.6 MB; verifier/conv_gemm_kernel.cc): call it from threads with the usual 8 MB stack.
 
 #include <string>
 

@@ -102,6 +102,20 @@ TEST(PipelineConfig, MatcherScaleAndRangeAreAutoOrNumbers) {
             std::string::npos);
 }
 
+// A config.yaml or run.json written before rectifier.scale holds max_width_px: 0 (the raw width),
+// which still reads, as scale 1, so replays repeat the old run; a width cap says what replaced
+// it; neither is written again.
+TEST(PipelineConfig, RetiredMaxWidthReadsAsFullScale) {
+  const PipelineConfig old_file =
+      ParsePipelineConfig("rectifier:\n  max_width_px: 0\n", "old.yaml");
+  EXPECT_DOUBLE_EQ(old_file.rectifier.scale, 1.0);
+  EXPECT_EQ(PipelineConfigToYaml(old_file).find("max_width_px"), std::string::npos);
+  EXPECT_NE(PipelineConfigToYaml(old_file).find("scale: 1.0"), std::string::npos);
+  const std::string capped = ErrorOf("rectifier:\n  max_width_px: 640\n");
+  EXPECT_NE(capped.find("rectifier.max_width_px"), std::string::npos) << capped;
+  EXPECT_NE(capped.find("replaced by rectifier.scale"), std::string::npos) << capped;
+}
+
 TEST(PipelineConfig, ErrorsNameFieldAndProblem) {
   EXPECT_NE(ErrorOf("disparity:\n  block_size_px: five\n").find("disparity.block_size_px"),
             std::string::npos);

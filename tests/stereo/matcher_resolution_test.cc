@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "stereo/disparity_estimator.h"
 
@@ -22,9 +24,9 @@ DisparityOptions Auto() {
   return o;
 }
 
-// The scale and range at the matcher's resolution, px.
+// The range SGBM runs with, px at the matcher's scale: the estimator's own rounding.
 int ScaledRange(const DisparityOptions& o) {
-  return static_cast<int>(std::lround(o.num_disparities_px * o.processing_scale));
+  return DisparityEstimator(o).scaled_num_disparities();
 }
 
 // Auto gives the ETH rig what the fixed defaults give it.
@@ -97,9 +99,29 @@ TEST(MatcherResolution, GivenValuesAreKept) {
   const DisparityOptions o = ResolveForRig(given, 3 * kEthF, kEthB);
   EXPECT_DOUBLE_EQ(o.processing_scale, 0.5);
   EXPECT_EQ(o.num_disparities_px, 96);
-  // Only the range automatic: it follows the given scale.
+  // Only the range automatic: it follows the given scale, also one that is not 1/n, and SGBM
+  // runs with exactly the multiple of 16 that reaches min_depth_m (rounding the full-resolution
+  // range up would add 16: 32 px at 0.3 is 106.7 px, and 107 px comes back as 48).
   given.num_disparities_px = 0;
   EXPECT_EQ(ScaledRange(ResolveForRig(given, 3 * kEthF, kEthB)), 192);
+  for (double scale : {0.3, 0.45, 0.7, 1.0 / 3, 1.0 / 7, 0.15}) {
+    given.processing_scale = scale;
+    for (double f : {300.0, 504.0, 1511.0}) {
+      const double needed = f * kEthB * scale / given.min_depth_m;
+      const int want = std::max(16, static_cast<int>(std::ceil(needed / 16.0)) * 16);
+      EXPECT_EQ(ScaledRange(ResolveForRig(given, f, kEthB)), want) << scale << " " << f;
+    }
+  }
+}
+
+// A baseline given in millimetres would ask for a range no SGBM can hold: said, not attempted.
+TEST(MatcherResolution, RigInTheWrongUnitsIsRefused) {
+  try {
+    ResolveForRig(Auto(), kEthF, 401.0);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("millimetres"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MatcherResolution, DecimationStopsAtNine) {

@@ -24,7 +24,9 @@ TEST(WarpAxisAligned, EqualsOpenCvPixelForPixel) {
       const double tx = rng.uniform(-1.5 * image_size.width, 1.5 * image_size.width);
       const double ty = rng.uniform(-1.5 * image_size.height, 1.5 * image_size.height);
       const cv::Matx23d m(sx, 0, tx, 0, sy, ty);
-      const cv::Size size(rng.uniform(1, 50), rng.uniform(1, 130));
+      // Widths past the 256-column chunk too.
+      const cv::Size size(trial % 10 == 0 ? rng.uniform(257, 600) : rng.uniform(1, 50),
+                          rng.uniform(1, 130));
       WarpAxisAligned(src, m, size, &got);
       cv::warpAffine(src, want, m, size, cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
                      cv::BORDER_REPLICATE);
@@ -36,6 +38,11 @@ TEST(WarpAxisAligned, EqualsOpenCvPixelForPixel) {
     }
   }
   EXPECT_EQ(cases, 300);
+  // A map far outside any image (a box millions of pixels away) reads the border pixel, without
+  // overflowing the fixed-point sums.
+  const cv::Mat src(8, 8, CV_8UC3, cv::Scalar(10, 20, 30));
+  WarpAxisAligned(src, cv::Matx23d(1e3, 0, -1e9, 0, 1e3, 1e9), cv::Size(5, 5), &got);
+  EXPECT_EQ(cv::norm(got, cv::Mat(5, 5, CV_8UC3, cv::Scalar(10, 20, 30)), cv::NORM_INF), 0.0);
 }
 
 TEST(WarpAxisAligned, RejectsOtherImagesAndMaps) {
@@ -47,6 +54,8 @@ TEST(WarpAxisAligned, RejectsOtherImagesAndMaps) {
   EXPECT_THROW(WarpAxisAligned(cv::Mat(4, 4, CV_8UC3), cv::Matx23d(1, 0.1, 0, 0, 1, 0),
                                cv::Size(4, 4), &out),
                std::invalid_argument);
+  cv::Mat same(4, 4, CV_8UC3, cv::Scalar(1, 2, 3));
+  EXPECT_THROW(WarpAxisAligned(same, identity, cv::Size(4, 4), &same), std::invalid_argument);
 }
 
 }  // namespace
