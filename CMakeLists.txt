@@ -24,6 +24,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d features2d objdetect ximgproc)
+# PNG and JPEG are decoded with libpng and libjpeg-turbo directly (io/image_codec.h says why).
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2 REQUIRED)
 find_package(spdlog REQUIRED)
@@ -48,6 +51,10 @@ if(STEREOPED_FAST_BUILD)
     target_link_options(stereoped_build_flags INTERFACE $<BUILD_INTERFACE:-fuse-ld=lld>)
   endif()
 endif()
+# A program records only the shared libraries it calls: a test of the detector does not load
+# Ceres' or yaml-cpp's, and no program loads an OpenCV module it does not use (each start costs
+# the dynamic loader about 1 ms per library under the sanitizers).
+target_link_options(stereoped_build_flags INTERFACE $<BUILD_INTERFACE:-Wl,--as-needed>)
 if(STEREOPED_SANITIZE)
   target_compile_options(stereoped_build_flags INTERFACE
       -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

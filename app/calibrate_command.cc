@@ -12,7 +12,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <stdexcept>
@@ -77,7 +76,7 @@ std::vector<std::string> ExpandGlob(const std::string& pattern, const char* opti
 
 std::string Name(const std::string& path) { return fs::path(path).filename().string(); }
 
-cv::Mat ReadGray(const std::string& path) { return io::ReadImage(path, cv::IMREAD_GRAYSCALE); }
+cv::Mat ReadGray(const std::string& path) { return io::ReadImage(path, io::ImageMode::kGray); }
 
 std::string ListFiles(const std::vector<std::string>& files, size_t from) {
   std::string list;

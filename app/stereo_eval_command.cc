@@ -12,7 +12,6 @@
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
@@ -107,7 +106,7 @@ std::vector<PairPaths> FindPairs(const StereoEvalArgs& args) {
 
 // 8-bit gray, as the frame loop feeds the matcher (colour is converted the same way).
 cv::Mat ReadGray(const std::string& path) {
-  const cv::Mat raw = io::ReadImage(path, cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = io::ReadImage(path, io::ImageMode::kUnchanged);
   cv::Mat eight = raw;
   if (raw.depth() == CV_16U) raw.convertTo(eight, CV_8U, 1.0 / 256.0);
   if (eight.depth() != CV_8U) throw std::invalid_argument(path + ": not an 8- or 16-bit image");

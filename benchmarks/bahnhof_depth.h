@@ -3,9 +3,9 @@
 // ground-plane and detector benchmarks.
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "benchmarks/bench_data.h"
+#include "io/image_file.h"
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
@@ -26,8 +26,8 @@ inline const BahnhofDepth& BahnhofDepthFrame3() {
     rig.image_size = cv::Size(640, 480);
     const stereo::Rectifier rectifier(rig, stereo::RectifierOptions{});
     const stereo::RectifiedPair pair =
-        rectifier.Rectify(cv::imread(BahnhofImage(3, 0), cv::IMREAD_GRAYSCALE),
-                          cv::imread(BahnhofImage(3, 1), cv::IMREAD_GRAYSCALE));
+        rectifier.Rectify(io::ReadImage(BahnhofImage(3, 0), io::ImageMode::kGray),
+                          io::ReadImage(BahnhofImage(3, 1), io::ImageMode::kGray));
     const cv::Mat disparity =
         stereo::DisparityEstimator(stereo::DisparityOptions{}, rectifier.geometry())
             .Compute(pair.left, pair.right)

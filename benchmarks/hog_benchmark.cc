@@ -4,9 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "benchmarks/bench_data.h"
+#include "io/image_file.h"
 #include "reports/hog_people.h"
 
 namespace stereoped::app {
@@ -19,7 +19,7 @@ void BM_HogPeople(benchmark::State& state) {
   HogPeopleOptions options;
   options.upscale = state.range(0) / 100.0;
   const HogPeopleDetector detector(options);
-  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0));
+  const cv::Mat left = io::ReadImage(bench::BahnhofImage(1, 0));
   size_t boxes = 0;
   for (auto _ : state) boxes = detector.Detect(left).size();
   state.counters["boxes"] = static_cast<double>(boxes);

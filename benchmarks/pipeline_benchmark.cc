@@ -11,13 +11,13 @@
 #include <chrono>
 #include <cstddef>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
 #include "benchmarks/bench_data.h"
 #include "io/data_dirs.h"
+#include "io/image_file.h"
 #include "io/rig_io.h"
 #include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
@@ -96,7 +96,7 @@ std::vector<StereoImages> BahnhofFrames() {
   std::vector<StereoImages> frames;
   for (int f = 0; f <= 5; ++f) {
     frames.push_back(
-        {cv::imread(bench::BahnhofImage(f, 0)), cv::imread(bench::BahnhofImage(f, 1))});
+        {io::ReadImage(bench::BahnhofImage(f, 0)), io::ReadImage(bench::BahnhofImage(f, 1))});
   }
   return frames;
 }

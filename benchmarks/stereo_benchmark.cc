@@ -4,10 +4,10 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "benchmarks/bench_data.h"
+#include "io/image_file.h"
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
@@ -27,8 +27,8 @@ void BM_StereoFrontEnd(benchmark::State& state) {
   const Rectifier rectifier(rig, RectifierOptions{});
   const DisparityEstimator sgbm(options, rectifier.geometry());
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
-  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0));
-  const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1));
+  const cv::Mat left = io::ReadImage(bench::BahnhofImage(1, 0));
+  const cv::Mat right = io::ReadImage(bench::BahnhofImage(1, 1));
   double lower_valid = 0;
   for (auto _ : state) {
     cv::Mat lg, rg;
@@ -50,8 +50,8 @@ void BM_Rectify(benchmark::State& state) {
   calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const Rectifier rectifier(rig, RectifierOptions{});
-  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);
-  const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1), cv::IMREAD_GRAYSCALE);
+  const cv::Mat left = io::ReadImage(bench::BahnhofImage(1, 0), io::ImageMode::kGray);
+  const cv::Mat right = io::ReadImage(bench::BahnhofImage(1, 1), io::ImageMode::kGray);
   for (auto _ : state) benchmark::DoNotOptimize(rectifier.Rectify(left, right).left.data);
 }
 BENCHMARK(BM_Rectify)->Unit(benchmark::kMillisecond);
@@ -61,8 +61,8 @@ void BM_Depth(benchmark::State& state) {
   calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const Rectifier rectifier(rig, RectifierOptions{});
-  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0), cv::IMREAD_GRAYSCALE);
-  const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1), cv::IMREAD_GRAYSCALE);
+  const cv::Mat left = io::ReadImage(bench::BahnhofImage(1, 0), io::ImageMode::kGray);
+  const cv::Mat right = io::ReadImage(bench::BahnhofImage(1, 1), io::ImageMode::kGray);
   const RectifiedPair pair = rectifier.Rectify(left, right);
   const cv::Mat disparity = DisparityEstimator(DisparityOptions{}, rectifier.geometry())
                                 .Compute(pair.left, pair.right)

@@ -15,13 +15,13 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
 
 #include "benchmarks/bench_data.h"
 #include "io/idl.h"
+#include "io/image_file.h"
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
@@ -90,8 +90,8 @@ PeopleFigures MeasurePeople(const Rectifier& rectifier, const DisparityEstimator
   for (const io::IdlFrame& frame : frames) {
     const int index = io::FrameIndexFromName(frame.name);
     if (index < 1 || index > 5) continue;
-    const cv::Mat left = cv::imread(bench::BahnhofImage(index, 0), cv::IMREAD_GRAYSCALE);
-    const cv::Mat right = cv::imread(bench::BahnhofImage(index, 1), cv::IMREAD_GRAYSCALE);
+    const cv::Mat left = io::ReadImage(bench::BahnhofImage(index, 0), io::ImageMode::kGray);
+    const cv::Mat right = io::ReadImage(bench::BahnhofImage(index, 1), io::ImageMode::kGray);
     const RectifiedPair pair = rectifier.Rectify(left, right);
     const cv::Mat d = sgbm.Compute(pair.left, pair.right).disparity_px;
     const cv::Rect image(0, 0, d.cols, d.rows);
@@ -142,8 +142,8 @@ void BM_StereoVariant(benchmark::State& state) {
   const Rectifier rectifier(rig, RectifierOptions{});
   const DisparityEstimator sgbm(variant.options, rectifier.geometry());
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
-  const cv::Mat left = cv::imread(bench::BahnhofImage(1, 0));
-  const cv::Mat right = cv::imread(bench::BahnhofImage(1, 1));
+  const cv::Mat left = io::ReadImage(bench::BahnhofImage(1, 0));
+  const cv::Mat right = io::ReadImage(bench::BahnhofImage(1, 1));
   double lower_valid = 0;
   for (auto _ : state) {
     cv::Mat lg, rg;

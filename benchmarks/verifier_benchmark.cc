@@ -4,9 +4,9 @@
 #include <benchmark/benchmark.h>
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "benchmarks/bench_data.h"
+#include "io/image_file.h"
 #include "verifier/hog_verifier.h"
 #include "verifier/jointdeep_input.h"
 #include "verifier/jointdeep_network.h"
@@ -23,7 +23,7 @@ JointDeepWeights RandomWeights() {
 }
 
 const cv::Mat& Frame() {
-  static const cv::Mat image = cv::imread(bench::BahnhofImage(1, 0));
+  static const cv::Mat image = io::ReadImage(bench::BahnhofImage(1, 0));
   return image;
 }
 

@@ -10,6 +10,7 @@ stereoped_add_library(stereoped_io
     opencv_yaml_rig.cc
     kitti_calib_rig.cc
     rig_reader.cc
+    image_codec.cc
     image_file.cc
     sequence.cc
     idl.cc
@@ -26,7 +27,7 @@ stereoped_add_library(stereoped_io
     data_dirs.cc
     jointdeep_weights_io.cc
   PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
-  PRIVATE_DEPS opencv_imgcodecs opencv_imgproc opencv_videoio yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE_DEPS stereoped_common opencv_imgproc PNG::PNG JPEG::JPEG yaml-cpp nlohmann_json::nlohmann_json
     Threads::Threads)
 
 # ROS 1 bags (`run --bag`), when Debian's librosbag-dev and libsensor-msgs-dev are installed.

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <opencv2/imgcodecs.hpp>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "io/frame_source.h"
+#include "io/image_codec.h"
 #include "io/ros_image.h"
 
 namespace stereoped::io {
@@ -31,9 +31,13 @@ struct StampedImage {
 cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* why) {
   if (const auto compressed = m.instantiate<sensor_msgs::CompressedImage>()) {
     *stamp_s = compressed->header.stamp.toSec();
-    cv::Mat image = cv::imdecode(compressed->data, cv::IMREAD_COLOR);
-    if (image.empty()) *why = "compressed image (" + compressed->format + ") does not decode";
-    return image;
+    try {
+      return DecodeImage(std::string(compressed->data.begin(), compressed->data.end()),
+                         ImageMode::kColor, "compressed image (" + compressed->format + ")");
+    } catch (const std::invalid_argument& e) {
+      *why = e.what();
+      return {};
+    }
   }
   const auto raw = m.instantiate<sensor_msgs::Image>();
   if (!raw) {

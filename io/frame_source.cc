@@ -7,9 +7,10 @@
 #include <fstream>
 #include <map>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <regex>
 #include <stdexcept>
+
+#include "common/opencv_extras.h"
 
 namespace stereoped::io {
 namespace fs = std::filesystem;
@@ -95,11 +96,11 @@ std::map<int, double> ReadKittiTimes(const fs::path& file) {
   return times;
 }
 
-// Frames of a cv::VideoCapture (file or device), split into the two views.
+// Frames of a video file or camera (common/opencv_extras.h), split into the two views.
 class VideoSource : public FrameSource {
  public:
-  VideoSource(std::string what, std::unique_ptr<cv::VideoCapture> a,
-              std::unique_ptr<cv::VideoCapture> b, StereoLayout layout, int first, int last,
+  VideoSource(std::string what, std::unique_ptr<common::VideoReader> a,
+              std::unique_ptr<common::VideoReader> b, StereoLayout layout, int first, int last,
               bool live)
       : what_(std::move(what)),
         a_(std::move(a)),
@@ -108,11 +109,11 @@ class VideoSource : public FrameSource {
         first_(first),
         last_(last),
         live_(live) {
-    fps_ = a_->get(cv::CAP_PROP_FPS);
-    const double count = a_->get(cv::CAP_PROP_FRAME_COUNT);
+    fps_ = a_->Get(common::VideoProperty::kFps);
+    const double count = a_->Get(common::VideoProperty::kFrameCount);
     count_ = !live_ && count > 0 ? static_cast<int>(count) : -1;
-    const int width = static_cast<int>(a_->get(cv::CAP_PROP_FRAME_WIDTH));
-    const int height = static_cast<int>(a_->get(cv::CAP_PROP_FRAME_HEIGHT));
+    const int width = static_cast<int>(a_->Get(common::VideoProperty::kWidth));
+    const int height = static_cast<int>(a_->Get(common::VideoProperty::kHeight));
     if (!b_ && width > 0 && height > 0) CheckSplittable(width, height);
     Skip(first_);
   }
@@ -120,8 +121,8 @@ class VideoSource : public FrameSource {
   SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
     if (last_ >= 0 && index_ > last_) return SourceStatus::kEnd;
     cv::Mat fa, fb;
-    if (!a_->read(fa) || fa.empty()) return SourceStatus::kEnd;
-    if (b_ && (!b_->read(fb) || fb.empty())) return SourceStatus::kEnd;  // the shorter one ends it
+    if (!a_->Read(&fa) || fa.empty()) return SourceStatus::kEnd;
+    if (b_ && (!b_->Read(&fb) || fb.empty())) return SourceStatus::kEnd;  // the shorter one ends it
     frame->index = index_;
     frame->name = "frame " + std::to_string(index_);
     frame->left = what_ + "#" + std::to_string(index_);
@@ -153,8 +154,8 @@ class VideoSource : public FrameSource {
   }
   bool Rewind() override {
     if (live_) return false;
-    a_->set(cv::CAP_PROP_POS_FRAMES, 0);
-    if (b_) b_->set(cv::CAP_PROP_POS_FRAMES, 0);
+    a_->Set(common::VideoProperty::kPosFrames, 0);
+    if (b_) b_->Set(common::VideoProperty::kPosFrames, 0);
     index_ = 0;
     Skip(first_);
     return true;
@@ -177,11 +178,11 @@ class VideoSource : public FrameSource {
   }
   void Skip(int n) {
     for (; index_ < n; ++index_) {
-      if (!a_->grab() || (b_ && !b_->grab())) break;
+      if (!a_->Grab() || (b_ && !b_->Grab())) break;
     }
   }
   std::string what_;
-  std::unique_ptr<cv::VideoCapture> a_, b_;
+  std::unique_ptr<common::VideoReader> a_, b_;
   StereoLayout layout_;
   int first_, last_;
   bool live_;
@@ -190,30 +191,25 @@ class VideoSource : public FrameSource {
   int index_ = 0;
 };
 
-std::unique_ptr<cv::VideoCapture> OpenVideoFile(const std::string& path) {
+std::unique_ptr<common::VideoReader> OpenVideoFile(const std::string& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) {
     throw std::invalid_argument(path + ": " +
                                 (fs::exists(path, ec) ? "not a regular file" : "no such file"));
   }
-  // FFmpeg first: OpenCV's default order tries GStreamer, whose plugin scan is slow, logs
-  // errors for plain files and leaks (libusb, under LeakSanitizer). Then OpenCV's own MJPEG
-  // reader for what FFmpeg does not take.
-  auto capture = std::make_unique<cv::VideoCapture>(path, cv::CAP_FFMPEG);
-  if (!capture->isOpened())
-    capture = std::make_unique<cv::VideoCapture>(path, cv::CAP_OPENCV_MJPEG);
-  if (!capture->isOpened()) {
+  auto capture = common::OpenVideoFile(path);
+  if (!capture) {
     throw std::invalid_argument(path + ": not a video this OpenCV build can read");
   }
   return capture;
 }
 
-std::unique_ptr<cv::VideoCapture> OpenDevice(int device) {
+std::unique_ptr<common::VideoReader> OpenDevice(int device) {
   const std::string name = "/dev/video" + std::to_string(device);
   std::error_code ec;
   if (!fs::exists(name, ec)) throw std::invalid_argument(name + ": no such camera");
-  auto capture = std::make_unique<cv::VideoCapture>(device, cv::CAP_V4L2);
-  if (!capture->isOpened())
+  auto capture = common::OpenVideoDevice(device);
+  if (!capture)
     throw std::invalid_argument(name + ": the camera cannot be opened (in use? permissions?)");
   return capture;
 }

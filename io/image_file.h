@@ -3,17 +3,16 @@
 // missing, empty, truncated or corrupt file is the same clear error everywhere.
 
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
+
+#include "io/image_codec.h"
 
 namespace stereoped::io {
 
-// Reads `path` with OpenCV's `flags` (cv::IMREAD_COLOR: 8-bit BGR; IMREAD_GRAYSCALE;
-// IMREAD_UNCHANGED keeps 16-bit and alpha). The whole file is decoded from memory, so a truncated
-// file is an error rather than a partial image; a PNG's embedded colour profile is dropped
-// first (libpng would warn about many cameras' profile on stderr, outside the log). Throws
-// std::invalid_argument naming the file: no such file, not a regular file, empty, or cannot be
-// decoded.
-cv::Mat ReadImage(const std::string& path, int flags = cv::IMREAD_COLOR);
+// Reads the PNG or JPEG file `path` (io/image_codec.h says how `mode` converts it). The whole
+// file is decoded from memory, so a truncated file is an error rather than a partial image.
+// Throws std::invalid_argument naming the file: no such file, not a regular file, empty, or
+// cannot be decoded.
+cv::Mat ReadImage(const std::string& path, ImageMode mode = ImageMode::kColor);
 
 }  // namespace stereoped::io

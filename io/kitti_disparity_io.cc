@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
 #include "io/image_file.h"
+#include "io/output_files.h"
 
 namespace stereoped::io {
 
 cv::Mat ReadKittiDisparity(const std::string& path) {
-  const cv::Mat raw = ReadImage(path, cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = ReadImage(path, ImageMode::kUnchanged);
   if (raw.depth() != CV_16U || raw.channels() != 1) {
     throw std::invalid_argument(
         path + ": is " + std::to_string(raw.elemSize1() * 8) + "-bit with " +
@@ -43,13 +43,7 @@ cv::Mat EncodeKittiDisparity(const cv::Mat& disparity_px) {
 }
 
 void WriteKittiDisparity(const std::string& path, const cv::Mat& disparity_px) {
-  bool ok = false;
-  try {
-    ok = cv::imwrite(path, EncodeKittiDisparity(disparity_px));
-  } catch (const cv::Exception& e) {
-    throw std::runtime_error(path + ": cannot be written (" + e.what() + ")");
-  }
-  if (!ok) throw std::runtime_error(path + ": cannot be written");
+  WritePngAtomically(path, EncodeKittiDisparity(disparity_px));
 }
 
 }  // namespace stereoped::io

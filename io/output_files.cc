@@ -3,8 +3,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
+
+#include "io/image_codec.h"
 
 namespace stereoped::io {
 namespace fs = std::filesystem;
@@ -31,9 +32,13 @@ void WriteFileAtomically(const std::string& path, const std::string& contents) {
 }
 
 void WritePngAtomically(const std::string& path, const cv::Mat& image) {
-  std::vector<uchar> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error(path + ": PNG encoding failed");
-  WriteFileAtomically(path, std::string(bytes.begin(), bytes.end()));
+  std::string bytes;
+  try {
+    bytes = EncodePng(image);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(path + ": " + e.what());
+  }
+  WriteFileAtomically(path, bytes);
 }
 
 void PrepareOutputDir(const std::string& dir) {

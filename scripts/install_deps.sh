@@ -7,6 +7,7 @@ packages=(
   build-essential cmake pkg-config ninja-build lld   # Ninja and lld: the presets' generator, the linker
   libopencv-dev libopencv-contrib-dev libceres-dev libeigen3-dev libspdlog-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
+  libpng-dev libjpeg62-turbo-dev zlib1g-dev   # io/image_codec.h decodes PNG and JPEG itself
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev   # the asan build and the libFuzzer targets (tests/fuzz/)
   clang-format clang-tidy python3   # the style gate (scripts/check_style.sh)

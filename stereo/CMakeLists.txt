@@ -5,4 +5,4 @@ stereoped_add_library(stereoped_stereo
     matcher_resolution.cc
     depth_projector.cc
   PUBLIC_DEPS stereoped_calib opencv_core opencv_calib3d
-  PRIVATE_DEPS stereoped_common opencv_imgproc opencv_ximgproc)
+  PRIVATE_DEPS stereoped_common opencv_imgproc)

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/ximgproc/edge_filter.hpp>
 #include <stdexcept>
 
 #include "common/enum_names.h"
+#include "common/opencv_extras.h"
 #include "common/options_check.h"
 #include "stereo/matcher_resolution.h"
 
@@ -134,8 +134,8 @@ void FillHolesWithWls(const cv::Mat& guide_gray, double lambda, double sigma_col
   cv::Mat valid;
   cv::threshold(d, valid, 0.0, 1.0, cv::THRESH_BINARY);  // 1 where d > 0
   cv::Mat smoothed_d, smoothed_valid;
-  cv::ximgproc::fastGlobalSmootherFilter(guide_gray, d, smoothed_d, lambda, sigma_color);
-  cv::ximgproc::fastGlobalSmootherFilter(guide_gray, valid, smoothed_valid, lambda, sigma_color);
+  common::FastGlobalSmootherFilter(guide_gray, d, &smoothed_d, lambda, sigma_color);
+  common::FastGlobalSmootherFilter(guide_gray, valid, &smoothed_valid, lambda, sigma_color);
   ForEachHole(d, max_hole_width_px, [&](int v, int u0, int u1) {
     float* row = d.ptr<float>(v);
     const float* num = smoothed_d.ptr<float>(v);

@@ -4,7 +4,7 @@ target_include_directories(stereoped_test_support PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(stereoped_test_support PRIVATE
     STEREOPED_DATA_DIR_COMPILED="${STEREOPED_DATA_DIR}")
 target_link_libraries(stereoped_test_support PUBLIC GTest::gtest stereoped_build_flags
-    PRIVATE opencv_imgcodecs)
+    PRIVATE stereoped_io)
 
 add_subdirectory(common)
 add_subdirectory(calib)

@@ -9,4 +9,4 @@ stereoped_add_library(stereoped_training
     decision_fit.cc
   PUBLIC_DEPS stereoped_pipeline stereoped_eval stereoped_io stereoped_detector stereoped_verifier
               opencv_core
-  PRIVATE_DEPS stereoped_common Eigen3::Eigen opencv_imgproc opencv_imgcodecs spdlog::spdlog)
+  PRIVATE_DEPS stereoped_common Eigen3::Eigen opencv_imgproc spdlog::spdlog)

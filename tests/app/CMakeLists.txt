@@ -1,19 +1,19 @@
 # The subcommands, driven through their RunXxx functions or the real binary.
 stereoped_add_test(app run_command SOURCES run_command_test.cc
-    DEPS stereoped_app opencv_imgcodecs opencv_imgproc opencv_videoio nlohmann_json::nlohmann_json)
+    DEPS stereoped_app stereoped_io opencv_imgproc stereoped_common nlohmann_json::nlohmann_json)
 stereoped_add_test(app eval_command SOURCES eval_command_test.cc
-    DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)
+    DEPS stereoped_app stereoped_io nlohmann_json::nlohmann_json)
 stereoped_add_test(app calibrate_command SOURCES calibrate_command_test.cc
-    DEPS stereoped_app stereoped_calib stereoped_stereo opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+    DEPS stereoped_app stereoped_calib stereoped_stereo stereoped_io opencv_imgproc nlohmann_json::nlohmann_json)
 stereoped_add_test(app hog_detect SOURCES hog_detect_test.cc DEPS stereoped_app)
 stereoped_add_test(app corrupted_input SOURCES corrupted_input_test.cc
-    DEPS stereoped_app opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+    DEPS stereoped_app stereoped_io opencv_imgproc nlohmann_json::nlohmann_json)
 stereoped_add_test(app stereo_eval_command SOURCES stereo_eval_command_test.cc
-    DEPS stereoped_app stereoped_stereo opencv_imgcodecs nlohmann_json::nlohmann_json)
+    DEPS stereoped_app stereoped_stereo stereoped_io nlohmann_json::nlohmann_json)
 stereoped_add_test(app compare_command SOURCES compare_command_test.cc
-    DEPS stereoped_app opencv_imgcodecs nlohmann_json::nlohmann_json)
+    DEPS stereoped_app stereoped_io nlohmann_json::nlohmann_json)
 stereoped_add_test(app run_safety SOURCES run_safety_test.cc
-    DEPS stereoped_io opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+    DEPS stereoped_io opencv_imgproc nlohmann_json::nlohmann_json)
 # corrupted_input and run_safety start the real binary.
 target_compile_definitions(test_app PRIVATE STEREOPED_BINARY="$<TARGET_FILE:stereoped_cli>")
 add_dependencies(test_app stereoped_cli)

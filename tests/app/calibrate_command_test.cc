@@ -4,7 +4,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 #include <vector>
@@ -12,6 +11,7 @@
 #include "app/commands.h"
 #include "calib/board_detection.h"
 #include "calib/stereo_calibration.h"
+#include "io/image_file.h"
 #include "io/rig_io.h"
 #include "stereo/rectifier.h"
 #include "tests/support/cli_capture.h"
@@ -96,8 +96,8 @@ TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
     calib::BoardPair pair;
     pair.left_name = "left" + id + ".jpg";
     pair.right_name = "right" + id + ".jpg";
-    left.push_back(cv::imread(Set(pair.left_name), cv::IMREAD_GRAYSCALE));
-    right.push_back(cv::imread(Set(pair.right_name), cv::IMREAD_GRAYSCALE));
+    left.push_back(io::ReadImage(Set(pair.left_name), io::ImageMode::kGray));
+    right.push_back(io::ReadImage(Set(pair.right_name), io::ImageMode::kGray));
     pair.left = calib::DetectChessboard(left.back(), {});
     pair.right = calib::DetectChessboard(right.back(), {});
     pairs.push_back(pair);
@@ -143,7 +143,7 @@ TEST_F(CalibrateCommand, WritesARigThatRunRectifiesIdentically) {
   EXPECT_EQ(report["pairs"].size(), 13u);
   EXPECT_EQ(report["pairs"][7]["left"], "left08.jpg");
   EXPECT_TRUE(report["warnings"].empty());
-  const cv::Mat pair_png = cv::imread(report_ + "/rectified_pair.png");
+  const cv::Mat pair_png = io::ReadImage(report_ + "/rectified_pair.png");
   EXPECT_EQ(pair_png.size(), cv::Size(1280, 480));
   stereoped::testing::ExpectPlotDrawn(report_ + "/pair_errors.png");
   std::ifstream chart_in(report_ + "/pair_errors.plot.json");
@@ -178,8 +178,8 @@ TEST_F(CalibrateCommand, DifferentCountsNameTheUnmatchedFiles) {
 TEST_F(CalibrateCommand, DifferentImageSizesNameTheFile) {
   std::string dir = CopyPairs({"01", "02", "03"});
   cv::Mat small;
-  cv::resize(cv::imread(dir + "/right02.jpg"), small, cv::Size(320, 240));
-  cv::imwrite(dir + "/right02.jpg", small);
+  cv::resize(io::ReadImage(dir + "/right02.jpg"), small, cv::Size(320, 240));
+  stereoped::testing::WriteImage(dir + "/right02.jpg", small);
   const Outcome o = RunCalibrateCommand(Args(dir));
   EXPECT_EQ(o.code, kExitError);
   EXPECT_TRUE(Contains(o.log, "right02.jpg: image is 320x240 but left01.jpg is 640x480")) << o.log;
@@ -207,7 +207,7 @@ TEST_F(CalibrateCommand, TooSmallBoardSizeIsRejected) {
 
 TEST_F(CalibrateCommand, PairWithoutTheBoardIsSkippedAndNamed) {
   std::string dir = CopyPairs(kIds);
-  cv::imwrite(dir + "/right05.jpg", cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
+  stereoped::testing::WriteImage(dir + "/right05.jpg", cv::Mat(480, 640, CV_8U, cv::Scalar(128)));
   const Outcome o = RunCalibrateCommand(Args(dir));
   ASSERT_EQ(o.code, kExitOk) << o.log;
   EXPECT_TRUE(Contains(o.out, "stereo calibration of 12 pairs (13 given)")) << o.out;

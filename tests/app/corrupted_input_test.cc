@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
 #include <sstream>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "io/image_file.h"
 #include "tests/support/child_process.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -98,8 +98,8 @@ TEST_F(CorruptedInput, DamagedFramesInTheMiddleAreReportedSkippedAndCounted) {
   const std::string truncated = seq + "/" + EthFrameName(2, 0);
   fs::resize_file(truncated, fs::file_size(truncated) / 3);
   { std::ofstream(seq + "/" + EthFrameName(3, 1), std::ios::trunc); }
-  const cv::Mat right = cv::imread(seq + "/" + EthFrameName(4, 1));
-  cv::imwrite(seq + "/" + EthFrameName(4, 1), right(cv::Rect(0, 0, 320, 240)));
+  const cv::Mat right = io::ReadImage(seq + "/" + EthFrameName(4, 1));
+  stereoped::testing::WriteImage(seq + "/" + EthFrameName(4, 1), right(cv::Rect(0, 0, 320, 240)));
 
   const ProcessOutcome r = RunBinary(Args(seq, Calib()));
   ASSERT_EQ(r.code, kExitFramesSkipped) << r.log();
@@ -132,12 +132,12 @@ TEST_F(CorruptedInput, SixteenBitAndGrayscaleImagesAreRead) {
   for (int cam : {0, 1}) {
     const std::string path = seq + "/" + EthFrameName(1, cam);
     cv::Mat wide;
-    cv::imread(path).convertTo(wide, CV_16UC3, 257.0);
-    ASSERT_TRUE(cv::imwrite(path, wide));
-    ASSERT_EQ(cv::imread(path, cv::IMREAD_UNCHANGED).depth(), CV_16U);
+    io::ReadImage(path).convertTo(wide, CV_16UC3, 257.0);
+    stereoped::testing::WriteImage(path, wide);
+    ASSERT_EQ(io::ReadImage(path, io::ImageMode::kUnchanged).depth(), CV_16U);
     const std::string gray_path = seq + "/" + EthFrameName(2, cam);
-    ASSERT_TRUE(cv::imwrite(gray_path, cv::imread(gray_path, cv::IMREAD_GRAYSCALE)));
-    ASSERT_EQ(cv::imread(gray_path, cv::IMREAD_UNCHANGED).channels(), 1);
+    stereoped::testing::WriteImage(gray_path, io::ReadImage(gray_path, io::ImageMode::kGray));
+    ASSERT_EQ(io::ReadImage(gray_path, io::ImageMode::kUnchanged).channels(), 1);
   }
   const ProcessOutcome r = RunBinary(Args(seq, Calib()));
   ASSERT_EQ(r.code, kExitOk) << r.log();

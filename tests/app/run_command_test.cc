@@ -4,17 +4,17 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <set>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "common/opencv_extras.h"
 #include "eval/evaluation.h"
 #include "io/idl.h"
+#include "io/image_file.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -167,8 +167,8 @@ TEST_F(RunCommand, TwoThreadsGiveTheSameOutputsInTheSameOrder) {
 TEST_F(RunCommand, ZeroByteAndSizeMismatch) {
   const std::string seq = MakeSequence({1, 2});
   { std::ofstream(seq + "/" + EthFrameName(1, 0), std::ios::trunc); }
-  const cv::Mat right = cv::imread(seq + "/" + EthFrameName(2, 1));
-  cv::imwrite(seq + "/" + EthFrameName(2, 1), right(cv::Rect(0, 0, 320, 240)));
+  const cv::Mat right = io::ReadImage(seq + "/" + EthFrameName(2, 1));
+  stereoped::testing::WriteImage(seq + "/" + EthFrameName(2, 1), right(cv::Rect(0, 0, 320, 240)));
   const RunOutcome r = RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", out_});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("empty file (0 bytes)"), std::string::npos) << r.log;
@@ -180,10 +180,10 @@ TEST_F(RunCommand, ImageSizeOtherThanCalibration) {
   const std::string seq = MakeTempDir("seq");
   for (int cam : {0, 1}) {
     const cv::Mat img =
-        cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(1, cam)));
+        io::ReadImage(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(1, cam)));
     cv::Mat small;
     cv::resize(img, small, cv::Size(200, 150));
-    cv::imwrite(seq + "/" + EthFrameName(1, cam), small);
+    stereoped::testing::WriteImage(seq + "/" + EthFrameName(1, cam), small);
   }
   const RunOutcome r = RunRunCommand({"--sequence", seq, "--calib", calib(), "--out", out_});
   EXPECT_EQ(r.code, kExitError);
@@ -310,16 +310,15 @@ TEST_F(RunCommand, KittiFolderWithoutCalibOrConfigFindsItsGround) {
 TEST_F(RunCommand, SideBySideVideoGivesTheFoldersDetections) {
   const std::string video = MakeTempDir("video") + "/bahnhof.avi";
   {
-    cv::VideoWriter writer(video, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 14,
-                           cv::Size(1280, 480));
-    ASSERT_TRUE(writer.isOpened());
+    std::vector<cv::Mat> frames;
     for (int f = 1; f <= 5; ++f) {
       cv::Mat both;
-      cv::hconcat(cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, 0))),
-                  cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, 1))),
+      cv::hconcat(io::ReadImage(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, 0))),
+                  io::ReadImage(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(f, 1))),
                   both);
-      writer.write(both);
+      frames.push_back(both);
     }
+    ASSERT_TRUE(common::WriteVideoFile(video, "FFV1", 14, frames));
   }
   const std::string from_folder = MakeTempDir("folder-run");
   ASSERT_EQ(RunRunCommand({"--sequence", DataPath(kBahnhofPairs), "--calib", calib(), "--out",

@@ -14,7 +14,6 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
@@ -23,6 +22,7 @@
 
 #include "app/commands.h"
 #include "io/idl.h"
+#include "io/image_file.h"
 #include "tests/support/child_process.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -152,9 +152,9 @@ TEST_F(RunSafety, ACalibrationForAnotherImageSizeIsAnError) {
   const std::string seq = MakeTempDir("hd");
   for (int cam : {0, 1}) {
     cv::Mat big;
-    cv::resize(cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(1, cam))), big,
-               cv::Size(1920, 1080));
-    cv::imwrite(seq + "/" + EthFrameName(1, cam), big);
+    cv::resize(io::ReadImage(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(1, cam))),
+               big, cv::Size(1920, 1080));
+    stereoped::testing::WriteImage(seq + "/" + EthFrameName(1, cam), big);
   }
   const ProcessOutcome r =
       RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kBahnhofCalib), "--out", out_});
@@ -205,8 +205,9 @@ TEST_F(RunSafety, SmallerMistakesGetMessagesAUserCanActOn) {
   // A JPEG sequence runs.
   const std::string jpg = MakeTempDir("jpg");
   for (int cam : {0, 1}) {
-    cv::imwrite(jpg + "/" + EthFrameName(1, cam, "jpg"),
-                cv::imread(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(1, cam))));
+    stereoped::testing::WriteImage(
+        jpg + "/" + EthFrameName(1, cam, "jpg"),
+        io::ReadImage(DataPath(std::string(kBahnhofPairs) + "/" + EthFrameName(1, cam))));
   }
   ProcessOutcome r =
       RunStereoped({"run", "--sequence", jpg, "--calib", DataPath(kBahnhofCalib), "--out", out_});

@@ -3,15 +3,16 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "app/commands.h"
+#include "io/image_file.h"
 #include "io/kitti_disparity_io.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::app {
 using namespace stereoped::io;  // NOLINT(google-build-using-namespace)
@@ -97,7 +98,7 @@ TEST_F(StereoEvalCommand, TwoRealPairsWithTheDefaultConfiguration) {
   const cv::Mat saved = io::ReadKittiDisparity((out / "disparity/000000_10.png").string());
   EXPECT_EQ(saved.size(), cv::Size(1226, 370));
   EXPECT_GT(cv::countNonZero(saved), 0.9 * saved.total());
-  const cv::Mat map = cv::imread((out / "error_maps/000001_10.png").string());
+  const cv::Mat map = io::ReadImage((out / "error_maps/000001_10.png").string());
   EXPECT_EQ(map.size(), cv::Size(1226, 370));
   std::ifstream csv((out / "pairs.csv").string());
   std::string header, line;
@@ -109,7 +110,8 @@ TEST_F(StereoEvalCommand, TwoRealPairsWithTheDefaultConfiguration) {
 }
 
 TEST_F(StereoEvalCommand, GroundTruthOfAnotherSizeNamesTheFile) {
-  cv::imwrite(dir_ + "/disp_noc/000001_10.png", cv::Mat(100, 200, CV_16UC1, cv::Scalar(2560)));
+  stereoped::testing::WriteImage(dir_ + "/disp_noc/000001_10.png",
+                                 cv::Mat(100, 200, CV_16UC1, cv::Scalar(2560)));
   const Outcome r = StereoEval(Args(dir_ + "/out"));
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("disp_noc/000001_10.png: ground truth is 200x100"), std::string::npos)
@@ -118,7 +120,8 @@ TEST_F(StereoEvalCommand, GroundTruthOfAnotherSizeNamesTheFile) {
 }
 
 TEST_F(StereoEvalCommand, EightBitGroundTruthNamesTheFile) {
-  cv::imwrite(dir_ + "/disp_noc/000000_10.png", cv::Mat(370, 1226, CV_8UC1, cv::Scalar(30)));
+  stereoped::testing::WriteImage(dir_ + "/disp_noc/000000_10.png",
+                                 cv::Mat(370, 1226, CV_8UC1, cv::Scalar(30)));
   const Outcome r = StereoEval(Args(dir_ + "/out"));
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.log.find("disp_noc/000000_10.png: is 8-bit"), std::string::npos) << r.log;

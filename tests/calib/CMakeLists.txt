@@ -1,1 +1,1 @@
-stereoped_add_test(calib stereo_calibration SOURCES stereo_calibration_test.cc DEPS stereoped_calib stereoped_stereo stereoped_io opencv_imgcodecs)
+stereoped_add_test(calib stereo_calibration SOURCES stereo_calibration_test.cc DEPS stereoped_calib stereoped_stereo stereoped_io)

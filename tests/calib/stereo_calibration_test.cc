@@ -4,11 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
 #include "calib/board_detection.h"
+#include "io/image_file.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
 
@@ -37,9 +37,9 @@ const SamplePairs& Samples() {
       pair.left_name = "left" + id + ".jpg";
       pair.right_name = "right" + id + ".jpg";
       s.left.push_back(
-          cv::imread(DataPath(std::string(kSet) + "/" + pair.left_name), cv::IMREAD_GRAYSCALE));
+          io::ReadImage(DataPath(std::string(kSet) + "/" + pair.left_name), io::ImageMode::kGray));
       s.right.push_back(
-          cv::imread(DataPath(std::string(kSet) + "/" + pair.right_name), cv::IMREAD_GRAYSCALE));
+          io::ReadImage(DataPath(std::string(kSet) + "/" + pair.right_name), io::ImageMode::kGray));
       pair.left = DetectChessboard(s.left.back(), board);
       pair.right = DetectChessboard(s.right.back(), board);
       s.pairs.push_back(pair);

@@ -2,13 +2,14 @@
 
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "io/image_file.h"
 #include "io/kitti_disparity_io.h"
 #include "stereo/disparity_estimator.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::eval {
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
@@ -76,7 +77,7 @@ TEST(KittiDisparityIo, RoundTripKeepsValuesToAQuarterOfAHundredthOfAPixel) {
   for (int i = 0; i < 12; ++i) d.at<float>(i / 4, i % 4) = values[i];
   const std::string path = MakeTempDir("kitti_io") + "/d.png";
   WriteKittiDisparity(path, d);
-  const cv::Mat raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+  const cv::Mat raw = io::ReadImage(path, io::ImageMode::kUnchanged);
   ASSERT_EQ(raw.type(), CV_16UC1);
   EXPECT_EQ(raw.at<ushort>(1, 0), 3160);  // round(12.34567 * 256)
   const cv::Mat back = ReadKittiDisparity(path);
@@ -106,7 +107,7 @@ TEST(KittiDisparityIo, ReadsRealGroundTruth) {
 
 TEST(KittiDisparityIo, RefusesEightBitAndMissingFilesNamingThem) {
   const std::string dir = MakeTempDir("kitti_io_bad");
-  cv::imwrite(dir + "/eight.png", cv::Mat(2, 2, CV_8UC1, cv::Scalar(40)));
+  stereoped::testing::WriteImage(dir + "/eight.png", cv::Mat(2, 2, CV_8UC1, cv::Scalar(40)));
   try {
     ReadKittiDisparity(dir + "/eight.png");
     FAIL() << "an 8-bit PNG must be refused";

@@ -3,5 +3,5 @@ stereoped_add_test(groundplane plane_cost SOURCES plane_cost_test.cc DEPS stereo
 stereoped_add_test(groundplane estimator SOURCES estimator_test.cc DEPS stereoped_groundplane)
 stereoped_add_test(groundplane structure_labeler SOURCES structure_labeler_test.cc DEPS stereoped_groundplane)
 stereoped_add_test(groundplane bahnhof_ground SOURCES bahnhof_ground_test.cc
-    DEPS stereoped_groundplane stereoped_stereo stereoped_io opencv_imgcodecs)
+    DEPS stereoped_groundplane stereoped_stereo stereoped_io)
 stereoped_add_test(groundplane plane_refinement SOURCES plane_refinement_test.cc DEPS stereoped_groundplane)

@@ -1,8 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "groundplane/ground_plane_estimator.h"
+#include "io/image_file.h"
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
@@ -33,8 +32,8 @@ TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
     std::snprintf(name, sizeof(name), "eth_bahnhof/stereo_pairs/image_%08d_", frame);
     const std::string base = stereoped::testing::DataPath(name);
     const stereo::RectifiedPair pair =
-        rectifier.Rectify(cv::imread(base + "0.png", cv::IMREAD_GRAYSCALE),
-                          cv::imread(base + "1.png", cv::IMREAD_GRAYSCALE));
+        rectifier.Rectify(io::ReadImage(base + "0.png", io::ImageMode::kGray),
+                          io::ReadImage(base + "1.png", io::ImageMode::kGray));
     const stereo::DepthResult depth =
         projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
     GroundPlaneEstimator estimator{GroundPlaneOptions{}};  // fresh: no previous frame

@@ -1,15 +1,18 @@
 stereoped_add_test(io rig_io SOURCES rig_io_test.cc DEPS stereoped_io opencv_calib3d)
-stereoped_add_test(io kitti_calib SOURCES kitti_calib_test.cc DEPS stereoped_io stereoped_stereo opencv_imgcodecs opencv_imgproc)
+stereoped_add_test(io kitti_calib SOURCES kitti_calib_test.cc DEPS stereoped_io stereoped_stereo opencv_imgproc)
 stereoped_add_test(io idl SOURCES idl_test.cc DEPS stereoped_io)
 stereoped_add_test(io template_bank_io SOURCES template_bank_io_test.cc DEPS stereoped_io stereoped_training)
 stereoped_add_test(io weights SOURCES weights_test.cc DEPS stereoped_io stereoped_verifier)
-stereoped_add_test(io frame_source SOURCES frame_source_test.cc DEPS stereoped_io opencv_videoio opencv_imgcodecs)
+stereoped_add_test(io frame_source SOURCES frame_source_test.cc DEPS stereoped_io stereoped_common)
 stereoped_add_test(io prefetching_source SOURCES prefetching_source_test.cc DEPS stereoped_io)
 if(STEREOPED_ROSBAG_FOUND)
   stereoped_add_test(io bag_source OWN_BINARY SOURCES bag_source_test.cc
-      DEPS stereoped_io opencv_imgcodecs ${STEREOPED_ROS_LIBRARIES})
+      DEPS stereoped_io ${STEREOPED_ROS_LIBRARIES})
   target_include_directories(test_io_bag_source SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
       ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}
       ${STEREOPED_CLASS_LOADER_INCLUDE} ${STEREOPED_RCPPUTILS_INCLUDE}
       ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})
 endif()
+# The one test that links OpenCV's imgcodecs, to compare io/image_codec.h with it.
+stereoped_add_test(io image_codec OWN_BINARY SOURCES image_codec_test.cc
+    DEPS stereoped_io opencv_imgcodecs opencv_imgproc ZLIB::ZLIB)

@@ -8,11 +8,12 @@
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 
-#include <opencv2/imgcodecs.hpp>
 #include <string>
 #include <vector>
 
 #include "io/frame_source.h"
+#include "io/image_codec.h"
+#include "io/image_file.h"
 #include "tests/stereo/bahnhof_fixture.h"
 #include "tests/support/test_data.h"
 
@@ -37,7 +38,8 @@ sensor_msgs::CompressedImage PngMessage(const cv::Mat& bgr, double stamp) {
   sensor_msgs::CompressedImage m;
   m.header.stamp = ros::Time(stamp);
   m.format = "png";
-  cv::imencode(".png", bgr, m.data);
+  const std::string png = io::EncodePng(bgr);
+  m.data.assign(png.begin(), png.end());
   return m;
 }
 
@@ -58,8 +60,8 @@ TEST(BagSource, PairsByStampAndSkipsTheUnmatched) {
   {
     rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
     for (int f = 0; f < 3; ++f) {
-      left.push_back(cv::imread(BahnhofImage(f, 0)));
-      right.push_back(cv::imread(BahnhofImage(f, 1)));
+      left.push_back(io::ReadImage(BahnhofImage(f, 0)));
+      right.push_back(io::ReadImage(BahnhofImage(f, 1)));
       const double t = 100.0 + 0.1 * f;
       // The right image 2 ms after the left one, as two unsynchronised drivers stamp them.
       bag.write("/stereo/left/image_raw", ros::Time(t), RawMessage(left.back(), t));

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 
+#include "common/opencv_extras.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
 
@@ -37,8 +37,7 @@ std::string WriteVideo(const std::vector<StereoImages>& pairs, const std::string
   const cv::Size size = view >= 0                             ? one
                         : layout == StereoLayout::kSideBySide ? cv::Size(2 * one.width, one.height)
                                                               : cv::Size(one.width, 2 * one.height);
-  cv::VideoWriter writer(path, cv::VideoWriter::fourcc('F', 'F', 'V', '1'), 14, size);
-  EXPECT_TRUE(writer.isOpened()) << path;
+  std::vector<cv::Mat> frames;
   for (const StereoImages& p : pairs) {
     cv::Mat frame;
     if (view == 0)
@@ -49,8 +48,10 @@ std::string WriteVideo(const std::vector<StereoImages>& pairs, const std::string
       cv::hconcat(p.left, p.right, frame);
     else
       cv::vconcat(p.left, p.right, frame);
-    writer.write(frame);
+    EXPECT_EQ(frame.size(), size);
+    frames.push_back(frame);
   }
+  EXPECT_TRUE(common::WriteVideoFile(path, "FFV1", 14, frames)) << path;
   return path;
 }
 
@@ -140,10 +141,8 @@ TEST(FrameSource, BadSourcesNameTheFileAndTheProblem) {
   // A video whose width cannot hold two views side by side.
   {
     // OpenCV's own MJPEG writer keeps the odd width (its FFmpeg writer rounds it to even).
-    cv::VideoWriter w(dir + "/odd.avi", cv::CAP_OPENCV_MJPEG,
-                      cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 10, cv::Size(641, 480));
-    ASSERT_TRUE(w.isOpened());
-    w.write(cv::Mat(480, 641, CV_8UC3, cv::Scalar(10, 20, 30)));
+    ASSERT_TRUE(common::WriteVideoFile(dir + "/odd.avi", "MJPG", 10,
+                                       {cv::Mat(480, 641, CV_8UC3, cv::Scalar(10, 20, 30))}));
   }
   EXPECT_NE(message([&] {
               OpenStereoVideo(dir + "/odd.avi", StereoLayout::kSideBySide);

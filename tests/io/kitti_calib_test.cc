@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
+#include "io/image_file.h"
 #include "io/rig_io.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
@@ -49,9 +49,10 @@ TEST(KittiCalibRig, ReadsTheGrayPair) {
 TEST(KittiCalibRig, RectifierKeepsTheRectifiedPair) {
   STEREOPED_REQUIRE_DATA(std::string(kDemo) + "left.png");
   StereoRig rig = ReadStereoRig(DataPath(std::string(kDemo) + "calib.txt"));
-  const cv::Mat left = cv::imread(DataPath(std::string(kDemo) + "left.png"), cv::IMREAD_GRAYSCALE);
+  const cv::Mat left =
+      io::ReadImage(DataPath(std::string(kDemo) + "left.png"), io::ImageMode::kGray);
   const cv::Mat right =
-      cv::imread(DataPath(std::string(kDemo) + "right.png"), cv::IMREAD_GRAYSCALE);
+      io::ReadImage(DataPath(std::string(kDemo) + "right.png"), io::ImageMode::kGray);
   ASSERT_EQ(left.size(), cv::Size(1242, 375));
   CheckImageSize(rig, left.size(), "left.png");
   rig.image_size = left.size();

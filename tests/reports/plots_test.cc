@@ -8,9 +8,9 @@
 #include <cstdlib>
 #include <filesystem>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 
+#include "io/image_file.h"
 #include "reports/bar_plot.h"
 #include "reports/matplotlib_plots.h"
 #include "reports/plot.h"
@@ -113,7 +113,7 @@ TEST(DrawPlots, CurvesInTheirOwnColoursAndHigherValuesHigher) {
     EXPECT_TRUE(fs::exists(dir + "/" + name + ".plot.json")) << name;
     EXPECT_FALSE(fs::exists(dir + "/" + name + ".png.part")) << name;
   }
-  const cv::Mat img = cv::imread(dir + "/k.png", cv::IMREAD_COLOR);
+  const cv::Mat img = io::ReadImage(dir + "/k.png");
   ASSERT_FALSE(img.empty());
   EXPECT_GE(img.cols, 800);
   for (const int colour : {kBlue, kOrange}) {
@@ -142,7 +142,7 @@ TEST(DrawPlots, CurvesInTheirOwnColoursAndHigherValuesHigher) {
       EXPECT_LT(rise_px, -50) << "the falling series";
   }
   for (const char* name : {"recall.png", "miss.png"}) {
-    const cv::Mat c = cv::imread(dir + "/" + name, cv::IMREAD_COLOR);
+    const cv::Mat c = io::ReadImage(dir + "/" + name);
     ASSERT_FALSE(c.empty()) << name;
     EXPECT_GT(PixelsOf(c, kBlue).size(), 100u) << name;
     EXPECT_GT(PixelsOf(c, kOrange).size(), 100u) << name;
@@ -177,7 +177,7 @@ TEST(DrawPlots, BarsAsTallAsTheirValuesInTheirGroupsColours) {
                                    {{"median", 2.0}});
   const PlotsDrawn drawn = DrawPlots({bars});
   ASSERT_EQ(drawn.problem, "");
-  const cv::Mat img = cv::imread(dir + "/bars.png", cv::IMREAD_COLOR);
+  const cv::Mat img = io::ReadImage(dir + "/bars.png");
   ASSERT_FALSE(img.empty());
   EXPECT_GE(img.cols, 800);
   // The two blue bars (group "used"): the right one (3.0) is three times as tall as the left

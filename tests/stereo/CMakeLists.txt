@@ -1,8 +1,8 @@
 stereoped_add_test(stereo rectifier SOURCES rectifier_test.cc
-    DEPS stereoped_stereo stereoped_io opencv_features2d opencv_imgcodecs opencv_imgproc)
+    DEPS stereoped_stereo stereoped_io opencv_features2d opencv_imgproc)
 stereoped_add_test(stereo disparity SOURCES disparity_test.cc
-    DEPS stereoped_stereo stereoped_io opencv_imgcodecs opencv_imgproc)
+    DEPS stereoped_stereo stereoped_io opencv_imgproc)
 stereoped_add_test(stereo depth SOURCES depth_test.cc
-    DEPS stereoped_stereo stereoped_io opencv_imgcodecs opencv_imgproc)
+    DEPS stereoped_stereo stereoped_io opencv_imgproc)
 stereoped_add_test(stereo matcher_resolution SOURCES matcher_resolution_test.cc
     DEPS stereoped_stereo)

@@ -1,9 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <opencv2/imgcodecs.hpp>
 #include <vector>
 
+#include "io/image_file.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
@@ -58,8 +58,8 @@ TEST(DepthProjector, BahnhofPavementLiesBelowCamera) {
   const cv::Vec3f n(0.00897f, -0.99953f, -0.02929f);
   for (int frame = 0; frame <= 5; ++frame) {
     const RectifiedPair pair =
-        rectifier.Rectify(cv::imread(BahnhofImage(frame, 0), cv::IMREAD_GRAYSCALE),
-                          cv::imread(BahnhofImage(frame, 1), cv::IMREAD_GRAYSCALE));
+        rectifier.Rectify(io::ReadImage(BahnhofImage(frame, 0), io::ImageMode::kGray),
+                          io::ReadImage(BahnhofImage(frame, 1), io::ImageMode::kGray));
     const DepthResult depth = projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
     // Lower centre of the image: open pavement between the platform and the people.
     std::vector<float> below;

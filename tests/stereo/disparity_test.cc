@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "io/image_file.h"
 #include "stereo/disparity_estimator.h"
 #include "tests/support/test_data.h"
 
@@ -17,9 +17,9 @@ const char* kAloe = "opencv_samples/aloe/";
 TEST(Disparity, AloeAgainstGroundTruth) {
   STEREOPED_REQUIRE_DATA(std::string(kAloe) + "aloeGT.png");
   const std::string dir = stereoped::testing::DataPath(kAloe);
-  const cv::Mat left = cv::imread(dir + "aloeL.jpg", cv::IMREAD_GRAYSCALE);
-  const cv::Mat right = cv::imread(dir + "aloeR.jpg", cv::IMREAD_GRAYSCALE);
-  const cv::Mat gt8 = cv::imread(dir + "aloeGT.png", cv::IMREAD_UNCHANGED);
+  const cv::Mat left = io::ReadImage(dir + "aloeL.jpg", io::ImageMode::kGray);
+  const cv::Mat right = io::ReadImage(dir + "aloeR.jpg", io::ImageMode::kGray);
+  const cv::Mat gt8 = io::ReadImage(dir + "aloeGT.png", io::ImageMode::kUnchanged);
   ASSERT_EQ(gt8.size(), left.size());
 
   DisparityOptions options;

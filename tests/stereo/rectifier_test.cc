@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 #include <vector>
 
+#include "io/image_file.h"
 #include "tests/stereo/bahnhof_fixture.h"
 
 namespace stereoped::stereo {
@@ -58,8 +59,8 @@ TEST(Rectifier, AlignsBahnhofRows) {
   EXPECT_NEAR(rectifier.geometry().f_px, 503.7, 1.0);
   EXPECT_NEAR(rectifier.geometry().baseline_m, 0.40, 0.01);
   for (int frame : {0, 3, 5}) {
-    const cv::Mat left = cv::imread(BahnhofImage(frame, 0), cv::IMREAD_GRAYSCALE);
-    const cv::Mat right = cv::imread(BahnhofImage(frame, 1), cv::IMREAD_GRAYSCALE);
+    const cv::Mat left = io::ReadImage(BahnhofImage(frame, 0), io::ImageMode::kGray);
+    const cv::Mat right = io::ReadImage(BahnhofImage(frame, 1), io::ImageMode::kGray);
     int raw_inliers = 0, rect_inliers = 0;
     const double raw_dy = MedianRowDifference(left, right, &raw_inliers);
     const RectifiedPair pair = rectifier.Rectify(left, right);

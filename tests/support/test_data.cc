@@ -6,9 +6,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
 #include <vector>
+
+#include "io/image_file.h"
 
 namespace stereoped::testing {
 namespace fs = std::filesystem;
@@ -57,8 +58,7 @@ void ExpectPlotDrawn(const std::string& png_path) {
     EXPECT_FALSE(RunningInCi()) << "python3-matplotlib is missing: " << png_path << " not drawn";
     return;
   }
-  const cv::Mat png = cv::imread(png_path, cv::IMREAD_COLOR);
-  ASSERT_FALSE(png.empty()) << png_path;
+  const cv::Mat png = io::ReadImage(png_path);
   EXPECT_GE(png.cols, 800) << png_path;
   EXPECT_GE(png.rows, 300) << png_path;
   EXPECT_FALSE(std::filesystem::exists(png_path + ".part")) << png_path;

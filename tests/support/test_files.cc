@@ -4,6 +4,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
+
+#include "io/image_codec.h"
 
 namespace stereoped::testing {
 
@@ -44,6 +47,15 @@ std::vector<std::string> FileNames(const std::string& dir) {
 
 bool Contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
+}
+
+void WriteImage(const std::string& path, const cv::Mat& image) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  const std::string bytes =
+      ext == ".jpg" || ext == ".jpeg" ? io::EncodeJpeg(image) : io::EncodePng(image);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out.flush()) throw std::runtime_error(path + ": cannot be written");
 }
 
 }  // namespace stereoped::testing

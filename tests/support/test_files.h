@@ -2,6 +2,7 @@
 // Files the tests read back: whole text, folder listings, line counts, and the shared data's
 // Bahnhof names that most data tests use.
 
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
 
@@ -25,5 +26,8 @@ int NonEmptyLineCount(const std::string& path);
 // The names (not paths) of the folder's entries, unsorted; none when it cannot be listed.
 std::vector<std::string> FileNames(const std::string& dir);
 bool Contains(const std::string& text, const std::string& part);
+// Writes `image` as a PNG, or as a JPEG (quality 95) when `path` ends in .jpg or .jpeg, with
+// io/image_codec.h; throws std::runtime_error naming the path when it cannot.
+void WriteImage(const std::string& path, const cv::Mat& image);
 
 }  // namespace stereoped::testing

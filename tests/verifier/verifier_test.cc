@@ -4,11 +4,11 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
+#include "io/image_file.h"
 #include "tests/support/test_data.h"
 #include "verifier/candidate_boxes.h"
 #include "verifier/conv_gemm.h"
@@ -183,7 +183,7 @@ TEST(JointDeepVerifier, ScoresAwkwardBoxesInRange) {
 TEST(HogVerifier, PersonOutscoresBackground) {
   STEREOPED_REQUIRE_DATA("inria_person_samples/person_009.png");
   const cv::Mat image =
-      cv::imread(stereoped::testing::DataPath("inria_person_samples/person_009.png"));
+      io::ReadImage(stereoped::testing::DataPath("inria_person_samples/person_009.png"));
   ASSERT_FALSE(image.empty());
   const HogVerifier hog{CandidateOptions{}};
   const cv::Rect2d person(173, 74, 149, 524);  // the annotation, (173, 74) - (322, 598)
