@@ -206,12 +206,16 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
   std::vector<std::vector<double>> lamr(min_heights.size());
   PipelineConfig detect_config = config;
   detect_config.verifier.kind = verifier::VerifierKind::kNone;
+  // One front-end pass for the six banks' crops (as train-templates collects them).
+  calib::StereoRig crop_rig = rig;
+  const training::TemplateCrops crops =
+      training::CollectTemplateCrops(frames, config, &crop_rig, TemplateCropOptions{});
   for (int k = 1; k <= 6; ++k) {
     training::TemplateTrainingOptions training;
     training.kind = detector::TemplateKind::kOrientation;
     training.k = k;
-    TrainedBank trained =
-        TrainBankFromFrames(frames, config, rig, TemplateCropOptions{}, training, args.annotations);
+    TrainedBank trained = TrainBankFromCrops(crops, frames, config, crop_rig, TemplateCropOptions{},
+                                             training, args.annotations);
     const std::string label = "orientation K=" + std::to_string(k);
     const fs::path dir = out_dir / "k_study" / ("orientation_k" + std::to_string(k));
     fs::create_directories(dir);

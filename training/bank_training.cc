@@ -129,6 +129,16 @@ TrainedBank TrainBankFromFrames(const std::vector<AnnotatedFrame>& frames,
   training.Check();
   // 1. Crops of the annotated upper bodies from our own depth.
   TemplateCrops crops = CollectTemplateCrops(frames, config, &rig, crop_options);
+  return TrainBankFromCrops(std::move(crops), frames, config, rig, crop_options, training,
+                            annotations_source);
+}
+
+TrainedBank TrainBankFromCrops(TemplateCrops crops, const std::vector<AnnotatedFrame>& frames,
+                               const PipelineConfig& config, const calib::StereoRig& rig,
+                               const TemplateCropOptions& crop_options,
+                               const training::TemplateTrainingOptions& training,
+                               const std::string& annotations_source) {
+  training.Check();
   spdlog::info("{} crops from {} people in {} frames ({} below {} px, {} without depth), mirrored",
                crops.samples.size(), crops.samples.size() / 2, frames.size(), crops.skipped_small,
                crop_options.min_height_px, crops.skipped_depth);

@@ -67,4 +67,13 @@ TrainedBank TrainBankFromFrames(const std::vector<io::AnnotatedFrame>& frames,
                                 const training::TemplateTrainingOptions& training,
                                 const std::string& annotations_source);
 
+// TrainBankFromFrames after its first step: for several banks trained on the same frames (the
+// compare command's K study), whose crops are the same. `crops` come from CollectTemplateCrops
+// on `frames` with `config`, `rig` and `crop_options`.
+TrainedBank TrainBankFromCrops(TemplateCrops crops, const std::vector<io::AnnotatedFrame>& frames,
+                               const pipeline::PipelineConfig& config, const calib::StereoRig& rig,
+                               const TemplateCropOptions& crop_options,
+                               const training::TemplateTrainingOptions& training,
+                               const std::string& annotations_source);
+
 }  // namespace stereoped::training
