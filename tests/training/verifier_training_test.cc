@@ -105,16 +105,18 @@ TEST(VerifierTrainingSet, DisjointSplitAwayFromPeople) {
     }
   }
   // ETH negatives overlap no annotated person.
-  std::vector<IdlFrame> frames = ReadIdlFile(DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"));
+  std::vector<cv::Rect2d> people;
+  for (const IdlFrame& f : ReadIdlFile(DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"))) {
+    if (FrameIndexFromName(f.name) != 3) continue;
+    for (const IdlBox& b : f.boxes) people.push_back(b.box);
+  }
+  ASSERT_FALSE(people.empty());
   for (const VerifierSample& s : set.train) {
     const std::string& path = set.image_paths[s.image];
     if (path.find("image_00000003_0") == std::string::npos) continue;
-    for (const IdlFrame& f : frames) {
-      if (FrameIndexFromName(f.name) != 3) continue;
-      for (const IdlBox& b : f.boxes) {
-        const double inter = (s.box & b.box).area();
-        EXPECT_LT(inter / (s.box.area() + b.box.area() - inter), options.max_iou);
-      }
+    for (const cv::Rect2d& b : people) {
+      const double inter = (s.box & b).area();
+      EXPECT_LT(inter / (s.box.area() + b.area() - inter), options.max_iou);
     }
   }
   // Deterministic: the same seed builds the same split.
