@@ -143,13 +143,14 @@ PlotsDrawn DrawPlots(const std::vector<PlotRequest>& plots, double timeout_s) {
   if (!fs::is_regular_file(script)) {
     throw std::runtime_error(script + ": the plot script is missing (a broken install?)");
   }
-  // $STEREOPED_PYTHON alone when set; else python3 on the PATH, then Debian's own (which has
-  // python3-matplotlib when a pyenv or venv python3 on the PATH does not).
+  // $STEREOPED_PYTHON alone when set; else Debian's own first (python3-matplotlib is the
+  // dependency scripts/install_deps.sh installs, and a pyenv shim on the PATH takes 0.4 s to
+  // fail), then python3 on the PATH (another system, a venv).
   const char* env_python = std::getenv("STEREOPED_PYTHON");
   const std::vector<std::string> pythons =
       env_python != nullptr && *env_python != 0
           ? std::vector<std::string>{env_python}
-          : std::vector<std::string>{"python3", "/usr/bin/python3"};
+          : std::vector<std::string>{"/usr/bin/python3", "python3"};
   WritePlotSpecs(plots);
   std::vector<std::string> specs;
   for (const PlotRequest& plot : plots) specs.push_back(PlotSpecPath(plot.png_path));

@@ -29,10 +29,10 @@ std::string PlotSpecPath(const std::string& png_path);
 void WritePlotSpecs(const std::vector<PlotRequest>& plots);
 
 // Writes each spec as WritePlotSpecs does and draws the PNGs, each written whole or not
-// at all. The interpreter is $STEREOPED_PYTHON when set, else python3 on the PATH. A missing
-// interpreter, missing matplotlib, a failing script or one that runs longer than `timeout_s`
-// (killed) is not an exception: `problem` says which (the specs stay for `redraw`). Throws
-// std::runtime_error only when a spec cannot be written, or the script cannot be found.
+// at all. The interpreter is $STEREOPED_PYTHON when set, else /usr/bin/python3, then python3 on the
+// PATH. A missing interpreter, missing matplotlib, a failing script or one that runs longer than
+// `timeout_s` (killed) is not an exception: `problem` says which (the specs stay for `redraw`).
+// Throws std::runtime_error only when a spec cannot be written, or the script cannot be found.
 PlotsDrawn DrawPlots(const std::vector<PlotRequest>& plots, double timeout_s = 120.0);
 
 }  // namespace stereoped::reports

@@ -39,7 +39,7 @@ bool MatplotlibAvailable() {
     const char* env = std::getenv("STEREOPED_PYTHON");
     const std::vector<std::string> pythons =
         env != nullptr && *env != 0 ? std::vector<std::string>{env}
-                                    : std::vector<std::string>{"python3", "/usr/bin/python3"};
+                                    : std::vector<std::string>{"/usr/bin/python3", "python3"};
     for (const std::string& python : pythons) {
       const std::string check = python + " -c 'import matplotlib' >/dev/null 2>&1";
       if (std::system(check.c_str()) == 0) return true;
