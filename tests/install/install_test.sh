@@ -17,6 +17,10 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 prefix="$tmp/prefix"
 cmake --install "$build" --prefix "$prefix" > "$tmp/install.log"
+# The module the video sources and wls hole filling load (common/opencv_extras.h), where the
+# installed program looks for it: beside it, <bin>/../lib*/stereoped.
+ls "$prefix"/bin/../lib*/stereoped/libstereoped_opencv_extras.so > /dev/null ||
+  { echo "libstereoped_opencv_extras.so is not installed under $prefix/lib*/stereoped"; exit 1; }
 work="$tmp/empty"
 mkdir -p "$work/seq"
 cd "$work"
