@@ -19,6 +19,7 @@ set_target_properties(stereoped_opencv_extras PROPERTIES
 install(TARGETS stereoped_opencv_extras LIBRARY DESTINATION ${STEREOPED_MODULE_SUBDIR})
 target_compile_definitions(stereoped_common PRIVATE
     STEREOPED_MODULE_SUBDIR="${STEREOPED_MODULE_SUBDIR}"
+    STEREOPED_BUILD_ROOT="${PROJECT_BINARY_DIR}"
     STEREOPED_BUILD_MODULE_DIR="${PROJECT_BINARY_DIR}/${STEREOPED_MODULE_SUBDIR}"
     STEREOPED_INSTALL_MODULE_DIR="${CMAKE_INSTALL_FULL_LIBDIR}/stereoped")
 # Whatever links the loader can load the module: build it with them.

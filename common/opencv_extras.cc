@@ -18,15 +18,22 @@ constexpr const char* kModule = "libstereoped_opencv_extras.so";
 
 // Where the module may be, in the order they are tried (opencv_extras.h).
 std::vector<std::string> ModuleDirs() {
-  std::vector<std::string> dirs;
   if (const char* env = std::getenv("STEREOPED_MODULE_DIR"); env != nullptr && *env != 0) {
     return {env};
   }
+  std::vector<std::string> dirs;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) dirs.push_back((exe.parent_path().parent_path() / STEREOPED_MODULE_SUBDIR).string());
-  dirs.emplace_back(STEREOPED_BUILD_MODULE_DIR);
-  dirs.emplace_back(STEREOPED_INSTALL_MODULE_DIR);
+  if (!ec) {
+    // bin/stereoped finds ../lib/stereoped; lib/stereoped/stereoped_node (ROS) its own folder.
+    dirs.push_back((exe.parent_path().parent_path() / STEREOPED_MODULE_SUBDIR).string());
+    dirs.push_back(exe.parent_path().string());
+  }
+  // A program of this build tree (the tests) takes the tree's module; any other program the
+  // installed one, never a build tree's.
+  const std::string build_root = STEREOPED_BUILD_ROOT;
+  const bool in_build_tree = !ec && exe.string().rfind(build_root + "/", 0) == 0;
+  dirs.emplace_back(in_build_tree ? STEREOPED_BUILD_MODULE_DIR : STEREOPED_INSTALL_MODULE_DIR);
   return dirs;
 }
 
@@ -48,8 +55,12 @@ const OpencvExtrasApi* Load(std::string* error) {
     using Entry = const OpencvExtrasApi* (*)();
     const auto entry = reinterpret_cast<Entry>(dlsym(handle, STEREOPED_OPENCV_EXTRAS_ENTRY));
     const OpencvExtrasApi* api = entry != nullptr ? entry() : nullptr;
-    if (api == nullptr || api->abi != kOpencvExtrasAbi || api->size != sizeof(OpencvExtrasApi)) {
-      *error = path + ": not the module this program was built with (rebuild or reinstall)";
+    if (api == nullptr || api->abi != kOpencvExtrasAbi || api->size != sizeof(OpencvExtrasApi) ||
+        std::string(api->build) != kOpencvExtrasBuild) {
+      *error = path + ": not the module this program was built with (" +
+               (api != nullptr && api->abi == kOpencvExtrasAbi ? std::string(api->build)
+                                                               : std::string("another version")) +
+               ", this program " + kOpencvExtrasBuild + "): rebuild or reinstall stereoped";
       return nullptr;
     }
     return api;
@@ -70,6 +81,8 @@ const OpencvExtrasApi& Api(const std::string& needed_for) {
 }
 
 }  // namespace
+
+void RequireOpencvExtras(const std::string& needed_for) { Api(needed_for); }
 
 std::unique_ptr<VideoReader> OpenVideoFile(const std::string& path) {
   return Api("reading a video").open_video_file(path);

@@ -7,9 +7,10 @@
 // (common/opencv_extras_module.cc), loaded by the first call below that needs it.
 //
 // The module is looked for in $STEREOPED_MODULE_DIR when set, else beside the program
-// (<bin>/../lib/stereoped), else in the build tree and the install prefix it was configured
-// for. A module that cannot be found or loaded is a std::runtime_error that says where it
-// looked and what needs it.
+// (<bin>/../lib/stereoped, or the program's own folder), else, for a program of the build tree,
+// in the build tree, and for any other in the install prefix stereoped was configured for. A module
+// that cannot be found or loaded is a std::runtime_error that says where it looked and what needs
+// it.
 
 #include <memory>
 #include <opencv2/core.hpp>
@@ -32,6 +33,10 @@ class VideoReader {
   virtual double Get(VideoProperty property) const = 0;
   virtual void Set(VideoProperty property, double value) = 0;
 };
+
+// Loads the module now (a no-op once loaded), so that a configuration that will need it fails
+// when it is set up rather than on every frame. Throws std::runtime_error as the calls below do.
+void RequireOpencvExtras(const std::string& needed_for);
 
 // The video file at `path` through FFmpeg, else OpenCV's own MJPEG reader; nullptr when neither
 // opens it.

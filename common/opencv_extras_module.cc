@@ -74,8 +74,13 @@ void Smooth(const cv::Mat& guide, const cv::Mat& src, cv::Mat* dst, double lambd
   cv::ximgproc::fastGlobalSmootherFilter(guide, src, *dst, lambda, sigma_color);
 }
 
-const OpencvExtrasApi kApi = {
-    kOpencvExtrasAbi, sizeof(OpencvExtrasApi), OpenFile, OpenDevice, WriteFile, Smooth};
+const OpencvExtrasApi kApi = {kOpencvExtrasAbi,
+                              sizeof(OpencvExtrasApi),
+                              kOpencvExtrasBuild,
+                              OpenFile,
+                              OpenDevice,
+                              WriteFile,
+                              Smooth};
 
 }  // namespace
 }  // namespace stereoped::common

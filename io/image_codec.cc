@@ -1,17 +1,18 @@
 #include "io/image_codec.h"
 
-// clang-format off: stdio before jpeglib (it uses FILE), setjmp before png's error longjmp.
-#include <jerror.h>
-#include <jpeglib.h>
-#include <png.h>
-#include <zlib.h>
-
+// stdio before jpeglib, which uses FILE without including it; jerror after jpeglib.
+// clang-format off
 #include <csetjmp>
 #include <cstdio>
+#include <jpeglib.h>
+#include <jerror.h>
+#include <png.h>
+#include <zlib.h>
 // clang-format on
 
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <vector>
@@ -27,6 +28,9 @@ namespace {
 // 120 MB): a damaged header can claim 2^31 x 2^31 pixels.
 constexpr double kMaxImageBytes = 1024.0 * 1024.0 * 1024.0;
 constexpr const char* kTooLarge = "larger than the 1 GiB stereoped decodes";
+
+static_assert(__BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__,
+              "the 16-bit PNG paths swap to little-endian samples, as OpenCV does on this host");
 
 // ---- PNG ---------------------------------------------------------------------------------
 
@@ -46,7 +50,11 @@ void PngReadBytes(png_structp png, png_bytep dst, png_size_t n) {
 }
 
 void PngWriteBytes(png_structp png, png_bytep src, png_size_t n) {
-  static_cast<PngStream*>(png_get_io_ptr(png))->out->append(reinterpret_cast<char*>(src), n);
+  try {
+    static_cast<PngStream*>(png_get_io_ptr(png))->out->append(reinterpret_cast<char*>(src), n);
+  } catch (const std::bad_alloc&) {
+    png_error(png, "out of memory");  // no exception through libpng's C frames
+  }
 }
 
 void PngFlush(png_structp /*png*/) {}
@@ -136,7 +144,7 @@ cv::Mat DecodePng(const std::string& bytes, ImageMode mode, const std::string& w
   h.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &s, PngError, PngWarning);
   if (h.png != nullptr) h.info = png_create_info_struct(h.png);
   if (h.png == nullptr || h.info == nullptr)
-    throw std::runtime_error(what + ": libpng cannot start");
+    throw std::invalid_argument(what + ": cannot be decoded (libpng cannot start)");
   cv::Mat image;
   std::vector<png_bytep> rows;
   if (!DecodePngInto(&h, &s, mode, &image, &rows)) {
@@ -180,6 +188,7 @@ struct JpegError {
   std::jmp_buf jump;
   char message[JMSG_LENGTH_MAX] = {};
   bool ended_early = false;
+  JDIMENSION ended_at_row = 0;  // rows decoded when the data ran out
 };
 
 [[noreturn]] void JpegErrorExit(j_common_ptr c) {
@@ -189,13 +198,17 @@ struct JpegError {
 }
 
 // Warnings are not printed; the one that matters, data that ends before the image does, makes
-// the decode fail rather than return the padded image.
+// the decode fail rather than return the image padded with grey (DecodeJpegInto).
 void JpegMessage(j_common_ptr c, int level) {
-  if (level < 0 && c->err->msg_code == JWRN_JPEG_EOF) {
-    reinterpret_cast<JpegError*>(c->err)->ended_early = true;
+  if (level < 0 && c->err->msg_code == JWRN_JPEG_EOF && c->is_decompressor) {
+    auto* e = reinterpret_cast<JpegError*>(c->err);
+    if (!e->ended_early) e->ended_at_row = reinterpret_cast<j_decompress_ptr>(c)->output_scanline;
+    e->ended_early = true;
   }
 }
 
+// jpeg_create_* runs after the setjmp (it can fail too); jpeg_destroy_* of a struct never
+// created is a no-op (its memory manager is null).
 struct JpegDecompress {
   jpeg_decompress_struct info{};
   JpegError error;
@@ -203,7 +216,6 @@ struct JpegDecompress {
     info.err = jpeg_std_error(&error.mgr);
     error.mgr.error_exit = JpegErrorExit;
     error.mgr.emit_message = JpegMessage;
-    jpeg_create_decompress(&info);
   }
   ~JpegDecompress() { jpeg_destroy_decompress(&info); }
 };
@@ -211,6 +223,7 @@ struct JpegDecompress {
 // The calls OpenCV 4.6's JpegDecoder makes for the same flags (JDCT_ISLOW, libjpeg's default).
 bool DecodeJpegInto(JpegDecompress* d, const std::string& bytes, ImageMode mode, cv::Mat* image) {
   if (setjmp(d->error.jump)) return false;
+  jpeg_create_decompress(&d->info);
   jpeg_mem_src(&d->info, reinterpret_cast<const unsigned char*>(bytes.data()),
                static_cast<unsigned long>(bytes.size()));
   jpeg_read_header(&d->info, TRUE);
@@ -235,9 +248,12 @@ bool DecodeJpegInto(JpegDecompress* d, const std::string& bytes, ImageMode mode,
   while (d->info.output_scanline < d->info.output_height) {
     JSAMPROW row = image->ptr(static_cast<int>(d->info.output_scanline));
     jpeg_read_scanlines(&d->info, &row, 1);
-    if (d->error.ended_early) break;
   }
-  if (d->error.ended_early) {
+  // The decoder reads ahead (the entropy decoder by bits, the upsampler by a row of blocks), so
+  // a file that lacks only its end marker runs out while the last two rows of blocks are put
+  // out: that image is whole. Running out earlier, rows are missing.
+  const JDIMENSION block_rows = static_cast<JDIMENSION>(d->info.max_v_samp_factor) * DCTSIZE;
+  if (d->error.ended_early && d->error.ended_at_row + 2 * block_rows < d->info.output_height) {
     std::snprintf(d->error.message, sizeof d->error.message, "the file ends early (truncated)");
     return false;
   }
@@ -255,26 +271,54 @@ cv::Mat DecodeJpeg(const std::string& bytes, ImageMode mode, const std::string& 
   return image;
 }
 
+// The compressed bytes go to `out` through a fixed block, so that nothing libjpeg frees or
+// reallocates is owned here.
 struct JpegCompress {
   jpeg_compress_struct info{};
   JpegError error;
-  unsigned char* buffer = nullptr;
-  unsigned long size = 0;
+  jpeg_destination_mgr destination{};
+  unsigned char block[65536];
+  std::string* out = nullptr;
   JpegCompress() {
     info.err = jpeg_std_error(&error.mgr);
     error.mgr.error_exit = JpegErrorExit;
     error.mgr.emit_message = JpegMessage;
-    jpeg_create_compress(&info);
+    info.client_data = this;
+    destination.init_destination = [](j_compress_ptr ci) {
+      auto* self = static_cast<JpegCompress*>(ci->client_data);
+      self->destination.next_output_byte = self->block;
+      self->destination.free_in_buffer = sizeof self->block;
+    };
+    destination.empty_output_buffer = [](j_compress_ptr ci) -> boolean {
+      auto* self = static_cast<JpegCompress*>(ci->client_data);
+      if (!self->Append(sizeof self->block)) ERREXIT(ci, JERR_OUT_OF_MEMORY);
+      self->destination.next_output_byte = self->block;
+      self->destination.free_in_buffer = sizeof self->block;
+      return TRUE;
+    };
+    destination.term_destination = [](j_compress_ptr ci) {
+      auto* self = static_cast<JpegCompress*>(ci->client_data);
+      if (!self->Append(sizeof self->block - self->destination.free_in_buffer)) {
+        ERREXIT(ci, JERR_OUT_OF_MEMORY);
+      }
+    };
   }
-  ~JpegCompress() {
-    jpeg_destroy_compress(&info);
-    std::free(buffer);  // jpeg_mem_dest's buffer outlives the compressor
+  ~JpegCompress() { jpeg_destroy_compress(&info); }
+  bool Append(size_t n) {
+    try {
+      out->append(reinterpret_cast<const char*>(block), n);
+      return true;
+    } catch (const std::bad_alloc&) {
+      return false;  // no exception through libjpeg's C frames
+    }
   }
 };
 
 bool EncodeJpegInto(JpegCompress* c, const cv::Mat& image, int quality) {
   if (setjmp(c->error.jump)) return false;
-  jpeg_mem_dest(&c->info, &c->buffer, &c->size);
+  jpeg_create_compress(&c->info);
+  c->info.client_data = c;
+  c->info.dest = &c->destination;
   c->info.image_width = static_cast<JDIMENSION>(image.cols);
   c->info.image_height = static_cast<JDIMENSION>(image.rows);
   c->info.input_components = image.channels();
@@ -297,7 +341,7 @@ long PnmNumber(const std::string& bytes, size_t* pos) {
   while (*pos < bytes.size()) {
     const char c = bytes[*pos];
     if (c == '#') {
-      while (*pos < bytes.size() && bytes[*pos] != '\n') ++*pos;
+      while (*pos < bytes.size() && bytes[*pos] != '\n' && bytes[*pos] != '\r') ++*pos;
     } else if (c == ' ' || c == '\t' || c == '\n' || c == '\r') {
       ++*pos;
     } else {
@@ -305,7 +349,8 @@ long PnmNumber(const std::string& bytes, size_t* pos) {
     }
   }
   long value = -1;
-  while (*pos < bytes.size() && bytes[*pos] >= '0' && bytes[*pos] <= '9' && value < 1'000'000) {
+  while (*pos < bytes.size() && bytes[*pos] >= '0' && bytes[*pos] <= '9') {
+    if (value > 100'000'000) return -1;  // no image is that large: a damaged header
     value = (value < 0 ? 0 : value * 10) + (bytes[*pos] - '0');
     ++*pos;
   }
@@ -323,7 +368,8 @@ cv::Mat DecodePnm(const std::string& bytes, ImageMode mode, const std::string& w
   const long width = PnmNumber(bytes, &pos);
   const long height = PnmNumber(bytes, &pos);
   const long maxval = PnmNumber(bytes, &pos);
-  if (width <= 0 || height <= 0 || maxval <= 0 || pos >= bytes.size()) {
+  if (width <= 0 || height <= 0 || maxval <= 0 || pos >= bytes.size() ||
+      std::string(" \t\r\n").find(bytes[pos]) == std::string::npos) {
     throw fail("a damaged header");
   }
   if (maxval != 255) {
@@ -381,9 +427,13 @@ bool LooksLikeJpeg(const std::string& bytes) {
 }
 
 cv::Mat DecodeImage(const std::string& bytes, ImageMode mode, const std::string& what) {
-  if (LooksLikePng(bytes)) return DecodePng(bytes, mode, what);
-  if (LooksLikeJpeg(bytes)) return DecodeJpeg(bytes, mode, what);
-  if (LooksLikePnm(bytes)) return DecodePnm(bytes, mode, what);
+  try {
+    if (LooksLikePng(bytes)) return DecodePng(bytes, mode, what);
+    if (LooksLikeJpeg(bytes)) return DecodeJpeg(bytes, mode, what);
+    if (LooksLikePnm(bytes)) return DecodePnm(bytes, mode, what);
+  } catch (const cv::Exception& e) {  // the image's memory (at most kMaxImageBytes)
+    throw std::invalid_argument(what + ": cannot be decoded as an image (" + e.err + ")");
+  }
   throw std::invalid_argument(what +
                               ": cannot be decoded as an image (not a PNG, JPEG, PPM or PGM)");
 }
@@ -419,11 +469,13 @@ std::string EncodeJpeg(const cv::Mat& image, int quality) {
     throw std::invalid_argument("EncodeJpeg: quality " + std::to_string(quality) +
                                 " is outside 1-100");
   }
-  JpegCompress c;
-  if (!EncodeJpegInto(&c, image, quality)) {
-    throw std::runtime_error(std::string("JPEG encoding failed (") + c.error.message + ")");
+  std::string bytes;
+  const auto c = std::make_unique<JpegCompress>();  // its 64 KB block is not for the stack
+  c->out = &bytes;
+  if (!EncodeJpegInto(c.get(), image, quality)) {
+    throw std::runtime_error(std::string("JPEG encoding failed (") + c->error.message + ")");
   }
-  return std::string(reinterpret_cast<const char*>(c.buffer), c.size);
+  return bytes;
 }
 
 }  // namespace stereoped::io

@@ -6,9 +6,11 @@
 // Release, for formats stereoped never reads.
 //
 // Decoding makes the calls cv::imdecode makes (OpenCV 4.6), so the pixels are the same
-// (tests/io/image_codec_opencv_test.cc compares them), with two differences:
+// (tests/io/image_codec_test.cc compares them), with two differences:
 // - EXIF orientation is not applied: a rig's calibration is for the sensor's own pixel layout;
-// - a JPEG that ends early is an error (OpenCV returns it padded with grey).
+// - a JPEG whose data ends before its last two rows of 8x8 (or 16x16) blocks is an error
+//   (OpenCV returns it padded with grey);
+// - only these formats: another (BMP, TIFF, WebP) is an error that names the ones read.
 
 #include <opencv2/core.hpp>
 #include <string>

@@ -156,6 +156,10 @@ DisparityEstimator::DisparityEstimator(const DisparityOptions& options) : option
         "DisparityEstimator: processing_scale or num_disparities_px is auto (0); resolve them "
         "for the rig first (stereo::ResolveForRig, or the constructor that takes the geometry)");
   }
+  // Its filter is in a module loaded on use: a missing one stops the run here, not every frame.
+  if (options_.hole_filling == HoleFilling::kWls) {
+    common::RequireOpencvExtras("disparity.hole_filling: wls");
+  }
   const double s = options_.processing_scale;
   // SGBM wants a multiple of 16 disparities at the scale it runs at (the epsilon keeps a range
   // resolved as 48 / (1/3) from rounding up to 64).

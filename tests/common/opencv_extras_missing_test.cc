@@ -31,6 +31,10 @@ TEST(OpencvExtrasMissing, EveryCallNamesWhatNeededItAndWhereItLooked) {
                             "); set STEREOPED_MODULE_DIR, or reinstall stereoped";
   EXPECT_EQ(ErrorOf([] { OpenVideoFile("/tmp/x.avi"); }), "reading a video: " + where);
   EXPECT_EQ(ErrorOf([] { OpenVideoDevice(0); }), "reading a camera: " + where);
+  EXPECT_EQ(ErrorOf([] { WriteVideoFile("/tmp/x.avi", "MJPG", 10, {}); }),
+            "writing a video: " + where);
+  EXPECT_EQ(ErrorOf([] { RequireOpencvExtras("disparity.hole_filling: wls"); }),
+            "disparity.hole_filling: wls: " + where);
   EXPECT_EQ(ErrorOf([] {
               cv::Mat out;
               FastGlobalSmootherFilter(cv::Mat(4, 4, CV_8U), cv::Mat(4, 4, CV_32F), &out, 1, 1);

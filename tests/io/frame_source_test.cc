@@ -7,7 +7,6 @@
 
 #include <filesystem>
 #include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "common/opencv_extras.h"
 #include "tests/support/test_data.h"

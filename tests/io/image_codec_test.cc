@@ -116,7 +116,8 @@ TEST(ImageCodec, PngVariantsDecodeAsOpenCvDecodesThem) {
     ASSERT_TRUE(cv::imencode(".png", Pattern(37, 53, type), png));
     ExpectSameAsOpenCv(Bytes(png), "type " + std::to_string(type));
   }
-  // Grey + alpha and 1-bit grey, which OpenCV reads but writes only as these.
+  // 1-bit grey (OpenCV writes it on request; grey + alpha, palettes and interlacing it cannot
+  // write, so only the real files above cover what the data holds of them).
   std::vector<uchar> bilevel;
   cv::Mat bits = Pattern(16, 24, CV_8UC1) > 128;
   ASSERT_TRUE(cv::imencode(".png", bits, bilevel, {cv::IMWRITE_PNG_BILEVEL, 1}));
@@ -185,6 +186,17 @@ TEST(ImageCodec, DamagedFilesAreErrorsThatSayWhat) {
   EXPECT_EQ(WhatFails("GIF89a......"),
             "x.img: cannot be decoded as an image (not a PNG, JPEG, PPM or PGM)");
   EXPECT_EQ(WhatFails(""), "x.img: cannot be decoded as an image (not a PNG, JPEG, PPM or PGM)");
+  // A JPEG without only its end marker is whole (the decoder reads ahead of the last blocks).
+  ASSERT_EQ(jpg.substr(jpg.size() - 2), "\xff\xd9");
+  EXPECT_EQ(cv::norm(DecodeImage(jpg.substr(0, jpg.size() - 2), ImageMode::kColor, "no EOI"),
+                     DecodeImage(jpg, ImageMode::kColor, "whole"), cv::NORM_INF),
+            0.0);
+  // PPM headers: a number too long for any image, a sample glued to the maximum value.
+  EXPECT_NE(WhatFails("P6 123456789012 2 255\n" + std::string(64, 'x')).find("a damaged header"),
+            std::string::npos);
+  EXPECT_NE(WhatFails("P6 2 2 255x" + std::string(12, 'x')).find("a damaged header"),
+            std::string::npos);
+  EXPECT_EQ(WhatFails("P6 2 2 # a comment\r255\n" + std::string(12, 'x')), "no error");
   // A flipped byte in the image data: zlib's or the chunk's check fails.
   std::string flipped = png;
   flipped[png.size() / 2] = static_cast<char>(flipped[png.size() / 2] ^ 0x5a);
