@@ -15,7 +15,7 @@ build="${BUILD:-build/asan}"
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   targets=(eth_proto_rig eth_cal_rig opencv_yaml_rig idl config template_bank predecessor_template
-           jointdeep_weights)
+           jointdeep_weights image)
 fi
 export ASAN_OPTIONS="${ASAN_OPTIONS:-halt_on_error=1:detect_leaks=1:abort_on_error=1}"
 export UBSAN_OPTIONS="${UBSAN_OPTIONS:-halt_on_error=1:print_stacktrace=1}"

@@ -11,7 +11,7 @@ ctest --preset release -j "$(nproc)"
 # preset sets ASAN_OPTIONS/UBSAN_OPTIONS so that any report fails the test that made it).
 bash scripts/build.sh asan
 ctest --preset asan -j "$(nproc)"
-# Every parser fuzzed for a bounded time (seconds per target; 8 targets; the saved corpus is
+# Every parser fuzzed for a bounded time (seconds per target; 9 targets; the saved corpus is
 # also replayed by the suite, and each target has had 5 minutes clean). Longer runs:
 # STEREOPED_FUZZ_SECONDS=300 bash scripts/fuzz.sh.
 bash scripts/fuzz.sh "${STEREOPED_FUZZ_SECONDS:-5}"
