@@ -10,7 +10,6 @@
 #include <zlib.h>
 // clang-format on
 
-#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <opencv2/imgproc.hpp>
