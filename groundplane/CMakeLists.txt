@@ -4,6 +4,7 @@ stereoped_add_library(stereoped_groundplane
     ransac_plane.cc
     ground_plane_estimator.cc
     plane_refinement.cc
+    plane_refinement_residuals.cc
     structure_labeler.cc
   PUBLIC_DEPS opencv_core Eigen3::Eigen
   PRIVATE_DEPS stereoped_common Ceres::ceres opencv_imgproc)

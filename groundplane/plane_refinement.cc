@@ -1,98 +1,81 @@
 #include "groundplane/plane_refinement.h"
 
-#include <ceres/ceres.h>
+#include <ceres/tiny_solver.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
-#include "groundplane/plane_refinement_cost.h"
+#include "groundplane/plane_refinement_residuals.h"
 
 namespace stereoped::groundplane {
 
-PlaneRefinement::PlaneRefinement(int max_points)
-    : problem_(std::make_unique<ceres::Problem>()), parameters_(new double[4]{0, -1, 0, 1}) {
+struct PlaneRefinement::Solver {
+  explicit Solver(int max_points) : residuals(max_points) {}
+  PlaneRefinementResiduals residuals;
+  ceres::TinySolver<PlaneRefinementResiduals> tiny;
+};
+
+PlaneRefinement::PlaneRefinement(int max_points) {
   if (max_points < 1) {
     throw std::invalid_argument("PlaneRefinement: max_points must be >= 1, got " +
                                 std::to_string(max_points));
   }
-  double* normal = parameters_.get();
-  double* d = parameters_.get() + 3;
-  // Residuals are whitened, so the Cauchy loss bends at 1 sigma: points farther off are
-  // down-weighted. One loss for every block; the problem deletes it once.
-  ceres::LossFunction* loss = new ceres::CauchyLoss(1.0);
-  const double origin[3] = {0, 0, 0};
-  points_.reserve(max_points);
-  for (int i = 0; i < max_points; ++i) {
-    auto* cost = new PointToPlaneCost(origin, 1.0);
-    cost->inv_sigma = 0.0;  // unused until SetPoints
-    points_.push_back(cost);
-    problem_->AddResidualBlock(new ceres::AutoDiffCostFunction<PointToPlaneCost, 1, 3, 1>(cost),
-                               loss, normal, d);
-  }
-  const double up[3] = {0, -1, 0};
-  prior_ = new PlanePriorCost(up, 1.0, 1.0, 1.0);
-  problem_->AddResidualBlock(new ceres::AutoDiffCostFunction<PlanePriorCost, 4, 3, 1>(prior_),
-                             nullptr, normal, d);
-  ClearPrior();
-  problem_->SetManifold(normal, new ceres::SphereManifold<3>());
+  solver_ = std::make_unique<Solver>(max_points);
 }
 
 PlaneRefinement::~PlaneRefinement() = default;
 PlaneRefinement::PlaneRefinement(PlaneRefinement&&) noexcept = default;
 PlaneRefinement& PlaneRefinement::operator=(PlaneRefinement&&) noexcept = default;
 
+int PlaneRefinement::max_points() const { return static_cast<int>(solver_->residuals.x.size()); }
+
 void PlaneRefinement::SetPoints(const std::vector<const Eigen::Vector3d*>& points,
                                 const std::vector<double>& sigmas_m) {
-  if (points.size() > points_.size() || sigmas_m.size() != points.size()) {
+  PlaneRefinementResiduals& r = solver_->residuals;
+  if (points.size() > r.x.size() || sigmas_m.size() != points.size()) {
     throw std::invalid_argument("PlaneRefinement::SetPoints: " + std::to_string(points.size()) +
                                 " points, " + std::to_string(sigmas_m.size()) +
-                                " sigmas, room for " + std::to_string(points_.size()));
+                                " sigmas, room for " + std::to_string(r.x.size()));
   }
-  for (size_t i = 0; i < points_.size(); ++i) {
-    PointToPlaneCost& cost = *points_[i];
+  for (size_t i = 0; i < r.x.size(); ++i) {
     if (i < points.size()) {
-      cost.x = points[i]->x();
-      cost.y = points[i]->y();
-      cost.z = points[i]->z();
-      cost.inv_sigma = 1.0 / sigmas_m[i];
+      r.x[i] = points[i]->x();
+      r.y[i] = points[i]->y();
+      r.z[i] = points[i]->z();
+      r.inv_sigma[i] = 1.0 / sigmas_m[i];
     } else {
-      cost.x = cost.y = cost.z = 0.0;
-      cost.inv_sigma = 0.0;  // residual and gradient 0: the block adds nothing
+      r.x[i] = r.y[i] = r.z[i] = 0.0;
+      r.inv_sigma[i] = 0.0;  // residual and gradient 0: the row adds nothing
     }
   }
 }
 
 void PlaneRefinement::SetPrior(const GroundPlane& prior, double sigma_normal, double sigma_d_m) {
-  prior_->nx = prior.normal.x();
-  prior_->ny = prior.normal.y();
-  prior_->nz = prior.normal.z();
-  prior_->d0 = prior.d;
-  prior_->inv_sigma_n = 1.0 / sigma_normal;
-  prior_->inv_sigma_d = 1.0 / sigma_d_m;
+  PlaneRefinementResiduals& r = solver_->residuals;
+  r.prior_normal = prior.normal;
+  r.prior_d = prior.d;
+  r.prior_inv_sigma_n = 1.0 / sigma_normal;
+  r.prior_inv_sigma_d = 1.0 / sigma_d_m;
 }
 
 void PlaneRefinement::ClearPrior() {
-  prior_->inv_sigma_n = 0.0;
-  prior_->inv_sigma_d = 0.0;
+  solver_->residuals.prior_inv_sigma_n = 0.0;
+  solver_->residuals.prior_inv_sigma_d = 0.0;
 }
 
 int PlaneRefinement::Solve(int max_iterations, Eigen::Vector3d* normal, double* d) {
-  double* n = parameters_.get();
-  n[0] = normal->x();
-  n[1] = normal->y();
-  n[2] = normal->z();
-  n[3] = *d;
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_NORMAL_CHOLESKY;  // 4 parameters: tiny normal equations
-  solver.max_num_iterations = max_iterations;
-  solver.num_threads = 1;
-  solver.logging_type = ceres::SILENT;
-  solver.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary summary;
-  ceres::Solve(solver, problem_.get(), &summary);
-  *normal = Eigen::Vector3d(n[0], n[1], n[2]);
-  *d = n[3];
-  return static_cast<int>(summary.iterations.size());
+  PlaneRefinementResiduals& r = solver_->residuals;
+  const double length = normal->norm();
+  r.SetChart(*normal);
+  Eigen::Vector3d x(0.0, 0.0, *d / length);
+  // TinySolver counts its first evaluation as an iteration: one more gives max_iterations
+  // steps, as Ceres' Solver::Options::max_num_iterations does.
+  solver_->tiny.options.max_num_iterations = max_iterations + 1;
+  const auto& summary = solver_->tiny.Solve(r, &x);
+  *normal = r.Normal(x[0], x[1]);
+  *d = x[2];
+  return std::min(summary.iterations, max_iterations);
 }
 
 }  // namespace stereoped::groundplane

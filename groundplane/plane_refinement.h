@@ -1,9 +1,12 @@
 #pragma once
 // The Ceres refinement of a ground plane (n on the unit sphere, d): one point-to-plane residual
 // per point, whitened by the point's noise sigma, under a Cauchy loss, and an optional soft prior
-// towards another plane. The problem is built once for max_points points and refilled per frame
-// (points beyond this frame's count get a zero residual): building it per frame cost about
-// 7,600 heap allocations, one problem, ~1000 cost functions and their residual blocks.
+// towards another plane (groundplane/plane_refinement_residuals.h has the rows). It is solved by
+// ceres::TinySolver, Ceres' Levenberg-Marquardt for small dense problems, with an analytic
+// Jacobian: its buffers are sized once for max_points points and refilled per frame (points
+// beyond this frame's count get a zero row), so a frame allocates nothing. A ceres::Problem
+// with the same costs, manifold and loss gives the same plane (plane_refinement_test); it cost
+// about 165 heap allocations and 1.3 ms per frame (Solve's own set-up and evaluators).
 
 #include <Eigen/Core>
 #include <memory>
@@ -11,14 +14,7 @@
 
 #include "groundplane/ground_plane.h"
 
-namespace ceres {
-class Problem;
-}  // namespace ceres
-
 namespace stereoped::groundplane {
-
-struct PointToPlaneCost;
-struct PlanePriorCost;
 
 class PlaneRefinement {
  public:
@@ -29,7 +25,7 @@ class PlaneRefinement {
   PlaneRefinement(const PlaneRefinement&) = delete;
   PlaneRefinement& operator=(const PlaneRefinement&) = delete;
 
-  int max_points() const { return static_cast<int>(points_.size()); }
+  int max_points() const;
   // The points of this frame, at most max_points(), each with its noise sigma in metres.
   void SetPoints(const std::vector<const Eigen::Vector3d*>& points,
                  const std::vector<double>& sigmas_m);
@@ -37,15 +33,14 @@ class PlaneRefinement {
   // sigma_d_m. ClearPrior() removes it.
   void SetPrior(const GroundPlane& prior, double sigma_normal, double sigma_d_m);
   void ClearPrior();
-  // Refines *plane from its current value, at most max_iterations Levenberg-Marquardt steps;
-  // returns the iterations run. *plane is unnormalised input and output (n on the sphere).
+  // Refines the plane from its current value, at most max_iterations Levenberg-Marquardt
+  // steps; returns the steps taken. *normal need not be unit length on input: the plane
+  // n.X + d is rescaled to a unit normal first. On output *normal is unit length.
   int Solve(int max_iterations, Eigen::Vector3d* normal, double* d);
 
  private:
-  std::unique_ptr<ceres::Problem> problem_;
-  std::vector<PointToPlaneCost*> points_;  // owned by their cost functions, in problem_
-  PlanePriorCost* prior_ = nullptr;
-  std::unique_ptr<double[]> parameters_;  // n (3) then d: stable addresses for problem_
+  struct Solver;
+  std::unique_ptr<Solver> solver_;
 };
 
 }  // namespace stereoped::groundplane

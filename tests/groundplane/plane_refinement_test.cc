@@ -1,10 +1,12 @@
-// The refinement problem is built once and refilled per frame: the points it holds beyond a
-// frame's count, and a cleared prior, must leave the answer as a problem built for that frame
-// alone would give it. Not bit for bit: the zero rows change how Ceres' dense normal equations
-// are blocked, so the sums round differently (measured: the last of 16 digits).
+// The refinement is sized once and refilled per frame: the points it holds beyond a frame's
+// count, and a cleared prior, must leave the answer as a refinement sized for that frame alone
+// would give it. Not bit for bit: the zero rows change how Eigen blocks the normal equations'
+// sums, so they round differently (the last of 16 digits). And its plane is the one a
+// ceres::Problem with the same costs, sphere manifold and Cauchy loss finds.
 
 #include "groundplane/plane_refinement.h"
 
+#include <ceres/ceres.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -71,6 +73,74 @@ TEST(PlaneRefinement, ARefilledProblemAnswersAsAFreshOne) {
   // And the fit is the ground: the outliers are down-weighted by the Cauchy loss.
   EXPECT_NEAR(alone.d / alone.normal.norm(), 1.2, 0.01);
   EXPECT_LT(std::acos(std::min(1.0, -alone.normal.normalized().y())), 0.3 * M_PI / 180);
+}
+
+// The reference: the problem as a ceres::Problem, autodiff costs, solved to convergence.
+struct PointCost {
+  template <typename T>
+  bool operator()(const T* n, const T* d, T* residual) const {
+    residual[0] = (n[0] * T(p.x()) + n[1] * T(p.y()) + n[2] * T(p.z()) + d[0]) * T(inv_sigma);
+    return true;
+  }
+  Eigen::Vector3d p;
+  double inv_sigma;
+};
+
+struct PriorCost {
+  template <typename T>
+  bool operator()(const T* n, const T* d, T* residual) const {
+    for (int k = 0; k < 3; ++k) residual[k] = (n[k] - T(prior.normal[k])) * T(inv_sigma_n);
+    residual[3] = (d[0] - T(prior.d)) * T(inv_sigma_d);
+    return true;
+  }
+  GroundPlane prior;
+  double inv_sigma_n, inv_sigma_d;
+};
+
+Fit CeresProblemFit(const std::vector<Eigen::Vector3d>& points, const GroundPlane* prior) {
+  const Eigen::Vector3d start =
+      Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitX()) * Eigen::Vector3d(0, -1, 0);
+  double n[3] = {start.x(), start.y(), start.z()};
+  double d = 1.1;
+  ceres::Problem problem;
+  ceres::LossFunction* loss = new ceres::CauchyLoss(1.0);
+  for (const Eigen::Vector3d& p : points) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PointCost, 1, 3, 1>(
+                                 new PointCost{p, 1.0 / (0.05 + 0.001 * p.z() * p.z())}),
+                             loss, n, &d);
+  }
+  if (prior != nullptr) {
+    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<PriorCost, 4, 3, 1>(
+                                 new PriorCost{*prior, 1.0 / 0.02, 1.0 / 0.05}),
+                             nullptr, n, &d);
+  }
+  problem.SetManifold(n, new ceres::SphereManifold<3>());
+  ceres::Solver::Options options;
+  options.linear_solver_type = ceres::DENSE_QR;
+  options.max_num_iterations = 100;
+  options.function_tolerance = 1e-14;
+  options.gradient_tolerance = 1e-14;
+  options.parameter_tolerance = 1e-14;
+  ceres::Solver::Summary summary;
+  ceres::Solve(options, &problem, &summary);
+  return {Eigen::Vector3d(n[0], n[1], n[2]), d, static_cast<int>(summary.iterations.size())};
+}
+
+TEST(PlaneRefinement, FindsThePlaneOfACeresProblemWithTheSameCostsAndLoss) {
+  const GroundPlane tilted = GroundPlane::FromHeightPitchRoll(1.25, 2.0, 0.0);
+  for (const GroundPlane* prior : {static_cast<const GroundPlane*>(nullptr), &tilted}) {
+    const std::vector<Eigen::Vector3d> points = GroundPoints(500, 5);
+    PlaneRefinement r(600);
+    const Fit tiny = Refine(&r, points, prior);
+    const Fit reference = CeresProblemFit(points, prior);
+    // Both stop when a step changes the cost by less than 1e-6 (TinySolver absolute, the
+    // reference far tighter): within a micrometre and a microradian.
+    EXPECT_NEAR(tiny.normal.norm(), 1.0, 1e-12);
+    EXPECT_LT((tiny.normal - reference.normal.normalized()).norm(), 1e-6) << (prior != nullptr);
+    EXPECT_NEAR(tiny.d, reference.d, 1e-6) << (prior != nullptr);
+    EXPECT_GE(tiny.iterations, 1);
+    EXPECT_LE(tiny.iterations, 20);
+  }
 }
 
 TEST(PlaneRefinement, ThePriorPullsAndTooManyPointsAreRejected) {
