@@ -1,11 +1,13 @@
-# What every library shares and nothing else needs: the options-check helper, and the loader of
-# the OpenCV modules that are loaded only when used (opencv_extras.h says why).
+# What every library shares and nothing else needs: the options-check helper, the loader of the
+# OpenCV modules that are loaded only when used (opencv_extras.h says why), and the grid filters
+# the labeller and the ROI extractor run without allocating (grid_filters.h).
 stereoped_add_library(stereoped_common
   SOURCES
     options_check.cc
     opencv_extras.cc
+    grid_filters.cc
   PUBLIC_DEPS opencv_core
-  PRIVATE_DEPS ${CMAKE_DL_LIBS})
+  PRIVATE_DEPS opencv_imgproc ${CMAKE_DL_LIBS})
 
 # The module itself: OpenCV's videoio and ximgproc behind common/opencv_extras_api.h. In the
 # build tree it sits where an installed one does relative to the program (bin/../lib/stereoped).

@@ -8,5 +8,5 @@ stereoped_add_library(stereoped_detector
     contour.cc
     upper_body_detector.cc
     score_calibration.cc
-  PUBLIC_DEPS stereoped_groundplane stereoped_stereo opencv_core Eigen3::Eigen
-  PRIVATE_DEPS stereoped_common opencv_imgproc)
+  PUBLIC_DEPS stereoped_groundplane stereoped_stereo stereoped_common opencv_core Eigen3::Eigen
+  PRIVATE_DEPS opencv_imgproc)

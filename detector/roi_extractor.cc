@@ -38,6 +38,7 @@ RoiExtractor::RoiExtractor(const RoiOptions& options) : options_(options) {
   options_.Check();
   cells_x_ = static_cast<int>(std::ceil(2 * options_.grid_half_width_m / options_.cell_m));
   cells_z_ = static_cast<int>(std::ceil(options_.grid_depth_m / options_.cell_m));
+  if (options_.blur_sigma_cells > 0) blur_.emplace(options_.blur_sigma_cells);
 }
 
 namespace {
@@ -142,7 +143,7 @@ void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
   const float inv_cell = static_cast<float>(1.0 / options_.cell_m);
   const float x0 = static_cast<float>(options_.grid_half_width_m);
   s.histogram.create(cells_z_, cells_x_, CV_32F);
-  s.histogram.setTo(0);
+  common::Fill<float>(&s.histogram, 0.0f);
   s.cell_of.assign(points.size(), -1);
   for (size_t i = 0; i < points.size(); ++i) {
     const groundplane::ObjectPoint& p = points[i];
@@ -152,9 +153,7 @@ void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
     s.histogram.at<float>(cz, cx) += p.point.z() * p.point.z() * area_scale;
     s.cell_of[i] = cz * cells_x_ + cx;
   }
-  if (options_.blur_sigma_cells > 0) {
-    cv::GaussianBlur(s.histogram, s.histogram, cv::Size(0, 0), options_.blur_sigma_cells);
-  }
+  if (blur_) blur_->Apply(s.histogram, &s.histogram);
   cv::compare(s.histogram, options_.min_cell_area_m2, s.occupied, cv::CMP_GT);
   const int n =
       cv::connectedComponentsWithStats(s.occupied, s.labels, s.stats, s.centroids, 8, CV_32S);

@@ -7,8 +7,10 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <vector>
 
+#include "common/grid_filters.h"
 #include "detector/index_groups.h"
 #include "groundplane/ground_plane.h"
 #include "groundplane/structure_labeler.h"
@@ -110,6 +112,7 @@ class RoiExtractor {
 
   RoiOptions options_;
   int cells_x_ = 0, cells_z_ = 0;
+  std::optional<common::GaussianBlur32F> blur_;  // when blur_sigma_cells > 0
   Scratch scratch_;
 };
 

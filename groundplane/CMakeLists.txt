@@ -7,4 +7,4 @@ stereoped_add_library(stereoped_groundplane
     plane_refinement_residuals.cc
     structure_labeler.cc
   PUBLIC_DEPS opencv_core Eigen3::Eigen
-  PRIVATE_DEPS stereoped_common Ceres::ceres opencv_imgproc)
+  PRIVATE_DEPS stereoped_common Ceres::ceres)

@@ -8,7 +8,6 @@
 
 #include "common/enum_names.h"
 #include "common/options_check.h"
-#include "groundplane/ransac_plane.h"
 
 namespace stereoped::groundplane {
 constexpr common::EnumName<GroundMode> kGroundModes[] = {{GroundMode::kFixed, "fixed"},
@@ -269,7 +268,8 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   ransac.max_angle_to_reference_deg = options_.max_tilt_from_prior_deg;
   ransac.reference_normal = prior_.normal;
   ransac.seed = static_cast<std::uint32_t>(options_.seed) + static_cast<std::uint32_t>(frame_);
-  const RansacPlaneReport report = FitPlaneRansac(candidates, ransac);
+  FitPlaneRansac(candidates, ransac, &scratch_.ransac, &scratch_.ransac_scoring);
+  const RansacPlaneReport& report = scratch_.ransac;
   result.ransac_trials = report.trials;
   result.inlier_count = report.inlier_count;
   if (!report.success || report.inlier_count < options_.min_inliers) {

@@ -11,6 +11,7 @@
 
 #include "groundplane/ground_plane.h"
 #include "groundplane/plane_refinement.h"
+#include "groundplane/ransac_plane.h"
 
 namespace stereoped::groundplane {
 
@@ -142,6 +143,8 @@ class GroundPlaneEstimator {
     std::vector<Eigen::Vector3d> candidates;
     std::vector<const Eigen::Vector3d*> refinement_points;
     std::vector<double> refinement_sigmas;
+    RansacPlaneReport ransac;
+    std::vector<int> ransac_scoring;
   };
 
   GroundPlaneOptions options_;

@@ -5,14 +5,20 @@
 
 namespace stereoped::groundplane {
 
-RansacPlaneReport FitPlaneRansac(const std::vector<Eigen::Vector3d>& points,
-                                 const RansacPlaneOptions& options) {
-  RansacPlaneReport report;
+void FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacPlaneOptions& options,
+                    RansacPlaneReport* report_out, std::vector<int>* scoring_buffer) {
+  RansacPlaneReport& report = *report_out;
+  report.success = false;
+  report.trials = 0;
+  report.plane = GroundPlane();
+  report.inlier_mask.clear();
+  report.inlier_count = 0;
   const int n = static_cast<int>(points.size());
-  if (n < 3) return report;
+  if (n < 3) return;
   std::mt19937 rng(options.seed);
   std::uniform_int_distribution<int> pick(0, n - 1);
-  std::vector<int> scoring;
+  std::vector<int>& scoring = *scoring_buffer;
+  scoring.clear();
   if (n <= options.max_scoring_points) {
     for (int i = 0; i < n; ++i) scoring.push_back(i);
   } else {
@@ -40,7 +46,7 @@ RansacPlaneReport FitPlaneRansac(const std::vector<Eigen::Vector3d>& points,
       report.plane.d = d;
     }
   }
-  if (best_score < 3) return report;
+  if (best_score < 3) return;
   report.inlier_mask.assign(n, false);
   for (int i = 0; i < n; ++i) {
     if (std::abs(report.plane.HeightOf(points[i])) < options.inlier_threshold_m) {
@@ -49,7 +55,6 @@ RansacPlaneReport FitPlaneRansac(const std::vector<Eigen::Vector3d>& points,
     }
   }
   report.success = report.inlier_count >= 3;
-  return report;
 }
 
 }  // namespace stereoped::groundplane

@@ -28,7 +28,9 @@ struct RansacPlaneReport {
   int inlier_count = 0;
 };
 
-RansacPlaneReport FitPlaneRansac(const std::vector<Eigen::Vector3d>& points,
-                                 const RansacPlaneOptions& options);
+// Fits into *report_out (its inlier mask reused), with *scoring_buffer for the scoring subset:
+// a caller that keeps both allocates nothing once they have grown.
+void FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacPlaneOptions& options,
+                    RansacPlaneReport* report_out, std::vector<int>* scoring_buffer);
 
 }  // namespace stereoped::groundplane

@@ -2,10 +2,10 @@
 
 #include <array>
 #include <cmath>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
+#include "common/grid_filters.h"
 #include "common/options_check.h"
 
 namespace stereoped::groundplane {
@@ -36,7 +36,6 @@ StructureLabeler::StructureLabeler(const StructureLabelerOptions& options) : opt
   options_.Check();
   cells_x_ = static_cast<int>(std::ceil(2 * options_.grid_half_width_m / options_.cell_m));
   cells_z_ = static_cast<int>(std::ceil(options_.grid_depth_m / options_.cell_m));
-  kernel_ = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
 }
 
 void StructureLabeler::Label(const StructureLabelingInput& input, StructureLabelingResult* result) {
@@ -71,14 +70,14 @@ void StructureLabeler::LabelInto(const StructureLabelingInput& input, Scratch* s
   const int rows = (input.points.rows + stride - 1) / stride;
   const int cols = (input.points.cols + stride - 1) / stride;
   result.pixel_labels.create(rows, cols, CV_8U);
-  result.pixel_labels.setTo(0);
+  common::Fill<uchar>(&result.pixel_labels, 0);
   // Per sampled pixel: its band and cell (-1 outside); then per cell the band areas.
   cv::Mat& band_of = scratch->band_of;
   cv::Mat& cell_of = scratch->cell_of;
   band_of.create(rows, cols, CV_8U);
-  band_of.setTo(kNoBand);
+  common::Fill<uchar>(&band_of, kNoBand);
   cell_of.create(rows, cols, CV_32S);
-  cell_of.setTo(-1);
+  common::Fill<int>(&cell_of, -1);
   std::vector<std::array<float, 4>>& area = scratch->area;
   area.assign(static_cast<size_t>(cells_x_) * cells_z_, {0, 0, 0, 0});
   const double f = input.f_px;
@@ -136,8 +135,8 @@ void StructureLabeler::LabelInto(const StructureLabelingInput& input, Scratch* s
       occupied[band].at<uchar>(r, c) = a[band] >= min_area;
     }
   }
-  cv::dilate(occupied[kFreeBand], occupied[kFreeBand], kernel_);
-  cv::dilate(occupied[kElevatedBand], occupied[kElevatedBand], kernel_);
+  common::Dilate3x3(occupied[kFreeBand], &occupied[kFreeBand], &scratch->dilate_rows);
+  common::Dilate3x3(occupied[kElevatedBand], &occupied[kElevatedBand], &scratch->dilate_rows);
   result.cell_labels.create(cells_z_, cells_x_, CV_8U);
   for (int r = 0; r < cells_z_; ++r) {
     for (int c = 0; c < cells_x_; ++c) {

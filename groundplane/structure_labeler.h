@@ -86,13 +86,13 @@ class StructureLabeler {
     cv::Mat band_of, cell_of;
     std::vector<std::array<float, 4>> area;
     cv::Mat occupied[4];
+    cv::Mat dilate_rows;
   };
   void LabelInto(const StructureLabelingInput& input, Scratch* scratch,
                  StructureLabelingResult* result_out) const;
 
   StructureLabelerOptions options_;
   int cells_x_ = 0, cells_z_ = 0;
-  cv::Mat kernel_;  // 3x3: the dilation of the free-space and elevated bands
   Scratch scratch_;
 };
 

@@ -186,12 +186,15 @@ void FramePipeline::Decide(const StereoImages& images) {
     decide(&fd);
     out_.candidates.push_back(fd);
   }
-  std::vector<const FrameDetection*> kept;
+  std::vector<const FrameDetection*>& kept = kept_;
+  kept.clear();
   for (const FrameDetection& fd : out_.candidates) {
     if (pipeline::IsKept(fd.decision)) kept.push_back(&fd);
   }
-  std::stable_sort(kept.begin(), kept.end(), [](const FrameDetection* a, const FrameDetection* b) {
-    return a->detection.score > b->detection.score;
+  // By score, ties in candidate order: std::stable_sort's order, without its temporary buffer.
+  std::sort(kept.begin(), kept.end(), [](const FrameDetection* a, const FrameDetection* b) {
+    if (a->detection.score != b->detection.score) return a->detection.score > b->detection.score;
+    return a < b;
   });
   // A kept proposal and a kept detection of the same person: the higher score stays. Two
   // template detections are the detector's NMS's business, not this one's.

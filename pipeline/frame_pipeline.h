@@ -100,6 +100,7 @@ class FramePipeline {
   FrameOutput out_;
   detector::ProposalScratch proposal_scratch_;
   detector::DetectorScratch detector_scratch_;
+  std::vector<const FrameDetection*> kept_;  // Decide's, by score
   // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
   void Decide(const io::StereoImages& images);
   // Allocates and first touches the per-pixel buffers (the stages' and SGBM's own; depth's

@@ -26,20 +26,4 @@ void CandidateOptions::Check() const {
   if (count() > 64) violated("count()", count(), "<= 64 candidates");
 }
 
-std::vector<cv::Rect2d> CandidateBoxes(const cv::Rect2d& box, const CandidateOptions& o) {
-  const double cx = box.x + box.width / 2, cy = box.y + box.height / 2;
-  std::vector<cv::Rect2d> out;
-  out.reserve(o.count());
-  for (double scale : o.scales) {
-    const double h = box.height * scale, w = h / o.height_per_width;
-    for (double sy : o.shifts_y) {
-      for (double sx : o.shifts_x) {
-        const double x = cx + sx * w, y = cy + sy * h;
-        out.emplace_back(x - w / 2, y - h / 2, w, h);
-      }
-    }
-  }
-  return out;
-}
-
 }  // namespace stereoped::verifier

@@ -53,7 +53,7 @@ void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const Joint
   const double cw = bw * ctx_cols / o.cols, chh = bh * ctx_rows / o.rows;
   const cv::Rect2d context(box.x + box.width / 2 - cw / 2, box.y + box.height / 2 - chh / 2, cw,
                            chh);
-  CropWindow(image, context, cv::Size(ctx_cols, ctx_rows), &t->crop);
+  CropWindow(image, context, cv::Size(ctx_cols, ctx_rows), &t->crop, &t->shrunk);
   if (mirror) cv::flip(t->crop, t->crop, 1);
   t->crop.convertTo(t->crop_f, CV_32F, 1.0 / 255.0);
   cv::cvtColor(t->crop_f, t->yuv, cv::COLOR_BGR2YUV);

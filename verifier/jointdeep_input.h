@@ -46,6 +46,7 @@ void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box,
 // re-growing them every call cost half the time in page faults). One per thread.
 struct JointDeepInputScratch {
   cv::Mat crop, crop_f, yuv, planes[3], half, gx, gy, magnitude, edge_max;
+  std::vector<unsigned char> shrunk;  // CropWindow's area-averaged crop
   Sobel3x3Scratch sobel;
 };
 void MakeJointDeepInput(const cv::Mat& image, const cv::Rect2d& box, const JointDeepInputOptions& o,

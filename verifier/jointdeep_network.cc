@@ -59,11 +59,12 @@ float JointDeepNetwork::ForwardLogit(const float* input, JointDeepActivations* a
   act->conv_t.resize(out_size);
   act->conv_a.resize(out_size);
   act->pooled.resize(static_cast<size_t>(grid.maps) * grid.rows * grid.cols);
+  act->pool_row_sum.resize(g.out_cols());
   Im2Col(g, act->input.data(), act->cols.data());
   ConvTanhForward(g, act->cols.data(), params_.conv_w.data(), params_.conv_b.data(),
                   act->conv_t.data(), act->conv_a.data());
   AvgPoolForward(g.maps, g.out_rows(), g.out_cols(), arch_.pool, act->conv_a.data(),
-                 act->pooled.data());
+                 act->pooled.data(), act->pool_row_sum.data());
   const size_t np = arch_.parts.size();
   act->parts.resize(np);
   act->scores.resize(np);

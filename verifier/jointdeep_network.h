@@ -19,6 +19,7 @@ struct JointDeepActivations {
   std::vector<float> conv_t;  // tanh(z + b), maps x positions
   std::vector<float> conv_a;  // |tanh(z + b)|
   std::vector<float> pooled;  // grid rows x grid cols x maps
+  std::vector<float> pool_row_sum;  // the pooling's row buffer
   std::vector<PartOutput> parts;
   std::vector<float> scores;  // part scores s
   VisibilityOutput visibility;

@@ -1,14 +1,13 @@
 #include "verifier/jointdeep_pool.h"
 
 #include <cstddef>
-#include <vector>
 
 namespace stereoped::verifier {
 
-void AvgPoolForward(int maps, int rows, int cols, int pool, const float* in, float* out) {
+void AvgPoolForward(int maps, int rows, int cols, int pool, const float* in, float* out,
+                    float* row_sum) {
   const int pr = rows / pool, pc = cols / pool;
   const float inv = 1.0f / static_cast<float>(pool * pool);
-  std::vector<float> row_sum(cols);
   for (int m = 0; m < maps; ++m) {
     const float* src = in + static_cast<size_t>(m) * rows * cols;
     for (int gy = 0; gy < pr; ++gy) {

@@ -5,8 +5,10 @@
 
 namespace stereoped::verifier {
 
-// in: maps x rows x cols (rows, cols multiples of pool); out: rows/pool x cols/pool x maps.
-void AvgPoolForward(int maps, int rows, int cols, int pool, const float* in, float* out);
+// in: maps x rows x cols (rows, cols multiples of pool); out: rows/pool x cols/pool x maps;
+// row_sum: room for cols floats, the caller's (the pass allocates nothing).
+void AvgPoolForward(int maps, int rows, int cols, int pool, const float* in, float* out,
+                    float* row_sum);
 // d_out: rows/pool x cols/pool x maps; writes (not adds) d_in: maps x rows x cols.
 void AvgPoolBackward(int maps, int rows, int cols, int pool, const float* d_out, float* d_in);
 

@@ -23,14 +23,14 @@ VerifierScore Verifier::Score(const cv::Mat& image_bgr, const cv::Rect2d& full_b
                               const CandidateOptions& candidates) const {
   VerifierScore best;
   best.score = -1;
-  for (const cv::Rect2d& box : CandidateBoxes(full_body_box, candidates)) {
+  ForEachCandidateBox(full_body_box, candidates, [&](const cv::Rect2d& box) {
     const double s = ScoreBox(image_bgr, box);
     ++best.candidates;
     if (s > best.score) {
       best.score = s;
       best.best_box = box;
     }
-  }
+  });
   return best;
 }
 

@@ -16,7 +16,8 @@ cv::Mat CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size
   return out;
 }
 
-void CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size, cv::Mat* out) {
+void CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size, cv::Mat* out,
+                std::vector<unsigned char>* shrunk) {
   if (image.empty()) throw std::invalid_argument("CropWindow: empty image");
   if (image.depth() != CV_8U ||
       (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
@@ -65,7 +66,15 @@ void CropWindow(const cv::Mat& image, const cv::Rect2d& region, cv::Size size, c
   double fx = 1.0, fy = 1.0;
   if (k >= 2) {
     fx = fy = 1.0 / k;
-    cv::resize(src, src, cv::Size(roi.width / k, roi.height / k), 0, 0, cv::INTER_AREA);
+    const cv::Size small(roi.width / k, roi.height / k);
+    cv::Mat dst;
+    if (shrunk != nullptr) {
+      const size_t bytes = static_cast<size_t>(small.area()) * src.elemSize();
+      if (shrunk->size() < bytes) shrunk->resize(bytes);
+      dst = cv::Mat(small, src.type(), shrunk->data());
+    }
+    cv::resize(src, dst, small, 0, 0, cv::INTER_AREA);
+    src = dst;
   }
   // Window pixel u (centre u + 0.5) reads image x = left + (u + 0.5) sx, that is source pixel
   // (x - roi.x) fx - 0.5 of the (possibly shrunk) crop.

@@ -104,9 +104,9 @@ TEST(JointDeepLayers, AvgPoolGradient) {
   const int maps = 2, rows = 6, cols = 4, pool = 2;
   std::vector<float> in = RandomVector(maps * rows * cols, 8);
   const std::vector<float> r = RandomVector(maps * 3 * 2, 9);
-  std::vector<float> out(r.size());
+  std::vector<float> out(r.size()), row_sum(cols);
   auto loss = [&] {
-    AvgPoolForward(maps, rows, cols, pool, in.data(), out.data());
+    AvgPoolForward(maps, rows, cols, pool, in.data(), out.data(), row_sum.data());
     double s = 0;
     for (size_t i = 0; i < out.size(); ++i) s += static_cast<double>(r[i]) * out[i];
     return s;
@@ -115,7 +115,7 @@ TEST(JointDeepLayers, AvgPoolGradient) {
   AvgPoolBackward(maps, rows, cols, pool, r.data(), d_in.data());
   ExpectGradient(loss, in.data(), in.size(), d_in.data(), "pool input");
   // Known answer: the mean of each 2x2 cell.
-  AvgPoolForward(maps, rows, cols, pool, in.data(), out.data());
+  AvgPoolForward(maps, rows, cols, pool, in.data(), out.data(), row_sum.data());
   EXPECT_NEAR(out[0], (in[0] + in[1] + in[4] + in[5]) / 4, 1e-6);
 }
 

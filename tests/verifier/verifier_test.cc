@@ -35,13 +35,14 @@ bool AllFinite(const std::vector<float>& v) {
   return true;
 }
 
-TEST(CandidateBoxes, ShiftsAndScalesAtTheWindowAspect) {
+TEST(ForEachCandidateBox, ShiftsAndScalesAtTheWindowAspect) {
   CandidateOptions o;
   o.scales = {1.0, 1.2};
   o.shifts_y = {0.0, -0.1};
   o.shifts_x = {0.0, 0.25};
   const cv::Rect2d box(100, 50, 40, 120);  // centre (120, 110)
-  const std::vector<cv::Rect2d> c = CandidateBoxes(box, o);
+  std::vector<cv::Rect2d> c;
+  ForEachCandidateBox(box, o, [&c](const cv::Rect2d& b) { c.push_back(b); });
   ASSERT_EQ(c.size(), 8u);
   EXPECT_EQ(o.count(), 8);
   EXPECT_NEAR(c[0].x, 120 - 20, 1e-9);  // height 120 -> width 40 at 3:1

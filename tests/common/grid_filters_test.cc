@@ -1,0 +1,66 @@
+// The grid filters against the OpenCV calls they replace, on random grids of the sizes the
+// labeller and the ROI extractor use and on degenerate ones.
+
+#include "common/grid_filters.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+namespace stereoped::common {
+namespace {
+
+TEST(Dilate3x3, EqualsCvDilateWithA3x3Rectangle) {
+  cv::RNG rng(3);
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
+  for (const cv::Size size : {cv::Size(160, 300), cv::Size(1, 1), cv::Size(7, 1), cv::Size(1, 9),
+                              cv::Size(2, 2), cv::Size(33, 17)}) {
+    cv::Mat grid(size, CV_8UC1);
+    rng.fill(grid, cv::RNG::UNIFORM, 0, 2);
+    grid.at<uchar>(0, 0) = 1;  // a corner, where the border matters
+    cv::Mat expected, ours, row_max;
+    cv::dilate(grid, expected, kernel);
+    Dilate3x3(grid, &ours, &row_max);
+    EXPECT_EQ(cv::countNonZero(ours != expected), 0) << size;
+    // In place, as the labeller calls it.
+    Dilate3x3(grid, &grid, &row_max);
+    EXPECT_EQ(cv::countNonZero(grid != expected), 0) << size;
+  }
+  cv::Mat out, row_max;
+  EXPECT_THROW(Dilate3x3(cv::Mat(3, 3, CV_32F), &out, &row_max), std::invalid_argument);
+}
+
+TEST(GaussianBlur32F, EqualsCvGaussianBlurToFloatRounding) {
+  cv::RNG rng(5);
+  for (const double sigma : {0.4, 1.0, 1.5, 3.0}) {
+    GaussianBlur32F blur(sigma);
+    EXPECT_EQ(blur.taps(), cvRound(sigma * 8 + 1) | 1) << sigma;
+    for (const cv::Size size :
+         {cv::Size(160, 300), cv::Size(3, 3), cv::Size(1, 12), cv::Size(12, 1), cv::Size(29, 41)}) {
+      cv::Mat image(size, CV_32FC1);
+      rng.fill(image, cv::RNG::UNIFORM, 0.0, 1.0);
+      image.at<float>(size.height / 2, size.width / 2) = 50.0f;  // a peak, as one busy cell
+      cv::Mat expected, ours;
+      cv::GaussianBlur(image, expected, cv::Size(0, 0), sigma);
+      blur.Apply(image, &ours);
+      ASSERT_EQ(ours.size(), expected.size());
+      double worst = 0.0;
+      for (int r = 0; r < size.height; ++r) {
+        for (int c = 0; c < size.width; ++c) {
+          const double e = expected.at<float>(r, c);
+          worst = std::max(worst, std::abs(ours.at<float>(r, c) - e) / (1.0 + std::abs(e)));
+        }
+      }
+      EXPECT_LT(worst, 1e-6) << "sigma " << sigma << " size " << size;
+      blur.Apply(image, &image);  // in place
+      EXPECT_EQ(cv::countNonZero(image != ours), 0) << sigma << " " << size;
+    }
+  }
+  EXPECT_THROW(GaussianBlur32F(0.0), std::invalid_argument);
+  cv::Mat out;
+  EXPECT_THROW(GaussianBlur32F(1.0).Apply(cv::Mat(3, 3, CV_8U), &out), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace stereoped::common
