@@ -116,10 +116,41 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
   }
   const cv::Mat no_distortion;
   const bool rectified = rig_.rectified;
-  cv::initUndistortRectifyMap(rig_.left.K, rectified ? no_distortion : rig_.left.D, R1, P1,
-                              out_size, CV_16SC2, left_map1_, left_map2_);
-  cv::initUndistortRectifyMap(rig_.right.K, rectified ? no_distortion : rig_.right.D, R2, P2,
-                              out_size, CV_16SC2, right_map1_, right_map2_);
+  // Shrinking by k >= 2 in each direction: a bilinear remap of the raw image would read 2x2 of
+  // every k x k raw pixels and alias fine texture. By 2 it reads the whole block already (the
+  // samples fall between raw pixels); from 3 the raw images are area-averaged first.
+  prefilter_ = std::max(1, static_cast<int>(std::floor(1.0 / scale + 1e-9)));
+  if (prefilter_ < 3) prefilter_ = 1;
+  prefilter_ = std::min({prefilter_, rig_.image_size.width, rig_.image_size.height});
+  if (prefilter_ == 1) {
+    cv::initUndistortRectifyMap(rig_.left.K, rectified ? no_distortion : rig_.left.D, R1, P1,
+                                out_size, CV_16SC2, left_map1_, left_map2_);
+    cv::initUndistortRectifyMap(rig_.right.K, rectified ? no_distortion : rig_.right.D, R2, P2,
+                                out_size, CV_16SC2, right_map1_, right_map2_);
+  } else {
+    const int k = prefilter_;
+    // Rectified pixel u shows raw x = u / scale = k u (the rectified camera's cx scales with
+    // f), so the blocks start at o = (k + 1) / 2: block j covers [o + k j, o + k (j + 1)), centred
+    // on k (j + 1) for odd k (half a raw pixel before it for even k), and the remap reads whole
+    // blocks instead of blending neighbours.
+    const int o = (k + 1) / 2;
+    prefilter_crop_ =
+        cv::Rect(o, o, (rig_.image_size.width - o) / k * k, (rig_.image_size.height - o) / k * k);
+    // Raw pixel x is at (x - o - (k - 1) / 2) / k in the averaged image.
+    const double shift = o + 0.5 * (k - 1);
+    auto shrunk_maps = [&](const cv::Matx33d& K, const cv::Mat& D, const cv::Mat& R,
+                           const cv::Mat& P, cv::Mat* map1, cv::Mat* map2) {
+      cv::Mat x, y;
+      cv::initUndistortRectifyMap(K, D, R, P, out_size, CV_32FC1, x, y);
+      x = (x - shift) / k;
+      y = (y - shift) / k;
+      cv::convertMaps(x, y, *map1, *map2, CV_16SC2);
+    };
+    shrunk_maps(rig_.left.K, rectified ? no_distortion : rig_.left.D, R1, P1, &left_map1_,
+                &left_map2_);
+    shrunk_maps(rig_.right.K, rectified ? no_distortion : rig_.right.D, R2, P2, &right_map1_,
+                &right_map2_);
+  }
   BuildRawToRectifiedGrid();
 }
 
@@ -173,8 +204,19 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
     right_raw.copyTo(pair->right);
     return;
   }
-  cv::remap(left_raw, pair->left, left_map1_, left_map2_, options_.interpolation);
-  cv::remap(right_raw, pair->right, right_map1_, right_map2_, options_.interpolation);
+  if (prefilter_ == 1) {
+    cv::remap(left_raw, pair->left, left_map1_, left_map2_, options_.interpolation);
+    cv::remap(right_raw, pair->right, right_map1_, right_map2_, options_.interpolation);
+    return;
+  }
+  const cv::Size shrunk(prefilter_crop_.width / prefilter_, prefilter_crop_.height / prefilter_);
+  cv::resize(left_raw(prefilter_crop_), pair->shrunk_left, shrunk, 0, 0, cv::INTER_AREA);
+  cv::resize(right_raw(prefilter_crop_), pair->shrunk_right, shrunk, 0, 0, cv::INTER_AREA);
+  // The last raw columns and rows beyond whole blocks: the border pixel stands in for them.
+  cv::remap(pair->shrunk_left, pair->left, left_map1_, left_map2_, options_.interpolation,
+            cv::BORDER_REPLICATE);
+  cv::remap(pair->shrunk_right, pair->right, right_map1_, right_map2_, options_.interpolation,
+            cv::BORDER_REPLICATE);
 }
 
 cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {

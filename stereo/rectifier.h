@@ -25,7 +25,10 @@ struct RectifierOptions {
   // depth, ground, labelling, ROIs, detector) costs what it costs at about auto_focal_px,
   // whatever the camera; the verifier still reads the raw colour image. The rigs the detector was
   // fitted on stay at full resolution (ETH 504 px, KITTI 718 px: n = 1); the ETH view at
-  // 1280x960 or 1920x1440 is rectified into 640x480.
+  // 1280x960 or 1920x1440 is rectified into 640x480. From 1/3 down, each raw image is first
+  // area-averaged by k = floor(1 / scale) (cv::INTER_AREA over whole k x k blocks) and remapped
+  // from that, so that fine texture does not alias into the rectified images (at 1/2 the
+  // bilinear remap already reads each 2x2 block).
   double scale = 0.0;
   double auto_focal_px = 504.0;
 
@@ -36,6 +39,9 @@ struct RectifierOptions {
 struct RectifiedPair {
   cv::Mat left;  // same type as the input
   cv::Mat right;
+  // The area-averaged raw images the rectifier remaps from when it shrinks by 3 or more (see
+  // RectifierOptions::scale), kept here so that a reused pair reuses them too.
+  cv::Mat shrunk_left, shrunk_right;
 };
 
 // The scale of the rectified images for a full-size rectified camera of focal length
@@ -72,6 +78,10 @@ class Rectifier {
   calib::StereoRig rig_;
   RectifierOptions options_;
   bool identity_ = false;  // rectified input at its own size: no maps, points map to themselves
+  // The area prefilter: k x k raw blocks averaged before the remap (1 = none), over
+  // prefilter_crop_ of the raw image (whole blocks); the maps then address the averaged image.
+  int prefilter_ = 1;
+  cv::Rect prefilter_crop_;
   RectifiedGeometry geometry_;
   cv::Matx33d R2_;
   cv::Mat left_map1_, left_map2_, right_map1_, right_map2_;
