@@ -15,10 +15,6 @@ namespace stereoped::common {
 // `row_max` is the caller's buffer.
 void Dilate3x3(const cv::Mat& in, cv::Mat* out, cv::Mat* row_max);
 
-// cv::GaussianBlur(in, out, cv::Size(0, 0), sigma) for one-channel float images: the kernel
-// OpenCV picks for that sigma (cv::getGaussianKernel, 2 * round(4 sigma) + 1 taps), applied
-// separably with its default border (BORDER_REFLECT_101), rows then columns. Equal to OpenCV's
-// to float rounding (its SIMD sums pair the symmetric taps).
 // m->setTo(value) for a single-channel Mat of T, without setTo's per-call block buffer.
 template <typename T>
 void Fill(cv::Mat* m, T value) {
@@ -29,6 +25,10 @@ void Fill(cv::Mat* m, T value) {
   }
 }
 
+// cv::GaussianBlur(in, out, cv::Size(0, 0), sigma) for one-channel float images: the kernel
+// OpenCV picks for that sigma (cv::getGaussianKernel, cvRound(8 sigma + 1) | 1 taps), applied
+// separably with its default border (BORDER_REFLECT_101), rows then columns. Equal to OpenCV's
+// to float rounding (its SIMD sums pair the symmetric taps).
 class GaussianBlur32F {
  public:
   explicit GaussianBlur32F(double sigma);

@@ -15,7 +15,9 @@ void RoiOptions::Check() const {
   if (!(grid_half_width_m > 0 && grid_depth_m > 0)) fail("grid_depth_m. Violated constraint: > 0");
   if ((2 * grid_half_width_m / cell_m) * (grid_depth_m / cell_m) > 4e7)
     fail("cell_m. Violated constraint: at most 4e7 cells");
-  if (!(blur_sigma_cells >= 0)) fail("blur_sigma_cells. Violated constraint: >= 0");
+  if (!(blur_sigma_cells >= 0 && blur_sigma_cells <= 50)) {
+    fail("blur_sigma_cells. Violated constraint: in [0, 50]");
+  }
   if (!(min_cell_area_m2 > 0)) fail("min_cell_area_m2. Violated constraint: > 0");
   if (min_component_cells < 1) fail("min_component_cells. Violated constraint: >= 1");
   if (!(min_top_height_m >= 0)) fail("min_top_height_m. Violated constraint: >= 0");

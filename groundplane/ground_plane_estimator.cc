@@ -61,8 +61,8 @@ void GroundPlaneOptions::Check() const {
   if (!(robust_loss_scale_m > 0)) violated("robust_loss_scale_m", robust_loss_scale_m, "> 0");
   if (!(depth_noise_per_m2 >= 0)) violated("depth_noise_per_m2", depth_noise_per_m2, ">= 0");
   if (max_refinement_points < 3) violated("max_refinement_points", max_refinement_points, ">= 3");
-  if (max_refinement_iterations < 0) {
-    violated("max_refinement_iterations", max_refinement_iterations, ">= 0");
+  if (max_refinement_iterations < 0 || max_refinement_iterations > 1000) {
+    violated("max_refinement_iterations", max_refinement_iterations, "in [0, 1000]");
   }
   if (!(prior_sigma_normal > 0)) violated("prior_sigma_normal", prior_sigma_normal, "> 0");
   if (!(prior_sigma_height_m > 0)) violated("prior_sigma_height_m", prior_sigma_height_m, "> 0");

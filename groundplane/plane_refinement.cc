@@ -3,6 +3,7 @@
 #include <ceres/tiny_solver.h>
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -28,7 +29,9 @@ PlaneRefinement::~PlaneRefinement() = default;
 PlaneRefinement::PlaneRefinement(PlaneRefinement&&) noexcept = default;
 PlaneRefinement& PlaneRefinement::operator=(PlaneRefinement&&) noexcept = default;
 
-int PlaneRefinement::max_points() const { return static_cast<int>(solver_->residuals.x.size()); }
+int PlaneRefinement::max_points() const {
+  return solver_ ? static_cast<int>(solver_->residuals.x.size()) : 0;
+}
 
 void PlaneRefinement::SetPoints(const std::vector<const Eigen::Vector3d*>& points,
                                 const std::vector<double>& sigmas_m) {
@@ -67,6 +70,14 @@ void PlaneRefinement::ClearPrior() {
 int PlaneRefinement::Solve(int max_iterations, Eigen::Vector3d* normal, double* d) {
   PlaneRefinementResiduals& r = solver_->residuals;
   const double length = normal->norm();
+  if (!(length > 0.0 && std::isfinite(length) && std::isfinite(*d))) {
+    throw std::invalid_argument("PlaneRefinement::Solve: the start plane is degenerate (|n| = " +
+                                std::to_string(length) + ", d = " + std::to_string(*d) + ")");
+  }
+  if (max_iterations < 0 || max_iterations > 100000) {
+    throw std::invalid_argument("PlaneRefinement::Solve: max_iterations " +
+                                std::to_string(max_iterations) + ", expected in [0, 100000]");
+  }
   r.SetChart(*normal);
   Eigen::Vector3d x(0.0, 0.0, *d / length);
   // TinySolver counts its first evaluation as an iteration: one more gives max_iterations

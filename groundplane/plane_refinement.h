@@ -6,7 +6,7 @@
 // Jacobian: its buffers are sized once for max_points points and refilled per frame (points
 // beyond this frame's count get a zero row), so a frame allocates nothing. A ceres::Problem
 // with the same costs, manifold and loss gives the same plane (plane_refinement_test); it cost
-// about 165 heap allocations and 1.3 ms per frame (Solve's own set-up and evaluators).
+// about 165 heap allocations and 0.7 ms per frame (Solve's own set-up and evaluators).
 
 #include <Eigen/Core>
 #include <memory>
@@ -34,8 +34,9 @@ class PlaneRefinement {
   void SetPrior(const GroundPlane& prior, double sigma_normal, double sigma_d_m);
   void ClearPrior();
   // Refines the plane from its current value, at most max_iterations Levenberg-Marquardt
-  // steps; returns the steps taken. *normal need not be unit length on input: the plane
-  // n.X + d is rescaled to a unit normal first. On output *normal is unit length.
+  // iterations (accepted or not, as Ceres counts them); returns the iterations run. *normal
+  // need not be unit length on input: the plane n.X + d is rescaled to a unit normal first
+  // (throws std::invalid_argument for a zero or non-finite one). On output it is unit length.
   int Solve(int max_iterations, Eigen::Vector3d* normal, double* d);
 
  private:

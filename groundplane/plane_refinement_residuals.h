@@ -28,7 +28,6 @@ struct PlaneRefinementResiduals {
   explicit PlaneRefinementResiduals(int max_points);
 
   int NumResiduals() const { return static_cast<int>(x.size()) + kPriorRows; }
-  int NumParameters() const { return NUM_PARAMETERS; }
   // residuals: NumResiduals() values; jacobian (may be null): column-major NumResiduals() x 3.
   bool operator()(const double* parameters, double* residuals, double* jacobian) const;
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -116,12 +117,12 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
   }
   const cv::Mat no_distortion;
   const bool rectified = rig_.rectified;
-  // Shrinking by k >= 2 in each direction: a bilinear remap of the raw image would read 2x2 of
-  // every k x k raw pixels and alias fine texture. By 2 it reads the whole block already (the
-  // samples fall between raw pixels); from 3 the raw images are area-averaged first.
+  // Shrinking by k >= 2 in each direction: a bilinear remap of the raw image would read at most
+  // 2x2 of every k x k raw pixels (one, where its samples fall on raw pixel centres, as they do
+  // for a rectified camera) and alias fine texture, so the raw images are area-averaged first.
   prefilter_ = std::max(1, static_cast<int>(std::floor(1.0 / scale + 1e-9)));
-  if (prefilter_ < 3) prefilter_ = 1;
-  prefilter_ = std::min({prefilter_, rig_.image_size.width, rig_.image_size.height});
+  const int smaller_side = std::min(rig_.image_size.width, rig_.image_size.height);
+  if (smaller_side < prefilter_ + (prefilter_ + 1) / 2 + 1) prefilter_ = 1;  // not one block
   if (prefilter_ == 1) {
     cv::initUndistortRectifyMap(rig_.left.K, rectified ? no_distortion : rig_.left.D, R1, P1,
                                 out_size, CV_16SC2, left_map1_, left_map2_);
@@ -136,14 +137,15 @@ Rectifier::Rectifier(const calib::StereoRig& rig, const RectifierOptions& option
     const int o = (k + 1) / 2;
     prefilter_crop_ =
         cv::Rect(o, o, (rig_.image_size.width - o) / k * k, (rig_.image_size.height - o) / k * k);
-    // Raw pixel x is at (x - o - (k - 1) / 2) / k in the averaged image.
+    // Raw pixel x is at (x - o - (k - 1) / 2) / k in the averaged image, and one more in its
+    // padded copy (one block of replicated border around it, see Rectify).
     const double shift = o + 0.5 * (k - 1);
     auto shrunk_maps = [&](const cv::Matx33d& K, const cv::Mat& D, const cv::Mat& R,
                            const cv::Mat& P, cv::Mat* map1, cv::Mat* map2) {
       cv::Mat x, y;
       cv::initUndistortRectifyMap(K, D, R, P, out_size, CV_32FC1, x, y);
-      x = (x - shift) / k;
-      y = (y - shift) / k;
+      x = (x - shift) / k + 1.0;
+      y = (y - shift) / k + 1.0;
       cv::convertMaps(x, y, *map1, *map2, CV_16SC2);
     };
     shrunk_maps(rig_.left.K, rectified ? no_distortion : rig_.left.D, R1, P1, &left_map1_,
@@ -209,14 +211,29 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
     cv::remap(right_raw, pair->right, right_map1_, right_map2_, options_.interpolation);
     return;
   }
+  // Averaged into the inside of a buffer one block larger on each side, whose border repeats the
+  // edge blocks: the raw pixels beyond whole blocks (less than one block at each edge) read as
+  // their nearest block, and beyond that the remap's border is black, as without the prefilter.
   const cv::Size shrunk(prefilter_crop_.width / prefilter_, prefilter_crop_.height / prefilter_);
-  cv::resize(left_raw(prefilter_crop_), pair->shrunk_left, shrunk, 0, 0, cv::INTER_AREA);
-  cv::resize(right_raw(prefilter_crop_), pair->shrunk_right, shrunk, 0, 0, cv::INTER_AREA);
-  // The last raw columns and rows beyond whole blocks: the border pixel stands in for them.
-  cv::remap(pair->shrunk_left, pair->left, left_map1_, left_map2_, options_.interpolation,
-            cv::BORDER_REPLICATE);
-  cv::remap(pair->shrunk_right, pair->right, right_map1_, right_map2_, options_.interpolation,
-            cv::BORDER_REPLICATE);
+  auto shrink = [&](const cv::Mat& raw, cv::Mat* padded) {
+    padded->create(shrunk.height + 2, shrunk.width + 2, raw.type());
+    cv::Mat inside = (*padded)(cv::Rect(1, 1, shrunk.width, shrunk.height));
+    cv::resize(raw(prefilter_crop_), inside, shrunk, 0, 0, cv::INTER_AREA);
+    CV_Assert(inside.data == padded->ptr(1, 1));  // resized in place, not reallocated
+    const size_t pixel = padded->elemSize();
+    for (int r = 1; r <= shrunk.height; ++r) {
+      uchar* row = padded->ptr(r);
+      std::memcpy(row, row + pixel, pixel);
+      std::memcpy(row + (shrunk.width + 1) * pixel, row + shrunk.width * pixel, pixel);
+    }
+    const size_t row_bytes = (shrunk.width + 2) * pixel;
+    std::memcpy(padded->ptr(0), padded->ptr(1), row_bytes);
+    std::memcpy(padded->ptr(shrunk.height + 1), padded->ptr(shrunk.height), row_bytes);
+  };
+  shrink(left_raw, &pair->shrunk_left);
+  shrink(right_raw, &pair->shrunk_right);
+  cv::remap(pair->shrunk_left, pair->left, left_map1_, left_map2_, options_.interpolation);
+  cv::remap(pair->shrunk_right, pair->right, right_map1_, right_map2_, options_.interpolation);
 }
 
 cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {

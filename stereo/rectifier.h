@@ -25,10 +25,11 @@ struct RectifierOptions {
   // depth, ground, labelling, ROIs, detector) costs what it costs at about auto_focal_px,
   // whatever the camera; the verifier still reads the raw colour image. The rigs the detector was
   // fitted on stay at full resolution (ETH 504 px, KITTI 718 px: n = 1); the ETH view at
-  // 1280x960 or 1920x1440 is rectified into 640x480. From 1/3 down, each raw image is first
-  // area-averaged by k = floor(1 / scale) (cv::INTER_AREA over whole k x k blocks) and remapped
-  // from that, so that fine texture does not alias into the rectified images (at 1/2 the
-  // bilinear remap already reads each 2x2 block).
+  // 1280x960 or 1920x1440 is rectified into 640x480. From 1/2 down, each raw image is first
+  // area-averaged by k = floor(1 / scale) (cv::INTER_AREA over whole k x k blocks, centred on the
+  // rectified pixels within half a raw pixel) and remapped from that, so that fine texture does
+  // not alias into the rectified images: a bilinear remap of the raw image reads at most 2x2 of
+  // each k x k pixels.
   double scale = 0.0;
   double auto_focal_px = 504.0;
 
@@ -39,7 +40,7 @@ struct RectifierOptions {
 struct RectifiedPair {
   cv::Mat left;  // same type as the input
   cv::Mat right;
-  // The area-averaged raw images the rectifier remaps from when it shrinks by 3 or more (see
+  // The area-averaged raw images the rectifier remaps from when it shrinks by 2 or more (see
   // RectifierOptions::scale), kept here so that a reused pair reuses them too.
   cv::Mat shrunk_left, shrunk_right;
 };

@@ -133,8 +133,8 @@ TEST(PlaneRefinement, FindsThePlaneOfACeresProblemWithTheSameCostsAndLoss) {
     PlaneRefinement r(600);
     const Fit tiny = Refine(&r, points, prior);
     const Fit reference = CeresProblemFit(points, prior);
-    // Both stop when a step changes the cost by less than 1e-6 (TinySolver absolute, the
-    // reference far tighter): within a micrometre and a microradian.
+    // TinySolver stops when a step changes the cost by less than 5e-7, the reference far later:
+    // within a micrometre and a microradian.
     EXPECT_NEAR(tiny.normal.norm(), 1.0, 1e-12);
     EXPECT_LT((tiny.normal - reference.normal.normalized()).norm(), 1e-6) << (prior != nullptr);
     EXPECT_NEAR(tiny.d, reference.d, 1e-6) << (prior != nullptr);
@@ -152,6 +152,9 @@ TEST(PlaneRefinement, ThePriorPullsAndTooManyPointsAreRejected) {
   EXPECT_GT(pulled.d, free_fit.d + 0.01) << "pulled towards the 1.6 m prior";
   EXPECT_THROW(Refine(&r, GroundPoints(41, 4), nullptr), std::invalid_argument);
   EXPECT_THROW(PlaneRefinement(0), std::invalid_argument);
+  Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  double d = 1.0;
+  EXPECT_THROW(r.Solve(5, &zero, &d), std::invalid_argument) << "no plane to start from";
 }
 
 }  // namespace

@@ -211,40 +211,47 @@ TEST(Rectifier, RectifiedCameraWithMorePixelsIsOnlyScaledDown) {
   EXPECT_NEAR(box.height, 240.0, 1e-3);
 }
 
-// Shrinking by 3 or more area-averages the raw image first: raw white noise of sigma s comes out
-// with sigma about s / k (k x k pixels averaged), where sampling every k-th raw pixel, as a
-// bilinear remap of the raw image does at 1/3 (its samples fall on raw pixel centres), would
-// keep sigma s: fine texture would alias into the rectified images. A block of one value comes
-// out as that value.
-TEST(Rectifier, ShrinkingBy3OrMoreAveragesTheRawPixelsFirst) {
-  calib::StereoRig rig;
-  rig.rectified = true;
-  rig.image_size = cv::Size(1920, 1440);
-  const double f = 3 * 503.7;
-  rig.left.K = cv::Matx33d(f, 0, 960, 0, f, 720, 0, 0, 1);
-  rig.right.K = rig.left.K;
-  rig.t = cv::Vec3d(-0.4, 0, 0);
-  rig.source = "synthetic";
-  const Rectifier rectifier(rig, RectifierOptions{});
-  ASSERT_EQ(rectifier.geometry().size, cv::Size(640, 480));
-  cv::Mat noise(rig.image_size, CV_8UC1);
-  cv::RNG rng(7);
-  rng.fill(noise, cv::RNG::NORMAL, 128, 30);
-  cv::Scalar raw_mean, raw_sigma;
-  cv::meanStdDev(noise, raw_mean, raw_sigma);
-  const RectifiedPair pair = rectifier.Rectify(noise, noise);
-  cv::Scalar mean, sigma;
-  cv::meanStdDev(pair.left, mean, sigma);
-  EXPECT_NEAR(mean[0], raw_mean[0], 1.0);
-  EXPECT_LT(sigma[0], raw_sigma[0] / 3 * 1.15) << "averaged over 3x3 raw pixels";
-  EXPECT_GT(sigma[0], raw_sigma[0] / 3 * 0.85);
-  // The raw 3x3 block around (300, 600) (that rectified pixel (100, 200) shows) of one value
-  // comes out as that value.
-  cv::Mat flat(rig.image_size, CV_8UC1, cv::Scalar(0));
-  flat(cv::Rect(299, 599, 3, 3)).setTo(90);
-  const RectifiedPair block = rectifier.Rectify(flat, flat);
-  EXPECT_EQ(block.left.at<uchar>(200, 100), 90);
-  EXPECT_EQ(block.left.at<uchar>(200, 101), 0);
+// Shrinking by k >= 2 area-averages the raw image first. A rectified camera's samples fall on raw
+// pixel centres (rectified pixel u shows raw x = k u), so a bilinear remap of the raw image would
+// keep raw white noise at its full sigma: fine texture would alias into the rectified images.
+// Averaged over k x k blocks it comes out with about sigma / k (k = 3, the blocks centred on the
+// samples) or less (k = 2, a quarter of the neighbouring block mixed in), and a uniform patch
+// keeps its value.
+TEST(Rectifier, ShrinkingAveragesTheRawPixelsFirst) {
+  for (const int k : {2, 3}) {
+    calib::StereoRig rig;
+    rig.rectified = true;
+    rig.image_size = cv::Size(640 * k, 480 * k);
+    const double f = k * 503.7;
+    rig.left.K = cv::Matx33d(f, 0, 320.0 * k, 0, f, 240.0 * k, 0, 0, 1);
+    rig.right.K = rig.left.K;
+    rig.t = cv::Vec3d(-0.4, 0, 0);
+    rig.source = "synthetic";
+    const Rectifier rectifier(rig, RectifierOptions{});
+    ASSERT_EQ(rectifier.geometry().size, cv::Size(640, 480)) << k;
+    cv::Mat noise(rig.image_size, CV_8UC1);
+    cv::RNG rng(7);
+    rng.fill(noise, cv::RNG::NORMAL, 128, 30);
+    cv::Scalar raw_mean, raw_sigma;
+    cv::meanStdDev(noise, raw_mean, raw_sigma);
+    const RectifiedPair pair = rectifier.Rectify(noise, noise);
+    cv::Scalar mean, sigma;
+    cv::meanStdDev(pair.left(cv::Rect(8, 8, 624, 464)), mean, sigma);
+    EXPECT_NEAR(mean[0], raw_mean[0], 1.0) << k;
+    EXPECT_LT(sigma[0], 0.6 * raw_sigma[0]) << "k " << k << ": averaged, not sampled";
+    if (k == 3) EXPECT_NEAR(sigma[0], raw_sigma[0] / 3, 0.15 * raw_sigma[0] / 3);
+    // A raw patch of 4 x 4 blocks around raw (100 k, 200 k), what rectified (100, 200) shows.
+    cv::Mat flat(rig.image_size, CV_8UC1, cv::Scalar(0));
+    flat(cv::Rect(100 * k - 2 * k, 200 * k - 2 * k, 4 * k, 4 * k)).setTo(90);
+    const RectifiedPair patch = rectifier.Rectify(flat, flat);
+    EXPECT_EQ(patch.left.at<uchar>(200, 100), 90) << k;
+    EXPECT_EQ(patch.left.at<uchar>(200, 110), 0) << k;
+    // The edges: the last rectified column and row read the raw image's last blocks.
+    cv::Mat bright(rig.image_size, CV_8UC1, cv::Scalar(200));
+    const RectifiedPair edges = rectifier.Rectify(bright, bright);
+    EXPECT_EQ(edges.left.at<uchar>(479, 639), 200) << k;
+    EXPECT_EQ(edges.left.at<uchar>(0, 0), 200) << k;
+  }
 }
 
 // The ETH pair at its own size with the default options: no scaling.
