@@ -53,9 +53,9 @@ struct GroundPlaneOptions {
   double max_tilt_from_prior_deg = 12.0;
   int seed = 1;  // RANSAC seed; frame n uses seed + n, so a run is reproducible
 
-  // Ceres refinement over at most max_refinement_points inliers: point-to-plane distances in
-  // units of robust_loss_scale_m (the pavement's depth noise at a few metres) under a Cauchy
-  // loss that bends at one such unit.
+  // Ceres refinement (TinySolver) over at most max_refinement_points inliers: point-to-plane
+  // distances in units of robust_loss_scale_m (the pavement's depth noise at a few metres)
+  // under a Cauchy loss that bends at one such unit.
   double robust_loss_scale_m = 0.03;
   // Stereo depth noise grows as z^2: sigma_z = k z^2 with k = sigma_disparity / (f B), about
   // 0.25 px / 200 px m on the ETH rig. Each point's unit is sqrt(scale^2 + (k z^2)^2), so far

@@ -135,7 +135,7 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"ground", "max_refinement_points", &c->ground.max_refinement_points,
        "inliers used by the Ceres refinement"},
       {"ground", "max_refinement_iterations", &c->ground.max_refinement_iterations,
-       "Ceres iterations"},
+       "Levenberg-Marquardt iterations of the refinement (ceres::TinySolver), 0-1000"},
       {"ground", "use_temporal_prior", &c->ground.use_temporal_prior,
        "tie the refinement to the previous frame's plane"},
       {"ground", "prior_sigma_normal", &c->ground.prior_sigma_normal,
