@@ -45,6 +45,31 @@ GaussianBlur32F::GaussianBlur32F(double sigma) {
   kernel_.assign(k.ptr<float>(), k.ptr<float>() + taps);
 }
 
+namespace {
+
+// dst[c] = sum over t of k[t] * src[t][c], the taps summed in order from t = 0 (both passes of
+// the blur). Blocks of columns are summed in registers: one load per tap and cell, no store.
+void WeightedSum(const float* const* src, const float* k, int n, int cols, float* dst) {
+  constexpr int kBlock = 16;
+  int c = 0;
+  for (; c + kBlock <= cols; c += kBlock) {
+    float acc[kBlock] = {};
+    for (int t = 0; t < n; ++t) {
+      const float w = k[t];
+      const float* s = src[t] + c;
+      for (int j = 0; j < kBlock; ++j) acc[j] += w * s[j];
+    }
+    std::copy(acc, acc + kBlock, dst + c);
+  }
+  for (; c < cols; ++c) {
+    float sum = 0.0f;
+    for (int t = 0; t < n; ++t) sum += k[t] * src[t][c];
+    dst[c] = sum;
+  }
+}
+
+}  // namespace
+
 void GaussianBlur32F::Apply(const cv::Mat& in, cv::Mat* out) {
   if (in.type() != CV_32FC1 || in.empty()) {
     throw std::invalid_argument("GaussianBlur32F: expected a non-empty CV_32FC1 image, got " +
@@ -52,32 +77,62 @@ void GaussianBlur32F::Apply(const cv::Mat& in, cv::Mat* out) {
   }
   const int rows = in.rows, cols = in.cols, n = taps(), reach = n / 2;
   const float* k = kernel_.data();
+  taps_.resize(static_cast<size_t>(n));
+  spans_.resize(static_cast<size_t>(rows));
+  // The grids are mostly empty. A cell is read only by the outputs within `reach` of it (the
+  // reflected border folds positions, which brings none farther), so an output whose window
+  // holds only zeros is 0 and is written as such; every other output sums all its taps in order.
+  // The values are those of summing everywhere, to the bit.
   rows_.create(rows, cols, CV_32FC1);
+  padded_.resize(static_cast<size_t>(cols) + 2 * static_cast<size_t>(reach));
+  float* pad = padded_.data();
   for (int r = 0; r < rows; ++r) {
     const float* src = in.ptr<float>(r);
     float* dst = rows_.ptr<float>(r);
-    for (int c = 0; c < cols; ++c) {
-      float s = 0.0f;
-      if (c >= reach && c + reach < cols) {
-        for (int t = 0; t < n; ++t) s += k[t] * src[c - reach + t];
-      } else {
-        for (int t = 0; t < n; ++t) {
-          s += k[t] * src[cv::borderInterpolate(c - reach + t, cols, cv::BORDER_REFLECT_101)];
-        }
-      }
-      dst[c] = s;
+    int first = 0, last = cols - 1;
+    while (first < cols && src[first] == 0.0f) ++first;
+    while (last > first && src[last] == 0.0f) --last;
+    if (first == cols) {
+      spans_[r] = {0, 0};
+      std::fill(dst, dst + cols, 0.0f);
+      continue;
     }
+    const int lo = std::max(0, first - reach), hi = std::min(cols, last + reach + 1);
+    spans_[r] = {lo, hi};
+    // Tap t of output c reads padded cell c + t: the row with its reflected borders.
+    std::copy(src, src + cols, pad + reach);
+    for (int i = 0; i < reach; ++i) {
+      pad[i] = src[cv::borderInterpolate(i - reach, cols, cv::BORDER_REFLECT_101)];
+      pad[reach + cols + i] = src[cv::borderInterpolate(cols + i, cols, cv::BORDER_REFLECT_101)];
+    }
+    std::fill(dst, dst + lo, 0.0f);
+    for (int t = 0; t < n; ++t) taps_[t] = pad + t + lo;
+    WeightedSum(taps_.data(), k, n, hi - lo, dst + lo);
+    std::fill(dst + hi, dst + cols, 0.0f);
   }
+  // The column pass: tap t of row r is row r - reach + t of the row pass, reflected likewise.
   out->create(rows, cols, CV_32FC1);
   for (int r = 0; r < rows; ++r) {
-    float* dst = out->ptr<float>(r);
-    std::fill(dst, dst + cols, 0.0f);
+    int lo = cols, hi = 0;
     for (int t = 0; t < n; ++t) {
-      const float* src =
-          rows_.ptr<float>(cv::borderInterpolate(r - reach + t, rows, cv::BORDER_REFLECT_101));
-      const float w = k[t];
-      for (int c = 0; c < cols; ++c) dst[c] += w * src[c];
+      const int row = cv::borderInterpolate(r - reach + t, rows, cv::BORDER_REFLECT_101);
+      if (spans_[row].first < spans_[row].second) {
+        lo = std::min(lo, spans_[row].first);
+        hi = std::max(hi, spans_[row].second);
+      }
     }
+    float* dst = out->ptr<float>(r);
+    if (lo >= hi) {
+      std::fill(dst, dst + cols, 0.0f);
+      continue;
+    }
+    for (int t = 0; t < n; ++t) {
+      taps_[t] =
+          rows_.ptr<float>(cv::borderInterpolate(r - reach + t, rows, cv::BORDER_REFLECT_101)) + lo;
+    }
+    std::fill(dst, dst + lo, 0.0f);
+    WeightedSum(taps_.data(), k, n, hi - lo, dst + lo);
+    std::fill(dst + hi, dst + cols, 0.0f);
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <opencv2/core.hpp>
+#include <utility>
 #include <vector>
 
 namespace stereoped::common {
@@ -38,7 +39,10 @@ class GaussianBlur32F {
 
  private:
   std::vector<float> kernel_;
-  cv::Mat rows_;  // the row pass
+  cv::Mat rows_;                            // the row pass
+  std::vector<float> padded_;               // one input row with its borders
+  std::vector<const float*> taps_;          // the rows each tap reads
+  std::vector<std::pair<int, int>> spans_;  // per row pass row: the columns that may be non-zero
 };
 
 }  // namespace stereoped::common

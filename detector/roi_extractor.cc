@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -157,20 +156,21 @@ void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
   }
   if (blur_) blur_->Apply(s.histogram, &s.histogram);
   cv::compare(s.histogram, options_.min_cell_area_m2, s.occupied, cv::CMP_GT);
-  const int n =
-      cv::connectedComponentsWithStats(s.occupied, s.labels, s.stats, s.centroids, 8, CV_32S);
+  // 8-connected components, numbered as cv::connectedComponentsWithStats numbers them.
+  const int n = s.grid_components.Label(s.occupied);
+  const cv::Mat& labels = s.grid_components.labels();
   // Each component's points, in increasing index (label 0 is the background).
   s.label_of.assign(points.size(), -1);
   for (size_t i = 0; i < points.size(); ++i) {
     if (s.cell_of[i] < 0) continue;
-    const int label = s.labels.at<int>(s.cell_of[i] / cells_x_, s.cell_of[i] % cells_x_);
+    const int label = labels.at<int>(s.cell_of[i] / cells_x_, s.cell_of[i] % cells_x_);
     if (label > 0) s.label_of[i] = label;
   }
   s.components.Build(s.label_of, n);
   s.parts.clear();
   for (int c = 1; c < n; ++c) {
     const Range component{s.components.begin(c), s.components.end(c)};
-    if (s.stats.at<int>(c, cv::CC_STAT_AREA) < options_.min_component_cells ||
+    if (s.grid_components.area(c) < options_.min_component_cells ||
         component.begin == component.end)
       continue;
     const size_t before = s.parts.size();

@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "common/grid_components.h"
 #include "common/grid_filters.h"
 #include "detector/index_groups.h"
 #include "groundplane/ground_plane.h"
@@ -99,7 +100,8 @@ class RoiExtractor {
     int begin = 0, end = 0;
   };
   struct Scratch {
-    cv::Mat histogram, occupied, labels, stats, centroids;
+    cv::Mat histogram, occupied;
+    common::GridComponents grid_components;  // of the occupied cells
     std::vector<int> cell_of, label_of, split;
     IndexGroups components;  // the points by component label
     std::vector<Range> parts;

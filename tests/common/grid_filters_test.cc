@@ -62,5 +62,37 @@ TEST(GaussianBlur32F, EqualsCvGaussianBlurToFloatRounding) {
   EXPECT_THROW(GaussianBlur32F(1.0).Apply(cv::Mat(3, 3, CV_8U), &out), std::invalid_argument);
 }
 
+// The occupancy histograms are mostly empty, and the blur skips what only zeros reach: a few busy
+// cells, near the borders too, must still spread exactly as far as OpenCV spreads them.
+TEST(GaussianBlur32F, SparseGridsSpreadAsFarAsOpenCvs) {
+  cv::RNG rng(11);
+  for (const double sigma : {0.4, 1.5, 3.0}) {
+    GaussianBlur32F blur(sigma);
+    for (const cv::Size size : {cv::Size(400, 400), cv::Size(5, 40), cv::Size(40, 5)}) {
+      for (int trial = 0; trial < 4; ++trial) {
+        cv::Mat image = cv::Mat::zeros(size, CV_32FC1);
+        for (int i = 0; i < 1 + trial * 3; ++i) {
+          image.at<float>(rng.uniform(0, size.height), rng.uniform(0, size.width)) =
+              static_cast<float>(rng.uniform(0.01, 5.0));
+        }
+        if (trial == 3) image.at<float>(size.height - 1, 0) = 1.0f;  // a corner
+        cv::Mat expected, ours;
+        cv::GaussianBlur(image, expected, cv::Size(0, 0), sigma);
+        blur.Apply(image, &ours);
+        int spread = 0;
+        for (int r = 0; r < size.height; ++r) {
+          for (int c = 0; c < size.width; ++c) {
+            const float e = expected.at<float>(r, c), o = ours.at<float>(r, c);
+            ASSERT_LE(std::abs(o - e), 1e-6 * (1.0 + e))
+                << "sigma " << sigma << " size " << size << " at " << r << ", " << c;
+            spread += e != 0.0f;
+          }
+        }
+        EXPECT_EQ(cv::countNonZero(ours), spread) << sigma << " " << size;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace stereoped::common
