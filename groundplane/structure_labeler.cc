@@ -127,16 +127,17 @@ void StructureLabeler::LabelInto(const StructureLabelingInput& input, Scratch* s
   cv::Mat* occupied = scratch->occupied;
   for (int band = 0; band < 4; ++band) occupied[band].create(cells_z_, cells_x_, CV_8U);
   const float min_area = static_cast<float>(options_.min_band_area_m2);
+  // The grids are continuous (created here), so a cell index is also an offset into each.
   for (int cell = 0; cell < cells_x_ * cells_z_; ++cell) {
     const auto& a = area[cell];
-    const int r = cell / cells_x_, c = cell % cells_x_;
-    occupied[kGroundBand].at<uchar>(r, c) = a[kGroundBand] > 0;
+    occupied[kGroundBand].data[cell] = a[kGroundBand] > 0;
     for (int band = kObjectBand; band <= kElevatedBand; ++band) {
-      occupied[band].at<uchar>(r, c) = a[band] >= min_area;
+      occupied[band].data[cell] = a[band] >= min_area;
     }
   }
   common::Dilate3x3(occupied[kFreeBand], &occupied[kFreeBand], &scratch->dilate_rows);
   common::Dilate3x3(occupied[kElevatedBand], &occupied[kElevatedBand], &scratch->dilate_rows);
+  if (!result.cell_labels.isContinuous()) result.cell_labels.release();  // indexed by cell below
   result.cell_labels.create(cells_z_, cells_x_, CV_8U);
   for (int r = 0; r < cells_z_; ++r) {
     for (int c = 0; c < cells_x_; ++c) {
@@ -168,8 +169,7 @@ void StructureLabeler::LabelInto(const StructureLabelingInput& input, Scratch* s
     for (int c = 0; c < cols; ++c) {
       const int cell = cell_row[c];
       if (cell < 0) continue;
-      const auto cell_label = static_cast<StructureLabel>(
-          result.cell_labels.at<uchar>(cell / cells_x_, cell % cells_x_));
+      const auto cell_label = static_cast<StructureLabel>(result.cell_labels.data[cell]);
       StructureLabel label;
       if (cell_label == StructureLabel::kElevated) {
         label = band_row[c] == kGroundBand ? StructureLabel::kGround : StructureLabel::kElevated;
