@@ -15,11 +15,25 @@ std::string ReadTextFile(const std::string& path) {
     throw std::invalid_argument(path + ": " +
                                 (fs::exists(path, ec) ? "not a regular file" : "no such file"));
   }
-  std::ifstream in(path, std::ios::binary);
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) throw std::invalid_argument(path + ": cannot be opened for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  // One read of the size the file has (a stream copy grows its buffer by doubling: the images
+  // are read here too, two per frame); whatever a writer appends meanwhile is read after it.
+  const std::streamoff size = in.tellg();
+  std::string bytes;
+  if (size > 0) {
+    bytes.resize(static_cast<size_t>(size));
+    in.seekg(0);
+    in.read(bytes.data(), size);
+    bytes.resize(static_cast<size_t>(in.gcount()));
+  }
+  if (in.bad()) throw std::invalid_argument(path + ": read error");
+  if (in) {
+    std::ostringstream rest;
+    rest << in.rdbuf();
+    bytes += rest.str();
+  }
+  return bytes;
 }
 
 StereoRig ReadStereoRig(const std::string& path) {
