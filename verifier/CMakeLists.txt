@@ -51,6 +51,13 @@ function(stereoped_gemm_variant suffix flags)
   target_sources(stereoped_verifier PRIVATE ${localized})
   set_source_files_properties(${localized} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
 endfunction()
+# Under the sanitizers the kernel is left uninstrumented (last on the command line, after the
+# interface flags): ConvTanhGemm and ConvGemmAddABt check each operand's whole extent instead
+# (conv_gemm.cc). Instrumented, Eigen's GEMM was half of the sanitizer suite's verifier time.
+if(STEREOPED_SANITIZE)
+  set_source_files_properties(conv_gemm_kernel.cc PROPERTIES COMPILE_OPTIONS
+      "-fno-sanitize=address,undefined")
+endif()
 stereoped_gemm_variant(generic "")
 if(NOT STEREOPED_NATIVE)
   check_cxx_compiler_flag("-mavx2 -mfma" STEREOPED_COMPILER_AVX2)

@@ -1,7 +1,15 @@
 #include "verifier/conv_gemm.h"
 
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define STEREOPED_CHECK_GEMM_OPERANDS 1
+#include <sanitizer/asan_interface.h>
+#endif
+#endif
 
 extern "C" {
 void stereoped_conv_gemm_generic(int m, int n, int k, const float* a, const float* b,
@@ -56,14 +64,40 @@ const Path& Chosen() {
   return path;
 }
 
+// Under AddressSanitizer the kernels are built without instrumentation (verifier/CMakeLists.txt):
+// an instrumented Eigen GEMM took half the sanitizer suite's verifier time, checking every load.
+// Each operand's whole extent is checked here instead, once per call, so that a wrong size or
+// a freed buffer still stops the run, naming the operand.
+void RequireAddressable([[maybe_unused]] const void* p, [[maybe_unused]] long floats,
+                        [[maybe_unused]] const char* what) {
+#ifdef STEREOPED_CHECK_GEMM_OPERANDS
+  const size_t bytes = static_cast<size_t>(floats) * sizeof(float);
+  if (void* bad = __asan_region_is_poisoned(const_cast<void*>(p), bytes)) {
+    std::fprintf(stderr, "conv GEMM: operand %s (%ld floats at %p) is not addressable at %p\n",
+                 what, floats, p, bad);
+    __asan_describe_address(bad);
+    std::abort();
+  }
+#endif
+}
+
 }  // namespace
 
 void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const float* bias, float* t,
                   float* abs_t) {
+  const long mk = 1L * m * k, kn = 1L * k * n, mn = 1L * m * n;
+  RequireAddressable(a, mk, "A");
+  RequireAddressable(b, kn, "B");
+  RequireAddressable(bias, m, "bias");
+  RequireAddressable(t, mn, "tanh(AB + bias)");
+  RequireAddressable(abs_t, mn, "|tanh(AB + bias)|");
   Chosen().ab(m, n, k, a, b, bias, t, abs_t);
 }
 
 void ConvGemmAddABt(int m, int n, int k, const float* a, const float* b, float* c) {
+  RequireAddressable(a, 1L * m * k, "A");
+  RequireAddressable(b, 1L * n * k, "B");
+  RequireAddressable(c, 1L * m * n, "C");
   Chosen().abt(m, n, k, a, b, c);
 }
 

@@ -16,7 +16,11 @@ float Dot(const float* a, const float* b, int n) {
   for (; k + 16 <= n; k += 16) {
     for (int j = 0; j < 16; ++j) lanes[j] += a[k + j] * b[k + j];
   }
-  for (int j = 0; k < n; ++k, ++j) lanes[j] += a[k] * b[k];
+  // The tail by constant lane, as the loop above: the lanes stay in registers (indexed by a
+  // variable, they would live on the stack, every access checked under AddressSanitizer).
+  for (int j = 0; j < 16; ++j) {
+    if (k + j < n) lanes[j] += a[k + j] * b[k + j];
+  }
   float sum = 0;
   for (float l : lanes) sum += l;
   return sum;

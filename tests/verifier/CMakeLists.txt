@@ -10,3 +10,9 @@ add_test(NAME verifier/verifier_generic_cpu COMMAND ${verifier_tests})
 set_tests_properties(verifier/verifier_generic_cpu PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
     LABELS verifier)
+# Only where the GEMM kernels are built uninstrumented and their operands checked instead
+# (verifier/CMakeLists.txt): elsewhere nothing checks them, and the test could not fail.
+if(STEREOPED_SANITIZE)
+  stereoped_add_test(verifier conv_gemm_operands SOURCES conv_gemm_operands_test.cc
+      DEPS stereoped_verifier)
+endif()
