@@ -3,8 +3,9 @@
 // occupancy grid: the labels and areas cv::connectedComponentsWithStats(grid, labels, stats,
 // centroids, 8, CV_32S) gives, numbered in its order, into buffers kept from call to call.
 // OpenCV's call allocates its label tables, statistics and centroids on every call (issue 17: no
-// allocation per frame) and scans every cell; these grids are mostly empty, and this labels
-// runs of cells, so its cost follows the occupied cells.
+// allocation per frame) and labels cell by cell; these grids are mostly empty, and this skips
+// empty stretches eight cells at a time and labels runs of occupied cells (it still writes the
+// whole label grid).
 //
 // The order: OpenCV's default 8-connected algorithm (Spaghetti) labels 2x2 blocks of cells in
 // raster order of the blocks and keeps the smaller label when two meet, so a component's label

@@ -4,11 +4,16 @@
 #include <cstdlib>
 #include <cstring>
 
-#if defined(__has_feature)
+// clang says it through __has_feature, GCC through __SANITIZE_ADDRESS__.
+#if defined(__SANITIZE_ADDRESS__)
+#define STEREOPED_CHECK_GEMM_OPERANDS 1
+#elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
 #define STEREOPED_CHECK_GEMM_OPERANDS 1
-#include <sanitizer/asan_interface.h>
 #endif
+#endif
+#ifdef STEREOPED_CHECK_GEMM_OPERANDS
+#include <sanitizer/asan_interface.h>
 #endif
 
 extern "C" {
@@ -72,6 +77,11 @@ void RequireAddressable([[maybe_unused]] const void* p, [[maybe_unused]] long fl
                         [[maybe_unused]] const char* what) {
 #ifdef STEREOPED_CHECK_GEMM_OPERANDS
   const size_t bytes = static_cast<size_t>(floats) * sizeof(float);
+  // ASan answers "not poisoned" for addresses outside the application's memory, null included.
+  if (p == nullptr && floats > 0) {
+    std::fprintf(stderr, "conv GEMM: operand %s (%ld floats) is null\n", what, floats);
+    std::abort();
+  }
   if (void* bad = __asan_region_is_poisoned(const_cast<void*>(p), bytes)) {
     std::fprintf(stderr, "conv GEMM: operand %s (%ld floats at %p) is not addressable at %p\n",
                  what, floats, p, bad);

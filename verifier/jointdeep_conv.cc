@@ -51,7 +51,9 @@ void ConvTanhBackward(const ConvGeometry& g, const float* cols, const float* t, 
     for (; k + 16 <= g.positions(); k += 16) {
       for (int j = 0; j < 16; ++j) lanes[j] += row[k + j];
     }
-    for (int j = 0; k < g.positions(); ++k, ++j) lanes[j] += row[k];
+    for (int j = 0; j < 16; ++j) {  // by constant lane: the lanes stay in registers
+      if (k + j < g.positions()) lanes[j] += row[k + j];
+    }
     float sum = 0;
     for (float l : lanes) sum += l;
     db[m] += sum;

@@ -53,11 +53,12 @@ void ExpectOnlyWholeOutputs(const std::string& dir) {
     const std::string text = ReadText(dir + "/" + name);
     EXPECT_FALSE(text.empty());
     if (name == "timing.json") {
-      EXPECT_NO_THROW(nlohmann::json::parse(text));
+      EXPECT_TRUE(nlohmann::json::accept(text));
     }
     if (name == "detections.jsonl") {
       std::istringstream in(text);
-      for (std::string line; std::getline(in, line);) EXPECT_NO_THROW(nlohmann::json::parse(line));
+      for (std::string line; std::getline(in, line);)
+        EXPECT_TRUE(nlohmann::json::accept(line)) << line;
     }
     if (name == "timing.csv" || name == "detections.jsonl" || name == "detections.idl") {
       EXPECT_EQ(text.back(), '\n');

@@ -85,7 +85,7 @@ TEST_F(RunSafety, InterruptKeepsEveryFinishedFrameComplete) {
   EXPECT_EQ(child.Wait(), kExitInterrupted) << child.log();
   EXPECT_NE(child.err().find("interrupted after"), std::string::npos) << child.log();
   for (const std::string& line : ReadLines(out_ + "/detections.jsonl")) {
-    EXPECT_NO_THROW(nlohmann::json::parse(line)) << line;
+    EXPECT_TRUE(nlohmann::json::accept(line)) << line;
   }
   EXPECT_EQ(ReadLines(out_ + "/detections.jsonl").size(), 2u);
   EXPECT_EQ(io::ParseIdl(ReadText(out_ + "/detections.idl"), "detections.idl").size(), 2u);

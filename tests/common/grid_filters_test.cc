@@ -11,6 +11,37 @@
 namespace stereoped::common {
 namespace {
 
+// The blur as defined, one output at a time: rows then columns, each output's taps summed
+// from t = 0, OpenCV's kernel and border. GaussianBlur32F sums in this order, so it must give
+// these values to the bit, whatever it skips.
+cv::Mat DefinitionBlur(const cv::Mat& in, double sigma) {
+  const int n = cvRound(sigma * 8 + 1) | 1, reach = n / 2;
+  const cv::Mat kernel = cv::getGaussianKernel(n, sigma, CV_32F);
+  const float* k = kernel.ptr<float>();
+  cv::Mat rows(in.size(), CV_32FC1), out(in.size(), CV_32FC1);
+  for (int r = 0; r < in.rows; ++r) {
+    for (int c = 0; c < in.cols; ++c) {
+      float s = 0.0f;
+      for (int t = 0; t < n; ++t) {
+        s += k[t] *
+             in.at<float>(r, cv::borderInterpolate(c - reach + t, in.cols, cv::BORDER_REFLECT_101));
+      }
+      rows.at<float>(r, c) = s;
+    }
+  }
+  for (int r = 0; r < in.rows; ++r) {
+    for (int c = 0; c < in.cols; ++c) {
+      float s = 0.0f;
+      for (int t = 0; t < n; ++t) {
+        s += k[t] * rows.at<float>(
+                        cv::borderInterpolate(r - reach + t, in.rows, cv::BORDER_REFLECT_101), c);
+      }
+      out.at<float>(r, c) = s;
+    }
+  }
+  return out;
+}
+
 TEST(Dilate3x3, EqualsCvDilateWithA3x3Rectangle) {
   cv::RNG rng(3);
   const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, cv::Size(3, 3));
@@ -45,6 +76,7 @@ TEST(GaussianBlur32F, EqualsCvGaussianBlurToFloatRounding) {
       cv::GaussianBlur(image, expected, cv::Size(0, 0), sigma);
       blur.Apply(image, &ours);
       ASSERT_EQ(ours.size(), expected.size());
+      EXPECT_EQ(cv::countNonZero(ours != DefinitionBlur(image, sigma)), 0) << sigma << " " << size;
       double worst = 0.0;
       for (int r = 0; r < size.height; ++r) {
         for (int c = 0; c < size.width; ++c) {
@@ -89,6 +121,8 @@ TEST(GaussianBlur32F, SparseGridsSpreadAsFarAsOpenCvs) {
           }
         }
         EXPECT_EQ(cv::countNonZero(ours), spread) << sigma << " " << size;
+        EXPECT_EQ(cv::countNonZero(ours != DefinitionBlur(image, sigma)), 0)
+            << sigma << " " << size;
       }
     }
   }

@@ -16,6 +16,23 @@ using stereoped::testing::WriteText;
 
 const char* kEthProto = "eth_bahnhof/calibration/stereo_calibration_bahnhof.proto.txt";
 
+// Whole files, byte for byte: binary (the images go through it too), empty, one whose size the
+// file system does not know (procfs says 0), and what is not a file.
+TEST(ReadTextFile, ReadsEveryByteOfAnyFile) {
+  const std::string dir = MakeTempDir("read_text_file");
+  std::string binary(3 * 1024 * 1024 + 17, '\0');
+  for (size_t i = 0; i < binary.size(); ++i) binary[i] = static_cast<char>((i * 131 + 7) % 256);
+  WriteText(dir + "/binary.bin", binary);
+  EXPECT_EQ(ReadTextFile(dir + "/binary.bin"), binary);
+  WriteText(dir + "/empty.txt", "");
+  EXPECT_EQ(ReadTextFile(dir + "/empty.txt"), "");
+  if (std::filesystem::is_regular_file("/proc/self/status")) {
+    EXPECT_NE(ReadTextFile("/proc/self/status").find("Name:"), std::string::npos);
+  }
+  EXPECT_THROW(ReadTextFile(dir), std::invalid_argument);
+  EXPECT_THROW(ReadTextFile(dir + "/missing.txt"), std::invalid_argument);
+}
+
 TEST(EthProtoRig, ReadsBahnhofCalibration) {
   STEREOPED_REQUIRE_DATA(kEthProto);
   const StereoRig rig = ReadStereoRig(stereoped::testing::DataPath(kEthProto));
