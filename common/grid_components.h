@@ -22,7 +22,7 @@ class GridComponents {
   // Labels `grid` (CV_8UC1, non-empty) and returns the number of labels, the background 0
   // included, as OpenCV returns it.
   int Label(const cv::Mat& grid);
-  // CV_32S, the grid's size: 0 on the background, 1 .. count - 1 on the components.
+  // CV_32S, the grid's size, continuous: 0 on the background, 1 .. count - 1 on the components.
   const cv::Mat& labels() const { return labels_; }
   // Cells of component `label` (1 .. count - 1).
   int area(int label) const { return areas_[static_cast<size_t>(label)]; }

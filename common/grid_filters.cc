@@ -47,12 +47,13 @@ GaussianBlur32F::GaussianBlur32F(double sigma) {
 
 namespace {
 
-// dst[c] = sum over t of k[t] * src[t][c], the taps summed in order from t = 0 (both passes of
-// the blur). Blocks of columns are summed in registers: one load per tap and cell, no store.
-void WeightedSum(const float* const* src, const float* k, int n, int cols, float* dst) {
+// dst[c] = sum over t of k[t] * src[t][c] for c in [begin, end), the taps summed in order from
+// t = 0 (both passes of the blur). Blocks of columns are summed in registers: one load per tap
+// and cell, no store.
+void WeightedSum(const float* const* src, const float* k, int n, int begin, int end, float* dst) {
   constexpr int kBlock = 16;
-  int c = 0;
-  for (; c + kBlock <= cols; c += kBlock) {
+  int c = begin;
+  for (; c + kBlock <= end; c += kBlock) {
     float acc[kBlock] = {};
     for (int t = 0; t < n; ++t) {
       const float w = k[t];
@@ -61,7 +62,7 @@ void WeightedSum(const float* const* src, const float* k, int n, int cols, float
     }
     std::copy(acc, acc + kBlock, dst + c);
   }
-  for (; c < cols; ++c) {
+  for (; c < end; ++c) {
     float sum = 0.0f;
     for (int t = 0; t < n; ++t) sum += k[t] * src[t][c];
     dst[c] = sum;
@@ -84,8 +85,10 @@ void GaussianBlur32F::Apply(const cv::Mat& in, cv::Mat* out) {
   // holds only zeros is 0 and is written as such; every other output sums all its taps in order.
   // The values are those of summing everywhere, to the bit.
   rows_.create(rows, cols, CV_32FC1);
+  // Tap t of output c reads padded cell c + t: the row with its reflected borders.
   padded_.resize(static_cast<size_t>(cols) + 2 * static_cast<size_t>(reach));
   float* pad = padded_.data();
+  for (int t = 0; t < n; ++t) taps_[t] = pad + t;
   for (int r = 0; r < rows; ++r) {
     const float* src = in.ptr<float>(r);
     float* dst = rows_.ptr<float>(r);
@@ -99,23 +102,23 @@ void GaussianBlur32F::Apply(const cv::Mat& in, cv::Mat* out) {
     }
     const int lo = std::max(0, first - reach), hi = std::min(cols, last + reach + 1);
     spans_[r] = {lo, hi};
-    // Tap t of output c reads padded cell c + t: the row with its reflected borders.
     std::copy(src, src + cols, pad + reach);
     for (int i = 0; i < reach; ++i) {
       pad[i] = src[cv::borderInterpolate(i - reach, cols, cv::BORDER_REFLECT_101)];
       pad[reach + cols + i] = src[cv::borderInterpolate(cols + i, cols, cv::BORDER_REFLECT_101)];
     }
     std::fill(dst, dst + lo, 0.0f);
-    for (int t = 0; t < n; ++t) taps_[t] = pad + t + lo;
-    WeightedSum(taps_.data(), k, n, hi - lo, dst + lo);
+    WeightedSum(taps_.data(), k, n, lo, hi, dst);
     std::fill(dst + hi, dst + cols, 0.0f);
   }
-  // The column pass: tap t of row r is row r - reach + t of the row pass, reflected likewise.
+  // The column pass: tap t of row r is row r - reach + t of the row pass, reflected likewise;
+  // its outputs may be non-zero only within the union of those rows' spans.
   out->create(rows, cols, CV_32FC1);
   for (int r = 0; r < rows; ++r) {
     int lo = cols, hi = 0;
     for (int t = 0; t < n; ++t) {
       const int row = cv::borderInterpolate(r - reach + t, rows, cv::BORDER_REFLECT_101);
+      taps_[t] = rows_.ptr<float>(row);
       if (spans_[row].first < spans_[row].second) {
         lo = std::min(lo, spans_[row].first);
         hi = std::max(hi, spans_[row].second);
@@ -126,12 +129,8 @@ void GaussianBlur32F::Apply(const cv::Mat& in, cv::Mat* out) {
       std::fill(dst, dst + cols, 0.0f);
       continue;
     }
-    for (int t = 0; t < n; ++t) {
-      taps_[t] =
-          rows_.ptr<float>(cv::borderInterpolate(r - reach + t, rows, cv::BORDER_REFLECT_101)) + lo;
-    }
     std::fill(dst, dst + lo, 0.0f);
-    WeightedSum(taps_.data(), k, n, hi - lo, dst + lo);
+    WeightedSum(taps_.data(), k, n, lo, hi, dst);
     std::fill(dst + hi, dst + cols, 0.0f);
   }
 }

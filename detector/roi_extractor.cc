@@ -158,12 +158,12 @@ void RoiExtractor::Extract(const RoiInput& input, RoiResult* out) {
   cv::compare(s.histogram, options_.min_cell_area_m2, s.occupied, cv::CMP_GT);
   // 8-connected components, numbered as cv::connectedComponentsWithStats numbers them.
   const int n = s.grid_components.Label(s.occupied);
-  const cv::Mat& labels = s.grid_components.labels();
+  const int* labels = s.grid_components.labels().ptr<int>();  // continuous: indexed by cell
   // Each component's points, in increasing index (label 0 is the background).
   s.label_of.assign(points.size(), -1);
   for (size_t i = 0; i < points.size(); ++i) {
     if (s.cell_of[i] < 0) continue;
-    const int label = labels.at<int>(s.cell_of[i] / cells_x_, s.cell_of[i] % cells_x_);
+    const int label = labels[s.cell_of[i]];
     if (label > 0) s.label_of[i] = label;
   }
   s.components.Build(s.label_of, n);

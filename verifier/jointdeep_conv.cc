@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "verifier/conv_gemm.h"
+#include "verifier/lane_sum.h"
 
 namespace stereoped::verifier {
 namespace {
@@ -43,19 +44,10 @@ void ConvTanhBackward(const ConvGeometry& g, const float* cols, const float* t, 
   dm = dm.array() * tm.array().sign() * (1.0f - tm.array().square());
   Eigen::Map<Eigen::VectorXf> db(d_b, g.maps);
   ConvGemmAddABt(g.maps, g.patch(), g.positions(), d_a, cols, d_w);  // dw += dm * cols^T
-  // Row sums in a fixed order (Eigen's reductions peel to alignment: run-dependent rounding).
+  // Row sums in a fixed order (verifier/lane_sum.h).
   for (int m = 0; m < g.maps; ++m) {
     const float* row = d_a + static_cast<size_t>(m) * g.positions();
-    float lanes[16] = {0};
-    int k = 0;
-    for (; k + 16 <= g.positions(); k += 16) {
-      for (int j = 0; j < 16; ++j) lanes[j] += row[k + j];
-    }
-    for (int j = 0; j < 16; ++j) {  // by constant lane: the lanes stay in registers
-      if (k + j < g.positions()) lanes[j] += row[k + j];
-    }
-    float sum = 0;
-    for (float l : lanes) sum += l;
+    const float sum = LaneSum(g.positions(), [row](int i) { return row[i]; });
     db[m] += sum;
   }
 }

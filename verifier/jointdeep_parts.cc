@@ -4,26 +4,14 @@
 #include <cstddef>
 #include <limits>
 
+#include "verifier/lane_sum.h"
+
 namespace stereoped::verifier {
 namespace {
 
-// A dot product whose summation order does not depend on the pointers' alignment (Eigen's
-// reductions peel to alignment, so their rounding would vary from run to run): 16 lanes,
-// vectorised by the compiler, summed in a fixed order.
+// A dot product in a fixed summation order (verifier/lane_sum.h).
 float Dot(const float* a, const float* b, int n) {
-  float lanes[16] = {0};
-  int k = 0;
-  for (; k + 16 <= n; k += 16) {
-    for (int j = 0; j < 16; ++j) lanes[j] += a[k + j] * b[k + j];
-  }
-  // The tail by constant lane, as the loop above: the lanes stay in registers (indexed by a
-  // variable, they would live on the stack, every access checked under AddressSanitizer).
-  for (int j = 0; j < 16; ++j) {
-    if (k + j < n) lanes[j] += a[k + j] * b[k + j];
-  }
-  float sum = 0;
-  for (float l : lanes) sum += l;
-  return sum;
+  return LaneSum(n, [a, b](int i) { return a[i] * b[i]; });
 }
 
 float Response(const PartSpec& s, const PartGrid& g, const float* pooled, const float* w, int r0,

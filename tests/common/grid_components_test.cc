@@ -19,6 +19,7 @@ void ExpectSameAsOpenCv(const cv::Mat& grid, GridComponents* ours, const std::st
   const int count = ours->Label(grid);
   ASSERT_EQ(count, expected) << what;
   ASSERT_EQ(ours->labels().size(), grid.size()) << what;
+  ASSERT_TRUE(ours->labels().isContinuous()) << what;  // the ROI extractor indexes it by cell
   ASSERT_EQ(cv::countNonZero(ours->labels() != labels), 0) << what;
   for (int c = 1; c < count; ++c) {
     ASSERT_EQ(ours->area(c), stats.at<int>(c, cv::CC_STAT_AREA)) << what << " label " << c;
