@@ -7,6 +7,7 @@
 
 #include "benchmarks/bench_data.h"
 #include "io/image_file.h"
+#include "verifier/conv_gemm.h"
 #include "verifier/hog_verifier.h"
 #include "verifier/jointdeep_input.h"
 #include "verifier/jointdeep_network.h"
@@ -41,6 +42,20 @@ void BM_JointDeepForward(benchmark::State& state) {
       benchmark::Counter(2.0 * net.ForwardMacs(), benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_JointDeepForward)->Unit(benchmark::kMicrosecond);
+
+// The scoring pass: the convolution in bfloat16 where the CPU has AVX512_BF16 (else Forward).
+void BM_JointDeepScore(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const JointDeepWeights w = RandomWeights();
+  const JointDeepNetwork net(w.arch, w.params);
+  const std::vector<float> input = MakeJointDeepInput(Frame(), kPerson, w.input);
+  JointDeepActivations act;
+  for (auto _ : state) benchmark::DoNotOptimize(net.Score(input.data(), &act));
+  state.counters["GFLOP/s"] =
+      benchmark::Counter(2.0 * net.ForwardMacs(), benchmark::Counter::kIsIterationInvariantRate);
+  state.SetLabel(ConvGemmPath());
+}
+BENCHMARK(BM_JointDeepScore)->Unit(benchmark::kMicrosecond);
 
 void BM_JointDeepInput(benchmark::State& state) {
   cv::setNumThreads(1);

@@ -24,38 +24,47 @@ stereoped_add_library(stereoped_verifier
 # with and without them would be merged by the linker). The conv GEMM, the verifier's hot loop,
 # is compiled once more per instruction set into an object whose symbols are all local but its
 # entry points (partial link + objcopy --keep-global-symbol), and picked at run time
-# (verifier/conv_gemm.h). Measured here (verifier_benchmark): forward pass 0.36 ms on the
-# AVX-512 path. STEREOPED_NATIVE=ON (top level) builds everything for the build machine instead.
+# (verifier/conv_gemm.h). Measured here (verifier_benchmark): forward pass 0.34 ms on the
+# AVX-512 path, the scoring pass 0.20 ms with the bfloat16 convolution (BM_JointDeepScore). STEREOPED_NATIVE=ON (top level) builds everything for the build machine instead.
 target_compile_options(stereoped_verifier PRIVATE -O3)
 include(CheckCXXCompilerFlag)
 # GNU ld for the partial link (ld.lld, clang's default, lacks --force-group-allocation).
 find_program(STEREOPED_GNU_LD NAMES ld.bfd ld REQUIRED)
-function(stereoped_gemm_variant suffix flags)
+# One kernel source compiled with its own instruction-set flags into an object whose symbols are
+# all local but the given entry points.
+function(stereoped_kernel_object name source flags)
   string(REPLACE " " ";" flag_list "${flags}")
-  set(lib stereoped_conv_gemm_${suffix})
-  add_library(${lib} OBJECT conv_gemm_kernel.cc)
-  target_compile_definitions(${lib} PRIVATE STEREOPED_GEMM_SUFFIX=${suffix})
+  set(lib stereoped_${name})
+  add_library(${lib} OBJECT ${source})
   # GCC marks statics of inline functions STB_GNU_UNIQUE, which objcopy cannot make local.
   target_compile_options(${lib} PRIVATE -O3 -fvisibility=hidden -fvisibility-inlines-hidden
                          $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique> ${flag_list})
   target_link_libraries(${lib} PRIVATE Eigen3::Eigen stereoped_build_flags)
-  set(localized ${CMAKE_CURRENT_BINARY_DIR}/conv_gemm_${suffix}_local.o)
+  set(keep "")
+  foreach(symbol IN LISTS ARGN)
+    list(APPEND keep --keep-global-symbol=${symbol})
+  endforeach()
+  set(localized ${CMAKE_CURRENT_BINARY_DIR}/${name}_local.o)
   add_custom_command(
       OUTPUT ${localized}
       COMMAND ${STEREOPED_GNU_LD} -r --force-group-allocation -o ${localized} $<TARGET_OBJECTS:${lib}>
-      COMMAND ${CMAKE_OBJCOPY} --keep-global-symbol=stereoped_conv_gemm_${suffix}
-              --keep-global-symbol=stereoped_conv_gemm_abt_${suffix} ${localized}
+      COMMAND ${CMAKE_OBJCOPY} ${keep} ${localized}
       DEPENDS $<TARGET_OBJECTS:${lib}> ${lib}
       COMMAND_EXPAND_LISTS VERBATIM
-      COMMENT "conv GEMM (${suffix}): every symbol local but the entry points")
+      COMMENT "${name}: every symbol local but the entry points")
   target_sources(stereoped_verifier PRIVATE ${localized})
   set_source_files_properties(${localized} PROPERTIES EXTERNAL_OBJECT TRUE GENERATED TRUE)
+endfunction()
+function(stereoped_gemm_variant suffix flags)
+  stereoped_kernel_object(conv_gemm_${suffix} conv_gemm_kernel.cc "${flags}"
+                          stereoped_conv_gemm_${suffix} stereoped_conv_gemm_abt_${suffix})
+  target_compile_definitions(stereoped_conv_gemm_${suffix} PRIVATE STEREOPED_GEMM_SUFFIX=${suffix})
 endfunction()
 # Under the sanitizers the kernel is left uninstrumented (last on the command line, after the
 # interface flags): ConvTanhGemm and ConvGemmAddABt check each operand's whole extent instead
 # (conv_gemm.cc). Instrumented, Eigen's GEMM was half of the sanitizer suite's verifier time.
 if(STEREOPED_SANITIZE)
-  set_source_files_properties(conv_gemm_kernel.cc PROPERTIES COMPILE_OPTIONS
+  set_source_files_properties(conv_gemm_kernel.cc conv_bf16_kernel.cc PROPERTIES COMPILE_OPTIONS
       "-fno-sanitize=address,undefined")
 endif()
 stereoped_gemm_variant(generic "")
@@ -69,6 +78,14 @@ if(NOT STEREOPED_NATIVE)
   if(STEREOPED_COMPILER_AVX512)
     stereoped_gemm_variant(avx512 "-mavx512f -mavx512dq -mavx2 -mfma")
     target_compile_definitions(stereoped_verifier PRIVATE STEREOPED_HAVE_GEMM_AVX512)
+  endif()
+  # The scoring convolution in bfloat16 (conv_bf16_kernel.cc), for CPUs with AVX512_BF16.
+  set(bf16_flags "-mavx512f -mavx512dq -mavx512bw -mavx512vl -mavx512bf16 -mavx2 -mfma")
+  check_cxx_compiler_flag("${bf16_flags}" STEREOPED_COMPILER_AVX512_BF16)
+  if(STEREOPED_COMPILER_AVX512 AND STEREOPED_COMPILER_AVX512_BF16)
+    stereoped_kernel_object(conv_bf16 conv_bf16_kernel.cc "${bf16_flags}"
+                            stereoped_conv_abs_tanh_bf16)
+    target_compile_definitions(stereoped_verifier PRIVATE STEREOPED_HAVE_CONV_BF16)
   endif()
 endif()
 # Fixed-point coordinates restated from cv::warpAffine: a fused multiply-add (STEREOPED_NATIVE,

@@ -30,6 +30,11 @@ void stereoped_conv_gemm_avx512(int m, int n, int k, const float* a, const float
                                 const float* bias, float* t, float* abs_t);
 void stereoped_conv_gemm_abt_avx512(int m, int n, int k, const float* a, const float* b, float* c);
 #endif
+#ifdef STEREOPED_HAVE_CONV_BF16
+void stereoped_conv_abs_tanh_bf16(int channels, int rows, int cols, int kernel, int maps,
+                                  const float* input, const float* w, const float* bias,
+                                  float* abs_t, uint32_t* scratch);
+#endif
 }
 
 namespace stereoped::verifier {
@@ -37,11 +42,14 @@ namespace {
 
 using TanhGemm = void (*)(int, int, int, const float*, const float*, const float*, float*, float*);
 using Gemm = void (*)(int, int, int, const float*, const float*, float*);
+using Bf16Conv = void (*)(int, int, int, int, int, const float*, const float*, const float*, float*,
+                          uint32_t*);
 
 struct Path {
   const char* name;
   TanhGemm ab;
   Gemm abt;
+  Bf16Conv bf16 = nullptr;
 };
 
 Path Choose() {
@@ -51,9 +59,17 @@ Path Choose() {
   };
   __builtin_cpu_init();
 #ifdef STEREOPED_HAVE_GEMM_AVX512
-  if (allowed("avx512") && __builtin_cpu_supports("avx512f") &&
+  if ((allowed("avx512") || allowed("avx512_bf16")) && __builtin_cpu_supports("avx512f") &&
       __builtin_cpu_supports("avx512dq")) {
-    return {"avx512", stereoped_conv_gemm_avx512, stereoped_conv_gemm_abt_avx512};
+    Path path{"avx512", stereoped_conv_gemm_avx512, stereoped_conv_gemm_abt_avx512};
+#ifdef STEREOPED_HAVE_CONV_BF16
+    if (allowed("avx512_bf16") && __builtin_cpu_supports("avx512bw") &&
+        __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bf16")) {
+      path.name = "avx512_bf16";
+      path.bf16 = stereoped_conv_abs_tanh_bf16;
+    }
+#endif
+    return path;
   }
 #endif
 #ifdef STEREOPED_HAVE_GEMM_AVX2
@@ -112,5 +128,34 @@ void ConvGemmAddABt(int m, int n, int k, const float* a, const float* b, float* 
 }
 
 std::string ConvGemmPath() { return Chosen().name; }
+
+bool HaveConvBf16() { return Chosen().bf16 != nullptr; }
+
+size_t ConvBf16ScratchWords(int channels, int rows, int cols, int kernel, int maps) {
+  const size_t pairs = (static_cast<size_t>(channels) * kernel * kernel + 1) / 2;
+  const size_t positions = static_cast<size_t>(rows - kernel + 1) * (cols - kernel + 1);
+  const size_t stride = (positions + 15) / 16 * 16;  // the kernel's 16-lane column blocks
+  return pairs * (maps + stride);
+}
+
+void ConvAbsTanhBf16(int channels, int rows, int cols, int kernel, int maps, const float* input,
+                     const float* w, const float* bias, float* abs_t, uint32_t* scratch) {
+  const Bf16Conv conv = Chosen().bf16;
+  if (conv == nullptr) {
+    std::fprintf(stderr, "ConvAbsTanhBf16: the %s path has no bfloat16 convolution\n",
+                 Chosen().name);
+    std::abort();
+  }
+  const long patch = 1L * channels * kernel * kernel;
+  const long positions = 1L * (rows - kernel + 1) * (cols - kernel + 1);
+  RequireAddressable(input, 1L * channels * rows * cols, "input");
+  RequireAddressable(w, maps * patch, "W");
+  RequireAddressable(bias, maps, "bias");
+  RequireAddressable(abs_t, maps * positions, "|tanh(W x + bias)|");
+  RequireAddressable(scratch,
+                     static_cast<long>(ConvBf16ScratchWords(channels, rows, cols, kernel, maps)),
+                     "scratch");
+  conv(channels, rows, cols, kernel, maps, input, w, bias, abs_t, scratch);
+}
 
 }  // namespace stereoped::verifier

@@ -8,6 +8,8 @@
 // Each call packs its operands on the calling thread's stack (up to 2 MB, the jointDeep layer
 // 1.6 MB; verifier/conv_gemm_kernel.cc): call it from threads with the usual 8 MB stack.
 
+#include <cstddef>
+#include <cstdint>
 #include <string>
 
 namespace stereoped::verifier {
@@ -18,7 +20,18 @@ void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const flo
                   float* abs_t);
 // C (m x n) += A (m x k) * B^T, B being n x k; all row-major (the weight gradient).
 void ConvGemmAddABt(int m, int n, int k, const float* a, const float* b, float* c);
-// "avx512", "avx2" or "generic": the path these take.
+// "avx512_bf16", "avx512", "avx2" or "generic": the path these take.
 std::string ConvGemmPath();
+
+// Whether ConvAbsTanhBf16 can run here (the "avx512_bf16" path).
+bool HaveConvBf16();
+// 32-bit words of scratch ConvAbsTanhBf16 takes for this convolution.
+size_t ConvBf16ScratchWords(int channels, int rows, int cols, int kernel, int maps);
+// abs_t (maps x positions, row-major) = |tanh(W * im2col(input) + bias)| for a valid convolution
+// of input (channels x rows x cols) with W (maps x channels * kernel^2), the products in
+// bfloat16 (input and weights rounded to 8 significant bits, summed in float): the jointDeep
+// layer in about a third of the float GEMM's time. Only where HaveConvBf16() (aborts otherwise).
+void ConvAbsTanhBf16(int channels, int rows, int cols, int kernel, int maps, const float* input,
+                     const float* w, const float* bias, float* abs_t, uint32_t* scratch);
 
 }  // namespace stereoped::verifier

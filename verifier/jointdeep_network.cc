@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "verifier/conv_gemm.h"
 #include "verifier/jointdeep_pool.h"
 
 namespace stereoped::verifier {
@@ -51,18 +52,33 @@ float JointDeepNetwork::Forward(const float* input, JointDeepActivations* act) c
 
 float JointDeepNetwork::ForwardLogit(const float* input, JointDeepActivations* act) const {
   const ConvGeometry g = conv_geometry();
-  const PartGrid grid = part_grid();
   const size_t in_size = static_cast<size_t>(g.channels) * g.rows * g.cols;
   const size_t out_size = static_cast<size_t>(g.maps) * g.positions();
   act->input.assign(input, input + in_size);
   act->cols.resize(static_cast<size_t>(g.patch()) * g.positions());
   act->conv_t.resize(out_size);
   act->conv_a.resize(out_size);
-  act->pooled.resize(static_cast<size_t>(grid.maps) * grid.rows * grid.cols);
-  act->pool_row_sum.resize(g.out_cols());
   Im2Col(g, act->input.data(), act->cols.data());
   ConvTanhForward(g, act->cols.data(), params_.conv_w.data(), params_.conv_b.data(),
                   act->conv_t.data(), act->conv_a.data());
+  return HeadLogit(act);
+}
+
+float JointDeepNetwork::Score(const float* input, JointDeepActivations* act) const {
+  if (!HaveConvBf16()) return Forward(input, act);
+  const ConvGeometry g = conv_geometry();
+  act->conv_a.resize(static_cast<size_t>(g.maps) * g.positions());
+  act->bf16_scratch.resize(ConvBf16ScratchWords(g.channels, g.rows, g.cols, g.kernel, g.maps));
+  ConvAbsTanhBf16(g.channels, g.rows, g.cols, g.kernel, g.maps, input, params_.conv_w.data(),
+                  params_.conv_b.data(), act->conv_a.data(), act->bf16_scratch.data());
+  return Sigmoid(HeadLogit(act));
+}
+
+float JointDeepNetwork::HeadLogit(JointDeepActivations* act) const {
+  const ConvGeometry g = conv_geometry();
+  const PartGrid grid = part_grid();
+  act->pooled.resize(static_cast<size_t>(grid.maps) * grid.rows * grid.cols);
+  act->pool_row_sum.resize(g.out_cols());
   AvgPoolForward(g.maps, g.out_rows(), g.out_cols(), arch_.pool, act->conv_a.data(),
                  act->pooled.data(), act->pool_row_sum.data());
   const size_t np = arch_.parts.size();

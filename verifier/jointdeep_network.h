@@ -1,6 +1,7 @@
 #pragma once
 // The whole jointDeep network: forward pass for scoring, backward pass for training.
 
+#include <cstdint>
 #include <vector>
 
 #include "verifier/jointdeep_architecture.h"
@@ -23,6 +24,8 @@ struct JointDeepActivations {
   std::vector<PartOutput> parts;
   std::vector<float> scores;  // part scores s
   VisibilityOutput visibility;
+  // Score's packed bfloat16 operands (verifier/conv_gemm.h).
+  std::vector<uint32_t> bf16_scratch;
   // Backward's gradient buffers, kept to avoid a 0.4 MB allocation per sample.
   mutable std::vector<float> d_conv, d_pooled;
 };
@@ -45,6 +48,10 @@ class JointDeepNetwork {
   float Forward(const float* input, JointDeepActivations* act) const;
   // The same, returning the logit (sigmoid(logit) = probability).
   float ForwardLogit(const float* input, JointDeepActivations* act) const;
+  // The probability of a person, for scoring: on CPUs with AVX512_BF16 the convolution's
+  // products are in bfloat16 (verifier/conv_gemm.h), about 3x faster; elsewhere Forward itself.
+  // Leaves `act` unfit for Backward.
+  float Score(const float* input, JointDeepActivations* act) const;
 
   // After Forward(input, act): adds the gradient of the cross-entropy against `label` (0 or 1)
   // to `grad` (shaped like params(), e.g. from ZeroParams) and returns the loss. With
@@ -53,6 +60,9 @@ class JointDeepNetwork {
                   JointDeepParams* grad) const;
 
  private:
+  // Pooling, parts and visibility on act->conv_a: the logit.
+  float HeadLogit(JointDeepActivations* act) const;
+
   JointDeepArchitecture arch_;
   JointDeepParams params_;
 };

@@ -3,17 +3,21 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <random>
 #include <vector>
 
 #include "io/image_file.h"
 #include "tests/support/test_data.h"
+#include "tests/verifier/tiny_network.h"
 #include "verifier/candidate_boxes.h"
 #include "verifier/conv_gemm.h"
 #include "verifier/hog_verifier.h"
 #include "verifier/jointdeep_input.h"
+#include "verifier/jointdeep_network.h"
 #include "verifier/jointdeep_verifier.h"
 #include "verifier/window_crop.h"
 
@@ -231,6 +235,96 @@ TEST(ConvGemm, TheForcedPathIsTakenAndEveryPathComputesTheSameProduct) {
       for (int i = 0; i < k; ++i) z += static_cast<double>(a[r * k + i]) * b[col * k + i];
       EXPECT_NEAR(c[r * n + col], z, 1e-4);
     }
+  }
+}
+
+// Round to nearest even at 8 significant bits, as vcvtneps2bf16 does for normal numbers.
+double RoundToBf16(float x) {
+  uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits = (bits + 0x7FFFu + ((bits >> 16) & 1u)) & 0xFFFF0000u;
+  float r;
+  std::memcpy(&r, &bits, sizeof r);
+  return r;
+}
+
+struct ConvCase {
+  int channels, rows, cols, kernel, maps;
+};
+
+// The bfloat16 convolution against a double-precision one of the rounded operands (which it must
+// match to float summation), and against the float one (which it must not quite match: the
+// products really are rounded). Where this path has no bfloat16 convolution, Score is Forward.
+TEST(ConvBf16, MatchesTheRoundedConvolutionAndScoreFollowsForward) {
+  const char* forced = std::getenv("STEREOPED_CPU");
+  if (forced != nullptr && std::strcmp(forced, "avx512_bf16") != 0 && *forced != '\0') {
+    EXPECT_FALSE(HaveConvBf16()) << "STEREOPED_CPU=" << forced;
+  }
+  EXPECT_EQ(HaveConvBf16(), ConvGemmPath() == "avx512_bf16");
+  // The paper's layer (64 maps: six-row blocks and a rest of 4), an odd patch, rows of output
+  // wider than one 16-lane block with a tail, a single output position.
+  const ConvCase cases[] = {
+      {3, 84, 28, 9, 64}, {3, 14, 10, 3, 2}, {2, 13, 21, 5, 7}, {1, 9, 9, 9, 1}};
+  for (const ConvCase& cc : cases) {
+    if (!HaveConvBf16()) break;
+    const int patch = cc.channels * cc.kernel * cc.kernel;
+    const int oy = cc.rows - cc.kernel + 1, ox = cc.cols - cc.kernel + 1;
+    const std::vector<float> input =
+        testing::RandomVector(static_cast<size_t>(cc.channels) * cc.rows * cc.cols, 5);
+    const std::vector<float> w =
+        testing::RandomVector(static_cast<size_t>(cc.maps) * patch, 6, 0.1f);
+    const std::vector<float> bias = testing::RandomVector(cc.maps, 7, 0.2f);
+    std::vector<float> out(static_cast<size_t>(cc.maps) * oy * ox, -1.0f);
+    std::vector<uint32_t> scratch(
+        ConvBf16ScratchWords(cc.channels, cc.rows, cc.cols, cc.kernel, cc.maps), 0xFFFFFFFFu);
+    ConvAbsTanhBf16(cc.channels, cc.rows, cc.cols, cc.kernel, cc.maps, input.data(), w.data(),
+                    bias.data(), out.data(), scratch.data());
+    double off_float = 0.0;
+    for (int m = 0; m < cc.maps; ++m) {
+      for (int y = 0; y < oy; ++y) {
+        for (int x = 0; x < ox; ++x) {
+          double rounded = bias[m], exact = bias[m], magnitude = 0.0;
+          for (int c = 0; c < cc.channels; ++c) {
+            for (int ky = 0; ky < cc.kernel; ++ky) {
+              for (int kx = 0; kx < cc.kernel; ++kx) {
+                const float wv =
+                    w[(static_cast<size_t>(m) * cc.channels + c) * cc.kernel * cc.kernel +
+                      ky * cc.kernel + kx];
+                const float xv =
+                    input[(static_cast<size_t>(c) * cc.rows + y + ky) * cc.cols + x + kx];
+                rounded += RoundToBf16(wv) * RoundToBf16(xv);
+                exact += static_cast<double>(wv) * xv;
+                magnitude += std::abs(static_cast<double>(wv) * xv);
+              }
+            }
+          }
+          const float got = out[(static_cast<size_t>(m) * oy + y) * ox + x];
+          ASSERT_NEAR(got, std::abs(std::tanh(rounded)), 1e-6 + 2e-6 * magnitude)
+              << cc.channels << "x" << cc.rows << "x" << cc.cols << " k" << cc.kernel << " map "
+              << m << " at " << y << "," << x;
+          off_float = std::max(off_float, std::abs(got - std::abs(std::tanh(exact))));
+        }
+      }
+    }
+    if (patch > 50) {
+      EXPECT_GT(off_float, 1e-4) << "products not rounded to bfloat16?";
+    }
+    EXPECT_LT(off_float, 0.05);
+  }
+  // The network: Score equals Forward to bfloat16 rounding, or exactly on the float paths.
+  const JointDeepArchitecture arch = DefaultJointDeepArchitecture();
+  const JointDeepNetwork net(arch, InitialParams(arch, 42));
+  JointDeepActivations act;
+  for (unsigned seed = 1; seed <= 4; ++seed) {
+    const std::vector<float> input = testing::RandomVector(3 * 84 * 28, seed);
+    const float forward = net.Forward(input.data(), &act);
+    const float score = net.Score(input.data(), &act);
+    if (HaveConvBf16()) {
+      EXPECT_NEAR(score, forward, 0.01);
+    } else {
+      EXPECT_EQ(score, forward);
+    }
+    EXPECT_EQ(score, net.Score(input.data(), &act));  // deterministic, buffers reused
   }
 }
 
