@@ -25,7 +25,9 @@ stereoped_add_library(stereoped_verifier
 # is compiled once more per instruction set into an object whose symbols are all local but its
 # entry points (partial link + objcopy --keep-global-symbol), and picked at run time
 # (verifier/conv_gemm.h). Measured here (verifier_benchmark): forward pass 0.34 ms on the
-# AVX-512 path, the scoring pass 0.20 ms with the bfloat16 convolution (BM_JointDeepScore). STEREOPED_NATIVE=ON (top level) builds everything for the build machine instead.
+# AVX-512 path, the scoring pass 0.20 ms with the bfloat16 convolution (BM_JointDeepScore).
+# STEREOPED_NATIVE=ON (top level) builds everything for the build machine instead, with the
+# generic path only (no per-instruction-set objects, so no bfloat16 convolution).
 target_compile_options(stereoped_verifier PRIVATE -O3)
 include(CheckCXXCompilerFlag)
 # GNU ld for the partial link (ld.lld, clang's default, lacks --force-group-allocation).

@@ -71,14 +71,15 @@ void PackInputPairs(int channels, int rows, int cols, int kernel, const float* i
 void PackWeightPairs(int maps, int patch, const float* w, uint32_t* packed) {
   const int pairs = (patch + 1) / 2;
   for (int m = 0; m < maps; ++m) {
-    uint16_t* dst = reinterpret_cast<uint16_t*>(packed + static_cast<size_t>(m) * pairs);
+    uint32_t* words = packed + static_cast<size_t>(m) * pairs;
+    words[pairs - 1] = 0;  // an odd patch's last word keeps a zero high half
+    uint16_t* dst = reinterpret_cast<uint16_t*>(words);  // written by the (aliasing) intrinsic
     const float* row = w + static_cast<size_t>(m) * patch;
     for (int k = 0; k < patch; k += kLanes) {
       const __mmask16 mask = TailMask(patch - k);
       const __m256bh h = _mm512_cvtneps_pbh(_mm512_maskz_loadu_ps(mask, row + k));
       _mm256_mask_storeu_epi16(dst + k, mask, reinterpret_cast<__m256i>(h));
     }
-    if (patch % 2 != 0) dst[patch] = 0;
   }
 }
 
@@ -143,7 +144,7 @@ void BlockRows(const uint32_t* w, const uint32_t* x, int maps, int pairs, int st
 }  // namespace
 
 // a = |tanh(W * im2col(input) + bias)|, maps x positions, row-major, W being maps x patch
-// (channels x kernel x kernel, row-major). `scratch` holds PackedScratchWords(...) words.
+// (channels x kernel x kernel, row-major). `scratch` holds ConvBf16ScratchWords(...) words.
 extern "C" __attribute__((visibility("default"))) void stereoped_conv_abs_tanh_bf16(
     int channels, int rows, int cols, int kernel, int maps, const float* input, const float* w,
     const float* bias, float* abs_t, uint32_t* scratch) {

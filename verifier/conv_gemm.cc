@@ -89,18 +89,22 @@ const Path& Chosen() {
 // an instrumented Eigen GEMM took half the sanitizer suite's verifier time, checking every load.
 // Each operand's whole extent is checked here instead, once per call, so that a wrong size or
 // a freed buffer still stops the run, naming the operand.
-void RequireAddressable([[maybe_unused]] const void* p, [[maybe_unused]] long floats,
+// `elements`: of 4 bytes (floats, or the bfloat16 kernel's 32-bit words of scratch).
+void RequireAddressable([[maybe_unused]] const void* p, [[maybe_unused]] long elements,
                         [[maybe_unused]] const char* what) {
 #ifdef STEREOPED_CHECK_GEMM_OPERANDS
-  const size_t bytes = static_cast<size_t>(floats) * sizeof(float);
+  static_assert(sizeof(float) == sizeof(uint32_t));
+  const size_t bytes = static_cast<size_t>(elements) * sizeof(float);
   // ASan answers "not poisoned" for addresses outside the application's memory, null included.
-  if (p == nullptr && floats > 0) {
-    std::fprintf(stderr, "conv GEMM: operand %s (%ld floats) is null\n", what, floats);
+  if (p == nullptr && elements > 0) {
+    std::fprintf(stderr, "conv GEMM: operand %s (%ld elements of 4 bytes) is null\n", what,
+                 elements);
     std::abort();
   }
   if (void* bad = __asan_region_is_poisoned(const_cast<void*>(p), bytes)) {
-    std::fprintf(stderr, "conv GEMM: operand %s (%ld floats at %p) is not addressable at %p\n",
-                 what, floats, p, bad);
+    std::fprintf(stderr,
+                 "conv GEMM: operand %s (%ld elements of 4 bytes at %p) is not addressable at %p\n",
+                 what, elements, p, bad);
     __asan_describe_address(bad);
     std::abort();
   }

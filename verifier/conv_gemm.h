@@ -1,12 +1,16 @@
 #pragma once
-// The two float GEMMs of jointDeep's convolution, on the fastest code path the running CPU has.
-// The AVX2/FMA and AVX-512 paths are this same code compiled with those instruction sets into
-// objects whose every symbol but the entry point is local (cmake: partial link, then objcopy
-// --keep-global-symbol), so their Eigen instantiations never meet the generic ones at link time:
-// the binary runs on any x86-64 CPU and picks its path at run time. STEREOPED_CPU=generic|avx2|
-// avx512 forces one (tests; comparing machines); asking for a path the CPU lacks is ignored.
-// Each call packs its operands on the calling thread's stack (up to 2 MB, the jointDeep layer
-// 1.6 MB; verifier/conv_gemm_kernel.cc): call it from threads with the usual 8 MB stack.
+// The convolution of jointDeep on the fastest code path the running CPU has: its two float GEMMs
+// and, for scoring, the layer with its products in bfloat16. The AVX2/FMA and AVX-512 paths are
+// this same code compiled with those instruction sets into objects whose every symbol but the
+// entry points is local (cmake: partial link, then objcopy --keep-global-symbol), so their Eigen
+// instantiations never meet the generic ones at link time: the binary runs on any x86-64 CPU and
+// picks its path at run time. On CPUs with AVX512_BF16 the path is "avx512_bf16": the float
+// GEMMs as on "avx512", plus ConvAbsTanhBf16 (verifier/conv_bf16_kernel.cc). Builds with
+// STEREOPED_NATIVE=ON have the generic path only (compiled for the build machine).
+// STEREOPED_CPU=generic|avx2|avx512|avx512_bf16 forces one (tests; comparing machines); asking
+// for a path the CPU lacks is ignored. The float GEMMs pack their operands on the calling
+// thread's stack (up to 2 MB, the jointDeep layer 1.6 MB; verifier/conv_gemm_kernel.cc): call
+// them from threads with the usual 8 MB stack. ConvAbsTanhBf16 packs into the caller's scratch.
 
 #include <cstddef>
 #include <cstdint>

@@ -49,8 +49,9 @@ class JointDeepNetwork {
   // The same, returning the logit (sigmoid(logit) = probability).
   float ForwardLogit(const float* input, JointDeepActivations* act) const;
   // The probability of a person, for scoring: on CPUs with AVX512_BF16 the convolution's
-  // products are in bfloat16 (verifier/conv_gemm.h), about 3x faster; elsewhere Forward itself.
-  // Leaves `act` unfit for Backward.
+  // products are in bfloat16 (verifier/conv_gemm.h): the pass 1.7x faster, the probability within
+  // 1e-3 of Forward's on the Bahnhof candidates; elsewhere Forward itself. Leaves `act` unfit for
+  // Backward. Training and its validation figures use Forward (float).
   float Score(const float* input, JointDeepActivations* act) const;
 
   // After Forward(input, act): adds the gradient of the cross-entropy against `label` (0 or 1)

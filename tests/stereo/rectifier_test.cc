@@ -167,7 +167,9 @@ TEST(RectifierOptions, AutoScaleDecimatesToAboutTheTargetFocalLength) {
   for (double f = 300.0; f < 4000.0; f *= 1.07) {
     const double rectified = f * RectifiedScale(automatic, f);
     const double n = 1.0 / RectifiedScale(automatic, f);
-    if (n > 1) EXPECT_GE(rectified, automatic.auto_focal_px * (1.0 - 0.5 / n)) << f;
+    if (n > 1) {
+      EXPECT_GE(rectified, automatic.auto_focal_px * (1.0 - 0.5 / n)) << f;
+    }
     EXPECT_LT(rectified, automatic.auto_focal_px * (1.0 + 0.5 / n)) << f;
   }
   RectifierOptions given;
@@ -239,7 +241,9 @@ TEST(Rectifier, ShrinkingAveragesTheRawPixelsFirst) {
     cv::meanStdDev(pair.left(cv::Rect(8, 8, 624, 464)), mean, sigma);
     EXPECT_NEAR(mean[0], raw_mean[0], 1.0) << k;
     EXPECT_LT(sigma[0], 0.6 * raw_sigma[0]) << "k " << k << ": averaged, not sampled";
-    if (k == 3) EXPECT_NEAR(sigma[0], raw_sigma[0] / 3, 0.15 * raw_sigma[0] / 3);
+    if (k == 3) {
+      EXPECT_NEAR(sigma[0], raw_sigma[0] / 3, 0.15 * raw_sigma[0] / 3);
+    }
     // A raw patch of 4 x 4 blocks around raw (100 k, 200 k), what rectified (100, 200) shows.
     cv::Mat flat(rig.image_size, CV_8UC1, cv::Scalar(0));
     flat(cv::Rect(100 * k - 2 * k, 200 * k - 2 * k, 4 * k, 4 * k)).setTo(90);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -38,6 +39,35 @@ TEST(ConvGemmOperands, AFreedOperandStopsTheRun) {
   const float* freed = a->data();
   a.reset();
   EXPECT_DEATH(ConvGemmAddABt(kM, kN, kK, freed, b.data(), c.data()), "operand A");
+}
+
+// The bfloat16 convolution checks its operands the same way, scratch included. Where the path
+// has none (a CPU without AVX512_BF16), calling it stops the run, saying so.
+TEST(ConvGemmOperands, TheBf16ConvolutionChecksItsOperands) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  const int channels = 2, rows = 7, cols = 6, kernel = 3, maps = 3;
+  const int positions = (rows - kernel + 1) * (cols - kernel + 1);
+  std::vector<float> input(channels * rows * cols, 0.5f),
+      w(maps * channels * kernel * kernel, 0.5f);
+  std::vector<float> bias(maps, 0.0f), out(maps * positions);
+  const size_t words = ConvBf16ScratchWords(channels, rows, cols, kernel, maps);
+  std::vector<uint32_t> scratch(words), short_scratch(words - 1);
+  if (!HaveConvBf16()) {
+    EXPECT_DEATH(ConvAbsTanhBf16(channels, rows, cols, kernel, maps, input.data(), w.data(),
+                                 bias.data(), out.data(), scratch.data()),
+                 "no bfloat16 convolution");
+    return;
+  }
+  EXPECT_DEATH(ConvAbsTanhBf16(channels, rows, cols, kernel, maps, input.data(), w.data(),
+                               bias.data(), out.data(), short_scratch.data()),
+               "operand scratch");
+  std::vector<float> short_input(input.size() - 1, 0.5f);
+  EXPECT_DEATH(ConvAbsTanhBf16(channels, rows, cols, kernel, maps, short_input.data(), w.data(),
+                               bias.data(), out.data(), scratch.data()),
+               "operand input");
+  ConvAbsTanhBf16(channels, rows, cols, kernel, maps, input.data(), w.data(), bias.data(),
+                  out.data(), scratch.data());
+  EXPECT_NEAR(out[0], std::tanh(channels * kernel * kernel * 0.25f), 1e-6f);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "io/image_file.h"
@@ -206,12 +207,29 @@ TEST(HogVerifier, PersonOutscoresBackground) {
   EXPECT_LE(tiny.score, 1.0);
 }
 
+// Whether this CPU has what a STEREOPED_CPU path needs (verifier/conv_gemm.cc).
+bool CpuHasPath(const std::string& path) {
+  __builtin_cpu_init();
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  if (path == "avx512") return avx512;
+  if (path == "avx512_bf16") {
+    return avx512 && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512bf16");
+  }
+  if (path == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return path == "generic";
+}
+
 // The hot loop picks its instruction set at run time; STEREOPED_CPU forces one (ctest runs this
 // suite once more with STEREOPED_CPU=generic, so the portable path is tested on any machine).
 TEST(ConvGemm, TheForcedPathIsTakenAndEveryPathComputesTheSameProduct) {
   const char* forced = std::getenv("STEREOPED_CPU");
   if (forced != nullptr && *forced != '\0') {
-    EXPECT_EQ(ConvGemmPath(), forced);
+    if (CpuHasPath(forced)) {
+      EXPECT_EQ(ConvGemmPath(), forced);
+    } else {  // ignored: the best path the CPU has
+      EXPECT_NE(ConvGemmPath(), forced);
+    }
   }
   const int m = 5, n = 37, k = 11;
   std::vector<float> a(m * k), b(k * n), bias(m), t(m * n), abs_t(m * n), c(m * n, 0.5f);
@@ -254,19 +272,18 @@ struct ConvCase {
 
 // The bfloat16 convolution against a double-precision one of the rounded operands (which it must
 // match to float summation), and against the float one (which it must not quite match: the
-// products really are rounded). Where this path has no bfloat16 convolution, Score is Forward.
-TEST(ConvBf16, MatchesTheRoundedConvolutionAndScoreFollowsForward) {
-  const char* forced = std::getenv("STEREOPED_CPU");
-  if (forced != nullptr && std::strcmp(forced, "avx512_bf16") != 0 && *forced != '\0') {
-    EXPECT_FALSE(HaveConvBf16()) << "STEREOPED_CPU=" << forced;
-  }
+// products really are rounded). Skipped on a path without it (the suite's generic-CPU and float
+// runs, a CPU without AVX512_BF16): JointDeepScore.FollowsForward covers those.
+TEST(ConvBf16, MatchesTheRoundedConvolution) {
   EXPECT_EQ(HaveConvBf16(), ConvGemmPath() == "avx512_bf16");
+  if (!HaveConvBf16()) {
+    GTEST_SKIP() << "the " << ConvGemmPath() << " path has no bfloat16 convolution";
+  }
   // The paper's layer (64 maps: six-row blocks and a rest of 4), an odd patch, rows of output
   // wider than one 16-lane block with a tail, a single output position.
   const ConvCase cases[] = {
       {3, 84, 28, 9, 64}, {3, 14, 10, 3, 2}, {2, 13, 21, 5, 7}, {1, 9, 9, 9, 1}};
   for (const ConvCase& cc : cases) {
-    if (!HaveConvBf16()) break;
     const int patch = cc.channels * cc.kernel * cc.kernel;
     const int oy = cc.rows - cc.kernel + 1, ox = cc.cols - cc.kernel + 1;
     const std::vector<float> input =
@@ -311,7 +328,15 @@ TEST(ConvBf16, MatchesTheRoundedConvolutionAndScoreFollowsForward) {
     }
     EXPECT_LT(off_float, 0.05);
   }
-  // The network: Score equals Forward to bfloat16 rounding, or exactly on the float paths.
+}
+
+// Score equals Forward to bfloat16 rounding where the path has the bfloat16 convolution, exactly on
+// the float paths (the suite runs once more on the generic and on the float AVX-512 path).
+TEST(JointDeepScore, FollowsForward) {
+  const char* forced = std::getenv("STEREOPED_CPU");
+  if (forced != nullptr && *forced != '\0' && std::strcmp(forced, "avx512_bf16") != 0) {
+    EXPECT_FALSE(HaveConvBf16()) << "STEREOPED_CPU=" << forced;
+  }
   const JointDeepArchitecture arch = DefaultJointDeepArchitecture();
   const JointDeepNetwork net(arch, InitialParams(arch, 42));
   JointDeepActivations act;
