@@ -151,7 +151,7 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
                                const std::vector<double>& min_heights,
                                const ComparisonRunOptions& run_options, const fs::path& out_dir,
                                std::vector<PlotRequest>* plots) {
-  std::vector<VariantRun> runs;
+  std::vector<DetectorVariant> variants;
   std::vector<std::string> values;
   for (const double th_soft : {0.5, 0.6, 0.7, 0.8, 0.9}) {
     PipelineConfig c = config;
@@ -164,18 +164,20 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
       spdlog::warn("{}: below th_hard = {}, left out", label.str(), c.decision.th_hard);
       continue;
     }
-    VariantRun run = RunDetectorVariant(label.str(), frames, c, rig, weighted,
-                                        args.verifier_weights, run_options);
+    variants.push_back({label.str(), c, &weighted, args.verifier_weights});
+    values.push_back(Fixed2(th_soft));
+  }
+  // The thresholds share one stereo front-end per frame (reports/comparison.h).
+  std::vector<VariantRun> runs = RunDetectorVariants(variants, frames, rig, run_options);
+  for (VariantRun& run : runs) {
     EvaluateRun(annotations, min_heights, args.annotations, &run);
     spdlog::info("{}: LAMR {:.1f} %", run.label, 100.0 * run.results[0].log_average_miss_rate);
-    const fs::path dir = out_dir / "soft_threshold" / LabelStem(label.str());
+    const fs::path dir = out_dir / "soft_threshold" / LabelStem(run.label);
     fs::create_directories(dir);
     const std::string idl_path = (dir / "detections.idl").string();
     WriteFileAtomically(idl_path, IdlText(run.detections, true));
     WriteFileAtomically((dir / "summary.json").string(),
                         VariantSummary(run, min_heights, args, idl_path).dump(2) + "\n");
-    values.push_back(Fixed2(th_soft));
-    runs.push_back(std::move(run));
   }
   if (runs.empty()) return "## Soft threshold study\n\nEvery threshold lies below th_hard.\n\n";
   AddPlots(runs, 0, "soft_threshold", Subtitle(args, frames.size(), min_heights[0]), out_dir,
@@ -210,39 +212,49 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
   calib::StereoRig crop_rig = rig;
   const training::TemplateCrops crops =
       training::CollectTemplateCrops(frames, config, &crop_rig, TemplateCropOptions{});
-  for (int k = 1; k <= 6; ++k) {
+  constexpr int kMaxK = 6;
+  std::vector<detector::TemplateBank> banks;
+  banks.reserve(kMaxK);  // the variants point into it
+  std::vector<DetectorVariant> variants;
+  for (int k = 1; k <= kMaxK; ++k) {
     training::TemplateTrainingOptions training;
     training.kind = detector::TemplateKind::kOrientation;
     training.k = k;
     TrainedBank trained = TrainBankFromCrops(crops, frames, config, crop_rig, TemplateCropOptions{},
                                              training, args.annotations);
-    const std::string label = "orientation K=" + std::to_string(k);
-    const fs::path dir = out_dir / "k_study" / ("orientation_k" + std::to_string(k));
-    fs::create_directories(dir);
     trained.bank.training_config =
         "stereoped compare --k-study (as train-templates --kind orientation --k " +
         std::to_string(k) + " on the compared frames)\n" + PipelineConfigToYaml(config);
-    WriteFileAtomically((dir / "bank.yaml").string(), io::TemplateBankText(trained.bank));
+    banks.push_back(std::move(trained.bank));
+    variants.push_back({"orientation K=" + std::to_string(k), detect_config, &banks.back(),
+                        args.verifier_weights});
+  }
+  // The six banks share one stereo front-end per frame (reports/comparison.h).
+  std::vector<VariantRun> k_runs = RunDetectorVariants(variants, frames, rig, run_options);
+  for (int k = 1; k <= kMaxK; ++k) {
+    const detector::TemplateBank& bank = banks[k - 1];
+    VariantRun run = std::move(k_runs[k - 1]);
+    const std::string& label = run.label;
+    const fs::path dir = out_dir / "k_study" / ("orientation_k" + std::to_string(k));
+    fs::create_directories(dir);
+    WriteFileAtomically((dir / "bank.yaml").string(), io::TemplateBankText(bank));
     // The trainer's silhouette of a single cluster is 0 by convention; it is undefined.
-    const double silhouette = k >= 2 && !trained.bank.silhouette_scores.empty()
-                                  ? trained.bank.silhouette_scores.front().second
+    const double silhouette = k >= 2 && !bank.silhouette_scores.empty()
+                                  ? bank.silhouette_scores.front().second
                                   : std::numeric_limits<double>::quiet_NaN();
-    VariantRun run = RunDetectorVariant(label, frames, detect_config, rig, trained.bank,
-                                        args.verifier_weights, run_options);
     EvaluateRun(annotations, min_heights, args.annotations, &run);
-    spdlog::info("{}: {} templates, silhouette {:.3f}, LAMR {:.1f} %", label,
-                 trained.bank.templates.size(), silhouette,
-                 100.0 * run.results[0].log_average_miss_rate);
+    spdlog::info("{}: {} templates, silhouette {:.3f}, LAMR {:.1f} %", label, bank.templates.size(),
+                 silhouette, 100.0 * run.results[0].log_average_miss_rate);
     const std::string idl_path = (dir / "detections.idl").string();
     WriteFileAtomically(idl_path, IdlText(run.detections, true));
     nlohmann::json summary = VariantSummary(run, min_heights, args, idl_path);
     summary["k"] = k;
-    summary["templates"] = trained.bank.templates.size();
+    summary["templates"] = bank.templates.size();
     summary["silhouette"] =
         std::isfinite(silhouette) ? nlohmann::json(silhouette) : nlohmann::json();
     WriteFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
     values.push_back(std::to_string(k));
-    templates.cells.push_back(std::to_string(trained.bank.templates.size()));
+    templates.cells.push_back(std::to_string(bank.templates.size()));
     silhouette_cells.cells.push_back(std::isfinite(silhouette) ? Fixed3(silhouette) : "-");
     ks.push_back(k);
     silhouettes.push_back(silhouette);
@@ -347,17 +359,23 @@ int Compare(CompareArgs args, const std::string& command_line) {
   ComparisonRunOptions run_options;
   run_options.passes = args.passes;
   run_options.miss_min_height_px = args.min_height_px;
-  std::vector<VariantRun> runs;
+  // The detector variants share one stereo front-end per frame (reports/comparison.h).
+  std::vector<DetectorVariant> detector_variants;
   for (const VariantSpec& spec : specs) {
-    VariantRun run;
-    if (spec.bank == "hog-peer") {
-      run = RunHogPeer(spec.label, frames, HogPeopleOptions{}, run_options);
-    } else {
-      PipelineConfig variant_config = config;
-      variant_config.verifier.kind = verifier::ParseVerifierKind(spec.verifier);
-      run = RunDetectorVariant(spec.label, frames, variant_config, rig, banks.at(spec.bank),
-                               args.verifier_weights, run_options);
-    }
+    if (spec.bank == "hog-peer") continue;
+    PipelineConfig variant_config = config;
+    variant_config.verifier.kind = verifier::ParseVerifierKind(spec.verifier);
+    detector_variants.push_back(
+        {spec.label, variant_config, &banks.at(spec.bank), args.verifier_weights});
+  }
+  std::vector<VariantRun> detector_runs =
+      RunDetectorVariants(detector_variants, frames, rig, run_options);
+  std::vector<VariantRun> runs;
+  size_t next_detector_run = 0;
+  for (const VariantSpec& spec : specs) {
+    VariantRun run = spec.bank == "hog-peer"
+                         ? RunHogPeer(spec.label, frames, HogPeopleOptions{}, run_options)
+                         : std::move(detector_runs[next_detector_run++]);
     EvaluateRun(annotations, min_heights, args.annotations, &run);
     spdlog::info("{}: LAMR {:.1f} % (min height {}), {:.1f} ms per frame", run.label,
                  100.0 * run.results[0].log_average_miss_rate, min_heights[0], run.MeanMs("total"));

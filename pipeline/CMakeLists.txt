@@ -5,6 +5,7 @@ stereoped_add_library(stereoped_pipeline
     pipeline_config.cc
     decision_rule.cc
     timing.cc
+    back_end.cc
     frame_pipeline.cc
     frame_loop.cc
     frame_record.cc

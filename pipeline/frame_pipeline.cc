@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "detector/box_overlap.h"
-#include "io/jointdeep_weights_io.h"
 
 namespace stereoped::pipeline {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -14,7 +13,16 @@ using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
-namespace {}                             // namespace
+namespace {
+
+// The back-end is built from the config after it is checked (the stages before it check their
+// own options as they are built).
+const PipelineConfig& Checked(const PipelineConfig& config) {
+  config.Check();
+  return config;
+}
+
+}  // namespace
 
 std::string CandidateSourceName(CandidateSource source) {
   return source == CandidateSource::kTemplate ? "template" : "proposal";
@@ -29,18 +37,8 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
       depth_(rectifier_.geometry(), config.depth),
       ground_(config.ground),
       labeler_(config.labeling),
-      roi_(config.roi) {
-  config_.Check();
-  if (bank) detector_.emplace(std::move(*bank), config.detector);
-  if (bank && config.verifier.kind == verifier::VerifierKind::kJointDeep) {
-    if (verifier_weights.empty()) {
-      throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
-    }
-    const verifier::JointDeepWeights weights = io::ReadJointDeepWeights(verifier_weights);
-    verifier_ = verifier::MakeVerifier(config.verifier, &weights);
-  } else if (bank) {
-    verifier_ = verifier::MakeVerifier(config.verifier, nullptr);
-  }
+      roi_(config.roi),
+      own_(Checked(config), std::move(bank), verifier_weights) {
   PrepareFrameBuffers(rig.image_size);
 }
 
@@ -59,10 +57,24 @@ void FramePipeline::PrepareFrameBuffers(const cv::Size& raw_size) {
 }
 
 std::vector<std::string> FramePipeline::StageNames() {
-  return {"rectify", "disparity", "depth", "ground", "labeling", "roi", "detector", "verifier"};
+  std::vector<std::string> names = FrontEndStageNames();
+  for (std::string& name : BackEndStageNames()) names.push_back(std::move(name));
+  return names;
 }
 
+std::vector<std::string> FramePipeline::FrontEndStageNames() {
+  return {"rectify", "disparity", "depth", "ground", "labeling", "roi"};
+}
+
+std::vector<std::string> FramePipeline::BackEndStageNames() { return {"detector", "verifier"}; }
+
 const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingRecorder* timing) {
+  ProcessFrontEnd(images, timing);
+  return ProcessBackEnd(&own_, images, timing);
+}
+
+const FrameOutput& FramePipeline::ProcessFrontEnd(const StereoImages& images,
+                                                  TimingRecorder* timing) {
   {
     ScopedStageTimer t(timing, "rectify");
     // Matching and depth need gray only; converting before the remap saves two thirds of it.
@@ -97,37 +109,44 @@ const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingReco
       out_.rois_raw.push_back(rectifier_.BoxRectifiedToRaw(roi.box));
     }
   }
+  return out_;
+}
+
+const FrameOutput& FramePipeline::ProcessBackEnd(BackEnd* back, const StereoImages& images,
+                                                 TimingRecorder* timing) {
   out_.candidates.clear();
   out_.detections.clear();
   out_.detector.detections.clear();  // cleared, not replaced: its buffer serves the next frame
   out_.detector.windows_compared = 0;
   out_.detector.maxima = 0;
   out_.proposals.proposals.clear();
-  if (!detector_) return out_;
+  if (!back->detector_) return out_;
   {
     ScopedStageTimer t(timing, "detector");
-    detector_->Detect(
+    back->detector_->Detect(
         {out_.depth.depth_m, &out_.rois.rois, out_.ground.plane, rectifier_.geometry()},
-        &detector_scratch_, &out_.detector);
+        &back->detector_scratch_, &out_.detector);
     // Appearance proposals only where an appearance classifier can score them.
-    if (verifier_) {
+    if (back->verifier_) {
       detector::ProposePeople(
           {&out_.labels.object_points, &out_.rois.point_roi, &out_.rois.rois, out_.ground.plane,
-           rectifier_.geometry(), detector_->bank().full_body_aspect},
-          config_.proposals, &proposal_scratch_, &out_.proposals);
+           rectifier_.geometry(), back->detector_->bank().full_body_aspect},
+          back->config_.proposals, &back->proposal_scratch_, &out_.proposals);
     }
   }
   {
     ScopedStageTimer t(timing, "verifier");
-    Decide(images);
+    Decide(back, images);
   }
   return out_;
 }
 
-void FramePipeline::Decide(const StereoImages& images) {
-  const pipeline::DecisionOptions& rule = config_.decision;
-  const bool has_verifier = verifier_ != nullptr;
-  const double aspect = detector_->bank().full_body_aspect;
+void FramePipeline::Decide(BackEnd* back, const StereoImages& images) {
+  const PipelineConfig& config = back->config_;
+  const pipeline::DecisionOptions& rule = config.decision;
+  verifier::Verifier* const verifier = back->verifier_.get();
+  const bool has_verifier = verifier != nullptr;
+  const double aspect = back->detector_->bank().full_body_aspect;
   auto decide = [&](FrameDetection* fd) {
     const bool proposal = fd->source == CandidateSource::kProposal;
     // A proposal has no template score for the depth thresholds to judge: the verifier
@@ -136,9 +155,9 @@ void FramePipeline::Decide(const StereoImages& images) {
         proposal ? pipeline::DecisionResult{pipeline::Decision::kNeedsAppearance, 0.0}
                  : pipeline::DecideOnDepth(rule, fd->depth_score, has_verifier);
     if (r.decision == pipeline::Decision::kNeedsAppearance) {
-      const verifier::VerifierScore v = verifier_->Score(
+      const verifier::VerifierScore v = verifier->Score(
           images.left, fd->full_body_raw,
-          proposal ? config_.verifier.proposal_candidates : config_.verifier.candidates);
+          proposal ? config.verifier.proposal_candidates : config.verifier.candidates);
       if (proposal && v.score >= 0) {
         // A proposal's box is the best candidate's, at the bank's aspect about its centre.
         const cv::Rect2d& b = v.best_box;
@@ -177,16 +196,15 @@ void FramePipeline::Decide(const StereoImages& images) {
     bool duplicate = false;
     for (size_t i = 0; i < templates && !duplicate; ++i) {
       const FrameDetection& t = out_.candidates[i];
-      duplicate =
-          t.decision != pipeline::Decision::kRejectedByDepth &&
-          detector::IoU(t.full_body_raw, fd.full_body_raw) > config_.proposals.duplicate_iou;
+      duplicate = t.decision != pipeline::Decision::kRejectedByDepth &&
+                  detector::IoU(t.full_body_raw, fd.full_body_raw) > config.proposals.duplicate_iou;
     }
     if (duplicate) continue;
     fd.depth_score = rule.proposal_depth_score;
     decide(&fd);
     out_.candidates.push_back(fd);
   }
-  std::vector<const FrameDetection*>& kept = kept_;
+  std::vector<const FrameDetection*>& kept = back->kept_;
   kept.clear();
   for (const FrameDetection& fd : out_.candidates) {
     if (pipeline::IsKept(fd.decision)) kept.push_back(&fd);
@@ -205,7 +223,7 @@ void FramePipeline::Decide(const StereoImages& images) {
           k.source == CandidateSource::kTemplate && fd->source == CandidateSource::kTemplate;
       duplicate =
           duplicate || (!both_templates && detector::IoU(k.full_body_raw, fd->full_body_raw) >
-                                               config_.proposals.duplicate_iou);
+                                               config.proposals.duplicate_iou);
     }
     if (!duplicate) out_.detections.push_back(*fd);
   }

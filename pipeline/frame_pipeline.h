@@ -14,6 +14,7 @@
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
 #include "io/sequence.h"
+#include "pipeline/back_end.h"
 #include "pipeline/decision_rule.h"
 #include "pipeline/pipeline_config.h"
 #include "pipeline/timing.h"
@@ -82,6 +83,16 @@ class FramePipeline {
   // allocated and touched by the constructor.
   // `timing` may be null.
   const FrameOutput& Process(const io::StereoImages& images, TimingRecorder* timing);
+  // Process in two halves: the front-end (rectify to ROIs; the ground plane tracks from frame to
+  // frame), then a back-end on its output, this pipeline's own (Process) or another (`back`,
+  // built with a config whose front-end options are this pipeline's). ProcessBackEnd overwrites
+  // the back-end's part of the result: the candidates, detections, detector and proposals.
+  const FrameOutput& ProcessFrontEnd(const io::StereoImages& images, TimingRecorder* timing);
+  const FrameOutput& ProcessBackEnd(BackEnd* back, const io::StereoImages& images,
+                                    TimingRecorder* timing);
+  // The front-end's timing columns (the first of StageNames), and the back-end's.
+  static std::vector<std::string> FrontEndStageNames();
+  static std::vector<std::string> BackEndStageNames();
 
   const stereo::Rectifier& rectifier() const { return rectifier_; }
   // The disparity options with `auto` resolved for this rig (stereo::ResolveForRig).
@@ -95,14 +106,11 @@ class FramePipeline {
   groundplane::GroundPlaneEstimator ground_;
   groundplane::StructureLabeler labeler_;
   detector::RoiExtractor roi_;
-  std::optional<detector::UpperBodyDetector> detector_;
-  std::unique_ptr<verifier::Verifier> verifier_;
+  BackEnd own_;
   FrameOutput out_;
-  detector::ProposalScratch proposal_scratch_;
-  detector::DetectorScratch detector_scratch_;
-  std::vector<const FrameDetection*> kept_;  // Decide's, by score
-  // Decides the candidates (decision rule, verifier), fills out_.candidates and detections.
-  void Decide(const io::StereoImages& images);
+  // Decides the candidates (back's decision rule and verifier), fills out_.candidates and
+  // detections.
+  void Decide(BackEnd* back, const io::StereoImages& images);
   // Allocates and first touches the per-pixel buffers (the stages' and SGBM's own; depth's
   // alone are 5 MB at 640x480) while the pipeline is built, so that they do not fall in its
   // first frame: a fresh 4 KB page cost about 13 us on the machine measured (issue 17).

@@ -10,7 +10,7 @@
 #include <stdexcept>
 
 #include "io/annotated_frames.h"
-#include "pipeline/frame_loop.h"
+#include "pipeline/back_end.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/timing.h"
 
@@ -114,43 +114,79 @@ double VariantRun::MeanMs(const std::string& stage) const {
   return it == stages.end() ? -1.0 : mean_ms[it - stages.begin()];
 }
 
-VariantRun RunDetectorVariant(const std::string& label, const std::vector<AnnotatedFrame>& frames,
-                              const PipelineConfig& config, calib::StereoRig rig,
-                              const detector::TemplateBank& bank,
-                              const std::string& verifier_weights,
-                              const ComparisonRunOptions& options) {
+std::vector<VariantRun> RunDetectorVariants(const std::vector<DetectorVariant>& variants,
+                                            const std::vector<AnnotatedFrame>& frames,
+                                            calib::StereoRig rig,
+                                            const ComparisonRunOptions& options) {
   options.Check();
-  VariantRun run;
-  run.label = label;
-  run.has_verifier = config.verifier.kind != verifier::VerifierKind::kNone;
-  std::vector<TimingRecorder> passes(options.passes, TimingRecorder(FramePipeline::StageNames()));
+  const size_t n = variants.size();
+  std::vector<VariantRun> runs(n);
+  std::vector<BackEnd> backs;
+  backs.reserve(n);
+  for (size_t v = 0; v < n; ++v) {
+    if (variants[v].bank == nullptr) {
+      throw std::invalid_argument("RunDetectorVariants: variant '" + variants[v].label +
+                                  "' has no template bank");
+    }
+    runs[v].label = variants[v].label;
+    runs[v].has_verifier = variants[v].config.verifier.kind != verifier::VerifierKind::kNone;
+    backs.emplace_back(variants[v].config, *variants[v].bank, variants[v].verifier_weights);
+  }
+  if (n == 0) return runs;
+  const std::vector<std::string> front_stages = FramePipeline::FrontEndStageNames();
+  std::vector<std::vector<TimingRecorder>> passes(
+      n, std::vector<TimingRecorder>(options.passes, TimingRecorder(FramePipeline::StageNames())));
+  TimingRecorder front_timing(front_stages);
   EvaluationOptions miss_matching;
   miss_matching.min_height_px = options.miss_min_height_px;
-  std::vector<Miss> misses;
-  FrameLoop loop(config, std::move(rig), bank, verifier_weights);
-  const std::vector<FramePaths> paths = PathsOf(frames);
+  std::vector<std::vector<Miss>> misses(n);
+  std::unique_ptr<FramePipeline> front;  // built at the first frame: the rig may learn its size
   for (int pass = 0; pass < options.passes; ++pass) {
-    size_t next = 0;  // every frame is processed (a skip throws), so frames[next] is this one
-    loop.Run(
-        paths, &passes[pass],
-        [&](const FrameInfo&, const StereoImages&, const FrameOutput& out) {
-          const AnnotatedFrame& frame = frames[next++];
-          if (pass > 0) return;
+    for (const AnnotatedFrame& frame : frames) {
+      const StereoImages images = ReadStereoImages(frame.paths);
+      if (!front) {
+        calib::CheckImageSize(rig, images.left.size(), frame.paths.left);
+        if (rig.image_size.empty()) rig.image_size = images.left.size();
+        front = std::make_unique<FramePipeline>(variants.front().config, rig, std::nullopt);
+      } else if (images.left.size() != rig.image_size) {
+        throw std::invalid_argument(
+            frame.paths.left + ": image is " + std::to_string(images.left.cols) + "x" +
+            std::to_string(images.left.rows) + ", the sequence is " +
+            std::to_string(rig.image_size.width) + "x" + std::to_string(rig.image_size.height));
+      }
+      const std::string& name = frame.paths.annotation_name;
+      try {
+        front_timing.BeginFrame(name);
+        front->ProcessFrontEnd(images, &front_timing);
+        front_timing.EndFrame();
+        const std::vector<double> front_ms = front_timing.LastFrameMs();
+        for (size_t v = 0; v < n; ++v) {
+          TimingRecorder& timing = passes[v][pass];
+          timing.BeginFrame(name);
+          for (size_t s = 0; s < front_stages.size(); ++s) timing.Add(front_stages[s], front_ms[s]);
+          const FrameOutput& out = front->ProcessBackEnd(&backs[v], images, &timing);
+          timing.EndFrame();
+          if (pass > 0) continue;
           const std::vector<Miss> m = AttributeMisses(frame.paths.index, frame.boxes, out,
-                                                      loop.pipeline()->rectifier(), miss_matching);
-          misses.insert(misses.end(), m.begin(), m.end());
+                                                      front->rectifier(), miss_matching);
+          misses[v].insert(misses[v].end(), m.begin(), m.end());
           IdlFrame idl;
-          idl.name = frame.paths.annotation_name;
+          idl.name = name;
           for (const FrameDetection& d : out.detections) {
             idl.boxes.push_back({d.full_body_raw, d.detection.score, true});
           }
-          run.detections.push_back(std::move(idl));
-        },
-        ThrowOnSkip);
+          runs[v].detections.push_back(std::move(idl));
+        }
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(frame.paths.left + ": processing failed: " + e.what());
+      }
+    }
   }
-  FillFastestPassTiming(passes, &run);
-  run.miss_counts = CountMisses(misses);
-  return run;
+  for (size_t v = 0; v < n; ++v) {
+    FillFastestPassTiming(passes[v], &runs[v]);
+    runs[v].miss_counts = CountMisses(misses[v]);
+  }
+  return runs;
 }
 
 std::string MissTable(const std::vector<VariantRun>& runs, double min_height_px) {

@@ -64,15 +64,26 @@ struct VariantRun {
   double MeanMs(const std::string& stage) const;  // -1 when the variant has no such stage
 };
 
-// The frame loop (app/frame_pipeline.h) with `bank` and config.verifier over `frames`. The rig
-// learns its image size from the first frame when it lacks one. Throws what the pipeline and the
-// image reader throw (std::invalid_argument naming the file).
-VariantRun RunDetectorVariant(const std::string& label,
-                              const std::vector<io::AnnotatedFrame>& frames,
-                              const pipeline::PipelineConfig& config, calib::StereoRig rig,
-                              const detector::TemplateBank& bank,
-                              const std::string& verifier_weights,
-                              const ComparisonRunOptions& options);
+// One detector variant: a bank, a verifier and a decision rule on the shared front-end.
+struct DetectorVariant {
+  std::string label;
+  // Its detector, proposals, verifier and decision options are its own; the front-end's
+  // (rectifier to roi) are the first variant's for all.
+  pipeline::PipelineConfig config;
+  const detector::TemplateBank* bank = nullptr;  // not null
+  std::string verifier_weights;                  // for jointdeep
+};
+
+// The frame pipeline (pipeline/frame_pipeline.h) over `frames`, its stereo front-end once per
+// frame and pass, then each variant's back-end on it (pipeline/back_end.h): each run's detections
+// are those of the variant's own `stereoped run`, at one front-end's cost instead of one per
+// variant. The timing columns of the front-end are that shared pass's. The rig learns its image
+// size from the first frame when it lacks one. Throws what the pipeline and the image reader
+// throw (std::invalid_argument naming the file).
+std::vector<VariantRun> RunDetectorVariants(const std::vector<DetectorVariant>& variants,
+                                            const std::vector<io::AnnotatedFrame>& frames,
+                                            calib::StereoRig rig,
+                                            const ComparisonRunOptions& options);
 
 // OpenCV's stock HOG people detector on the raw left images (as `stereoped hog-detect`); one
 // timing column "hog" (the detector on one image; reading excluded).

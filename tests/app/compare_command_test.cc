@@ -9,7 +9,11 @@
 
 #include "app/commands.h"
 #include "eval/evaluation.h"
+#include "io/annotated_frames.h"
 #include "io/idl.h"
+#include "io/rig_io.h"
+#include "io/template_bank_io.h"
+#include "pipeline/pipeline_config.h"
 #include "reports/comparison.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
@@ -184,6 +188,53 @@ TEST_F(CompareCommand, BadVariantOrWeightsFailBeforeWritingAnything) {
   EXPECT_EQ(o.code, kExitError);
   EXPECT_NE(o.log.find("bad.weights"), std::string::npos) << o.log;
   EXPECT_FALSE(fs::exists(dir + "/b"));
+}
+
+// The variants share one front-end per frame: each gets the detections of its own run alone,
+// in any order, and its miss attribution too; the front-end columns are the shared pass's.
+TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
+  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
+  const std::vector<AnnotatedFrame> frames = FindAnnotatedFrames(
+      DataPath(kBahnhofPairs), 1, 2, annotations, DataPath(kBahnhofAnnotations));
+  const calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
+  const detector::TemplateBank weighted =
+      io::ReadAnyTemplateBank(stereoped::testing::ProjectDataPath("templates/weighted.yaml"));
+  const detector::TemplateBank orientation =
+      io::ReadAnyTemplateBank(stereoped::testing::ProjectDataPath("templates/orientation.yaml"));
+  const std::string weights = stereoped::testing::ProjectDataPath("verifier/jointdeep.weights");
+  pipeline::PipelineConfig none, jointdeep;
+  none.verifier.kind = verifier::VerifierKind::kNone;
+  jointdeep.verifier.kind = verifier::VerifierKind::kJointDeep;
+  const std::vector<DetectorVariant> variants = {
+      {"weighted", none, &weighted, ""},
+      {"weighted+jointdeep", jointdeep, &weighted, weights},
+      {"orientation", none, &orientation, ""}};
+  ComparisonRunOptions options;
+  options.passes = 1;
+  const std::vector<VariantRun> shared = RunDetectorVariants(variants, frames, rig, options);
+  const std::vector<VariantRun> reversed =
+      RunDetectorVariants({variants[2], variants[1], variants[0]}, frames, rig, options);
+  ASSERT_EQ(shared.size(), 3u);
+  int detections = 0;
+  for (size_t v = 0; v < variants.size(); ++v) {
+    const VariantRun alone = RunDetectorVariants({variants[v]}, frames, rig, options).front();
+    for (const VariantRun* run : {&shared[v], &reversed[2 - v]}) {
+      EXPECT_EQ(run->label, variants[v].label);
+      ASSERT_EQ(run->detections.size(), frames.size());
+      for (size_t f = 0; f < frames.size(); ++f) {
+        EXPECT_EQ(IdlLine(run->detections[f], true), IdlLine(alone.detections[f], true))
+            << variants[v].label << " frame " << f;
+      }
+      EXPECT_EQ(run->miss_counts, alone.miss_counts) << variants[v].label;
+      EXPECT_EQ(run->has_verifier, v == 1);
+      EXPECT_EQ(run->timed_frames, 2);
+      EXPECT_GT(run->MeanMs("disparity"), 0.0);
+    }
+    for (const IdlFrame& f : alone.detections) detections += static_cast<int>(f.boxes.size());
+    // One front-end pass timed for all: the front-end columns agree across the variants.
+    EXPECT_EQ(shared[v].MeanMs("disparity"), shared[0].MeanMs("disparity"));
+  }
+  EXPECT_GT(detections, 0) << "nothing was compared";
 }
 
 TEST(Comparison, ParsesVariantLabels) {

@@ -1,0 +1,25 @@
+#include "pipeline/back_end.h"
+
+#include <stdexcept>
+
+#include "io/jointdeep_weights_io.h"
+
+namespace stereoped::pipeline {
+
+BackEnd::BackEnd(const PipelineConfig& config, std::optional<detector::TemplateBank> bank,
+                 const std::string& verifier_weights)
+    : config_(config) {
+  if (!bank) return;
+  detector_.emplace(std::move(*bank), config.detector);
+  if (config.verifier.kind == verifier::VerifierKind::kJointDeep) {
+    if (verifier_weights.empty()) {
+      throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
+    }
+    const verifier::JointDeepWeights weights = io::ReadJointDeepWeights(verifier_weights);
+    verifier_ = verifier::MakeVerifier(config.verifier, &weights);
+  } else {
+    verifier_ = verifier::MakeVerifier(config.verifier, nullptr);
+  }
+}
+
+}  // namespace stereoped::pipeline

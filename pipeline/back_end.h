@@ -1,0 +1,45 @@
+#pragma once
+// The stages after the ROIs: the depth template detector with its bank, the appearance proposals,
+// the verifier and the decision rule, with their options and buffers. A FramePipeline runs its
+// own; FramePipeline::ProcessBackEnd runs another on the same front-end's output, so that
+// variants that differ only here (banks, verifiers, decision rules: `stereoped compare`) share
+// one stereo front-end per frame.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "detector/person_proposals.h"
+#include "detector/template_bank.h"
+#include "detector/upper_body_detector.h"
+#include "pipeline/pipeline_config.h"
+#include "verifier/verifier.h"
+
+namespace stereoped::pipeline {
+
+struct FrameDetection;
+
+class BackEnd {
+ public:
+  // Without a bank there is no back-end: the frame stops after the ROIs (template training
+  // uses that). The verifier (config.verifier.kind) reads `verifier_weights` when it is
+  // jointdeep; proposals are made only when there is a verifier to score them. Uses config's
+  // detector, proposals, verifier and decision options. Throws std::invalid_argument for a
+  // missing or bad weights file.
+  BackEnd(const PipelineConfig& config, std::optional<detector::TemplateBank> bank,
+          const std::string& verifier_weights);
+
+  bool has_detector() const { return detector_.has_value(); }
+
+ private:
+  friend class FramePipeline;
+  PipelineConfig config_;
+  std::optional<detector::UpperBodyDetector> detector_;
+  std::unique_ptr<verifier::Verifier> verifier_;
+  detector::ProposalScratch proposal_scratch_;
+  detector::DetectorScratch detector_scratch_;
+  std::vector<const FrameDetection*> kept_;  // Decide's, by score
+};
+
+}  // namespace stereoped::pipeline
