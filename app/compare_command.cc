@@ -445,7 +445,9 @@ int Compare(CompareArgs args, const std::string& command_line) {
      << (args.passes > 1 ? "the fastest of passes 2.." + std::to_string(args.passes) +
                                " (the first pays for first-touch memory; detections come from it)"
                          : "the one pass")
-     << ", one core.\n\n"
+     << ", one core. The template variants share the stereo front-end (rectify to roi: one pass "
+        "per frame, the same columns in every row; the pass whose front-end was fastest), each "
+        "timed with its own detector and verifier.\n\n"
      << TimingTable(runs) << "\n"
      << "The paper's Table I beside ours (its numbers in brackets: i7-4790K core, Kinect depth, so "
         "no "

@@ -433,8 +433,8 @@ int RunFrames(RunArgs args, const std::string& command_line) {
               "matcher: scale {:.3f}{} ({}x{}), {} px search range at full resolution (nearest "
               "depth {:.2f} m); one disparity px spans {:.2f} m at 15 m",
               s, config.disparity.processing_scale == 0.0 ? " (auto)" : "",
-              static_cast<int>(std::lround(rectified.width * s)),
-              static_cast<int>(std::lround(rectified.height * s)), d.num_disparities_px,
+              // cv::resize's size: halves round to even (1241 px at 1/2 is 620).
+              cvRound(rectified.width * s), cvRound(rectified.height * s), d.num_disparities_px,
               f_b / (d.min_disparity_px + d.num_disparities_px), 15.0 * 15.0 / (f_b * s));
         },
         [&] {

@@ -18,19 +18,16 @@
 
 namespace stereoped::pipeline {
 
-struct FrameDetection;
-
 class BackEnd {
  public:
   // Without a bank there is no back-end: the frame stops after the ROIs (template training
   // uses that). The verifier (config.verifier.kind) reads `verifier_weights` when it is
   // jointdeep; proposals are made only when there is a verifier to score them. Uses config's
-  // detector, proposals, verifier and decision options. Throws std::invalid_argument for a
-  // missing or bad weights file.
+  // detector, proposals, verifier and decision options; checks the whole config first
+  // (PipelineConfig::Check). Throws std::invalid_argument naming the option, or for a missing
+  // or bad weights file.
   BackEnd(const PipelineConfig& config, std::optional<detector::TemplateBank> bank,
           const std::string& verifier_weights);
-
-  bool has_detector() const { return detector_.has_value(); }
 
  private:
   friend class FramePipeline;
@@ -39,7 +36,6 @@ class BackEnd {
   std::unique_ptr<verifier::Verifier> verifier_;
   detector::ProposalScratch proposal_scratch_;
   detector::DetectorScratch detector_scratch_;
-  std::vector<const FrameDetection*> kept_;  // Decide's, by score
 };
 
 }  // namespace stereoped::pipeline

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <opencv2/imgproc.hpp>
-#include <stdexcept>
 
 #include "detector/box_overlap.h"
 
@@ -13,16 +12,6 @@ using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
-namespace {
-
-// The back-end is built from the config after it is checked (the stages before it check their
-// own options as they are built).
-const PipelineConfig& Checked(const PipelineConfig& config) {
-  config.Check();
-  return config;
-}
-
-}  // namespace
 
 std::string CandidateSourceName(CandidateSource source) {
   return source == CandidateSource::kTemplate ? "template" : "proposal";
@@ -38,7 +27,7 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
       ground_(config.ground),
       labeler_(config.labeling),
       roi_(config.roi),
-      own_(Checked(config), std::move(bank), verifier_weights) {
+      own_(config, std::move(bank), verifier_weights) {  // checks the whole config
   PrepareFrameBuffers(rig.image_size);
 }
 
@@ -204,7 +193,7 @@ void FramePipeline::Decide(BackEnd* back, const StereoImages& images) {
     decide(&fd);
     out_.candidates.push_back(fd);
   }
-  std::vector<const FrameDetection*>& kept = back->kept_;
+  std::vector<const FrameDetection*>& kept = kept_;
   kept.clear();
   for (const FrameDetection& fd : out_.candidates) {
     if (pipeline::IsKept(fd.decision)) kept.push_back(&fd);

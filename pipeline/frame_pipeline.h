@@ -1,7 +1,6 @@
 #pragma once
 // The frame loop's stages, built once per rig and run once per frame.
 
-#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -108,6 +107,7 @@ class FramePipeline {
   detector::RoiExtractor roi_;
   BackEnd own_;
   FrameOutput out_;
+  std::vector<const FrameDetection*> kept_;  // Decide's, by score (into out_.candidates)
   // Decides the candidates (back's decision rule and verifier), fills out_.candidates and
   // detections.
   void Decide(BackEnd* back, const io::StereoImages& images);

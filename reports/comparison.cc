@@ -38,25 +38,45 @@ std::string Fixed(double v, int decimals) {
 
 std::string Percent(double v) { return Fixed(100.0 * v, 1) + " %"; }
 
-// The run's timing: the per-stage means of the fastest of passes[1..] by mean total (passes[0]
-// when it is the only one), with "total" last.
-void FillFastestPassTiming(const std::vector<TimingRecorder>& passes, VariantRun* run) {
+// The fastest of passes[1..] by mean total (passes[0] when it is the only one): the first pass
+// pays for first-touch memory.
+size_t FastestPass(const std::vector<TimingRecorder>& passes) {
   size_t best = 0;
   double best_total = std::numeric_limits<double>::infinity();
   for (size_t p = passes.size() > 1 ? 1 : 0; p < passes.size(); ++p) {
+    if (passes[p].frame_count() == 0) continue;
     const double total = passes[p].Summaries().back().mean_ms;
     if (total < best_total) {
       best_total = total;
       best = p;
     }
   }
+  return best;
+}
+
+// The run's timing: one pass's per-stage means, with "total" last.
+void FillPassTiming(const TimingRecorder& pass, VariantRun* run) {
   run->stages.clear();
   run->mean_ms.clear();
-  for (const TimingRecorder::StageSummary& s : passes[best].Summaries()) {
+  for (const TimingRecorder::StageSummary& s : pass.Summaries()) {
     run->stages.push_back(s.stage);
     run->mean_ms.push_back(s.mean_ms);
   }
-  run->timed_frames = passes[best].frame_count();
+  run->timed_frames = pass.frame_count();
+}
+
+void FillFastestPassTiming(const std::vector<TimingRecorder>& passes, VariantRun* run) {
+  FillPassTiming(passes[FastestPass(passes)], run);
+}
+
+// The config without its back-end's options, as YAML: what variants sharing a front-end share.
+std::string FrontEndYaml(PipelineConfig config) {
+  const PipelineConfig defaults;
+  config.detector = defaults.detector;
+  config.proposals = defaults.proposals;
+  config.verifier = defaults.verifier;
+  config.decision = defaults.decision;
+  return PipelineConfigToYaml(config);
 }
 
 // "-" for a stage the variant lacks.
@@ -133,15 +153,24 @@ std::vector<VariantRun> RunDetectorVariants(const std::vector<DetectorVariant>& 
     backs.emplace_back(variants[v].config, *variants[v].bank, variants[v].verifier_weights);
   }
   if (n == 0) return runs;
+  const std::string front_end = FrontEndYaml(variants.front().config);
+  for (const DetectorVariant& v : variants) {
+    if (FrontEndYaml(v.config) != front_end) {
+      throw std::invalid_argument("RunDetectorVariants: variant '" + v.label +
+                                  "' has front-end options (rectifier to roi) other than '" +
+                                  variants.front().label + "''s; the variants share one");
+    }
+  }
   const std::vector<std::string> front_stages = FramePipeline::FrontEndStageNames();
   std::vector<std::vector<TimingRecorder>> passes(
       n, std::vector<TimingRecorder>(options.passes, TimingRecorder(FramePipeline::StageNames())));
-  TimingRecorder front_timing(front_stages);
+  std::vector<TimingRecorder> front_passes(options.passes, TimingRecorder(front_stages));
   EvaluationOptions miss_matching;
   miss_matching.min_height_px = options.miss_min_height_px;
   std::vector<std::vector<Miss>> misses(n);
   std::unique_ptr<FramePipeline> front;  // built at the first frame: the rig may learn its size
   for (int pass = 0; pass < options.passes; ++pass) {
+    TimingRecorder& front_timing = front_passes[pass];
     for (const AnnotatedFrame& frame : frames) {
       const StereoImages images = ReadStereoImages(frame.paths);
       if (!front) {
@@ -155,35 +184,47 @@ std::vector<VariantRun> RunDetectorVariants(const std::vector<DetectorVariant>& 
             std::to_string(rig.image_size.width) + "x" + std::to_string(rig.image_size.height));
       }
       const std::string& name = frame.paths.annotation_name;
+      // As pipeline::FrameLoop reports a frame that fails (ThrowOnSkip).
+      auto failed = [&](const std::exception& e) {
+        return std::invalid_argument(frame.paths.left + ": processing failed: " + e.what());
+      };
       try {
         front_timing.BeginFrame(name);
         front->ProcessFrontEnd(images, &front_timing);
         front_timing.EndFrame();
-        const std::vector<double> front_ms = front_timing.LastFrameMs();
-        for (size_t v = 0; v < n; ++v) {
-          TimingRecorder& timing = passes[v][pass];
-          timing.BeginFrame(name);
-          for (size_t s = 0; s < front_stages.size(); ++s) timing.Add(front_stages[s], front_ms[s]);
-          const FrameOutput& out = front->ProcessBackEnd(&backs[v], images, &timing);
-          timing.EndFrame();
-          if (pass > 0) continue;
-          const std::vector<Miss> m = AttributeMisses(frame.paths.index, frame.boxes, out,
-                                                      front->rectifier(), miss_matching);
-          misses[v].insert(misses[v].end(), m.begin(), m.end());
-          IdlFrame idl;
-          idl.name = name;
-          for (const FrameDetection& d : out.detections) {
-            idl.boxes.push_back({d.full_body_raw, d.detection.score, true});
-          }
-          runs[v].detections.push_back(std::move(idl));
-        }
       } catch (const std::exception& e) {
-        throw std::invalid_argument(frame.paths.left + ": processing failed: " + e.what());
+        throw failed(e);
+      }
+      const std::vector<double> front_ms = front_timing.LastFrameMs();
+      for (size_t v = 0; v < n; ++v) {
+        TimingRecorder& timing = passes[v][pass];
+        timing.BeginFrame(name);
+        for (size_t s = 0; s < front_stages.size(); ++s) timing.Add(front_stages[s], front_ms[s]);
+        const FrameOutput* out = nullptr;
+        try {
+          out = &front->ProcessBackEnd(&backs[v], images, &timing);
+        } catch (const std::exception& e) {
+          throw failed(e);
+        }
+        timing.EndFrame();
+        if (pass > 0) continue;
+        const std::vector<Miss> m = AttributeMisses(frame.paths.index, frame.boxes, *out,
+                                                    front->rectifier(), miss_matching);
+        misses[v].insert(misses[v].end(), m.begin(), m.end());
+        IdlFrame idl;
+        idl.name = name;
+        for (const FrameDetection& d : out->detections) {
+          idl.boxes.push_back({d.full_body_raw, d.detection.score, true});
+        }
+        runs[v].detections.push_back(std::move(idl));
       }
     }
   }
+  // One pass for every variant, the one whose shared front-end was fastest: the front-end
+  // columns are then the same in every row.
+  const size_t timed = FastestPass(front_passes);
   for (size_t v = 0; v < n; ++v) {
-    FillFastestPassTiming(passes[v], &runs[v]);
+    FillPassTiming(passes[v][timed], &runs[v]);
     runs[v].miss_counts = CountMisses(misses[v]);
   }
   return runs;

@@ -77,9 +77,11 @@ struct DetectorVariant {
 // The frame pipeline (pipeline/frame_pipeline.h) over `frames`, its stereo front-end once per
 // frame and pass, then each variant's back-end on it (pipeline/back_end.h): each run's detections
 // are those of the variant's own `stereoped run`, at one front-end's cost instead of one per
-// variant. The timing columns of the front-end are that shared pass's. The rig learns its image
-// size from the first frame when it lacks one. Throws what the pipeline and the image reader
-// throw (std::invalid_argument naming the file).
+// variant. Every run is timed on the same pass (the one whose front-end was fastest, as
+// ComparisonRunOptions::passes says), so the front-end columns are the same in every row. The
+// rig learns its image size from the first frame when it lacks one. Throws std::invalid_argument
+// for variants whose front-end options differ, and what the pipeline and the image reader throw
+// (naming the file).
 std::vector<VariantRun> RunDetectorVariants(const std::vector<DetectorVariant>& variants,
                                             const std::vector<io::AnnotatedFrame>& frames,
                                             calib::StereoRig rig,

@@ -13,6 +13,7 @@
 #include "io/idl.h"
 #include "io/rig_io.h"
 #include "io/template_bank_io.h"
+#include "pipeline/frame_loop.h"
 #include "pipeline/pipeline_config.h"
 #include "reports/comparison.h"
 #include "tests/support/cli_capture.h"
@@ -202,23 +203,33 @@ TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
   const detector::TemplateBank orientation =
       io::ReadAnyTemplateBank(stereoped::testing::ProjectDataPath("templates/orientation.yaml"));
   const std::string weights = stereoped::testing::ProjectDataPath("verifier/jointdeep.weights");
-  pipeline::PipelineConfig none, jointdeep;
+  pipeline::PipelineConfig none, jointdeep, paper_low, paper_high;
   none.verifier.kind = verifier::VerifierKind::kNone;
   jointdeep.verifier.kind = verifier::VerifierKind::kJointDeep;
+  // Two that differ only in the decision rule's options (the soft-threshold study's variants).
+  paper_low = jointdeep;
+  paper_low.decision.rule = pipeline::DecisionRule::kPaper;
+  paper_low.decision.th_soft = paper_low.decision.th_hard;
+  paper_high = paper_low;
+  paper_high.decision.th_soft = 0.99;
   const std::vector<DetectorVariant> variants = {
       {"weighted", none, &weighted, ""},
       {"weighted+jointdeep", jointdeep, &weighted, weights},
-      {"orientation", none, &orientation, ""}};
+      {"orientation", none, &orientation, ""},
+      {"paper th_soft = th_hard", paper_low, &weighted, weights},
+      {"paper th_soft 0.99", paper_high, &weighted, weights}};
+
   ComparisonRunOptions options;
   options.passes = 1;
   const std::vector<VariantRun> shared = RunDetectorVariants(variants, frames, rig, options);
-  const std::vector<VariantRun> reversed =
-      RunDetectorVariants({variants[2], variants[1], variants[0]}, frames, rig, options);
-  ASSERT_EQ(shared.size(), 3u);
+  const std::vector<DetectorVariant> backwards(variants.rbegin(), variants.rend());
+  const std::vector<VariantRun> reversed = RunDetectorVariants(backwards, frames, rig, options);
+  const size_t n = variants.size();
+  ASSERT_EQ(shared.size(), n);
   int detections = 0;
   for (size_t v = 0; v < variants.size(); ++v) {
     const VariantRun alone = RunDetectorVariants({variants[v]}, frames, rig, options).front();
-    for (const VariantRun* run : {&shared[v], &reversed[2 - v]}) {
+    for (const VariantRun* run : {&shared[v], &reversed[n - 1 - v]}) {
       EXPECT_EQ(run->label, variants[v].label);
       ASSERT_EQ(run->detections.size(), frames.size());
       for (size_t f = 0; f < frames.size(); ++f) {
@@ -226,7 +237,7 @@ TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
             << variants[v].label << " frame " << f;
       }
       EXPECT_EQ(run->miss_counts, alone.miss_counts) << variants[v].label;
-      EXPECT_EQ(run->has_verifier, v == 1);
+      EXPECT_EQ(run->has_verifier, v != 0 && v != 2);
       EXPECT_EQ(run->timed_frames, 2);
       EXPECT_GT(run->MeanMs("disparity"), 0.0);
     }
@@ -235,6 +246,34 @@ TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
     EXPECT_EQ(shared[v].MeanMs("disparity"), shared[0].MeanMs("disparity"));
   }
   EXPECT_GT(detections, 0) << "nothing was compared";
+  // Only the verifier decides between the paper rule's thresholds: the two differ here.
+  EXPECT_NE(IdlText(shared[3].detections, true), IdlText(shared[4].detections, true));
+  // What `stereoped run` computes: the frame loop with the variant's own whole pipeline.
+  for (const size_t v : {size_t{1}, size_t{4}}) {
+    pipeline::FrameLoop loop(variants[v].config, rig, *variants[v].bank, weights);
+    std::vector<std::string> lines;
+    loop.Run(
+        PathsOf(frames), nullptr,
+        [&](const FrameInfo&, const StereoImages&, const pipeline::FrameOutput& out) {
+          IdlFrame idl;
+          idl.name = frames[lines.size()].paths.annotation_name;
+          for (const pipeline::FrameDetection& d : out.detections) {
+            idl.boxes.push_back({d.full_body_raw, d.detection.score, true});
+          }
+          lines.push_back(IdlLine(idl, true));
+        },
+        pipeline::ThrowOnSkip);
+    ASSERT_EQ(lines.size(), frames.size());
+    for (size_t f = 0; f < frames.size(); ++f) {
+      EXPECT_EQ(IdlLine(shared[v].detections[f], true), lines[f]) << variants[v].label;
+    }
+  }
+  // Variants with another front-end cannot share one.
+  pipeline::PipelineConfig other_front = none;
+  other_front.roi.max_distance_m += 1.0;
+  EXPECT_THROW(RunDetectorVariants({variants[0], {"far ROIs", other_front, &weighted, ""}}, frames,
+                                   rig, options),
+               std::invalid_argument);
 }
 
 TEST(Comparison, ParsesVariantLabels) {
