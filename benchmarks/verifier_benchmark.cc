@@ -31,30 +31,27 @@ const cv::Mat& Frame() {
 // A person in Bahnhof frame 1 (annotation (293, 151, 354, 325)).
 const cv::Rect2d kPerson(293, 151, 61, 174);
 
-void BM_JointDeepForward(benchmark::State& state) {
+// One pass of the network over a person's window: Forward (float, training's) or Score (the
+// scoring pass: the convolution in bfloat16 where the CPU has AVX512_BF16, else Forward).
+void RunPass(benchmark::State& state, bool score) {
   cv::setNumThreads(1);
   const JointDeepWeights w = RandomWeights();
   const JointDeepNetwork net(w.arch, w.params);
   const std::vector<float> input = MakeJointDeepInput(Frame(), kPerson, w.input);
   JointDeepActivations act;
-  for (auto _ : state) benchmark::DoNotOptimize(net.Forward(input.data(), &act));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(score ? net.Score(input.data(), &act)
+                                   : net.Forward(input.data(), &act));
+  }
   state.counters["GFLOP/s"] =
       benchmark::Counter(2.0 * net.ForwardMacs(), benchmark::Counter::kIsIterationInvariantRate);
+  if (score) state.SetLabel(ConvGemmPath());
 }
+
+void BM_JointDeepForward(benchmark::State& state) { RunPass(state, false); }
 BENCHMARK(BM_JointDeepForward)->Unit(benchmark::kMicrosecond);
 
-// The scoring pass: the convolution in bfloat16 where the CPU has AVX512_BF16 (else Forward).
-void BM_JointDeepScore(benchmark::State& state) {
-  cv::setNumThreads(1);
-  const JointDeepWeights w = RandomWeights();
-  const JointDeepNetwork net(w.arch, w.params);
-  const std::vector<float> input = MakeJointDeepInput(Frame(), kPerson, w.input);
-  JointDeepActivations act;
-  for (auto _ : state) benchmark::DoNotOptimize(net.Score(input.data(), &act));
-  state.counters["GFLOP/s"] =
-      benchmark::Counter(2.0 * net.ForwardMacs(), benchmark::Counter::kIsIterationInvariantRate);
-  state.SetLabel(ConvGemmPath());
-}
+void BM_JointDeepScore(benchmark::State& state) { RunPass(state, true); }
 BENCHMARK(BM_JointDeepScore)->Unit(benchmark::kMicrosecond);
 
 void BM_JointDeepInput(benchmark::State& state) {

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 // clang says it through __has_feature, GCC through __SANITIZE_ADDRESS__.
 #if defined(__SANITIZE_ADDRESS__)
@@ -52,19 +53,29 @@ struct Path {
   Bf16Conv bf16 = nullptr;
 };
 
+// Whether this CPU has what a path's kernels need (compiled in or not).
+bool CpuSupports(const std::string& path) {
+  __builtin_cpu_init();
+  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
+  if (path == "avx512") return avx512;
+  if (path == "avx512_bf16") {
+    return avx512 && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
+           __builtin_cpu_supports("avx512bf16");
+  }
+  if (path == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return path == "generic";
+}
+
 Path Choose() {
   const char* forced = std::getenv("STEREOPED_CPU");
   const auto allowed = [&](const char* name) {
     return forced == nullptr || *forced == '\0' || std::strcmp(forced, name) == 0;
   };
-  __builtin_cpu_init();
 #ifdef STEREOPED_HAVE_GEMM_AVX512
-  if ((allowed("avx512") || allowed("avx512_bf16")) && __builtin_cpu_supports("avx512f") &&
-      __builtin_cpu_supports("avx512dq")) {
+  if ((allowed("avx512") || allowed("avx512_bf16")) && CpuSupports("avx512")) {
     Path path{"avx512", stereoped_conv_gemm_avx512, stereoped_conv_gemm_abt_avx512};
 #ifdef STEREOPED_HAVE_CONV_BF16
-    if (allowed("avx512_bf16") && __builtin_cpu_supports("avx512bw") &&
-        __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512bf16")) {
+    if (allowed("avx512_bf16") && CpuSupports("avx512_bf16")) {
       path.name = "avx512_bf16";
       path.bf16 = stereoped_conv_abs_tanh_bf16;
     }
@@ -73,7 +84,7 @@ Path Choose() {
   }
 #endif
 #ifdef STEREOPED_HAVE_GEMM_AVX2
-  if (allowed("avx2") && __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) {
+  if (allowed("avx2") && CpuSupports("avx2")) {
     return {"avx2", stereoped_conv_gemm_avx2, stereoped_conv_gemm_abt_avx2};
   }
 #endif
@@ -132,6 +143,20 @@ void ConvGemmAddABt(int m, int n, int k, const float* a, const float* b, float* 
 }
 
 std::string ConvGemmPath() { return Chosen().name; }
+
+bool ConvPathAvailable(const std::string& path) {
+  bool built = path == "generic";
+#ifdef STEREOPED_HAVE_GEMM_AVX2
+  built = built || path == "avx2";
+#endif
+#ifdef STEREOPED_HAVE_GEMM_AVX512
+  built = built || path == "avx512";
+#endif
+#ifdef STEREOPED_HAVE_CONV_BF16
+  built = built || path == "avx512_bf16";
+#endif
+  return built && CpuSupports(path);
+}
 
 bool HaveConvBf16() { return Chosen().bf16 != nullptr; }
 

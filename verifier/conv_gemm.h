@@ -26,6 +26,9 @@ void ConvTanhGemm(int m, int n, int k, const float* a, const float* b, const flo
 void ConvGemmAddABt(int m, int n, int k, const float* a, const float* b, float* c);
 // "avx512_bf16", "avx512", "avx2" or "generic": the path these take.
 std::string ConvGemmPath();
+// Whether `path` (a STEREOPED_CPU name) is built into this binary and this CPU can run it: what
+// STEREOPED_CPU=path gets instead of being ignored.
+bool ConvPathAvailable(const std::string& path);
 
 // Whether ConvAbsTanhBf16 can run here (the "avx512_bf16" path).
 bool HaveConvBf16();

@@ -207,27 +207,14 @@ TEST(HogVerifier, PersonOutscoresBackground) {
   EXPECT_LE(tiny.score, 1.0);
 }
 
-// Whether this CPU has what a STEREOPED_CPU path needs (verifier/conv_gemm.cc).
-bool CpuHasPath(const std::string& path) {
-  __builtin_cpu_init();
-  const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq");
-  if (path == "avx512") return avx512;
-  if (path == "avx512_bf16") {
-    return avx512 && __builtin_cpu_supports("avx512bw") && __builtin_cpu_supports("avx512vl") &&
-           __builtin_cpu_supports("avx512bf16");
-  }
-  if (path == "avx2") return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  return path == "generic";
-}
-
 // The hot loop picks its instruction set at run time; STEREOPED_CPU forces one (ctest runs this
 // suite once more with STEREOPED_CPU=generic, so the portable path is tested on any machine).
 TEST(ConvGemm, TheForcedPathIsTakenAndEveryPathComputesTheSameProduct) {
   const char* forced = std::getenv("STEREOPED_CPU");
   if (forced != nullptr && *forced != '\0') {
-    if (CpuHasPath(forced)) {
+    if (ConvPathAvailable(forced)) {
       EXPECT_EQ(ConvGemmPath(), forced);
-    } else {  // ignored: the best path the CPU has
+    } else {  // ignored: the best path there is
       EXPECT_NE(ConvGemmPath(), forced);
     }
   }
