@@ -436,6 +436,17 @@ int RunFrames(RunArgs args, const std::string& command_line) {
               // cv::resize's size: halves round to even (1241 px at 1/2 is 620).
               cvRound(rectified.width * s), cvRound(rectified.height * s), d.num_disparities_px,
               f_b / (d.min_disparity_px + d.num_disparities_px), 15.0 * 15.0 / (f_b * s));
+          const groundplane::GroundPlaneOptions& gp = p.ground_options();
+          run["ground"] = {{"max_range_m", gp.max_range_m},
+                           {"depth_noise_per_m2", gp.depth_noise_per_m2},
+                           {"range_was_auto", config.ground.max_range_m == 0.0},
+                           {"noise_was_auto", config.ground.depth_noise_per_m2 == 0.0}};
+          if (gp.mode == groundplane::GroundMode::kEstimated) {
+            spdlog::info("ground: candidates to {:.1f} m{}, depth noise {:.5f} z^2{}",
+                         gp.max_range_m, config.ground.max_range_m == 0.0 ? " (auto)" : "",
+                         gp.depth_noise_per_m2,
+                         config.ground.depth_noise_per_m2 == 0.0 ? " (auto)" : "");
+          }
         },
         [&] {
           timing_csv.WriteLine(timing.CsvRow(static_cast<size_t>(timing.frame_count() - 1)));
@@ -525,7 +536,7 @@ int RunRun(int argc, char** argv) {
       "a folder in use by another run is refused): detections.idl, detections.jsonl (a line per\n"
       "frame, written as it is done), timing.csv (a row per frame), timing.json, config.yaml and\n"
       "run.json (the command, inputs, version, frames done, whether it was interrupted, the\n"
-      "rectified camera and the matcher's scale and range).\n"
+      "rectified camera, the matcher's scale and range, the ground candidates' range).\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current frame with every file complete (exit\n"
       "130). Exit codes: 0 ok, 1 bad input, 2 bad command line, 3 some frames skipped.",
       "stereoped run"};

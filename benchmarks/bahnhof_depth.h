@@ -9,6 +9,7 @@
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
+#include "stereo/matcher_resolution.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::bench {
@@ -17,6 +18,7 @@ struct BahnhofDepth {
   stereo::RectifiedGeometry geometry;
   cv::Mat depth_m;
   cv::Mat points;
+  double disparity_at_1m_px = 0.0;  // the matcher's, for the ground estimator
 };
 
 inline const BahnhofDepth& BahnhofDepthFrame3() {
@@ -28,13 +30,12 @@ inline const BahnhofDepth& BahnhofDepthFrame3() {
     const stereo::RectifiedPair pair =
         rectifier.Rectify(io::ReadImage(BahnhofImage(3, 0), io::ImageMode::kGray),
                           io::ReadImage(BahnhofImage(3, 1), io::ImageMode::kGray));
-    const cv::Mat disparity =
-        stereo::DisparityEstimator(stereo::DisparityOptions{}, rectifier.geometry())
-            .Compute(pair.left, pair.right)
-            .disparity_px;
+    const stereo::DisparityEstimator matcher(stereo::DisparityOptions{}, rectifier.geometry());
+    const cv::Mat disparity = matcher.Compute(pair.left, pair.right).disparity_px;
     const stereo::DepthResult depth =
         stereo::DepthProjector(rectifier.geometry(), stereo::DepthOptions{}).Project(disparity);
-    return BahnhofDepth{rectifier.geometry(), depth.depth_m, depth.points};
+    return BahnhofDepth{rectifier.geometry(), depth.depth_m, depth.points,
+                        stereo::DisparityAt1mPx(matcher.options(), rectifier.geometry())};
   }();
   return frame;
 }

@@ -34,7 +34,8 @@ const Frame& BahnhofFrame() {
     Frame f;
     f.geometry = d.geometry;
     f.depth = d.depth_m;
-    groundplane::GroundPlaneEstimator estimator{groundplane::GroundPlaneOptions{}};
+    groundplane::GroundPlaneEstimator estimator{groundplane::GroundPlaneOptions{},
+                                                d.disparity_at_1m_px};
     f.plane = estimator.Estimate({d.points, f.geometry.f_px}).plane;
     f.labels = groundplane::StructureLabeler{groundplane::StructureLabelerOptions{}}.Label(
         {d.points, f.geometry.f_px, f.plane});

@@ -18,17 +18,19 @@ namespace {
 struct Frame {
   cv::Mat points;
   double f_px;
+  double disparity_at_1m_px;
 };
 
 const Frame& BahnhofFrame() {
   static const Frame frame{bench::BahnhofDepthFrame3().points,
-                           bench::BahnhofDepthFrame3().geometry.f_px};
+                           bench::BahnhofDepthFrame3().geometry.f_px,
+                           bench::BahnhofDepthFrame3().disparity_at_1m_px};
   return frame;
 }
 
 void BM_GroundPlaneEstimated(benchmark::State& state) {
   const Frame& f = BahnhofFrame();
-  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}, f.disparity_at_1m_px};
   for (auto _ : state) {
     estimator.Reset();  // every frame from the rough guess: the slow path
     benchmark::DoNotOptimize(estimator.Estimate({f.points, f.f_px}).plane.d);
@@ -38,7 +40,7 @@ BENCHMARK(BM_GroundPlaneEstimated)->Unit(benchmark::kMillisecond);
 
 void BM_GroundPlaneTracked(benchmark::State& state) {
   const Frame& f = BahnhofFrame();
-  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}, f.disparity_at_1m_px};
   estimator.Estimate({f.points, f.f_px});
   for (auto _ : state) benchmark::DoNotOptimize(estimator.Estimate({f.points, f.f_px}).plane.d);
 }
@@ -46,7 +48,7 @@ BENCHMARK(BM_GroundPlaneTracked)->Unit(benchmark::kMillisecond);
 
 void BM_StructureLabeling(benchmark::State& state) {
   const Frame& f = BahnhofFrame();
-  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}, f.disparity_at_1m_px};
   const GroundPlane plane = estimator.Estimate({f.points, f.f_px}).plane;
   const StructureLabeler labeler{StructureLabelerOptions{}};
   for (auto _ : state) {

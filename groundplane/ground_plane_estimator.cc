@@ -50,7 +50,12 @@ void GroundPlaneOptions::Check() const {
   }
   if (point_stride_px < 1) violated("point_stride_px", point_stride_px, ">= 1");
   if (!(candidate_band_m > 0)) violated("candidate_band_m", candidate_band_m, "> 0");
-  if (!(max_range_m > 0)) violated("max_range_m", max_range_m, "> 0");
+  if (!(disparity_noise_px > 0)) violated("disparity_noise_px", disparity_noise_px, "> 0");
+  if (!(depth_noise_per_m2 >= 0)) {
+    violated("depth_noise_per_m2", depth_noise_per_m2, "> 0, or 0 (auto)");
+  }
+  if (!(max_range_m >= 0)) violated("max_range_m", max_range_m, "> 0, or 0 (auto)");
+  if (!(max_range_noise_m > 0)) violated("max_range_noise_m", max_range_noise_m, "> 0");
   if (!(occupancy_cell_m > 0)) violated("occupancy_cell_m", occupancy_cell_m, "> 0");
   if (!(max_cell_density > 0)) violated("max_cell_density", max_cell_density, "> 0");
   if (ransac_iterations < 1) violated("ransac_iterations", ransac_iterations, ">= 1");
@@ -59,7 +64,6 @@ void GroundPlaneOptions::Check() const {
     violated("max_tilt_from_prior_deg", max_tilt_from_prior_deg, "in (0, 90]");
   }
   if (!(robust_loss_scale_m > 0)) violated("robust_loss_scale_m", robust_loss_scale_m, "> 0");
-  if (!(depth_noise_per_m2 >= 0)) violated("depth_noise_per_m2", depth_noise_per_m2, ">= 0");
   if (max_refinement_points < 3) violated("max_refinement_points", max_refinement_points, ">= 3");
   if (max_refinement_iterations < 0 || max_refinement_iterations > 1000) {
     violated("max_refinement_iterations", max_refinement_iterations, "in [0, 1000]");
@@ -92,16 +96,26 @@ GroundPlane GroundPlaneOptions::ConfiguredPlane() const {
   return GroundPlane::FromHeightPitchRoll(camera_height_m, pitch_deg, roll_deg);
 }
 
-namespace {
-// Options are checked before the members built from them.
-const GroundPlaneOptions& Checked(const GroundPlaneOptions& options) {
+GroundPlaneOptions ResolveForMatcher(const GroundPlaneOptions& options, double disparity_at_1m_px) {
   options.Check();
-  return options;
+  if (!(std::isfinite(disparity_at_1m_px) && disparity_at_1m_px > 0.0)) {
+    throw std::invalid_argument("ResolveForMatcher: the matcher's disparity at 1 m (" +
+                                std::to_string(disparity_at_1m_px) + " px) must be positive");
+  }
+  GroundPlaneOptions resolved = options;
+  if (resolved.depth_noise_per_m2 == 0.0) {
+    resolved.depth_noise_per_m2 = options.disparity_noise_px / disparity_at_1m_px;
+  }
+  if (resolved.max_range_m == 0.0) {
+    resolved.max_range_m = std::sqrt(options.max_range_noise_m / resolved.depth_noise_per_m2);
+  }
+  return resolved;
 }
-}  // namespace
 
-GroundPlaneEstimator::GroundPlaneEstimator(const GroundPlaneOptions& options)
-    : options_(Checked(options)), refinement_(options_.max_refinement_points) {
+GroundPlaneEstimator::GroundPlaneEstimator(const GroundPlaneOptions& options,
+                                           double disparity_at_1m_px)
+    : options_(ResolveForMatcher(options, disparity_at_1m_px)),
+      refinement_(options_.max_refinement_points) {
   Reset();
 }
 
@@ -113,6 +127,9 @@ void GroundPlaneEstimator::Reset() {
 }
 
 std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points, const GroundPlaneOptions& o) {
+  if (!o.IsResolved()) {
+    throw std::invalid_argument("SearchGroundPlane: options with auto left (ResolveForMatcher)");
+  }
   if (points.empty() || points.type() != CV_32FC3) return std::nullopt;
   // Every 8th pixel of the cloud, below the camera (y > 0: the ground is down there for any
   // tilt in the search range) and within range.

@@ -38,9 +38,22 @@ struct GroundPlaneOptions {
   // smooth, so 1/16 of the points lose nothing and keep the stage well under a millisecond.
   int point_stride_px = 4;
   // Points within this distance of the prior plane are candidates; it must cover the prior's
-  // error at max_range_m (1 degree at 12 m is 0.21 m).
+  // error at max_range_m (1 degree at 12 m is 0.21 m, at 17 m 0.30 m).
   double candidate_band_m = 0.3;
-  double max_range_m = 12.0;  // stereo depth noise grows with z^2; far ground only adds noise
+
+  // Stereo depth noise grows as z^2: sigma_z = k z^2, k = sigma_d / (f s B), the matcher's
+  // disparity noise over its disparity of a point 1 m away (focal length at the matcher's
+  // scale s times the baseline). It is the matcher's, not a constant: KITTI's rig at half scale
+  // (f s B 193 px m) sees the ground at 17 m as well as the ETH rig's (101 px m) at 12 m.
+  // disparity_noise_px: sigma_d on pavement, px at the matcher's scale.
+  double disparity_noise_px = 0.125;
+  // k; 0 (auto) = disparity_noise_px / (f s B): 0.00124 on the ETH rig.
+  double depth_noise_per_m2 = 0.0;
+  // Farther points are not ground candidates: far ground only adds noise. 0 (auto) = the range
+  // at which k z^2 reaches max_range_noise_m: 12.0 m on the ETH rig, 16.7 m on KITTI's at half
+  // scale, 13.6 m at a third.
+  double max_range_m = 0.0;
+  double max_range_noise_m = 0.18;
   // Occupancy map on the prior plane: a cell whose points cover more than max_cell_density times
   // its area (each point weighted by the fronto-parallel area of its pixel, z^2 / f^2) holds a
   // vertical structure (person, wall, pole), not ground. Ground covers at most h / z of it.
@@ -55,12 +68,10 @@ struct GroundPlaneOptions {
 
   // Ceres refinement (TinySolver) over at most max_refinement_points inliers: point-to-plane
   // distances in units of robust_loss_scale_m (the pavement's depth noise at a few metres)
-  // under a Cauchy loss that bends at one such unit.
+  // under a Cauchy loss that bends at one such unit. Each point's unit is
+  // sqrt(scale^2 + (k z^2)^2) (k = depth_noise_per_m2), so far pavement counts for what it is
+  // worth.
   double robust_loss_scale_m = 0.03;
-  // Stereo depth noise grows as z^2: sigma_z = k z^2 with k = sigma_disparity / (f B), about
-  // 0.25 px / 200 px m on the ETH rig. Each point's unit is sqrt(scale^2 + (k z^2)^2), so far
-  // pavement counts for what it is worth.
-  double depth_noise_per_m2 = 0.00125;
   // 1000 points pin a plane to well under a millimetre of noise; more only cost time.
   int max_refinement_points = 1000;
   int max_refinement_iterations = 10;
@@ -89,8 +100,16 @@ struct GroundPlaneOptions {
   double max_camera_height_m = 3.0;
 
   void Check() const;
+  // depth_noise_per_m2 and max_range_m are given, not auto.
+  bool IsResolved() const { return depth_noise_per_m2 > 0.0 && max_range_m > 0.0; }
   GroundPlane ConfiguredPlane() const;
 };
+
+// `options` with depth_noise_per_m2 and max_range_m resolved for a matcher whose disparity of a
+// point 1 m away is disparity_at_1m_px (f x processing_scale x baseline, px); values already
+// given are kept. Throws std::invalid_argument for a non-positive or non-finite
+// disparity_at_1m_px.
+GroundPlaneOptions ResolveForMatcher(const GroundPlaneOptions& options, double disparity_at_1m_px);
 
 struct GroundPlaneInput {
   cv::Mat points;     // CV_32FC3 organised cloud, (0,0,0) invalid; rectified left camera frame
@@ -118,7 +137,10 @@ struct GroundPlaneResult {
 
 class GroundPlaneEstimator {
  public:
-  explicit GroundPlaneEstimator(const GroundPlaneOptions& options);
+  // disparity_at_1m_px: the matcher's (ResolveForMatcher), for the options left to auto.
+  GroundPlaneEstimator(const GroundPlaneOptions& options, double disparity_at_1m_px);
+  // The options with auto resolved.
+  const GroundPlaneOptions& options() const { return options_; }
 
   // Fixed mode returns the configured plane. Estimated mode fits a plane with the previous
   // frame's (or the configured one) as prior and keeps it as the next prior on success.
@@ -158,7 +180,7 @@ class GroundPlaneEstimator {
 
 // The search above on one cloud: the plane whose orientation (within the options' search
 // ranges) gives the sharpest peak of camera heights over the points below the camera, or
-// nothing when too few points are there. Exposed for tests.
+// nothing when too few points are there. `options` must be resolved. Exposed for tests.
 std::optional<GroundPlane> SearchGroundPlane(const cv::Mat& points,
                                              const GroundPlaneOptions& options);
 

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detector/box_overlap.h"
+#include "stereo/matcher_resolution.h"
 
 namespace stereoped::pipeline {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -24,7 +25,7 @@ FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRi
       rectifier_(rig, config.rectifier),
       disparity_(config.disparity, rectifier_.geometry()),
       depth_(rectifier_.geometry(), config.depth),
-      ground_(config.ground),
+      ground_(config.ground, DisparityAt1mPx(disparity_.options(), rectifier_.geometry())),
       labeler_(config.labeling),
       roi_(config.roi),
       own_(config, std::move(bank), verifier_weights) {  // checks the whole config

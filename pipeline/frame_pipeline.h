@@ -96,6 +96,8 @@ class FramePipeline {
   const stereo::Rectifier& rectifier() const { return rectifier_; }
   // The disparity options with `auto` resolved for this rig (stereo::ResolveForRig).
   const stereo::DisparityOptions& disparity_options() const { return disparity_.options(); }
+  // The ground options with `auto` resolved for this matcher (groundplane::ResolveForMatcher).
+  const groundplane::GroundPlaneOptions& ground_options() const { return ground_.options(); }
 
  private:
   PipelineConfig config_;

@@ -51,4 +51,11 @@ DisparityOptions ResolveForRig(const DisparityOptions& options, double f_px, dou
   return resolved;
 }
 
+double DisparityAt1mPx(const DisparityOptions& resolved, const RectifiedGeometry& geometry) {
+  if (!(resolved.processing_scale > 0.0)) {
+    throw std::invalid_argument("DisparityAt1mPx: processing_scale is auto (ResolveForRig first)");
+  }
+  return resolved.processing_scale * geometry.f_px * geometry.baseline_m;
+}
+
 }  // namespace stereoped::stereo

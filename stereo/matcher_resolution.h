@@ -4,6 +4,7 @@
 // depth, not a pixel count, so a 1920x1440 camera is matched at the cost of a VGA one.
 
 #include "stereo/disparity_estimator.h"
+#include "stereo/rectified_geometry.h"
 
 namespace stereoped::stereo {
 
@@ -19,5 +20,10 @@ namespace stereoped::stereo {
 //    128 px.
 // Throws std::invalid_argument for a non-positive or non-finite f or baseline.
 DisparityOptions ResolveForRig(const DisparityOptions& options, double f_px, double baseline_m);
+
+// The disparity of a point 1 m away at the matcher's scale, f x processing_scale x baseline (px):
+// what the matcher's depth noise scales with (k z^2, k = disparity noise / this). `resolved`
+// must have processing_scale given (the estimator's options()). ETH at half scale: 100.7 px.
+double DisparityAt1mPx(const DisparityOptions& resolved, const RectifiedGeometry& geometry);
 
 }  // namespace stereoped::stereo

@@ -107,6 +107,9 @@ TEST_F(RunSafety, InterruptKeepsEveryFinishedFrameComplete) {
   EXPECT_DOUBLE_EQ(run["matcher"]["processing_scale"].get<double>(), 0.5);
   EXPECT_EQ(run["matcher"]["num_disparities_px"], 128);
   EXPECT_EQ(run["matcher"]["scale_was_auto"], false);
+  // The ground candidates' range auto gives for that matcher (f 503.7 x 0.5 x B 0.401 m).
+  EXPECT_NEAR(run["ground"]["max_range_m"].get<double>(), 12.05, 0.01);
+  EXPECT_EQ(run["ground"]["range_was_auto"], true);
   EXPECT_TRUE(fs::exists(out_ + "/timing.json"));
 }
 

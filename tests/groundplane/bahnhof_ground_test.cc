@@ -5,6 +5,7 @@
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
+#include "stereo/matcher_resolution.h"
 #include "stereo/rectifier.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -36,7 +37,9 @@ TEST(BahnhofGround, EveryFrameNearTheReferencePlane) {
                           io::ReadImage(base + "1.png", io::ImageMode::kGray));
     const stereo::DepthResult depth =
         projector.Project(sgbm.Compute(pair.left, pair.right).disparity_px);
-    GroundPlaneEstimator estimator{GroundPlaneOptions{}};  // fresh: no previous frame
+    // Fresh: no previous frame.
+    GroundPlaneEstimator estimator{GroundPlaneOptions{},
+                                   DisparityAt1mPx(sgbm.options(), rectifier.geometry())};
     const GroundPlaneResult r = estimator.Estimate({depth.points, rectifier.geometry().f_px});
     ASSERT_TRUE(r.estimated()) << "frame " << frame << ": " << r.Describe();
     const double angle = r.plane.AngleToDeg(reference);

@@ -40,6 +40,50 @@ double OutlierShare(const cv::Mat& cloud, const cv::Mat& is_ground) {
   return 1.0 - static_cast<double>(ground) / valid;
 }
 
+// The matcher the synthetic scenes stand for: 100 px of disparity at 1 m, about the ETH rig's at
+// half scale (100.7): depth noise 0.00125 z^2, candidates to 12 m.
+constexpr double kDisparityAt1mPx = 100.0;
+
+// auto follows the matcher's depth resolution: a finer matcher has less depth noise and sees
+// usable ground farther; given values are kept; a matcher without a resolution is refused.
+TEST(GroundPlaneEstimator, AutoNoiseAndRangeFollowTheMatcher) {
+  const GroundPlaneOptions defaults;
+  EXPECT_FALSE(defaults.IsResolved());
+  const GroundPlaneOptions eth = ResolveForMatcher(defaults, kDisparityAt1mPx);
+  ASSERT_TRUE(eth.IsResolved());
+  EXPECT_DOUBLE_EQ(eth.depth_noise_per_m2, 0.00125);
+  EXPECT_NEAR(eth.max_range_m, 12.0, 1e-9);
+  // KITTI at half scale (718.9 px x 0.5 x 0.537 m) and at a third.
+  const GroundPlaneOptions kitti_half = ResolveForMatcher(defaults, 193.0);
+  EXPECT_NEAR(kitti_half.depth_noise_per_m2, 0.125 / 193.0, 1e-12);
+  EXPECT_NEAR(kitti_half.max_range_m, 16.67, 0.01);
+  EXPECT_NEAR(ResolveForMatcher(defaults, 128.7).max_range_m, 13.61, 0.01);
+  // At the auto range the depth noise is max_range_noise_m, whatever the matcher.
+  for (const double d : {20.0, 100.0, 400.0}) {
+    const GroundPlaneOptions o = ResolveForMatcher(defaults, d);
+    EXPECT_NEAR(o.depth_noise_per_m2 * o.max_range_m * o.max_range_m, o.max_range_noise_m, 1e-12);
+  }
+  // Given values are kept; a given noise sets the auto range.
+  GroundPlaneOptions given;
+  given.depth_noise_per_m2 = 0.002;
+  given.max_range_m = 9.0;
+  EXPECT_EQ(ResolveForMatcher(given, 193.0).depth_noise_per_m2, 0.002);
+  EXPECT_EQ(ResolveForMatcher(given, 193.0).max_range_m, 9.0);
+  given.max_range_m = 0.0;
+  EXPECT_NEAR(ResolveForMatcher(given, 193.0).max_range_m, std::sqrt(0.18 / 0.002), 1e-9);
+  for (const double bad : {0.0, -1.0, std::nan("")}) {
+    EXPECT_THROW(ResolveForMatcher(defaults, bad), std::invalid_argument) << bad;
+  }
+  EXPECT_THROW(SearchGroundPlane(cv::Mat(4, 4, CV_32FC3, cv::Scalar(0, 1, 5)), defaults),
+               std::invalid_argument);
+  GroundPlaneOptions negative;
+  negative.max_range_m = -1.0;
+  EXPECT_THROW(negative.Check(), std::invalid_argument);
+  // The estimator works with the resolved options.
+  const GroundPlaneEstimator estimator(defaults, 193.0);
+  EXPECT_EQ(estimator.options().max_range_m, kitti_half.max_range_m);
+}
+
 TEST(GroundPlaneEstimator, RecoversKnownPlanesAmongOutliers) {
   unsigned seed = 1;
   int scored = 0, unscored = 0, within_1cm = 0;
@@ -59,7 +103,7 @@ TEST(GroundPlaneEstimator, RecoversKnownPlanesAmongOutliers) {
         options.camera_height_m = height + 0.1;
         options.pitch_deg = pitch + 3.0;
         options.roll_deg = roll - 2.0;
-        GroundPlaneEstimator estimator(options);
+        GroundPlaneEstimator estimator(options, kDisparityAt1mPx);
         const GroundPlaneResult r = estimator.Estimate({cloud, scene.f_px});
         SCOPED_TRACE(::testing::Message() << "h " << height << " pitch " << pitch << " roll "
                                           << roll << " outliers " << outliers);
@@ -90,7 +134,8 @@ TEST(GroundPlaneEstimator, RecoversKnownPlanesAmongOutliers) {
 TEST(GroundPlaneEstimator, IsReproducibleWithASeed) {
   const SyntheticScene scene = ClutteredScene(1.0, 2.0, 1.0, 5);
   const cv::Mat cloud = RenderCloud(scene);
-  GroundPlaneEstimator a{GroundPlaneOptions{}}, b{GroundPlaneOptions{}};
+  GroundPlaneEstimator a{GroundPlaneOptions{}, kDisparityAt1mPx},
+      b{GroundPlaneOptions{}, kDisparityAt1mPx};
   const GroundPlaneResult ra = a.Estimate({cloud, 500}), rb = b.Estimate({cloud, 500});
   EXPECT_EQ(ra.plane.normal, rb.plane.normal);
   EXPECT_EQ(ra.plane.d, rb.plane.d);
@@ -102,7 +147,7 @@ TEST(GroundPlaneEstimator, FixedModeReturnsTheConfiguredPlane) {
   options.mode = GroundMode::kFixed;
   options.camera_height_m = 0.964;
   options.normal = {0.00897, -0.99953, -0.02929};
-  GroundPlaneEstimator estimator(options);
+  GroundPlaneEstimator estimator(options, kDisparityAt1mPx);
   const GroundPlaneResult r = estimator.Estimate({cv::Mat(), 500});
   EXPECT_EQ(r.status, GroundStatus::kFixed);
   EXPECT_NEAR(r.plane.pitch_deg(), 1.68, 0.01);
@@ -110,7 +155,7 @@ TEST(GroundPlaneEstimator, FixedModeReturnsTheConfiguredPlane) {
 }
 
 TEST(GroundPlaneEstimator, NoDepthFallsBackWithoutNaN) {
-  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}, kDisparityAt1mPx};
   const GroundPlaneResult r =
       estimator.Estimate({cv::Mat(480, 640, CV_32FC3, cv::Scalar(0, 0, 0)), 500});
   EXPECT_FALSE(r.estimated());
@@ -121,7 +166,7 @@ TEST(GroundPlaneEstimator, NoDepthFallsBackWithoutNaN) {
 }
 
 TEST(GroundPlaneEstimator, WallFillingTheImageKeepsThePreviousPlane) {
-  GroundPlaneEstimator estimator{GroundPlaneOptions{}};
+  GroundPlaneEstimator estimator{GroundPlaneOptions{}, kDisparityAt1mPx};
   const SyntheticScene good = ClutteredScene(1.0, 2.0, 0.0, 9);
   const GroundPlaneResult first = estimator.Estimate({RenderCloud(good), 500});
   ASSERT_TRUE(first.estimated()) << first.Describe();
@@ -138,7 +183,7 @@ TEST(GroundPlaneEstimator, WallFillingTheImageKeepsThePreviousPlane) {
 TEST(GroundPlaneEstimator, TemporalPriorTracksAMovingHelmet) {
   GroundPlaneOptions options;
   options.camera_height_m = 1.6;  // a person's helmet
-  GroundPlaneEstimator estimator(options);
+  GroundPlaneEstimator estimator(options, kDisparityAt1mPx);
   for (int frame = 0; frame < 10; ++frame) {
     const double pitch = 2.0 * frame, roll = -1.0 * frame;  // the head turns 2 deg per frame
     const SyntheticScene scene = ClutteredScene(1.6, pitch, roll, 100 + frame);
