@@ -23,10 +23,10 @@ HoleFilling ParseHoleFilling(const std::string& name);
 
 struct DisparityOptions {
   SgbmMode mode = SgbmMode::kSgbm3Way;
-  // Disparity search range at full resolution, px. 128 px on the ETH rig (f 504 px, B 0.40 m)
-  // reaches down to 1.6 m, closer than anyone walks up to the platform. 0 = auto: the range
-  // that reaches min_depth_m (stereo/matcher_resolution.h).
-  int num_disparities_px = 128;
+  // Disparity search range at full resolution, px. 0 = auto (the default): the range that
+  // reaches min_depth_m (stereo/matcher_resolution.h); 128 px on the ETH rig (f 504 px,
+  // B 0.40 m), down to 1.6 m, closer than anyone walks up to the platform.
+  int num_disparities_px = 0;
   int min_disparity_px = 0;
   // Matching block side (odd). 5 is the usual SGBM choice: detail on far people, stable on
   // pavement.
@@ -41,9 +41,10 @@ struct DisparityOptions {
   int pre_filter_cap = 63;
   // SGBM runs on images scaled by this factor and its disparity is brought back to full
   // resolution: 0.5 quarters the cost of the matcher, the dominant stage of the frame loop.
-  // 0 = auto: 1/n chosen from the rig so that the matcher sees as much as the ETH rig does at
-  // half scale, whatever the camera's pixel count (stereo/matcher_resolution.h).
-  double processing_scale = 0.5;
+  // 0 = auto (the default): 1/n chosen from the rig so that the matcher sees as much as the
+  // ETH rig does at half scale, whatever the camera's pixel count or baseline
+  // (stereo/matcher_resolution.h): 1/2 on the ETH rig, 1/3 on KITTI's.
+  double processing_scale = 0.0;
   // What `auto` keeps for every rig, at the matcher's scale:
   //  - the disparity of a point 1 m away, px (f * scale * B): one matcher pixel spans
   //    Z^2 / 100 m of depth, 2.25 m at 15 m (SGBM's 1/16 px steps: 0.14 m);

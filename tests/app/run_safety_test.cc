@@ -106,7 +106,7 @@ TEST_F(RunSafety, InterruptKeepsEveryFinishedFrameComplete) {
   EXPECT_NEAR(run["rectified"]["f_px"].get<double>(), 503.7, 0.1);
   EXPECT_DOUBLE_EQ(run["matcher"]["processing_scale"].get<double>(), 0.5);
   EXPECT_EQ(run["matcher"]["num_disparities_px"], 128);
-  EXPECT_EQ(run["matcher"]["scale_was_auto"], false);
+  EXPECT_EQ(run["matcher"]["scale_was_auto"], true);
   // The ground candidates' range auto gives for that matcher (f 503.7 x 0.5 x B 0.401 m).
   EXPECT_NEAR(run["ground"]["max_range_m"].get<double>(), 12.05, 0.01);
   EXPECT_EQ(run["ground"]["range_was_auto"], true);

@@ -43,10 +43,22 @@ class StereoEvalCommand : public ::testing::Test {
       }
     }
   }
-  std::vector<std::string> Args(const std::string& out, const std::string& config = "") const {
+  // With --calib: the KITTI calib.txt of these pairs (f 721.5 px, B 0.54 m), which the default
+  // matcher settings (auto) need.
+  std::vector<std::string> Args(const std::string& out, const std::string& config = "",
+                                bool with_calib = true) const {
     std::vector<std::string> args = {"--left", dir_ + "/image_0",  "--right", dir_ + "/image_1",
                                      "--gt",   dir_ + "/disp_noc", "--out",   out};
     if (!config.empty()) args.insert(args.end(), {"--config", config});
+    if (with_calib) {
+      const std::string calib = WriteConfig(
+          "calib.txt",
+          "P0: 7.215377e+02 0.000000e+00 6.095593e+02 0.000000e+00 0.000000e+00 7.215377e+02 "
+          "1.728540e+02 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00\n"
+          "P1: 7.215377e+02 0.000000e+00 6.095593e+02 -3.875744e+02 0.000000e+00 7.215377e+02 "
+          "1.728540e+02 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00\n");
+      args.insert(args.end(), {"--calib", calib});
+    }
     return args;
   }
   std::string WriteConfig(const std::string& name, const std::string& text) const {
@@ -57,8 +69,12 @@ class StereoEvalCommand : public ::testing::Test {
   std::string dir_;
 };
 
-TEST_F(StereoEvalCommand, TwoRealPairsWithTheDefaultConfiguration) {
-  std::vector<std::string> args = Args(dir_ + "/out");
+// The matcher at half scale with the ETH rig's 128 px range (what `auto` gives the ETH rig, and
+// the default before it was auto), the left border padded.
+TEST_F(StereoEvalCommand, TwoRealPairsAtHalfScale) {
+  const std::string config =
+      WriteConfig("half.yaml", "disparity:\n  processing_scale: 0.5\n  num_disparities_px: 128\n");
+  std::vector<std::string> args = Args(dir_ + "/out", config);
   args.push_back("--save-disparity");
   const Outcome r = StereoEval(args);
   ASSERT_EQ(r.code, kExitOk) << r.log;
@@ -74,7 +90,7 @@ TEST_F(StereoEvalCommand, TwoRealPairsWithTheDefaultConfiguration) {
   const nlohmann::json& first = s["per_pair"][0];
   EXPECT_EQ(first["pair"], "000000_10.png");
   EXPECT_EQ(first["ground_truth_pixels"], 159191);
-  // Measured with the defaults (scale 0.5, left border padded): 000000 bad-3 2.06 % of all
+  // Measured at scale 0.5, left border padded: 000000 bad-3 2.06 % of all
   // ground truth, 1.18 % of estimated, density 99.1 %; 000001 7.66 %, 4.62 %, 96.8 %.
   EXPECT_LT(first["bad3_all_pct"].get<double>(), 2.06 + 0.3);
   EXPECT_LT(first["bad3_estimated_pct"].get<double>(), 1.18 + 0.2);
@@ -135,34 +151,31 @@ TEST_F(StereoEvalCommand, MissingRightImageNamesTheFile) {
       << r.log;
 }
 
-// processing_scale auto needs the rig's f and baseline: without --calib the command says so;
-// with the KITTI calib.txt of these pairs (f 721.5 px, B 0.54 m) it matches at 1/3 (the focal
-// length decides: 721.5 / 250 = 2.9, depth alone would allow 388 / 100 = 3.9) with a range that
-// reaches 1.6 m: 388 / 3 / 1.6 = 80.7 -> 96 px at that scale, 288 px at full resolution.
+// processing_scale auto (the default) needs the rig's f and baseline: without --calib the
+// command says so; with the KITTI calib.txt of these pairs (f 721.5 px, B 0.54 m) it matches at
+// 1/3 (the focal length decides: 721.5 / 250 = 2.9, depth alone would allow 388 / 100 = 3.9)
+// with a range that reaches 1.6 m: 388 / 3 / 1.6 = 80.7 -> 96 px at that scale, 288 px at full
+// resolution. The same with auto written out in a config.
 TEST_F(StereoEvalCommand, AutoScaleComesFromTheRig) {
   const std::string config = WriteConfig(
       "auto.yaml", "disparity:\n  processing_scale: auto\n  num_disparities_px: auto\n");
-  const Outcome no_rig = StereoEval(Args(dir_ + "/no_rig", config));
-  EXPECT_EQ(no_rig.code, kExitError);
-  EXPECT_NE(no_rig.log.find("give --calib RIG"), std::string::npos) << no_rig.log;
-  EXPECT_FALSE(fs::exists(dir_ + "/no_rig/summary.json"));
-
-  const std::string calib = WriteConfig(
-      "calib.txt",
-      "P0: 7.215377e+02 0.000000e+00 6.095593e+02 0.000000e+00 0.000000e+00 7.215377e+02 "
-      "1.728540e+02 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00\n"
-      "P1: 7.215377e+02 0.000000e+00 6.095593e+02 -3.875744e+02 0.000000e+00 7.215377e+02 "
-      "1.728540e+02 0.000000e+00 0.000000e+00 0.000000e+00 1.000000e+00 0.000000e+00\n");
-  std::vector<std::string> args = Args(dir_ + "/auto", config);
-  args.insert(args.end(), {"--calib", calib});
-  const Outcome r = StereoEval(args);
-  ASSERT_EQ(r.code, kExitOk) << r.log;
-  std::ifstream in(dir_ + "/auto/summary.json");
-  const nlohmann::json s = nlohmann::json::parse(in);
-  EXPECT_DOUBLE_EQ(s["processing_scale"].get<double>(), 1.0 / 3);
-  EXPECT_EQ(s["num_disparities_px"], 288);
-  // A coarser matcher than the default half scale, but still a dense estimate.
-  EXPECT_GT(s["pooled_pixels"]["density_pct"].get<double>(), 80.0);
+  for (const std::string& given : {std::string(), config}) {
+    const Outcome no_rig = StereoEval(Args(dir_ + "/no_rig", given, false));
+    EXPECT_EQ(no_rig.code, kExitError);
+    EXPECT_NE(no_rig.log.find("give --calib RIG"), std::string::npos) << no_rig.log;
+    EXPECT_FALSE(fs::exists(dir_ + "/no_rig/summary.json"));
+  }
+  for (const std::string& given : {std::string(), config}) {
+    const std::string out = dir_ + (given.empty() ? "/default" : "/auto");
+    const Outcome r = StereoEval(Args(out, given));
+    ASSERT_EQ(r.code, kExitOk) << r.log;
+    std::ifstream in(out + "/summary.json");
+    const nlohmann::json s = nlohmann::json::parse(in);
+    EXPECT_DOUBLE_EQ(s["processing_scale"].get<double>(), 1.0 / 3) << out;
+    EXPECT_EQ(s["num_disparities_px"], 288) << out;
+    // A coarser matcher than half scale, but still a dense estimate.
+    EXPECT_GT(s["pooled_pixels"]["density_pct"].get<double>(), 80.0) << out;
+  }
 }
 
 TEST_F(StereoEvalCommand, BadConfigAndCommandLine) {

@@ -36,8 +36,12 @@ TEST(MatcherResolution, EthRigGetsHalfScaleAndTheRangeToOnePointSixMetres) {
   EXPECT_DOUBLE_EQ(o.processing_scale, 0.5);
   EXPECT_EQ(o.num_disparities_px, 128);
   EXPECT_LE(kEthF * kEthB / o.num_disparities_px, DisparityOptions{}.min_depth_m);
-  EXPECT_DOUBLE_EQ(o.processing_scale, DisparityOptions{}.processing_scale);
-  EXPECT_EQ(o.num_disparities_px, DisparityOptions{}.num_disparities_px);
+}
+
+// Auto is the default: a matcher needs the rig to be built.
+TEST(MatcherResolution, TheDefaultsAreAuto) {
+  EXPECT_FALSE(DisparityOptions{}.IsResolved());
+  EXPECT_THROW(DisparityEstimator{DisparityOptions{}}, std::invalid_argument);
 }
 
 // KITTI's colour pair (f 718.9 px, B 0.532 m): a finer depth resolution than ETH's, but only
