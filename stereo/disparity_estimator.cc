@@ -242,9 +242,10 @@ void DisparityEstimator::Match(const cv::Mat& left, const cv::Mat& right,
   const int pad = scaled_num_disparities_ + sgbm_->getMinDisparity();
   cv::copyMakeBorder(left, padded_[0], 0, 0, pad, 0, cv::BORDER_REPLICATE);
   cv::copyMakeBorder(right, padded_[1], 0, 0, pad, 0, cv::BORDER_REPLICATE);
-  cv::Mat padded_result;
-  sgbm_->compute(padded_[0], padded_[1], padded_result);
-  padded_result(cv::Rect(pad, 0, left.cols, left.rows)).copyTo(*fixed_point);
+  // Into a member: SGBM's output is created at the padded size, and a local would be a fresh
+  // allocation every frame.
+  sgbm_->compute(padded_[0], padded_[1], padded_result_);
+  padded_result_(cv::Rect(pad, 0, left.cols, left.rows)).copyTo(*fixed_point);
 }
 
 void DisparityEstimator::CheckLeftRight(const cv::Mat& left, const cv::Mat& right,

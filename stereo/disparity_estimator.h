@@ -120,7 +120,7 @@ class DisparityEstimator {
   cv::Ptr<cv::StereoSGBM> sgbm_;
   int scaled_num_disparities_ = 0;
   // Scratch images reused across frames (so one estimator serves one thread).
-  mutable cv::Mat gray_[2], scaled_[2], padded_[2], fixed_point_, disparity_scaled_;
+  mutable cv::Mat gray_[2], scaled_[2], padded_[2], padded_result_, fixed_point_, disparity_scaled_;
   mutable cv::Mat mirrored_[2], right_fixed_point_;
 
   // SGBM on a (processing-scale) pair into CV_16S x16 of the left image's size.
