@@ -68,7 +68,11 @@ void BM_Depth(benchmark::State& state) {
                                 .Compute(pair.left, pair.right)
                                 .disparity_px;
   const DepthProjector projector(rectifier.geometry(), DepthOptions{});
-  for (auto _ : state) benchmark::DoNotOptimize(projector.Project(disparity).points.data);
+  DepthResult depth;  // reused, as the frame loop reuses it
+  for (auto _ : state) {
+    projector.Project(disparity, &depth);
+    benchmark::DoNotOptimize(depth.points.data);
+  }
 }
 BENCHMARK(BM_Depth)->Unit(benchmark::kMillisecond);
 

@@ -44,21 +44,26 @@ void DepthProjector::Project(const cv::Mat& disparity_px, DepthResult* out) cons
   const float max_z = static_cast<float>(options_.max_depth_m);
   int valid = 0;
   for (int v = 0; v < disparity_px.rows; ++v) {
-    const float* d = disparity_px.ptr<float>(v);
-    float* z_out = result.depth_m.ptr<float>(v);
-    cv::Vec3f* p_out = result.points.ptr<cv::Vec3f>(v);
+    const float* __restrict d = disparity_px.ptr<float>(v);
+    float* __restrict z_out = result.depth_m.ptr<float>(v);
+    float* __restrict p_out = result.points.ptr<float>(v);
     const float y_ray = (v - cy) * inv_f;
-    for (int u = 0; u < disparity_px.cols; ++u) {
+    const int cols = disparity_px.cols;
+    // Two passes without branches, so that both vectorise: the depth, then the points from it.
+    // Where the point is invalid, z = 0 and x, y are +-0; adding +0 makes them +0 and leaves
+    // every other value as it is.
+    for (int u = 0; u < cols; ++u) {
       // `!(d >= min)` also rejects NaN.
-      const float z = d[u] >= min_d ? fb / d[u] : 0.0f;
-      if (z > 0.0f && z <= max_z) {
-        z_out[u] = z;
-        p_out[u] = cv::Vec3f((u - cx) * inv_f * z, y_ray * z, z);
-        ++valid;
-      } else {
-        z_out[u] = 0.0f;
-        p_out[u] = cv::Vec3f(0, 0, 0);
-      }
+      const float quotient = fb / d[u];
+      const bool ok = (d[u] >= min_d) & (quotient > 0.0f) & (quotient <= max_z);
+      z_out[u] = ok ? quotient : 0.0f;
+    }
+    for (int u = 0; u < cols; ++u) {
+      const float z = z_out[u];
+      p_out[3 * u] = (static_cast<float>(u) - cx) * inv_f * z + 0.0f;
+      p_out[3 * u + 1] = y_ray * z + 0.0f;
+      p_out[3 * u + 2] = z;
+      valid += z > 0.0f ? 1 : 0;
     }
   }
   result.valid_count = valid;

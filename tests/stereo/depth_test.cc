@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
+#include <limits>
 #include <vector>
 
 #include "io/image_file.h"
@@ -36,6 +38,63 @@ TEST(DepthProjector, KnownDisparityGivesKnownPoint) {
   EXPECT_EQ(r.depth_m.at<float>(10, 10), 0.0f);
   EXPECT_EQ(r.depth_m.at<float>(11, 10), 0.0f) << "NaN disparity must become invalid, not NaN";
   EXPECT_EQ(cv::countNonZero(r.depth_m != r.depth_m), 0);
+}
+
+// The vectorised loop gives, bit for bit, what the plain per-pixel rule gives: z = f B / d for
+// min_disparity <= d with 0 < z <= max_depth, the point (u - cx, v - cy) z / f, and +0 for every
+// component of an invalid pixel (no -0, no NaN), on disparities of every kind: valid, too small,
+// too far, zero, negative, NaN, infinite, and widths that leave a vector tail.
+TEST(DepthProjector, EqualsThePerPixelRuleBitForBit) {
+  RectifiedGeometry g;
+  g.f_px = 503.7;
+  g.cx_px = 331.5;
+  g.cy_px = 244.2;
+  g.baseline_m = 0.401;
+  DepthOptions options;
+  options.max_depth_m = 30.0;
+  const DepthProjector projector(g, options);
+  cv::RNG rng(7);
+  DepthResult reused;
+  for (const cv::Size size : {cv::Size(640, 480), cv::Size(333, 7), cv::Size(1, 3)}) {
+    cv::Mat d(size, CV_32F);
+    for (int v = 0; v < d.rows; ++v) {
+      for (int u = 0; u < d.cols; ++u) {
+        const int kind = rng.uniform(0, 8);
+        const float values[] = {rng.uniform(0.0f, 128.0f),
+                                rng.uniform(0.0f, 1.0f),  // around min_disparity_px
+                                rng.uniform(0.0f, 8.0f),  // around max_depth_m (6.7 px)
+                                0.0f,
+                                -0.0f,
+                                -rng.uniform(0.0f, 10.0f),
+                                std::numeric_limits<float>::quiet_NaN(),
+                                std::numeric_limits<float>::infinity()};
+        d.at<float>(v, u) = values[kind];
+      }
+    }
+    projector.Project(d, &reused);
+    const float fb = static_cast<float>(g.f_px * g.baseline_m);
+    const float inv_f = static_cast<float>(1.0 / g.f_px);
+    const float cx = static_cast<float>(g.cx_px), cy = static_cast<float>(g.cy_px);
+    int valid = 0;
+    for (int v = 0; v < d.rows; ++v) {
+      for (int u = 0; u < d.cols; ++u) {
+        const float dv = d.at<float>(v, u);
+        const float z0 = dv >= static_cast<float>(options.min_disparity_px) ? fb / dv : 0.0f;
+        const bool ok = z0 > 0.0f && z0 <= static_cast<float>(options.max_depth_m);
+        const cv::Vec3f want =
+            ok ? cv::Vec3f((u - cx) * inv_f * z0, (v - cy) * inv_f * z0, z0) : cv::Vec3f(0, 0, 0);
+        valid += ok;
+        const cv::Vec3f got = reused.points.at<cv::Vec3f>(v, u);
+        ASSERT_EQ(std::memcmp(&got, &want, sizeof(got)), 0)
+            << size << " (" << u << ", " << v << ") d " << dv << ": got " << got << " want "
+            << want;
+        const float z = reused.depth_m.at<float>(v, u);
+        ASSERT_EQ(std::memcmp(&z, &want[2], sizeof(z)), 0) << u << ", " << v;
+      }
+    }
+    EXPECT_EQ(reused.valid_count, valid) << size;
+    EXPECT_EQ(reused.success, valid > 0) << size;
+  }
 }
 
 TEST(DepthProjector, AllInvalidDisparityIsAFailedResult) {
