@@ -1,6 +1,7 @@
 stereoped_add_library(stereoped_stereo
   SOURCES
     rectifier.cc
+    area_halving.cc
     disparity_estimator.cc
     matcher_resolution.cc
     depth_projector.cc

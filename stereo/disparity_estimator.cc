@@ -8,6 +8,7 @@
 #include "common/enum_names.h"
 #include "common/opencv_extras.h"
 #include "common/options_check.h"
+#include "stereo/area_halving.h"
 #include "stereo/matcher_resolution.h"
 
 namespace stereoped::stereo {
@@ -196,8 +197,12 @@ void DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right,
   }
   const double s = options_.processing_scale;
   if (s != 1.0) {
-    cv::resize(left_gray, scaled_[0], cv::Size(), s, s, cv::INTER_AREA);
-    cv::resize(right_gray, scaled_[1], cv::Size(), s, s, cv::INTER_AREA);
+    // Half scale of an even-sized pair (the default on the ETH rig) without cv::resize's
+    // per-call buffers; the same pixels.
+    if (s != 0.5 || !HalveByArea(left_gray, &scaled_[0]) || !HalveByArea(right_gray, &scaled_[1])) {
+      cv::resize(left_gray, scaled_[0], cv::Size(), s, s, cv::INTER_AREA);
+      cv::resize(right_gray, scaled_[1], cv::Size(), s, s, cv::INTER_AREA);
+    }
     left_gray = scaled_[0];
     right_gray = scaled_[1];
   }

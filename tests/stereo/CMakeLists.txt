@@ -6,3 +6,5 @@ stereoped_add_test(stereo depth SOURCES depth_test.cc
     DEPS stereoped_stereo stereoped_io opencv_imgproc)
 stereoped_add_test(stereo matcher_resolution SOURCES matcher_resolution_test.cc
     DEPS stereoped_stereo)
+stereoped_add_test(stereo area_halving SOURCES area_halving_test.cc
+    DEPS stereoped_stereo opencv_imgproc)

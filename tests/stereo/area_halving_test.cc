@@ -1,0 +1,59 @@
+#include "stereo/area_halving.h"
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgproc.hpp>
+
+namespace stereoped::stereo {
+namespace {
+
+// Equal to cv::resize's INTER_AREA at 1/2, pixel for pixel, on random images (uniform noise
+// and gray levels near the rounding edges), widths that leave SIMD tails, and a view into a
+// larger image; a reused output keeps its memory.
+TEST(AreaHalving, EqualsCvResizeInterArea) {
+  cv::RNG rng(11);
+  for (const cv::Size size : {cv::Size(640, 480), cv::Size(2, 2), cv::Size(34, 6),
+                              cv::Size(1242, 376), cv::Size(98, 130)}) {
+    for (int pattern = 0; pattern < 2; ++pattern) {
+      cv::Mat src(size, CV_8UC1);
+      if (pattern == 0) {
+        rng.fill(src, cv::RNG::UNIFORM, 0, 256);
+      } else {
+        rng.fill(src, cv::RNG::UNIFORM, 0, 4);  // sums at every remainder mod 4
+        src += cv::Scalar(rng.uniform(0, 250));
+      }
+      cv::Mat want, got;
+      cv::resize(src, want, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+      ASSERT_TRUE(HalveByArea(src, &got)) << size;
+      ASSERT_EQ(got.size(), want.size()) << size;
+      EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0) << size << " pattern " << pattern;
+      const uchar* memory = got.data;
+      ASSERT_TRUE(HalveByArea(src, &got));
+      EXPECT_EQ(got.data, memory) << "reused, not reallocated";
+    }
+  }
+  cv::Mat big(100, 100, CV_8UC1);
+  rng.fill(big, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat view = big(cv::Rect(3, 5, 40, 20));
+  cv::Mat want, got;
+  cv::resize(view, want, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+  ASSERT_TRUE(HalveByArea(view, &got));
+  EXPECT_EQ(cv::norm(got, want, cv::NORM_INF), 0.0);
+}
+
+// Odd sizes, other types and empty images are left to cv::resize, and the output untouched.
+TEST(AreaHalving, RefusesWhatItDoesNotRestate) {
+  cv::Mat dst(3, 3, CV_8UC1, cv::Scalar(7));
+  const uchar* memory = dst.data;
+  for (const cv::Mat& src :
+       {cv::Mat(480, 641, CV_8UC1, cv::Scalar(1)), cv::Mat(481, 640, CV_8UC1, cv::Scalar(1)),
+        cv::Mat(480, 640, CV_8UC3, cv::Scalar(1)), cv::Mat(480, 640, CV_16UC1, cv::Scalar(1)),
+        cv::Mat()}) {
+    EXPECT_FALSE(HalveByArea(src, &dst)) << src.size() << " type " << src.type();
+  }
+  EXPECT_EQ(dst.data, memory);
+  EXPECT_EQ(dst.at<uchar>(0, 0), 7);
+}
+
+}  // namespace
+}  // namespace stereoped::stereo
