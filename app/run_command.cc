@@ -37,6 +37,7 @@
 #include "pipeline/pipeline_config.h"
 #include "pipeline/timing.h"
 #include "reports/visualization.h"
+#include "stereo/matcher_resolution.h"
 #include "stereoped_version.h"
 
 namespace stereoped::app {
@@ -435,7 +436,8 @@ int RunFrames(RunArgs args, const std::string& command_line) {
               s, config.disparity.processing_scale == 0.0 ? " (auto)" : "",
               // cv::resize's size: halves round to even (1241 px at 1/2 is 620).
               cvRound(rectified.width * s), cvRound(rectified.height * s), d.num_disparities_px,
-              f_b / (d.min_disparity_px + d.num_disparities_px), 15.0 * 15.0 / (f_b * s));
+              f_b / (d.min_disparity_px + d.num_disparities_px),
+              15.0 * 15.0 / stereo::DisparityAt1mPx(d, g));
           const groundplane::GroundPlaneOptions& gp = p.ground_options();
           run["ground"] = {{"max_range_m", gp.max_range_m},
                            {"depth_noise_per_m2", gp.depth_noise_per_m2},

@@ -136,11 +136,11 @@ void BM_CameraResolution(benchmark::State& state) {
   }
   PipelineConfig config;
   if (state.range(1) != 1) config.rectifier.scale = 1.0;
-  // At full resolution the disparity range must grow with the focal length to see as near.
-  if (state.range(1) == 0) config.disparity.num_disparities_px *= static_cast<int>(scale);
-  if (state.range(1) == 2) {
-    config.disparity.processing_scale = 0.0;
-    config.disparity.num_disparities_px = 0;
+  // At full resolution the disparity range must grow with the focal length to see as near: the
+  // ETH rig's half scale and 128 px, times the scale. (range(1) = 2 keeps the defaults, auto.)
+  if (state.range(1) == 0) {
+    config.disparity.processing_scale = 0.5;
+    config.disparity.num_disparities_px = 128 * static_cast<int>(scale);
   }
   const std::string data = stereoped::io::ProjectDataDir();
   FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),

@@ -50,12 +50,18 @@ void GroundPlaneOptions::Check() const {
   }
   if (point_stride_px < 1) violated("point_stride_px", point_stride_px, ">= 1");
   if (!(candidate_band_m > 0)) violated("candidate_band_m", candidate_band_m, "> 0");
-  if (!(disparity_noise_px > 0)) violated("disparity_noise_px", disparity_noise_px, "> 0");
-  if (!(depth_noise_per_m2 >= 0)) {
-    violated("depth_noise_per_m2", depth_noise_per_m2, "> 0, or 0 (auto)");
+  if (!(disparity_noise_px > 0 && std::isfinite(disparity_noise_px))) {
+    violated("disparity_noise_px", disparity_noise_px, "> 0 and finite");
   }
-  if (!(max_range_m >= 0)) violated("max_range_m", max_range_m, "> 0, or 0 (auto)");
-  if (!(max_range_noise_m > 0)) violated("max_range_noise_m", max_range_noise_m, "> 0");
+  if (!(depth_noise_per_m2 >= 0 && std::isfinite(depth_noise_per_m2))) {
+    violated("depth_noise_per_m2", depth_noise_per_m2, "> 0 and finite, or 0 (auto)");
+  }
+  if (!(max_range_m >= 0 && std::isfinite(max_range_m))) {
+    violated("max_range_m", max_range_m, "> 0 and finite, or 0 (auto)");
+  }
+  if (!(max_range_noise_m > 0 && std::isfinite(max_range_noise_m))) {
+    violated("max_range_noise_m", max_range_noise_m, "> 0 and finite");
+  }
   if (!(occupancy_cell_m > 0)) violated("occupancy_cell_m", occupancy_cell_m, "> 0");
   if (!(max_cell_density > 0)) violated("max_cell_density", max_cell_density, "> 0");
   if (ransac_iterations < 1) violated("ransac_iterations", ransac_iterations, ">= 1");
@@ -108,6 +114,13 @@ GroundPlaneOptions ResolveForMatcher(const GroundPlaneOptions& options, double d
   }
   if (resolved.max_range_m == 0.0) {
     resolved.max_range_m = std::sqrt(options.max_range_noise_m / resolved.depth_noise_per_m2);
+  }
+  if (!(resolved.IsResolved() && std::isfinite(resolved.depth_noise_per_m2) &&
+        std::isfinite(resolved.max_range_m))) {
+    throw std::invalid_argument(
+        "ResolveForMatcher: no finite depth noise (" + std::to_string(resolved.depth_noise_per_m2) +
+        ") and range (" + std::to_string(resolved.max_range_m) + " m) for a disparity at 1 m of " +
+        std::to_string(disparity_at_1m_px) + " px");
   }
   return resolved;
 }

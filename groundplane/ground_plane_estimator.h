@@ -37,8 +37,9 @@ struct GroundPlaneOptions {
   // Candidate selection. Every point_stride_px-th pixel in each direction is used: ground is
   // smooth, so 1/16 of the points lose nothing and keep the stage well under a millisecond.
   int point_stride_px = 4;
-  // Points within this distance of the prior plane are candidates; it must cover the prior's
-  // error at max_range_m (1 degree at 12 m is 0.21 m, at 17 m 0.30 m).
+  // Points within this distance of the prior plane are candidates; it should cover the prior's
+  // error at max_range_m (1 degree at 12 m is 0.21 m, at 17 m 0.30 m; a full-resolution KITTI
+  // matcher's auto range, 23 m, needs a prior within 0.73 degrees, which tracking gives).
   double candidate_band_m = 0.3;
 
   // Stereo depth noise grows as z^2: sigma_z = k z^2, k = sigma_d / (f s B), the matcher's
@@ -47,7 +48,8 @@ struct GroundPlaneOptions {
   // (f s B 193 px m) sees the ground at 17 m as well as the ETH rig's (101 px m) at 12 m.
   // disparity_noise_px: sigma_d on pavement, px at the matcher's scale.
   double disparity_noise_px = 0.125;
-  // k; 0 (auto) = disparity_noise_px / (f s B): 0.00124 on the ETH rig.
+  // k; 0 (auto) = disparity_noise_px / (f s B): 0.00124 on the ETH rig. (Before stop 28 a 0
+  // here meant no z^2 term; a tiny k gives that now.)
   double depth_noise_per_m2 = 0.0;
   // Farther points are not ground candidates: far ground only adds noise. 0 (auto) = the range
   // at which k z^2 reaches max_range_noise_m: 12.0 m on the ETH rig, 16.7 m on KITTI's at half

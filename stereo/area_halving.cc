@@ -3,7 +3,8 @@
 namespace stereoped::stereo {
 
 bool HalveByArea(const cv::Mat& src, cv::Mat* dst) {
-  if (src.type() != CV_8UC1 || src.empty() || src.cols % 2 != 0 || src.rows % 2 != 0) {
+  if (src.type() != CV_8UC1 || src.empty() || src.cols % 2 != 0 || src.rows % 2 != 0 ||
+      src.data == dst->data) {
     return false;
   }
   dst->create(src.rows / 2, src.cols / 2, CV_8UC1);

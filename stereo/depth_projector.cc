@@ -1,9 +1,26 @@
 #include "stereo/depth_projector.h"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
 namespace stereoped::stereo {
+namespace {
+
+// `value` where `keep`, else +0: an AND of the bits, which vectorises where a select of floats
+// may not.
+inline float MaskedFloat(float value, bool keep) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &value, sizeof(bits));
+  bits &= 0u - static_cast<std::uint32_t>(keep);
+  std::memcpy(&value, &bits, sizeof(bits));
+  return value;
+}
+
+}  // namespace
 
 void DepthOptions::Check() const {
   if (!(min_disparity_px > 0.0)) {
@@ -19,8 +36,13 @@ void DepthOptions::Check() const {
 DepthProjector::DepthProjector(const RectifiedGeometry& geometry, const DepthOptions& options)
     : geometry_(geometry), options_(options) {
   options_.Check();
-  if (!(geometry_.f_px > 0.0) || !(geometry_.baseline_m > 0.0)) {
-    throw std::invalid_argument("DepthProjector: focal length and baseline must be > 0");
+  if (!(geometry_.f_px > 0.0) || !(geometry_.baseline_m > 0.0) ||
+      !std::isfinite(geometry_.f_px * geometry_.baseline_m) ||
+      !std::isfinite(static_cast<float>(1.0 / geometry_.f_px)) || !std::isfinite(geometry_.cx_px) ||
+      !std::isfinite(geometry_.cy_px)) {
+    throw std::invalid_argument(
+        "DepthProjector: focal length and baseline must be > 0 and finite, the principal point "
+        "finite");
   }
 }
 
@@ -44,26 +66,27 @@ void DepthProjector::Project(const cv::Mat& disparity_px, DepthResult* out) cons
   const float max_z = static_cast<float>(options_.max_depth_m);
   int valid = 0;
   for (int v = 0; v < disparity_px.rows; ++v) {
-    const float* __restrict d = disparity_px.ptr<float>(v);
-    float* __restrict z_out = result.depth_m.ptr<float>(v);
-    float* __restrict p_out = result.points.ptr<float>(v);
+    const float* d = disparity_px.ptr<float>(v);
+    float* z_out = result.depth_m.ptr<float>(v);  // may be d itself: read before written
+    float* p_out = result.points.ptr<float>(v);
     const float y_ray = (v - cy) * inv_f;
     const int cols = disparity_px.cols;
     // Two passes without branches, so that both vectorise: the depth, then the points from it.
-    // Where the point is invalid, z = 0 and x, y are +-0; adding +0 makes them +0 and leaves
-    // every other value as it is.
+    // An invalid pixel divides by min_disparity (> 0), not by its own zero, negative or NaN
+    // disparity, and its values are masked to +0 bit for bit (a product with 0 could be -0).
     for (int u = 0; u < cols; ++u) {
-      // `!(d >= min)` also rejects NaN.
-      const float quotient = fb / d[u];
+      // `!(d >= min)` also rejects NaN; max(min_d, NaN) is min_d.
+      const float quotient = fb / std::max(min_d, d[u]);
       const bool ok = (d[u] >= min_d) & (quotient > 0.0f) & (quotient <= max_z);
-      z_out[u] = ok ? quotient : 0.0f;
+      z_out[u] = MaskedFloat(quotient, ok);
     }
     for (int u = 0; u < cols; ++u) {
       const float z = z_out[u];
-      p_out[3 * u] = (static_cast<float>(u) - cx) * inv_f * z + 0.0f;
-      p_out[3 * u + 1] = y_ray * z + 0.0f;
+      const bool ok = z > 0.0f;
+      p_out[3 * u] = MaskedFloat((static_cast<float>(u) - cx) * inv_f * z, ok);
+      p_out[3 * u + 1] = MaskedFloat(y_ray * z, ok);
       p_out[3 * u + 2] = z;
-      valid += z > 0.0f ? 1 : 0;
+      valid += static_cast<int>(ok);
     }
   }
   result.valid_count = valid;

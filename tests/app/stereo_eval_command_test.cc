@@ -70,11 +70,11 @@ class StereoEvalCommand : public ::testing::Test {
 };
 
 // The matcher at half scale with the ETH rig's 128 px range (what `auto` gives the ETH rig, and
-// the default before it was auto), the left border padded.
+// the default before it was auto), the left border padded. Both numbers given: no rig needed.
 TEST_F(StereoEvalCommand, TwoRealPairsAtHalfScale) {
   const std::string config =
       WriteConfig("half.yaml", "disparity:\n  processing_scale: 0.5\n  num_disparities_px: 128\n");
-  std::vector<std::string> args = Args(dir_ + "/out", config);
+  std::vector<std::string> args = Args(dir_ + "/out", config, /*with_calib=*/false);
   args.push_back("--save-disparity");
   const Outcome r = StereoEval(args);
   ASSERT_EQ(r.code, kExitOk) << r.log;

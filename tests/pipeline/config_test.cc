@@ -102,6 +102,31 @@ TEST(PipelineConfig, MatcherScaleAndRangeAreAutoOrNumbers) {
             std::string::npos);
 }
 
+// The ground's depth noise and candidate range are auto by default and written back as auto;
+// the numbers a config.yaml of an earlier version holds (12 m, 0.00125) read as numbers and give
+// the estimator exactly those; a bad value names the field.
+TEST(PipelineConfig, GroundNoiseAndRangeAreAutoOrNumbers) {
+  const PipelineConfig defaults;
+  EXPECT_FALSE(defaults.ground.IsResolved());
+  const std::string yaml = PipelineConfigToYaml(defaults);
+  EXPECT_NE(yaml.find("max_range_m: auto"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find("depth_noise_per_m2: auto"), std::string::npos) << yaml;
+  EXPECT_FALSE(ParsePipelineConfig(yaml, "again.yaml").ground.IsResolved());
+  const PipelineConfig old_file = ParsePipelineConfig(
+      "ground:\n  max_range_m: 12\n  depth_noise_per_m2: 0.00125\n", "old.yaml");
+  const groundplane::GroundPlaneOptions resolved =
+      groundplane::ResolveForMatcher(old_file.ground, 193.0);  // any matcher: both given
+  EXPECT_EQ(resolved.max_range_m, 12.0);
+  EXPECT_EQ(resolved.depth_noise_per_m2, 0.00125);
+  const PipelineConfig again = ParsePipelineConfig(PipelineConfigToYaml(old_file), "again.yaml");
+  EXPECT_EQ(again.ground.max_range_m, 12.0);
+  EXPECT_EQ(again.ground.depth_noise_per_m2, 0.00125);
+  EXPECT_NE(ErrorOf("ground:\n  max_range_m: far\n").find("ground.max_range_m"), std::string::npos);
+  EXPECT_NE(ErrorOf("ground:\n  max_range_m: -3\n").find("max_range_m"), std::string::npos);
+  EXPECT_NE(ErrorOf("ground:\n  disparity_noise_px: 0\n").find("disparity_noise_px"),
+            std::string::npos);
+}
+
 // A config.yaml or run.json written before rectifier.scale holds max_width_px: 0 (the raw width),
 // which still reads, as scale 1, so replays repeat the old run; a width cap says what replaced
 // it; neither is written again.

@@ -53,6 +53,9 @@ TEST(AreaHalving, RefusesWhatItDoesNotRestate) {
   }
   EXPECT_EQ(dst.data, memory);
   EXPECT_EQ(dst.at<uchar>(0, 0), 7);
+  cv::Mat same(4, 4, CV_8UC1, cv::Scalar(9));
+  EXPECT_FALSE(HalveByArea(same, &same)) << "in place";
+  EXPECT_EQ(same.size(), cv::Size(4, 4));
 }
 
 }  // namespace

@@ -16,7 +16,7 @@ namespace {
 // The Bahnhof rig after rectification (what `stereoped run` logs for it).
 constexpr double kEthF = 503.7, kEthB = 0.401;
 
-// Both left to the rig.
+// Both left to the rig (the defaults), written out so that the tests do not hang on them.
 DisparityOptions Auto() {
   DisparityOptions o;
   o.processing_scale = 0.0;
@@ -29,19 +29,13 @@ int ScaledRange(const DisparityOptions& o) {
   return DisparityEstimator(o).scaled_num_disparities();
 }
 
-// Auto gives the ETH rig what the fixed defaults give it.
+// Auto gives the ETH rig what the fixed defaults before stop 28 gave it.
 TEST(MatcherResolution, EthRigGetsHalfScaleAndTheRangeToOnePointSixMetres) {
   const DisparityOptions o = ResolveForRig(Auto(), kEthF, kEthB);
   EXPECT_TRUE(o.IsResolved());
   EXPECT_DOUBLE_EQ(o.processing_scale, 0.5);
   EXPECT_EQ(o.num_disparities_px, 128);
   EXPECT_LE(kEthF * kEthB / o.num_disparities_px, DisparityOptions{}.min_depth_m);
-}
-
-// Auto is the default: a matcher needs the rig to be built.
-TEST(MatcherResolution, TheDefaultsAreAuto) {
-  EXPECT_FALSE(DisparityOptions{}.IsResolved());
-  EXPECT_THROW(DisparityEstimator{DisparityOptions{}}, std::invalid_argument);
 }
 
 // KITTI's colour pair (f 718.9 px, B 0.532 m): a finer depth resolution than ETH's, but only
@@ -146,6 +140,7 @@ TEST(MatcherResolution, NeedsAPositiveFocalLengthAndBaseline) {
 }
 
 TEST(MatcherResolution, EstimatorRefusesAutoWithoutTheRig) {
+  EXPECT_FALSE(DisparityOptions{}.IsResolved()) << "auto is the default";
   EXPECT_THROW(DisparityEstimator{Auto()}, std::invalid_argument);
   RectifiedGeometry geometry;
   geometry.f_px = kEthF;
