@@ -8,6 +8,24 @@ void ThrowOnSkip(const io::FrameInfo& /*frame*/, const std::string& reason) {
   throw std::invalid_argument(reason);
 }
 
+void AdoptFirstFrameSize(calib::StereoRig* rig, const cv::Size& size,
+                         const std::string& left_path) {
+  calib::CheckImageSize(*rig, size, left_path);
+  if (rig->image_size.empty()) rig->image_size = size;
+}
+
+std::string FrameSizeMismatch(const calib::StereoRig& rig, const cv::Size& size,
+                              const std::string& left_path) {
+  if (size == rig.image_size) return "";
+  return left_path + ": image is " + std::to_string(size.width) + "x" +
+         std::to_string(size.height) + ", the sequence is " + std::to_string(rig.image_size.width) +
+         "x" + std::to_string(rig.image_size.height);
+}
+
+std::string ProcessingFailed(const std::string& left_path, const std::exception& e) {
+  return left_path + ": processing failed: " + e.what();
+}
+
 FrameLoop::FrameLoop(const PipelineConfig& config, calib::StereoRig rig,
                      std::optional<detector::TemplateBank> bank, std::string verifier_weights)
     : config_(config),
@@ -58,22 +76,19 @@ FrameLoopResult FrameLoop::Run(io::FrameSource& source, TimingRecorder* timing,
       continue;
     }
     if (!pipeline_) {
-      calib::CheckImageSize(rig_, images.left.size(), frame.left);
-      if (rig_.image_size.empty()) rig_.image_size = images.left.size();
+      AdoptFirstFrameSize(&rig_, images.left.size(), frame.left);
       pipeline_ = std::make_unique<FramePipeline>(config_, rig_, bank_, verifier_weights_);
       if (on_start) on_start(*pipeline_, rig_);
-    } else if (images.left.size() != rig_.image_size) {
-      skip(frame, frame.left + ": image is " + std::to_string(images.left.cols) + "x" +
-                      std::to_string(images.left.rows) + ", the sequence is " +
-                      std::to_string(rig_.image_size.width) + "x" +
-                      std::to_string(rig_.image_size.height));
+    } else if (std::string why = FrameSizeMismatch(rig_, images.left.size(), frame.left);
+               !why.empty()) {
+      skip(frame, why);
       continue;
     }
     const FrameOutput* out = nullptr;
     try {
       out = &pipeline_->Process(images, timing);
     } catch (const std::exception& e) {
-      skip(frame, frame.left + ": processing failed: " + e.what());
+      skip(frame, ProcessingFailed(frame.left, e));
       continue;
     }
     on_frame(frame, images, *out);

@@ -6,6 +6,7 @@
 // processing throws is skipped and reported to the caller; the loop stops early when asked.
 
 #include <atomic>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -31,6 +32,16 @@ struct FrameLoopResult {
 // An OnSkip for callers that must see every frame (evaluation, training): throws
 // std::invalid_argument with the reason (it names the file and the problem).
 void ThrowOnSkip(const io::FrameInfo& frame, const std::string& reason);
+
+// The frame-size rule of the loop, for drivers of FramePipeline that read frames themselves
+// (reports::RunDetectorVariants): the first frame must fit the rig (calib::CheckImageSize
+// throws otherwise), and gives a rig without a size its size; a later frame of another size
+// than the rig's gets the reason it is skipped, naming `left_path`; "" when it fits.
+void AdoptFirstFrameSize(calib::StereoRig* rig, const cv::Size& size, const std::string& left_path);
+std::string FrameSizeMismatch(const calib::StereoRig& rig, const cv::Size& size,
+                              const std::string& left_path);
+// Why a frame whose processing threw is skipped, naming `left_path`.
+std::string ProcessingFailed(const std::string& left_path, const std::exception& e);
 
 class FrameLoop {
  public:

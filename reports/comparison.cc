@@ -11,6 +11,7 @@
 
 #include "io/annotated_frames.h"
 #include "pipeline/back_end.h"
+#include "pipeline/frame_loop.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/timing.h"
 
@@ -173,20 +174,18 @@ std::vector<VariantRun> RunDetectorVariants(const std::vector<DetectorVariant>& 
     TimingRecorder& front_timing = front_passes[pass];
     for (const AnnotatedFrame& frame : frames) {
       const StereoImages images = ReadStereoImages(frame.paths);
+      // pipeline::FrameLoop's size rule and messages, as ThrowOnSkip reports them.
       if (!front) {
-        calib::CheckImageSize(rig, images.left.size(), frame.paths.left);
-        if (rig.image_size.empty()) rig.image_size = images.left.size();
+        AdoptFirstFrameSize(&rig, images.left.size(), frame.paths.left);
         front = std::make_unique<FramePipeline>(variants.front().config, rig, std::nullopt);
-      } else if (images.left.size() != rig.image_size) {
-        throw std::invalid_argument(
-            frame.paths.left + ": image is " + std::to_string(images.left.cols) + "x" +
-            std::to_string(images.left.rows) + ", the sequence is " +
-            std::to_string(rig.image_size.width) + "x" + std::to_string(rig.image_size.height));
+      } else if (const std::string why =
+                     FrameSizeMismatch(rig, images.left.size(), frame.paths.left);
+                 !why.empty()) {
+        throw std::invalid_argument(why);
       }
       const std::string& name = frame.paths.annotation_name;
-      // As pipeline::FrameLoop reports a frame that fails (ThrowOnSkip).
       auto failed = [&](const std::exception& e) {
-        return std::invalid_argument(frame.paths.left + ": processing failed: " + e.what());
+        return std::invalid_argument(ProcessingFailed(frame.paths.left, e));
       };
       try {
         front_timing.BeginFrame(name);
