@@ -2,12 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "stereo/area_halving.h"
 
 namespace stereoped::stereo {
 
@@ -212,26 +213,9 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
     return;
   }
   // Averaged into the inside of a buffer one block larger on each side, whose border repeats the
-  // edge blocks: the raw pixels beyond whole blocks (less than one block at each edge) read as
-  // their nearest block, and beyond that the remap's border is black, as without the prefilter.
-  const cv::Size shrunk(prefilter_crop_.width / prefilter_, prefilter_crop_.height / prefilter_);
-  auto shrink = [&](const cv::Mat& raw, cv::Mat* padded) {
-    padded->create(shrunk.height + 2, shrunk.width + 2, raw.type());
-    cv::Mat inside = (*padded)(cv::Rect(1, 1, shrunk.width, shrunk.height));
-    cv::resize(raw(prefilter_crop_), inside, shrunk, 0, 0, cv::INTER_AREA);
-    CV_Assert(inside.data == padded->ptr(1, 1));  // resized in place, not reallocated
-    const size_t pixel = padded->elemSize();
-    for (int r = 1; r <= shrunk.height; ++r) {
-      uchar* row = padded->ptr(r);
-      std::memcpy(row, row + pixel, pixel);
-      std::memcpy(row + (shrunk.width + 1) * pixel, row + shrunk.width * pixel, pixel);
-    }
-    const size_t row_bytes = (shrunk.width + 2) * pixel;
-    std::memcpy(padded->ptr(0), padded->ptr(1), row_bytes);
-    std::memcpy(padded->ptr(shrunk.height + 1), padded->ptr(shrunk.height), row_bytes);
-  };
-  shrink(left_raw, &pair->shrunk_left);
-  shrink(right_raw, &pair->shrunk_right);
+  // edge blocks: beyond that the remap's border is black, as without the prefilter.
+  AverageBlocksWithBorder(left_raw, prefilter_crop_, prefilter_, &pair->shrunk_left);
+  AverageBlocksWithBorder(right_raw, prefilter_crop_, prefilter_, &pair->shrunk_right);
   cv::remap(pair->shrunk_left, pair->left, left_map1_, left_map2_, options_.interpolation);
   cv::remap(pair->shrunk_right, pair->right, right_map1_, right_map2_, options_.interpolation);
 }

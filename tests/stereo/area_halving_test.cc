@@ -58,5 +58,36 @@ TEST(AreaHalving, RefusesWhatItDoesNotRestate) {
   EXPECT_EQ(same.size(), cv::Size(4, 4));
 }
 
+// Whole blocks of a crop averaged into the inside of a buffer with a one-block border that
+// repeats the edge blocks, gray (k = 2 restated, k = 3 by cv::resize) and colour alike; a reused
+// buffer keeps its memory.
+TEST(AreaHalving, BlocksWithBorderAreTheCropsAreaMeans) {
+  cv::RNG rng(5);
+  for (const int type : {CV_8UC1, CV_8UC3}) {
+    for (const int k : {2, 3}) {
+      cv::Mat raw(61, 83, type);
+      rng.fill(raw, cv::RNG::UNIFORM, 0, 256);
+      const cv::Rect crop(1, 2, 81 / k * k, 57 / k * k);
+      cv::Mat padded;
+      AverageBlocksWithBorder(raw, crop, k, &padded);
+      const cv::Size shrunk(crop.width / k, crop.height / k);
+      ASSERT_EQ(padded.size(), shrunk + cv::Size(2, 2));
+      cv::Mat want;
+      cv::resize(raw(crop), want, shrunk, 0, 0, cv::INTER_AREA);
+      const cv::Mat inside = padded(cv::Rect(1, 1, shrunk.width, shrunk.height));
+      EXPECT_EQ(cv::norm(inside, want, cv::NORM_INF), 0.0) << "k " << k << " type " << type;
+      EXPECT_EQ(cv::norm(padded.row(0), padded.row(1), cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(padded.row(shrunk.height + 1), padded.row(shrunk.height), cv::NORM_INF),
+                0.0);
+      EXPECT_EQ(cv::norm(padded.col(0), padded.col(1), cv::NORM_INF), 0.0);
+      EXPECT_EQ(cv::norm(padded.col(shrunk.width + 1), padded.col(shrunk.width), cv::NORM_INF),
+                0.0);
+      const uchar* memory = padded.data;
+      AverageBlocksWithBorder(raw, crop, k, &padded);
+      EXPECT_EQ(padded.data, memory);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace stereoped::stereo
