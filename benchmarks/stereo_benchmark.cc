@@ -3,6 +3,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -12,6 +13,7 @@
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
+#include "stereo/speckle_filter.h"
 
 namespace stereoped::stereo {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
@@ -75,6 +77,37 @@ void BM_Depth(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Depth)->Unit(benchmark::kMillisecond);
+
+// SGBM's speckle filter on its half-scale output of a Bahnhof pair (padded on the left, as the
+// matcher runs it): OpenCV's flood fill (Arg 0) and stereo/speckle_filter.h (Arg 1), which gives
+// the same pixels (ctest -R stereo/speckle_filter).
+void BM_SpeckleFilter(benchmark::State& state) {
+  cv::setNumThreads(1);
+  cv::Mat half[2];
+  for (int camera = 0; camera < 2; ++camera) {
+    cv::Mat gray = io::ReadImage(bench::BahnhofImage(1, camera), io::ImageMode::kGray);
+    cv::resize(gray, gray, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    cv::copyMakeBorder(gray, half[camera], 0, 0, 64, 0, cv::BORDER_REPLICATE);
+  }
+  const int block = 5;
+  cv::Mat unfiltered;
+  cv::StereoSGBM::create(0, 64, block, 8 * block * block, 32 * block * block, 1, 63, 10, 0, 2,
+                         cv::StereoSGBM::MODE_SGBM_3WAY)
+      ->compute(half[0], half[1], unfiltered);
+  cv::Mat d, buffer;
+  SpeckleScratch scratch;
+  for (auto _ : state) {
+    unfiltered.copyTo(d);
+    if (state.range(0) == 0) {
+      cv::filterSpeckles(d, -16, 100, 32, buffer);
+    } else {
+      FilterSpeckles(-16, 100, 32, &d, &scratch);
+    }
+    benchmark::DoNotOptimize(d.data);
+  }
+  state.SetLabel(state.range(0) == 0 ? "cv::filterSpeckles" : "stereo::FilterSpeckles");
+}
+BENCHMARK(BM_SpeckleFilter)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // One detection's boxes to the raw image and back (the frame loop maps every ROI, detection and
 // proposal; issue 17: it cost ~26 us per box).

@@ -3,6 +3,7 @@ stereoped_add_library(stereoped_stereo
     rectifier.cc
     area_halving.cc
     disparity_estimator.cc
+    speckle_filter.cc
     matcher_resolution.cc
     depth_projector.cc
   PUBLIC_DEPS stereoped_calib opencv_core opencv_calib3d

@@ -10,6 +10,7 @@
 #include "common/options_check.h"
 #include "stereo/area_halving.h"
 #include "stereo/matcher_resolution.h"
+#include "stereo/speckle_filter.h"
 
 namespace stereoped::stereo {
 namespace {
@@ -167,11 +168,12 @@ DisparityEstimator::DisparityEstimator(const DisparityOptions& options) : option
   scaled_num_disparities_ =
       std::max(16, static_cast<int>(std::ceil(options_.num_disparities_px * s / 16.0 - 1e-9)) * 16);
   const int block = options_.block_size_px;
+  // SGBM's own speckle filter off: Match runs the same filter faster (stereo/speckle_filter.h).
   sgbm_ = cv::StereoSGBM::create(
       static_cast<int>(std::round(options_.min_disparity_px * s)), scaled_num_disparities_, block,
       options_.p1 > 0 ? options_.p1 : 8 * block * block,
       options_.p2 > 0 ? options_.p2 : 32 * block * block, options_.disp12_max_diff_px,
-      options_.pre_filter_cap, options_.uniqueness_ratio, options_.speckle_window_size,
+      options_.pre_filter_cap, options_.uniqueness_ratio, /*speckleWindowSize=*/0,
       options_.speckle_range_px, OpenCvMode(options_.mode));
 }
 
@@ -239,9 +241,16 @@ void DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right,
 
 void DisparityEstimator::Match(const cv::Mat& left, const cv::Mat& right,
                                cv::Mat* fixed_point) const {
+  // SGBM's output: CV_16S, disparity * 16, invalid = (min_disparity - 1) * 16; then its speckle
+  // filter, as StereoSGBM::compute ends (after its 3x3 median).
+  const int invalid = (sgbm_->getMinDisparity() - 1) * cv::StereoMatcher::DISP_SCALE;
+  const int max_diff = cv::StereoMatcher::DISP_SCALE * options_.speckle_range_px;
   if (!options_.pad_left_border) {
-    // CV_16S, disparity * 16, invalid = (min_disparity - 1) * 16.
     sgbm_->compute(left, right, *fixed_point);
+    if (options_.speckle_window_size > 0) {
+      FilterSpeckles(invalid, options_.speckle_window_size, max_diff, fixed_point,
+                     &speckle_scratch_);
+    }
     return;
   }
   const int pad = scaled_num_disparities_ + sgbm_->getMinDisparity();
@@ -250,6 +259,10 @@ void DisparityEstimator::Match(const cv::Mat& left, const cv::Mat& right,
   // Into a member: SGBM's output is created at the padded size, and a local would be a fresh
   // allocation every frame.
   sgbm_->compute(padded_[0], padded_[1], padded_result_);
+  if (options_.speckle_window_size > 0) {
+    FilterSpeckles(invalid, options_.speckle_window_size, max_diff, &padded_result_,
+                   &speckle_scratch_);
+  }
   padded_result_(cv::Rect(pad, 0, left.cols, left.rows)).copyTo(*fixed_point);
 }
 

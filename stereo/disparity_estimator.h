@@ -6,6 +6,7 @@
 #include <string>
 
 #include "stereo/rectified_geometry.h"
+#include "stereo/speckle_filter.h"
 
 namespace stereoped::stereo {
 
@@ -122,6 +123,7 @@ class DisparityEstimator {
   // Scratch images reused across frames (so one estimator serves one thread).
   mutable cv::Mat gray_[2], scaled_[2], padded_[2], padded_result_, fixed_point_, disparity_scaled_;
   mutable cv::Mat mirrored_[2], right_fixed_point_;
+  mutable SpeckleScratch speckle_scratch_;
 
   // SGBM on a (processing-scale) pair into CV_16S x16 of the left image's size.
   void Match(const cv::Mat& left, const cv::Mat& right, cv::Mat* fixed_point) const;

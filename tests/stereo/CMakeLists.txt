@@ -8,3 +8,5 @@ stereoped_add_test(stereo matcher_resolution SOURCES matcher_resolution_test.cc
     DEPS stereoped_stereo)
 stereoped_add_test(stereo area_halving SOURCES area_halving_test.cc
     DEPS stereoped_stereo opencv_imgproc)
+stereoped_add_test(stereo speckle_filter SOURCES speckle_filter_test.cc
+    DEPS stereoped_stereo stereoped_io opencv_calib3d opencv_imgproc)
