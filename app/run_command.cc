@@ -394,9 +394,10 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                                    loop.pipeline()->disparity_options().num_disparities_px));
           }
           if (args.save_labels) {
-            WritePngAtomically(folder.Path(FramePngName(frame, "labels")),
-                               reports::DrawStructureLabels(
-                                   out.rectified.left, out.labels.pixel_labels, out.labels.stride));
+            WritePngAtomically(
+                folder.Path(FramePngName(frame, "labels")),
+                reports::DrawStructureLabels(loop.pipeline()->rectifier().RectifyLeft(images.left),
+                                             out.labels.pixel_labels, out.labels.stride));
           }
           spdlog::info(
               "[{}/{}] frame {}: {} people, {} ROIs, ground {} ({:.2f} m, pitch "

@@ -25,7 +25,7 @@ void RunHealth::AddFrame(const pipeline::FrameOutput& out, const io::StereoImage
   if (config_.ground.mode == groundplane::GroundMode::kEstimated &&
       out.ground.status == groundplane::GroundStatus::kFallback)
     ++fallbacks_;
-  if (frames_ > 1 || out.rectified.left.empty()) return;
+  if (frames_ > 1 || out.matcher_pair.left.empty()) return;
   // The first frame with the cameras exchanged: the left file through the right camera's maps and
   // the other way round. A correct pair then matches badly (wrong maps, negative disparities);
   // a swapped pair is rectified right for the first time and matches densely.

@@ -12,7 +12,9 @@
 #include "io/rig_io.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
+#include "stereo/matcher_pair.h"
 #include "stereo/rectifier.h"
+#include "stereo/remap_halving.h"
 #include "stereo/speckle_filter.h"
 
 namespace stereoped::stereo {
@@ -36,8 +38,10 @@ void BM_StereoFrontEnd(benchmark::State& state) {
     cv::Mat lg, rg;
     cv::cvtColor(left, lg, cv::COLOR_BGR2GRAY);
     cv::cvtColor(right, rg, cv::COLOR_BGR2GRAY);
-    const RectifiedPair pair = rectifier.Rectify(lg, rg);
-    const DisparityResult d = sgbm.Compute(pair.left, pair.right);
+    RectifiedPair full, pair;
+    RectifyForMatcher(rectifier, sgbm.options().processing_scale, lg, rg, &full, &pair);
+    DisparityResult d;
+    sgbm.ComputeFromMatcherPair(pair.left, pair.right, rectifier.geometry().size, &d);
     const DepthResult depth = projector.Project(d.disparity_px);
     benchmark::DoNotOptimize(depth.points.data);
     const cv::Mat lower = depth.depth_m(cv::Rect(0, 240, 640, 240));
@@ -47,6 +51,9 @@ void BM_StereoFrontEnd(benchmark::State& state) {
 }
 BENCHMARK(BM_StereoFrontEnd)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
+// The gray pair rectified for the matcher at scale Arg / 100, as the frame loop does it: 50 (the
+// default on this rig) in one pass, 100 the full-size pair (which the matcher reduced itself
+// before issue 17's RemapAndHalve: 1.19 ms for the two remaps alone).
 void BM_Rectify(benchmark::State& state) {
   cv::setNumThreads(1);
   calib::StereoRig rig = io::ReadStereoRig(bench::DataPath(bench::kBahnhofCalib));
@@ -54,9 +61,14 @@ void BM_Rectify(benchmark::State& state) {
   const Rectifier rectifier(rig, RectifierOptions{});
   const cv::Mat left = io::ReadImage(bench::BahnhofImage(1, 0), io::ImageMode::kGray);
   const cv::Mat right = io::ReadImage(bench::BahnhofImage(1, 1), io::ImageMode::kGray);
-  for (auto _ : state) benchmark::DoNotOptimize(rectifier.Rectify(left, right).left.data);
+  RectifiedPair full, pair;  // reused, as the frame loop reuses them
+  for (auto _ : state) {
+    RectifyForMatcher(rectifier, state.range(0) / 100.0, left, right, &full, &pair);
+    benchmark::DoNotOptimize(pair.left.data);
+  }
+  state.SetLabel(RemapAndHalvePath());
 }
-BENCHMARK(BM_Rectify)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Rectify)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
 void BM_Depth(benchmark::State& state) {
   cv::setNumThreads(1);

@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detector/box_overlap.h"
+#include "stereo/matcher_pair.h"
 #include "stereo/matcher_resolution.h"
 
 namespace stereoped::pipeline {
@@ -39,11 +40,19 @@ void FramePipeline::PrepareFrameBuffers(const cv::Size& raw_size) {
     g.create(raw_size, CV_8U);
     g.setTo(0);
   }
-  rectifier_.Rectify(gray_[0], gray_[1], &out_.rectified);
-  disparity_.Compute(out_.rectified.left, out_.rectified.right, &out_.disparity);
+  RectifyForMatcher();
+  disparity_.ComputeFromMatcherPair(out_.matcher_pair.left, out_.matcher_pair.right,
+                                    rectifier_.geometry().size, &out_.disparity);
   depth_.Project(out_.disparity.disparity_px, &out_.depth);
   labeler_.Label({out_.depth.points, rectifier_.geometry().f_px, config_.ground.ConfiguredPlane()},
                  &out_.labels);
+}
+
+void FramePipeline::RectifyForMatcher() {
+  // The pixels the matcher would get from the full-size rectified pair, at half scale on the ETH
+  // rig in one pass that never makes the full-size pair (stereo/matcher_pair.h).
+  stereo::RectifyForMatcher(rectifier_, disparity_.options().processing_scale, gray_[0], gray_[1],
+                            &full_pair_, &out_.matcher_pair);
 }
 
 std::vector<std::string> FramePipeline::StageNames() {
@@ -70,11 +79,12 @@ const FrameOutput& FramePipeline::ProcessFrontEnd(const StereoImages& images,
     // Matching and depth need gray only; converting before the remap saves two thirds of it.
     cv::cvtColor(images.left, gray_[0], cv::COLOR_BGR2GRAY);
     cv::cvtColor(images.right, gray_[1], cv::COLOR_BGR2GRAY);
-    rectifier_.Rectify(gray_[0], gray_[1], &out_.rectified);
+    RectifyForMatcher();
   }
   {
     ScopedStageTimer t(timing, "disparity");
-    disparity_.Compute(out_.rectified.left, out_.rectified.right, &out_.disparity);
+    disparity_.ComputeFromMatcherPair(out_.matcher_pair.left, out_.matcher_pair.right,
+                                      rectifier_.geometry().size, &out_.disparity);
   }
   {
     ScopedStageTimer t(timing, "depth");

@@ -49,7 +49,9 @@ struct FrameDetection {
 };
 
 struct FrameOutput {
-  stereo::RectifiedPair rectified;  // 8-bit gray
+  // The rectified pair at the matcher's scale, 8-bit gray: what SGBM matched (the other stages
+  // work in the rectifier's geometry, FramePipeline::rectifier()).
+  stereo::RectifiedPair matcher_pair;
   stereo::DisparityResult disparity;
   stereo::DepthResult depth;
   groundplane::GroundPlaneResult ground;
@@ -117,7 +119,10 @@ class FramePipeline {
   // alone are 5 MB at 640x480) while the pipeline is built, so that they do not fall in its
   // first frame: a fresh 4 KB page cost about 13 us on the machine measured (issue 17).
   void PrepareFrameBuffers(const cv::Size& raw_size);
+  // Rectifies the gray pair for the matcher into out_.matcher_pair.
+  void RectifyForMatcher();
   cv::Mat gray_[2];
+  stereo::RectifiedPair full_pair_;  // the full-size rectified pair, where one is made
 };
 
 }  // namespace stereoped::pipeline

@@ -2,6 +2,8 @@ stereoped_add_library(stereoped_stereo
   SOURCES
     rectifier.cc
     area_halving.cc
+    remap_halving.cc
+    matcher_pair.cc
     disparity_estimator.cc
     speckle_filter.cc
     matcher_resolution.cc

@@ -8,7 +8,7 @@
 #include "common/enum_names.h"
 #include "common/opencv_extras.h"
 #include "common/options_check.h"
-#include "stereo/area_halving.h"
+#include "stereo/matcher_pair.h"
 #include "stereo/matcher_resolution.h"
 #include "stereo/speckle_filter.h"
 
@@ -199,14 +199,26 @@ void DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right,
   }
   const double s = options_.processing_scale;
   if (s != 1.0) {
-    // Half scale of an even-sized pair (the default on the ETH rig) without cv::resize's
-    // per-call buffers; the same pixels.
-    if (s != 0.5 || !HalveByArea(left_gray, &scaled_[0]) || !HalveByArea(right_gray, &scaled_[1])) {
-      cv::resize(left_gray, scaled_[0], cv::Size(), s, s, cv::INTER_AREA);
-      cv::resize(right_gray, scaled_[1], cv::Size(), s, s, cv::INTER_AREA);
-    }
+    ReduceForMatcher(left_gray, s, &scaled_[0]);
+    ReduceForMatcher(right_gray, s, &scaled_[1]);
     left_gray = scaled_[0];
     right_gray = scaled_[1];
+  }
+  ComputeFromMatcherPair(left_gray, right_gray, left.size(), result);
+}
+
+void DisparityEstimator::ComputeFromMatcherPair(const cv::Mat& left_gray, const cv::Mat& right_gray,
+                                                const cv::Size& full_size,
+                                                DisparityResult* result) const {
+  if (left_gray.empty() || left_gray.size() != right_gray.size() || left_gray.type() != CV_8UC1 ||
+      right_gray.type() != CV_8UC1 || full_size.empty()) {
+    throw std::invalid_argument(
+        "DisparityEstimator: the matcher's pair must be non-empty 8-bit gray images of one size");
+  }
+  const double s = options_.processing_scale;
+  if (s == 1.0 && full_size != left_gray.size()) {
+    throw std::invalid_argument(
+        "DisparityEstimator: at processing scale 1 the matcher's pair is of the full size");
   }
   Match(left_gray, right_gray, &fixed_point_);
 
@@ -233,7 +245,7 @@ void DisparityEstimator::Compute(const cv::Mat& left, const cv::Mat& right,
   }
   if (s != 1.0) {
     // Nearest neighbour: interpolating across a depth edge would invent surfaces in between.
-    cv::resize(disparity_scaled_, result->disparity_px, left.size(), 0, 0, cv::INTER_NEAREST);
+    cv::resize(disparity_scaled_, result->disparity_px, full_size, 0, 0, cv::INTER_NEAREST);
   }
   result->valid_count = cv::countNonZero(result->disparity_px);
   result->success = result->valid_count > 0;

@@ -112,6 +112,11 @@ class DisparityEstimator {
   DisparityResult Compute(const cv::Mat& left, const cv::Mat& right) const;
   // The same into `out`, reusing its buffers across frames.
   void Compute(const cv::Mat& left, const cv::Mat& right, DisparityResult* result) const;
+  // The same from the pair already at the processing scale (8-bit gray, as ReduceForMatcher or
+  // RectifyForMatcher make it: stereo/matcher_pair.h), the disparity brought back to
+  // `full_size`, the rectified images' size.
+  void ComputeFromMatcherPair(const cv::Mat& left, const cv::Mat& right, const cv::Size& full_size,
+                              DisparityResult* result) const;
   const DisparityOptions& options() const { return options_; }
   // The search range SGBM runs with, px at the processing scale (a multiple of 16).
   int scaled_num_disparities() const { return scaled_num_disparities_; }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "stereo/area_halving.h"
+#include "stereo/remap_halving.h"
 
 namespace stereoped::stereo {
 
@@ -218,6 +219,40 @@ void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
   AverageBlocksWithBorder(right_raw, prefilter_crop_, prefilter_, &pair->shrunk_right);
   cv::remap(pair->shrunk_left, pair->left, left_map1_, left_map2_, options_.interpolation);
   cv::remap(pair->shrunk_right, pair->right, right_map1_, right_map2_, options_.interpolation);
+}
+
+bool Rectifier::RectifyHalved(const cv::Mat& left_raw, const cv::Mat& right_raw,
+                              RectifiedPair* half) const {
+  if (identity_ || prefilter_ != 1 || options_.interpolation != cv::INTER_LINEAR ||
+      geometry_.size.width % 2 != 0 || geometry_.size.height % 2 != 0 ||
+      left_raw.type() != CV_8UC1 || right_raw.type() != CV_8UC1) {
+    return false;
+  }
+  if (left_raw.size() != rig_.image_size || right_raw.size() != rig_.image_size) {
+    throw std::invalid_argument("Rectifier: images must be " +
+                                std::to_string(rig_.image_size.width) + "x" +
+                                std::to_string(rig_.image_size.height));
+  }
+  return RemapAndHalve(left_raw, left_map1_, left_map2_, &half->shrunk_left, &half->left) &&
+         RemapAndHalve(right_raw, right_map1_, right_map2_, &half->shrunk_right, &half->right);
+}
+
+cv::Mat Rectifier::RectifyLeft(const cv::Mat& left_raw) const {
+  if (left_raw.size() != rig_.image_size) {
+    throw std::invalid_argument("Rectifier: images must be " +
+                                std::to_string(rig_.image_size.width) + "x" +
+                                std::to_string(rig_.image_size.height));
+  }
+  if (identity_) return left_raw.clone();
+  cv::Mat rectified;
+  if (prefilter_ == 1) {
+    cv::remap(left_raw, rectified, left_map1_, left_map2_, options_.interpolation);
+    return rectified;
+  }
+  cv::Mat shrunk;
+  AverageBlocksWithBorder(left_raw, prefilter_crop_, prefilter_, &shrunk);
+  cv::remap(shrunk, rectified, left_map1_, left_map2_, options_.interpolation);
+  return rectified;
 }
 
 cv::Point2d Rectifier::RawToRectified(const cv::Point2d& raw_left_px) const {

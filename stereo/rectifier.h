@@ -40,8 +40,9 @@ struct RectifierOptions {
 struct RectifiedPair {
   cv::Mat left;  // same type as the input
   cv::Mat right;
-  // The area-averaged raw images the rectifier remaps from when it shrinks by 2 or more (see
-  // RectifierOptions::scale), kept here so that a reused pair reuses them too.
+  // Scratch images, kept here so that a reused pair reuses them too: the area-averaged raw images
+  // the rectifier remaps from when it shrinks by 2 or more (see RectifierOptions::scale), or
+  // RectifyHalved's full-size ones where it cannot do both steps in one pass.
   cv::Mat shrunk_left, shrunk_right;
 };
 
@@ -58,6 +59,14 @@ class Rectifier {
   RectifiedPair Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw) const;
   // The same into `pair`, reusing its buffers (fresh pages cost more than the remap itself).
   void Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw, RectifiedPair* pair) const;
+
+  // Rectify, then each image halved by area (HalveByArea), pixel for pixel, in one pass that
+  // never makes the full-size images (stereo/remap_halving.h), into `half` (left and right).
+  // Only where the rectifier remaps the raw images bilinearly without a prefilter, 8-bit gray, at
+  // an even size (the ETH rig); returns false, `half` untouched, otherwise.
+  bool RectifyHalved(const cv::Mat& left_raw, const cv::Mat& right_raw, RectifiedPair* half) const;
+  // The left image alone, of any 8-bit type (a picture of what the stages see).
+  cv::Mat RectifyLeft(const cv::Mat& left_raw) const;
 
   const RectifiedGeometry& geometry() const { return geometry_; }
 
