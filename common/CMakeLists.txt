@@ -1,12 +1,14 @@
 # What every library shares and nothing else needs: the options-check helper, the loader of the
 # OpenCV modules that are loaded only when used (opencv_extras.h says why), and the grid filters
-# the labeller and the ROI extractor run without allocating (grid_filters.h, grid_components.h).
+# the labeller and the ROI extractor run without allocating (grid_filters.h, grid_components.h),
+# and the STEREOPED_CPU switch of the hot loops' instruction-set paths (cpu_paths.h).
 stereoped_add_library(stereoped_common
   SOURCES
     options_check.cc
     opencv_extras.cc
     grid_filters.cc
     grid_components.cc
+    cpu_paths.cc
   PUBLIC_DEPS opencv_core
   PRIVATE_DEPS opencv_imgproc ${CMAKE_DL_LIBS})
 

@@ -16,10 +16,10 @@ bool HalveByArea(const cv::Mat& src, cv::Mat* dst);
 
 // `raw(crop)` averaged over whole k x k blocks (k >= 2, crop a multiple of k on each side) into
 // the inside of `padded`, one block larger on each side, whose border repeats the edge blocks:
-// raw pixel x is at (x - crop.x - (k - 1) / 2) / k + 1 in it (the same for y). A remap from it
-// reads the raw pixels beyond whole blocks (less than one block at each edge) as their nearest
-// block. Any 8-bit image; `padded` keeps its memory when it already has the size, and nothing is
-// allocated per call for one channel at k = 2 (HalveByArea).
+// raw pixel x is at (x - crop.x - (k - 1) / 2) / k + 1 in it, in real numbers (the same for y). A
+// remap from it reads the raw pixels beyond whole blocks (less than one block at each edge) as
+// their nearest block. Any 8-bit image; `padded` keeps its memory when it already has the size, and
+// nothing is allocated per call for one channel at k = 2 (HalveByArea).
 void AverageBlocksWithBorder(const cv::Mat& raw, const cv::Rect& crop, int k, cv::Mat* padded);
 
 }  // namespace stereoped::stereo

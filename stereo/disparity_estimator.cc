@@ -66,7 +66,10 @@ void DisparityOptions::Check() const {
     violated("uniqueness_ratio", uniqueness_ratio, "in [0, 100]");
   }
   if (speckle_window_size < 0) violated("speckle_window_size", speckle_window_size, ">= 0");
-  if (speckle_range_px < 0) violated("speckle_range_px", speckle_range_px, ">= 0");
+  // Any range beyond the largest disparity joins everything; the bound keeps 16 x it an int.
+  if (speckle_range_px < 0 || speckle_range_px > 4096) {
+    violated("speckle_range_px", speckle_range_px, "in [0, 4096]");
+  }
   if (pre_filter_cap < 1 || pre_filter_cap > 63)
     violated("pre_filter_cap", pre_filter_cap, "in [1, 63]");
   if (!(processing_scale == 0.0 || (processing_scale > 0.1 && processing_scale <= 1.0))) {

@@ -20,6 +20,10 @@ void ReduceForMatcher(const cv::Mat& full, double scale, cv::Mat* reduced) {
 
 void RectifyForMatcher(const Rectifier& rectifier, double scale, const cv::Mat& left_raw,
                        const cv::Mat& right_raw, RectifiedPair* full, RectifiedPair* matcher) {
+  if (scale == 1.0) {
+    rectifier.Rectify(left_raw, right_raw, matcher);
+    return;
+  }
   if (scale == 0.5 && rectifier.RectifyHalved(left_raw, right_raw, matcher)) return;
   rectifier.Rectify(left_raw, right_raw, full);
   ReduceForMatcher(full->left, scale, &matcher->left);

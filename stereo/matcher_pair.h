@@ -15,8 +15,8 @@ namespace stereoped::stereo {
 void ReduceForMatcher(const cv::Mat& full, double scale, cv::Mat* reduced);
 
 // A raw gray pair rectified and reduced by `scale` (ReduceForMatcher of Rectifier::Rectify),
-// into `matcher`; at 1/2 where the rectifier can, in one pass (Rectifier::RectifyHalved), else
-// through `full` (the full-size rectified pair).
+// into `matcher`: at 1 rectified straight into it; at 1/2 where the rectifier can, in one pass
+// (Rectifier::RectifyHalved); else through `full` (the full-size rectified pair).
 void RectifyForMatcher(const Rectifier& rectifier, double scale, const cv::Mat& left_raw,
                        const cv::Mat& right_raw, RectifiedPair* full, RectifiedPair* matcher);
 

@@ -196,62 +196,64 @@ RectifiedPair Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_r
   return pair;
 }
 
-void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
-                        RectifiedPair* pair) const {
-  if (left_raw.size() != rig_.image_size || right_raw.size() != rig_.image_size) {
+void Rectifier::CheckRawSize(const cv::Mat& raw) const {
+  if (raw.size() != rig_.image_size) {
     throw std::invalid_argument("Rectifier: images must be " +
                                 std::to_string(rig_.image_size.width) + "x" +
                                 std::to_string(rig_.image_size.height));
   }
+}
+
+void Rectifier::RectifyImage(const cv::Mat& raw, bool left_camera, cv::Mat* shrunk,
+                             cv::Mat* out) const {
   if (identity_) {
-    left_raw.copyTo(pair->left);
-    right_raw.copyTo(pair->right);
+    raw.copyTo(*out);
     return;
   }
+  const cv::Mat& map1 = left_camera ? left_map1_ : right_map1_;
+  const cv::Mat& map2 = left_camera ? left_map2_ : right_map2_;
   if (prefilter_ == 1) {
-    cv::remap(left_raw, pair->left, left_map1_, left_map2_, options_.interpolation);
-    cv::remap(right_raw, pair->right, right_map1_, right_map2_, options_.interpolation);
+    cv::remap(raw, *out, map1, map2, options_.interpolation);
     return;
   }
   // Averaged into the inside of a buffer one block larger on each side, whose border repeats the
   // edge blocks: beyond that the remap's border is black, as without the prefilter.
-  AverageBlocksWithBorder(left_raw, prefilter_crop_, prefilter_, &pair->shrunk_left);
-  AverageBlocksWithBorder(right_raw, prefilter_crop_, prefilter_, &pair->shrunk_right);
-  cv::remap(pair->shrunk_left, pair->left, left_map1_, left_map2_, options_.interpolation);
-  cv::remap(pair->shrunk_right, pair->right, right_map1_, right_map2_, options_.interpolation);
+  AverageBlocksWithBorder(raw, prefilter_crop_, prefilter_, shrunk);
+  cv::remap(*shrunk, *out, map1, map2, options_.interpolation);
+}
+
+void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
+                        RectifiedPair* pair) const {
+  CheckRawSize(left_raw);
+  CheckRawSize(right_raw);
+  RectifyImage(left_raw, true, &pair->shrunk_left, &pair->left);
+  RectifyImage(right_raw, false, &pair->shrunk_right, &pair->right);
 }
 
 bool Rectifier::RectifyHalved(const cv::Mat& left_raw, const cv::Mat& right_raw,
                               RectifiedPair* half) const {
-  if (identity_ || prefilter_ != 1 || options_.interpolation != cv::INTER_LINEAR ||
-      geometry_.size.width % 2 != 0 || geometry_.size.height % 2 != 0 ||
-      left_raw.type() != CV_8UC1 || right_raw.type() != CV_8UC1) {
+  if (identity_ || options_.interpolation != cv::INTER_LINEAR || geometry_.size.width % 2 != 0 ||
+      geometry_.size.height % 2 != 0 || left_raw.type() != CV_8UC1 || right_raw.type() != CV_8UC1) {
     return false;
   }
-  if (left_raw.size() != rig_.image_size || right_raw.size() != rig_.image_size) {
-    throw std::invalid_argument("Rectifier: images must be " +
-                                std::to_string(rig_.image_size.width) + "x" +
-                                std::to_string(rig_.image_size.height));
+  CheckRawSize(left_raw);
+  CheckRawSize(right_raw);
+  const cv::Mat* left = &left_raw;
+  const cv::Mat* right = &right_raw;
+  if (prefilter_ != 1) {  // the remap reads the averaged raw images, as Rectify's does
+    AverageBlocksWithBorder(left_raw, prefilter_crop_, prefilter_, &half->shrunk_left);
+    AverageBlocksWithBorder(right_raw, prefilter_crop_, prefilter_, &half->shrunk_right);
+    left = &half->shrunk_left;
+    right = &half->shrunk_right;
   }
-  return RemapAndHalve(left_raw, left_map1_, left_map2_, &half->shrunk_left, &half->left) &&
-         RemapAndHalve(right_raw, right_map1_, right_map2_, &half->shrunk_right, &half->right);
+  return RemapAndHalve(*left, left_map1_, left_map2_, &half->remapped, &half->left) &&
+         RemapAndHalve(*right, right_map1_, right_map2_, &half->remapped, &half->right);
 }
 
 cv::Mat Rectifier::RectifyLeft(const cv::Mat& left_raw) const {
-  if (left_raw.size() != rig_.image_size) {
-    throw std::invalid_argument("Rectifier: images must be " +
-                                std::to_string(rig_.image_size.width) + "x" +
-                                std::to_string(rig_.image_size.height));
-  }
-  if (identity_) return left_raw.clone();
-  cv::Mat rectified;
-  if (prefilter_ == 1) {
-    cv::remap(left_raw, rectified, left_map1_, left_map2_, options_.interpolation);
-    return rectified;
-  }
-  cv::Mat shrunk;
-  AverageBlocksWithBorder(left_raw, prefilter_crop_, prefilter_, &shrunk);
-  cv::remap(shrunk, rectified, left_map1_, left_map2_, options_.interpolation);
+  CheckRawSize(left_raw);
+  cv::Mat shrunk, rectified;
+  RectifyImage(left_raw, true, &shrunk, &rectified);
   return rectified;
 }
 

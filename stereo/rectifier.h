@@ -41,9 +41,9 @@ struct RectifiedPair {
   cv::Mat left;  // same type as the input
   cv::Mat right;
   // Scratch images, kept here so that a reused pair reuses them too: the area-averaged raw images
-  // the rectifier remaps from when it shrinks by 2 or more (see RectifierOptions::scale), or
-  // RectifyHalved's full-size ones where it cannot do both steps in one pass.
-  cv::Mat shrunk_left, shrunk_right;
+  // the rectifier remaps from when it shrinks by 2 or more (see RectifierOptions::scale), and
+  // RectifyHalved's full-size image on CPUs where it cannot do both steps in one pass.
+  cv::Mat shrunk_left, shrunk_right, remapped;
 };
 
 // The scale of the rectified images for a full-size rectified camera of focal length
@@ -62,8 +62,9 @@ class Rectifier {
 
   // Rectify, then each image halved by area (HalveByArea), pixel for pixel, in one pass that
   // never makes the full-size images (stereo/remap_halving.h), into `half` (left and right).
-  // Only where the rectifier remaps the raw images bilinearly without a prefilter, 8-bit gray, at
-  // an even size (the ETH rig); returns false, `half` untouched, otherwise.
+  // Where the rectifier remaps bilinearly (the default), 8-bit gray, at an even size: the ETH rig,
+  // and cameras it shrinks first (whose averaged raw images it then remaps the same way). Returns
+  // false, `half` untouched, otherwise (an already rectified pair: nothing to remap).
   bool RectifyHalved(const cv::Mat& left_raw, const cv::Mat& right_raw, RectifiedPair* half) const;
   // The left image alone, of any 8-bit type (a picture of what the stages see).
   cv::Mat RectifyLeft(const cv::Mat& left_raw) const;
@@ -83,6 +84,10 @@ class Rectifier {
  private:
   static constexpr double kGridStepPx = 8.0;
   void BuildRawToRectifiedGrid();
+  // Throws std::invalid_argument unless `raw` has the rig's image size.
+  void CheckRawSize(const cv::Mat& raw) const;
+  // One camera's image rectified into `out` (`shrunk`: the averaged raw image, with a prefilter).
+  void RectifyImage(const cv::Mat& raw, bool left_camera, cv::Mat* shrunk, cv::Mat* out) const;
   cv::Point2d RawToRectifiedFast(const cv::Point2d& raw_left_px) const;
 
   calib::StereoRig rig_;

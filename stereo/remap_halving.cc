@@ -1,9 +1,8 @@
 #include "stereo/remap_halving.h"
 
-#include <cstdlib>
-#include <cstring>
 #include <opencv2/imgproc.hpp>
 
+#include "common/cpu_paths.h"
 #include "stereo/area_halving.h"
 
 #if defined(__GNUC__) && defined(__x86_64__)
@@ -137,8 +136,7 @@ STEREOPED_AVX512 void RemapAndHalveAvx512(const cv::Mat& src, const cv::Mat& map
 
 bool UseAvx512() {
   static const bool use = [] {
-    const char* forced = std::getenv("STEREOPED_CPU");
-    if (forced != nullptr && std::strncmp(forced, "avx512", 6) != 0) return false;
+    if (!common::CpuPathAllowed("avx512")) return false;
     __builtin_cpu_init();
     return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw");
   }();
@@ -151,6 +149,15 @@ bool UseAvx512() { return false; }
 }  // namespace
 
 std::string RemapAndHalvePath() { return UseAvx512() ? "avx512" : "generic"; }
+
+void RemapAndHalvePerPixel(const cv::Mat& src, const cv::Mat& map1, const cv::Mat& map2,
+                           cv::Mat* dst) {
+  CV_Assert(src.type() == CV_8UC1 && map1.type() == CV_16SC2 && map2.type() == CV_16UC1 &&
+            map1.size() == map2.size() && map1.cols % 2 == 0 && map1.rows % 2 == 0 &&
+            dst->data != src.data);
+  dst->create(map1.rows / 2, map1.cols / 2, CV_8UC1);
+  for (int v = 0; v < dst->rows; ++v) HalveRowScalar(src, map1, map2, v, 0, dst->cols, dst->ptr(v));
+}
 
 bool RemapAndHalve(const cv::Mat& src, const cv::Mat& map1, const cv::Mat& map2, cv::Mat* scratch,
                    cv::Mat* dst) {

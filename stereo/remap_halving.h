@@ -3,7 +3,8 @@
 // area, HalveByArea(cv::remap(src, map1, map2, cv::INTER_LINEAR)) pixel for pixel, without making
 // the full-size image. On CPUs with AVX-512 (F and BW) 16 remapped pixels per step, their four
 // taps fetched by two gathers: 0.58 -> 0.26 ms per 640x480 Bahnhof image here; elsewhere, and
-// with STEREOPED_CPU set to generic or avx2, cv::remap into a scratch image and then HalveByArea.
+// when STEREOPED_CPU names another path (common/cpu_paths.h), cv::remap into a scratch image and
+// then HalveByArea.
 
 #include <opencv2/core.hpp>
 #include <string>
@@ -19,5 +20,10 @@ bool RemapAndHalve(const cv::Mat& src, const cv::Mat& map1, const cv::Mat& map2,
 
 // "avx512" or "generic": the path RemapAndHalve takes on this machine.
 std::string RemapAndHalvePath();
+
+// The arithmetic the AVX-512 path restates, one pixel at a time (it takes the border pixels this
+// way): exposed so that tests check it on any CPU. Same inputs as RemapAndHalve (asserted).
+void RemapAndHalvePerPixel(const cv::Mat& src, const cv::Mat& map1, const cv::Mat& map2,
+                           cv::Mat* dst);
 
 }  // namespace stereoped::stereo

@@ -45,30 +45,38 @@ bool AnyBit(const uint64_t* bits, int lo, int hi) {
   return (bits[last] & tail) != 0;
 }
 
-// Per pixel of a row, as bits: `valid` (not `invalid`) and `close` (within max_diff of
-// `other`'s pixel at the same column; `other` may be the row itself shifted by one).
-// |a - b| saturates at 32767, which keeps the comparison exact for max_diff in [-1, 32767].
+// Bit u of `close`: |d[u] - other[u]| <= max_diff, for max_diff in [0, 65534] (the caller
+// handles the rest). The SSE2 steps take |a - b| as the unsigned 16-bit number it is (both
+// offset by 32768, then saturating differences both ways), so no difference is clipped.
 void CloseBits(const short* d, const short* other, int cols, int max_diff, uint64_t* close) {
   int u = 0;
 #if defined(__SSE2__)
-  const __m128i limit = _mm_set1_epi16(static_cast<short>(max_diff));
+  const __m128i offset = _mm_set1_epi16(static_cast<short>(0x8000));
+  const __m128i limit = _mm_set1_epi16(static_cast<short>(static_cast<uint16_t>(max_diff)));
+  auto far = [&](const short* a, const short* b) {
+    const __m128i x = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(a)), offset);
+    const __m128i y = _mm_xor_si128(_mm_loadu_si128(reinterpret_cast<const __m128i*>(b)), offset);
+    const __m128i diff = _mm_or_si128(_mm_subs_epu16(x, y), _mm_subs_epu16(y, x));
+    // diff > limit, unsigned: what is left of diff - limit is not zero.
+    return _mm_xor_si128(_mm_cmpeq_epi16(_mm_subs_epu16(diff, limit), _mm_setzero_si128()),
+                         _mm_set1_epi16(-1));
+  };
   for (; u + 16 <= cols; u += 16) {
-    const __m128i a0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + u));
-    const __m128i a1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(d + u + 8));
-    const __m128i b0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(other + u));
-    const __m128i b1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(other + u + 8));
-    const __m128i diff0 = _mm_max_epi16(_mm_subs_epi16(a0, b0), _mm_subs_epi16(b0, a0));
-    const __m128i diff1 = _mm_max_epi16(_mm_subs_epi16(a1, b1), _mm_subs_epi16(b1, a1));
-    const __m128i far =
-        _mm_packs_epi16(_mm_cmpgt_epi16(diff0, limit), _mm_cmpgt_epi16(diff1, limit));
-    const auto near = static_cast<uint64_t>(~_mm_movemask_epi8(far) & 0xffff);
+    const __m128i is_far = _mm_packs_epi16(far(d + u, other + u), far(d + u + 8, other + u + 8));
+    const auto near = static_cast<uint64_t>(~_mm_movemask_epi8(is_far) & 0xffff);
     close[u >> 6] |= near << (u & 63);
   }
 #endif
   for (; u < cols; ++u) SetBit(close, u, std::abs(d[u] - other[u]) <= max_diff);
 }
 
-void ValidBits(const short* d, int cols, short invalid, uint64_t* valid) {
+// Bit u of `valid`: d[u] != new_value (every pixel, for a new_value no short can hold).
+void ValidBits(const short* d, int cols, int new_value, uint64_t* valid) {
+  if (new_value < -32768 || new_value > 32767) {
+    for (int u = 0; u < cols; ++u) SetBit(valid, u, true);
+    return;
+  }
+  const auto invalid = static_cast<short>(new_value);
   int u = 0;
 #if defined(__SSE2__)
   const __m128i bad = _mm_set1_epi16(invalid);
@@ -82,6 +90,13 @@ void ValidBits(const short* d, int cols, short invalid, uint64_t* valid) {
   for (; u < cols; ++u) SetBit(valid, u, d[u] != invalid);
 }
 
+// Bit u of `close` for every pixel: max_diff below 0 joins none, from 65535 up all.
+bool AllOrNone(int max_diff, int cols, uint64_t* close) {
+  if (max_diff >= 0 && max_diff < 65535) return false;
+  for (int u = 0; u < cols; ++u) SetBit(close, u, max_diff >= 0);
+  return true;
+}
+
 }  // namespace
 
 void FilterSpeckles(int new_value, int max_size, int max_diff, cv::Mat* disparity,
@@ -90,8 +105,8 @@ void FilterSpeckles(int new_value, int max_size, int max_diff, cv::Mat* disparit
     throw std::invalid_argument("FilterSpeckles: the disparity must be CV_16SC1");
   }
   const int rows = disparity->rows, cols = disparity->cols;
-  max_diff = std::clamp(max_diff, -1, 32767);
-  const short invalid = static_cast<short>(std::clamp(new_value, -32768, 32767));
+  // What OpenCV writes into a speckle: new_value cast to short.
+  const auto cleared = static_cast<short>(new_value);
   SpeckleScratch& s = *scratch;
   s.runs.clear();
   s.parent.clear();
@@ -110,8 +125,10 @@ void FilterSpeckles(int new_value, int max_size, int max_diff, cv::Mat* disparit
     // within max_diff).
     std::fill(valid, valid + words, 0);
     std::fill(left, left + words, 0);
-    ValidBits(d, cols, invalid, valid);
-    if (cols > 1) CloseBits(d + 1, d, cols - 1, max_diff, left);  // bit u - 1: u and u - 1
+    ValidBits(d, cols, new_value, valid);
+    if (cols > 1 && !AllOrNone(max_diff, cols - 1, left)) {
+      CloseBits(d + 1, d, cols - 1, max_diff, left);  // bit u - 1: u and u - 1
+    }
     uint64_t carry = 0;  // valid[u - 1], shifted in from the word before
     for (int w = 0; w < words; ++w) {
       const uint64_t close_left = (left[w] << 1) | carry;  // now bit u: u joins u - 1
@@ -120,7 +137,8 @@ void FilterSpeckles(int new_value, int max_size, int max_diff, cv::Mat* disparit
     }
     if (v > 0) {
       std::fill(up, up + words, 0);
-      CloseBits(d, disparity->ptr<short>(v - 1), cols, max_diff, up);
+      if (!AllOrNone(max_diff, cols, up))
+        CloseBits(d, disparity->ptr<short>(v - 1), cols, max_diff, up);
       const uint64_t* valid_above = s.valid_above.data();
       for (int w = 0; w < words; ++w) up[w] &= valid[w] & valid_above[w];
     }
@@ -173,7 +191,7 @@ void FilterSpeckles(int new_value, int max_size, int max_diff, cv::Mat* disparit
     if (s.size[FindRoot(s.parent, i)] > max_size) continue;
     const SpeckleScratch::Run& r = s.runs[i];
     short* row = disparity->ptr<short>(r.row);
-    std::fill(row + r.begin, row + r.end, invalid);
+    std::fill(row + r.begin, row + r.end, cleared);
   }
 }
 

@@ -25,7 +25,9 @@ struct SpeckleScratch {
 // belongs to the 4-connected region of pixels other than new_value whose neighbours differ by at
 // most max_diff; a region of at most max_size pixels is a speckle. Equal, pixel for pixel, to
 // cv::filterSpeckles(disparity, new_value, max_size, max_diff, buffer), whose flood fill finds
-// the same regions whatever order it visits them in (ctest -R stereo/speckle_filter).
+// the same regions whatever order it visits them in (ctest -R stereo/speckle_filter), for any
+// map and any values: differences are taken in int, a new_value no short holds makes every pixel
+// valid, and a speckle is set to new_value cast to short, as OpenCV does.
 void FilterSpeckles(int new_value, int max_size, int max_diff, cv::Mat* disparity,
                     SpeckleScratch* scratch);
 

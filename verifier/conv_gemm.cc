@@ -2,8 +2,9 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <string>
+
+#include "common/cpu_paths.h"
 
 // clang says it through __has_feature, GCC through __SANITIZE_ADDRESS__.
 #if defined(__SANITIZE_ADDRESS__)
@@ -67,12 +68,9 @@ bool CpuSupports(const std::string& path) {
 }
 
 Path Choose() {
-  const char* forced = std::getenv("STEREOPED_CPU");
-  const auto allowed = [&](const char* name) {
-    return forced == nullptr || *forced == '\0' || std::strcmp(forced, name) == 0;
-  };
+  const auto allowed = [](const char* name) { return common::CpuPathAllowed(name); };
 #ifdef STEREOPED_HAVE_GEMM_AVX512
-  if ((allowed("avx512") || allowed("avx512_bf16")) && CpuSupports("avx512")) {
+  if (allowed("avx512") && CpuSupports("avx512")) {
     Path path{"avx512", stereoped_conv_gemm_avx512, stereoped_conv_gemm_abt_avx512};
 #ifdef STEREOPED_HAVE_CONV_BF16
     if (allowed("avx512_bf16") && CpuSupports("avx512_bf16")) {

@@ -48,26 +48,40 @@ TEST(MatcherPair, IsTheReducedRectifiedPair) {
   }
 }
 
-// One pass only where it restates both steps: not for an already rectified pair, nor where the
-// rectifier averages raw blocks first (a camera with more pixels than the detector needs).
-TEST(MatcherPair, RectifiesHalvedInOnePassOnlyWhereItCan) {
+// One pass only where it restates both steps: also where the rectifier averages raw blocks
+// first (a camera with more pixels than the detector needs), not for an already rectified pair
+// or another interpolation.
+TEST(MatcherPair, RectifiesHalvedInOnePassWhereItCan) {
   STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
   const cv::Mat left = io::ReadImage(BahnhofImage(3, 0), io::ImageMode::kGray);
+  const cv::Mat right = io::ReadImage(BahnhofImage(3, 1), io::ImageMode::kGray);
   RectifiedPair half;
-  EXPECT_TRUE(Rectifier(BahnhofRig(), RectifierOptions{}).RectifyHalved(left, left, &half));
+  EXPECT_TRUE(Rectifier(BahnhofRig(), RectifierOptions{}).RectifyHalved(left, right, &half));
   EXPECT_EQ(half.left.size(), cv::Size(320, 240));
-  calib::StereoRig big = BahnhofRig();
-  big.left.K = cv::Matx33d(2, 0, 0, 0, 2, 0, 0, 0, 1) * big.left.K;
-  big.right.K = cv::Matx33d(2, 0, 0, 0, 2, 0, 0, 0, 1) * big.right.K;
-  big.image_size = cv::Size(1280, 960);
-  const Rectifier shrinking(big, RectifierOptions{});
-  ASSERT_EQ(shrinking.geometry().size, cv::Size(640, 480));
-  cv::Mat big_left;
-  cv::resize(left, big_left, big.image_size);
-  EXPECT_FALSE(shrinking.RectifyHalved(big_left, big_left, &half));
+  for (const int k : {2, 3}) {
+    calib::StereoRig big = BahnhofRig();
+    const cv::Matx33d times_k(k, 0, 0, 0, k, 0, 0, 0, 1);
+    big.left.K = times_k * big.left.K;
+    big.right.K = times_k * big.right.K;
+    big.image_size = cv::Size(640 * k, 480 * k);
+    const Rectifier shrinking(big, RectifierOptions{});
+    ASSERT_EQ(shrinking.geometry().size, cv::Size(640, 480));
+    cv::Mat big_left, big_right;
+    cv::resize(left, big_left, big.image_size, 0, 0, cv::INTER_CUBIC);
+    cv::resize(right, big_right, big.image_size, 0, 0, cv::INTER_CUBIC);
+    ASSERT_TRUE(shrinking.RectifyHalved(big_left, big_right, &half)) << k;
+    const RectifiedPair full = shrinking.Rectify(big_left, big_right);
+    cv::Mat want_left, want_right;
+    cv::resize(full.left, want_left, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    cv::resize(full.right, want_right, cv::Size(), 0.5, 0.5, cv::INTER_AREA);
+    ExpectSamePair(half, want_left, want_right, "camera x " + std::to_string(k));
+  }
+  calib::StereoRig rectified = BahnhofRig();
+  rectified.rectified = true;
+  EXPECT_FALSE(Rectifier(rectified, RectifierOptions{}).RectifyHalved(left, right, &half));
   RectifierOptions cubic;
   cubic.interpolation = cv::INTER_CUBIC;
-  EXPECT_FALSE(Rectifier(BahnhofRig(), cubic).RectifyHalved(left, left, &half));
+  EXPECT_FALSE(Rectifier(BahnhofRig(), cubic).RectifyHalved(left, right, &half));
 }
 
 // The disparity from the matcher's pair equals the one from the full-size pair.

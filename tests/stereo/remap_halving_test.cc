@@ -47,7 +47,7 @@ TEST(RemapAndHalve, EqualsRemapThenHalveOnALensMap) {
   STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
   RecordProperty("path", RemapAndHalvePath());
   const cv::Mat image = io::ReadImage(BahnhofImage(3, 0), io::ImageMode::kGray);
-  for (const cv::Size size : {cv::Size(640, 480), cv::Size(46, 30), cv::Size(2, 2)}) {
+  for (const cv::Size size : {cv::Size(640, 480), cv::Size(46, 30), cv::Size(34, 18)}) {
     cv::Mat src;
     cv::resize(image, src, size, 0, 0, cv::INTER_AREA);
     cv::Mat map1, map2;
@@ -84,10 +84,38 @@ TEST(RemapAndHalve, EqualsRemapThenHalveForAnyTaps) {
           map2.at<ushort>(v, u) = static_cast<ushort>(rng.uniform(0, 65536));
         }
       }
-      EXPECT_EQ(cv::norm(Ours(src, map1, map2), Expected(src, map1, map2), cv::NORM_INF), 0.0)
+      const cv::Mat expected = Expected(src, map1, map2);
+      EXPECT_EQ(cv::norm(Ours(src, map1, map2), expected, cv::NORM_INF), 0.0)
           << src_size << " -> " << size;
+      // The per-pixel arithmetic, which the vector path falls back to, on any CPU.
+      cv::Mat per_pixel;
+      RemapAndHalvePerPixel(src, map1, map2, &per_pixel);
+      EXPECT_EQ(cv::norm(per_pixel, expected, cv::NORM_INF), 0.0) << src_size << " -> " << size;
     }
   }
+}
+
+// A source that is a view ending at its buffer's last byte: the vector path's 4-byte reads stay
+// inside the rows they read (taps up to the last column and row).
+TEST(RemapAndHalve, ReadsNoFurtherThanTheImage) {
+  cv::RNG rng(31);
+  cv::Mat buffer(64, 64, CV_8UC1);
+  rng.fill(buffer, cv::RNG::UNIFORM, 0, 256);
+  const cv::Mat src = buffer(cv::Rect(24, 32, 40, 32));  // its last pixel is the buffer's last byte
+  ASSERT_EQ(src.ptr(31) + 40, buffer.data + buffer.total());
+  cv::Mat map1(32, 48, CV_16SC2), map2(32, 48, CV_16UC1);
+  for (int v = 0; v < 32; ++v) {
+    for (int u = 0; u < 48; ++u) {
+      // Every other pair of rows: taps the vector steps take, whose 4-byte reads of the last row
+      // end at its last byte (x + 3 = 39); the others: the last column and row themselves.
+      const bool vector_rows = (v / 2) % 2 == 0;
+      const int x = vector_rows ? 36 - u % 3 : 39 - u % 5;
+      const int y = vector_rows ? 30 : 31 - v % 2;
+      map1.at<cv::Vec2s>(v, u) = cv::Vec2s(static_cast<short>(x), static_cast<short>(y));
+      map2.at<ushort>(v, u) = static_cast<ushort>(rng.uniform(0, 1024));
+    }
+  }
+  EXPECT_EQ(cv::norm(Ours(src, map1, map2), Expected(src, map1, map2), cv::NORM_INF), 0.0);
 }
 
 TEST(RemapAndHalve, RefusesWhatItDoesNotRestate) {

@@ -57,6 +57,33 @@ TEST(SpeckleFilter, EqualsOpenCvOnRandomMaps) {
   }
 }
 
+// The whole range of shorts, differences beyond 32767 among them, and limits and invalid values
+// at and beyond the ends of it (a value no short holds: every pixel valid).
+TEST(SpeckleFilter, EqualsOpenCvAtTheExtremes) {
+  cv::RNG rng(29);
+  SpeckleScratch scratch;
+  for (int trial = 0; trial < 4; ++trial) {
+    cv::Mat d(45, 70, CV_16SC1);
+    rng.fill(d, cv::RNG::UNIFORM, -32768, 32768);
+    // Patches of one value and of the extremes, so that regions of every size form.
+    for (int i = 0; i < 60; ++i) {
+      const cv::Rect patch(rng.uniform(0, 66), rng.uniform(0, 41), rng.uniform(1, 5),
+                           rng.uniform(1, 5));
+      const int pick = rng.uniform(0, 4);
+      const short value = pick == 0 ? 32767 : pick == 1 ? -32768 : pick == 2 ? 0 : -16;
+      d(patch).setTo(value);
+    }
+    for (const int new_value : {-16, 32767, -32768, 40000}) {
+      for (const int max_diff : {-5, 0, 32766, 32767, 32768, 65534, 65535, 70000}) {
+        cv::Mat ours = d.clone();
+        FilterSpeckles(new_value, 8, max_diff, &ours, &scratch);
+        EXPECT_EQ(cv::norm(ours, OpenCvFiltered(d, new_value, 8, max_diff), cv::NORM_INF), 0.0)
+            << "new_value " << new_value << " max_diff " << max_diff;
+      }
+    }
+  }
+}
+
 // A comb and a ring: regions that a row-by-row pass sees as many pieces, joined late.
 TEST(SpeckleFilter, RegionsThatJoinLateAreOneRegion) {
   cv::Mat comb(40, 40, CV_16SC1, cv::Scalar(-16));
