@@ -27,6 +27,9 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d
 # PNG and JPEG are decoded with libpng and libjpeg-turbo directly (io/image_codec.h says why).
 find_package(PNG REQUIRED)
 find_package(JPEG REQUIRED)
+# libdeflate inflates the common PNGs (8-bit RGB) about twice as fast as zlib (io/png_fast_path.h).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2 REQUIRED)
 find_package(spdlog REQUIRED)

@@ -11,6 +11,7 @@ stereoped_add_library(stereoped_io
     kitti_calib_rig.cc
     rig_reader.cc
     image_codec.cc
+    png_fast_path.cc
     image_file.cc
     sequence.cc
     idl.cc
@@ -27,7 +28,7 @@ stereoped_add_library(stereoped_io
     data_dirs.cc
     jointdeep_weights_io.cc
   PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
-  PRIVATE_DEPS stereoped_common opencv_imgproc PNG::PNG JPEG::JPEG yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE_DEPS stereoped_common opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp nlohmann_json::nlohmann_json
     Threads::Threads)
 
 # ROS 1 bags (`run --bag`), when Debian's librosbag-dev and libsensor-msgs-dev are installed.

@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "io/png_fast_path.h"
+
 // The decoders below longjmp out of libpng and libjpeg on an error. Between each setjmp and its
 // longjmp only plain data lives on the stack: the objects with destructors (the image, the row
 // pointers) belong to the caller's frame and are reached through pointers.
@@ -136,6 +138,10 @@ bool DecodePngInto(PngReadHandles* h, PngStream* s, ImageMode mode, cv::Mat* ima
 }
 
 cv::Mat DecodePng(const std::string& bytes, ImageMode mode, const std::string& what) {
+  if (mode != ImageMode::kGray) {
+    cv::Mat bgr;  // 8-bit RGB without transparency: BGR in either mode, as libpng gives it
+    if (DecodeRgb8Png(bytes, kMaxImageBytes, &bgr)) return bgr;
+  }
   PngStream s;
   s.data = reinterpret_cast<const unsigned char*>(bytes.data());
   s.size = bytes.size();

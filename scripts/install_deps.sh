@@ -8,6 +8,7 @@ packages=(
   libopencv-dev libopencv-contrib-dev libceres-dev libeigen3-dev libspdlog-dev
   libcli11-dev libyaml-cpp-dev nlohmann-json3-dev
   libpng-dev libjpeg62-turbo-dev zlib1g-dev   # io/image_codec.h decodes PNG and JPEG itself
+  libdeflate-dev   # the fast path for 8-bit RGB PNGs (io/png_fast_path.h)
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev   # the asan build and the libFuzzer targets (tests/fuzz/)
   clang-format clang-tidy python3   # the style gate (scripts/check_style.sh)

@@ -8,8 +8,11 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -124,6 +127,86 @@ TEST(ImageCodec, PngVariantsDecodeAsOpenCvDecodesThem) {
   ExpectSameAsOpenCv(Bytes(bilevel), "1-bit grey");
   EXPECT_EQ(cv::norm(DecodeImage(Bytes(bilevel), ImageMode::kGray, "1-bit"), bits, cv::NORM_INF),
             0.0);
+}
+
+// A PNG chunk: length, type, data, CRC.
+std::string Chunk(const std::string& type, const std::string& data) {
+  std::string out;
+  for (const int shift : {24, 16, 8, 0}) out += static_cast<char>((data.size() >> shift) & 0xff);
+  const std::string body = type + data;
+  out += body;
+  const uLong crc = crc32(0, reinterpret_cast<const Bytef*>(body.data()), body.size());
+  for (const int shift : {24, 16, 8, 0}) out += static_cast<char>((crc >> shift) & 0xff);
+  return out;
+}
+
+// An 8-bit RGB PNG of `bgr` with row v filtered by type v % 5 (none, sub, up, average, Paeth),
+// its data split into IDAT chunks of `chunk` bytes, and an ancillary chunk before them.
+std::string PngWithEveryFilter(const cv::Mat& bgr, size_t chunk) {
+  const int w = bgr.cols, h = bgr.rows, stride = 3 * w;
+  std::string header;
+  for (const uint32_t v : {static_cast<uint32_t>(w), static_cast<uint32_t>(h)}) {
+    for (const int shift : {24, 16, 8, 0}) header += static_cast<char>((v >> shift) & 0xff);
+  }
+  header += std::string("\x08\x02\x00\x00\x00", 5);  // 8 bits, RGB, not interlaced
+  std::vector<uint8_t> prior(stride, 0), raw;
+  for (int v = 0; v < h; ++v) {
+    std::vector<uint8_t> rgb(stride);
+    for (int u = 0; u < w; ++u) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(v, u);
+      rgb[3 * u] = p[2];
+      rgb[3 * u + 1] = p[1];
+      rgb[3 * u + 2] = p[0];
+    }
+    const int filter = v % 5;
+    raw.push_back(static_cast<uint8_t>(filter));
+    for (int k = 0; k < stride; ++k) {
+      const int a = k >= 3 ? rgb[k - 3] : 0, b = prior[k], c = k >= 3 ? prior[k - 3] : 0;
+      const int pa = std::abs(b - c), pb = std::abs(a - c), pc = std::abs(a + b - 2 * c);
+      const int predictor[5] = {0, a, b, (a + b) / 2, pa <= pb && pa <= pc ? a : pb <= pc ? b : c};
+      raw.push_back(static_cast<uint8_t>(rgb[k] - predictor[filter]));
+    }
+    prior = rgb;
+  }
+  uLongf size = compressBound(raw.size());
+  std::string deflated(size, '\0');
+  EXPECT_EQ(compress2(reinterpret_cast<Bytef*>(deflated.data()), &size, raw.data(), raw.size(), 6),
+            Z_OK);
+  deflated.resize(size);
+  std::string png = std::string("\x89PNG\r\n\x1a\n", 8) + Chunk("IHDR", header) +
+                    Chunk("tEXt", std::string("Comment\0every filter", 20));
+  for (size_t at = 0; at < deflated.size(); at += chunk) {
+    png += Chunk("IDAT", deflated.substr(at, chunk));
+  }
+  return png + Chunk("IEND", "");
+}
+
+// The 8-bit RGB files the frame loop reads take a faster path (io/png_fast_path.h): every filter
+// type, widths that leave the last pixel at the row's end, data across many IDAT chunks; and
+// what it finds amiss goes to libpng, which says what is wrong, as before.
+TEST(ImageCodec, RgbPngsWithEveryFilterDecodeAsOpenCvDecodesThem) {
+  for (const cv::Size size :
+       {cv::Size(37, 23), cv::Size(1, 7), cv::Size(2, 5), cv::Size(640, 11)}) {
+    const cv::Mat image = Pattern(size.height, size.width, CV_8UC3);
+    for (const size_t chunk : {size_t{7}, size_t{1} << 20}) {
+      ExpectSameAsOpenCv(
+          PngWithEveryFilter(image, chunk),
+          "every filter " + std::to_string(size.width) + "x" + std::to_string(size.height));
+    }
+    // Smooth content, where the predictors matter more than the noise.
+    cv::Mat smooth;
+    cv::GaussianBlur(image, smooth, cv::Size(5, 5), 3);
+    const std::string png = PngWithEveryFilter(smooth, 4096);
+    EXPECT_EQ(cv::norm(DecodeImage(png, ImageMode::kColor, "smooth"), smooth, cv::NORM_INF), 0.0);
+  }
+  const std::string good = PngWithEveryFilter(Pattern(23, 37, CV_8UC3), 64);
+  const size_t data = good.find("IDAT") + 4;
+  std::string bad_crc = good;
+  bad_crc[data + 10] = static_cast<char>(bad_crc[data + 10] ^ 0x40);
+  EXPECT_NE(WhatFails(bad_crc).find("cannot be decoded as a PNG image"), std::string::npos);
+  EXPECT_NE(WhatFails(good.substr(0, good.size() - 30)).find("cannot be decoded"),
+            std::string::npos)
+      << "truncated";
 }
 
 TEST(ImageCodec, EncodedPngsReadBackExactlyInOpenCv) {
