@@ -15,7 +15,7 @@ stereoped_add_library(stereoped_app NO_INSTALL
     compare_command.cc
     fit_decision_command.cc
   PUBLIC_DEPS stereoped_reports stereoped_training stereoped_eval stereoped_pipeline stereoped_io
-  PRIVATE_DEPS opencv_imgproc opencv_calib3d yaml-cpp nlohmann_json::nlohmann_json
+  PRIVATE_DEPS stereoped_common opencv_imgproc opencv_calib3d yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)
 if(STEREOPED_FAST_BUILD)
   # CLI11 2.1 is header-only and builds its validators in every unit that includes it (about

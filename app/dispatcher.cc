@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "common/memory_reuse.h"
 
 namespace stereoped::app {
 namespace {
@@ -53,6 +54,7 @@ void PrintUsage(std::ostream& out) {
 }  // namespace
 
 int Main(int argc, char** argv) {
+  common::KeepLargeBlocksForReuse();  // per-frame buffers reuse warm pages (common/memory_reuse.h)
   if (argc < 2) {
     PrintUsage(std::cerr);
     return kExitUsage;

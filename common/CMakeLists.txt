@@ -1,7 +1,8 @@
 # What every library shares and nothing else needs: the options-check helper, the loader of the
 # OpenCV modules that are loaded only when used (opencv_extras.h says why), and the grid filters
 # the labeller and the ROI extractor run without allocating (grid_filters.h, grid_components.h),
-# and the STEREOPED_CPU switch of the hot loops' instruction-set paths (cpu_paths.h).
+# the STEREOPED_CPU switch of the hot loops' instruction-set paths (cpu_paths.h), and the
+# allocator setting the programs start with (memory_reuse.h).
 stereoped_add_library(stereoped_common
   SOURCES
     options_check.cc
@@ -9,6 +10,7 @@ stereoped_add_library(stereoped_common
     grid_filters.cc
     grid_components.cc
     cpu_paths.cc
+    memory_reuse.cc
   PUBLIC_DEPS opencv_core
   PRIVATE_DEPS opencv_imgproc ${CMAKE_DL_LIBS})
 

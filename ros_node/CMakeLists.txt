@@ -43,7 +43,7 @@ target_include_directories(stereoped_ros_node SYSTEM PUBLIC ${STEREOPED_ROSCPP_I
     ${STEREOPED_SENSOR_MSGS_INCLUDE})
 
 add_executable(stereoped_node stereoped_node.cc)
-target_link_libraries(stereoped_node PRIVATE stereoped_ros_node stereoped_build_flags)
+target_link_libraries(stereoped_node PRIVATE stereoped_ros_node stereoped_common stereoped_build_flags)
 set_target_properties(stereoped_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # As catkin lays a package out: the node in lib/stereoped/, package.xml and launch/ in
 # share/stereoped/ (roslaunch finds them with PREFIX/share on ROS_PACKAGE_PATH).

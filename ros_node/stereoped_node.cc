@@ -17,6 +17,7 @@
 #include <exception>
 #include <memory>
 
+#include "common/memory_reuse.h"
 #include "ros_node/node_logic.h"
 
 namespace {
@@ -50,6 +51,7 @@ struct PairHandler {
 }  // namespace
 
 int main(int argc, char** argv) {
+  stereoped::common::KeepLargeBlocksForReuse();  // warm pages for per-frame buffers
   ros::init(argc, argv, "stereoped");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
