@@ -212,14 +212,15 @@ void Rectifier::RectifyImage(const cv::Mat& raw, bool left_camera, cv::Mat* shru
   }
   const cv::Mat& map1 = left_camera ? left_map1_ : right_map1_;
   const cv::Mat& map2 = left_camera ? left_map2_ : right_map2_;
-  if (prefilter_ == 1) {
-    cv::remap(raw, *out, map1, map2, options_.interpolation);
-    return;
-  }
+  cv::remap(RemapSource(raw, shrunk), *out, map1, map2, options_.interpolation);
+}
+
+const cv::Mat& Rectifier::RemapSource(const cv::Mat& raw, cv::Mat* shrunk) const {
+  if (prefilter_ == 1) return raw;
   // Averaged into the inside of a buffer one block larger on each side, whose border repeats the
   // edge blocks: beyond that the remap's border is black, as without the prefilter.
   AverageBlocksWithBorder(raw, prefilter_crop_, prefilter_, shrunk);
-  cv::remap(*shrunk, *out, map1, map2, options_.interpolation);
+  return *shrunk;
 }
 
 void Rectifier::Rectify(const cv::Mat& left_raw, const cv::Mat& right_raw,
@@ -238,16 +239,11 @@ bool Rectifier::RectifyHalved(const cv::Mat& left_raw, const cv::Mat& right_raw,
   }
   CheckRawSize(left_raw);
   CheckRawSize(right_raw);
-  const cv::Mat* left = &left_raw;
-  const cv::Mat* right = &right_raw;
-  if (prefilter_ != 1) {  // the remap reads the averaged raw images, as Rectify's does
-    AverageBlocksWithBorder(left_raw, prefilter_crop_, prefilter_, &half->shrunk_left);
-    AverageBlocksWithBorder(right_raw, prefilter_crop_, prefilter_, &half->shrunk_right);
-    left = &half->shrunk_left;
-    right = &half->shrunk_right;
-  }
-  return RemapAndHalve(*left, left_map1_, left_map2_, &half->remapped, &half->left) &&
-         RemapAndHalve(*right, right_map1_, right_map2_, &half->remapped, &half->right);
+  // The remap reads what Rectify's reads: the raw images, or their block averages.
+  return RemapAndHalve(RemapSource(left_raw, &half->shrunk_left), left_map1_, left_map2_,
+                       &half->remapped, &half->left) &&
+         RemapAndHalve(RemapSource(right_raw, &half->shrunk_right), right_map1_, right_map2_,
+                       &half->remapped, &half->right);
 }
 
 cv::Mat Rectifier::RectifyLeft(const cv::Mat& left_raw) const {

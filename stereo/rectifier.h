@@ -88,6 +88,8 @@ class Rectifier {
   void CheckRawSize(const cv::Mat& raw) const;
   // One camera's image rectified into `out` (`shrunk`: the averaged raw image, with a prefilter).
   void RectifyImage(const cv::Mat& raw, bool left_camera, cv::Mat* shrunk, cv::Mat* out) const;
+  // What the maps address: `raw` itself, or its block averages (into `shrunk`) with a prefilter.
+  const cv::Mat& RemapSource(const cv::Mat& raw, cv::Mat* shrunk) const;
   cv::Point2d RawToRectifiedFast(const cv::Point2d& raw_left_px) const;
 
   calib::StereoRig rig_;
