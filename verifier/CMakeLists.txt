@@ -42,6 +42,12 @@ function(stereoped_kernel_object name source flags)
   target_compile_options(${lib} PRIVATE -O3 -fvisibility=hidden -fvisibility-inlines-hidden
                          $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique> ${flag_list})
   target_link_libraries(${lib} PRIVATE Eigen3::Eigen stereoped_build_flags)
+  # GCC 12's avx512fintrin.h initialises _mm512_undefined_ps's result from itself ("__Y = __Y"),
+  # which -Wmaybe-uninitialized reports at every Eigen packet op it inlines (GCC bug 105593):
+  # 135 false warnings in a release build. Off for the AVX-512 objects only.
+  if(flags MATCHES "avx512")
+    target_compile_options(${lib} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
+  endif()
   set(keep "")
   foreach(symbol IN LISTS ARGN)
     list(APPEND keep --keep-global-symbol=${symbol})
