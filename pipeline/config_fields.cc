@@ -2,11 +2,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace stereoped::pipeline {
 namespace {
@@ -102,6 +104,37 @@ EnumField BindAutoNumber(T* field, const char* what) {
           }};
 }
 
+// Levenshtein distance, for "did you mean".
+size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'x'?)" for the closest of `names` within a third of the word's length, or
+// "".
+std::string DidYouMean(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  size_t best_distance = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const std::string& n : names) {
+    const size_t d = EditDistance(word, n);
+    if (d < best_distance) {
+      best_distance = d;
+      best = n;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
 }  // namespace
 
 EnumField BindAuto(double* field) { return BindAutoNumber(field, "a finite number"); }
@@ -128,9 +161,13 @@ void ApplyYaml(const std::string& yaml_text, const std::string& source,
     const auto s = index.find(name);
     if (s == index.end()) {
       std::string known;
-      for (const auto& [k, unused] : index) known += (known.empty() ? "" : ", ") + k;
-      throw std::invalid_argument(source + ": unknown section '" + name + "' (known: " + known +
-                                  ")");
+      std::vector<std::string> sections;
+      for (const auto& [k, unused] : index) {
+        known += (known.empty() ? "" : ", ") + k;
+        sections.push_back(k);
+      }
+      throw std::invalid_argument(source + ": unknown section '" + name + "'" +
+                                  DidYouMean(name, sections) + " (known: " + known + ")");
     }
     if (!section.second.IsMap()) {
       throw std::invalid_argument(source + ": section '" + name + "' must be a mapping");
@@ -139,10 +176,32 @@ void ApplyYaml(const std::string& yaml_text, const std::string& source,
       const std::string key = item.first.as<std::string>();
       const auto f = s->second.find(key);
       if (f == s->second.end()) {
-        throw std::invalid_argument(Where(source, item.first, name + "." + key) + " is unknown");
+        std::vector<std::string> keys;
+        for (const auto& [k, unused] : s->second) keys.push_back(k);
+        std::string hint = DidYouMean(key, keys);
+        for (const auto& [other, other_keys] : index) {
+          if (hint.empty() && other != name && other_keys.count(key)) {
+            hint = " (it belongs in section '" + other + "': " + other + "." + key + ")";
+          }
+        }
+        throw std::invalid_argument(Where(source, item.first, name + "." + key) + " is unknown" +
+                                    hint +
+                                    "; every field and its default: config.yaml of any "
+                                    "run");
       }
       Assign(item.second, *f->second, Where(source, item.second, name + "." + key));
     }
+  }
+}
+
+bool YamlSetsField(const std::string& yaml_text, const std::string& section,
+                   const std::string& key) {
+  try {
+    const YAML::Node root = YAML::Load(yaml_text);
+    return root.IsMap() && root[section].IsMap() && root[section][key].IsDefined() &&
+           !root[section][key].IsNull();
+  } catch (const YAML::Exception&) {
+    return false;
   }
 }
 

@@ -45,5 +45,8 @@ void ApplyYaml(const std::string& yaml_text, const std::string& source, const Co
 
 // The bound fields' current values as YAML, one mapping per section, with help comments.
 std::string FieldsToYaml(const ConfigFields& fields);
+// Whether the YAML text gives section.key a value (false for text that does not parse).
+bool YamlSetsField(const std::string& yaml_text, const std::string& section,
+                   const std::string& key);
 
 }  // namespace stereoped::pipeline

@@ -146,6 +146,14 @@ TEST(PipelineConfig, ErrorsNameFieldAndProblem) {
             std::string::npos);
   EXPECT_NE(ErrorOf("disparity:\n  block_sise_px: 5\n").find("is unknown"), std::string::npos);
   EXPECT_NE(ErrorOf("dispariti:\n  block_size_px: 5\n").find("unknown section"), std::string::npos);
+  // A misspelt field or section names the closest one; a field in the wrong section, its own.
+  EXPECT_NE(ErrorOf("disparity:\n  block_sise_px: 5\n").find("did you mean 'block_size_px'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("dispariti:\n  block_size_px: 5\n").find("did you mean 'disparity'"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("disparity:\n  camera_height_m: 1.6\n").find("ground.camera_height_m"),
+            std::string::npos);
+  EXPECT_EQ(ErrorOf("disparity:\n  zzzzzzzz: 5\n").find("did you mean"), std::string::npos);
   EXPECT_NE(ErrorOf("depth:\n  max_depth_m: .nan\n").find("not a finite number"),
             std::string::npos);
   EXPECT_NE(ErrorOf("disparity:\n  block_size_px: 4\n").find("DisparityOptions::block_size_px"),
