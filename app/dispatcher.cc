@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "common/memory_reuse.h"
+#include "stereoped_version.h"
 
 namespace stereoped::app {
 namespace {
@@ -26,7 +27,8 @@ const std::vector<Command>& Commands() {
        RunEval},
       {"hog-detect", "OpenCV's stock HOG people detector on the raw left images (the peer)",
        RunHogDetect},
-      {"train-verifier", "train the jointDeep appearance verifier (MIT crops vs ETH/INRIA windows)",
+      {"train-verifier",
+       "train the jointDeep appearance verifier (INRIA/MIT people vs the frame loop's negatives)",
        RunTrainVerifier},
       {"stereo-eval", "score the disparity stage on KITTI-format ground truth: bad-N px, EPE, maps",
        RunStereoEval},
@@ -42,13 +44,15 @@ const std::vector<Command>& Commands() {
 
 void PrintUsage(std::ostream& out) {
   out << "stereoped: real-time pedestrian detection for moving stereo rigs\n\n"
-         "usage: stereoped <command> [options]     (stereoped <command> --help for its options)\n\n"
+         "usage: stereoped <command> [options]     (stereoped <command> --help for its options)\n"
+         "       stereoped --version\n\n"
          "commands:\n";
   for (const Command& c : Commands()) {
     out << "  " << c.name << std::string(18 - std::strlen(c.name), ' ') << c.summary << "\n";
   }
   out << "\nexit codes: 0 ok, 1 bad input/calibration/config/output, 2 bad command line,\n"
-         "            3 finished but some frames were skipped\n";
+         "            3 finished but some frames were skipped, 130 run stopped by Ctrl-C or\n"
+         "            SIGTERM (after a complete frame; every output file complete)\n";
 }
 
 }  // namespace
@@ -62,6 +66,10 @@ int Main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     PrintUsage(std::cout);
+    return kExitOk;
+  }
+  if (name == "--version" || name == "-V" || name == "version") {
+    std::cout << "stereoped " << STEREOPED_VERSION_DESCRIBE << "\n";
     return kExitOk;
   }
   for (const Command& c : Commands()) {
