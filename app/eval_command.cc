@@ -143,6 +143,18 @@ int EvaluateRuns(const EvalArgs& args) {
         else
           left_out.push_back(f.name);
       }
+      if (!left_out.empty() && kept.empty()) {
+        // Nothing to score: a run of a video or a bag (frames "frame N") against annotations of
+        // an image sequence, or the annotations of another sequence.
+        throw std::invalid_argument(
+            run.path + ": none of its " + std::to_string(left_out.size()) +
+            " frame(s) is named in " + args.annotations + " (the detections name frames like '" +
+            left_out.front() + "', the annotations like '" +
+            (annotations.empty() ? std::string("(none)") : annotations.front().name) +
+            "'): nothing can be scored. Frames match by name; a video's or a bag's frames are "
+            "named by their position ('frame N'), so evaluate the image sequence the "
+            "annotations name, or annotations written with those names");
+      }
       if (!left_out.empty()) {
         std::string names;
         for (size_t k = 0; k < left_out.size() && k < 5; ++k)

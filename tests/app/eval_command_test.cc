@@ -157,7 +157,9 @@ TEST_F(EvalCommand, MalformedAnnotationAndMissingFilesAreErrors) {
 // `run` then `eval` (the README's path): ETH's frame 0 has no annotation line. Such frames are
 // left out with one warning naming them; --strict makes it an error.
 TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsLeftOutUnlessStrict) {
-  WriteText(dir_ + "/extra.idl", "\"left/image_00000077_0.png\": (10, 12, 50, 110):0.9.\n");
+  WriteText(dir_ + "/extra.idl",
+            "\"left/image_00000001_0.png\": (10, 12, 50, 110):0.9;\n"
+            "\"left/image_00000077_0.png\": (10, 12, 50, 110):0.9.\n");
   Outcome r = Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/extra.idl", "--out",
                     out_, "--strict"});
   EXPECT_EQ(r.code, kExitError);
@@ -168,6 +170,20 @@ TEST_F(EvalCommand, DetectionsFrameMissingFromAnnotationsIsLeftOutUnlessStrict) 
   EXPECT_EQ(r.code, kExitOk) << r.log;
   EXPECT_NE(r.log.find("1 frame(s) have no line in"), std::string::npos) << r.log;
   EXPECT_NE(r.log.find("left/image_00000077_0.png"), std::string::npos) << r.log;
+}
+
+// A video's or a bag's run names its frames by position: against an image sequence's
+// annotations nothing matches, and that is an error, not a curve of zeros.
+TEST_F(EvalCommand, NoFrameMatchingTheAnnotationsIsAnError) {
+  WriteText(dir_ + "/video.idl",
+            "\"frame 0\": (10, 12, 50, 110):0.9;\n\"frame 1\": (100, 20, 140, 118):0.7.\n");
+  const Outcome r =
+      Eval({"--annotations", dir_ + "/gt.idl", "--detections", dir_ + "/video.idl", "--out", out_});
+  EXPECT_EQ(r.code, kExitError) << r.log;
+  EXPECT_NE(r.log.find("none of its 2 frame(s) is named in"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("'frame 0'"), std::string::npos) << r.log;
+  EXPECT_NE(r.log.find("'left/image_00000001_0.png'"), std::string::npos) << r.log;
+  EXPECT_FALSE(fs::exists(out_ + "/video.summary.json"));
 }
 
 TEST_F(EvalCommand, EmptyDetectionsGiveAZeroCurve) {
