@@ -1,6 +1,8 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
+#include <initializer_list>
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
@@ -62,7 +64,15 @@ int ReadInt(const YAML::Node& root, const std::string& path, const std::string& 
 
 }  // namespace
 
-StereoRig ReadOpenCvYamlRig(const std::string& path) {
+namespace {
+
+constexpr const char* kAcceptedKeys =
+    "an OpenCV rig file holds K1, D1, K2, D2, R, T and optionally image_width, image_height "
+    "(as `stereoped calibrate` writes it); OpenCV's stereo_calib sample's intrinsics.yml "
+    "(M1, D1, M2, D2) is read too, with R and T from extrinsics.yml beside it. Other rig "
+    "formats: an ETH .proto.txt, ETH cam1.cal + cam2.cal, a KITTI calib.txt";
+
+YAML::Node LoadYamlMapping(const std::string& path) {
   const std::string text = ReadTextFile(path);
   YAML::Node root;
   try {
@@ -72,25 +82,72 @@ StereoRig ReadOpenCvYamlRig(const std::string& path) {
                                 ": not readable YAML (" + e.msg + ")");
   }
   if (!root || root.IsNull()) {
-    throw std::invalid_argument(path +
-                                ": empty rig file (expected image_width, image_height, "
-                                "K1, D1, K2, D2, R, T)");
+    throw std::invalid_argument(path + ": empty rig file (" + kAcceptedKeys + ")");
   }
   if (!root.IsMap()) {
-    throw std::invalid_argument(path +
-                                ": not an OpenCV YAML rig (expected a mapping of image_width, "
-                                "image_height, K1, D1, K2, D2, R, T)");
+    throw std::invalid_argument(path + ": not an OpenCV YAML rig (" + kAcceptedKeys + ")");
   }
+  return root;
+}
+
+bool Has(const YAML::Node& root, const std::string& key) {
+  const YAML::Node n = root[key];
+  return n && !n.IsNull();
+}
+
+// The first of `keys` the file has, else an error naming the first and the accepted layout.
+std::string KeyOf(const YAML::Node& root, const std::string& path,
+                  std::initializer_list<const char*> keys) {
+  for (const char* k : keys) {
+    if (Has(root, k)) return k;
+  }
+  throw std::invalid_argument(path + ": missing field " + *keys.begin() + " (" + kAcceptedKeys +
+                              ")");
+}
+
+}  // namespace
+
+StereoRig ReadOpenCvYamlRig(const std::string& path) {
+  const YAML::Node root = LoadYamlMapping(path);
   StereoRig rig;
   rig.source = path;
-  rig.image_size =
-      cv::Size(ReadInt(root, path, "image_width"), ReadInt(root, path, "image_height"));
-  rig.left.K = cv::Matx33d(ReadMatrix(root, path, "K1", 3, 3, 3));
-  rig.left.D = ReadMatrix(root, path, "D1", 1, 4, 8);
-  rig.right.K = cv::Matx33d(ReadMatrix(root, path, "K2", 3, 3, 3));
-  rig.right.D = ReadMatrix(root, path, "D2", 1, 4, 8);
-  rig.R = cv::Matx33d(ReadMatrix(root, path, "R", 3, 3, 3));
-  const cv::Mat T = ReadMatrix(root, path, "T", 3, 1, 1);
+  // The image size: optional (the frame loop takes the first frame's), but not half of it.
+  const bool has_w = Has(root, "image_width"), has_h = Has(root, "image_height");
+  if (has_w != has_h) {
+    throw std::invalid_argument(path + ": missing field " +
+                                (has_w ? "image_height" : "image_width") +
+                                " (image_width and image_height go together, or neither)");
+  }
+  if (has_w) {
+    rig.image_size =
+        cv::Size(ReadInt(root, path, "image_width"), ReadInt(root, path, "image_height"));
+  }
+  rig.left.K = cv::Matx33d(ReadMatrix(root, path, KeyOf(root, path, {"K1", "M1"}), 3, 3, 3));
+  rig.left.D = ReadMatrix(root, path, KeyOf(root, path, {"D1"}), 1, 4, 8);
+  rig.right.K = cv::Matx33d(ReadMatrix(root, path, KeyOf(root, path, {"K2", "M2"}), 3, 3, 3));
+  rig.right.D = ReadMatrix(root, path, KeyOf(root, path, {"D2"}), 1, 4, 8);
+  // R and T here, or (OpenCV's stereo_calib) in extrinsics.yml beside intrinsics.yml.
+  YAML::Node pose = root;
+  std::string pose_path = path;
+  if (!Has(root, "R") && !Has(root, "T") && Has(root, "M1")) {
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    for (const char* name : {"extrinsics.yml", "extrinsics.yaml"}) {
+      std::error_code ec;
+      if (std::filesystem::exists(dir / name, ec)) {
+        pose_path = (dir / name).string();
+        pose = LoadYamlMapping(pose_path);
+        break;
+      }
+    }
+    if (pose_path == path) {
+      throw std::invalid_argument(path +
+                                  ": holds OpenCV stereo_calib's intrinsics (M1, D1, M2, D2) but "
+                                  "no R and T, and there is no extrinsics.yml beside it (" +
+                                  kAcceptedKeys + ")");
+    }
+  }
+  rig.R = cv::Matx33d(ReadMatrix(pose, pose_path, KeyOf(pose, pose_path, {"R"}), 3, 3, 3));
+  const cv::Mat T = ReadMatrix(pose, pose_path, KeyOf(pose, pose_path, {"T"}), 3, 1, 1);
   rig.t = cv::Vec3d(T.at<double>(0), T.at<double>(1), T.at<double>(2));
   CheckRig(rig);
   return rig;

@@ -11,6 +11,7 @@ namespace stereoped::io {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
 namespace {
 
+using stereoped::testing::DataPath;
 using stereoped::testing::MakeTempDir;
 using stereoped::testing::WriteText;
 
@@ -160,6 +161,42 @@ TEST(RigErrors, YamlMissingField) {
   std::string text = OpenCvYamlRigText(HandRig());
   text.replace(text.find("K2:"), 3, "KX:");
   ExpectError("rig.yaml", text, "missing field K2");
+}
+
+// A missing field names the accepted keys and the other rig formats.
+TEST(RigErrors, YamlMissingFieldListsTheAcceptedFormats) {
+  std::string text = OpenCvYamlRigText(HandRig());
+  text.replace(text.find("D1:"), 3, "DX:");
+  ExpectError("rig.yaml", text, "K1, D1, K2, D2, R, T");
+  ExpectError("rig.yaml", text, "KITTI calib.txt");
+  text = OpenCvYamlRigText(HandRig());
+  text.replace(text.find("image_height:"), 13, "image_heigth:");
+  ExpectError("rig.yaml", text, "image_width and image_height go together");
+}
+
+// OpenCV's stereo_calib sample writes intrinsics.yml (M1, D1, M2, D2) and extrinsics.yml (R, T):
+// the first alone is an error that says so; with the second beside it, the rig is read.
+TEST(RigIo, OpenCvStereoCalibSampleFiles) {
+  const char* kIntrinsics = "opencv_samples/stereo_calib_chessboard/intrinsics.yml";
+  STEREOPED_REQUIRE_DATA(kIntrinsics);
+  const std::string dir = MakeTempDir("stereo_calib");
+  std::filesystem::copy_file(DataPath(kIntrinsics), dir + "/intrinsics.yml");
+  try {
+    ReadStereoRig(dir + "/intrinsics.yml");
+    FAIL() << "intrinsics.yml alone was read";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no extrinsics.yml beside it"), std::string::npos)
+        << e.what();
+  }
+  WriteText(dir + "/extrinsics.yml",
+            "%YAML:1.0\nR: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+            "   data: [ 1., 0., 0., 0., 1., 0., 0., 0., 1. ]\nT: !!opencv-matrix\n   rows: 3\n"
+            "   cols: 1\n   dt: d\n   data: [ -3.3, 0.04, -0.01 ]\n");
+  const StereoRig rig = ReadStereoRig(dir + "/intrinsics.yml");
+  EXPECT_NEAR(rig.left.fx(), 534.80326845051309, 1e-9);  // M1 of the sample
+  EXPECT_NEAR(rig.right.K(0, 2), 334.55744527912015, 1e-9);
+  EXPECT_DOUBLE_EQ(rig.t[0], -3.3);
+  EXPECT_TRUE(rig.image_size.empty());  // the frame loop takes the first frame's
 }
 
 TEST(RigErrors, YamlNanAndZeroFocal) {
