@@ -1,5 +1,6 @@
 // `stereoped calibrate`: a stereo rig file from chessboard pairs, with a report on its quality.
 
+#include <fmt/format.h>
 #include <glob.h>
 #include <spdlog/spdlog.h>
 
@@ -27,6 +28,7 @@
 #include "io/rig_io.h"
 #include "reports/bar_plot.h"
 #include "reports/matplotlib_plots.h"
+#include "stereo/rectification_check.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::app {
@@ -37,8 +39,10 @@ namespace fs = std::filesystem;
 namespace {
 
 struct CalibrateArgs {
-  std::string left;
-  std::string right;
+  // Each: quoted glob patterns or file names, as many as given (an unquoted glob reaches us as
+  // the shell's list of files, which is as good).
+  std::vector<std::string> left;
+  std::vector<std::string> right;
   std::string board = "9x6";
   double square_m = 0.025;
   std::string out;
@@ -72,6 +76,24 @@ std::vector<std::string> ExpandGlob(const std::string& pattern, const char* opti
   }
   std::sort(files.begin(), files.end());
   return files;
+}
+
+// Every pattern's files, sorted and without repeats.
+std::vector<std::string> ExpandAll(const std::vector<std::string>& patterns, const char* option) {
+  std::vector<std::string> files;
+  for (const std::string& p : patterns) {
+    const std::vector<std::string> f = ExpandGlob(p, option);
+    files.insert(files.end(), f.begin(), f.end());
+  }
+  std::sort(files.begin(), files.end());
+  files.erase(std::unique(files.begin(), files.end()), files.end());
+  return files;
+}
+
+std::string Joined(const std::vector<std::string>& patterns) {
+  std::string s;
+  for (size_t i = 0; i < patterns.size() && i < 3; ++i) s += (i ? " " : "") + patterns[i];
+  return patterns.size() > 3 ? s + " ... (" + std::to_string(patterns.size()) + " names)" : s;
 }
 
 std::string Name(const std::string& path) { return fs::path(path).filename().string(); }
@@ -244,14 +266,14 @@ int Calibrate(const CalibrateArgs& args) {
   options.drop_outliers = args.drop_outliers;
   options.Check();
 
-  const std::vector<std::string> left_files = ExpandGlob(args.left, "--left");
-  const std::vector<std::string> right_files = ExpandGlob(args.right, "--right");
+  const std::vector<std::string> left_files = ExpandAll(args.left, "--left");
+  const std::vector<std::string> right_files = ExpandAll(args.right, "--right");
   if (left_files.size() != right_files.size()) {
     const bool more_left = left_files.size() > right_files.size();
     const std::vector<std::string>& longer = more_left ? left_files : right_files;
     std::ostringstream msg;
-    msg << "--left '" << args.left << "' matches " << left_files.size() << " files but --right '"
-        << args.right << "' matches " << right_files.size()
+    msg << "--left '" << Joined(args.left) << "' matches " << left_files.size()
+        << " files but --right '" << Joined(args.right) << "' matches " << right_files.size()
         << "; pairs are matched in sorted order, so the counts must agree. Unmatched "
         << (more_left ? "left" : "right") << " files (by order):"
         << ListFiles(longer, std::min(left_files.size(), right_files.size()));
@@ -322,13 +344,71 @@ int Calibrate(const CalibrateArgs& args) {
   std::cout << result.Summary();
   for (const std::string& warning : result.warnings) spdlog::warn("{}", warning);
 
+  // The check `run` makes on its first frame, on these pairs rectified with the new rig:
+  // features matched across each pair must lie on one row.
+  const stereo::Rectifier rectifier(result.rig, stereo::RectifierOptions{});
+  nlohmann::json feature_checks = nlohmann::json::array();
+  std::vector<double> offsets;
+  int fitting = 0, measured = 0;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (!pairs[i].left.found || !pairs[i].right.found) continue;
+    const stereo::RectifiedPair rp =
+        rectifier.Rectify(ReadGray(left_files[i]), ReadGray(right_files[i]));
+    // The board's squares match one another: features only off the board (its rectified
+    // corners' hull, grown by a square's width).
+    cv::Mat masks[2];
+    for (int side = 0; side < 2; ++side) {
+      const calib::BoardDetection& board = side == 0 ? pairs[i].left : pairs[i].right;
+      std::vector<cv::Point2f> rectified;
+      cv::undistortPoints(board.corners, rectified,
+                          side == 0 ? result.rig.left.K : result.rig.right.K,
+                          side == 0 ? result.rig.left.D : result.rig.right.D,
+                          side == 0 ? result.R1 : result.R2, side == 0 ? result.P1 : result.P2);
+      std::vector<cv::Point2f> hullf;
+      cv::convexHull(rectified, hullf);
+      std::vector<cv::Point> hull(hullf.begin(), hullf.end());
+      const double square_px =
+          std::sqrt(cv::contourArea(hull) / std::max(1, options.board.inner_corners.area()));
+      masks[side] = cv::Mat(rp.left.size(), CV_8U, cv::Scalar(255));
+      cv::fillConvexPoly(masks[side], hull, cv::Scalar(0));
+      cv::polylines(masks[side], std::vector<std::vector<cv::Point>>{hull}, true, cv::Scalar(0),
+                    std::max(3, static_cast<int>(2 * square_px)));
+    }
+    const stereo::RectificationCheck c =
+        stereo::CheckRectification(rp.left, rp.right, {}, masks[0], masks[1]);
+    feature_checks.push_back({{"left", pairs[i].left_name},
+                              {"matches", c.matches},
+                              {"median_row_offset_px", c.median_row_offset_px},
+                              {"within_2px", c.agreeing},
+                              {"fits", c.fits()}});
+    if (!c.measured) continue;
+    ++measured;
+    fitting += c.fits() ? 1 : 0;
+    offsets.push_back(c.median_row_offset_px);
+  }
+  if (measured > 0) {
+    std::sort(offsets.begin(), offsets.end());
+    std::cout << "feature check (ORB matches across each rectified pair): rows fit in " << fitting
+              << " of " << measured << " pairs, median row offset "
+              << fmt::format("{:+.2f}", offsets[offsets.size() / 2]) << " px\n";
+    if (fitting * 2 < measured) {
+      spdlog::warn(
+          "features matched across the rectified pairs do not lie on one row in {} of {} pairs: "
+          "the calibration does not fit its own images (a moving camera between the shots, or "
+          "pairs taken out of step?)",
+          measured - fitting, measured);
+    }
+  }
+
   // Everything that can fail runs before the first file is written.
   const std::string rig_text = RigFileText(result, args);
   std::string report_json;
   cv::Mat pair_picture;
   reports::PlotRequest chart;
   if (!args.report.empty()) {
-    report_json = ReportJson(result, args, options).dump(2) + "\n";
+    nlohmann::json report = ReportJson(result, args, options);
+    report["feature_check"] = feature_checks;
+    report_json = report.dump(2) + "\n";
     pair_picture = RectifiedPairPicture(result, first_left, first_right, pairs[first_used]);
     chart = PairErrorPlot(result, (fs::path(args.report) / "pair_errors.png").string());
     PrepareOutputDir(args.report);
@@ -364,14 +444,16 @@ int RunCalibrate(int argc, char** argv) {
       "quality report: RMS reprojection error overall and per pair, rectified |dy| of the "
       "corners,\n"
       "baseline, focal length, field of view, pairs that stand out, coverage warnings.\n"
-      "Quote the patterns: --left 'calib/left*.jpg'. Pairs are matched in sorted order.\n"
+      "--left 'calib/left*.jpg' (quoted, or as the shell expands it). Pairs: in sorted order.\n"
       "Nothing is written when calibration fails (exit 1); bad command line: exit 2.",
       "stereoped calibrate"};
   CalibrateArgs args;
-  cli.add_option("--left", args.left, "glob of the left images, quoted, e.g. 'left*.jpg'")
-      ->required();
-  cli.add_option("--right", args.right, "glob of the right images, quoted, e.g. 'right*.jpg'")
-      ->required();
+  cli.add_option("--left", args.left,
+                 "the left images: a quoted glob ('calib/left*.jpg'), or files (an unquoted glob "
+                 "the shell expanded is fine)")
+      ->required()
+      ->expected(1, -1);
+  cli.add_option("--right", args.right, "the right images, as --left")->required()->expected(1, -1);
   cli.add_option("--board", args.board, "inner corners COLSxROWS (a board of 10x7 squares is 9x6)")
       ->capture_default_str();
   cli.add_option("--square", args.square_m,

@@ -33,6 +33,7 @@
 #include "io/run_folder.h"
 #include "io/sequence.h"
 #include "io/template_bank_io.h"
+#include "pipeline/config_fields.h"
 #include "pipeline/frame_loop.h"
 #include "pipeline/frame_record.h"
 #include "pipeline/pipeline_config.h"
@@ -247,6 +248,18 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                           : args.config.empty() ? PipelineConfig{}
                                                 : LoadPipelineConfig(args.config);
   if (!args.ground.empty()) config.ground.mode = groundplane::ParseGroundMode(args.ground);
+  if (config.ground.mode == groundplane::GroundMode::kFixed) {
+    const std::string text = !args.config_text.empty() ? args.config_text
+                             : args.config.empty()     ? std::string()
+                                                       : io::ReadTextFile(args.config);
+    if (!pipeline::YamlSetsField(text, "ground", "camera_height_m")) {
+      spdlog::warn(
+          "fixed ground plane without a camera height: using the default {:.2f} m, pitch {:.1f}, "
+          "roll {:.1f} deg; set ground.camera_height_m (and pitch_deg, roll_deg) in --config to "
+          "the rig's (a KITTI car's camera is at 1.65 m, the ETH platform's at ~0.96 m)",
+          config.ground.camera_height_m, config.ground.pitch_deg, config.ground.roll_deg);
+    }
+  }
   if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
   std::unique_ptr<FrameSource> source = OpenSource(args);
   if (args.threads >= 3) {
@@ -336,7 +349,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
     // the first pass (an .idl names a frame once), timing.csv a row per processed frame.
     const bool first_pass = pass == 0;
     const auto pass_start = std::chrono::steady_clock::now();
-    size_t done = 0;
+    size_t done = 0, skipped_in_pass = 0;
     const FrameLoopResult r = loop.Run(
         *source, &timing,
         [&](const FrameInfo& frame, const StereoImages& images, const FrameOutput& out) {
@@ -403,14 +416,18 @@ int RunFrames(RunArgs args, const std::string& command_line) {
                 reports::DrawStructureLabels(loop.pipeline()->rectifier().RectifyLeft(images.left),
                                              out.labels.pixel_labels, out.labels.stride));
           }
+          // The counter is the frame's place in the sequence (skipped frames count), so that it
+          // ends at the total.
           spdlog::info(
-              "[{}/{}] frame {}: {} people, {} ROIs, ground {} ({:.2f} m, pitch "
+              "[{}/{}{}] frame {}: {} people, {} ROIs, ground {} ({:.2f} m, pitch "
               "{:.1f}, roll {:.1f} deg)",
-              done, frames_total, frame.index, out.detections.size(), out.rois.rois.size(),
-              out.ground.Describe(), out.ground.plane.d, out.ground.plane.pitch_deg(),
-              out.ground.plane.roll_deg());
+              done + skipped_in_pass, frames_total,
+              skipped_in_pass > 0 ? fmt::format(", {} skipped", skipped_in_pass) : "", frame.index,
+              out.detections.size(), out.rois.rois.size(), out.ground.Describe(),
+              out.ground.plane.d, out.ground.plane.pitch_deg(), out.ground.plane.roll_deg());
         },
         [&](const FrameInfo& frame, const std::string& reason) {
+          ++skipped_in_pass;
           spdlog::error("frame {} skipped: {}", frame.index, reason);
         },
         &g_stop,

@@ -2,9 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <opencv2/imgproc.hpp>
-
-#include "stereo/disparity_estimator.h"
 
 namespace stereoped::app {
 namespace {
@@ -25,29 +24,53 @@ void RunHealth::AddFrame(const pipeline::FrameOutput& out, const io::StereoImage
   if (config_.ground.mode == groundplane::GroundMode::kEstimated &&
       out.ground.status == groundplane::GroundStatus::kFallback)
     ++fallbacks_;
-  if (frames_ > 1 || out.matcher_pair.left.empty()) return;
-  // The first frame with the cameras exchanged: the left file through the right camera's maps and
-  // the other way round. A correct pair then matches badly (wrong maps, negative disparities);
-  // a swapped pair is rectified right for the first time and matches densely.
+  if (frames_ > 1) return;
+  // The first frame's pair rectified at full size, and features matched across it.
   cv::Mat gray[2];
   cv::cvtColor(images.left, gray[0], cv::COLOR_BGR2GRAY);  // StereoImages are BGR
   cv::cvtColor(images.right, gray[1], cv::COLOR_BGR2GRAY);
+  const stereo::RectifiedPair given = pipeline.rectifier().Rectify(gray[0], gray[1]);
+  first_check_ = stereo::CheckRectification(given.left, given.right);
+  const stereo::RectificationCheck& g = first_check_;
+  spdlog::debug(
+      "rectification check on the first frame: {} matches, median row offset {:+.2f} px, {:.0f} % "
+      "within 2 px, {:.0f} % of those with positive disparity",
+      g.matches, g.median_row_offset_px, 100 * g.agreeing, 100 * g.positive_disparity);
+  if (!g.measured || g.fits()) return;
+  // Exchanged: the left file through the right camera's maps and the other way round.
   const stereo::RectifiedPair exchanged = pipeline.rectifier().Rectify(gray[1], gray[0]);
-  stereo::DisparityResult swapped;
-  stereo::DisparityEstimator(pipeline.disparity_options())
-      .Compute(exchanged.left, exchanged.right, &swapped);
-  first_valid_ = valid;
-  first_swapped_valid_ = pixels > 0 ? swapped.valid_count / pixels : 0.0;
-  swap_suspected_ = first_swapped_valid_ > 1.3 * first_valid_;
-  spdlog::debug("left-right check on the first frame: {:.1f} % valid as given, {:.1f} % exchanged",
-                100 * first_valid_, 100 * first_swapped_valid_);
-  if (swap_suspected_) {
+  exchanged_check_ = stereo::CheckRectification(exchanged.left, exchanged.right);
+  const stereo::RectificationCheck& x = exchanged_check_;
+  spdlog::debug(
+      "exchanged: {} matches, median row offset {:+.2f} px, {:.0f} % within 2 px, {:.0f} % of "
+      "those with positive disparity",
+      x.matches, x.median_row_offset_px, 100 * x.agreeing, 100 * x.positive_disparity);
+  if (x.fits()) {
+    swap_suspected_ = true;
     spdlog::warn(
-        "the disparity of the first frame is denser with left and right exchanged "
-        "({:.0f} % against {:.0f} % valid): the left and right images are probably "
-        "swapped (image_*_0 must be the left camera), or the calibration's cameras are; "
-        "exchange them and run again",
-        100 * first_swapped_valid_, 100 * first_valid_);
+        "the first pair fits the calibration only with the left and right images exchanged "
+        "({} features: rows within {:.1f} px and positive disparities then, against {:+.1f} px "
+        "and {:.0f} % positive as given): the images are swapped (image_*_0 must be the left "
+        "camera's), or the calibration's cameras are; exchange them and run again",
+        x.matches, std::abs(x.median_row_offset_px), g.median_row_offset_px,
+        100 * g.positive_disparity);
+    return;
+  }
+  misfit_suspected_ = true;
+  if (g.rows_fit) {
+    spdlog::warn(
+        "the calibration does not fit these images: after rectification the rows of {} matched "
+        "features align ({:+.1f} px), but only {:.0f} % of them have positive disparity, with "
+        "the images as given or exchanged; check that this calibration is this rig's",
+        g.matches, g.median_row_offset_px, 100 * g.positive_disparity);
+  } else {
+    spdlog::warn(
+        "the calibration does not fit these images: after rectification, {} features matched "
+        "between left and right lie {:+.1f} px apart in row (median; {:.0f} % within 2 px of "
+        "it), where a rig that fits gives well under 1 px. Check that the calibration file is "
+        "this rig's and for this resolution (not another camera's of the same image size), that "
+        "the images are the raw ones it was made for, and that the cameras did not move since",
+        g.matches, g.median_row_offset_px, 100 * g.agreeing);
   }
 }
 

@@ -1,8 +1,10 @@
 #include "reports/visualization.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
-#include <cstdio>
 #include <opencv2/imgproc.hpp>
+#include <string>
 
 #include "pipeline/frame_pipeline.h"
 
@@ -47,11 +49,13 @@ cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection
     if (d.source == CandidateSource::kTemplate) {
       cv::rectangle(canvas, d.upper_body_raw, colour, 1, cv::LINE_AA);
     }
-    char text[32];
-    std::snprintf(text, sizeof(text), "%.2f%s", d.detection.score,
-                  d.source == CandidateSource::kProposal ? " (p)"
-                  : verified                             ? " (v)"
-                                                         : "");
+    // The final score, how it was decided (p: an appearance proposal, v: verified) and the
+    // distance along the optical axis.
+    const std::string text = fmt::format("{:.2f}{} {:.1f} m", d.detection.score,
+                                         d.source == CandidateSource::kProposal ? " (p)"
+                                         : verified                             ? " (v)"
+                                                                                : "",
+                                         d.detection.depth_m);
     cv::putText(
         canvas, text,
         cv::Point(static_cast<int>(d.full_body_raw.x), static_cast<int>(d.full_body_raw.y) - 4),

@@ -14,4 +14,4 @@ if [ ! -d "$seq" ]; then
 fi
 out="${1:-runs/bahnhof}"
 ./build/release/bin/stereoped run --sequence "$seq" --calib "$calib" --out "$out" \
-    --save-depth "${@:2}"
+    --save-depth --save-detections "${@:2}"

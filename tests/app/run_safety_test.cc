@@ -177,11 +177,33 @@ TEST_F(RunSafety, SwappedCamerasAreNamedAtWarnLevel) {
       RunStereoped({"run", "--sequence", seq, "--calib", DataPath(kBahnhofCalib), "--out", out_,
                     "--log-level", "warn"});
   EXPECT_EQ(r.code, kExitOk) << r.log();
-  EXPECT_NE(r.err.find("left and right images are probably swapped"), std::string::npos) << r.log();
+  EXPECT_NE(r.err.find("only with the left and right images exchanged"), std::string::npos)
+      << r.log();
+  EXPECT_NE(r.err.find("the images are swapped"), std::string::npos) << r.log();
   const ProcessOutcome ok =
       RunStereoped(Args({"--first", "1", "--last", "1", "--log-level", "warn"}));
   EXPECT_EQ(ok.err.find("swapped"), std::string::npos) << "no false alarm: " << ok.log();
   EXPECT_EQ(ok.err.find("libpng"), std::string::npos) << "no raw libpng warnings: " << ok.log();
+}
+
+// Another rig's calibration for the same image size (the chessboard rig of OpenCV's samples on
+// the Bahnhof frames) runs, finds nobody, and says that the calibration does not fit, with the
+// rows' offset; it does not say "swap".
+TEST_F(RunSafety, ACalibrationThatDoesNotFitIsNamedAtWarnLevel) {
+  STEREOPED_REQUIRE_DATA("opencv_samples/stereo_calib_chessboard/left01.jpg");
+  const std::string dir = MakeTempDir("chess_rig");
+  const std::string chess = DataPath("opencv_samples/stereo_calib_chessboard");
+  const ProcessOutcome calibrated =
+      RunStereoped({"calibrate", "--left", chess + "/left*.jpg", "--right", chess + "/right*.jpg",
+                    "--square", "0.025", "--out", dir + "/rig.yaml", "--log-level", "warn"});
+  ASSERT_EQ(calibrated.code, kExitOk) << calibrated.log();
+  const ProcessOutcome r =
+      RunStereoped({"run", "--sequence", DataPath(kBahnhofPairs), "--calib", dir + "/rig.yaml",
+                    "--first", "1", "--last", "1", "--out", out_, "--log-level", "warn"});
+  EXPECT_EQ(r.code, kExitOk) << r.log();
+  EXPECT_NE(r.err.find("the calibration does not fit these images"), std::string::npos) << r.log();
+  EXPECT_NE(r.err.find("px apart in row"), std::string::npos) << r.log();
+  EXPECT_EQ(r.err.find("swap"), std::string::npos) << r.log();
 }
 
 TEST_F(RunSafety, ReplayRepeatsTheRunFromRunJson) {
@@ -205,6 +227,18 @@ TEST_F(RunSafety, ReplayRepeatsTheRunFromRunJson) {
 TEST_F(RunSafety, SmallerMistakesGetMessagesAUserCanActOn) {
   // --last below 0 is a usage error, not "all frames".
   EXPECT_EQ(RunStereoped(Args({"--last", "-3"})).code, kExitUsage);
+  // A fixed ground plane without the rig's height says which height it takes; with one, quiet.
+  ProcessOutcome fixed = RunStereoped(Args({"--first", "1", "--last", "1", "--ground", "fixed"}));
+  EXPECT_EQ(fixed.code, kExitOk) << fixed.log();
+  EXPECT_NE(fixed.err.find("fixed ground plane without a camera height: using the default 1.00 m"),
+            std::string::npos)
+      << fixed.log();
+  const std::string config = MakeTempDir("fixed") + "/ground.yaml";
+  WriteText(config, "ground:\n  camera_height_m: 0.96\n");
+  fixed =
+      RunStereoped(Args({"--first", "1", "--last", "1", "--ground", "fixed", "--config", config}));
+  EXPECT_EQ(fixed.code, kExitOk) << fixed.log();
+  EXPECT_EQ(fixed.err.find("without a camera height"), std::string::npos) << fixed.log();
   // A JPEG sequence runs.
   const std::string jpg = MakeTempDir("jpg");
   for (int cam : {0, 1}) {
@@ -227,6 +261,7 @@ TEST_F(RunSafety, SmallerMistakesGetMessagesAUserCanActOn) {
   r = RunStereoped({"run", "--sequence", jpg, "--calib", dir + "/plain.yaml", "--out", out_ + "2"});
   EXPECT_EQ(r.code, kExitError);
   EXPECT_NE(r.err.find(dir + "/plain.yaml: missing field K1"), std::string::npos) << r.log();
+  EXPECT_NE(r.err.find("ETH .proto.txt"), std::string::npos) << r.log();  // the other formats
   // A truncated weights file says so.
   const std::string weights =
       ReadText(stereoped::testing::ProjectDataPath("verifier/jointdeep.weights"));

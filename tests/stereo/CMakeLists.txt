@@ -16,3 +16,5 @@ stereoped_add_test(stereo remap_halving SOURCES remap_halving_test.cc
     DEPS stereoped_stereo stereoped_io opencv_calib3d opencv_imgproc)
 stereoped_add_test(stereo matcher_pair SOURCES matcher_pair_test.cc
     DEPS stereoped_stereo stereoped_io opencv_imgproc)
+stereoped_add_test(stereo rectification_check SOURCES rectification_check_test.cc
+    DEPS stereoped_stereo stereoped_io opencv_imgproc opencv_imgcodecs)
