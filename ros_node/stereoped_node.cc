@@ -14,6 +14,8 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <boost/bind/bind.hpp>
+#include <chrono>
+#include <cstdio>
 #include <exception>
 #include <memory>
 
@@ -28,22 +30,41 @@ using Policy =
 
 // Runs the logic on each synchronised pair and publishes what it returns; a pair it cannot use
 // is logged and skipped (the node goes on).
+// A progress line every kProgressSeconds (frames, people, frame rate) through ROS's logging.
+constexpr double kProgressSeconds = 5.0;
+
 struct PairHandler {
   stereoped::ros_node::NodeLogic* logic;
   ros::Publisher* markers;
   ros::Publisher* json;
   ros::Publisher* image;
   bool publish_image;
+  // Since the last progress line.
+  int frames = 0, people = 0, skipped = 0;
+  std::chrono::steady_clock::time_point since = std::chrono::steady_clock::now();
 
-  void OnPair(const sensor_msgs::ImageConstPtr& l, const sensor_msgs::ImageConstPtr& r) const {
+  void OnPair(const sensor_msgs::ImageConstPtr& l, const sensor_msgs::ImageConstPtr& r) {
     try {
       const stereoped::ros_node::NodeOutputs out = logic->Process(*l, *r);
       markers->publish(out.markers);
       json->publish(out.json);
       if (publish_image) image->publish(out.annotated);
       ROS_DEBUG("stereoped_node: frame %d, %d people", logic->frames(), out.people);
+      ++frames;
+      people += out.people;
     } catch (const std::exception& e) {
+      ++skipped;
       ROS_ERROR("stereoped_node: pair at %.6f skipped: %s", l->header.stamp.toSec(), e.what());
+    }
+    const auto now = std::chrono::steady_clock::now();
+    const double s = std::chrono::duration<double>(now - since).count();
+    if (s >= kProgressSeconds) {
+      ROS_INFO(
+          "stereoped_node: %d frames in the last %.1f s (%.1f fps), %d people, %d skipped; "
+          "%d frames in all",
+          frames, s, frames / s, people, skipped, logic->frames());
+      frames = people = skipped = 0;
+      since = now;
     }
   }
 };
@@ -52,6 +73,9 @@ struct PairHandler {
 
 int main(int argc, char** argv) {
   stereoped::common::KeepLargeBlocksForReuse();  // warm pages for per-frame buffers
+  // Line by line even into a file or a pipe (roslaunch's log, `> node.log`): a line per event.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::setvbuf(stderr, nullptr, _IOLBF, 0);
   ros::init(argc, argv, "stereoped");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
@@ -67,6 +91,8 @@ int main(int argc, char** argv) {
   double max_difference_s = 0.005;
   pnh.param("max_stamp_difference", max_difference_s, max_difference_s);
 
+  ROS_INFO("stereoped_node: starting (rig %s); loading the template bank and the verifier",
+           options.rig_file.c_str());
   std::unique_ptr<stereoped::ros_node::NodeLogic> logic;
   try {
     logic = std::make_unique<stereoped::ros_node::NodeLogic>(options);
@@ -84,8 +110,8 @@ int main(int argc, char** argv) {
   sync.setMaxIntervalDuration(ros::Duration(max_difference_s));
   PairHandler handler{logic.get(), &markers, &json, &image, options.publish_image};
   sync.registerCallback(boost::bind(&PairHandler::OnPair, &handler, _1, _2));
-  ROS_INFO("stereoped_node: rig %s; waiting for %s and %s", options.rig_file.c_str(),
-           left.getTopic().c_str(), right.getTopic().c_str());
+  ROS_INFO("stereoped_node: ready; waiting for %s and %s (a progress line every %.0f s)",
+           left.getTopic().c_str(), right.getTopic().c_str(), kProgressSeconds);
   ros::spin();
   return 0;
 }

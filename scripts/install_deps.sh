@@ -16,8 +16,11 @@ packages=(
   # ROS 1 bags (`run --bag`): rosbag_storage and the headers its headers include
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev
   librcutils-dev libament-index-cpp-dev
-  # The ROS 1 node (stereoped_node) and its ROS-graph test (rosmaster)
+  # The ROS 1 node (stereoped_node), and the ROS tools the README's ROS commands and the
+  # node's tests use (ros-core: roscore, roslaunch, rostopic, rosbag, rosout; the message
+  # classes rostopic echo prints the node's outputs with)
   libroscpp-dev libmessage-filters-dev libstd-msgs-dev libvisualization-msgs-dev python3-rosmaster
+  ros-core python3-std-msgs python3-visualization-msgs
 )
 
 missing=()
