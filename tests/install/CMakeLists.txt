@@ -8,3 +8,7 @@ if(NOT STEREOPED_SANITIZE)
   set_tests_properties(install/embed_example PROPERTIES LABELS install SKIP_RETURN_CODE 77
                        TIMEOUT 600)
 endif()
+# The README's blocks that are files equal the files (the example CI builds is the one printed).
+add_test(NAME install/readme_blocks
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme_blocks_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(install/readme_blocks PROPERTIES LABELS install)

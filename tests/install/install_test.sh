@@ -41,3 +41,18 @@ lines=$(wc -l < lines.txt)
 awk 'NF != 6 { bad = 1 } END { exit bad }' lines.txt || { echo "malformed lines"; cat lines.txt; exit 1; }
 [ "$lines" -eq "$boxes" ] || { echo "embed_example: $lines detections, the installed run $boxes"; cat lines.txt; exit 1; }
 echo "installed run and embed_example: $lines detections on 2 frames"
+
+# The README's embedding example, as printed (tests/install/readme_blocks_test.sh keeps the two
+# equal): built against the prefix with its CMake lines, run on one Bahnhof pair.
+cmake -S "$src/examples/my_node" -B my_node_build -DCMAKE_PREFIX_PATH="$prefix" \
+    -DCMAKE_BUILD_TYPE=Release > my_node_configure.log
+cmake --build my_node_build -j2 > my_node_build.log
+./my_node_build/my_node rig.proto.txt seq/image_00000001_0.png seq/image_00000001_1.png > my_node.txt
+people=$(grep -c ' score ' my_node.txt || true)
+[ "$people" -ge 2 ] || { echo "my_node: $people people on Bahnhof frame 1"; cat my_node.txt; exit 1; }
+grep -q '^verifier [0-9.]* ms$' my_node.txt || { echo "my_node: no timing lines"; cat my_node.txt; exit 1; }
+if ./my_node_build/my_node rig.proto.txt missing.png seq/image_00000001_1.png 2> my_node_err.txt; then
+  echo "my_node: a missing image did not fail"; exit 1
+fi
+grep -q 'missing.png' my_node_err.txt || { echo "my_node: the error does not name the file"; exit 1; }
+echo "README's my_node: $people people on Bahnhof frame 1"

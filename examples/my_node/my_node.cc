@@ -1,0 +1,37 @@
+#include <cstdio>
+#include <exception>
+#include <opencv2/imgcodecs.hpp>
+
+#include "stereoped/stereoped.h"
+
+int main(int argc, char** argv) {  // my_node RIG_FILE LEFT.png RIGHT.png
+  if (argc != 4) {
+    std::fprintf(stderr, "usage: my_node RIG_FILE LEFT.png RIGHT.png\n");
+    return 2;
+  }
+  try {
+    stereoped::DetectorOptions options;  // the defaults of `stereoped run`
+    options.config.ground.mode = stereoped::groundplane::GroundMode::kEstimated;  // or kFixed
+    stereoped::Detector detector = stereoped::Detector::FromRigFile(argv[1], options);
+    const cv::Mat left = cv::imread(argv[2]), right = cv::imread(argv[3]);
+    for (int i : {2, 3}) {
+      if ((i == 2 ? left : right).empty()) {
+        std::fprintf(stderr, "my_node: %s: missing or not an image\n", argv[i]);
+        return 1;
+      }
+    }
+    const stereoped::FrameResult r = detector.Process(left, right, /*timestamp_s=*/0.0,
+                                                      /*with_timing=*/true);
+    for (const stereoped::Person& p : r.people) {  // raw left-image boxes, by score
+      std::printf("%.0f %.0f %.0f %.0f score %.2f at %.1f m (%s)\n", p.box.x, p.box.y, p.box.br().x,
+                  p.box.br().y, p.score, p.depth_m, p.source.c_str());
+    }
+    for (const stereoped::StageTime& t : r.timing) {
+      std::printf("%s %.2f ms\n", t.stage.c_str(), t.ms);
+    }
+  } catch (const std::exception& e) {  // a missing or bad file, named
+    std::fprintf(stderr, "my_node: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
