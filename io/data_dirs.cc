@@ -14,12 +14,18 @@ std::string FromEnv(const char* name) {
   return value && *value ? value : "";
 }
 
+// PREFIX/<relative> for a program in PREFIX/bin, or in PREFIX/lib/<package> (where catkin puts
+// a ROS node: lib/stereoped/stereoped_node).
 std::string BesideProgram(const std::string& relative) {
   const std::string dir = ProgramDir();
   if (dir.empty()) return "";
   std::error_code ec;
-  const fs::path candidate = fs::path(dir).parent_path() / relative;
-  return fs::is_directory(candidate, ec) ? fs::weakly_canonical(candidate, ec).string() : "";
+  for (const fs::path& prefix :
+       {fs::path(dir).parent_path(), fs::path(dir).parent_path().parent_path()}) {
+    const fs::path candidate = prefix / relative;
+    if (fs::is_directory(candidate, ec)) return fs::weakly_canonical(candidate, ec).string();
+  }
+  return "";
 }
 
 std::string& PackageDataDir() {
@@ -47,7 +53,8 @@ std::string ProjectDataDir() {
   if (!PackageDataDir().empty() && fs::is_directory(PackageDataDir(), ec)) return PackageDataDir();
   throw std::runtime_error(
       "stereoped's data (template banks, verifier weights) not found: set STEREOPED_SHARE_DIR, or "
-      "install it under PREFIX/share/stereoped beside PREFIX/bin (looked beside " +
+      "install it under PREFIX/share/stereoped beside PREFIX/bin or PREFIX/lib/stereoped "
+      "(looked beside " +
       ProgramDir() + ")");
 }
 

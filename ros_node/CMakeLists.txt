@@ -46,7 +46,11 @@ add_executable(stereoped_node stereoped_node.cc)
 target_link_libraries(stereoped_node PRIVATE stereoped_ros_node stereoped_common stereoped_build_flags)
 set_target_properties(stereoped_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # As catkin lays a package out: the node in lib/stereoped/, package.xml and launch/ in
-# share/stereoped/ (roslaunch finds them with PREFIX/share on ROS_PACKAGE_PATH).
+# share/stereoped/, and catkin's marker file .catkin in PREFIX, which makes PREFIX a workspace
+# where roslaunch looks for lib/stereoped/stereoped_node (with PREFIX/share on ROS_PACKAGE_PATH
+# and PREFIX on CMAKE_PREFIX_PATH, as a catkin workspace's setup.bash sets them).
 install(TARGETS stereoped_node RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/stereoped)
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/stereoped)
 install(DIRECTORY launch DESTINATION ${CMAKE_INSTALL_DATADIR}/stereoped)
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/catkin_marker "")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/catkin_marker DESTINATION . RENAME .catkin)
