@@ -7,8 +7,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <iostream>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -20,8 +22,10 @@
 #include "io/jointdeep_weights_io.h"
 #include "io/output_files.h"
 #include "training/jointdeep_trainer.h"
+#include "training/verifier_figures.h"
 #include "training/verifier_training_set.h"
 #include "verifier/hog_verifier.h"
+#include "verifier/jointdeep_network.h"
 #include "verifier/jointdeep_weights.h"
 
 namespace stereoped::app {
@@ -37,6 +41,8 @@ struct TrainVerifierArgs {
   VerifierDataOptions data_options;
   training::JointDeepTrainerOptions trainer;
   uint64_t init_seed = 1;
+  std::string figures;          // Markdown file of the figures (optional)
+  std::string compare_weights;  // another weights file measured beside the new one
   std::string log_level = "info";
   std::string command_line;
 };
@@ -47,21 +53,45 @@ std::string Fixed(double v, int digits) {
   return s;
 }
 
-// The stock HOG detector's AUC on the validation split, as a baseline for the log.
-double HogValidationAuc(const VerifierSampleData& validation) {
+// The stock HOG detector's margins on the samples' windows, as a baseline.
+std::vector<float> HogScores(const VerifierSampleData& data) {
   const verifier::HogVerifier hog{verifier::CandidateOptions{}};
-  std::vector<float> margins, labels;
-  for (int i = 0; i < validation.size(); ++i) {
-    cv::Mat image = validation.image(i);
-    cv::Rect2d box = validation.sample(i).box;
-    if (validation.sample(i).mirror) {
-      cv::flip(image, image, 1);
-      box.x = image.cols - box.x - box.width;
-    }
-    margins.push_back(static_cast<float>(hog.Margin(image, box)));
-    labels.push_back(validation.label(i));
+  std::vector<float> margins;
+  cv::Mat view;
+  cv::Rect2d box;
+  for (int i = 0; i < data.size(); ++i) {
+    data.View(i, &view, &box);
+    margins.push_back(static_cast<float>(hog.Margin(view, box)));
   }
-  return eval::RocAuc(margins, labels);
+  return margins;
+}
+
+std::vector<float> Labels(const VerifierSampleData& data) {
+  std::vector<float> labels;
+  for (int i = 0; i < data.size(); ++i) labels.push_back(data.label(i));
+  return labels;
+}
+
+std::vector<double> Heights(const VerifierSampleData& data) {
+  std::vector<double> heights;
+  for (int i = 0; i < data.size(); ++i) heights.push_back(data.sample(i).height_px);
+  return heights;
+}
+
+// The positives of one group with every negative.
+std::vector<int> GroupAndNegatives(const VerifierSampleData& data, const std::string& group) {
+  std::vector<int> keep;
+  for (int i = 0; i < data.size(); ++i) {
+    if (data.label(i) < 0.5f || data.sample(i).group == group) keep.push_back(i);
+  }
+  return keep;
+}
+
+template <typename T>
+std::vector<T> Pick(const std::vector<T>& v, const std::vector<int>& keep) {
+  std::vector<T> out;
+  for (int i : keep) out.push_back(v[i]);
+  return out;
 }
 
 int Train(const TrainVerifierArgs& args) {
@@ -92,12 +122,72 @@ int Train(const TrainVerifierArgs& args) {
             e.epoch, args.trainer.epochs, e.batches, e.train_loss, e.validation_loss,
             e.validation_accuracy, e.validation_auc, e.seconds);
       });
-  const double hog_auc = HogValidationAuc(validation);
+  const std::vector<float> hog_validation = HogScores(validation);
+  const double hog_auc = eval::RocAuc(hog_validation, Labels(validation));
   spdlog::info(
       "best epoch {}: validation loss {:.4f}, accuracy {:.4f}, AUC {:.4f}; stock HOG on "
       "the same split: AUC {:.4f}",
       result.best_epoch, result.best.validation_loss, result.best.validation_accuracy,
       result.best.validation_auc, hog_auc);
+
+  // The figures: the validation split by source and height, and the held-out candidates, for
+  // the new weights, the --compare-weights ones and the stock HOG detector.
+  const verifier::JointDeepNetwork best(weights.arch, result.best_params);
+  std::vector<std::pair<std::string, std::function<std::vector<float>(const VerifierSampleData&)>>>
+      scorers;
+  scorers.emplace_back("jointDeep", [&](const VerifierSampleData& d) {
+    return training::EvaluateJointDeep(best, d).probabilities;
+  });
+  std::optional<verifier::JointDeepNetwork> other;
+  if (!args.compare_weights.empty()) {
+    const verifier::JointDeepWeights w = io::ReadJointDeepWeights(args.compare_weights);
+    other.emplace(w.arch, w.params);
+    scorers.emplace_back("jointDeep of " + args.compare_weights, [&](const VerifierSampleData& d) {
+      return training::EvaluateJointDeep(*other, d).probabilities;
+    });
+  }
+  scorers.emplace_back("stock HOG", [](const VerifierSampleData& d) { return HogScores(d); });
+  const auto bands = DefaultHeightBands();
+  const std::vector<float> val_labels = Labels(validation);
+  const std::vector<double> val_heights = Heights(validation);
+  std::vector<std::pair<std::string, std::vector<BandFigures>>> val_rows;
+  for (const auto& [name, score] : scorers) {
+    const std::vector<float> scores = score(validation);
+    for (const std::string group : {"inria", "mit"}) {
+      const std::vector<int> keep = GroupAndNegatives(validation, group);
+      val_rows.emplace_back(
+          name + ", " + (group == "inria" ? "INRIA (split by photograph)" : "MIT"),
+          FiguresByHeight(Pick(scores, keep), Pick(val_labels, keep), Pick(val_heights, keep),
+                          bands));
+    }
+  }
+  std::string figures =
+      "Validation split (picks the epoch; people rendered once at a seeded height and box "
+      "error, against every validation negative; the stock HOG detector was trained on INRIA, "
+      "so its INRIA rows are in sample):\n\n" +
+      FiguresTable(val_rows);
+  if (!set.report.empty()) {
+    const VerifierSampleData report(set, set.report, weights.input, data_options);
+    const std::vector<float> labels = Labels(report);
+    const std::vector<double> heights = Heights(report);
+    std::vector<std::pair<std::string, std::vector<BandFigures>>> rows;
+    for (const auto& [name, score] : scorers) {
+      const std::vector<float> scores = score(report);
+      rows.emplace_back(name, FiguresByHeight(scores, labels, heights, bands));
+      const std::string key = name == "jointDeep"   ? "report_auc"
+                              : name == "stock HOG" ? "report_hog_auc"
+                                                    : "";
+      if (!key.empty()) weights.training[key] = Fixed(eval::RocAuc(scores, labels), 4);
+    }
+    figures +=
+        "\nHeld-out candidates (the frame loop's verified candidates of the report runs, "
+        "labelled by their annotations; trains and picks nothing):\n\n" +
+        FiguresTable(rows);
+    weights.training["report"] = std::to_string(set.report_positives) + " people + " +
+                                 std::to_string(set.report_negatives) + " background candidates";
+  }
+  std::cout << figures;
+  if (!args.figures.empty()) WriteFileAtomically(args.figures, figures);
 
   weights.params = result.best_params;
   auto& t = weights.training;
@@ -107,11 +197,13 @@ int Train(const TrainVerifierArgs& args) {
   t["sgd_seed"] = std::to_string(args.trainer.seed);
   t["epochs"] = std::to_string(args.trainer.epochs);
   t["learning_rate"] = Fixed(args.trainer.learning_rate, 4);
+  t["learning_rate_decay"] = Fixed(args.trainer.learning_rate_decay, 4);
   t["batch"] = std::to_string(args.trainer.batch_positives) + " positives + " +
                std::to_string(args.trainer.batch_negatives) + " negatives";
   t["frozen_conv_batches"] = std::to_string(args.trainer.frozen_conv_batches);
   t["positive_repeats"] = std::to_string(args.trainer.positive_repeats);
   t["data"] = set.Summary();
+  t["positive_gray_probability"] = Fixed(set.positive_gray_probability, 3);
   t["best_epoch"] = std::to_string(result.best_epoch);
   t["validation_loss"] = Fixed(result.best.validation_loss, 4);
   t["validation_accuracy"] = Fixed(result.best.validation_accuracy, 4);
@@ -134,29 +226,46 @@ int Train(const TrainVerifierArgs& args) {
 int RunTrainVerifier(int argc, char** argv) {
   CLI::App cli{
       "Train the jointDeep appearance verifier and write its weights file.\n"
-      "Positives: the MIT pedestrian crops (duplicates dropped) and their mirror images;\n"
-      "negatives: 3:1 windows from ETH Bahnhof frames 1-5 and the INRIA samples away from the\n"
-      "annotated people. A seeded, disjoint validation split picks the epoch kept (lowest\n"
-      "validation loss) and gives the reported accuracy and ROC AUC. Plain SGD as the jointDeep\n"
-      "recipe: mini-batches of 10 positives + 50 negatives, conv1 frozen for 10 batches, but a\n"
-      "learning rate of 0.25 (the recipe's 0.025 barely moves this network in 9 epochs).\n"
-      "Runs on one core, about 5 minutes with the defaults; deterministic for given seeds.",
+      "Positives: the INRIA Person training crops (1,208 people and their mirror images), the\n"
+      "MIT pedestrian crops (duplicates dropped, with mirror images) and the annotated people of\n"
+      "the fitting ETH frames, each presentation rendered as the frame loop shows a candidate:\n"
+      "shrunk to 50-300 px, the box off by the error measured on the --hard-negatives runs'\n"
+      "candidates that match people, and a camera's brightness, contrast, blur, noise or gray.\n"
+      "Negatives: 3:1 windows of the ETH fitting frames and the INRIA samples away from every\n"
+      "annotated person, the frame loop's candidates of --hard-negatives (away from people) and\n"
+      "--people-free-negatives runs cut as the frame loop cuts them, and random windows of the\n"
+      "people-free frames; the same camera changes. A seeded validation split (MIT crops and\n"
+      "INRIA photographs, ETH windows right of x = 440, one INRIA sample) picks the epoch kept.\n"
+      "--report-candidates gives the figure that decides: the verifier on the frame loop's\n"
+      "candidates of held-out runs, by person height (ROC AUC, miss rate at 1e-2 / 1e-3 false\n"
+      "positives per window), beside OpenCV's stock HOG. Plain SGD as the jointDeep recipe:\n"
+      "mini-batches of 10 positives + 50 negatives, conv1 frozen for 10 batches, learning rate\n"
+      "0.25. Runs on one core; deterministic for given seeds and runs.",
       "stereoped train-verifier"};
   TrainVerifierArgs args;
   std::string eth_frames;
   args.data = io::SharedDataDir();
-  args.trainer.positive_repeats = 3;
+  // Measured on fold A's validation split (scripts/crossval.sh, INRIA + MIT held out): two
+  // presentations of each positive per epoch and a step shrinking by 0.75 an epoch reach a
+  // validation loss of 0.108 in 10 epochs (0.159 with one presentation at a constant step).
+  args.trainer.positive_repeats = 2;
+  args.trainer.learning_rate_decay = 0.75;
+  args.trainer.epochs = 10;
   cli.add_option("--data", args.data,
                  "the shared data folder (default: $STEREOPED_DATA_DIR, else the build tree's "
                  "link to the STEREOPED_DATA_DIR CMake variable)");
   cli.add_option("--out", args.out, "weights file to write (atomically)")->required();
-  cli.add_option("--epochs", args.trainer.epochs, "epochs (the recipe: 5-9)")
+  cli.add_option("--epochs", args.trainer.epochs, "epochs (the recipe: 5-9; default 10)")
       ->check(CLI::Range(1, 1000));
   cli.add_option("--learning-rate", args.trainer.learning_rate,
                  "SGD step on the batch-mean gradient (default 0.25)")
       ->check(CLI::Range(1e-6, 10.0));
+  cli.add_option("--learning-rate-decay", args.trainer.learning_rate_decay,
+                 "the step is multiplied by this after every epoch")
+      ->capture_default_str()
+      ->check(CLI::Range(1e-3, 1.0));
   cli.add_option("--positive-repeats", args.trainer.positive_repeats,
-                 "times each positive is shown per epoch, freshly jittered (default 3)")
+                 "times each positive is shown per epoch, freshly rendered (default 2)")
       ->check(CLI::Range(1, 100));
   cli.add_option("--seed", args.trainer.seed, "seed of the SGD order and augmentation");
   cli.add_option("--init-seed", args.init_seed, "seed of the initial weights");
@@ -173,17 +282,36 @@ int RunTrainVerifier(int argc, char** argv) {
   cli.add_option("--people-free-negatives", args.data_options.people_free_runs,
                  "a run folder of a sequence without people (e.g. KITTI road frames): every "
                  "candidate becomes a training negative; repeatable");
+  cli.add_option("--report-candidates", args.data_options.report_runs,
+                 "a run folder of held-out annotated frames: its verified candidates, labelled by "
+                 "--report-annotations, are reported (never trained on); repeatable");
+  cli.add_option("--report-annotations", args.data_options.report_annotations,
+                 ".idl of the --report-candidates frames");
+  cli.add_option("--report-people-free", args.data_options.report_people_free_runs,
+                 "a run folder of held-out frames without people: its verified candidates are "
+                 "reported as background; repeatable");
+  cli.add_option("--compare-weights", args.compare_weights,
+                 "a jointDeep weights file to measure beside the new one in the figures");
+  cli.add_option("--figures", args.figures,
+                 "also write the figures' Markdown tables to this file (atomically)");
+  cli.add_option("--people-free-windows", args.data_options.people_free_random_per_frame,
+                 "random negative windows per frame of the --people-free-negatives runs")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 100000));
   cli.add_option("--hard-negative-repeats", args.data_options.hard_negative_repeats,
                  "times each hard negative is shown per epoch")
       ->capture_default_str()
       ->check(CLI::Range(1, 100));
-  cli.add_option("--jitter-shift", args.data_options.jitter_shift,
-                 "positives' centre jitter, fraction of the box (the depth box is never exact)")
+  cli.add_option("--min-render-height", args.data_options.render.min_height_px,
+                 "smallest height (px) a positive is rendered at")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.45));
-  cli.add_option("--jitter-scale", args.data_options.jitter_scale, "positives' scale jitter")
+      ->check(CLI::Range(16.0, 1000.0));
+  cli.add_option("--max-render-height", args.data_options.render.max_height_px,
+                 "largest height (px) a positive is rendered at")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.45));
+      ->check(CLI::Range(16.0, 1000.0));
+  cli.add_flag("!--no-inria-crops", args.data_options.use_inria_crops,
+               "leave the INRIA Person crops out of the positives");
   cli.add_option("--data-seed", args.data_options.seed,
                  "seed of the validation split and negative windows (tests rebuild the split "
                  "with the default)");

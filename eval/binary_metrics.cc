@@ -1,6 +1,8 @@
 #include "eval/binary_metrics.h"
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <numeric>
 #include <stdexcept>
 
@@ -39,6 +41,25 @@ double Accuracy(const std::vector<float>& scores, const std::vector<float>& labe
     right += ((scores[i] >= threshold) == (labels[i] > 0.5f)) ? 1 : 0;
   }
   return static_cast<double>(right) / scores.size();
+}
+
+std::optional<double> MissRateAtFppw(const std::vector<float>& scores,
+                                     const std::vector<float>& labels, double fppw) {
+  if (scores.size() != labels.size()) throw std::invalid_argument("MissRateAtFppw: sizes differ");
+  if (!(fppw > 0 && fppw < 1)) throw std::invalid_argument("MissRateAtFppw: fppw not in (0, 1)");
+  std::vector<float> negatives, positives;
+  for (size_t i = 0; i < scores.size(); ++i) {
+    (labels[i] > 0.5f ? positives : negatives).push_back(scores[i]);
+  }
+  if (positives.empty() || negatives.size() * fppw < 1.0 - 1e-9) return std::nullopt;
+  std::sort(negatives.begin(), negatives.end(), std::greater<float>());
+  const size_t allowed = static_cast<size_t>(std::floor(negatives.size() * fppw + 1e-9));
+  // Scores strictly above the threshold pass; the allowed-th highest negative is the threshold
+  // (ties with it are held back as well).
+  const float threshold = negatives[std::min(allowed, negatives.size() - 1)];
+  size_t missed = 0;
+  for (float p : positives) missed += p <= threshold ? 1 : 0;
+  return static_cast<double>(missed) / positives.size();
 }
 
 }  // namespace stereoped::eval

@@ -33,6 +33,11 @@ std::vector<RecordedFrame> ReadRunRecords(const std::string& run_dir) {
             c.at("appearance_score").is_null() ? -1.0 : c.at("appearance_score").get<double>();
         rc.decided_by = c.at("decided_by").get<std::string>();
         rc.score = c.at("score").get<double>();
+        if (c.contains("verifier_box") && !c.at("verifier_box").is_null()) {
+          const std::vector<double> v = c.at("verifier_box").get<std::vector<double>>();
+          if (v.size() != 4) throw std::invalid_argument("a verifier_box needs 4 numbers");
+          rc.verifier_box = cv::Rect2d(v[0], v[1], v[2] - v[0], v[3] - v[1]);
+        }
         f.candidates.push_back(rc);
       }
       frames.push_back(std::move(f));

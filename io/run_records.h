@@ -3,6 +3,7 @@
 // tools that learn from runs (fit-decision, train-verifier's hard negatives).
 
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,9 @@ struct RecordedCandidate {
   double appearance_score = -1;  // < 0: not verified
   std::string decided_by;
   double score = 0;
+  // The window the verifier scored (the best of its candidate boxes), raw left image px; empty
+  // when it was not verified, or in a run written before the field existed.
+  std::optional<cv::Rect2d> verifier_box;
 };
 
 struct RecordedFrame {

@@ -64,13 +64,15 @@ nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
   int verified = 0;
   for (const FrameDetection& d : out.candidates) {
     verified += d.appearance_score >= 0 ? 1 : 0;
-    candidates.push_back({{"box", Box(d.full_body_raw)},
-                          {"source", CandidateSourceName(d.source)},
-                          {"depth_score", Number(d.depth_score)},
-                          {"appearance_score",
-                           d.appearance_score >= 0 ? Number(d.appearance_score) : nlohmann::json()},
-                          {"decided_by", pipeline::DecisionName(d.decision)},
-                          {"score", Number(d.detection.score)}});
+    candidates.push_back(
+        {{"box", Box(d.full_body_raw)},
+         {"source", CandidateSourceName(d.source)},
+         {"depth_score", Number(d.depth_score)},
+         {"appearance_score",
+          d.appearance_score >= 0 ? Number(d.appearance_score) : nlohmann::json()},
+         {"decided_by", pipeline::DecisionName(d.decision)},
+         {"score", Number(d.detection.score)},
+         {"verifier_box", d.appearance_score >= 0 ? Box(d.verifier_box) : nlohmann::json()}});
   }
   const double valid_fraction =
       out.depth.depth_m.empty()

@@ -5,8 +5,11 @@
 #   fold A: fit on Bahnhof 1-3 and KITTI road 0-4, report Bahnhof 4-5 and KITTI 5-9;
 #   fold B: fit on Bahnhof 4-5 and KITTI road 5-9, report Bahnhof 1-3 and KITTI 0-4.
 # The KITTI road frames have no people: fitting uses their candidates as negatives, reporting
-# counts the detections kept on them (false positives). Each fold trains a verifier (~6 min on
-# one core); the whole script takes ~15 min. Usage: scripts/crossval.sh [OUT] (default
+# counts the detections kept on them (false positives). The other people-free KITTI pairs
+# (stereo 2012, 2015, the object demo: scripts/people_free_pairs.sh), which no fold reports,
+# give both folds' verifiers more negatives. Each fold trains a verifier and reports it on its
+# held-out candidates (the frame loop's candidates of the reported frames, labelled by the
+# annotations: train-verifier --report-candidates); the whole script takes ~25 min. Usage: scripts/crossval.sh [OUT] (default
 # runs/crossval); the summary is OUT/summary.md. Extra train-verifier options may be given in
 # $TRAIN_VERIFIER_ARGS, another binary in $STEREOPED_BIN.
 set -euo pipefail
@@ -23,17 +26,11 @@ kitti="$data/kitti_odometry_slam_demo"
 [ -d "$seq" ] && [ -d "$kitti" ] || { echo "crossval: data missing under $data" >&2; exit 1; }
 mkdir -p "$out"
 
-# The KITTI road pairs, split in two halves, in the ETH layout `run` reads.
-for half in 0 1; do
-  dir="$out/kitti_half$half"
-  mkdir -p "$dir"
-  for i in $(seq $((half * 5)) $((half * 5 + 4))); do
-    ln -sf "$(realpath "$kitti/image_2/$(printf %06d "$i").png")" "$dir/$(printf image_%08d_0.png "$i")"
-    ln -sf "$(realpath "$kitti/image_3/$(printf %06d "$i").png")" "$dir/$(printf image_%08d_1.png "$i")"
-  done
-done
-kitti_config="$out/kitti_ground.yaml"
-printf 'ground:\n  camera_height_m: 1.65\n' > "$kitti_config"
+# The people-free KITTI pairs in the layout `run` reads (the road pairs in two halves).
+pairs="$out/pairs"
+bash scripts/people_free_pairs.sh "$pairs"
+kitti_config="$pairs/kitti_ground.yaml"
+extra_people_free=(kitti2012_1226x370 kitti2012_1241x376 kitti2012_1242x375 kitti2015 kitti_object)
 
 # fold NAME FIT_FIRST FIT_LAST REPORT_FIRST REPORT_LAST KITTI_FIT_HALF KITTI_REPORT_HALF
 fold() {
@@ -46,17 +43,32 @@ fold() {
   # Mining runs: the candidates depend on the depth stages, not on the verifier's weights.
   "$bin" run --sequence "$seq" --calib "$calib" --first "$ff" --last "$fl" \
       --templates "$d/weighted.yaml" --out "$d/mine_bahnhof" --log-level warn > /dev/null
-  "$bin" run --sequence "$out/kitti_half$kf" --calib "$kitti/calib.txt" --config "$kitti_config" \
+  "$bin" run --sequence "$pairs/kitti_road_half$kf" --calib "$kitti/calib.txt" --config "$kitti_config" \
       --templates "$d/weighted.yaml" --out "$d/mine_kitti" --log-level warn > /dev/null
+  local extra=()
+  for s in "${extra_people_free[@]}"; do
+    "$bin" run --sequence "$pairs/$s" --calib "$pairs/$s/calib.txt" --config "$kitti_config" \
+        --templates "$d/weighted.yaml" --out "$d/mine_$s" --log-level warn > /dev/null
+    extra+=(--people-free-negatives "$d/mine_$s")
+  done
+  # The reported frames' candidates, for the verifier's held-out figures only.
+  "$bin" run --sequence "$seq" --calib "$calib" --first "$rf" --last "$rl" \
+      --templates "$d/weighted.yaml" --out "$d/heldout_bahnhof" --log-level warn > /dev/null
+  "$bin" run --sequence "$pairs/kitti_road_half$kr" --calib "$kitti/calib.txt" \
+      --config "$kitti_config" --templates "$d/weighted.yaml" --out "$d/heldout_kitti" \
+      --log-level warn > /dev/null
   "$bin" train-verifier --eth-frames "$ff-$fl" --data "$data" \
       --hard-negatives "$d/mine_bahnhof" --hard-negatives-annotations "$annotations" \
-      --people-free-negatives "$d/mine_kitti" --out "$d/jointdeep.weights" --log-level warn \
-      ${TRAIN_VERIFIER_ARGS:-}
+      --people-free-negatives "$d/mine_kitti" "${extra[@]}" \
+      --report-candidates "$d/heldout_bahnhof" --report-annotations "$annotations" \
+      --report-people-free "$d/heldout_kitti" --figures "$d/verifier_figures.md" \
+      --out "$d/jointdeep.weights" --log-level warn ${TRAIN_VERIFIER_ARGS:-} \
+      | sed -n '/^Held-out/,/^best epoch/p' | grep -v '^best epoch'
   # The decision's weights on the fitting frames, with this fold's bank and verifier.
   "$bin" run --sequence "$seq" --calib "$calib" --first "$ff" --last "$fl" \
       --templates "$d/weighted.yaml" --verifier-weights "$d/jointdeep.weights" \
       --out "$d/fit_bahnhof" --log-level warn > /dev/null
-  "$bin" run --sequence "$out/kitti_half$kf" --calib "$kitti/calib.txt" --config "$kitti_config" \
+  "$bin" run --sequence "$pairs/kitti_road_half$kf" --calib "$kitti/calib.txt" --config "$kitti_config" \
       --templates "$d/weighted.yaml" --verifier-weights "$d/jointdeep.weights" \
       --out "$d/fit_kitti" --log-level warn > /dev/null
   "$bin" fit-decision --run "$d/fit_bahnhof" --annotations "$annotations" \
@@ -70,7 +82,7 @@ fold() {
         --annotations "$annotations" --out "$d/report_bahnhof_$verifier" --save-detections \
         --log-level warn > /dev/null
   done
-  "$bin" run --sequence "$out/kitti_half$kr" --calib "$kitti/calib.txt" \
+  "$bin" run --sequence "$pairs/kitti_road_half$kr" --calib "$kitti/calib.txt" \
       --config "$d/decision_kitti.yaml" --templates "$d/weighted.yaml" \
       --verifier-weights "$d/jointdeep.weights" --out "$d/report_kitti" --save-detections \
       --log-level warn > /dev/null

@@ -5,7 +5,11 @@ stereoped_add_library(stereoped_training
     template_training.cc
     bank_training.cc
     jointdeep_trainer.cc
+    positive_rendering.cc
+    box_jitter.cc
+    run_candidates.cc
     verifier_training_set.cc
+    verifier_figures.cc
     decision_fit.cc
   PUBLIC_DEPS stereoped_pipeline stereoped_eval stereoped_io stereoped_detector stereoped_verifier
               opencv_core

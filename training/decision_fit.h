@@ -1,5 +1,5 @@
 #pragma once
-// Fitting the fused decision rule (verifier/decision_rule.h): logistic regression of "is a person"
+// Fitting the fused decision rule (pipeline/decision_rule.h): logistic regression of "is a person"
 // on logit(depth score) and logit(appearance score), by Newton's method, with a Gaussian prior
 // that the verifier is calibrated (bias 0, appearance weight 1, depth weight 0). The verifier
 // separates people from the detector's false positives almost perfectly, and on separable data

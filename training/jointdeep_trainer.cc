@@ -33,6 +33,9 @@ void JointDeepTrainerOptions::Check() const {
   if (!(learning_rate > 0 && learning_rate < 10)) {
     violated("learning_rate", learning_rate, "in (0, 10)");
   }
+  if (!(learning_rate_decay > 0 && learning_rate_decay <= 1)) {
+    violated("learning_rate_decay", learning_rate_decay, "in (0, 1]");
+  }
   if (batch_positives < 1) violated("batch_positives", batch_positives, ">= 1");
   if (batch_negatives < 1) violated("batch_negatives", batch_negatives, ">= 1");
   if (frozen_conv_batches < 0) violated("frozen_conv_batches", frozen_conv_batches, ">= 0");
@@ -90,6 +93,7 @@ TrainingResult TrainJointDeep(const JointDeepArchitecture& arch, const JointDeep
   int global_batch = 0;
   for (int epoch = 1; epoch <= options.epochs; ++epoch) {
     const auto epoch_start = std::chrono::steady_clock::now();
+    const double rate = options.learning_rate * std::pow(options.learning_rate_decay, epoch - 1);
     std::vector<int> epoch_positives;
     for (int r = 0; r < options.positive_repeats; ++r) {
       epoch_positives.insert(epoch_positives.end(), positives.begin(), positives.end());
@@ -118,8 +122,7 @@ TrainingResult TrainJointDeep(const JointDeepArchitecture& arch, const JointDeep
         loss_sum += net.Backward(act, train.label(i), train_conv, &grad);
       }
       seen += batch.size();
-      AddScaled(grad, static_cast<float>(-options.learning_rate / batch.size()),
-                net.mutable_params());
+      AddScaled(grad, static_cast<float>(-rate / batch.size()), net.mutable_params());
       ApplyConstraints(arch, net.mutable_params());
       ++global_batch;
       ++report.batches;

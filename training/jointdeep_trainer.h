@@ -30,6 +30,10 @@ struct JointDeepTrainerOptions {
   // initialisation here (measured: after 2 epochs of 148 batches it still calls everything
   // background, validation accuracy 0.82 = the negative share); 0.25 converges in ~3 epochs.
   double learning_rate = 0.25;
+  // The step of epoch e is learning_rate * learning_rate_decay^(e - 1): a step that converges
+  // fast early keeps the validation loss jumping between epochs late (measured: 0.16 to 0.41
+  // and back on the INRIA + MIT set at a constant 0.25).
+  double learning_rate_decay = 1.0;
   int batch_positives = 10;  // the recipe's mini-batch: 10 positives + 50 negatives
   int batch_negatives = 50;
   int frozen_conv_batches = 10;  // conv1 frozen for the first 10 mini-batches (the recipe)

@@ -23,6 +23,27 @@ TEST(BinaryMetrics, AucAndAccuracyKnownAnswers) {
   EXPECT_DOUBLE_EQ(Accuracy({0.1f, 0.6f}, {0, 1}, 0.5), 1.0);
 }
 
+// 100 negatives scored 0.00 .. 0.99 and four positives: at 1e-2 FPPW one negative may pass, so
+// the threshold is the second-highest negative (0.98) and positives at or below it are missed.
+TEST(BinaryMetrics, MissRateAtFppwKnownAnswers) {
+  std::vector<float> scores, labels;
+  for (int i = 0; i < 100; ++i) {
+    scores.push_back(i / 100.0f);
+    labels.push_back(0);
+  }
+  for (float p : {0.995f, 0.985f, 0.98f, 0.5f}) {
+    scores.push_back(p);
+    labels.push_back(1);
+  }
+  ASSERT_TRUE(MissRateAtFppw(scores, labels, 0.01).has_value());
+  EXPECT_DOUBLE_EQ(*MissRateAtFppw(scores, labels, 0.01), 0.5);         // 0.98 (a tie) and 0.5
+  EXPECT_DOUBLE_EQ(*MissRateAtFppw(scores, labels, 0.1), 0.25);         // threshold 0.89
+  EXPECT_FALSE(MissRateAtFppw(scores, labels, 1e-3).has_value());       // 100 negatives say nothing
+  EXPECT_FALSE(MissRateAtFppw({0.1f, 0.2f}, {0, 0}, 0.5).has_value());  // no positives
+  EXPECT_THROW(MissRateAtFppw(scores, labels, 0.0), std::invalid_argument);
+  EXPECT_THROW(MissRateAtFppw({0.1f}, {0, 1}, 0.5), std::invalid_argument);
+}
+
 // Positives: noise plus a bright vertical bar in the left half of channel 0; negatives: noise
 // (with a bar in the right half for half of them, so position matters).
 class BarData : public TrainingData {
