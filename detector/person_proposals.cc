@@ -33,6 +33,10 @@ void ProposalOptions::Check() const {
   if (max_per_roi < 1) fail("max_per_roi. Violated constraint: >= 1");
   if (!(duplicate_iou > 0 && duplicate_iou <= 1))
     fail("duplicate_iou. Violated constraint: in (0, 1]");
+  if (!(duplicate_lateral_m >= 0 && duplicate_lateral_m <= 2))
+    fail("duplicate_lateral_m. Violated constraint: in [0, 2] (0: off)");
+  if (!(duplicate_depth_m >= 0 && duplicate_depth_m <= 10))
+    fail("duplicate_depth_m. Violated constraint: in [0, 10]");
 }
 
 ProposalResult ProposePeople(const ProposalInput& input, const ProposalOptions& o) {

@@ -40,6 +40,14 @@ struct ProposalOptions {
   // anyway by more than this is not scored, and of two kept detections overlapping by more
   // than this the lower-scored one is dropped (the frame loop applies both).
   double duplicate_iou = 0.5;
+  // Duplicates on the ground: two kept detections (not both template matches) whose feet are
+  // closer than a person's shoulder breadth laterally (adults' is 0.40-0.46 m, so two people
+  // side by side stand at least that far apart) and within duplicate_depth_m (a body's depth)
+  // plus three standard deviations of the stereo depth noise in depth are one person; the
+  // lower-scored one is dropped. Two proposals of one ROI may lie min_separation_m apart, and a
+  // verifier trained on boxes that are off by the detector's error accepts both on one person.
+  double duplicate_lateral_m = 0.45;
+  double duplicate_depth_m = 1.0;
 
   // Throws std::invalid_argument("ProposalOptions::field. Violated constraint: ...").
   void Check() const;

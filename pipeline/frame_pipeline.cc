@@ -1,6 +1,7 @@
 #include "pipeline/frame_pipeline.h"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 
 #include "detector/box_overlap.h"
@@ -212,16 +213,31 @@ void FramePipeline::Decide(BackEnd* back, const StereoImages& images, FrameOutpu
     if (a->detection.score != b->detection.score) return a->detection.score > b->detection.score;
     return a < b;
   });
-  // A kept proposal and a kept detection of the same person: the higher score stays. Two
-  // template detections are the detector's NMS's business, not this one's.
+  // A kept proposal and a kept detection of the same person (overlapping boxes, or feet closer
+  // than a person is wide): the higher score stays. Two template detections are the detector's
+  // NMS's business, not this one's. On the ground, the bearing (x / z) is what stereo measures
+  // well: the lateral distance is the bearings' difference at the nearer depth, and the depths
+  // may differ by a body's depth plus three standard deviations of the stereo depth noise
+  // (the ground stage's k z^2: 0.3 m at 15 m on the ETH rig).
+  const detector::ProposalOptions& po = config.proposals;
+  const double noise_per_m2 = ground_.options().depth_noise_per_m2;
+  auto same_person = [&](const detector::Detection& a, const detector::Detection& b) {
+    const double za = a.ground_xz.y(), zb = b.ground_xz.y();
+    if (!(za > 0 && zb > 0)) return false;
+    const double near = std::min(za, zb), far = std::max(za, zb);
+    const double lateral = std::abs(a.ground_xz.x() / za - b.ground_xz.x() / zb) * near;
+    return lateral < po.duplicate_lateral_m &&
+           far - near < po.duplicate_depth_m + 3.0 * noise_per_m2 * far * far;
+  };
   for (const FrameDetection* fd : kept) {
     bool duplicate = false;
     for (const FrameDetection& k : out->detections) {
-      const bool both_templates =
-          k.source == CandidateSource::kTemplate && fd->source == CandidateSource::kTemplate;
-      duplicate =
-          duplicate || (!both_templates && detector::IoU(k.full_body_raw, fd->full_body_raw) >
-                                               config.proposals.duplicate_iou);
+      if (k.source == CandidateSource::kTemplate && fd->source == CandidateSource::kTemplate) {
+        continue;
+      }
+      duplicate = duplicate ||
+                  detector::IoU(k.full_body_raw, fd->full_body_raw) > po.duplicate_iou ||
+                  same_person(k.detection, fd->detection);
     }
     if (!duplicate) out->detections.push_back(*fd);
   }

@@ -238,6 +238,11 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"proposals", "max_per_roi", &c->proposals.max_per_roi, "proposals per ROI"},
       {"proposals", "duplicate_iou", &c->proposals.duplicate_iou,
        "full-body IoU of duplicates (proposals and kept detections)"},
+      {"proposals", "duplicate_lateral_m", &c->proposals.duplicate_lateral_m,
+       "kept detections' feet closer than this laterally (and duplicate_depth_m in depth) are "
+       "one person, 0 = off"},
+      {"proposals", "duplicate_depth_m", &c->proposals.duplicate_depth_m,
+       "depth difference of ground duplicates (plus 3 sigma of the depth noise)"},
       {"verifier", "kind",
        BindEnum(&c->verifier.kind, &verifier::VerifierKindName, &verifier::ParseVerifierKind),
        "jointdeep | hog | none"},
