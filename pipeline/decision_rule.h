@@ -44,11 +44,11 @@ struct DecisionOptions {
   // Fused rule: the logistic's weights, per evidence in logit units: the fit of
   // data/config/decision_fit.yaml (scripts/train_models.sh: Bahnhof 1-5 and the KITTI road
   // pairs 0-9, the committed bank and jointDeep weights; a test keeps the two equal). With them
-  // a candidate needs an appearance probability of ~0.24 at depth score 0.5, ~0.13 at 0.9. The
-  // cross-validation folds' fits are in the README (Detection quality).
-  double fused_bias = 0.957402;
-  double fused_depth_weight = 0.271564;
-  double fused_appearance_weight = 0.830864;
+  // a candidate needs an appearance probability of ~0.51 at depth score 0.5, ~0.50 at 0.9: the
+  // verifier decides (docs/evaluation.md has the cross-validation folds' fits).
+  double fused_bias = -0.0787206;
+  double fused_depth_weight = 0.0336241;
+  double fused_appearance_weight = 1.44453;
   // The depth evidence of an appearance proposal (detector/person_proposals.h), which has no
   // template score, in the fused logistic: an object of a person's size stands on the ground
   // there, no more. Proposals never meet th_hard / th_soft: the verifier decides them under both
