@@ -104,7 +104,8 @@ double RenderedHeight(const cv::Rect2d& box, const Rendering& r) {
 
 void RenderView(const cv::Mat& image, const cv::Rect2d& box, const Rendering& r,
                 const verifier::JointDeepInputOptions& input, cv::Mat* view, cv::Rect2d* view_box,
-                RenderScratch* t) {
+                RenderScratch* scratch) {
+  RenderScratch* const t = scratch;
   const cv::Rect2d v = RenderedBox(box, r);
   const double k = ShrinkFactor(box, r);
   if (k == 1.0 && !r.photometric) {
@@ -135,7 +136,8 @@ void RenderView(const cv::Mat& image, const cv::Rect2d& box, const Rendering& r,
 
 void RenderInput(const cv::Mat& image, const cv::Rect2d& box, const Rendering& r,
                  const verifier::JointDeepInputOptions& input, bool mirror, float* out,
-                 RenderScratch* t) {
+                 RenderScratch* scratch) {
+  RenderScratch* const t = scratch;
   cv::Mat view;
   cv::Rect2d view_box;
   RenderView(image, box, r, input, &view, &view_box, t);

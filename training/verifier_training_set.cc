@@ -445,16 +445,16 @@ void VerifierSampleData::Input(int i, bool augment, std::mt19937_64* rng, float*
   RenderInput(image, s.box, s.has_fixed ? s.fixed : Rendering{}, input_, s.mirror, out, &scratch_);
 }
 
-void VerifierSampleData::View(int i, cv::Mat* view, cv::Rect2d* box) const {
+void VerifierSampleData::View(int i, cv::Mat* image, cv::Rect2d* box) const {
   const VerifierSample& s = samples_[i];
   cv::Mat v;
   RenderView(set_.images[s.image], s.box, s.has_fixed ? s.fixed : Rendering{}, input_, &v, box,
              &scratch_);
   if (s.mirror) {
-    cv::flip(v, *view, 1);
-    box->x = view->cols - box->x - box->width;
+    cv::flip(v, *image, 1);
+    box->x = image->cols - box->x - box->width;
   } else {
-    *view = v.clone();
+    *image = v.clone();
   }
 }
 
