@@ -99,5 +99,8 @@ function(stereoped_add_test module name)
   set_property(GLOBAL PROPERTY STEREOPED_TEST_COMMAND_${module}_${name} "${command}")
   set_tests_properties(${module}/${name} PROPERTIES
       ENVIRONMENT "STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
-      LABELS ${module})
+      LABELS ${module}
+      # A GoogleTest skip (data missing outside CI, an instruction this CPU lacks) is reported
+      # by ctest as skipped, not as passed.
+      SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()

@@ -9,7 +9,8 @@ add_test(NAME pipeline/detector_bahnhof_generic_cpu COMMAND test_pipeline
          --gtest_filter=DetectorOnBahnhof.VerifierLowersFalsePositives*)
 set_tests_properties(pipeline/detector_bahnhof_generic_cpu PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
-    LABELS pipeline)
+    LABELS pipeline
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 stereoped_add_test(pipeline camera_resolution SOURCES camera_resolution_test.cc DEPS stereoped_pipeline stereoped_eval)
 # Seconds under ASan: the longest entries start first in a fresh build folder (tests/app).
 set_tests_properties(pipeline/detector_bahnhof PROPERTIES COST 5)

@@ -9,13 +9,15 @@ get_property(verifier_tests GLOBAL PROPERTY STEREOPED_TEST_COMMAND_verifier_veri
 add_test(NAME verifier/verifier_generic_cpu COMMAND ${verifier_tests})
 set_tests_properties(verifier/verifier_generic_cpu PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
-    LABELS verifier)
+    LABELS verifier
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # And on the float AVX-512 path, where a CPU with AVX512_BF16 would otherwise always score in
 # bfloat16 (ignored where the CPU lacks AVX-512: the tests then check the path it fell back to).
 add_test(NAME verifier/verifier_float_avx512 COMMAND ${verifier_tests})
 set_tests_properties(verifier/verifier_float_avx512 PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=avx512;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
-    LABELS verifier)
+    LABELS verifier
+    SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 # Only where the GEMM kernels are built uninstrumented and their operands checked instead
 # (verifier/CMakeLists.txt): elsewhere nothing checks them, and the test could not fail.
 if(STEREOPED_SANITIZE)
