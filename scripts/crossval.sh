@@ -9,7 +9,7 @@
 # (stereo 2012, 2015, the object demo: scripts/people_free_pairs.sh), which no fold reports,
 # give both folds' verifiers more negatives. Each fold trains a verifier and reports it on its
 # held-out candidates (the frame loop's candidates of the reported frames, labelled by the
-# annotations: train-verifier --report-candidates); the whole script takes ~25 min. Usage: scripts/crossval.sh [OUT] (default
+# annotations: train-verifier --report-candidates); the whole script takes ~20 min. Usage: scripts/crossval.sh [OUT] (default
 # runs/crossval); the summary is OUT/summary.md. Extra train-verifier options may be given in
 # $TRAIN_VERIFIER_ARGS, another binary in $STEREOPED_BIN.
 set -euo pipefail
