@@ -6,6 +6,9 @@ stereoped_add_test(verifier verifier SOURCES verifier_test.cc DEPS stereoped_ver
 # The same suite on the portable path, whatever this machine has (the AVX2 / AVX-512 paths are
 # chosen at run time; a binary built here must run on a CPU without them).
 get_property(verifier_tests GLOBAL PROPERTY STEREOPED_TEST_COMMAND_verifier_verifier)
+# A forced path has no bfloat16 convolution: its test is left out there (it would skip, and the
+# entry be reported as skipped though the rest of the suite ran); verifier/verifier runs it.
+list(TRANSFORM verifier_tests APPEND "-ConvBf16.*" REGEX "^--gtest_filter=")
 add_test(NAME verifier/verifier_generic_cpu COMMAND ${verifier_tests})
 set_tests_properties(verifier/verifier_generic_cpu PROPERTIES
     ENVIRONMENT "STEREOPED_CPU=generic;STEREOPED_DATA_DIR_DEFAULT=${STEREOPED_DATA_DIR};STEREOPED_SHARE_DIR=${PROJECT_SOURCE_DIR}/data"
