@@ -14,6 +14,7 @@ stereoped_add_library(stereoped_app NO_INSTALL
     stereo_eval_command.cc
     compare_command.cc
     fit_decision_command.cc
+    batch_command.cc
   PUBLIC_DEPS stereoped_reports stereoped_training stereoped_eval stereoped_pipeline stereoped_io
   PRIVATE_DEPS stereoped_common opencv_imgproc opencv_calib3d yaml-cpp nlohmann_json::nlohmann_json
                CLI11::CLI11 spdlog::spdlog)

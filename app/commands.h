@@ -32,6 +32,10 @@ int RunTrainTemplates(int argc, char** argv);
 // Runs every detector variant and the HOG peer on annotated frames: one report (tables, plots).
 int RunCompare(int argc, char** argv);
 
+// Many recordings from a manifest: the runs' commands for a scheduler, their state, the pooled
+// report.
+int RunBatch(int argc, char** argv);
+
 // The top-level dispatcher: `stereoped <command> ...`.
 int Main(int argc, char** argv);
 

@@ -38,6 +38,8 @@ const std::vector<Command>& Commands() {
        RunFitDecision},
       {"compare", "every variant and the HOG peer on annotated frames: one report, plots, timing",
        RunCompare},
+      {"batch", "many recordings from a manifest: commands for parallel/Slurm, pooled report",
+       RunBatch},
   };
   return kCommands;
 }

@@ -27,6 +27,7 @@ stereoped_add_library(stereoped_io
     kitti_disparity_io.cc
     data_dirs.cc
     jointdeep_weights_io.cc
+    manifest.cc
   PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
   PRIVATE_DEPS stereoped_common opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp nlohmann_json::nlohmann_json
     Threads::Threads)

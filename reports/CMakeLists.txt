@@ -8,6 +8,7 @@ stereoped_add_library(stereoped_reports
     study_plot.cc
     visualization.cc
     comparison.cc
+    batch_report.cc
   PUBLIC_DEPS stereoped_training stereoped_eval stereoped_pipeline stereoped_io opencv_core
               opencv_objdetect
   PRIVATE_DEPS stereoped_common opencv_imgproc nlohmann_json::nlohmann_json spdlog::spdlog)

@@ -21,6 +21,9 @@ packages=(
   # classes rostopic echo prints the node's outputs with)
   libroscpp-dev libmessage-filters-dev libstd-msgs-dev libvisualization-msgs-dev python3-rosmaster
   ros-core python3-std-msgs python3-visualization-msgs
+  # Batches (scripts/batch/): GNU parallel, and Slurm with munge (the batch/slurm test starts
+  # a single-node Slurm of its own; nothing is started by installing)
+  parallel slurm-wlm munge
 )
 
 missing=()

@@ -16,3 +16,4 @@ endif()
 # The one test that links OpenCV's imgcodecs, to compare io/image_codec.h with it.
 stereoped_add_test(io image_codec OWN_BINARY SOURCES image_codec_test.cc
     DEPS stereoped_io opencv_imgcodecs opencv_imgproc ZLIB::ZLIB)
+stereoped_add_test(io manifest SOURCES manifest_test.cc DEPS stereoped_io)

@@ -1,0 +1,268 @@
+#include "reports/batch_report.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "io/idl.h"
+#include "reports/plot.h"
+
+namespace stereoped::reports {
+namespace fs = std::filesystem;
+namespace {
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": cannot be read");
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw std::invalid_argument(path + ": not JSON (" + e.what() + ")");
+  }
+}
+
+// timing.csv's stage columns ("<stage>_ms"), per frame.
+void ReadTiming(const std::string& path, RecordingResult* r, std::vector<std::string>* order) {
+  std::ifstream in(path);
+  if (!in) return;  // a run without timing (it did no frame) adds none
+  std::string line;
+  if (!std::getline(in, line)) return;
+  std::vector<std::string> columns;
+  {
+    std::istringstream h(line);
+    std::string c;
+    while (std::getline(h, c, ',')) columns.push_back(c);
+  }
+  for (int number = 2; std::getline(in, line); ++number) {
+    std::istringstream row(line);
+    std::string cell;
+    for (size_t i = 0; std::getline(row, cell, ','); ++i) {
+      if (i >= columns.size()) break;
+      const std::string& c = columns[i];
+      if (c.size() < 4 || c.compare(c.size() - 3, 3, "_ms") != 0) continue;
+      const std::string stage = c.substr(0, c.size() - 3);
+      try {
+        r->stage_ms[stage].push_back(std::stod(cell));
+      } catch (const std::exception&) {
+        throw std::invalid_argument(path + ":" + std::to_string(number) + ": " + c + " '" + cell +
+                                    "' is not a number");
+      }
+      if (std::find(order->begin(), order->end(), stage) == order->end()) {
+        order->push_back(stage);
+      }
+    }
+  }
+}
+
+nlohmann::json QualityJson(const eval::EvaluationResult& q) {
+  nlohmann::json recall = nlohmann::json::object();
+  for (double f : eval::SummaryFppi()) recall[fmt::format("{:g}", f)] = q.RecallAtFppi(f);
+  return {{"frames", q.frames},
+          {"people", q.ground_truth},
+          {"ignored_people", q.ignored_ground_truth},
+          {"detections", q.detections},
+          {"true_positives", q.true_positives},
+          {"false_positives", q.false_positives},
+          {"recall_at_fppi", recall},
+          {"log_average_miss_rate", q.log_average_miss_rate}};
+}
+
+}  // namespace
+
+bool RunComplete(const std::string& out) {
+  const fs::path run_json = fs::path(out) / "run.json";
+  std::error_code ec;
+  if (!fs::is_regular_file(run_json, ec)) return false;
+  try {
+    const nlohmann::json j = ReadJson(run_json.string());
+    return j.value("status", std::string()) == "finished";
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+BatchReport PoolBatch(const io::Manifest& manifest, const eval::EvaluationOptions& options) {
+  BatchReport b;
+  b.manifest = manifest.path;
+  b.options = options;
+  std::vector<io::IdlFrame> all_annotations, all_detections;
+  for (const io::ManifestRow& row : manifest.rows) {
+    RecordingResult r;
+    r.label = row.label;
+    r.out = row.out;
+    r.source_kind = io::SourceKindName(row.kind);
+    const fs::path run_json = fs::path(row.out) / "run.json";
+    std::error_code ec;
+    if (fs::is_regular_file(run_json, ec)) {
+      const nlohmann::json j = ReadJson(run_json.string());
+      r.status = j.value("status", std::string("running"));
+      r.frames_done = j.value("frames_done", 0);
+      r.frames_skipped = j.value("frames_skipped", 0);
+    }
+    if (r.status == "finished") {
+      ++b.finished;
+      ReadTiming((fs::path(row.out) / "timing.csv").string(), &r, &b.stages);
+    } else {
+      ++b.failed;
+    }
+    if (r.status == "finished" && !row.annotations.empty()) {
+      const std::vector<io::IdlFrame> annotations = io::ReadIdlFile(row.annotations);
+      std::set<std::string> annotated;
+      for (const io::IdlFrame& f : annotations) annotated.insert(f.name);
+      std::vector<io::IdlFrame> detections;
+      for (io::IdlFrame& f : io::ReadIdlFile((fs::path(row.out) / "detections.idl").string())) {
+        if (annotated.count(f.name)) detections.push_back(std::move(f));
+      }
+      if (detections.empty()) {
+        throw std::invalid_argument(manifest.path + ":" + std::to_string(row.line) + ": " +
+                                    row.label + ": none of its frames is named in " +
+                                    row.annotations + ": nothing to score");
+      }
+      r.annotated = true;
+      r.quality = eval::Evaluate(annotations, detections, options, row.annotations,
+                                 row.out + "/detections.idl");
+      ++b.scored;
+      // In the pool, a frame is "label/name": recordings of one sequence stay apart.
+      std::set<std::string> scored;
+      for (io::IdlFrame f : detections) {
+        scored.insert(f.name);
+        f.name = row.label + "/" + f.name;
+        all_detections.push_back(std::move(f));
+      }
+      for (io::IdlFrame f : annotations) {
+        if (!scored.count(f.name)) continue;
+        f.name = row.label + "/" + f.name;
+        all_annotations.push_back(std::move(f));
+      }
+    }
+    b.recordings.push_back(std::move(r));
+  }
+  if (b.scored > 0) b.pooled = eval::Evaluate(all_annotations, all_detections, options);
+  for (const std::string& stage : b.stages) {
+    std::vector<double> all;
+    for (const RecordingResult& r : b.recordings) {
+      const auto it = r.stage_ms.find(stage);
+      if (it != r.stage_ms.end()) all.insert(all.end(), it->second.begin(), it->second.end());
+    }
+    b.pooled_ms[stage] = pipeline::SummariseSample(all);
+  }
+  return b;
+}
+
+std::string BatchReportJson(const BatchReport& report) {
+  nlohmann::json recordings = nlohmann::json::array();
+  int frames = 0, skipped = 0;
+  for (const RecordingResult& r : report.recordings) {
+    frames += r.frames_done;
+    skipped += r.frames_skipped;
+    nlohmann::json j = {{"label", r.label},
+                        {"source", r.source_kind},
+                        {"status", r.status},
+                        {"frames_done", r.frames_done},
+                        {"frames_skipped", r.frames_skipped},
+                        {"quality", r.annotated ? QualityJson(r.quality) : nlohmann::json()}};
+    recordings.push_back(j);
+  }
+  const nlohmann::json j = {
+      {"manifest", report.manifest},
+      {"matching",
+       {{"min_height_px", report.options.min_height_px}, {"iou", report.options.iou_threshold}}},
+      {"recordings", recordings},
+      {"counts",
+       {{"recordings", report.recordings.size()},
+        {"finished", report.finished},
+        {"failed_or_missing", report.failed},
+        {"scored", report.scored},
+        {"frames_done", frames},
+        {"frames_skipped", skipped}}},
+      {"pooled", report.scored > 0 ? QualityJson(report.pooled) : nlohmann::json()}};
+  return j.dump(2) + "\n";
+}
+
+std::string BatchTimingJson(const BatchReport& report) {
+  auto summary = [](const pipeline::SampleSummary& s) {
+    return nlohmann::json{{"frames", s.count},
+                          {"mean_ms", s.mean},
+                          {"median_ms", s.median},
+                          {"p95_ms", s.p95},
+                          {"max_ms", s.max}};
+  };
+  nlohmann::json pooled = nlohmann::json::object(), per = nlohmann::json::object();
+  for (const std::string& stage : report.stages)
+    pooled[stage] = summary(report.pooled_ms.at(stage));
+  for (const RecordingResult& r : report.recordings) {
+    nlohmann::json stages = nlohmann::json::object();
+    for (const auto& [stage, values] : r.stage_ms)
+      stages[stage] = summary(pipeline::SummariseSample(values));
+    per[r.label] = stages;
+  }
+  return nlohmann::json{{"pooled", pooled}, {"recordings", per}}.dump(2) + "\n";
+}
+
+std::string BatchReportMarkdown(const BatchReport& report) {
+  std::string md = "# Batch report\n\nManifest `" + report.manifest +
+                   "`: " + std::to_string(report.recordings.size()) + " recordings, " +
+                   std::to_string(report.finished) + " finished, " + std::to_string(report.failed) +
+                   " failed or not run, " + std::to_string(report.scored) +
+                   " scored against their annotations (people >= " +
+                   fmt::format("{:g}", report.options.min_height_px) +
+                   " px, IoU >= " + fmt::format("{:g}", report.options.iou_threshold) + ").\n\n";
+  md +=
+      "| recording | source | status | frames (skipped) | people | TP / FP | recall at 0.5 / 1 "
+      "FPPI | LAMR |\n| --- | --- | --- | ---: | ---: | --- | --- | ---: |\n";
+  auto quality_cells = [](const eval::EvaluationResult& q) {
+    return fmt::format("{} | {} / {} | {:.2f} / {:.2f} | {:.1f} %", q.ground_truth,
+                       q.true_positives, q.false_positives, q.RecallAtFppi(0.5),
+                       q.RecallAtFppi(1.0), 100.0 * q.log_average_miss_rate);
+  };
+  for (const RecordingResult& r : report.recordings) {
+    md += fmt::format("| {} | {} | {} | {} ({}) | {} |\n", r.label, r.source_kind, r.status,
+                      r.frames_done, r.frames_skipped,
+                      r.annotated ? quality_cells(r.quality) : "- | - | - | -");
+  }
+  if (report.scored > 0) {
+    md += fmt::format("| **pooled** ({} scored) | | | {} | {} |\n", report.scored,
+                      report.pooled.frames, quality_cells(report.pooled));
+  }
+  if (!report.stages.empty()) {
+    md +=
+        "\nTime per stage over every frame of every finished run (ms):\n\n"
+        "| stage | frames | mean | median | p95 | max |\n| --- | ---: | ---: | ---: | ---: | ---: "
+        "|\n";
+    for (const std::string& stage : report.stages) {
+      const pipeline::SampleSummary& s = report.pooled_ms.at(stage);
+      md += fmt::format("| {} | {} | {:.2f} | {:.2f} | {:.2f} | {:.2f} |\n", stage, s.count, s.mean,
+                        s.median, s.p95, s.max);
+    }
+  }
+  if (report.failed > 0) {
+    md += "\nNot finished (run again: the batch scripts skip the rows that are complete):\n\n";
+    for (const RecordingResult& r : report.recordings) {
+      if (r.status != "finished") md += "- " + r.label + ": " + r.status + " (" + r.out + ")\n";
+    }
+  }
+  if (report.scored > 0) md += "\n![recall against FPPI](recall_fppi.png)\n";
+  return md;
+}
+
+std::vector<PlotRequest> BatchPlots(const BatchReport& report, const std::string& dir) {
+  std::vector<PlotSeries> series;
+  for (const RecordingResult& r : report.recordings) {
+    if (r.annotated) series.push_back(MakePlotSeries(r.label, r.quality));
+  }
+  if (series.empty()) return {};
+  series.push_back(MakePlotSeries("pooled", report.pooled));
+  const std::string subtitle = fmt::format("{} recordings scored, people >= {:g} px", report.scored,
+                                           report.options.min_height_px);
+  return {
+      RecallVsFppiPlot((fs::path(dir) / "recall_fppi.png").string(), series, subtitle, {}),
+      MissRateVsFppiPlot((fs::path(dir) / "miss_rate_fppi.png").string(), series, subtitle, {})};
+}
+
+}  // namespace stereoped::reports
