@@ -97,7 +97,7 @@ int Fit(const FitDecisionArgs& args) {
   }
   std::ostringstream yaml;
   char line[256];
-  yaml << "# stereoped fit-decision: the fused rule's weights (verifier/decision_rule.h)\n"
+  yaml << "# stereoped fit-decision: the fused rule's weights (pipeline/decision_rule.h)\n"
        << "# command: " << args.command_line << "\n";
   std::snprintf(line, sizeof(line),
                 "# %d verified candidates (%d people) from %d annotated + %d people-free frames; "
