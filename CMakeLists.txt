@@ -94,6 +94,7 @@ add_subdirectory(stereo)
 add_subdirectory(groundplane)
 add_subdirectory(detector)
 add_subdirectory(verifier)
+add_subdirectory(tracker)    # people on the ground plane, frame to frame
 # Around them, by concern:
 add_subdirectory(io)         # file formats and sources
 add_subdirectory(pipeline)   # the embeddable frame loop, its config, the decision rule

@@ -1,5 +1,6 @@
 // `stereoped eval`: scores detection files against ETH annotations and plots them together.
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -7,7 +8,9 @@
 #include <cctype>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 #include <string>
@@ -16,6 +19,7 @@
 #include "app/commands.h"
 #include "app/subcommand.h"
 #include "eval/evaluation.h"
+#include "eval/mot_metrics.h"
 #include "io/idl.h"
 #include "io/output_files.h"
 #include "reports/plot.h"
@@ -38,6 +42,8 @@ struct EvalArgs {
   std::string out;
   bool strict = false;    // a detected frame the annotations lack is an error, not skipped
   bool no_plots = false;  // the plots' .plot.json only
+  std::vector<std::string> tracks;  // run folders whose tracks are scored (CLEAR-MOT, IDF1)
+  bool confirmed_tracks_only = false;
   std::string log_level = "info";
 };
 
@@ -105,6 +111,99 @@ std::string Table(const std::vector<Run>& runs, const EvaluationOptions& options
     out << row;
   }
   return out.str();
+}
+
+// A run's reported people with their track ids, from its detections.jsonl.
+std::vector<TrackFrame> RunTracks(const std::string& run_dir, bool confirmed_only) {
+  const std::string path = (fs::path(run_dir) / "detections.jsonl").string();
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": missing or unreadable (not a run folder?)");
+  std::vector<TrackFrame> frames;
+  std::string line;
+  bool any_track = false;
+  for (int number = 1; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    try {
+      const nlohmann::json j = nlohmann::json::parse(line);
+      TrackFrame f;
+      f.name = j.at("frame").get<std::string>();
+      for (const nlohmann::json& d : j.at("detections")) {
+        if (!d.contains("track_id") || d.at("track_id").is_null()) continue;
+        any_track = true;
+        const std::string state = d.value("track_state", std::string());
+        if (confirmed_only && state == "tentative") continue;
+        const std::vector<double> b = d.at("box").get<std::vector<double>>();
+        f.boxes.push_back({cv::Rect2d(b.at(0), b.at(1), b.at(2) - b.at(0), b.at(3) - b.at(1)),
+                           d.at("track_id").get<int>()});
+      }
+      frames.push_back(std::move(f));
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(path + ":" + std::to_string(number) +
+                                  ": not a stereoped frame record (" + e.what() + ")");
+    }
+  }
+  if (!any_track) {
+    throw std::invalid_argument(path +
+                                ": no detection has a track id (a run with tracking off, "
+                                "or written before tracking existed)");
+  }
+  return frames;
+}
+
+int EvaluateTrackRuns(const EvalArgs& args) {
+  MotOptions options;
+  options.min_height_px = args.min_height_px;
+  std::vector<TrackFrame> annotations;
+  for (const IdlFrame& f : ReadIdlFile(args.annotations)) {
+    TrackFrame t;
+    t.name = f.name;
+    for (const IdlBox& b : f.boxes) t.boxes.push_back({b.box, -1});
+    annotations.push_back(std::move(t));
+  }
+  const std::vector<TrackFrame> truth = LinkAnnotations(annotations, options.link_iou);
+  std::vector<std::pair<std::string, MotResult>> results;
+  for (const std::string& run : args.tracks) {
+    results.emplace_back(
+        DefaultLabel((fs::path(run) / "detections.idl").string()),
+        EvaluateTracks(truth, RunTracks(run, args.confirmed_tracks_only), options));
+  }
+  PrepareOutputDir(args.out);
+  std::ostringstream table;
+  table << fmt::format("{:<24} {:>6} {:>5} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6} {:>6} {:>6}\n",
+                       "tracks", "frames", "GT", "people", "MOTA", "MOTP", "IDSW", "FRAG", "IDF1",
+                       "IDP", "IDR");
+  for (const auto& [label, r] : results) {
+    table << fmt::format(
+        "{:<24} {:>6} {:>5} {:>6} {:>6.3f} {:>6.3f} {:>5} {:>5} {:>6.3f} {:>6.3f} {:>6.3f}\n",
+        label, r.frames, r.ground_truth, r.people, r.mota, r.motp, r.id_switches, r.fragmentations,
+        r.idf1, r.idp, r.idr);
+    const nlohmann::json j = {{"label", label},
+                              {"annotations", args.annotations},
+                              {"confirmed_tracks_only", args.confirmed_tracks_only},
+                              {"matching",
+                               {{"match_iou", options.match_iou},
+                                {"link_iou", options.link_iou},
+                                {"min_height_px", options.min_height_px}}},
+                              {"frames", r.frames},
+                              {"ground_truth", r.ground_truth},
+                              {"people", r.people},
+                              {"hypotheses", r.hypotheses},
+                              {"matches", r.matches},
+                              {"misses", r.misses},
+                              {"false_positives", r.false_positives},
+                              {"id_switches", r.id_switches},
+                              {"fragmentations", r.fragmentations},
+                              {"mota", r.mota},
+                              {"motp", r.motp},
+                              {"idf1", r.idf1},
+                              {"idp", r.idp},
+                              {"idr", r.idr}};
+    WriteFileAtomically((fs::path(args.out) / (FileStem(label) + ".tracks.json")).string(),
+                        j.dump(2) + "\n");
+  }
+  std::cout << table.str();
+  spdlog::info("tracking figures in {} (<label>.tracks.json)", fs::absolute(args.out).string());
+  return kExitOk;
 }
 
 int EvaluateRuns(const EvalArgs& args) {
@@ -246,8 +345,16 @@ int RunEval(int argc, char** argv) {
                "a frame of the detections that the annotations lack is an error (default: left "
                "out with a warning)");
   cli.add_option("--detections", args.detections,
-                 "detections .idl with a score per box; repeat for several runs")
-      ->required();
+                 "detections .idl with a score per box; repeat for several runs");
+  cli.add_option("--tracks", args.tracks,
+                 "a run folder whose people's tracks are scored instead (its detections.jsonl): "
+                 "CLEAR-MOT (MOTA, MOTP, identity switches, fragmentations) and IDF1 / IDP / "
+                 "IDR. The ETH annotations have no identities: their boxes are linked frame to "
+                 "frame first (one to one, IoU >= 0.3) into people; matches at IoU >= 0.5; "
+                 "people below --min-height are ignore; repeatable");
+  cli.add_flag("--confirmed-tracks-only", args.confirmed_tracks_only,
+               "with --tracks: leave out the detections of tentative tracks (what a run with "
+               "--tracks-report confirmed reports)");
   cli.add_option("--label", args.labels,
                  "a name per --detections, in order (default: the file's stem, or its folder's "
                  "name for .../NAME/detections.idl)");
@@ -281,7 +388,12 @@ int RunEval(int argc, char** argv) {
     if (unique.size() != args.labels.size()) {
       throw CLI::ValidationError("--label", "labels must differ from each other");
     }
-    return EvaluateRuns(args);
+    if (args.detections.empty() == args.tracks.empty()) {
+      throw CLI::ValidationError("--detections/--tracks",
+                                 "give --detections (detection curves) or --tracks (tracking "
+                                 "figures), not both and not neither");
+    }
+    return args.tracks.empty() ? EvaluateRuns(args) : EvaluateTrackRuns(args);
   });
 }
 

@@ -28,6 +28,7 @@
 #include "io/data_dirs.h"
 #include "io/idl.h"
 #include "io/output_files.h"
+#include "io/pose_file.h"
 #include "io/prefetching_source.h"
 #include "io/rig_io.h"
 #include "io/run_folder.h"
@@ -73,8 +74,11 @@ struct RunArgs {
   int repeat = 1;           // passes over the frames (long runs)
   std::string annotations;  // with it, misses.csv says where each missed person was lost
   double min_height_px = 50.0;
-  std::string replay;       // a run.json to repeat
-  std::string config_text;  // replay: the recorded effective configuration (YAML)
+  bool no_tracking = false;   // the config's tracking.enabled off
+  std::string tracks_report;  // overrides the config's tracking.report when set
+  std::string poses;          // camera poses (KITTI or TUM) for tracking in a world frame
+  std::string replay;         // a run.json to repeat
+  std::string config_text;    // replay: the recorded effective configuration (YAML)
 };
 
 // SIGINT / SIGTERM ask the loop to stop after the current frame.
@@ -155,7 +159,8 @@ nlohmann::json ArgsJson(const RunArgs& a) {
           {"save_depth", a.save_depth},
           {"save_labels", a.save_labels},
           {"save_detections", a.save_detections},
-          {"threads", a.threads}};
+          {"threads", a.threads},
+          {"poses", Absolute(a.poses)}};
 }
 
 // The arguments recorded in `path` (a run.json); --out and --log-level stay the caller's.
@@ -191,6 +196,7 @@ RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
     r.save_labels = a.at("save_labels").get<bool>();
     r.save_detections = a.at("save_detections").get<bool>();
     r.threads = a.at("threads").get<int>();
+    r.poses = a.value("poses", "");
     r.config_text = j.at("config").get<std::string>();
     return r;
   } catch (const nlohmann::json::exception& e) {
@@ -261,7 +267,12 @@ int RunFrames(RunArgs args, const std::string& command_line) {
     }
   }
   if (!args.verifier.empty()) config.verifier.kind = verifier::ParseVerifierKind(args.verifier);
+  if (args.no_tracking) config.tracking.enabled = false;
+  if (!args.tracks_report.empty()) {
+    config.tracking.report = pipeline::ParseTrackReport(args.tracks_report);
+  }
   std::unique_ptr<FrameSource> source = OpenSource(args);
+  if (!args.poses.empty()) source = io::WithPoses(std::move(source), io::ReadPoseFile(args.poses));
   if (args.threads >= 3) {
     // A third thread reads and decodes ahead; with two, the caller's thread reads between the
     // back-ends (FrameLoopOptions::overlap_front_end), which keeps both cores busy already.
@@ -327,6 +338,14 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   LineFile idl(folder.Path("detections.idl"));
   LineFile timing_csv(folder.Path("timing.csv"));
   timing_csv.WriteLine(timing.CsvHeader());
+  // Tracking: a row per track per frame, the overlays' trails and the bird's-eye plot.
+  const bool tracking = config.tracking.enabled;
+  std::optional<LineFile> tracks_csv;
+  if (tracking) {
+    tracks_csv.emplace(folder.Path("tracks.csv"));
+    tracks_csv->WriteLine(TracksCsvHeader());
+  }
+  reports::TrackHistory history;
 
   EvaluationOptions miss_matching;
   miss_matching.min_height_px = args.min_height_px;
@@ -400,9 +419,14 @@ int RunFrames(RunArgs args, const std::string& command_line) {
           }
           idl.WriteLine(IdlLine(idl_frame, true) + ";");
           ++idl_lines;
+          if (tracking) {
+            for (const std::string& row : TracksCsvRows(frame, out)) tracks_csv->WriteLine(row);
+            history.Add(out.tracks);
+          }
           if (args.save_detections) {
             WritePngAtomically(folder.Path(FramePngName(frame, "detections")),
-                               reports::DrawDetections(images.left, out.detections, out.rois_raw));
+                               reports::DrawDetections(images.left, out.detections, out.rois_raw,
+                                                       tracking ? &history : nullptr));
           }
           if (args.save_depth) {
             WritePngAtomically(folder.Path(FramePngName(frame, "disparity")),
@@ -494,6 +518,19 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   idl.CloseReplacingLastChar('.');
   jsonl.Close();
   timing_csv.Close();
+  if (tracks_csv) {
+    tracks_csv->Close();
+    WritePngAtomically(folder.Path("tracks_birdseye.png"), reports::DrawBirdsEye(history));
+    run["tracking"] = {{"report", pipeline::TrackReportName(config.tracking.report)},
+                       {"frame", history.world_frame() ? "world" : "ground"},
+                       {"tracks", history.track_count()},
+                       {"confirmed_tracks", history.confirmed_count()}};
+    spdlog::info(
+        "tracking: {} tracks ({} confirmed) in the {} frame; tracks.csv, "
+        "tracks_birdseye.png",
+        history.track_count(), history.confirmed_count(),
+        history.world_frame() ? "world" : "ground");
+  }
   WriteFileAtomically(folder.Path("timing.json"), timing.Json());
   if (!args.annotations.empty()) {
     WriteFileAtomically(folder.Path("misses.csv"), MissesCsv(misses));
@@ -542,6 +579,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
             << (args.save_depth ? " disparity_*.png" : "")
             << (args.save_labels ? " labels_*.png" : "")
             << (args.save_detections ? " detections_*.png" : "")
+            << (tracking ? " tracks.csv tracks_birdseye.png" : "")
             << (args.annotations.empty() ? "" : " misses.csv") << "\n";
   if (interrupted) {
     spdlog::warn("interrupted after {} frames; every file holds the frames done",
@@ -640,6 +678,19 @@ int RunRun(int argc, char** argv) {
                  "passes over the frames (long runs: timing.csv gets a row per processed frame; "
                  "the detection files and pictures hold the first pass; a log line per pass)")
       ->check(CLI::Range(1, 1000000));
+  cli.add_flag("--no-tracking", args.no_tracking,
+               "report each frame on its own: no track ids, velocities or tracks.csv (the "
+               "config's tracking.enabled off)");
+  cli.add_option("--tracks-report", args.tracks_report,
+                 "all (default: every detection, with its track's id and state) or confirmed "
+                 "(the people of confirmed tracks only, and a confirmed track's predicted box "
+                 "in a frame it was missed); overrides the config's tracking.report")
+      ->check(CLI::IsMember({"all", "confirmed"}));
+  cli.add_option("--poses", args.poses,
+                 "camera poses for tracking in a world frame: KITTI odometry poses (12 numbers "
+                 "per frame, world_from_camera) or TUM (timestamp tx ty tz qx qy qz qw); "
+                 "without it tracks live in each frame's ground frame (velocities relative to "
+                 "the camera)");
   cli.add_option(
       "--annotations", args.annotations,
       "ground truth (.idl, raw left-image boxes): also write misses.csv, one row per "

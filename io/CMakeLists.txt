@@ -28,6 +28,7 @@ stereoped_add_library(stereoped_io
     data_dirs.cc
     jointdeep_weights_io.cc
     manifest.cc
+    pose_file.cc
   PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
   PRIVATE_DEPS stereoped_common opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp nlohmann_json::nlohmann_json
     Threads::Threads)

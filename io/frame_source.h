@@ -6,6 +6,8 @@
 // (KITTI times.txt, a video's position), else the wall clock when the frame was read.
 
 #include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +24,9 @@ struct FrameInfo {
   bool source_time = false;  // true: the source's clock; false: the wall clock at reading
   // Set by Prefetch: what reading and decoding the pair took on the reader thread (ms).
   double read_ms = -1;
+  // The rectified left camera's pose, world_from_camera (4x4, metres), when a pose file gives it
+  // (io/pose_file.h, `run --poses`).
+  std::optional<cv::Matx44d> world_from_camera;
 };
 
 enum class SourceStatus {

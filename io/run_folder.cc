@@ -21,7 +21,7 @@ constexpr const char* kLockName = ".stereoped-run.lock";
 
 bool RunFolder::IsRunOutput(const std::string& name) {
   static const std::regex kOutputs(
-      R"((detections\.idl|detections\.jsonl|timing\.csv|timing\.json|config\.yaml|misses\.csv|run\.json|(disparity|labels|detections)_\d{8}\.png)(\.part)?)");
+      R"((detections\.idl|detections\.jsonl|timing\.csv|timing\.json|config\.yaml|misses\.csv|run\.json|tracks\.csv|tracks_birdseye\.png|(disparity|labels|detections)_\d{8}\.png)(\.part)?)");
   return std::regex_match(name, kOutputs);
 }
 

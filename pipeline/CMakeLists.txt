@@ -10,6 +10,7 @@ stereoped_add_library(stereoped_pipeline
     front_end_worker.cc
     frame_loop.cc
     frame_record.cc
-  PUBLIC_DEPS stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo
+    people_tracking.cc
+  PUBLIC_DEPS stereoped_tracker stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo
               stereoped_calib stereoped_io opencv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS stereoped_common opencv_imgproc yaml-cpp Threads::Threads)
+  PRIVATE_DEPS stereoped_common opencv_imgproc yaml-cpp Threads::Threads spdlog::spdlog)

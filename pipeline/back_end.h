@@ -13,6 +13,7 @@
 #include "detector/person_proposals.h"
 #include "detector/template_bank.h"
 #include "detector/upper_body_detector.h"
+#include "pipeline/people_tracking.h"
 #include "pipeline/pipeline_config.h"
 #include "verifier/verifier.h"
 
@@ -36,6 +37,7 @@ class BackEnd {
   std::unique_ptr<verifier::Verifier> verifier_;
   detector::ProposalScratch proposal_scratch_;
   detector::DetectorScratch detector_scratch_;
+  PeopleTracker tracker_;
 };
 
 }  // namespace stereoped::pipeline

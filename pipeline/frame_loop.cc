@@ -36,6 +36,10 @@ std::string ProcessingFailed(const std::string& left_path, const std::exception&
 
 namespace {
 
+FrameTime TimeOf(const io::FrameInfo& frame) {
+  return {frame.timestamp_s, frame.source_time, frame.world_from_camera};
+}
+
 // The caller's side of a loop: its callbacks, its timing rows and the counts.
 struct Delivery {
   TimingRecorder* timing;
@@ -149,7 +153,7 @@ FrameLoopResult FrameLoop::RunInTurn(io::FrameSource& source, TimingRecorder* ti
     }
     const FrameOutput* out = nullptr;
     try {
-      out = &pipeline_->Process(images, timing);
+      out = &pipeline_->Process(images, timing, TimeOf(frame));
     } catch (const std::exception& e) {
       d.Skip(frame, ProcessingFailed(frame.left, e));
       continue;
@@ -231,7 +235,8 @@ FrameLoopResult FrameLoop::RunOverlapped(io::FrameSource& source, TimingRecorder
         const std::vector<double> front_ms = f->job.timing.LastFrameMs();
         for (size_t s = 0; s < front_stages.size(); ++s) timing->Add(front_stages[s], front_ms[s]);
       }
-      out = &pipeline_->ProcessBackEnd(nullptr, f->job.images, timing, &f->job.out);
+      out =
+          &pipeline_->ProcessBackEnd(nullptr, f->job.images, timing, &f->job.out, TimeOf(f->frame));
     } catch (const std::exception& e) {
       d.Skip(f->frame, ProcessingFailed(f->frame.left, e));
       continue;

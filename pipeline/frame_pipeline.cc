@@ -17,7 +17,15 @@ using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
 
 std::string CandidateSourceName(CandidateSource source) {
-  return source == CandidateSource::kTemplate ? "template" : "proposal";
+  switch (source) {
+    case CandidateSource::kTemplate:
+      return "template";
+    case CandidateSource::kProposal:
+      return "proposal";
+    case CandidateSource::kTrack:
+      return "track";
+  }
+  return "template";
 }
 
 FramePipeline::FramePipeline(const PipelineConfig& config, const calib::StereoRig& rig,
@@ -64,11 +72,14 @@ std::vector<std::string> FramePipeline::FrontEndStageNames() {
   return {"rectify", "disparity", "depth", "ground", "labeling", "roi"};
 }
 
-std::vector<std::string> FramePipeline::BackEndStageNames() { return {"detector", "verifier"}; }
+std::vector<std::string> FramePipeline::BackEndStageNames() {
+  return {"detector", "verifier", "tracker"};
+}
 
-const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingRecorder* timing) {
+const FrameOutput& FramePipeline::Process(const StereoImages& images, TimingRecorder* timing,
+                                          const FrameTime& time) {
   ProcessFrontEnd(images, timing, &out_);
-  return ProcessBackEnd(&own_, images, timing, &out_);
+  return ProcessBackEnd(&own_, images, timing, &out_, time);
 }
 
 void FramePipeline::ProcessFrontEnd(const StereoImages& images, TimingRecorder* timing,
@@ -111,10 +122,12 @@ void FramePipeline::ProcessFrontEnd(const StereoImages& images, TimingRecorder* 
 }
 
 const FrameOutput& FramePipeline::ProcessBackEnd(BackEnd* back, const StereoImages& images,
-                                                 TimingRecorder* timing, FrameOutput* out) {
+                                                 TimingRecorder* timing, FrameOutput* out,
+                                                 const FrameTime& time) {
   if (back == nullptr) back = &own_;
   out->candidates.clear();
   out->detections.clear();
+  out->tracks.clear();
   out->detector.detections.clear();  // cleared, not replaced: its buffer serves the next frame
   out->detector.windows_compared = 0;
   out->detector.maxima = 0;
@@ -137,7 +150,67 @@ const FrameOutput& FramePipeline::ProcessBackEnd(BackEnd* back, const StereoImag
     ScopedStageTimer t(timing, "verifier");
     Decide(back, images, out);
   }
+  Track(back, time, timing, out);
   return *out;
+}
+
+void FramePipeline::Track(BackEnd* back, const FrameTime& time, TimingRecorder* timing,
+                          FrameOutput* out) {
+  if (back == nullptr) back = &own_;
+  out->tracks.clear();
+  if (!back->config_.tracking.enabled) return;
+  ScopedStageTimer t(timing, "tracker");
+  // The depth noise from the matcher's f B: the ground stage's pavement noise over its k.
+  const groundplane::GroundPlaneOptions& g = ground_.options();
+  if (g.depth_noise_per_m2 > 0) {
+    back->tracker_.SetMatcherFocalBaseline(g.disparity_noise_px / g.depth_noise_per_m2);
+  }
+  std::vector<PeopleTracker::Detection>& in = tracker_input_;
+  in.clear();
+  for (const FrameDetection& d : out->detections) {
+    in.push_back(
+        {d.detection.ground_point, d.detection.depth_m, d.full_body_raw, d.detection.score});
+  }
+  const PeopleTracker::Result& r = back->tracker_.Update(in, time, out->ground.plane, rectifier_);
+  out->tracks = r.tracks;
+  for (size_t i = 0; i < out->detections.size(); ++i) {
+    const int k = r.detection_track[i];
+    if (k < 0) continue;
+    FrameDetection& d = out->detections[i];
+    d.track_id = r.tracks[k].id;
+    d.track_state = r.tracks[k].state;
+    d.ground_velocity = r.tracks[k].velocity;
+    out->tracks[k].detection = static_cast<int>(i);
+  }
+  if (back->config_.tracking.report != TrackReport::kConfirmed) return;
+  // Only confirmed tracks' people, and a coasting track's predicted box for a missed frame.
+  std::vector<FrameDetection> reported;
+  std::vector<int> new_index(out->detections.size(), -1);
+  for (size_t i = 0; i < out->detections.size(); ++i) {
+    const FrameDetection& d = out->detections[i];
+    if (d.track_id < 0 || d.track_state != tracker::TrackState::kConfirmed) continue;
+    new_index[i] = static_cast<int>(reported.size());
+    reported.push_back(d);
+  }
+  for (FrameTrack& track : out->tracks) {
+    track.detection = track.detection >= 0 ? new_index[track.detection] : -1;
+    if (track.state != tracker::TrackState::kCoasting || track.box_raw.area() <= 0) continue;
+    FrameDetection d;
+    d.source = CandidateSource::kTrack;
+    d.full_body_raw = track.box_raw;
+    d.detection.full_body_box = rectifier_.BoxRawToRectified(track.box_raw);
+    d.detection.ground_xz = track.ground_xz;
+    d.detection.ground_point = out->ground.plane.PointAt(track.ground_xz);
+    d.detection.depth_m = d.detection.ground_point.z();
+    d.detection.score = back->tracker_.LastScore(track.id);
+    d.decision = Decision::kAcceptedByVerifier;
+    d.track_id = track.id;
+    d.track_state = track.state;
+    d.ground_velocity = track.velocity;
+    track.detection = static_cast<int>(reported.size());
+    reported.push_back(d);
+  }
+  out->detections = std::move(reported);
 }
 
 void FramePipeline::Decide(BackEnd* back, const StereoImages& images, FrameOutput* out) {

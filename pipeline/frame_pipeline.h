@@ -15,6 +15,7 @@
 #include "io/sequence.h"
 #include "pipeline/back_end.h"
 #include "pipeline/decision_rule.h"
+#include "pipeline/people_tracking.h"
 #include "pipeline/pipeline_config.h"
 #include "pipeline/timing.h"
 #include "stereo/depth_projector.h"
@@ -28,8 +29,11 @@ namespace stereoped::pipeline {
 enum class CandidateSource {
   kTemplate,  // a depth upper-body template match (detector/upper_body_detector.h)
   kProposal,  // a depth-guided appearance proposal (detector/person_proposals.h)
+  kTrack,     // a confirmed track's predicted box in a frame it was missed (tracking.report:
+              // confirmed)
 };
-std::string CandidateSourceName(CandidateSource source);  // "template" | "proposal"
+// "template" | "proposal" | "track"
+std::string CandidateSourceName(CandidateSource source);
 
 // A candidate as the outputs carry it: its evidence, the decision on it, and its boxes in the raw
 // left image.
@@ -46,6 +50,11 @@ struct FrameDetection {
   double appearance_score = -1;  // the verifier's probability; < 0 = not verified
   pipeline::Decision decision = pipeline::Decision::kRejectedByDepth;
   cv::Rect2d verifier_box;  // the candidate box the verifier scored best (raw image px)
+  // A kept detection's track (tracking on): its id (-1 none), state and velocity on the ground
+  // (the tracking frame's, m/s).
+  int track_id = -1;
+  tracker::TrackState track_state = tracker::TrackState::kTentative;
+  Eigen::Vector2d ground_velocity = Eigen::Vector2d::Zero();
 };
 
 struct FrameOutput {
@@ -64,6 +73,8 @@ struct FrameOutput {
   // decision, in the order they were decided (templates by depth score, then proposals).
   std::vector<FrameDetection> candidates;
   std::vector<FrameDetection> detections;  // the kept candidates, by final score
+  // Tracking on: every live track after this frame (FramePipeline::Track), by id.
+  std::vector<FrameTrack> tracks;
 };
 
 class FramePipeline {
@@ -83,7 +94,10 @@ class FramePipeline {
   // because fresh pages (first touch) cost more than some stages' work; the per-pixel ones are
   // allocated and touched by the constructor.
   // `timing` may be null.
-  const FrameOutput& Process(const io::StereoImages& images, TimingRecorder* timing);
+  // `time`: when the pair was taken and where the camera was, for the tracking step (default:
+  // frames tracking.frame_interval_s apart, no pose).
+  const FrameOutput& Process(const io::StereoImages& images, TimingRecorder* timing,
+                             const FrameTime& time = {});
   // Process in two halves, into a caller's `out` (its buffers reused from frame to frame like
   // the pipeline's own): the front-end (rectify to ROIs; the ground plane tracks from frame to
   // frame), then a back-end on that output: `back`, built with a config whose front-end options
@@ -95,7 +109,8 @@ class FramePipeline {
   // serves one thread at a time.
   void ProcessFrontEnd(const io::StereoImages& images, TimingRecorder* timing, FrameOutput* out);
   const FrameOutput& ProcessBackEnd(BackEnd* back, const io::StereoImages& images,
-                                    TimingRecorder* timing, FrameOutput* out);
+                                    TimingRecorder* timing, FrameOutput* out,
+                                    const FrameTime& time = {});
   // The front-end's timing columns (the first of StageNames), and the back-end's.
   static std::vector<std::string> FrontEndStageNames();
   static std::vector<std::string> BackEndStageNames();
@@ -124,6 +139,12 @@ class FramePipeline {
   BackEnd own_;
   FrameOutput out_;
   std::vector<const FrameDetection*> kept_;  // Decide's, by score (into out->candidates)
+  std::vector<PeopleTracker::Detection> tracker_input_;  // Track's
+  // The tracking step (config.tracking), the last of the back-end: the kept detections' feet
+  // become measurements of `back`'s tracker; every detection gets its track, out->tracks the
+  // live tracks, and under report "confirmed" the detections are those of confirmed tracks plus
+  // coasting tracks' predicted boxes. Frames must come in order. Nothing when tracking is off.
+  void Track(BackEnd* back, const FrameTime& time, TimingRecorder* timing, FrameOutput* out);
   // Decides the candidates (back's decision rule and verifier), fills out->candidates and
   // detections.
   void Decide(BackEnd* back, const io::StereoImages& images, FrameOutput* out);

@@ -1,5 +1,7 @@
 #include "pipeline/frame_record.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <filesystem>
 
@@ -44,7 +46,29 @@ nlohmann::json DetectionJson(const FrameDetection& d) {
           {"depth_m", Number(det.depth_m)},
           {"ground_xz_m", {Number(det.ground_xz.x()), Number(det.ground_xz.y())}},
           {"template", det.template_index},
-          {"verifier_box", verified ? Box(d.verifier_box) : nlohmann::json()}};
+          {"verifier_box", verified ? Box(d.verifier_box) : nlohmann::json()},
+          {"track_id", d.track_id >= 0 ? nlohmann::json(d.track_id) : nlohmann::json()},
+          {"track_state", d.track_id >= 0 ? nlohmann::json(tracker::TrackStateName(d.track_state))
+                                          : nlohmann::json()},
+          {"ground_velocity_mps", d.track_id >= 0 ? nlohmann::json({Number(d.ground_velocity.x()),
+                                                                    Number(d.ground_velocity.y())})
+                                                  : nlohmann::json()}};
+}
+
+nlohmann::json TracksJson(const std::vector<FrameTrack>& tracks) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const FrameTrack& t : tracks) {
+    list.push_back(
+        {{"id", t.id},
+         {"state", tracker::TrackStateName(t.state)},
+         {"frame", t.world_frame ? "world" : "ground"},
+         {"position_m", {Number(t.position.x()), Number(t.position.y())}},
+         {"velocity_mps", {Number(t.velocity.x()), Number(t.velocity.y())}},
+         {"ground_xz_m", {Number(t.ground_xz.x()), Number(t.ground_xz.y())}},
+         {"box", t.box_raw.area() > 0 ? Box(t.box_raw) : nlohmann::json()},
+         {"detection", t.detection >= 0 ? nlohmann::json(t.detection) : nlohmann::json()}});
+  }
+  return list;
 }
 
 nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
@@ -105,7 +129,29 @@ nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
             {"proposals", out.proposals.proposals.size()},
             {"verified", verified},
             {"all", candidates}}},
-          {"detections", detections}};
+          {"detections", detections},
+          {"tracks", TracksJson(out.tracks)}};
+}
+
+std::string TracksCsvHeader() {
+  return "frame,index,timestamp_s,track_id,state,reference,x_m,z_m,vx_mps,vz_mps,ground_x_m,"
+         "ground_z_m,x1,y1,x2,y2,detected";
+}
+
+std::vector<std::string> TracksCsvRows(const io::FrameInfo& frame, const FrameOutput& out) {
+  std::vector<std::string> rows;
+  auto n = [](double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : std::string(); };
+  for (const FrameTrack& t : out.tracks) {
+    const bool box = t.box_raw.area() > 0;
+    rows.push_back(fmt::format(
+        "{},{},{:.6f},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", frame.name, frame.index,
+        frame.timestamp_s, t.id, tracker::TrackStateName(t.state),
+        t.world_frame ? "world" : "ground", n(t.position.x()), n(t.position.y()), n(t.velocity.x()),
+        n(t.velocity.y()), n(t.ground_xz.x()), n(t.ground_xz.y()), box ? n(t.box_raw.x) : "",
+        box ? n(t.box_raw.y) : "", box ? n(t.box_raw.x + t.box_raw.width) : "",
+        box ? n(t.box_raw.y + t.box_raw.height) : "", t.detection >= 0 ? 1 : 0));
+  }
+  return rows;
 }
 
 }  // namespace stereoped::pipeline

@@ -24,6 +24,7 @@ void PipelineConfig::Check() const {
   proposals.Check();
   verifier.Check();
   decision.Check();
+  tracking.Check();
   // Options of different stages that only make sense together.
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("PipelineConfig: " + what);
@@ -270,6 +271,30 @@ ConfigFields BindFields(PipelineConfig* c) {
        "depth evidence of an appearance proposal"},
       {"decision", "accept_threshold", &c->decision.accept_threshold,
        "fused: final score needed to be kept"},
+      {"tracking", "enabled", &c->tracking.enabled,
+       "people on the ground plane from frame to frame (ids, velocities)"},
+      {"tracking", "report", BindEnum(&c->tracking.report, &TrackReportName, &ParseTrackReport),
+       "all (every detection with its track) | confirmed (confirmed tracks, coasting boxes)"},
+      {"tracking", "disparity_sigma_px", &c->tracking.disparity_sigma_px,
+       "a detection's depth error, disparity px at the matcher's scale"},
+      {"tracking", "frame_interval_s", &c->tracking.tracker.frame_interval_s,
+       "frame spacing when the source has no timestamps, s"},
+      {"tracking", "acceleration_sigma_mps2", &c->tracking.tracker.acceleration_sigma_mps2,
+       "process noise: white acceleration, m/s^2"},
+      {"tracking", "lateral_sigma_m", &c->tracking.tracker.lateral_sigma_m,
+       "measurement noise across the ray through the foot, m"},
+      {"tracking", "min_depth_sigma_m", &c->tracking.tracker.min_depth_sigma_m,
+       "floor of the depth noise, m"},
+      {"tracking", "initial_velocity_sigma_mps", &c->tracking.tracker.initial_velocity_sigma_mps,
+       "a new track's velocity uncertainty, m/s"},
+      {"tracking", "gate_chi2", &c->tracking.tracker.gate_chi2,
+       "gate on the squared Mahalanobis distance (13.82: 99.9 %, 2 dof)"},
+      {"tracking", "confirm_hits", &c->tracking.tracker.confirm_hits,
+       "confirmed after this many detections..."},
+      {"tracking", "confirm_window", &c->tracking.tracker.confirm_window,
+       "...within this many frames"},
+      {"tracking", "max_coast_frames", &c->tracking.tracker.max_coast_frames,
+       "a confirmed track is carried through this many missed frames"},
   };
 }
 

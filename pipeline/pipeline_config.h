@@ -11,6 +11,7 @@
 #include "groundplane/structure_labeler.h"
 #include "pipeline/config_fields.h"
 #include "pipeline/decision_rule.h"
+#include "pipeline/people_tracking.h"
 #include "stereo/depth_projector.h"
 #include "stereo/disparity_estimator.h"
 #include "stereo/rectifier.h"
@@ -29,6 +30,7 @@ struct PipelineConfig {
   detector::ProposalOptions proposals;
   verifier::VerifierOptions verifier;
   pipeline::DecisionOptions decision;
+  TrackingOptions tracking;
 
   // Runs every stage's Check(); throws std::invalid_argument naming the option.
   void Check() const;

@@ -9,6 +9,7 @@ stereoped_add_library(stereoped_reports
     visualization.cc
     comparison.cc
     batch_report.cc
+    track_drawing.cc
   PUBLIC_DEPS stereoped_training stereoped_eval stereoped_pipeline stereoped_io opencv_core
               opencv_objdetect
   PRIVATE_DEPS stereoped_common opencv_imgproc nlohmann_json::nlohmann_json spdlog::spdlog)

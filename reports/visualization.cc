@@ -26,7 +26,7 @@ cv::Mat ColorizeDisparity(const cv::Mat& disparity_px, double max_disparity_px) 
 }
 
 cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection>& detections,
-                       const std::vector<cv::Rect2d>& rois_raw) {
+                       const std::vector<cv::Rect2d>& rois_raw, const TrackHistory* history) {
   cv::Mat canvas = left_raw.clone();
   if (canvas.channels() == 1) cv::cvtColor(canvas, canvas, cv::COLOR_GRAY2BGR);
   // The ROIs faintly: a thin line blended at 40 %.
@@ -41,21 +41,43 @@ cv::Mat DrawDetections(const cv::Mat& left_raw, const std::vector<FrameDetection
     // Green: kept on the depth score alone; orange: decided with the verifier; red: kept
     // unverified (no verifier).
     const bool verified = d.decision == pipeline::Decision::kAcceptedByVerifier;
-    const cv::Scalar colour = d.decision == pipeline::Decision::kAcceptedByDepth
+    const bool tracked = history != nullptr && d.track_id >= 0;
+    const cv::Scalar colour = tracked ? TrackColour(d.track_id)
+                              : d.decision == pipeline::Decision::kAcceptedByDepth
                                   ? cv::Scalar(60, 220, 60)
                               : verified ? cv::Scalar(0, 160, 255)
                                          : cv::Scalar(40, 40, 230);
-    cv::rectangle(canvas, d.full_body_raw, colour, 2, cv::LINE_AA);
+    if (tracked) {  // the feet's trail, fading towards the oldest
+      const std::vector<cv::Point2d> trail = history->Trail(d.track_id);
+      for (size_t i = 1; i < trail.size(); ++i) {
+        cv::line(canvas, trail[i - 1], trail[i], colour, 1 + static_cast<int>(2 * i / trail.size()),
+                 cv::LINE_AA);
+      }
+    }
+    if (d.source == CandidateSource::kTrack) {  // predicted: dashed
+      const cv::Rect2d& b = d.full_body_raw;
+      const cv::Point2d corners[4] = {b.tl(), {b.x + b.width, b.y}, b.br(), {b.x, b.y + b.height}};
+      for (int k = 0; k < 4; ++k) {
+        const cv::Point2d a = corners[k], e = corners[(k + 1) % 4];
+        for (double f = 0; f < 1; f += 0.2) {
+          cv::line(canvas, a + (e - a) * f, a + (e - a) * (f + 0.1), colour, 2, cv::LINE_AA);
+        }
+      }
+    } else {
+      cv::rectangle(canvas, d.full_body_raw, colour, 2, cv::LINE_AA);
+    }
     if (d.source == CandidateSource::kTemplate) {
       cv::rectangle(canvas, d.upper_body_raw, colour, 1, cv::LINE_AA);
     }
     // The final score, how it was decided (p: an appearance proposal, v: verified) and the
     // distance along the optical axis.
-    const std::string text = fmt::format("{:.2f}{} {:.1f} m", d.detection.score,
-                                         d.source == CandidateSource::kProposal ? " (p)"
-                                         : verified                             ? " (v)"
-                                                                                : "",
-                                         d.detection.depth_m);
+    std::string text = fmt::format("{:.2f}{} {:.1f} m", d.detection.score,
+                                   d.source == CandidateSource::kProposal ? " (p)"
+                                   : d.source == CandidateSource::kTrack  ? " (t)"
+                                   : verified                             ? " (v)"
+                                                                          : "",
+                                   d.detection.depth_m);
+    if (tracked) text = fmt::format("#{} ", d.track_id) + text;
     cv::putText(
         canvas, text,
         cv::Point(static_cast<int>(d.full_body_raw.x), static_cast<int>(d.full_body_raw.y) - 4),

@@ -35,7 +35,7 @@ message(STATUS "stereoped: ROS 1 node stereoped_node enabled")
 stereoped_add_library(stereoped_ros_node NO_INSTALL
   SOURCES node_logic.cc
   PUBLIC_DEPS stereoped_pipeline stereoped_io ${_libs} ${STEREOPED_ROS_LIBRARIES}
-  PRIVATE_DEPS stereoped_reports)
+  PRIVATE_DEPS stereoped_reports spdlog::spdlog)
 # SYSTEM: the ROS headers are not ours to warn about.
 target_include_directories(stereoped_ros_node SYSTEM PUBLIC ${STEREOPED_ROSCPP_INCLUDE}
     ${STEREOPED_MESSAGE_FILTERS_INCLUDE} ${STEREOPED_STD_MSGS_INCLUDE}

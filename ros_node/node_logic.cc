@@ -1,5 +1,7 @@
 #include "ros_node/node_logic.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <stdexcept>
@@ -63,13 +65,15 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
                                 options_.rig_file + " is " + std::to_string(rig_.image_size.width) +
                                 "x" + std::to_string(rig_.image_size.height));
   }
-  const pipeline::FrameOutput& out = pipeline_->Process(images, nullptr);
-
   io::FrameInfo frame;
   frame.index = frames_++;
   frame.name = "seq " + std::to_string(left.header.seq);
   frame.timestamp_s = left.header.stamp.toSec();
   frame.source_time = true;
+  pipeline::FrameTime time;
+  time.timestamp_s = frame.timestamp_s;
+  time.source_time = true;
+  const pipeline::FrameOutput& out = pipeline_->Process(images, nullptr, time);
   NodeOutputs o;
   o.people = static_cast<int>(out.detections.size());
   o.json.data = pipeline::FrameRecord(frame, out).dump();
@@ -121,10 +125,38 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
     label.scale.x = label.scale.y = 0;
     label.scale.z = 0.25;  // text height, metres
     label.color.r = label.color.g = label.color.b = label.color.a = 1.0F;
-    char text[64];
-    std::snprintf(text, sizeof(text), "%.2f  %.1f m", d.detection.score, d.detection.depth_m);
-    label.text = text;
+    label.text = (d.track_id >= 0 ? fmt::format("#{}  ", d.track_id) : std::string()) +
+                 fmt::format("{:.2f}  {:.1f} m", d.detection.score, d.detection.depth_m);
     o.markers.markers.push_back(label);
+    if (d.track_id < 0) continue;
+    // The track's velocity over the ground: an arrow from the body's centre to where it will be
+    // in one second.
+    Eigen::Vector3d ex, ez;
+    out.ground.plane.Axes(&ex, &ez);
+    const Eigen::Vector3d v = d.ground_velocity.x() * ex + d.ground_velocity.y() * ez;
+    visualization_msgs::Marker arrow;
+    arrow.header = header;
+    arrow.ns = "velocities";
+    arrow.id = static_cast<int>(i);
+    arrow.type = visualization_msgs::Marker::ARROW;
+    arrow.action = visualization_msgs::Marker::ADD;
+    arrow.pose.orientation.w = 1.0;
+    geometry_msgs::Point from, to;
+    from.x = centre.x();
+    from.y = centre.y();
+    from.z = centre.z();
+    to.x = centre.x() + v.x();
+    to.y = centre.y() + v.y();
+    to.z = centre.z() + v.z();
+    arrow.points = {from, to};
+    arrow.scale.x = 0.05;  // shaft diameter, m
+    arrow.scale.y = 0.12;  // head diameter
+    arrow.scale.z = 0.15;  // head length
+    arrow.color.r = 1.0F;
+    arrow.color.g = 0.6F;
+    arrow.color.b = 0.1F;
+    arrow.color.a = 0.9F;
+    o.markers.markers.push_back(arrow);
   }
   if (options_.publish_image) {
     o.annotated = io::BgrToRosImage(

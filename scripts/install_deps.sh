@@ -10,6 +10,7 @@ packages=(
   libpng-dev libjpeg62-turbo-dev zlib1g-dev   # io/image_codec.h decodes PNG and JPEG itself
   libdeflate-dev   # the fast path for 8-bit RGB PNGs (io/png_fast_path.h)
   libgtest-dev libbenchmark-dev
+  libdlib-dev   # the tracker's one-to-one assignment (dlib's Hungarian method, header only)
   clang libclang-rt-14-dev   # the asan build and the libFuzzer targets (tests/fuzz/)
   clang-format clang-tidy python3   # the style gate (scripts/check_style.sh)
   python3-matplotlib   # the plots (data/plots/stereoped_plot.py)

@@ -70,7 +70,12 @@ FrameResult Detector::Process(const cv::Mat& left, const cv::Mat& right, double 
   if (with_timing) recorder.emplace(pipeline::FramePipeline::StageNames());
   pipeline::TimingRecorder* timing = recorder ? &*recorder : nullptr;
   if (timing) timing->BeginFrame("frame");
-  const pipeline::FrameOutput& out = impl_->pipeline->Process(images, timing);
+  // Tracking: the caller's timestamps when given (> 0), else frames tracking.frame_interval_s
+  // apart.
+  pipeline::FrameTime time;
+  time.timestamp_s = timestamp_s;
+  time.source_time = timestamp_s > 0;
+  const pipeline::FrameOutput& out = impl_->pipeline->Process(images, timing, time);
   if (timing) timing->EndFrame();
   FrameResult result;
   result.timestamp_s = timestamp_s;
@@ -88,6 +93,12 @@ FrameResult Detector::Process(const cv::Mat& left, const cv::Mat& right, double 
     p.ground_x_m = d.detection.ground_xz.x();
     p.ground_z_m = d.detection.ground_xz.y();
     p.source = pipeline::CandidateSourceName(d.source);
+    p.track_id = d.track_id;
+    if (d.track_id >= 0) {
+      p.track_state = tracker::TrackStateName(d.track_state);
+      p.velocity_x_mps = d.ground_velocity.x();
+      p.velocity_z_mps = d.ground_velocity.y();
+    }
     result.people.push_back(p);
   }
   if (timing) {

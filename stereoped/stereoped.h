@@ -40,7 +40,14 @@ struct Person {
   double depth_m = 0;            // distance along the optical axis, metres
   double ground_x_m = 0;         // position of the feet on the ground plane, metres (x right,
   double ground_z_m = 0;         // z ahead; GroundPlane::GroundCoordinates)
-  std::string source;            // "template" | "proposal"
+  std::string source;            // "template" | "proposal" | "track" (a predicted box)
+  // Tracking (config.tracking, on by default): the person's track id (stable from frame to
+  // frame; -1 with tracking off), its state ("tentative", "confirmed", "coasting") and velocity
+  // over the ground plane (m/s, x right, z ahead; relative to the camera, whose motion the
+  // detector does not know).
+  int track_id = -1;
+  std::string track_state;
+  double velocity_x_mps = 0, velocity_z_mps = 0;
 };
 
 struct StageTime {
@@ -68,8 +75,9 @@ class Detector {
   Detector(Detector&&) noexcept;
   Detector& operator=(Detector&&) noexcept;
 
-  // left, right: raw 8-bit BGR (or gray) images of the rig's size. Throws std::invalid_argument
-  // for an empty image or a size other than the rig's.
+  // left, right: raw 8-bit BGR (or gray) images of the rig's size. `timestamp_s` (> 0) places
+  // the frame in time for the tracker; 0: frames are config.tracking.frame_interval_s apart.
+  // Throws std::invalid_argument for an empty image or a size other than the rig's.
   FrameResult Process(const cv::Mat& left, const cv::Mat& right, double timestamp_s = 0.0,
                       bool with_timing = false);
 

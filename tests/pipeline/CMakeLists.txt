@@ -14,3 +14,5 @@ set_tests_properties(pipeline/detector_bahnhof_generic_cpu PROPERTIES
 stereoped_add_test(pipeline camera_resolution SOURCES camera_resolution_test.cc DEPS stereoped_pipeline stereoped_eval)
 # Seconds under ASan: the longest entries start first in a fresh build folder (tests/app).
 set_tests_properties(pipeline/detector_bahnhof PROPERTIES COST 5)
+stereoped_add_test(pipeline people_tracking SOURCES people_tracking_test.cc
+    DEPS stereoped_pipeline stereoped_eval stereoped_io)

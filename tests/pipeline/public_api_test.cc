@@ -27,7 +27,7 @@ TEST(PublicApi, FindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
     EXPECT_TRUE(untimed.timing.empty());
     EXPECT_DOUBLE_EQ(untimed.timestamp_s, f.index * 0.1);
     const FrameResult r = detector.Process(images.left, images.right, f.index * 0.1, true);
-    EXPECT_EQ(r.timing.size(), 8u);
+    EXPECT_EQ(r.timing.size(), 9u);
     EXPECT_NEAR(r.camera_height_m, 0.964, 0.06);
     for (size_t i = 0; i < r.people.size(); ++i) {
       const Person& p = r.people[i];

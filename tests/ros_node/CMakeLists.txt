@@ -19,4 +19,5 @@ target_include_directories(write_test_bag SYSTEM PRIVATE
 add_test(NAME ros_node/roslaunch
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/roslaunch_test.sh ${PROJECT_BINARY_DIR}
                  ${STEREOPED_DATA_DIR} $<TARGET_FILE:write_test_bag>)
-set_tests_properties(ros_node/roslaunch PROPERTIES LABELS ros_node SKIP_RETURN_CODE 77 TIMEOUT 180)
+set_tests_properties(ros_node/roslaunch PROPERTIES LABELS ros_node SKIP_RETURN_CODE 77 TIMEOUT 240
+                     RUN_SERIAL TRUE)

@@ -169,7 +169,8 @@ TEST(StereopedNode, PublishesEveryPairOfAPlayedBag) {
     const nlohmann::json got = nlohmann::json::parse(json[i]);
     EXPECT_DOUBLE_EQ(got["timestamp_s"].get<double>(), 1000.0 + 0.1 * frames[i].index);
     EXPECT_EQ(got["detections"], expected[i]["detections"]) << "pair " << i;
-    EXPECT_EQ(markers[i].markers.size(), 1 + 2 * got["detections"].size()) << "pair " << i;
+    // Per person a body and a label, and a velocity arrow when it has a track (tracking on).
+    EXPECT_EQ(markers[i].markers.size(), 1 + 3 * got["detections"].size()) << "pair " << i;
     people += static_cast<int>(got["detections"].size());
   }
   EXPECT_GE(people, 6);

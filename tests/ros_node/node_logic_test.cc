@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -61,13 +62,17 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
     ASSERT_EQ(record["detections"].size(), static_cast<size_t>(out.people));
     // The message round trip changes nothing: the pipeline's own people for these images.
     io::FrameInfo info;
-    const nlohmann::json direct = pipeline::FrameRecord(info, reference.Process(images, nullptr));
+    pipeline::FrameTime time;  // the messages' stamps, for the tracker's velocities
+    time.timestamp_s = 100.0 + f.index;
+    time.source_time = true;
+    const nlohmann::json direct =
+        pipeline::FrameRecord(info, reference.Process(images, nullptr, time));
     EXPECT_EQ(direct["detections"], record["detections"]) << "frame " << f.index;
-    // DELETEALL, then a body and a label per person.
-    ASSERT_EQ(out.markers.markers.size(), 1u + 2u * out.people);
+    // DELETEALL, then a body, a label and a velocity arrow per (tracked) person.
+    ASSERT_EQ(out.markers.markers.size(), 1u + 3u * out.people);
     EXPECT_EQ(out.markers.markers[0].action, visualization_msgs::Marker::DELETEALL);
     for (int i = 0; i < out.people; ++i) {
-      const visualization_msgs::Marker& body = out.markers.markers[1 + 2 * i];
+      const visualization_msgs::Marker& body = out.markers.markers[1 + 3 * i];
       EXPECT_EQ(body.type, visualization_msgs::Marker::CUBE);
       EXPECT_EQ(body.header.frame_id, "stereo_left_optical");
       EXPECT_EQ(body.header.stamp, ros::Time(100.0 + f.index));
@@ -79,8 +84,18 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
       EXPECT_NEAR(body.pose.position.z, depth, 1.0) << "frame " << f.index;
       // Standing on the ground: the centre is half its height above the plane, the label 0.2 m
       // above its top, and the cube's height axis is the plane's up.
-      const visualization_msgs::Marker& label = out.markers.markers[2 + 2 * i];
+      const visualization_msgs::Marker& label = out.markers.markers[2 + 3 * i];
       EXPECT_EQ(label.type, visualization_msgs::Marker::TEXT_VIEW_FACING);
+      const int track = record["detections"][i]["track_id"].get<int>();
+      EXPECT_EQ(label.text.rfind("#" + std::to_string(track) + " ", 0), 0u) << label.text;
+      // The arrow: from the body's centre to where the track's velocity takes it in 1 s.
+      const visualization_msgs::Marker& arrow = out.markers.markers[3 + 3 * i];
+      EXPECT_EQ(arrow.type, visualization_msgs::Marker::ARROW);
+      ASSERT_EQ(arrow.points.size(), 2u);
+      const Eigen::Vector3d from(arrow.points[0].x, arrow.points[0].y, arrow.points[0].z);
+      const Eigen::Vector3d to(arrow.points[1].x, arrow.points[1].y, arrow.points[1].z);
+      const nlohmann::json& v = record["detections"][i]["ground_velocity_mps"];
+      EXPECT_NEAR((to - from).norm(), std::hypot(v[0].get<double>(), v[1].get<double>()), 1e-3);
       const Eigen::Vector3d centre(body.pose.position.x, body.pose.position.y,
                                    body.pose.position.z);
       const Eigen::Vector3d top(label.pose.position.x, label.pose.position.y,

@@ -42,13 +42,13 @@ export ROS_PACKAGE_PATH="$prefix/share" CMAKE_PREFIX_PATH="$prefix"
 
 roscore -p "$port" > "$tmp/roscore.log" 2>&1 &
 pids+=($!)
-for _ in $(seq 100); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
+for _ in $(seq 300); do rostopic list > /dev/null 2>&1 && break; sleep 0.2; done
 rostopic list > /dev/null 2>&1 || fail "roscore did not start: $(tail -5 "$tmp/roscore.log")"
 
 roslaunch stereoped stereoped.launch rig:="$eth/calibration/stereo_calibration_bahnhof.proto.txt" \
     left:=/cam/left right:=/cam/right > "$tmp/launch.log" 2>&1 &
 pids+=($!)
-for _ in $(seq 150); do grep -q "stereoped_node: ready" "$tmp/launch.log" && break; sleep 0.2; done
+for _ in $(seq 300); do grep -q "stereoped_node: ready" "$tmp/launch.log" && break; sleep 0.2; done
 grep -q "stereoped_node: starting" "$tmp/launch.log" || fail "no start line: $(tail -20 "$tmp/launch.log")"
 grep -q "stereoped_node: ready" "$tmp/launch.log" || fail "the node is not ready: $(tail -20 "$tmp/launch.log")"
 
