@@ -92,6 +92,17 @@ fold() {
         --detections "$d/report_bahnhof_none/detections.idl" --label "weighted" \
         --out "$d/eval_$h" --log-level warn | sed -n '/^run /,$p' | grep -v '^outputs'
   done
+  # Tracking: the default report's tracks (CLEAR-MOT, IDF1), and the detections when only
+  # confirmed tracks are reported (docs/tracking.md).
+  "$bin" run --sequence "$seq" --calib "$calib" --first "$rf" --last "$rl" \
+      --templates "$d/weighted.yaml" --verifier-weights "$d/jointdeep.weights" \
+      --config "$d/decision.yaml" --tracks-report confirmed --out "$d/report_bahnhof_confirmed" \
+      --log-level warn > /dev/null
+  "$bin" eval --annotations "$annotations" --tracks "$d/report_bahnhof_jointdeep" \
+      --out "$d/eval_tracks" --log-level warn
+  "$bin" eval --annotations "$annotations" \
+      --detections "$d/report_bahnhof_confirmed/detections.idl" --label "confirmed tracks" \
+      --out "$d/eval_confirmed" --no-plots --log-level warn | sed -n '/^run /,$p' | grep -v '^outputs'
   echo "misses (weighted+jointdeep, >= 50 px):"
   tail -n +2 "$d/report_bahnhof_jointdeep/misses.csv"
   local kept

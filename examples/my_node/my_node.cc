@@ -14,21 +14,18 @@ int main(int argc, char** argv) {  // my_node RIG_FILE LEFT.png RIGHT.png
     options.config.ground.mode = stereoped::groundplane::GroundMode::kEstimated;  // or kFixed
     stereoped::Detector detector = stereoped::Detector::FromRigFile(argv[1], options);
     const cv::Mat left = cv::imread(argv[2]), right = cv::imread(argv[3]);
-    for (int i : {2, 3}) {
-      if ((i == 2 ? left : right).empty()) {
-        std::fprintf(stderr, "my_node: %s: missing or not an image\n", argv[i]);
-        return 1;
-      }
+    if (left.empty() || right.empty()) {
+      std::fprintf(stderr, "my_node: %s: missing or not an image\n",
+                   left.empty() ? argv[2] : argv[3]);
+      return 1;
     }
-    const stereoped::FrameResult r = detector.Process(left, right, /*timestamp_s=*/0.0,
-                                                      /*with_timing=*/true);
+    const stereoped::FrameResult r = detector.Process(left, right, 0.0, /*with_timing=*/true);
     for (const stereoped::Person& p : r.people) {  // raw left-image boxes, by score
-      std::printf("%.0f %.0f %.0f %.0f score %.2f at %.1f m (%s)\n", p.box.x, p.box.y, p.box.br().x,
-                  p.box.br().y, p.score, p.depth_m, p.source.c_str());
+      std::printf("%.0f %.0f %.0f %.0f score %.2f at %.1f m, track %d\n", p.box.x, p.box.y,
+                  p.box.br().x, p.box.br().y, p.score, p.depth_m, p.track_id);
     }
-    for (const stereoped::StageTime& t : r.timing) {
+    for (const stereoped::StageTime& t : r.timing)
       std::printf("%s %.2f ms\n", t.stage.c_str(), t.ms);
-    }
   } catch (const std::exception& e) {  // a missing or bad file, named
     std::fprintf(stderr, "my_node: %s\n", e.what());
     return 1;

@@ -48,7 +48,7 @@ cmake -S "$src/examples/my_node" -B my_node_build -DCMAKE_PREFIX_PATH="$prefix" 
     -DCMAKE_BUILD_TYPE=Release > my_node_configure.log
 cmake --build my_node_build -j2 > my_node_build.log
 ./my_node_build/my_node rig.proto.txt seq/image_00000001_0.png seq/image_00000001_1.png > my_node.txt
-people=$(grep -c ' score ' my_node.txt || true)
+people=$(grep -c ' score .*, track [0-9]' my_node.txt || true)
 [ "$people" -ge 2 ] || { echo "my_node: $people people on Bahnhof frame 1"; cat my_node.txt; exit 1; }
 grep -q '^verifier [0-9.]* ms$' my_node.txt || { echo "my_node: no timing lines"; cat my_node.txt; exit 1; }
 if ./my_node_build/my_node rig.proto.txt missing.png seq/image_00000001_1.png 2> my_node_err.txt; then
