@@ -1,6 +1,7 @@
 // `stereoped compare`: every variant on the same annotated frames, one report (markdown tables,
 // plots, per-variant detections and summaries), and the paper's parameter studies as options.
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -79,17 +80,9 @@ std::string LabelStem(const std::string& label) {
   return s;
 }
 
-std::string Fixed2(double v) {
-  char s[32];
-  std::snprintf(s, sizeof(s), "%.2f", v);
-  return s;
-}
+std::string Fixed2(double v) { return fmt::format("{:.2f}", v); }
 
-std::string Fixed3(double v) {
-  char s[32];
-  std::snprintf(s, sizeof(s), "%.3f", v);
-  return s;
-}
+std::string Fixed3(double v) { return fmt::format("{:.3f}", v); }
 
 std::string BankPath(const CompareArgs& args, const std::string& bank) {
   if (bank == "rwth-single") return args.rwth_template;

@@ -67,11 +67,7 @@ std::string FileStem(const std::string& label) {
   return s.empty() ? "run" : s;
 }
 
-std::string Percent(double v) {
-  char s[16];
-  std::snprintf(s, sizeof(s), "%5.1f", 100.0 * v);
-  return s;
-}
+std::string Percent(double v) { return fmt::format("{:5.1f}", 100.0 * v); }
 
 struct Run {
   std::string label;

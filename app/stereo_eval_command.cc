@@ -1,6 +1,7 @@
 // `stereoped stereo-eval`: the disparity stage, configured exactly as `run` configures it, scored
 // against KITTI-format ground truth (rectified pairs), per pair and overall.
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -137,11 +138,7 @@ LoadedPair LoadPair(const PairPaths& p) {
   return pair;
 }
 
-std::string Pct(double fraction) {
-  char s[16];
-  std::snprintf(s, sizeof(s), "%.2f", 100.0 * fraction);
-  return s;
-}
+std::string Pct(double fraction) { return fmt::format("{:.2f}", 100.0 * fraction); }
 
 nlohmann::json MetricsJson(const eval::DisparityMetrics& m) {
   nlohmann::json j;

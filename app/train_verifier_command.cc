@@ -1,6 +1,7 @@
 // `stereoped train-verifier`: trains the jointDeep verifier on the shared data and writes its
 // weights file.
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -47,11 +48,7 @@ struct TrainVerifierArgs {
   std::string command_line;
 };
 
-std::string Fixed(double v, int digits) {
-  char s[32];
-  std::snprintf(s, sizeof(s), "%.*f", digits, v);
-  return s;
-}
+std::string Fixed(double v, int digits) { return fmt::format("{:.{}f}", v, digits); }
 
 // The stock HOG detector's margins on the samples' windows, as a baseline.
 std::vector<float> HogScores(const VerifierSampleData& data) {

@@ -1,5 +1,6 @@
 #include "reports/comparison.h"
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -31,11 +32,7 @@ const std::vector<std::string>& Verifiers() {
   return kVerifiers;
 }
 
-std::string Fixed(double v, int decimals) {
-  char s[32];
-  std::snprintf(s, sizeof(s), "%.*f", decimals, v);
-  return s;
-}
+std::string Fixed(double v, int decimals) { return fmt::format("{:.{}f}", v, decimals); }
 
 std::string Percent(double v) { return Fixed(100.0 * v, 1) + " %"; }
 
