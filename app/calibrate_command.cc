@@ -388,9 +388,16 @@ int Calibrate(const CalibrateArgs& args) {
   }
   if (measured > 0) {
     std::sort(offsets.begin(), offsets.end());
-    std::cout << "feature check (ORB matches across each rectified pair): rows fit in " << fitting
-              << " of " << measured << " pairs, median row offset "
-              << fmt::format("{:+.2f}", offsets[offsets.size() / 2]) << " px\n";
+    const int unmeasured = static_cast<int>(feature_checks.size()) - measured;
+    std::cout << "feature check (ORB matches across each rectified pair, off the board): rows fit "
+                 "in "
+              << fitting << " of " << measured << " pairs, median row offset "
+              << fmt::format("{:+.2f}", offsets[offsets.size() / 2]) << " px"
+              << (unmeasured > 0 ? fmt::format(" ({} pair(s) with too few features off the board "
+                                               "to say)",
+                                               unmeasured)
+                                 : std::string())
+              << "\n";
     if (fitting * 2 < measured) {
       spdlog::warn(
           "features matched across the rectified pairs do not lie on one row in {} of {} pairs: "

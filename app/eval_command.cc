@@ -165,12 +165,12 @@ int EvaluateTrackRuns(const EvalArgs& args) {
   }
   PrepareOutputDir(args.out);
   std::ostringstream table;
-  table << fmt::format("{:<24} {:>6} {:>5} {:>6} {:>6} {:>6} {:>5} {:>5} {:>6} {:>6} {:>6}\n",
-                       "tracks", "frames", "GT", "people", "MOTA", "MOTP", "IDSW", "FRAG", "IDF1",
-                       "IDP", "IDR");
+  table << fmt::format("{:<24} {:>6} {:>6} {:>7} {:>6} {:>6} {:>5} {:>5} {:>6} {:>6} {:>6}\n",
+                       "tracks", "frames", "boxes", "people", "MOTA", "MOTP", "IDSW", "FRAG",
+                       "IDF1", "IDP", "IDR");
   for (const auto& [label, r] : results) {
     table << fmt::format(
-        "{:<24} {:>6} {:>5} {:>6} {:>6.3f} {:>6.3f} {:>5} {:>5} {:>6.3f} {:>6.3f} {:>6.3f}\n",
+        "{:<24} {:>6} {:>6} {:>7} {:>6.3f} {:>6.3f} {:>5} {:>5} {:>6.3f} {:>6.3f} {:>6.3f}\n",
         label, r.frames, r.ground_truth, r.people, r.mota, r.motp, r.id_switches, r.fragmentations,
         r.idf1, r.idp, r.idr);
     const nlohmann::json j = {{"label", label},

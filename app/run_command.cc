@@ -598,11 +598,13 @@ int RunRun(int argc, char** argv) {
       "or in left/ and right/), rectifies them with the rig calibration, computes SGBM disparity\n"
       "and depth, estimates the ground plane, labels structures, finds ROIs, matches depth\n"
       "upper-body templates, scores candidates and depth-guided proposals with the verifier and\n"
-      "decides, and writes into --out (one run per folder: an earlier run's files are replaced,\n"
-      "a folder in use by another run is refused): detections.idl, detections.jsonl (a line per\n"
-      "frame, written as it is done), timing.csv (a row per frame), timing.json, config.yaml and\n"
-      "run.json (the command, inputs, version, frames done, whether it was interrupted, the\n"
-      "rectified camera, the matcher's scale and range, the ground candidates' range).\n"
+      "decides, tracks the people on the ground plane, and writes into --out (one run per\n"
+      "folder: an earlier run's files are replaced, a folder in use by another run is refused):\n"
+      "detections.idl, detections.jsonl (a line per frame, written as it is done), tracks.csv (a\n"
+      "row per track per frame) and tracks_birdseye.png, timing.csv (a row per frame),\n"
+      "timing.json, config.yaml, misses.csv (with --annotations) and run.json (the command,\n"
+      "inputs, version, frames done, whether it was interrupted, the rectified camera, the\n"
+      "matcher's scale and range, the ground candidates' range, the tracks).\n"
       "Ctrl-C (SIGINT) or SIGTERM stops after the current frame with every file complete (exit\n"
       "130). Exit codes: 0 ok, 1 bad input, 2 bad command line, 3 some frames skipped.",
       "stereoped run"};

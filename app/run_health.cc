@@ -79,7 +79,7 @@ void RunHealth::Report() const {
   const double mean_valid = valid_sum_ / frames_;
   if (mean_valid < kLowValidDepth) {
     spdlog::warn(
-        "only {:.0f} % of the pixels have valid depth on average (expected >= {:.0f} "
+        "only {:.1f} % of the pixels have valid depth on average (expected >= {:.0f} "
         "%): check the calibration (rectified rows must align), the left/right order, "
         "and disparity.num_disparities_px against the nearest distance in the scene",
         100 * mean_valid, 100 * kLowValidDepth);

@@ -1,6 +1,7 @@
 #include "reports/comparison.h"
 
 #include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>

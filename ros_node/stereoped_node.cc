@@ -56,16 +56,19 @@ struct PairHandler {
       ++skipped;
       ROS_ERROR("stereoped_node: pair at %.6f skipped: %s", l->header.stamp.toSec(), e.what());
     }
+  }
+
+  // Every kProgressSeconds (a ROS timer on the spinner of the callbacks), whether frames came
+  // or not.
+  void OnProgress(const ros::TimerEvent& /*event*/) {
     const auto now = std::chrono::steady_clock::now();
     const double s = std::chrono::duration<double>(now - since).count();
-    if (s >= kProgressSeconds) {
-      ROS_INFO(
-          "stereoped_node: %d frames in the last %.1f s (%.1f fps), %d people, %d skipped; "
-          "%d frames in all",
-          frames, s, frames / s, people, skipped, logic->frames());
-      frames = people = skipped = 0;
-      since = now;
-    }
+    ROS_INFO(
+        "stereoped_node: %d frames in the last %.1f s (%.1f fps), %d people, %d skipped; "
+        "%d frames in all",
+        frames, s, s > 0 ? frames / s : 0.0, people, skipped, logic->frames());
+    frames = people = skipped = 0;
+    since = now;
   }
 };
 
@@ -110,6 +113,8 @@ int main(int argc, char** argv) {
   sync.setMaxIntervalDuration(ros::Duration(max_difference_s));
   PairHandler handler{logic.get(), &markers, &json, &image, options.publish_image};
   sync.registerCallback(boost::bind(&PairHandler::OnPair, &handler, _1, _2));
+  const ros::Timer progress =
+      nh.createTimer(ros::Duration(kProgressSeconds), &PairHandler::OnProgress, &handler);
   ROS_INFO("stereoped_node: ready; waiting for %s and %s (a progress line every %.0f s)",
            left.getTopic().c_str(), right.getTopic().c_str(), kProgressSeconds);
   ros::spin();

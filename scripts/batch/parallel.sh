@@ -22,8 +22,17 @@ root_args=(--out-root "$root")
 n=$(wc -l < "$root/commands.txt")
 echo "parallel.sh: $n row(s) to run, $jobs at a time; joblog $root/joblog.tsv"
 status=0
+# The progress bar on a terminal; elsewhere (a script, CI, ssh without a tty) a count at the end.
 if [ "$n" -gt 0 ]; then
-  parallel --will-cite --bar --joblog "$root/joblog.tsv" -j "$jobs" < "$root/commands.txt" || status=$?
+  if [ -t 2 ]; then
+    parallel --will-cite --bar --joblog "$root/joblog.tsv" -j "$jobs" < "$root/commands.txt" ||
+      status=$?
+  else
+    parallel --will-cite --joblog "$root/joblog.tsv" -j "$jobs" < "$root/commands.txt" ||
+      status=$?
+    done_rows=$(($(wc -l < "$root/joblog.tsv") - 1))
+    echo "parallel.sh: $done_rows of $n run(s) ended (joblog $root/joblog.tsv)"
+  fi
 fi
 # Exit value 3 is a run that finished with frames it could not read (counted in the report).
 failed=0
@@ -39,5 +48,7 @@ if [ "$n" -gt 0 ]; then
   done < "$root/joblog.tsv"
 fi
 "$bin" batch report "$manifest" "${root_args[@]}" --out "$root/report" --log-level warn > /dev/null
-echo "parallel.sh: report in $root/report (report.md, report.json, timing.json, plots)"
+plots=""
+[ -f "$root/report/recall_fppi.png" ] && plots=", recall_fppi.png, miss_rate_fppi.png"
+echo "parallel.sh: report in $root/report (report.md, report.json, timing.json$plots)"
 [ "$failed" -eq 0 ] && [ "$status" -eq 0 ] || exit 1
