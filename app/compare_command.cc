@@ -322,7 +322,7 @@ int Compare(CompareArgs args, const std::string& command_line) {
   for (const VariantSpec& s : specs) {
     if (s.bank != "hog-peer" && !banks.count(s.bank))
       banks[s.bank] = io::ReadAnyTemplateBank(BankPath(args, s.bank));
-    needs_jointdeep |= s.verifier == "jointdeep";
+    needs_jointdeep |= s.verifier == "jointdeep" || s.verifier == "jointdeep+hog";
   }
   if (args.soft_threshold_study && !banks.count("weighted")) {
     banks["weighted"] = io::ReadAnyTemplateBank(BankPath(args, "weighted"));
@@ -502,8 +502,10 @@ int RunCompare(int argc, char** argv) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cli.add_option("--variants", args.variants,
-                 "comma-separated subset: BANK, BANK+jointdeep, BANK+hog (BANK: rwth-single, "
-                 "single, weighted, orientation, distance) or hog-peer (default: all)")
+                 "comma-separated subset: BANK, BANK+jointdeep, BANK+hog, BANK+jointdeep+hog "
+                 "(both appearance evidences; with a --config from fit-decision on such runs; "
+                 "BANK: rwth-single, single, weighted, orientation, distance) or hog-peer "
+                 "(default: all but the +jointdeep+hog ones)")
       ->delimiter(',');
   cli.add_option("--templates-dir", args.templates_dir,
                  "folder of single|weighted|orientation|distance.yaml (default: the installed "

@@ -1,5 +1,6 @@
 // `stereoped fit-decision`: fits the fused decision rule's weights on runs' candidates.
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -65,11 +66,11 @@ int Fit(const FitDecisionArgs& args) {
           if (g.box.height >= args.min_height_px) real = std::max(real, iou);
         }
         if (real >= 0.5) {
-          samples.push_back({c.depth_score, c.appearance_score, true});
+          samples.push_back({c.depth_score, c.appearance_score, true, c.hog_score});
         } else if (any >= args.ambiguous_iou) {
           ++ambiguous;  // on a person, but no match: neither label is right
         } else {
-          samples.push_back({c.depth_score, c.appearance_score, false});
+          samples.push_back({c.depth_score, c.appearance_score, false, c.hog_score});
         }
       }
     }
@@ -78,7 +79,9 @@ int Fit(const FitDecisionArgs& args) {
     for (const RecordedFrame& f : ReadRunRecords(run)) {
       ++negative_frames;
       for (const RecordedCandidate& c : f.candidates) {
-        if (c.appearance_score >= 0) samples.push_back({c.depth_score, c.appearance_score, false});
+        if (c.appearance_score >= 0) {
+          samples.push_back({c.depth_score, c.appearance_score, false, c.hog_score});
+        }
       }
     }
   }
@@ -101,14 +104,20 @@ int Fit(const FitDecisionArgs& args) {
        << "# command: " << args.command_line << "\n";
   std::snprintf(line, sizeof(line),
                 "# %d verified candidates (%d people) from %d annotated + %d people-free frames; "
-                "%d on people without a match left out; mean log-loss %.4f%s\n",
+                "%d on people without a match left out; mean log-loss %.4f%s%s\n",
                 fit.samples, fit.positives, frames, negative_frames, ambiguous, fit.mean_log_loss,
-                fit.depth_weight_clamped ? "; depth weight clamped to 0" : "");
+                fit.depth_weight_clamped ? "; depth weight clamped to 0" : "",
+                fit.hog_weight_clamped ? "; HOG weight clamped to 0" : "");
   yaml << line << "decision:\n  rule: fused\n";
   std::snprintf(line, sizeof(line),
                 "  fused_bias: %.6g\n  fused_depth_weight: %.6g\n  fused_appearance_weight: %.6g\n",
                 decision.fused_bias, decision.fused_depth_weight, decision.fused_appearance_weight);
   yaml << line;
+  if (decision.fused_hog_weight != 0) {
+    // The runs' verifier was jointdeep+hog: the rule is for that verifier.
+    yaml << fmt::format("  fused_hog_weight: {:.6g}\nverifier:\n  kind: jointdeep+hog\n",
+                        decision.fused_hog_weight);
+  }
   WriteFileAtomically(args.out, yaml.str());
   std::cout << yaml.str() << "written to " << args.out << "\n";
   return kExitOk;

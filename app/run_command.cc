@@ -657,9 +657,11 @@ int RunRun(int argc, char** argv) {
                  "upper_body_template.yaml; default: the installed templates/weighted.yaml)");
   cli.add_option("--verifier", args.verifier,
                  "appearance verifier (scores the candidates the decision rule sends it, and the "
-                 "depth-guided proposals): jointdeep, hog (OpenCV's people detector) or none; "
-                 "overrides the config")
-      ->check(CLI::IsMember({"jointdeep", "hog", "none"}));
+                 "depth-guided proposals): jointdeep, hog (OpenCV's people detector), none, or "
+                 "jointdeep+hog (jointDeep decides the box, HOG's score of it is a second "
+                 "evidence the fused rule weighs with decision.fused_hog_weight: fit it with "
+                 "fit-decision on such runs); overrides the config")
+      ->check(CLI::IsMember({"jointdeep", "hog", "none", "jointdeep+hog"}));
   cli.add_option("--verifier-weights", args.verifier_weights,
                  "jointDeep weights file (default: the installed verifier/jointdeep.weights)");
   cli.add_flag(

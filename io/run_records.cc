@@ -38,6 +38,9 @@ std::vector<RecordedFrame> ReadRunRecords(const std::string& run_dir) {
           if (v.size() != 4) throw std::invalid_argument("a verifier_box needs 4 numbers");
           rc.verifier_box = cv::Rect2d(v[0], v[1], v[2] - v[0], v[3] - v[1]);
         }
+        if (c.contains("hog_score") && !c.at("hog_score").is_null()) {
+          rc.hog_score = c.at("hog_score").get<double>();
+        }
         f.candidates.push_back(rc);
       }
       frames.push_back(std::move(f));

@@ -19,6 +19,7 @@ struct RecordedCandidate {
   // The window the verifier scored (the best of its candidate boxes), raw left image px; empty
   // when it was not verified, or in a run written before the field existed.
   std::optional<cv::Rect2d> verifier_box;
+  double hog_score = -1;  // verifier jointdeep+hog: HOG's probability; < 0 = none
 };
 
 struct RecordedFrame {

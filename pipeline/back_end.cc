@@ -12,7 +12,8 @@ BackEnd::BackEnd(const PipelineConfig& config, std::optional<detector::TemplateB
   config_.Check();
   if (!bank) return;
   detector_.emplace(std::move(*bank), config.detector);
-  if (config.verifier.kind == verifier::VerifierKind::kJointDeep) {
+  if (config.verifier.kind == verifier::VerifierKind::kJointDeep ||
+      config.verifier.kind == verifier::VerifierKind::kJointDeepHog) {
     if (verifier_weights.empty()) {
       throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
     }

@@ -20,7 +20,8 @@ void DecisionOptions::Check() const {
   if (!(th_soft >= th_hard && th_soft <= 1)) violated("th_soft", th_soft, "in [th_hard, 1]");
   for (const auto& [name, value] : {std::pair<const char*, double>{"fused_bias", fused_bias},
                                     {"fused_depth_weight", fused_depth_weight},
-                                    {"fused_appearance_weight", fused_appearance_weight}}) {
+                                    {"fused_appearance_weight", fused_appearance_weight},
+                                    {"fused_hog_weight", fused_hog_weight}}) {
     if (!(std::abs(value) <= 100)) violated(name, value, "finite, |value| <= 100");
   }
   if (!(fused_appearance_weight > 0)) {
@@ -29,6 +30,9 @@ void DecisionOptions::Check() const {
   }
   if (!(fused_depth_weight >= 0)) {
     violated("fused_depth_weight", fused_depth_weight, ">= 0 (depth evidence must not lower it)");
+  }
+  if (!(fused_hog_weight >= 0)) {
+    violated("fused_hog_weight", fused_hog_weight, ">= 0 (HOG evidence must not lower it)");
   }
   if (!(proposal_depth_score > 0 && proposal_depth_score < 1)) {
     violated("proposal_depth_score", proposal_depth_score, "in (0, 1)");
@@ -45,9 +49,14 @@ double Logit(double p) {
 
 double Sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
-double FusedLogit(const DecisionOptions& o, double depth_score, double appearance_score) {
-  return o.fused_bias + o.fused_depth_weight * Logit(depth_score) +
-         o.fused_appearance_weight * Logit(appearance_score);
+double FusedLogit(const DecisionOptions& o, double depth_score, double appearance_score,
+                  double secondary_score) {
+  double z = o.fused_bias + o.fused_depth_weight * Logit(depth_score) +
+             o.fused_appearance_weight * Logit(appearance_score);
+  if (secondary_score >= 0 && o.fused_hog_weight != 0) {
+    z += o.fused_hog_weight * Logit(Clamp01(secondary_score));
+  }
+  return z;
 }
 
 DecisionResult DecideOnDepth(const DecisionOptions& o, double depth_score, bool has_verifier) {
@@ -59,13 +68,13 @@ DecisionResult DecideOnDepth(const DecisionOptions& o, double depth_score, bool 
 }
 
 DecisionResult DecideWithAppearance(const DecisionOptions& o, double depth_score,
-                                    double appearance_score) {
+                                    double appearance_score, double secondary_score) {
   const double a = Clamp01(appearance_score);
   if (o.rule == DecisionRule::kPaper) {
     // The verifier's probability replaces the depth score and decides against th_hard.
     return {a >= o.th_hard ? Decision::kAcceptedByVerifier : Decision::kRejectedByVerifier, a};
   }
-  const double final_score = Sigmoid(FusedLogit(o, depth_score, a));
+  const double final_score = Sigmoid(FusedLogit(o, depth_score, a, secondary_score));
   return {final_score >= o.accept_threshold ? Decision::kAcceptedByVerifier
                                             : Decision::kRejectedByVerifier,
           final_score};

@@ -49,6 +49,10 @@ struct DecisionOptions {
   double fused_bias = -0.0787206;
   double fused_depth_weight = 0.0336241;
   double fused_appearance_weight = 1.44453;
+  // The weight of a second appearance evidence (verifier jointdeep+hog: HOG's probability,
+  // logit(final) += fused_hog_weight * logit(hog)); 0 ignores it. Fitted by fit-decision on runs
+  // with that verifier.
+  double fused_hog_weight = 0.0;
   // The depth evidence of an appearance proposal (detector/person_proposals.h), which has no
   // template score, in the fused logistic: an object of a person's size stands on the ground
   // there, no more. Proposals never meet th_hard / th_soft: the verifier decides them under both
@@ -74,11 +78,14 @@ DecisionResult DecideOnDepth(const DecisionOptions& options, double depth_score,
 
 // The final decision of a candidate that DecideOnDepth sent to the verifier. Scores are
 // probabilities; values outside [0, 1] are clamped.
+// `secondary_score` (< 0: none) is a second verifier's probability, weighed by
+// fused_hog_weight under the fused rule.
 DecisionResult DecideWithAppearance(const DecisionOptions& options, double depth_score,
-                                    double appearance_score);
+                                    double appearance_score, double secondary_score = -1);
 
 // logit(final) of the fused rule (exposed for the fit and the tests).
-double FusedLogit(const DecisionOptions& options, double depth_score, double appearance_score);
+double FusedLogit(const DecisionOptions& options, double depth_score, double appearance_score,
+                  double secondary_score = -1);
 // log(p / (1 - p)) with p clamped to [1e-6, 1 - 1e-6], so a saturated verifier stays finite.
 double Logit(double p);
 double Sigmoid(double x);

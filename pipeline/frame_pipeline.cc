@@ -238,8 +238,9 @@ void FramePipeline::Decide(BackEnd* back, const StereoImages& images, FrameOutpu
         fd->detection.full_body_box = rectifier_.BoxRawToRectified(fd->full_body_raw);
       }
       fd->appearance_score = std::max(0.0, v.score);
+      fd->secondary_score = v.secondary_score;
       fd->verifier_box = v.best_box;
-      r = pipeline::DecideWithAppearance(rule, fd->depth_score, v.score);
+      r = pipeline::DecideWithAppearance(rule, fd->depth_score, v.score, v.secondary_score);
     }
     fd->decision = r.decision;
     fd->detection.score = r.score;

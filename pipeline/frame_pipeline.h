@@ -48,6 +48,7 @@ struct FrameDetection {
   // proposal_depth_score.
   double depth_score = 0;
   double appearance_score = -1;  // the verifier's probability; < 0 = not verified
+  double secondary_score = -1;   // verifier jointdeep+hog: HOG's probability; < 0 = none
   pipeline::Decision decision = pipeline::Decision::kRejectedByDepth;
   cv::Rect2d verifier_box;  // the candidate box the verifier scored best (raw image px)
   // A kept detection's track (tracking on): its id (-1 none), state and velocity on the ground

@@ -96,7 +96,8 @@ nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
           d.appearance_score >= 0 ? Number(d.appearance_score) : nlohmann::json()},
          {"decided_by", pipeline::DecisionName(d.decision)},
          {"score", Number(d.detection.score)},
-         {"verifier_box", d.appearance_score >= 0 ? Box(d.verifier_box) : nlohmann::json()}});
+         {"verifier_box", d.appearance_score >= 0 ? Box(d.verifier_box) : nlohmann::json()},
+         {"hog_score", d.secondary_score >= 0 ? Number(d.secondary_score) : nlohmann::json()}});
   }
   const double valid_fraction =
       out.depth.depth_m.empty()

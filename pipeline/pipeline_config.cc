@@ -35,6 +35,13 @@ void PipelineConfig::Check() const {
          std::to_string(labeling.ground_max_m) + " to labeling.object_max_m " +
          std::to_string(labeling.object_max_m) + "): ROIs are built from object points only");
   }
+  if (decision.rule == DecisionRule::kFused && decision.fused_hog_weight != 0 &&
+      verifier.kind != verifier::VerifierKind::kJointDeepHog) {
+    fail("decision.fused_hog_weight is " + std::to_string(decision.fused_hog_weight) +
+         " but verifier.kind is " + verifier::VerifierKindName(verifier.kind) +
+         ": that rule was fitted with HOG's evidence, which only jointdeep+hog gives (use it, "
+         "or refit the rule for this verifier)");
+  }
   if (detector.max_distance_m > roi.max_distance_m) {
     fail("detector.max_distance_m (" + std::to_string(detector.max_distance_m) +
          ") beyond roi.max_distance_m (" + std::to_string(roi.max_distance_m) +
@@ -246,7 +253,7 @@ ConfigFields BindFields(PipelineConfig* c) {
        "depth difference of ground duplicates (plus 3 sigma of the depth noise)"},
       {"verifier", "kind",
        BindEnum(&c->verifier.kind, &verifier::VerifierKindName, &verifier::ParseVerifierKind),
-       "jointdeep | hog | none"},
+       "jointdeep | hog | none | jointdeep+hog (HOG's score beside jointDeep's)"},
       {"verifier", "candidate_scales", &c->verifier.candidates.scales,
        "candidate heights / box height"},
       {"verifier", "candidate_shifts_x", &c->verifier.candidates.shifts_x, "/ candidate width"},
@@ -267,6 +274,8 @@ ConfigFields BindFields(PipelineConfig* c) {
        "fused: logit(final) = bias + w_d logit(depth) + w_a logit(appearance)"},
       {"decision", "fused_depth_weight", &c->decision.fused_depth_weight, "w_d"},
       {"decision", "fused_appearance_weight", &c->decision.fused_appearance_weight, "w_a"},
+      {"decision", "fused_hog_weight", &c->decision.fused_hog_weight,
+       "w_h: + w_h logit(HOG's probability), with verifier jointdeep+hog"},
       {"decision", "proposal_depth_score", &c->decision.proposal_depth_score,
        "depth evidence of an appearance proposal"},
       {"decision", "accept_threshold", &c->decision.accept_threshold,

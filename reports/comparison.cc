@@ -99,12 +99,13 @@ VariantSpec ParseVariant(const std::string& label) {
   const std::string verifier = plus == std::string::npos ? "none" : label.substr(plus + 1);
   const auto& banks = ComparisonBanks();
   const bool bank_ok = std::find(banks.begin(), banks.end(), bank) != banks.end();
-  const bool verifier_ok = verifier == "jointdeep" || verifier == "hog";
+  const bool verifier_ok =
+      verifier == "jointdeep" || verifier == "hog" || verifier == "jointdeep+hog";
   if (!bank_ok || (plus != std::string::npos && !verifier_ok)) {
     throw std::invalid_argument(
         "variant '" + label +
-        "': expected BANK, BANK+jointdeep, BANK+hog (BANK: rwth-single, single, weighted, "
-        "orientation, distance) or hog-peer");
+        "': expected BANK, BANK+jointdeep, BANK+hog, BANK+jointdeep+hog (BANK: rwth-single, "
+        "single, weighted, orientation, distance) or hog-peer");
   }
   return {label, bank, verifier};
 }

@@ -29,7 +29,9 @@ struct VariantSpec {
 
 // The banks in the comparison's order; "rwth-single" is the predecessor's template.
 const std::vector<std::string>& ComparisonBanks();
-// "weighted" -> {weighted, none}, "weighted+hog" -> {weighted, hog}, "hog-peer". Throws
+// "weighted" -> {weighted, none}, "weighted+hog" -> {weighted, hog}, "weighted+jointdeep+hog"
+// -> {weighted, jointdeep+hog} (both appearance evidences in the fused rule: a config with
+// decision.fused_hog_weight from fit-decision on such runs), "hog-peer". Throws
 // std::invalid_argument naming the label and the accepted forms.
 VariantSpec ParseVariant(const std::string& label);
 // Every bank (rwth-single only when `with_rwth`) without verifier, with jointDeep and with HOG,

@@ -86,9 +86,27 @@ fold() {
       --config "$d/decision_kitti.yaml" --templates "$d/weighted.yaml" \
       --verifier-weights "$d/jointdeep.weights" --out "$d/report_kitti" --save-detections \
       --log-level warn > /dev/null
+  # The jointdeep+hog variant: HOG's score of jointDeep's box as a third evidence, its rule
+  # fitted the same way on the same frames.
+  local jh=(--templates "$d/weighted.yaml" --verifier jointdeep+hog
+            --verifier-weights "$d/jointdeep.weights" --log-level warn)
+  "$bin" run --sequence "$seq" --calib "$calib" --first "$ff" --last "$fl" "${jh[@]}" \
+      --out "$d/fit_bahnhof_hog" > /dev/null
+  "$bin" run --sequence "$pairs/kitti_road_half$kf" --calib "$kitti/calib.txt" \
+      --config "$kitti_config" "${jh[@]}" --out "$d/fit_kitti_hog" > /dev/null
+  "$bin" fit-decision --run "$d/fit_bahnhof_hog" --annotations "$annotations" \
+      --negative-run "$d/fit_kitti_hog" --out "$d/decision_hog.yaml" --log-level warn \
+      | grep -E 'fused_|clamped' | sed 's/^/jointdeep+hog: /'
+  cat "$d/decision_hog.yaml" "$kitti_config" > "$d/decision_hog_kitti.yaml"
+  "$bin" run --sequence "$seq" --calib "$calib" --first "$rf" --last "$rl" "${jh[@]}" \
+      --config "$d/decision_hog.yaml" --out "$d/report_bahnhof_jointdeep_hog" > /dev/null
+  "$bin" run --sequence "$pairs/kitti_road_half$kr" --calib "$kitti/calib.txt" "${jh[@]}" \
+      --config "$d/decision_hog_kitti.yaml" --out "$d/report_kitti_hog" > /dev/null
   for h in 50 100; do
     "$bin" eval --annotations "$annotations" --min-height "$h" \
         --detections "$d/report_bahnhof_jointdeep/detections.idl" --label "weighted+jointdeep" \
+        --detections "$d/report_bahnhof_jointdeep_hog/detections.idl" \
+        --label "weighted+jointdeep+hog" \
         --detections "$d/report_bahnhof_none/detections.idl" --label "weighted" \
         --out "$d/eval_$h" --log-level warn | sed -n '/^run /,$p' | grep -v '^outputs'
   done
@@ -108,6 +126,8 @@ fold() {
   local kept
   kept=$( (grep -o '(' "$d/report_kitti/detections.idl" || true) | wc -l)
   echo "KITTI half $kr (people-free, 5 frames): $kept kept detections (false positives)"
+  kept=$( (grep -o '(' "$d/report_kitti_hog/detections.idl" || true) | wc -l)
+  echo "KITTI half $kr, jointdeep+hog: $kept kept detections"
 }
 
 {

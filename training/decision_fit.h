@@ -18,6 +18,7 @@ struct DecisionSample {
   double depth_score = 0;  // a proposal's is the rule's proposal_depth_score
   double appearance_score = 0;
   bool person = false;
+  double hog_score = -1;  // verifier jointdeep+hog: HOG's probability; < 0 = none
 };
 
 struct DecisionFitOptions {
@@ -30,9 +31,11 @@ struct DecisionFitOptions {
 
 struct DecisionFitResult {
   double bias = 0, depth_weight = 0, appearance_weight = 0;
+  double hog_weight = 0;  // fitted when every sample has a HOG score (prior 0), else 0
   int samples = 0, positives = 0;
   double mean_log_loss = 0;           // of the fitted rule on the samples
   bool depth_weight_clamped = false;  // the fit wanted a negative depth weight; 0 was used
+  bool hog_weight_clamped = false;    // the same for the HOG weight
   int iterations = 0;
 };
 

@@ -31,8 +31,31 @@ VerifierScore Verifier::Score(const cv::Mat& image_bgr, const cv::Rect2d& full_b
       best.best_box = box;
     }
   });
+  if (best.candidates > 0) best.secondary_score = SecondaryScore(image_bgr, best.best_box);
   return best;
 }
+
+namespace {
+
+// jointDeep's score and box, and HOG's score of that box beside it.
+class JointDeepHogVerifier : public Verifier {
+ public:
+  JointDeepHogVerifier(const JointDeepWeights& weights, const CandidateOptions& candidates)
+      : Verifier(candidates), jointdeep_(weights, candidates), hog_(candidates) {}
+  std::string name() const override { return "jointdeep+hog"; }
+  double ScoreBox(const cv::Mat& image_bgr, const cv::Rect2d& box) const override {
+    return jointdeep_.ScoreBox(image_bgr, box);
+  }
+  double SecondaryScore(const cv::Mat& image_bgr, const cv::Rect2d& box) const override {
+    return hog_.ScoreBox(image_bgr, box);
+  }
+
+ private:
+  JointDeepVerifier jointdeep_;
+  HogVerifier hog_;
+};
+
+}  // namespace
 
 void VerifierOptions::Check() const {
   candidates.Check();
@@ -42,7 +65,8 @@ void VerifierOptions::Check() const {
 constexpr common::EnumName<VerifierKind> kVerifierKinds[] = {
     {VerifierKind::kJointDeep, "jointdeep"},
     {VerifierKind::kHog, "hog"},
-    {VerifierKind::kNone, "none"}};
+    {VerifierKind::kNone, "none"},
+    {VerifierKind::kJointDeepHog, "jointdeep+hog"}};
 
 std::string VerifierKindName(VerifierKind kind) { return common::NameOf(kVerifierKinds, kind); }
 
@@ -57,6 +81,9 @@ std::unique_ptr<Verifier> MakeVerifier(const VerifierOptions& options,
   if (options.kind == VerifierKind::kHog) return std::make_unique<HogVerifier>(options.candidates);
   if (weights == nullptr) {
     throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
+  }
+  if (options.kind == VerifierKind::kJointDeepHog) {
+    return std::make_unique<JointDeepHogVerifier>(*weights, options.candidates);
   }
   return std::make_unique<JointDeepVerifier>(*weights, options.candidates);
 }

@@ -12,7 +12,10 @@
 
 namespace stereoped::verifier {
 
-enum class VerifierKind { kJointDeep, kHog, kNone };
+// jointdeep+hog: jointDeep decides the best box and gives the appearance score; OpenCV's HOG
+// scores that box too, a second appearance evidence the fused rule may weigh
+// (DecisionOptions::fused_hog_weight).
+enum class VerifierKind { kJointDeep, kHog, kNone, kJointDeepHog };
 
 struct VerifierOptions {
   // jointdeep (the paper's choice) | hog (OpenCV's people detector, a baseline) | none. Which
@@ -31,7 +34,8 @@ struct VerifierOptions {
   void Check() const;
 };
 
-// "jointdeep" | "hog" | "none"; ParseVerifierKind throws std::invalid_argument naming them.
+// "jointdeep" | "hog" | "none" | "jointdeep+hog"; ParseVerifierKind throws
+// std::invalid_argument naming them.
 std::string VerifierKindName(VerifierKind kind);
 VerifierKind ParseVerifierKind(const std::string& name);
 
@@ -39,6 +43,8 @@ struct VerifierScore {
   double score = 0;     // in [0, 1], higher = more likely a person: the best candidate's
   cv::Rect2d best_box;  // the candidate that scored it, image pixels
   int candidates = 0;   // how many candidates were scored
+  // A second verifier's probability for best_box (jointdeep+hog: HOG's); < 0 when none.
+  double secondary_score = -1;
 };
 
 // Scoring keeps scratch buffers: one verifier per thread.
@@ -59,6 +65,10 @@ class Verifier {
   VerifierScore Score(const cv::Mat& image_bgr, const cv::Rect2d& full_body_box,
                       const CandidateOptions& candidates) const;
   const CandidateOptions& candidates() const { return candidates_; }
+  // A second evidence for the chosen box; -1 (none) unless a verifier combines two.
+  virtual double SecondaryScore(const cv::Mat& /*image_bgr*/, const cv::Rect2d& /*box*/) const {
+    return -1.0;
+  }
 
  private:
   CandidateOptions candidates_;

@@ -179,10 +179,15 @@ TEST(PipelineConfig, OptionsOfTwoStagesAreCheckedTogether) {
             std::string::npos);
   EXPECT_NE(ErrorOf("roi:\n  grid_depth_m: 12\n").find("beyond the occupancy grids"),
             std::string::npos);
+  // A fused rule fitted with HOG's evidence, run without it.
+  EXPECT_NE(ErrorOf("decision:\n  fused_hog_weight: 0.2\n").find("only jointdeep+hog gives"),
+            std::string::npos);
   // Both moved together is a valid configuration.
   const std::string path = MakeTempDir("config") + "/config.yaml";
   WriteText(path, "labeling:\n  object_max_m: 2.4\nroi:\n  min_top_height_m: 1.2\n");
   EXPECT_DOUBLE_EQ(LoadPipelineConfig(path).roi.min_top_height_m, 1.2);
+  WriteText(path, "decision:\n  fused_hog_weight: 0.2\nverifier:\n  kind: jointdeep+hog\n");
+  EXPECT_DOUBLE_EQ(LoadPipelineConfig(path).decision.fused_hog_weight, 0.2);
 }
 
 }  // namespace

@@ -91,6 +91,20 @@ TEST(DecisionRule, FusedScoreIsTheLogisticOfBothEvidences) {
   EXPECT_EQ(DecideWithAppearance(strict, s, a).decision, Decision::kRejectedByVerifier);
 }
 
+// The second appearance evidence adds w_h logit(hog) when there is one and w_h is set.
+TEST(DecisionRule, FusedWeighsASecondAppearanceEvidence) {
+  DecisionOptions o;
+  o.fused_bias = 0.1;
+  o.fused_depth_weight = 0.2;
+  o.fused_appearance_weight = 1.1;
+  const double without = FusedLogit(o, 0.6, 0.7);
+  EXPECT_DOUBLE_EQ(FusedLogit(o, 0.6, 0.7, 0.9), without);  // w_h = 0: ignored
+  o.fused_hog_weight = 0.5;
+  EXPECT_NEAR(FusedLogit(o, 0.6, 0.7, 0.9), without + 0.5 * Logit(0.9), 1e-12);
+  EXPECT_DOUBLE_EQ(FusedLogit(o, 0.6, 0.7, -1), without);  // no second score
+  EXPECT_GT(DecideWithAppearance(o, 0.6, 0.3, 0.99).score, DecideWithAppearance(o, 0.6, 0.3).score);
+}
+
 TEST(DecisionRule, SaturatedAndOutOfRangeScoresStayFinite) {
   const DecisionOptions o = Fused();
   for (double a : {0.0, 1.0, -3.0, 7.0, std::nan("")}) {

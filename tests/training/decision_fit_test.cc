@@ -31,6 +31,32 @@ TEST(DecisionFit, RecoversTheWeightsOfALogisticModel) {
   EXPECT_EQ(fit.samples, 20000);
 }
 
+// With a second appearance evidence (verifier jointdeep+hog) on every sample, its weight is
+// fitted too; without it on every sample, it stays 0.
+TEST(DecisionFit, RecoversTheWeightOfASecondAppearanceEvidence) {
+  const double bias = -0.5, w_d = 0.3, w_a = 1.0, w_h = 0.8;
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> logit(0.0, 2.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<DecisionSample> samples;
+  for (int i = 0; i < 20000; ++i) {
+    const double d = logit(rng), a = logit(rng), h = logit(rng);
+    const double p = pipeline::Sigmoid(bias + w_d * d + w_a * a + w_h * h);
+    samples.push_back(
+        {pipeline::Sigmoid(d), pipeline::Sigmoid(a), u(rng) < p, pipeline::Sigmoid(h)});
+  }
+  DecisionFitOptions options;
+  options.l2 = 1e-3;
+  const DecisionFitResult fit = FitDecision(samples, options);
+  EXPECT_NEAR(fit.bias, bias, 0.08);
+  EXPECT_NEAR(fit.depth_weight, w_d, 0.05);
+  EXPECT_NEAR(fit.appearance_weight, w_a, 0.07);
+  EXPECT_NEAR(fit.hog_weight, w_h, 0.07);
+  EXPECT_DOUBLE_EQ(ApplyFit(pipeline::DecisionOptions{}, fit).fused_hog_weight, fit.hog_weight);
+  samples.back().hog_score = -1;  // one sample without: no second evidence is fitted
+  EXPECT_DOUBLE_EQ(FitDecision(samples, options).hog_weight, 0.0);
+}
+
 TEST(DecisionFit, SeparableCandidatesKeepABoundaryInTheGapAndFiniteWeights) {
   // People at appearance 0.9-0.99, background at 0.0001-0.01: any boundary in between separates
   // them; the prior keeps the weights finite and the boundary inside the gap.

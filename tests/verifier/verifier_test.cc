@@ -184,6 +184,31 @@ TEST(JointDeepVerifier, ScoresAwkwardBoxesInRange) {
   EXPECT_THROW(verifier.Score(cv::Mat(), cv::Rect2d(0, 0, 10, 30)), std::invalid_argument);
 }
 
+// jointdeep+hog: jointDeep's score and box, and HOG's score of that box as the second evidence;
+// the plain verifiers give none.
+TEST(JointDeepHogVerifier, HogScoresTheBoxJointDeepChose) {
+  JointDeepWeights w;
+  w.params = InitialParams(w.arch, 5);
+  VerifierOptions o;
+  o.kind = VerifierKind::kJointDeepHog;
+  const std::unique_ptr<Verifier> both = MakeVerifier(o, &w);
+  ASSERT_NE(both, nullptr);
+  EXPECT_EQ(both->name(), "jointdeep+hog");
+  const JointDeepVerifier jointdeep(w, o.candidates);
+  const HogVerifier hog(o.candidates);
+  const cv::Mat image = RandomImage(240, 320, CV_8UC3, 9);
+  const cv::Rect2d box(100, 50, 40, 120);
+  const VerifierScore s = both->Score(image, box);
+  const VerifierScore j = jointdeep.Score(image, box);
+  EXPECT_NEAR(s.score, j.score, 1e-9);
+  EXPECT_EQ(s.best_box, j.best_box);
+  EXPECT_NEAR(s.secondary_score, hog.ScoreBox(image, s.best_box), 1e-9);
+  EXPECT_LT(j.secondary_score, 0);
+  EXPECT_LT(hog.Score(image, box).secondary_score, 0);
+  EXPECT_EQ(ParseVerifierKind("jointdeep+hog"), VerifierKind::kJointDeepHog);
+  EXPECT_THROW(MakeVerifier(o, nullptr), std::invalid_argument);  // it needs the weights
+}
+
 // The stock HOG detector on an INRIA test image: the annotated person outscores the
 // background windows of the same size around it.
 TEST(HogVerifier, PersonOutscoresBackground) {
