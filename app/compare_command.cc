@@ -21,19 +21,19 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
+#include "detector/template_bank_io.h"
 #include "eval/evaluation.h"
 #include "io/annotated_frames.h"
 #include "io/data_dirs.h"
 #include "io/idl.h"
-#include "io/jointdeep_weights_io.h"
 #include "io/output_files.h"
 #include "io/rig_io.h"
-#include "io/template_bank_io.h"
 #include "pipeline/pipeline_config.h"
 #include "reports/comparison.h"
 #include "reports/plot.h"
 #include "reports/study_plot.h"
 #include "training/bank_training.h"
+#include "verifier/jointdeep_weights_io.h"
 #include "verifier/verifier.h"
 
 namespace stereoped::app {
@@ -230,7 +230,7 @@ std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
     const std::string& label = run.label;
     const fs::path dir = out_dir / "k_study" / ("orientation_k" + std::to_string(k));
     fs::create_directories(dir);
-    WriteFileAtomically((dir / "bank.yaml").string(), io::TemplateBankText(bank));
+    WriteFileAtomically((dir / "bank.yaml").string(), detector::TemplateBankText(bank));
     // The trainer's silhouette of a single cluster is 0 by convention; it is undefined.
     const double silhouette = k >= 2 && !bank.silhouette_scores.empty()
                                   ? bank.silhouette_scores.front().second
@@ -321,14 +321,15 @@ int Compare(CompareArgs args, const std::string& command_line) {
   bool needs_jointdeep = args.soft_threshold_study;
   for (const VariantSpec& s : specs) {
     if (s.bank != "hog-peer" && !banks.count(s.bank))
-      banks[s.bank] = io::ReadAnyTemplateBank(BankPath(args, s.bank));
+      banks[s.bank] = detector::ReadAnyTemplateBank(BankPath(args, s.bank));
     needs_jointdeep |= s.verifier == "jointdeep" || s.verifier == "jointdeep+hog";
   }
   if (args.soft_threshold_study && !banks.count("weighted")) {
-    banks["weighted"] = io::ReadAnyTemplateBank(BankPath(args, "weighted"));
+    banks["weighted"] = detector::ReadAnyTemplateBank(BankPath(args, "weighted"));
   }
   if (needs_jointdeep) {
-    io::ReadJointDeepWeights(args.verifier_weights);  // a bad weights file fails here, not midway
+    verifier::ReadJointDeepWeights(
+        args.verifier_weights);  // a bad weights file fails here, not midway
   }
   if (banks.count("rwth-single")) {
     // The predecessor's template comes with raw distances: calibrated on the compared frames the

@@ -24,6 +24,8 @@
 #include "app/commands.h"
 #include "app/run_health.h"
 #include "app/subcommand.h"
+#include "common/text_file.h"
+#include "detector/template_bank_io.h"
 #include "eval/miss_attribution.h"
 #include "io/data_dirs.h"
 #include "io/idl.h"
@@ -33,7 +35,6 @@
 #include "io/rig_io.h"
 #include "io/run_folder.h"
 #include "io/sequence.h"
-#include "io/template_bank_io.h"
 #include "pipeline/config_fields.h"
 #include "pipeline/frame_loop.h"
 #include "pipeline/frame_record.h"
@@ -167,7 +168,7 @@ nlohmann::json ArgsJson(const RunArgs& a) {
 RunArgs ArgsFromRunJson(const std::string& path, const RunArgs& caller) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(io::ReadTextFile(path));
+    j = nlohmann::json::parse(common::ReadTextFile(path));
     const nlohmann::json& a = j.at("args");
     RunArgs r;
     r.out = caller.out;
@@ -257,7 +258,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   if (config.ground.mode == groundplane::GroundMode::kFixed) {
     const std::string text = !args.config_text.empty() ? args.config_text
                              : args.config.empty()     ? std::string()
-                                                       : io::ReadTextFile(args.config);
+                                                       : common::ReadTextFile(args.config);
     if (!pipeline::YamlSetsField(text, "ground", "camera_height_m")) {
       spdlog::warn(
           "fixed ground plane without a camera height: using the default {:.2f} m, pitch {:.1f}, "
@@ -289,7 +290,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
     spdlog::info("calibration {} (found beside the frames)", args.calib);
   }
   const calib::StereoRig rig = io::ReadStereoRig(args.calib);
-  const detector::TemplateBank bank = io::ReadAnyTemplateBank(args.templates);
+  const detector::TemplateBank bank = detector::ReadAnyTemplateBank(args.templates);
   std::map<std::string, std::vector<IdlBox>> annotated;
   if (!args.annotations.empty()) {
     for (IdlFrame& f : ReadIdlFile(args.annotations)) annotated[f.name] = std::move(f.boxes);

@@ -13,12 +13,12 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
+#include "detector/template_bank_io.h"
 #include "io/annotated_frames.h"
 #include "io/idl.h"
 #include "io/output_files.h"
 #include "io/rig_io.h"
 #include "io/sequence.h"
-#include "io/template_bank_io.h"
 #include "pipeline/pipeline_config.h"
 #include "training/bank_training.h"
 #include "training/template_training.h"
@@ -73,7 +73,7 @@ int Train(const TrainArgs& args, const std::string& command_line) {
   // The bank's folder is created if missing (training takes minutes; failing after them is worse).
   const std::filesystem::path parent = std::filesystem::path(args.out).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
-  WriteFileAtomically(args.out, io::TemplateBankText(bank));
+  WriteFileAtomically(args.out, detector::TemplateBankText(bank));
   std::cout << "trained a " << args.kind << " bank from " << trained.crops << " crops:\n";
   for (const detector::DepthTemplate& t : bank.templates) {
     std::cout << "  template '" << t.label << "': " << t.samples << " samples\n";

@@ -20,7 +20,6 @@
 #include "app/subcommand.h"
 #include "eval/binary_metrics.h"
 #include "io/data_dirs.h"
-#include "io/jointdeep_weights_io.h"
 #include "io/output_files.h"
 #include "training/jointdeep_trainer.h"
 #include "training/verifier_figures.h"
@@ -28,6 +27,7 @@
 #include "verifier/hog_verifier.h"
 #include "verifier/jointdeep_network.h"
 #include "verifier/jointdeep_weights.h"
+#include "verifier/jointdeep_weights_io.h"
 
 namespace stereoped::app {
 using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
@@ -137,7 +137,7 @@ int Train(const TrainVerifierArgs& args) {
   });
   std::optional<verifier::JointDeepNetwork> other;
   if (!args.compare_weights.empty()) {
-    const verifier::JointDeepWeights w = io::ReadJointDeepWeights(args.compare_weights);
+    const verifier::JointDeepWeights w = verifier::ReadJointDeepWeights(args.compare_weights);
     other.emplace(w.arch, w.params);
     scorers.emplace_back("jointDeep of " + args.compare_weights, [&](const VerifierSampleData& d) {
       return training::EvaluateJointDeep(*other, d).probabilities;
@@ -207,7 +207,7 @@ int Train(const TrainVerifierArgs& args) {
   t["validation_auc"] = Fixed(result.best.validation_auc, 4);
   t["hog_validation_auc"] = Fixed(hog_auc, 4);
   t["training_seconds"] = Fixed(result.seconds, 0);
-  WriteFileAtomically(args.out, io::JointDeepWeightsText(weights));
+  WriteFileAtomically(args.out, verifier::JointDeepWeightsText(weights));
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "best epoch " << result.best_epoch << " of " << args.trainer.epochs

@@ -7,11 +7,11 @@
 
 #include "benchmarks/bahnhof_depth.h"
 #include "detector/roi_extractor.h"
+#include "detector/template_bank_io.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
 #include "io/data_dirs.h"
-#include "io/template_bank_io.h"
 #include "stereo/rectifier.h"
 
 namespace stereoped::detector {

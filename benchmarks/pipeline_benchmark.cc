@@ -16,10 +16,10 @@
 #include <vector>
 
 #include "benchmarks/bench_data.h"
+#include "detector/template_bank_io.h"
 #include "io/data_dirs.h"
 #include "io/image_file.h"
 #include "io/rig_io.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/pipeline_config.h"
 
@@ -87,7 +87,7 @@ FramePipeline DefaultPipeline() {
   rig.image_size = cv::Size(640, 480);
   const std::string data = stereoped::io::ProjectDataDir();
   return FramePipeline(PipelineConfig{}, rig,
-                       io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                       detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                        data + "/verifier/jointdeep.weights");
 }
 
@@ -143,7 +143,8 @@ void BM_CameraResolution(benchmark::State& state) {
     config.disparity.num_disparities_px = 128 * static_cast<int>(scale);
   }
   const std::string data = stereoped::io::ProjectDataDir();
-  FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+  FramePipeline pipeline(config, rig,
+                         detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");
   std::vector<StereoImages> frames = BahnhofFrames();
   for (StereoImages& f : frames) {

@@ -2,7 +2,8 @@
 # OpenCV modules that are loaded only when used (opencv_extras.h says why), and the grid filters
 # the labeller and the ROI extractor run without allocating (grid_filters.h, grid_components.h),
 # the STEREOPED_CPU switch of the hot loops' instruction-set paths (cpu_paths.h), and the
-# allocator setting the programs start with (memory_reuse.h).
+# allocator setting the programs start with (memory_reuse.h), and the file and YAML-field readers
+# of every file format (text_file.h, yaml_text.h).
 stereoped_add_library(stereoped_common
   SOURCES
     options_check.cc
@@ -11,7 +12,9 @@ stereoped_add_library(stereoped_common
     grid_components.cc
     cpu_paths.cc
     memory_reuse.cc
-  PUBLIC_DEPS opencv_core
+    text_file.cc
+    yaml_text.cc
+  PUBLIC_DEPS opencv_core yaml-cpp
   PRIVATE_DEPS opencv_imgproc ${CMAKE_DL_LIBS})
 
 # The module itself: OpenCV's videoio and ximgproc behind common/opencv_extras_api.h. In the

@@ -1,6 +1,7 @@
 # Every file format and source: rig files (ETH proto / cam*.cal, KITTI calib.txt, OpenCV YAML),
-# stereo sequences, .idl and PASCAL annotations, template banks, KITTI disparity PNGs, run
-# records, atomic output files.
+# stereo sequences, .idl and PASCAL annotations, KITTI disparity PNGs, run records, atomic output
+# files. The template bank and the jointDeep weights files are read beside their types
+# (detector/template_bank_io.h, verifier/jointdeep_weights_io.h).
 stereoped_add_library(stereoped_io
   SOURCES
     number_parsing.cc
@@ -22,14 +23,11 @@ stereoped_add_library(stereoped_io
     frame_source.cc
     prefetching_source.cc
     run_records.cc
-    template_bank_io.cc
-    yaml_text.cc
     kitti_disparity_io.cc
     data_dirs.cc
-    jointdeep_weights_io.cc
     manifest.cc
     pose_file.cc
-  PUBLIC_DEPS stereoped_calib stereoped_detector stereoped_verifier opencv_core
+  PUBLIC_DEPS stereoped_calib opencv_core
   PRIVATE_DEPS stereoped_common opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp nlohmann_json::nlohmann_json
     Threads::Threads)
 

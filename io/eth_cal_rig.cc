@@ -3,6 +3,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/text_file.h"
 #include "io/number_parsing.h"
 #include "io/rig_io.h"
 
@@ -11,7 +12,7 @@ using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
 namespace {
 
 std::vector<double> ReadNumbers(const std::string& path) {
-  std::istringstream in(ReadTextFile(path));
+  std::istringstream in(common::ReadTextFile(path));
   std::vector<double> numbers;
   std::string word;
   while (in >> word) {

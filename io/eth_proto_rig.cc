@@ -1,3 +1,4 @@
+#include "common/text_file.h"
 #include "io/rig_io.h"
 #include "io/text_proto.h"
 
@@ -38,7 +39,7 @@ void ReadPose(const TextProto& proto, const std::string& name, cv::Matx33d* R, c
 }  // namespace
 
 StereoRig ReadEthProtoRig(const std::string& path) {
-  const TextProto proto(ReadTextFile(path), path);
+  const TextProto proto(common::ReadTextFile(path), path);
   StereoRig rig;
   rig.source = path;
   rig.left = ReadCamera(proto, "left_camera");

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text_file.h"
 #include "io/rig_io.h"
 
 namespace stereoped::io {
@@ -123,7 +124,7 @@ std::vector<IdlFrame> ParseIdl(const std::string& text, const std::string& sourc
 }
 
 std::vector<IdlFrame> ReadIdlFile(const std::string& path) {
-  return ParseIdl(io::ReadTextFile(path), path);
+  return ParseIdl(common::ReadTextFile(path), path);
 }
 
 std::string IdlLine(const IdlFrame& frame, bool with_scores) {

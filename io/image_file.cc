@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <stdexcept>
 
+#include "common/text_file.h"
 #include "io/rig_io.h"
 
 namespace stereoped::io {
@@ -14,7 +15,7 @@ cv::Mat ReadImage(const std::string& path, ImageMode mode) {
     throw std::invalid_argument(path + ": " +
                                 (fs::exists(path, ec) ? "not a regular file" : "no such file"));
   }
-  const std::string bytes = io::ReadTextFile(path);
+  const std::string bytes = common::ReadTextFile(path);
   if (bytes.empty()) throw std::invalid_argument(path + ": empty file (0 bytes)");
   return DecodeImage(bytes, mode, path);
 }

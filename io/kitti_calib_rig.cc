@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "common/text_file.h"
 #include "io/number_parsing.h"
 #include "io/rig_io.h"
 
@@ -14,7 +15,7 @@ namespace {
 // "NAME: 12 numbers" lines; other lines (R0_rect, Tr_velo_to_cam, blank) are kept or ignored.
 std::map<std::string, std::vector<double>> ReadKittiMatrices(const std::string& path) {
   std::map<std::string, std::vector<double>> matrices;
-  std::istringstream lines(ReadTextFile(path));
+  std::istringstream lines(common::ReadTextFile(path));
   std::string line;
   int line_number = 0;
   while (std::getline(lines, line)) {

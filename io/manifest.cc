@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text_file.h"
 #include "io/rig_io.h"
 
 namespace stereoped::io {
@@ -57,7 +58,7 @@ std::string SourceKindName(SourceKind kind) {
 }
 
 Manifest ReadManifest(const std::string& path, const std::string& out_root) {
-  const std::string text = ReadTextFile(path);
+  const std::string text = common::ReadTextFile(path);
   Manifest m;
   std::error_code ec;
   m.path = fs::absolute(path, ec).string();

@@ -6,8 +6,9 @@
 #include <opencv2/core.hpp>
 #include <stdexcept>
 
+#include "common/text_file.h"
+#include "common/yaml_text.h"
 #include "io/rig_io.h"
-#include "io/yaml_text.h"
 
 namespace stereoped::io {
 using namespace stereoped::calib;  // NOLINT(google-build-using-namespace)
@@ -18,7 +19,7 @@ namespace {
 
 cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::string& key,
                    int rows, int cols_min, int cols_max) {
-  const YAML::Node node = RequiredField(root, path, key);
+  const YAML::Node node = common::RequiredField(root, path, key);
   const std::string where = path + ": field " + key;
   if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"] ||
       !node["data"].IsSequence()) {
@@ -38,7 +39,7 @@ cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::s
   }
   cv::Mat m(r, c, CV_64F);
   for (int i = 0; i < r * c; ++i)
-    m.at<double>(i / c, i % c) = ScalarField<double>(data[i], path, key);
+    m.at<double>(i / c, i % c) = common::ScalarField<double>(data[i], path, key);
   if (m.rows == 1 && rows != 1 && m.total() == static_cast<size_t>(rows) * cols_min) {
     m = m.reshape(1, rows);
   }
@@ -53,7 +54,7 @@ cv::Mat ReadMatrix(const YAML::Node& root, const std::string& path, const std::s
 }
 
 int ReadInt(const YAML::Node& root, const std::string& path, const std::string& key) {
-  const YAML::Node node = RequiredField(root, path, key);
+  const YAML::Node node = common::RequiredField(root, path, key);
   int value = 0;
   if (!node.IsScalar() || !YAML::convert<int>::decode(node, value)) {
     throw std::invalid_argument(path + ": field " + key + " is not an integer");
@@ -73,10 +74,10 @@ constexpr const char* kAcceptedKeys =
     "formats: an ETH .proto.txt, ETH cam1.cal + cam2.cal, a KITTI calib.txt";
 
 YAML::Node LoadYamlMapping(const std::string& path) {
-  const std::string text = ReadTextFile(path);
+  const std::string text = common::ReadTextFile(path);
   YAML::Node root;
   try {
-    root = YAML::Load(WithoutYaml10Header(text));
+    root = YAML::Load(common::WithoutYaml10Header(text));
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ":" + std::to_string(e.mark.line + 1) +
                                 ": not readable YAML (" + e.msg + ")");

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/text_file.h"
 #include "io/number_parsing.h"
 #include "io/rig_io.h"
 
@@ -27,7 +28,7 @@ std::optional<cv::Matx44d> PoseFile::PoseOf(const FrameInfo& frame) const {
 }
 
 PoseFile ReadPoseFile(const std::string& path) {
-  const std::string text = ReadTextFile(path);
+  const std::string text = common::ReadTextFile(path);
   PoseFile f;
   f.path = path;
   std::istringstream in(text);

@@ -52,7 +52,4 @@ bool LooksLikeKittiCalib(const std::string& text);
 // P0:..P3: lines -> KITTI calib.txt, the colour pair (P2/P3) when present, else the gray one.
 calib::StereoRig ReadStereoRig(const std::string& path);
 
-// The whole file as a string; throws naming the file when it cannot be read.
-std::string ReadTextFile(const std::string& path);
-
 }  // namespace stereoped::io

@@ -2,7 +2,7 @@
 
 #include <stdexcept>
 
-#include "io/jointdeep_weights_io.h"
+#include "verifier/jointdeep_weights_io.h"
 
 namespace stereoped::pipeline {
 
@@ -17,7 +17,7 @@ BackEnd::BackEnd(const PipelineConfig& config, std::optional<detector::TemplateB
     if (verifier_weights.empty()) {
       throw std::invalid_argument("the jointdeep verifier needs a weights file (none given)");
     }
-    const verifier::JointDeepWeights weights = io::ReadJointDeepWeights(verifier_weights);
+    const verifier::JointDeepWeights weights = verifier::ReadJointDeepWeights(verifier_weights);
     verifier_ = verifier::MakeVerifier(config.verifier, &weights);
   } else {
     verifier_ = verifier::MakeVerifier(config.verifier, nullptr);

@@ -3,7 +3,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "io/rig_io.h"
+#include "common/text_file.h"
 
 namespace stereoped::pipeline {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -11,7 +11,6 @@ using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
 
 void PipelineConfig::Check() const {
   rectifier.Check();
@@ -308,7 +307,7 @@ ConfigFields BindFields(PipelineConfig* c) {
 }
 
 PipelineConfig LoadPipelineConfig(const std::string& path) {
-  return ParsePipelineConfig(io::ReadTextFile(path), path);
+  return ParsePipelineConfig(common::ReadTextFile(path), path);
 }
 
 PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source) {

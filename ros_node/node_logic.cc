@@ -6,10 +6,10 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "detector/template_bank_io.h"
 #include "io/data_dirs.h"
 #include "io/rig_io.h"
 #include "io/ros_image.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_record.h"
 #include "reports/visualization.h"
 
@@ -34,7 +34,7 @@ NodeLogic::NodeLogic(const NodeOptions& options) : options_(options) {
   const std::string weights = options_.verifier_weights.empty()
                                   ? io::ProjectDataDir() + "/verifier/jointdeep.weights"
                                   : options_.verifier_weights;
-  bank_ = io::ReadAnyTemplateBank(templates);
+  bank_ = detector::ReadAnyTemplateBank(templates);
   weights_ = weights;
   // A rig without an image size learns it from the first pair (as `run` does).
   if (!rig_.image_size.empty()) {

@@ -3,10 +3,10 @@
 #include <optional>
 #include <stdexcept>
 
+#include "detector/template_bank_io.h"
 #include "io/data_dirs.h"
 #include "io/rig_io.h"
 #include "io/sequence.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/timing.h"
 
@@ -37,7 +37,7 @@ Detector::Detector(const calib::StereoRig& rig, const DetectorOptions& options)
   if (impl_->options.verifier_weights_path.empty()) {
     impl_->options.verifier_weights_path = data + "/verifier/jointdeep.weights";
   }
-  impl_->bank = io::ReadAnyTemplateBank(impl_->options.templates_path);
+  impl_->bank = detector::ReadAnyTemplateBank(impl_->options.templates_path);
   if (!impl_->rig.image_size.empty()) {
     impl_->pipeline = std::make_unique<pipeline::FramePipeline>(
         impl_->options.config, impl_->rig, impl_->bank, impl_->options.verifier_weights_path);

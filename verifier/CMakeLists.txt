@@ -1,4 +1,4 @@
-# The verifier stage: jointDeep (network, weights file) and OpenCV's HOG baseline.
+# The verifier stage: jointDeep (network, weights and their file) and OpenCV's HOG baseline.
 stereoped_add_library(stereoped_verifier
   SOURCES
     jointdeep_architecture.cc
@@ -17,6 +17,7 @@ stereoped_add_library(stereoped_verifier
     verifier.cc
     jointdeep_verifier.cc
     hog_verifier.cc
+    jointdeep_weights_io.cc
   PUBLIC_DEPS opencv_core
   PRIVATE_DEPS stereoped_common Eigen3::Eigen opencv_imgproc opencv_objdetect)
 

@@ -1,6 +1,6 @@
 #pragma once
 // A trained jointDeep network: its shapes, its parameters, the input normalisation it was trained
-// with and how it was trained. The weights file format is io/jointdeep_weights_io.h.
+// with and how it was trained. The weights file format is verifier/jointdeep_weights_io.h.
 
 #include <map>
 #include <string>

@@ -76,7 +76,7 @@ class Verifier {
 
 struct JointDeepWeights;
 // The verifier `options.kind` names; nullptr for "none". jointdeep needs `weights` (read by
-// io::ReadJointDeepWeights; throws std::invalid_argument without); hog ignores them.
+// verifier::ReadJointDeepWeights; throws std::invalid_argument without); hog ignores them.
 std::unique_ptr<Verifier> MakeVerifier(const VerifierOptions& options,
                                        const JointDeepWeights* weights);
 

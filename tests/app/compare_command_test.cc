@@ -8,11 +8,11 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "detector/template_bank_io.h"
 #include "eval/evaluation.h"
 #include "io/annotated_frames.h"
 #include "io/idl.h"
 #include "io/rig_io.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_loop.h"
 #include "pipeline/pipeline_config.h"
 #include "reports/comparison.h"
@@ -199,9 +199,9 @@ TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
       DataPath(kBahnhofPairs), 1, 2, annotations, DataPath(kBahnhofAnnotations));
   const calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   const detector::TemplateBank weighted =
-      io::ReadAnyTemplateBank(stereoped::testing::ProjectDataPath("templates/weighted.yaml"));
-  const detector::TemplateBank orientation =
-      io::ReadAnyTemplateBank(stereoped::testing::ProjectDataPath("templates/orientation.yaml"));
+      detector::ReadAnyTemplateBank(stereoped::testing::ProjectDataPath("templates/weighted.yaml"));
+  const detector::TemplateBank orientation = detector::ReadAnyTemplateBank(
+      stereoped::testing::ProjectDataPath("templates/orientation.yaml"));
   const std::string weights = stereoped::testing::ProjectDataPath("verifier/jointdeep.weights");
   pipeline::PipelineConfig none, jointdeep, paper_low, paper_high;
   none.verifier.kind = verifier::VerifierKind::kNone;

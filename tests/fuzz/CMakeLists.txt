@@ -10,9 +10,9 @@ set(STEREOPED_FUZZ_DEPS_eth_cal_rig stereoped_io)
 set(STEREOPED_FUZZ_DEPS_opencv_yaml_rig stereoped_io)
 set(STEREOPED_FUZZ_DEPS_idl stereoped_io)
 set(STEREOPED_FUZZ_DEPS_config stereoped_pipeline)
-set(STEREOPED_FUZZ_DEPS_template_bank stereoped_io)
-set(STEREOPED_FUZZ_DEPS_predecessor_template stereoped_io)
-set(STEREOPED_FUZZ_DEPS_jointdeep_weights stereoped_io)
+set(STEREOPED_FUZZ_DEPS_template_bank stereoped_detector)
+set(STEREOPED_FUZZ_DEPS_predecessor_template stereoped_detector)
+set(STEREOPED_FUZZ_DEPS_jointdeep_weights stereoped_verifier)
 
 # Each target's entry point is compiled once, for its fuzzer and for its corpus replay; the
 # replay's test is compiled once for all targets (the corpus folder comes from the environment).

@@ -4,9 +4,10 @@
 
 #include <string>
 
+#include "common/text_file.h"
+#include "detector/template_bank_io.h"
 #include "io/idl.h"
 #include "io/rig_io.h"
-#include "io/template_bank_io.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped {
@@ -38,7 +39,7 @@ std::string SmallBankText() {
   t.weight = cv::Mat(8, 8, CV_32F, cv::Scalar(0.5));
   t.label = "all";
   bank.templates = {t};
-  return io::TemplateBankText(bank);
+  return detector::TemplateBankText(bank);
 }
 
 // predecessor_template: x_size * y_size overflowed int (UBSan: signed integer overflow).
@@ -46,7 +47,7 @@ TEST(FuzzFindings, HugePredecessorSizeIsAnErrorNotAnOverflow) {
   const std::string msg =
       ErrorOf("upper_body_template.yaml",
               "upper_body_detector: {x_size: 65536, y_size: 65536, upper_body_template: [1]}",
-              [](const std::string& p) { io::ReadPredecessorTemplate(p); });
+              [](const std::string& p) { detector::ReadPredecessorTemplate(p); });
   EXPECT_NE(msg.find("x_size * y_size = 4294967296 numbers"), std::string::npos) << msg;
 }
 
@@ -65,7 +66,7 @@ TEST(FuzzFindings, TemplateBankParserErrorsAreNamed) {
   ASSERT_NE(at, std::string::npos) << text;
   text.replace(at, 7, "rows: [8");
   const std::string msg =
-      ErrorOf("bank.yaml", text, [](const std::string& p) { io::ReadTemplateBank(p); });
+      ErrorOf("bank.yaml", text, [](const std::string& p) { detector::ReadTemplateBank(p); });
   EXPECT_NE(msg.find("not a readable template bank"), std::string::npos) << msg;
   EXPECT_NE(msg.find("line "), std::string::npos) << msg;
 }
@@ -78,7 +79,7 @@ TEST(FuzzFindings, HugeDeclaredMatricesAreRejectedBeforeAllocation) {
   ASSERT_NE(rows, std::string::npos);
   bank.replace(rows, 7, "rows: 2000000000");
   std::string msg =
-      ErrorOf("bank.yaml", bank, [](const std::string& p) { io::ReadTemplateBank(p); });
+      ErrorOf("bank.yaml", bank, [](const std::string& p) { detector::ReadTemplateBank(p); });
   EXPECT_NE(msg.find("mean is 8x2000000000, expected 8x8"), std::string::npos) << msg;
 
   calib::StereoRig rig;
@@ -103,14 +104,14 @@ TEST(FuzzFindings, CorruptBase64InATemplateBankIsNamed) {
   const size_t data = text.find_first_of("\"|", block) + 2;
   text.insert(text.find_first_not_of(" \n", data) + 4, "\xff%");
   std::string msg =
-      ErrorOf("bank.yaml", text, [](const std::string& p) { io::ReadTemplateBank(p); });
+      ErrorOf("bank.yaml", text, [](const std::string& p) { detector::ReadTemplateBank(p); });
   EXPECT_NE(msg.find("mean: data is not base64 binary"), std::string::npos) << msg;
-  EXPECT_NO_THROW(io::ParseTemplateBank(SmallBankText(), "good"));
+  EXPECT_NO_THROW(detector::ParseTemplateBank(SmallBankText(), "good"));
   // The OpenCV-written corpus inputs that hung FileStorage fail with a message, at once.
   for (const char* name : {"timeout-base64.yaml", "timeout-base64-header.yaml"}) {
     const std::string path = std::string(STEREOPED_FUZZ_CORPUS_DIR) + "/template_bank/" + name;
-    msg = ErrorOf(name, io::ReadTextFile(path),
-                  [](const std::string& p) { io::ReadTemplateBank(p); });
+    msg = ErrorOf(name, common::ReadTextFile(path),
+                  [](const std::string& p) { detector::ReadTemplateBank(p); });
     EXPECT_NE(msg.find(name), std::string::npos) << msg;
   }
 }

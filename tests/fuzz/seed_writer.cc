@@ -10,11 +10,11 @@
 #include <opencv2/imgproc.hpp>
 #include <string>
 
-#include "io/jointdeep_weights_io.h"
+#include "detector/template_bank_io.h"
 #include "io/rig_io.h"
-#include "io/template_bank_io.h"
 #include "tests/verifier/tiny_network.h"
 #include "verifier/jointdeep_weights.h"
+#include "verifier/jointdeep_weights_io.h"
 
 namespace {
 using namespace stereoped;
@@ -57,21 +57,21 @@ int main(int argc, char** argv) {
   detector::TemplateBank single;
   single.templates = {Template(8, 1.0f, false)};
   single.training_config = "fuzz seed";
-  Write(dir + "/template_bank/single.yaml", io::TemplateBankText(single));
+  Write(dir + "/template_bank/single.yaml", detector::TemplateBankText(single));
   detector::TemplateBank weighted = single;
   weighted.kind = detector::TemplateKind::kWeighted;
   weighted.templates = {Template(8, 1.0f, true)};
-  Write(dir + "/template_bank/weighted.yaml", io::TemplateBankText(weighted));
+  Write(dir + "/template_bank/weighted.yaml", detector::TemplateBankText(weighted));
   detector::TemplateBank distance = single;
   distance.kind = detector::TemplateKind::kDistance;
   distance.templates = {Template(8, 1.0f, false), Template(8, 0.9f, false)};
   distance.range_edges_m = {0.0, 4.0, std::numeric_limits<double>::infinity()};
-  Write(dir + "/template_bank/distance.yaml", io::TemplateBankText(distance));
+  Write(dir + "/template_bank/distance.yaml", detector::TemplateBankText(distance));
   detector::TemplateBank orientation = distance;
   orientation.kind = detector::TemplateKind::kOrientation;
   orientation.range_edges_m.clear();
   orientation.silhouette_scores = {{2, 0.4}, {3, 0.35}};
-  Write(dir + "/template_bank/orientation.yaml", io::TemplateBankText(orientation));
+  Write(dir + "/template_bank/orientation.yaml", detector::TemplateBankText(orientation));
 
   verifier::JointDeepWeights w;
   w.arch = verifier::testing::TinyArchitecture();
@@ -79,6 +79,6 @@ int main(int argc, char** argv) {
   w.input.cols = w.arch.input_cols;
   w.params = verifier::InitialParams(w.arch, 7);
   w.training["epochs"] = "9";
-  Write(dir + "/jointdeep_weights/tiny.txt", io::JointDeepWeightsText(w));
+  Write(dir + "/jointdeep_weights/tiny.txt", verifier::JointDeepWeightsText(w));
   return 0;
 }

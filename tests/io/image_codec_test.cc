@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "common/text_file.h"
 #include "io/rig_io.h"
 #include "tests/support/test_data.h"
 
@@ -84,7 +85,7 @@ TEST(ImageCodec, PngsOfTheDataDecodeAsOpenCvDecodesThem) {
   // Every 4th, sorted by path: each dataset's frames, and KITTI's 16-bit disparity maps.
   for (size_t i = 0; i < pngs.size(); i += 4) {
     const std::string& path = pngs[i];
-    const std::string bytes = ReadTextFile(path);
+    const std::string bytes = common::ReadTextFile(path);
     ExpectSameAsOpenCv(bytes, path);
     sixteen_bit += DecodeImage(bytes, ImageMode::kUnchanged, path).depth() == CV_16U;
   }
@@ -95,12 +96,13 @@ TEST(ImageCodec, PpmsOfTheDataDecodeAsOpenCvDecodesThem) {
   STEREOPED_REQUIRE_DATA("mit_pedestrian_crops");
   const std::vector<std::string> ppms = FilesEndingIn(testing::DataRoot(), ".ppm");
   ASSERT_GE(ppms.size(), 20u);
-  for (size_t i = 0; i < ppms.size(); i += 16) ExpectSameAsOpenCv(ReadTextFile(ppms[i]), ppms[i]);
+  for (size_t i = 0; i < ppms.size(); i += 16)
+    ExpectSameAsOpenCv(common::ReadTextFile(ppms[i]), ppms[i]);
   // And a grey one, written by OpenCV.
   std::vector<uchar> pgm;
   ASSERT_TRUE(cv::imencode(".pgm", Pattern(19, 23, CV_8UC1), pgm));
   ExpectSameAsOpenCv(Bytes(pgm), "pgm");
-  const std::string ppm = ReadTextFile(ppms.front());
+  const std::string ppm = common::ReadTextFile(ppms.front());
   EXPECT_NE(WhatFails(ppm.substr(0, ppm.size() - 1)).find("(the file ends early (truncated))"),
             std::string::npos);
 }
@@ -110,7 +112,8 @@ TEST(ImageCodec, JpegsOfTheDataDecodeAsOpenCvDecodesThem) {
   const std::vector<std::string> jpgs = FilesEndingIn(testing::DataRoot(), ".jpg");
   ASSERT_GE(jpgs.size(), 20u);
   // Every 16th: the calibration boards, the aloe pair and crops of several datasets.
-  for (size_t i = 0; i < jpgs.size(); i += 16) ExpectSameAsOpenCv(ReadTextFile(jpgs[i]), jpgs[i]);
+  for (size_t i = 0; i < jpgs.size(); i += 16)
+    ExpectSameAsOpenCv(common::ReadTextFile(jpgs[i]), jpgs[i]);
 }
 
 TEST(ImageCodec, PngVariantsDecodeAsOpenCvDecodesThem) {
@@ -226,9 +229,9 @@ TEST(ImageCodec, EncodedPngsReadBackExactlyInOpenCv) {
 
 TEST(ImageCodec, EncodedJpegsAreNearTheImageAndReadLikeOpenCv) {
   STEREOPED_REQUIRE_DATA("eth_bahnhof/stereo_pairs/image_00000001_0.png");
-  const cv::Mat photo =
-      DecodeImage(ReadTextFile(testing::DataPath("eth_bahnhof/stereo_pairs/image_00000001_0.png")),
-                  ImageMode::kColor, "bahnhof");
+  const cv::Mat photo = DecodeImage(
+      common::ReadTextFile(testing::DataPath("eth_bahnhof/stereo_pairs/image_00000001_0.png")),
+      ImageMode::kColor, "bahnhof");
   for (const cv::Mat& image : {photo, [&] {
                                  cv::Mat g;
                                  cv::extractChannel(photo, g, 1);

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
 
+#include "common/text_file.h"
 #include "tests/support/test_data.h"
 
 namespace stereoped::io {
@@ -24,14 +25,14 @@ TEST(ReadTextFile, ReadsEveryByteOfAnyFile) {
   std::string binary(3 * 1024 * 1024 + 17, '\0');
   for (size_t i = 0; i < binary.size(); ++i) binary[i] = static_cast<char>((i * 131 + 7) % 256);
   WriteText(dir + "/binary.bin", binary);
-  EXPECT_EQ(ReadTextFile(dir + "/binary.bin"), binary);
+  EXPECT_EQ(common::ReadTextFile(dir + "/binary.bin"), binary);
   WriteText(dir + "/empty.txt", "");
-  EXPECT_EQ(ReadTextFile(dir + "/empty.txt"), "");
+  EXPECT_EQ(common::ReadTextFile(dir + "/empty.txt"), "");
   if (std::filesystem::is_regular_file("/proc/self/status")) {
-    EXPECT_NE(ReadTextFile("/proc/self/status").find("Name:"), std::string::npos);
+    EXPECT_NE(common::ReadTextFile("/proc/self/status").find("Name:"), std::string::npos);
   }
-  EXPECT_THROW(ReadTextFile(dir), std::invalid_argument);
-  EXPECT_THROW(ReadTextFile(dir + "/missing.txt"), std::invalid_argument);
+  EXPECT_THROW(common::ReadTextFile(dir), std::invalid_argument);
+  EXPECT_THROW(common::ReadTextFile(dir + "/missing.txt"), std::invalid_argument);
 }
 
 TEST(EthProtoRig, ReadsBahnhofCalibration) {
@@ -129,7 +130,7 @@ void ExpectError(const std::string& file_name, const std::string& text, const st
 }
 
 std::string ValidProto() {
-  return stereoped::io::ReadTextFile(stereoped::testing::DataPath(kEthProto));
+  return stereoped::common::ReadTextFile(stereoped::testing::DataPath(kEthProto));
 }
 
 TEST(RigErrors, ProtoMissingField) {

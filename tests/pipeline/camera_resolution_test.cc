@@ -8,12 +8,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "detector/box_overlap.h"
+#include "detector/template_bank_io.h"
 #include "eval/evaluation.h"
 #include "io/data_dirs.h"
 #include "io/idl.h"
 #include "io/rig_io.h"
 #include "io/sequence.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -51,7 +51,7 @@ std::vector<io::IdlFrame> Detect(double scale, std::vector<std::vector<cv::Rect2
   const PipelineConfig config;  // rectifier.scale auto
   const std::string data = io::ProjectDataDir();
   FramePipeline pipeline(config, BahnhofRig(scale),
-                         io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                         detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");
   EXPECT_EQ(pipeline.rectifier().geometry().size, cv::Size(640, 480)) << "scale " << scale;
   std::vector<io::IdlFrame> detections;

@@ -5,12 +5,12 @@
 
 #include <map>
 
+#include "detector/template_bank_io.h"
 #include "eval/evaluation.h"
 #include "io/data_dirs.h"
 #include "io/idl.h"
 #include "io/rig_io.h"
 #include "io/sequence.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -38,7 +38,7 @@ std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig&
                              const std::string& verifier_weights = "") {
   calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
-  FramePipeline pipeline(config, rig, io::ReadAnyTemplateBank(bank_path), verifier_weights);
+  FramePipeline pipeline(config, rig, detector::ReadAnyTemplateBank(bank_path), verifier_weights);
   TimingRecorder timing(FramePipeline::StageNames());
   std::vector<IdlFrame> detections;
   for (const FramePaths& frame : FindFrames(DataPath(kBahnhofPairs), 1, 5)) {

@@ -10,9 +10,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "detector/template_bank_io.h"
 #include "io/data_dirs.h"
 #include "io/rig_io.h"
-#include "io/template_bank_io.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
 
@@ -78,7 +78,7 @@ FrameLoop MakeLoop(bool overlap, const PipelineConfig& config = {}) {
   FrameLoopOptions options;
   options.overlap_front_end = overlap;
   return FrameLoop(config, io::ReadStereoRig(DataPath(kBahnhofCalib)),
-                   io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                   detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                    data + "/verifier/jointdeep.weights", options);
 }
 

@@ -7,11 +7,11 @@
 
 #include <vector>
 
+#include "detector/template_bank_io.h"
 #include "eval/mot_metrics.h"
 #include "io/idl.h"
 #include "io/rig_io.h"
 #include "io/sequence.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_pipeline.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -119,7 +119,7 @@ TEST(PeopleTracking, BahnhofPeopleKeepTheirIds) {
   rig.image_size = cv::Size(640, 480);
   const std::string data = stereoped::testing::ProjectDataPath("");
   FramePipeline pipeline(PipelineConfig{}, rig,
-                         io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+                         detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");
   std::vector<eval::TrackFrame> hypotheses;
   for (const io::FramePaths& frame : io::FindFrames(DataPath(kBahnhofPairs), 1, 5)) {

@@ -12,11 +12,11 @@
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
 
+#include "detector/template_bank_io.h"
 #include "io/data_dirs.h"
 #include "io/rig_io.h"
 #include "io/ros_image.h"
 #include "io/sequence.h"
-#include "io/template_bank_io.h"
 #include "pipeline/frame_record.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -48,9 +48,10 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
   const std::string data = io::ProjectDataDir();
   calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
-  pipeline::FramePipeline reference(pipeline::PipelineConfig{}, rig,
-                                    io::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
-                                    data + "/verifier/jointdeep.weights");
+  pipeline::FramePipeline reference(
+      pipeline::PipelineConfig{}, rig,
+      detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
+      data + "/verifier/jointdeep.weights");
   int people = 0;
   for (const io::FramePaths& f : io::FindFrames(DataPath(kBahnhofPairs), 1, 3)) {
     const io::StereoImages images = io::ReadStereoImages(f);

@@ -13,7 +13,6 @@
 #include "io/data_dirs.h"
 #include "io/idl.h"
 #include "io/image_file.h"
-#include "io/jointdeep_weights_io.h"
 #include "io/pascal_annotation.h"
 #include "io/run_records.h"
 #include "tests/support/cli_capture.h"
@@ -24,6 +23,7 @@
 #include "training/verifier_training_set.h"
 #include "verifier/jointdeep_verifier.h"
 #include "verifier/jointdeep_weights.h"
+#include "verifier/jointdeep_weights_io.h"
 #include "verifier/verifier.h"
 
 namespace stereoped::training {
@@ -168,7 +168,7 @@ TEST(VerifierTrainingSet, DisjointSplitAwayFromPeople) {
 TEST(VerifierTrainingSet, CommittedWeightsOnHeldOutPeople) {
   STEREOPED_REQUIRE_DATA("mit_pedestrian_crops/pos_64x128");
   STEREOPED_REQUIRE_DATA("inria_person_crops/pos_96x160");
-  const verifier::JointDeepWeights weights = io::ReadJointDeepWeights(kWeights);
+  const verifier::JointDeepWeights weights = verifier::ReadJointDeepWeights(kWeights);
   VerifierDataOptions options;
   options.data_root = DataRoot();
   ASSERT_EQ(weights.training.at("data_seed"), std::to_string(options.seed));
@@ -206,7 +206,7 @@ TEST(VerifierTrainingSet, CandidateCropIsTheFrameLoops) {
   co.verified_only = true;
   const std::vector<RunCandidate> candidates = ReadPeopleFreeCandidates({out}, co);
   ASSERT_GE(candidates.size(), 3u);
-  const verifier::JointDeepWeights weights = io::ReadJointDeepWeights(kWeights);
+  const verifier::JointDeepWeights weights = verifier::ReadJointDeepWeights(kWeights);
   const std::unique_ptr<verifier::Verifier> verifier =
       verifier::MakeVerifier(co.verifier, &weights);
   const verifier::JointDeepNetwork network(weights.arch, weights.params);

@@ -2,6 +2,7 @@
 stereoped_add_test(verifier network SOURCES network_test.cc DEPS stereoped_verifier)
 stereoped_add_test(verifier sobel3x3 SOURCES sobel3x3_test.cc DEPS stereoped_verifier opencv_imgproc)
 stereoped_add_test(verifier axis_aligned_warp SOURCES axis_aligned_warp_test.cc DEPS stereoped_verifier opencv_imgproc)
+stereoped_add_test(verifier jointdeep_weights_io SOURCES jointdeep_weights_io_test.cc DEPS stereoped_verifier)
 stereoped_add_test(verifier verifier SOURCES verifier_test.cc DEPS stereoped_verifier stereoped_io opencv_imgproc)
 # The same suite on the portable path, whatever this machine has (the AVX2 / AVX-512 paths are
 # chosen at run time; a binary built here must run on a CPU without them).

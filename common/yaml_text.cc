@@ -1,6 +1,6 @@
-#include "io/yaml_text.h"
+#include "common/yaml_text.h"
 
-namespace stereoped::io {
+namespace stereoped::common {
 
 std::string WithoutYaml10Header(const std::string& text) {
   size_t i = 0;
@@ -19,4 +19,4 @@ YAML::Node RequiredField(const YAML::Node& node, const std::string& source,
   return result;
 }
 
-}  // namespace stereoped::io
+}  // namespace stereoped::common

@@ -1,4 +1,4 @@
-#include "io/template_bank_io.h"
+#include "detector/template_bank_io.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -11,12 +11,10 @@
 #include <type_traits>
 #include <vector>
 
-#include "io/rig_io.h"
-#include "io/yaml_text.h"
+#include "common/text_file.h"
+#include "common/yaml_text.h"
 
-namespace stereoped::io {
-using namespace stereoped::calib;     // NOLINT(google-build-using-namespace)
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+namespace stereoped::detector {
 
 namespace {
 
@@ -49,14 +47,14 @@ cv::Mat ReadMatrix(const YAML::Node& node, int size, const std::string& source,
   if (!node.IsMap() || !node["rows"] || !node["cols"] || !node["data"]) {
     throw std::invalid_argument(source + ": " + what + " is not an OpenCV matrix");
   }
-  const int rows = ScalarField<int>(node["rows"], source, what + " rows");
-  const int cols = ScalarField<int>(node["cols"], source, what + " cols");
+  const int rows = common::ScalarField<int>(node["rows"], source, what + " rows");
+  const int cols = common::ScalarField<int>(node["cols"], source, what + " cols");
   if (rows != size || cols != size) {
     throw std::invalid_argument(source + ": " + what + " is " + std::to_string(cols) + "x" +
                                 std::to_string(rows) + ", expected " + std::to_string(size) + "x" +
                                 std::to_string(size));
   }
-  if (node["dt"] && ScalarField<std::string>(node["dt"], source, what + " dt") != "f") {
+  if (node["dt"] && common::ScalarField<std::string>(node["dt"], source, what + " dt") != "f") {
     throw std::invalid_argument(source + ": " + what + " must hold 32-bit floats (dt: f)");
   }
   // yaml-cpp 0.7's base64 decoder indexes its table with a plain (signed) char: a byte >= 0x80
@@ -145,7 +143,7 @@ std::string TemplateBankText(const TemplateBank& bank) {
 TemplateBank ParseTemplateBank(const std::string& text, const std::string& source) {
   YAML::Node root;
   try {
-    root = YAML::Load(WithoutYaml10Header(text));
+    root = YAML::Load(common::WithoutYaml10Header(text));
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(source + ": not a readable template bank (" + e.msg + ", line " +
                                 std::to_string(e.mark.line + 1) + ")");
@@ -153,29 +151,30 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
   if (!root.IsMap()) throw std::invalid_argument(source + ": not a readable template bank");
   TemplateBank bank;
   try {
-    const int version =
-        ScalarField<int>(RequiredField(root, source, "stereoped_template_bank"), source, "version");
+    const int version = common::ScalarField<int>(
+        common::RequiredField(root, source, "stereoped_template_bank"), source, "version");
     if (version != TemplateBank::kFormatVersion) {
       throw std::invalid_argument(source + ": template bank format version " +
                                   std::to_string(version) + ", this program reads version " +
                                   std::to_string(TemplateBank::kFormatVersion));
     }
     try {
-      bank.kind = TemplateKindFromName(
-          ScalarField<std::string>(RequiredField(root, source, "kind"), source, "kind"));
+      bank.kind = TemplateKindFromName(common::ScalarField<std::string>(
+          common::RequiredField(root, source, "kind"), source, "kind"));
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(source + ": " + e.what());
     }
-    bank.full_body_aspect = ScalarField<double>(RequiredField(root, source, "full_body_aspect"),
-                                                source, "full_body_aspect");
-    const YAML::Node cal = RequiredField(root, source, "calibration");
-    bank.calibration.bias = ScalarField<double>(cal["bias"], source, "calibration.bias");
-    bank.calibration.slope = ScalarField<double>(cal["slope"], source, "calibration.slope");
-    bank.calibration.fitted = ScalarField<int>(cal["fitted"], source, "calibration.fitted") != 0;
+    bank.full_body_aspect = common::ScalarField<double>(
+        common::RequiredField(root, source, "full_body_aspect"), source, "full_body_aspect");
+    const YAML::Node cal = common::RequiredField(root, source, "calibration");
+    bank.calibration.bias = common::ScalarField<double>(cal["bias"], source, "calibration.bias");
+    bank.calibration.slope = common::ScalarField<double>(cal["slope"], source, "calibration.slope");
+    bank.calibration.fitted =
+        common::ScalarField<int>(cal["fitted"], source, "calibration.fitted") != 0;
     const YAML::Node edges = root["range_edges_m"];
     if (edges && edges.IsSequence()) {
       for (const YAML::Node& e : edges) {
-        const double v = ScalarField<double>(e, source, "range_edges_m");
+        const double v = common::ScalarField<double>(e, source, "range_edges_m");
         bank.range_edges_m.push_back(v < 0 ? std::numeric_limits<double>::infinity() : v);
       }
     }
@@ -183,26 +182,27 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
     if (scores && scores.IsSequence()) {
       for (const YAML::Node& sc : scores) {
         bank.silhouette_scores.emplace_back(
-            ScalarField<int>(sc["k"], source, "silhouette_scores.k"),
-            ScalarField<double>(sc["score"], source, "silhouette_scores.score"));
+            common::ScalarField<int>(sc["k"], source, "silhouette_scores.k"),
+            common::ScalarField<double>(sc["score"], source, "silhouette_scores.score"));
       }
     }
-    const int size =
-        ScalarField<int>(RequiredField(root, source, "template_size"), source, "template_size");
+    const int size = common::ScalarField<int>(common::RequiredField(root, source, "template_size"),
+                                              source, "template_size");
     if (size < 1 || size > 1024) {
       throw std::invalid_argument(source + ": template_size " + std::to_string(size) +
                                   " outside 1..1024");
     }
-    const YAML::Node templates = RequiredField(root, source, "templates");
+    const YAML::Node templates = common::RequiredField(root, source, "templates");
     if (!templates.IsSequence()) {
       throw std::invalid_argument(source + ": templates must be a list");
     }
     for (const YAML::Node& t : templates) {
       DepthTemplate dt;
-      dt.label = ScalarField<std::string>(t["label"], source, "template label");
-      dt.samples = ScalarField<int>(t["samples"], source, "template '" + dt.label + "' samples");
+      dt.label = common::ScalarField<std::string>(t["label"], source, "template label");
+      dt.samples =
+          common::ScalarField<int>(t["samples"], source, "template '" + dt.label + "' samples");
       dt.mean = ReadMatrix(t["mean"], size, source, "template '" + dt.label + "' mean");
-      if (t["has_weight"] && ScalarField<int>(t["has_weight"], source, "has_weight") != 0) {
+      if (t["has_weight"] && common::ScalarField<int>(t["has_weight"], source, "has_weight") != 0) {
         dt.weight = ReadMatrix(t["weight"], size, source, "template '" + dt.label + "' weight");
       }
       bank.templates.push_back(dt);
@@ -211,7 +211,7 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
     if (config && config.IsSequence()) {
       for (const YAML::Node& line : config) {
         bank.training_config += (bank.training_config.empty() ? "" : "\n") +
-                                ScalarField<std::string>(line, source, "training_config");
+                                common::ScalarField<std::string>(line, source, "training_config");
       }
     } else if (config && config.IsScalar()) {
       bank.training_config = config.Scalar();
@@ -224,13 +224,13 @@ TemplateBank ParseTemplateBank(const std::string& text, const std::string& sourc
 }
 
 TemplateBank ReadTemplateBank(const std::string& path) {
-  return ParseTemplateBank(io::ReadTextFile(path), path);
+  return ParseTemplateBank(common::ReadTextFile(path), path);
 }
 
 TemplateBank ReadPredecessorTemplate(const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::Load(io::ReadTextFile(path));
+    root = YAML::Load(common::ReadTextFile(path));
   } catch (const YAML::Exception& e) {
     throw std::invalid_argument(path + ": not valid YAML (" + e.msg + ")");
   }
@@ -272,7 +272,7 @@ TemplateBank ReadPredecessorTemplate(const std::string& path) {
 }
 
 TemplateBank ReadAnyTemplateBank(const std::string& path) {
-  const std::string text = io::ReadTextFile(path);
+  const std::string text = common::ReadTextFile(path);
   if (text.find("stereoped_template_bank") != std::string::npos)
     return ParseTemplateBank(text, path);
   if (text.find("upper_body_template") != std::string::npos) return ReadPredecessorTemplate(path);
@@ -281,4 +281,4 @@ TemplateBank ReadAnyTemplateBank(const std::string& path) {
                               "upper_body_template.yaml");
 }
 
-}  // namespace stereoped::io
+}  // namespace stereoped::detector

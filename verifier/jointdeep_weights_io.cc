@@ -1,4 +1,4 @@
-#include "io/jointdeep_weights_io.h"
+#include "verifier/jointdeep_weights_io.h"
 
 #include <cerrno>
 #include <cmath>
@@ -10,8 +10,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace stereoped::io {
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+namespace stereoped::verifier {
 namespace {
 
 const char* kMagic = "stereoped-jointdeep-weights";
@@ -332,4 +331,4 @@ JointDeepWeights ReadJointDeepWeights(const std::string& path) {
   return ParseJointDeepWeights(text.str(), path);
 }
 
-}  // namespace stereoped::io
+}  // namespace stereoped::verifier

@@ -9,7 +9,7 @@
 #include <string>
 #include <type_traits>
 
-namespace stereoped::io {
+namespace stereoped::common {
 
 // OpenCV writes YAML 1.0 ("%YAML:1.0", which YAML 1.2 parsers reject): the directive line is
 // dropped so that yaml-cpp reads the rest. Text without the directive is returned unchanged.
@@ -37,4 +37,4 @@ T ScalarField(const YAML::Node& node, const std::string& source, const std::stri
   return v;
 }
 
-}  // namespace stereoped::io
+}  // namespace stereoped::common

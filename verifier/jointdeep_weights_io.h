@@ -13,15 +13,14 @@
 
 #include "verifier/jointdeep_weights.h"
 
-namespace stereoped::io {
+namespace stereoped::verifier {
 
 inline constexpr int kJointDeepWeightsVersion = 1;
 
-std::string JointDeepWeightsText(const verifier::JointDeepWeights& weights);
+std::string JointDeepWeightsText(const JointDeepWeights& weights);
 // `source` names the text in errors (the file path). Throws std::invalid_argument.
-verifier::JointDeepWeights ParseJointDeepWeights(const std::string& text,
-                                                 const std::string& source);
+JointDeepWeights ParseJointDeepWeights(const std::string& text, const std::string& source);
 // Throws std::runtime_error when `path` cannot be read, std::invalid_argument when it is bad.
-verifier::JointDeepWeights ReadJointDeepWeights(const std::string& path);
+JointDeepWeights ReadJointDeepWeights(const std::string& path);
 
-}  // namespace stereoped::io
+}  // namespace stereoped::verifier

@@ -1,4 +1,4 @@
-#include "io/template_bank_io.h"
+#include "detector/template_bank_io.h"
 
 #include <gtest/gtest.h>
 
@@ -7,8 +7,7 @@
 #include "tests/support/test_data.h"
 #include "training/template_training.h"
 
-namespace stereoped::io {
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
+namespace stereoped::detector {
 using namespace stereoped::training;  // NOLINT(google-build-using-namespace)
 namespace {
 
@@ -108,4 +107,4 @@ TEST(TemplateBankIo, BadFilesGiveClearErrors) {
 }
 
 }  // namespace
-}  // namespace stereoped::io
+}  // namespace stereoped::detector

@@ -7,18 +7,18 @@
 
 #include "detector/template_bank.h"
 
-namespace stereoped::io {
+namespace stereoped::detector {
 
-std::string TemplateBankText(const detector::TemplateBank& bank);
+std::string TemplateBankText(const TemplateBank& bank);
 // Throw std::invalid_argument naming the file and the problem: missing, truncated, wrong
 // version, wrong kind, wrong sizes.
-detector::TemplateBank ParseTemplateBank(const std::string& text, const std::string& source);
-detector::TemplateBank ReadTemplateBank(const std::string& path);
+TemplateBank ParseTemplateBank(const std::string& text, const std::string& source);
+TemplateBank ReadTemplateBank(const std::string& path);
 
 // `upper_body_detector: {x_size, y_size, upper_body_template: [x_size * y_size floats]}`.
-detector::TemplateBank ReadPredecessorTemplate(const std::string& path);
+TemplateBank ReadPredecessorTemplate(const std::string& path);
 
 // Either format, told apart by the file's content.
-detector::TemplateBank ReadAnyTemplateBank(const std::string& path);
+TemplateBank ReadAnyTemplateBank(const std::string& path);
 
-}  // namespace stereoped::io
+}  // namespace stereoped::detector

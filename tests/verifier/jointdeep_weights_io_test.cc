@@ -1,19 +1,19 @@
 // The jointDeep weights file: round trip, and every kind of bad file named clearly.
 
+#include "verifier/jointdeep_weights_io.h"
+
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <string>
 
-#include "io/jointdeep_weights_io.h"
 #include "tests/support/test_data.h"
 #include "tests/verifier/tiny_network.h"
 #include "verifier/jointdeep_network.h"
 #include "verifier/jointdeep_weights.h"
 #include "verifier/verifier.h"
 
-namespace stereoped::io {
-using namespace stereoped::verifier;  // NOLINT(google-build-using-namespace)
+namespace stereoped::verifier {
 namespace {
 using stereoped::testing::MakeTempDir;
 using stereoped::testing::WriteText;
@@ -149,4 +149,4 @@ TEST(JointDeepWeights, FilesAndMakeVerifier) {
 }
 
 }  // namespace
-}  // namespace stereoped::io
+}  // namespace stereoped::verifier
