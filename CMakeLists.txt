@@ -83,7 +83,6 @@ endif()
 
 include(GNUInstallDirs)
 include(cmake/StereopedHelpers.cmake)
-install(TARGETS stereoped_build_flags EXPORT stereopedTargets)
 
 # Bottom to top; each folder is one library and may only use those above it here.
 # Below everything: the helpers every library shares.
@@ -96,10 +95,10 @@ add_subdirectory(detector)
 add_subdirectory(verifier)
 add_subdirectory(tracker)    # people on the ground plane, frame to frame
 # Around them, by concern:
+add_subdirectory(eval)       # metrics, on plain boxes
 add_subdirectory(io)         # file formats and sources
 add_subdirectory(pipeline)   # the embeddable frame loop, its config, the decision rule
 add_subdirectory(stereoped)  # the public interface (stereoped/stereoped.h)
-add_subdirectory(eval)       # metrics
 add_subdirectory(training)   # banks, verifier, decision fit
 add_subdirectory(reports)    # comparison, studies, plots, overlays
 add_subdirectory(app)        # the subcommands
@@ -118,7 +117,7 @@ if(NOT EXISTS ${PROJECT_BINARY_DIR}/share/stereoped-shared-data AND EXISTS ${STE
   file(CREATE_LINK ${STEREOPED_DATA_DIR} ${PROJECT_BINARY_DIR}/share/stereoped-shared-data SYMBOLIC)
 endif()
 
-# find_package(stereoped) -> stereoped::stereoped (and every library as stereoped::<name>).
+# find_package(stereoped) -> stereoped::stereoped, the public interface alone.
 include(CMakePackageConfigHelpers)
 install(EXPORT stereopedTargets NAMESPACE stereoped:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stereoped)
 configure_package_config_file(cmake/stereopedConfig.cmake.in

@@ -1,11 +1,12 @@
 # The command line: one RunXxx(argc, argv) per subcommand, and the dispatcher.
-stereoped_add_library(stereoped_app NO_INSTALL
+stereoped_add_library(stereoped_app
   SOURCES
     logging.cc
     subcommand.cc
     dispatcher.cc
     run_command.cc
     run_health.cc
+    run_folder.cc
     train_templates_command.cc
     calibrate_command.cc
     eval_command.cc

@@ -139,7 +139,7 @@ nlohmann::json VariantSummary(const VariantRun& run, const std::vector<double>& 
 std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& config,
                                const calib::StereoRig& rig,
                                const std::vector<AnnotatedFrame>& frames,
-                               const std::vector<IdlFrame>& annotations,
+                               const std::vector<eval::FrameBoxes>& annotations,
                                const detector::TemplateBank& weighted,
                                const std::vector<double>& min_heights,
                                const ComparisonRunOptions& run_options, const fs::path& out_dir,
@@ -191,9 +191,9 @@ std::string SoftThresholdStudy(const CompareArgs& args, const PipelineConfig& co
 // verifier, beside the trainer's mean silhouette score of each K.
 std::string KStudy(const CompareArgs& args, const PipelineConfig& config,
                    const calib::StereoRig& rig, const std::vector<AnnotatedFrame>& frames,
-                   const std::vector<IdlFrame>& annotations, const std::vector<double>& min_heights,
-                   const ComparisonRunOptions& run_options, const fs::path& out_dir,
-                   std::vector<PlotRequest>* plots) {
+                   const std::vector<eval::FrameBoxes>& annotations,
+                   const std::vector<double>& min_heights, const ComparisonRunOptions& run_options,
+                   const fs::path& out_dir, std::vector<PlotRequest>* plots) {
   std::vector<VariantRun> runs;
   std::vector<std::string> values;
   StudyColumn templates{"templates", {}}, silhouette_cells{"silhouette", {}};
@@ -301,7 +301,7 @@ int Compare(CompareArgs args, const std::string& command_line) {
   const PipelineConfig config =
       args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
   const calib::StereoRig rig = io::ReadStereoRig(args.calib);
-  const std::vector<IdlFrame> annotations = ReadIdlFile(args.annotations);
+  const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(args.annotations);
   const std::vector<AnnotatedFrame> frames =
       FindAnnotatedFrames(args.sequence, args.first, args.last, annotations, args.annotations);
   std::vector<VariantSpec> specs;

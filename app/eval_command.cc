@@ -150,10 +150,10 @@ int EvaluateTrackRuns(const EvalArgs& args) {
   MotOptions options;
   options.min_height_px = args.min_height_px;
   std::vector<TrackFrame> annotations;
-  for (const IdlFrame& f : ReadIdlFile(args.annotations)) {
+  for (const eval::FrameBoxes& f : ReadIdlFile(args.annotations)) {
     TrackFrame t;
     t.name = f.name;
-    for (const IdlBox& b : f.boxes) t.boxes.push_back({b.box, -1});
+    for (const eval::ScoredBox& b : f.boxes) t.boxes.push_back({b.box, -1});
     annotations.push_back(std::move(t));
   }
   const std::vector<TrackFrame> truth = LinkAnnotations(annotations, options.link_iou);
@@ -211,7 +211,7 @@ int EvaluateRuns(const EvalArgs& args) {
   EvaluationOptions other_options = options;
   other_options.resize_to_aspect_ratio = !options.resize_to_aspect_ratio;
 
-  const std::vector<IdlFrame> annotations = ReadIdlFile(args.annotations);
+  const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(args.annotations);
   spdlog::info("annotations {}: {} frames", args.annotations, annotations.size());
 
   std::vector<Run> runs;
@@ -224,15 +224,15 @@ int EvaluateRuns(const EvalArgs& args) {
     for (int k = 2; stems.count(run.stem) > 0; ++k)
       run.stem = FileStem(run.label) + "_" + std::to_string(k);
     stems.insert(run.stem);
-    std::vector<IdlFrame> detections = ReadIdlFile(run.path);
+    std::vector<eval::FrameBoxes> detections = ReadIdlFile(run.path);
     if (!args.strict) {
       // Frames the annotations lack (ETH's frame 0, a run past the annotated range) are left out
       // with one warning: a run's output is evaluated on what can be evaluated.
       std::set<std::string> annotated;
-      for (const IdlFrame& f : annotations) annotated.insert(f.name);
+      for (const eval::FrameBoxes& f : annotations) annotated.insert(f.name);
       std::vector<std::string> left_out;
-      std::vector<IdlFrame> kept;
-      for (IdlFrame& f : detections) {
+      std::vector<eval::FrameBoxes> kept;
+      for (eval::FrameBoxes& f : detections) {
         if (annotated.count(f.name))
           kept.push_back(std::move(f));
         else
@@ -262,8 +262,8 @@ int EvaluateRuns(const EvalArgs& args) {
       detections = std::move(kept);
     }
     int unscored = 0;
-    for (const IdlFrame& f : detections) {
-      for (const IdlBox& b : f.boxes) unscored += b.has_score ? 0 : 1;
+    for (const eval::FrameBoxes& f : detections) {
+      for (const eval::ScoredBox& b : f.boxes) unscored += b.has_score ? 0 : 1;
     }
     if (unscored > 0) {
       spdlog::warn("{}: {} box(es) without a score, taken as 1: they cannot be ranked", run.path,

@@ -14,12 +14,12 @@
 
 #include "app/commands.h"
 #include "app/subcommand.h"
-#include "detector/box_overlap.h"
+#include "common/box_overlap.h"
 #include "io/idl.h"
 #include "io/output_files.h"
-#include "io/run_records.h"
 #include "pipeline/pipeline_config.h"
 #include "training/decision_fit.h"
+#include "training/run_records.h"
 
 namespace stereoped::app {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
@@ -45,8 +45,8 @@ struct FitDecisionArgs {
 };
 
 int Fit(const FitDecisionArgs& args) {
-  std::map<std::string, std::vector<IdlBox>> annotated;
-  for (IdlFrame& f : ReadIdlFile(args.annotations)) annotated[f.name] = std::move(f.boxes);
+  std::map<std::string, std::vector<eval::ScoredBox>> annotated;
+  for (eval::FrameBoxes& f : ReadIdlFile(args.annotations)) annotated[f.name] = std::move(f.boxes);
   std::vector<DecisionSample> samples;
   int frames = 0, unannotated = 0, ambiguous = 0, negative_frames = 0;
   for (const std::string& run : args.runs) {
@@ -60,8 +60,8 @@ int Fit(const FitDecisionArgs& args) {
       for (const RecordedCandidate& c : f.candidates) {
         if (c.appearance_score < 0) continue;  // not verified: the fused rule never saw it
         double real = 0, any = 0;
-        for (const IdlBox& g : it->second) {
-          const double iou = detector::IoU(c.box, g.box);
+        for (const eval::ScoredBox& g : it->second) {
+          const double iou = common::IoU(c.box, g.box);
           any = std::max(any, iou);
           if (g.box.height >= args.min_height_px) real = std::max(real, iou);
         }

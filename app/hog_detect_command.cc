@@ -45,7 +45,7 @@ int DetectFrames(const HogArgs& args) {
                frames.size(), frames.front().index, frames.back().index, args.hog.upscale,
                args.hog.hit_threshold);
   TimingRecorder timing({"read", "hog"});
-  std::vector<IdlFrame> detections;
+  std::vector<eval::FrameBoxes> detections;
   int skipped = 0;
   for (size_t i = 0; i < frames.size(); ++i) {
     const FramePaths& frame = frames[i];
@@ -63,7 +63,7 @@ int DetectFrames(const HogArgs& args) {
     timing.Add("read", std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
                                                                  read_start)
                            .count());
-    IdlFrame out;
+    eval::FrameBoxes out;
     out.name = frame.annotation_name;
     {
       ScopedStageTimer t(&timing, "hog");

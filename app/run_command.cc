@@ -22,32 +22,34 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/run_folder.h"
 #include "app/run_health.h"
 #include "app/subcommand.h"
 #include "common/text_file.h"
 #include "detector/template_bank_io.h"
-#include "eval/miss_attribution.h"
 #include "io/data_dirs.h"
 #include "io/idl.h"
 #include "io/output_files.h"
 #include "io/pose_file.h"
-#include "io/prefetching_source.h"
 #include "io/rig_io.h"
-#include "io/run_folder.h"
 #include "io/sequence.h"
 #include "pipeline/config_fields.h"
 #include "pipeline/frame_loop.h"
 #include "pipeline/frame_record.h"
 #include "pipeline/pipeline_config.h"
+#include "pipeline/prefetching_source.h"
 #include "pipeline/timing.h"
+#include "reports/miss_attribution.h"
 #include "reports/visualization.h"
 #include "stereo/matcher_resolution.h"
 #include "stereoped_version.h"
 
 namespace stereoped::app {
 using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
+using namespace stereoped::common;    // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;      // NOLINT(google-build-using-namespace)
+using namespace stereoped::reports;   // NOLINT(google-build-using-namespace)
 namespace fs = std::filesystem;
 namespace {
 
@@ -277,7 +279,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   if (args.threads >= 3) {
     // A third thread reads and decodes ahead; with two, the caller's thread reads between the
     // back-ends (FrameLoopOptions::overlap_front_end), which keeps both cores busy already.
-    source = io::Prefetch(std::move(source));
+    source = pipeline::Prefetch(std::move(source));
   }
   // OpenCV's workers within a stage get the threads beyond the frame loop's.
   if (args.threads >= 2) cv::setNumThreads(std::max(1, args.threads - 2));
@@ -291,9 +293,10 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   }
   const calib::StereoRig rig = io::ReadStereoRig(args.calib);
   const detector::TemplateBank bank = detector::ReadAnyTemplateBank(args.templates);
-  std::map<std::string, std::vector<IdlBox>> annotated;
+  std::map<std::string, std::vector<eval::ScoredBox>> annotated;
   if (!args.annotations.empty()) {
-    for (IdlFrame& f : ReadIdlFile(args.annotations)) annotated[f.name] = std::move(f.boxes);
+    for (eval::FrameBoxes& f : ReadIdlFile(args.annotations))
+      annotated[f.name] = std::move(f.boxes);
   }
   pipeline::FrameLoopOptions loop_options;
   loop_options.overlap_front_end = args.threads >= 2;
@@ -413,7 +416,7 @@ int RunFrames(RunArgs args, const std::string& command_line) {
             }
           }
           jsonl.WriteLine(FrameRecord(frame, out).dump());
-          IdlFrame idl_frame;
+          eval::FrameBoxes idl_frame;
           idl_frame.name = frame.name;
           for (const FrameDetection& d : out.detections) {
             idl_frame.boxes.push_back({d.full_body_raw, d.detection.score, true});

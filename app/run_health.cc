@@ -15,7 +15,7 @@ constexpr double kLowValidDepth = 0.35;
 
 RunHealth::RunHealth(const pipeline::PipelineConfig& config) : config_(config) {}
 
-void RunHealth::AddFrame(const pipeline::FrameOutput& out, const io::StereoImages& images,
+void RunHealth::AddFrame(const pipeline::FrameOutput& out, const common::StereoImages& images,
                          const pipeline::FramePipeline& pipeline) {
   const double pixels = static_cast<double>(out.disparity.disparity_px.total());
   const double valid = pixels > 0 ? out.disparity.valid_count / pixels : 0.0;

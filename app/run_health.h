@@ -19,7 +19,7 @@ class RunHealth {
   explicit RunHealth(const pipeline::PipelineConfig& config);
   // Call once per processed frame; the first one also matches features across its rectified
   // pair (and, when they do not fit, across the pair with the images exchanged).
-  void AddFrame(const pipeline::FrameOutput& out, const io::StereoImages& images,
+  void AddFrame(const pipeline::FrameOutput& out, const common::StereoImages& images,
                 const pipeline::FramePipeline& pipeline);
   // The end-of-run warnings.
   void Report() const;

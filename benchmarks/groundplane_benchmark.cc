@@ -12,7 +12,6 @@
 namespace stereoped::groundplane {
 using namespace stereoped::calib;   // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;      // NOLINT(google-build-using-namespace)
 namespace {
 
 struct Frame {

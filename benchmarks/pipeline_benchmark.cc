@@ -77,6 +77,7 @@ using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::common;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 namespace {
 

@@ -1,11 +1,11 @@
-# stereoped_add_library(NAME [NO_INSTALL] SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
+# stereoped_add_library(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)
 # One library per folder. Headers are included as "folder/file.h", and each library sees only
 # its own folder and those of the libraries it links: its include root is a folder of the build
 # tree holding one link, <folder> -> the source folder, so a stage that includes "app/..." (or any
-# library it does not link) does not compile. Installed, the headers are under
-# include/stereoped/<folder>/.
+# library it does not link) does not compile. None is installed: the public interface
+# (stereoped/, libstereoped.so) holds them all, privately.
 function(stereoped_add_library name)
-  cmake_parse_arguments(ARG "NO_INSTALL" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
   add_library(stereoped::${name} ALIAS ${name})
   get_filename_component(folder ${CMAKE_CURRENT_SOURCE_DIR} NAME)
@@ -14,8 +14,7 @@ function(stereoped_add_library name)
     file(MAKE_DIRECTORY ${root})
     file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR} ${root}/${folder} SYMBOLIC)
   endif()
-  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${root}>
-                                            $<INSTALL_INTERFACE:include/stereoped>)
+  target_include_directories(${name} PUBLIC ${root})
   target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS} stereoped_build_flags)
   set_target_properties(${name} PROPERTIES EXPORT_NAME ${name} POSITION_INDEPENDENT_CODE ON)
   if(STEREOPED_FAST_BUILD)
@@ -23,12 +22,6 @@ function(stereoped_add_library name)
     # eight sources (the build is mostly that parsing and its template instantiations).
     set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
   endif()
-  if(ARG_NO_INSTALL)
-    return()
-  endif()
-  install(TARGETS ${name} EXPORT stereopedTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/stereoped/${folder}
-          FILES_MATCHING PATTERN "*.h")
 endfunction()
 
 # stereoped_add_test(MODULE NAME SOURCES ... DEPS ... [OWN_BINARY])

@@ -3,7 +3,8 @@
 # the labeller and the ROI extractor run without allocating (grid_filters.h, grid_components.h),
 # the STEREOPED_CPU switch of the hot loops' instruction-set paths (cpu_paths.h), and the
 # allocator setting the programs start with (memory_reuse.h), and the file and YAML-field readers
-# of every file format (text_file.h, yaml_text.h).
+# of every file format (text_file.h, yaml_text.h), and the stereo pair and the interface of
+# the sources that give them (stereo_frame.h).
 stereoped_add_library(stereoped_common
   SOURCES
     options_check.cc
@@ -14,6 +15,7 @@ stereoped_add_library(stereoped_common
     memory_reuse.cc
     text_file.cc
     yaml_text.cc
+    stereo_frame.cc
   PUBLIC_DEPS opencv_core yaml-cpp
   PRIVATE_DEPS opencv_imgproc ${CMAKE_DL_LIBS})
 

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "detector/box_overlap.h"
+#include "common/box_overlap.h"
 #include "detector/contour.h"
 
 namespace stereoped::detector {
@@ -56,7 +56,7 @@ void SuppressNonMaxima(std::vector<Detection>* detections, double iou,
   for (const Detection& candidate : d) {
     bool suppressed = false;
     for (const Detection& k : *kept) {
-      if (IoU(candidate.upper_body_box, k.upper_body_box) > iou) {
+      if (common::IoU(candidate.upper_body_box, k.upper_body_box) > iou) {
         suppressed = true;
         break;
       }

@@ -9,16 +9,14 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/box_overlap.h"
 #include "common/options_check.h"
-#include "detector/box_overlap.h"
 
 namespace stereoped::eval {
-using namespace stereoped::detector;  // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;        // NOLINT(google-build-using-namespace)
 namespace {
 
-using detector::BoxArea;
-using detector::IntersectionArea;
+using common::BoxArea;
+using common::IntersectionArea;
 
 // Floating FPPI values (fp / frames) are compared with the reference points with a relative
 // slack, so that 5 / 5 <= 10^0 and 1 / 10 <= 0.1 hold whatever the rounding.
@@ -54,8 +52,8 @@ cv::Rect2d ResizeToAspectRatio(const cv::Rect2d& box, double aspect_ratio) {
   return cv::Rect2d(cx - 0.5 * width, box.y, width, box.height);
 }
 
-FrameMatchResult MatchFrame(const std::vector<IdlBox>& ground_truth,
-                            const std::vector<IdlBox>& detections,
+FrameMatchResult MatchFrame(const std::vector<eval::ScoredBox>& ground_truth,
+                            const std::vector<eval::ScoredBox>& detections,
                             const EvaluationOptions& options) {
   options.Check();
   FrameMatchResult result;
@@ -85,7 +83,7 @@ FrameMatchResult MatchFrame(const std::vector<IdlBox>& ground_truth,
     double best_iou = options.iou_threshold;
     for (size_t g = 0; g < gt.size(); ++g) {
       if (result.ground_truth_ignored[g] || result.ground_truth_matched_by[g] >= 0) continue;
-      const double iou = detector::IoU(det, gt[g]);
+      const double iou = common::IoU(det, gt[g]);
       if (iou > best_iou || (best < 0 && iou >= best_iou)) {
         best = static_cast<int>(g);
         best_iou = iou;
@@ -134,13 +132,13 @@ double LogAverageMissRate(const std::vector<CurvePoint>& curve, double miss_rate
 
 double EvaluationResult::RecallAtFppi(double fppi) const { return eval::RecallAtFppi(curve, fppi); }
 
-EvaluationResult Evaluate(const std::vector<IdlFrame>& annotations,
-                          const std::vector<IdlFrame>& detections, const EvaluationOptions& options,
-                          const std::string& annotations_source,
+EvaluationResult Evaluate(const std::vector<eval::FrameBoxes>& annotations,
+                          const std::vector<eval::FrameBoxes>& detections,
+                          const EvaluationOptions& options, const std::string& annotations_source,
                           const std::string& detections_source) {
   options.Check();
-  std::map<std::string, const IdlFrame*> by_name;
-  for (const IdlFrame& f : annotations) by_name[f.name] = &f;
+  std::map<std::string, const eval::FrameBoxes*> by_name;
+  for (const eval::FrameBoxes& f : annotations) by_name[f.name] = &f;
 
   EvaluationResult result;
   result.options = options;
@@ -149,7 +147,7 @@ EvaluationResult Evaluate(const std::vector<IdlFrame>& annotations,
     bool true_positive;
   };
   std::vector<Scored> scored;
-  for (const IdlFrame& frame : detections) {
+  for (const eval::FrameBoxes& frame : detections) {
     const auto it = by_name.find(frame.name);
     if (it == by_name.end()) {
       throw std::invalid_argument(detections_source + ": frame \"" + frame.name + "\" is not in " +
@@ -157,8 +155,8 @@ EvaluationResult Evaluate(const std::vector<IdlFrame>& annotations,
                                   " (frame names must match exactly, e.g. "
                                   "\"left/image_00000001_0.png\")");
     }
-    std::vector<IdlBox> kept;
-    for (const IdlBox& b : frame.boxes) {
+    std::vector<eval::ScoredBox> kept;
+    for (const eval::ScoredBox& b : frame.boxes) {
       if (options.detection_height_expansion > 0 &&
           b.box.height < options.min_height_px / options.detection_height_expansion) {
         ++result.filtered_detections;

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "io/idl.h"
+#include "eval/boxes.h"
 
 namespace stereoped::eval {
 
@@ -61,8 +61,8 @@ struct FrameMatchResult {
 // (ties in the order given) each take the unmatched real box of highest IoU >= iou_threshold,
 // failing that an ignore box covering >= ignore_overlap_threshold of the detection's area. A real
 // box matches once, an ignore box any number of times.
-FrameMatchResult MatchFrame(const std::vector<io::IdlBox>& ground_truth,
-                            const std::vector<io::IdlBox>& detections,
+FrameMatchResult MatchFrame(const std::vector<eval::ScoredBox>& ground_truth,
+                            const std::vector<eval::ScoredBox>& detections,
                             const EvaluationOptions& options);
 
 // One point of the curve per distinct detection score (detections with equal scores cannot be
@@ -101,8 +101,8 @@ struct EvaluationResult {
 // naming the frame when `detections` lists a frame that `annotations` lacks (names must match
 // exactly); `detections_source` and `annotations_source` name the files in that message.
 // Detections without any frame give a zero curve (no points, recall 0, LAMR 1).
-EvaluationResult Evaluate(const std::vector<io::IdlFrame>& annotations,
-                          const std::vector<io::IdlFrame>& detections,
+EvaluationResult Evaluate(const std::vector<eval::FrameBoxes>& annotations,
+                          const std::vector<eval::FrameBoxes>& detections,
                           const EvaluationOptions& options,
                           const std::string& annotations_source = "annotations",
                           const std::string& detections_source = "detections");

@@ -1,5 +1,5 @@
 # Every file format and source: rig files (ETH proto / cam*.cal, KITTI calib.txt, OpenCV YAML),
-# stereo sequences, .idl and PASCAL annotations, KITTI disparity PNGs, run records, atomic output
+# stereo sequences, .idl and PASCAL annotations, KITTI disparity PNGs, atomic output
 # files. The template bank and the jointDeep weights files are read beside their types
 # (detector/template_bank_io.h, verifier/jointdeep_weights_io.h).
 stereoped_add_library(stereoped_io
@@ -19,16 +19,13 @@ stereoped_add_library(stereoped_io
     pascal_annotation.cc
     annotated_frames.cc
     output_files.cc
-    run_folder.cc
     frame_source.cc
-    prefetching_source.cc
-    run_records.cc
     kitti_disparity_io.cc
     data_dirs.cc
     manifest.cc
     pose_file.cc
-  PUBLIC_DEPS stereoped_calib opencv_core
-  PRIVATE_DEPS stereoped_common opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp nlohmann_json::nlohmann_json
+  PUBLIC_DEPS stereoped_calib stereoped_common stereoped_eval opencv_core
+  PRIVATE_DEPS opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp
     Threads::Threads)
 
 # ROS 1 bags (`run --bag`), when Debian's librosbag-dev and libsensor-msgs-dev are installed.

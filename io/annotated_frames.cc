@@ -2,14 +2,17 @@
 
 #include <map>
 #include <stdexcept>
+#include <utility>
+
+#include "io/frame_source.h"
 
 namespace stereoped::io {
 
 std::vector<AnnotatedFrame> FindAnnotatedFrames(const std::string& sequence, int first, int last,
-                                                const std::vector<IdlFrame>& annotations,
+                                                const std::vector<eval::FrameBoxes>& annotations,
                                                 const std::string& annotations_path) {
-  std::map<std::string, const std::vector<IdlBox>*> by_name;
-  for (const IdlFrame& f : annotations) by_name[f.name] = &f.boxes;
+  std::map<std::string, const std::vector<eval::ScoredBox>*> by_name;
+  for (const eval::FrameBoxes& f : annotations) by_name[f.name] = &f.boxes;
   std::vector<AnnotatedFrame> frames;
   for (const FramePaths& p : FindFrames(sequence, first, last)) {
     const auto it = by_name.find(p.annotation_name);
@@ -21,11 +24,11 @@ std::vector<AnnotatedFrame> FindAnnotatedFrames(const std::string& sequence, int
   return frames;
 }
 
-std::vector<FramePaths> PathsOf(const std::vector<AnnotatedFrame>& frames) {
+std::unique_ptr<common::FrameSource> SourceOf(const std::vector<AnnotatedFrame>& frames) {
   std::vector<FramePaths> paths;
   paths.reserve(frames.size());
   for (const AnnotatedFrame& f : frames) paths.push_back(f.paths);
-  return paths;
+  return SourceOfFrames(std::move(paths), "annotated frames");
 }
 
 }  // namespace stereoped::io

@@ -49,7 +49,7 @@ cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* w
   return RosImageToBgr(*raw, why);
 }
 
-class BagSource : public FrameSource {
+class BagSource : public common::FrameSource {
  public:
   BagSource(std::string path, std::string left, std::string right, double tolerance_s, int first,
             int last)
@@ -89,7 +89,8 @@ class BagSource : public FrameSource {
     return "ROS bag " + path_ + " (" + left_ + " + " + right_ + ")";
   }
 
-  SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
+  common::SourceStatus Next(common::FrameInfo* frame, common::StereoImages* images,
+                            std::string* reason) override {
     // A skipped image is named by the pair it fell before (the next index) and its stamp, not
     // by the last pair read.
     const auto skip = [&](double stamp_s, std::string why) {
@@ -98,10 +99,10 @@ class BagSource : public FrameSource {
       frame->timestamp_s = stamp_s;
       frame->source_time = true;
       *reason = std::move(why);
-      return SourceStatus::kSkip;
+      return common::SourceStatus::kSkip;
     };
     while (true) {
-      if (last_ >= 0 && index_ > last_) return SourceStatus::kEnd;
+      if (last_ >= 0 && index_ > last_) return common::SourceStatus::kEnd;
       // Pair the oldest pending images; drop whichever has no partner within the tolerance.
       if (left_pending_ && right_pending_) {
         const double dt = left_pending_->stamp_s - right_pending_->stamp_s;
@@ -119,7 +120,7 @@ class BagSource : public FrameSource {
           frame->source_time = true;
           images->left = std::move(l.image);
           images->right = std::move(r.image);
-          return SourceStatus::kFrame;
+          return common::SourceStatus::kFrame;
         }
         auto& older = dt < 0 ? left_pending_ : right_pending_;
         const double stamp_s = older->stamp_s;
@@ -137,7 +138,7 @@ class BagSource : public FrameSource {
           right_pending_.reset();
           return skip(stamp_s, path_ + ": the last " + topic + " image has no partner");
         }
-        return SourceStatus::kEnd;
+        return common::SourceStatus::kEnd;
       }
       const rosbag::MessageInstance m = *it_;
       ++it_;
@@ -194,9 +195,9 @@ class BagSource : public FrameSource {
 
 bool BagSupportBuiltIn() { return true; }
 
-std::unique_ptr<FrameSource> OpenBag(const std::string& path, const std::string& left_topic,
-                                     const std::string& right_topic, double tolerance_s, int first,
-                                     int last) {
+std::unique_ptr<common::FrameSource> OpenBag(const std::string& path, const std::string& left_topic,
+                                             const std::string& right_topic, double tolerance_s,
+                                             int first, int last) {
   if (!(tolerance_s >= 0)) throw std::invalid_argument("bag stamp tolerance must be >= 0 s");
   return std::make_unique<BagSource>(path, left_topic, right_topic, tolerance_s, first, last);
 }

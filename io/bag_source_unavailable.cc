@@ -9,8 +9,8 @@ namespace stereoped::io {
 
 bool BagSupportBuiltIn() { return false; }
 
-std::unique_ptr<FrameSource> OpenBag(const std::string& path, const std::string&,
-                                     const std::string&, double, int, int) {
+std::unique_ptr<common::FrameSource> OpenBag(const std::string& path, const std::string&,
+                                             const std::string&, double, int, int) {
   throw std::invalid_argument(path +
                               ": this build reads no ROS bags (install librosbag-dev "
                               "libsensor-msgs-dev, e.g. scripts/install_deps.sh, and rebuild)");

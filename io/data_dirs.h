@@ -8,8 +8,8 @@
 //  - the shared research data (../shared/data; research-only licences, never installed):
 //    $STEREOPED_DATA_DIR when set, else share/stereoped-shared-data beside the program's folder
 //    (a link the build tree makes to the STEREOPED_DATA_DIR CMake cache variable).
-// A program built against the installed package also knows the package's share/stereoped
-// (stereoped/stereoped.h registers it, from find_package's location), the third place looked at.
+// A program that embeds libstereoped.so also knows the share/stereoped beside that library
+// (the Detector registers it when it is built), the third place looked at.
 // No path of the build machine is compiled into the libraries.
 
 #include <string>

@@ -21,7 +21,7 @@ double WallClockS() {
 }
 
 // A list of file pairs (ETH or KITTI), optional timestamps by frame index.
-class FileSource : public FrameSource {
+class FileSource : public common::FrameSource {
  public:
   FileSource(std::vector<FramePaths> frames, std::map<int, double> times, std::string describe,
              std::string calibration = "")
@@ -30,8 +30,9 @@ class FileSource : public FrameSource {
         describe_(std::move(describe)),
         calibration_(std::move(calibration)) {}
   std::string Describe() const override { return describe_; }
-  SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
-    if (next_ >= frames_.size()) return SourceStatus::kEnd;
+  common::SourceStatus Next(common::FrameInfo* frame, common::StereoImages* images,
+                            std::string* reason) override {
+    if (next_ >= frames_.size()) return common::SourceStatus::kEnd;
     const FramePaths& f = frames_[next_++];
     frame->index = f.index;
     frame->name = f.annotation_name;
@@ -44,9 +45,9 @@ class FileSource : public FrameSource {
       *images = ReadStereoImages(f);
     } catch (const std::invalid_argument& e) {
       *reason = e.what();
-      return SourceStatus::kSkip;
+      return common::SourceStatus::kSkip;
     }
-    return SourceStatus::kFrame;
+    return common::SourceStatus::kFrame;
   }
   bool Rewind() override {
     next_ = 0;
@@ -97,7 +98,7 @@ std::map<int, double> ReadKittiTimes(const fs::path& file) {
 }
 
 // Frames of a video file or camera (common/opencv_extras.h), split into the two views.
-class VideoSource : public FrameSource {
+class VideoSource : public common::FrameSource {
  public:
   VideoSource(std::string what, std::unique_ptr<common::VideoReader> a,
               std::unique_ptr<common::VideoReader> b, StereoLayout layout, int first, int last,
@@ -118,11 +119,13 @@ class VideoSource : public FrameSource {
     Skip(first_);
   }
   std::string Describe() const override { return what_; }
-  SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
-    if (last_ >= 0 && index_ > last_) return SourceStatus::kEnd;
+  common::SourceStatus Next(common::FrameInfo* frame, common::StereoImages* images,
+                            std::string* reason) override {
+    if (last_ >= 0 && index_ > last_) return common::SourceStatus::kEnd;
     cv::Mat fa, fb;
-    if (!a_->Read(&fa) || fa.empty()) return SourceStatus::kEnd;
-    if (b_ && (!b_->Read(&fb) || fb.empty())) return SourceStatus::kEnd;  // the shorter one ends it
+    if (!a_->Read(&fa) || fa.empty()) return common::SourceStatus::kEnd;
+    if (b_ && (!b_->Read(&fb) || fb.empty()))
+      return common::SourceStatus::kEnd;  // the shorter one ends it
     frame->index = index_;
     frame->name = "frame " + std::to_string(index_);
     frame->left = what_ + "#" + std::to_string(index_);
@@ -136,11 +139,11 @@ class VideoSource : public FrameSource {
       if (fa.size() != fb.size()) {
         *reason =
             what_ + ": frame " + std::to_string(frame->index) + ": the two views differ in size";
-        return SourceStatus::kSkip;
+        return common::SourceStatus::kSkip;
       }
       images->left = fa;
       images->right = fb;
-      return SourceStatus::kFrame;
+      return common::SourceStatus::kFrame;
     }
     const bool sbs = layout_ == StereoLayout::kSideBySide;
     CheckSplittable(fa.cols, fa.rows);
@@ -150,7 +153,7 @@ class VideoSource : public FrameSource {
                                      : cv::Rect(0, fa.rows / 2, fa.cols, fa.rows / 2);
     images->left = fa(first_view).clone();
     images->right = fa(second_view).clone();
-    return SourceStatus::kFrame;
+    return common::SourceStatus::kFrame;
   }
   bool Rewind() override {
     if (live_) return false;
@@ -216,20 +219,19 @@ std::unique_ptr<common::VideoReader> OpenDevice(int device) {
 
 }  // namespace
 
-FrameSource::~FrameSource() = default;
-
 StereoLayout ParseStereoLayout(const std::string& name) {
   if (name == "side-by-side") return StereoLayout::kSideBySide;
   if (name == "top-bottom") return StereoLayout::kTopBottom;
   throw std::invalid_argument("layout '" + name + "': expected side-by-side or top-bottom");
 }
 
-std::unique_ptr<FrameSource> SourceOfFrames(std::vector<FramePaths> frames, std::string describe) {
+std::unique_ptr<common::FrameSource> SourceOfFrames(std::vector<FramePaths> frames,
+                                                    std::string describe) {
   return std::make_unique<FileSource>(std::move(frames), std::map<int, double>{},
                                       std::move(describe));
 }
 
-std::unique_ptr<FrameSource> OpenSequence(const std::string& dir, int first, int last) {
+std::unique_ptr<common::FrameSource> OpenSequence(const std::string& dir, int first, int last) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) {
     std::string hint;
@@ -263,28 +265,28 @@ std::unique_ptr<FrameSource> OpenSequence(const std::string& dir, int first, int
   return std::make_unique<FileSource>(std::move(eth), std::map<int, double>{}, describe);
 }
 
-std::unique_ptr<FrameSource> OpenStereoVideo(const std::string& path, StereoLayout layout,
-                                             int first, int last) {
+std::unique_ptr<common::FrameSource> OpenStereoVideo(const std::string& path, StereoLayout layout,
+                                                     int first, int last) {
   auto capture = OpenVideoFile(path);
   return std::make_unique<VideoSource>("video " + path, std::move(capture), nullptr, layout, first,
                                        last, false);
 }
 
-std::unique_ptr<FrameSource> OpenVideoPair(const std::string& left, const std::string& right,
-                                           int first, int last) {
+std::unique_ptr<common::FrameSource> OpenVideoPair(const std::string& left,
+                                                   const std::string& right, int first, int last) {
   auto a = OpenVideoFile(left);
   auto b = OpenVideoFile(right);
   return std::make_unique<VideoSource>("videos " + left + " + " + right, std::move(a), std::move(b),
                                        StereoLayout::kSideBySide, first, last, false);
 }
 
-std::unique_ptr<FrameSource> OpenStereoCamera(int device, StereoLayout layout, int last) {
+std::unique_ptr<common::FrameSource> OpenStereoCamera(int device, StereoLayout layout, int last) {
   auto capture = OpenDevice(device);
   return std::make_unique<VideoSource>("camera /dev/video" + std::to_string(device),
                                        std::move(capture), nullptr, layout, 0, last, true);
 }
 
-std::unique_ptr<FrameSource> OpenCameraPair(int left_device, int right_device, int last) {
+std::unique_ptr<common::FrameSource> OpenCameraPair(int left_device, int right_device, int last) {
   auto a = OpenDevice(left_device);
   auto b = OpenDevice(right_device);
   return std::make_unique<VideoSource>("cameras /dev/video" + std::to_string(left_device) +

@@ -11,7 +11,7 @@
 
 namespace stereoped::io {
 
-std::optional<cv::Matx44d> PoseFile::PoseOf(const FrameInfo& frame) const {
+std::optional<cv::Matx44d> PoseFile::PoseOf(const common::FrameInfo& frame) const {
   if (!timed) {
     if (frame.index < 0 || frame.index >= static_cast<int>(poses.size())) return std::nullopt;
     return poses[frame.index];
@@ -90,14 +90,15 @@ PoseFile ReadPoseFile(const std::string& path) {
 
 namespace {
 
-class PosedSource : public FrameSource {
+class PosedSource : public common::FrameSource {
  public:
-  PosedSource(std::unique_ptr<FrameSource> inner, PoseFile poses)
+  PosedSource(std::unique_ptr<common::FrameSource> inner, PoseFile poses)
       : inner_(std::move(inner)), poses_(std::move(poses)) {}
   std::string Describe() const override { return inner_->Describe() + ", poses " + poses_.path; }
-  SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
-    const SourceStatus s = inner_->Next(frame, images, reason);
-    if (s == SourceStatus::kFrame) frame->world_from_camera = poses_.PoseOf(*frame);
+  common::SourceStatus Next(common::FrameInfo* frame, common::StereoImages* images,
+                            std::string* reason) override {
+    const common::SourceStatus s = inner_->Next(frame, images, reason);
+    if (s == common::SourceStatus::kFrame) frame->world_from_camera = poses_.PoseOf(*frame);
     return s;
   }
   bool Rewind() override { return inner_->Rewind(); }
@@ -105,13 +106,14 @@ class PosedSource : public FrameSource {
   std::string CalibrationHint() const override { return inner_->CalibrationHint(); }
 
  private:
-  std::unique_ptr<FrameSource> inner_;
+  std::unique_ptr<common::FrameSource> inner_;
   PoseFile poses_;
 };
 
 }  // namespace
 
-std::unique_ptr<FrameSource> WithPoses(std::unique_ptr<FrameSource> inner, PoseFile poses) {
+std::unique_ptr<common::FrameSource> WithPoses(std::unique_ptr<common::FrameSource> inner,
+                                               PoseFile poses) {
   return std::make_unique<PosedSource>(std::move(inner), std::move(poses));
 }
 

@@ -23,7 +23,7 @@ struct PoseFile {
   double max_gap_s = 0.02;
 
   // The pose of a frame, or nothing (beyond the file, or no timestamp near enough).
-  std::optional<cv::Matx44d> PoseOf(const FrameInfo& frame) const;
+  std::optional<cv::Matx44d> PoseOf(const common::FrameInfo& frame) const;
 };
 
 // Throws std::invalid_argument naming the file and line: unreadable, a line with another count
@@ -33,6 +33,7 @@ PoseFile ReadPoseFile(const std::string& path);
 
 // Attaches each frame's pose from `poses` to FrameInfo::world_from_camera (a frame without one
 // gets none: the tracker then works in the ground frame for it).
-std::unique_ptr<FrameSource> WithPoses(std::unique_ptr<FrameSource> inner, PoseFile poses);
+std::unique_ptr<common::FrameSource> WithPoses(std::unique_ptr<common::FrameSource> inner,
+                                               PoseFile poses);
 
 }  // namespace stereoped::io

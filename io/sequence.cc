@@ -72,8 +72,8 @@ std::vector<FramePaths> FindFrames(const std::string& dir, int first, int last) 
   return frames;
 }
 
-StereoImages ReadStereoImages(const FramePaths& frame) {
-  StereoImages images;
+common::StereoImages ReadStereoImages(const FramePaths& frame) {
+  common::StereoImages images;
   images.left = ReadImage(frame.left);
   images.right = ReadImage(frame.right);
   if (images.left.size() != images.right.size()) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "common/stereo_frame.h"
+
 namespace stereoped::io {
 
 struct FramePaths {
@@ -22,14 +24,9 @@ struct FramePaths {
 // and skips it.
 std::vector<FramePaths> FindFrames(const std::string& dir, int first, int last);
 
-struct StereoImages {
-  cv::Mat left;  // CV_8UC3 BGR
-  cv::Mat right;
-};
-
 // Reads a pair as 8-bit BGR (grayscale and 16-bit files are converted). Throws
 // std::invalid_argument naming the file when it is missing, unreadable or truncated, or when the
 // two images differ in size.
-StereoImages ReadStereoImages(const FramePaths& frame);
+common::StereoImages ReadStereoImages(const FramePaths& frame);
 
 }  // namespace stereoped::io

@@ -1,4 +1,5 @@
-# The embeddable frame loop: its configuration, the decision rule, timing and frame records.
+# The embeddable frame loop: its configuration, the decision rule, timing, frame records and the
+# reader thread that prefetches pairs. It reads pairs through common::FrameSource; io/ gives them.
 stereoped_add_library(stereoped_pipeline
   SOURCES
     config_fields.cc
@@ -11,6 +12,7 @@ stereoped_add_library(stereoped_pipeline
     frame_loop.cc
     frame_record.cc
     people_tracking.cc
+    prefetching_source.cc
   PUBLIC_DEPS stereoped_tracker stereoped_verifier stereoped_detector stereoped_groundplane stereoped_stereo
-              stereoped_calib stereoped_io opencv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS stereoped_common opencv_imgproc yaml-cpp Threads::Threads spdlog::spdlog)
+              stereoped_calib stereoped_common opencv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS opencv_imgproc yaml-cpp Threads::Threads spdlog::spdlog)

@@ -12,7 +12,7 @@
 
 namespace stereoped::pipeline {
 
-void ThrowOnSkip(const io::FrameInfo& /*frame*/, const std::string& reason) {
+void ThrowOnSkip(const common::FrameInfo& /*frame*/, const std::string& reason) {
   throw std::invalid_argument(reason);
 }
 
@@ -36,7 +36,7 @@ std::string ProcessingFailed(const std::string& left_path, const std::exception&
 
 namespace {
 
-FrameTime TimeOf(const io::FrameInfo& frame) {
+FrameTime TimeOf(const common::FrameInfo& frame) {
   return {frame.timestamp_s, frame.source_time, frame.world_from_camera};
 }
 
@@ -49,12 +49,13 @@ struct Delivery {
   FrameLoopResult result;
 
   // The frame's row must have been begun.
-  void Skip(const io::FrameInfo& frame, const std::string& reason) {
+  void Skip(const common::FrameInfo& frame, const std::string& reason) {
     if (timing) timing->AbortFrame();
     ++result.skipped;
     if (on_skip) on_skip(frame, reason);
   }
-  void Deliver(const io::FrameInfo& frame, const io::StereoImages& images, const FrameOutput& out) {
+  void Deliver(const common::FrameInfo& frame, const common::StereoImages& images,
+               const FrameOutput& out) {
     on_frame(frame, images, out);
     if (timing) timing->EndFrame();
     ++result.processed;
@@ -72,7 +73,7 @@ double MsSince(std::chrono::steady_clock::time_point start) {
 struct FrameLoop::Overlap {
   // A frame read and not yet handed to the caller: a skip to report, or a job at the worker.
   struct InFlight {
-    io::FrameInfo frame;
+    common::FrameInfo frame;
     double read_ms = 0;
     std::optional<std::string> skip;
     FrontEndJob job;
@@ -95,13 +96,7 @@ FrameLoop::FrameLoop(const PipelineConfig& config, calib::StereoRig rig,
 FrameLoop::~FrameLoop() = default;
 FrameLoop::FrameLoop(FrameLoop&&) noexcept = default;
 
-FrameLoopResult FrameLoop::Run(const std::vector<io::FramePaths>& frames, TimingRecorder* timing,
-                               const OnFrame& on_frame, const OnSkip& on_skip) {
-  const std::unique_ptr<io::FrameSource> source = io::SourceOfFrames(frames, "frame list");
-  return Run(*source, timing, on_frame, on_skip);
-}
-
-FrameLoopResult FrameLoop::Run(io::FrameSource& source, TimingRecorder* timing,
+FrameLoopResult FrameLoop::Run(common::FrameSource& source, TimingRecorder* timing,
                                const OnFrame& on_frame, const OnSkip& on_skip,
                                const std::atomic<bool>* stop, const OnStart& on_start,
                                const OnTimed& on_timed) {
@@ -110,10 +105,11 @@ FrameLoopResult FrameLoop::Run(io::FrameSource& source, TimingRecorder* timing,
              : RunInTurn(source, timing, on_frame, on_skip, stop, on_start, on_timed);
 }
 
-std::optional<std::string> FrameLoop::Admit(io::SourceStatus status, const io::FrameInfo& frame,
-                                            const io::StereoImages& images, std::string reason,
+std::optional<std::string> FrameLoop::Admit(common::SourceStatus status,
+                                            const common::FrameInfo& frame,
+                                            const common::StereoImages& images, std::string reason,
                                             const OnStart& on_start) {
-  if (status == io::SourceStatus::kSkip) return reason;
+  if (status == common::SourceStatus::kSkip) return reason;
   if (!pipeline_) {
     AdoptFirstFrameSize(&rig_, images.left.size(), frame.left);
     pipeline_ = std::make_unique<FramePipeline>(config_, rig_, bank_, verifier_weights_);
@@ -125,7 +121,7 @@ std::optional<std::string> FrameLoop::Admit(io::SourceStatus status, const io::F
   return why;
 }
 
-FrameLoopResult FrameLoop::RunInTurn(io::FrameSource& source, TimingRecorder* timing,
+FrameLoopResult FrameLoop::RunInTurn(common::FrameSource& source, TimingRecorder* timing,
                                      const OnFrame& on_frame, const OnSkip& on_skip,
                                      const std::atomic<bool>* stop, const OnStart& on_start,
                                      const OnTimed& on_timed) {
@@ -136,12 +132,12 @@ FrameLoopResult FrameLoop::RunInTurn(io::FrameSource& source, TimingRecorder* ti
       d.result.interrupted = true;
       break;
     }
-    io::FrameInfo frame;
-    io::StereoImages images;
+    common::FrameInfo frame;
+    common::StereoImages images;
     std::string reason;
     const auto start = std::chrono::steady_clock::now();
-    const io::SourceStatus status = source.Next(&frame, &images, &reason);
-    if (status == io::SourceStatus::kEnd) break;
+    const common::SourceStatus status = source.Next(&frame, &images, &reason);
+    if (status == common::SourceStatus::kEnd) break;
     if (timing) {
       timing->BeginFrame(frame.name, frame.timestamp_s);
       if (time_read) timing->Add("read", MsSince(start));
@@ -163,7 +159,7 @@ FrameLoopResult FrameLoop::RunInTurn(io::FrameSource& source, TimingRecorder* ti
   return d.result;
 }
 
-FrameLoopResult FrameLoop::RunOverlapped(io::FrameSource& source, TimingRecorder* timing,
+FrameLoopResult FrameLoop::RunOverlapped(common::FrameSource& source, TimingRecorder* timing,
                                          const OnFrame& on_frame, const OnSkip& on_skip,
                                          const std::atomic<bool>* stop, const OnStart& on_start,
                                          const OnTimed& on_timed) {
@@ -195,7 +191,7 @@ FrameLoopResult FrameLoop::RunOverlapped(io::FrameSource& source, TimingRecorder
       InFlight* f = free_slots.back();
       f->frame = {};
       std::string reason;
-      io::SourceStatus status = io::SourceStatus::kEnd;
+      common::SourceStatus status = common::SourceStatus::kEnd;
       const auto start = std::chrono::steady_clock::now();
       try {
         status = source.Next(&f->frame, &f->job.images, &reason);
@@ -203,7 +199,7 @@ FrameLoopResult FrameLoop::RunOverlapped(io::FrameSource& source, TimingRecorder
         read_error = std::current_exception();
       }
       f->read_ms = MsSince(start);
-      if (status == io::SourceStatus::kEnd) {
+      if (status == common::SourceStatus::kEnd) {
         reading = false;
         break;
       }

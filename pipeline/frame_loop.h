@@ -14,9 +14,8 @@
 #include <vector>
 
 #include "calib/stereo_rig.h"
+#include "common/stereo_frame.h"
 #include "detector/template_bank.h"
-#include "io/frame_source.h"
-#include "io/sequence.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/pipeline_config.h"
 #include "pipeline/timing.h"
@@ -43,7 +42,7 @@ struct FrameLoopResult {
 
 // An OnSkip for callers that must see every frame (evaluation, training): throws
 // std::invalid_argument with the reason (it names the file and the problem).
-void ThrowOnSkip(const io::FrameInfo& frame, const std::string& reason);
+void ThrowOnSkip(const common::FrameInfo& frame, const std::string& reason);
 
 // The frame-size rule of the loop, for drivers of FramePipeline that read frames themselves
 // (reports::RunDetectorVariants): the first frame must fit the rig (calib::CheckImageSize
@@ -57,9 +56,9 @@ std::string ProcessingFailed(const std::string& left_path, const std::exception&
 
 class FrameLoop {
  public:
-  using OnFrame =
-      std::function<void(const io::FrameInfo&, const io::StereoImages&, const FrameOutput&)>;
-  using OnSkip = std::function<void(const io::FrameInfo&, const std::string& reason)>;
+  using OnFrame = std::function<void(const common::FrameInfo&, const common::StereoImages&,
+                                     const FrameOutput&)>;
+  using OnSkip = std::function<void(const common::FrameInfo&, const std::string& reason)>;
   // Called once, when the pipeline has been built on the first readable frame.
   using OnStart = std::function<void(const FramePipeline&, const calib::StereoRig&)>;
   // Called after a processed frame's timing row is complete.
@@ -79,12 +78,9 @@ class FrameLoop {
   // the decoding as "read" when it has that stage; on_frame runs inside the row (its "write" time
   // counts when the caller times it). Throws std::invalid_argument when the first readable frame
   // does not fit the rig (nothing can work) and what FramePipeline's constructor throws.
-  FrameLoopResult Run(io::FrameSource& source, TimingRecorder* timing, const OnFrame& on_frame,
+  FrameLoopResult Run(common::FrameSource& source, TimingRecorder* timing, const OnFrame& on_frame,
                       const OnSkip& on_skip = nullptr, const std::atomic<bool>* stop = nullptr,
                       const OnStart& on_start = nullptr, const OnTimed& on_timed = nullptr);
-  // The same over a list of frames (what io::FindFrames found).
-  FrameLoopResult Run(const std::vector<io::FramePaths>& frames, TimingRecorder* timing,
-                      const OnFrame& on_frame, const OnSkip& on_skip = nullptr);
 
   // Null before the first frame.
   FramePipeline* pipeline() { return pipeline_.get(); }
@@ -92,18 +88,18 @@ class FrameLoop {
 
  private:
   // The frame by frame loop, and the overlapped one (FrameLoopOptions::overlap_front_end).
-  FrameLoopResult RunInTurn(io::FrameSource& source, TimingRecorder* timing,
+  FrameLoopResult RunInTurn(common::FrameSource& source, TimingRecorder* timing,
                             const OnFrame& on_frame, const OnSkip& on_skip,
                             const std::atomic<bool>* stop, const OnStart& on_start,
                             const OnTimed& on_timed);
-  FrameLoopResult RunOverlapped(io::FrameSource& source, TimingRecorder* timing,
+  FrameLoopResult RunOverlapped(common::FrameSource& source, TimingRecorder* timing,
                                 const OnFrame& on_frame, const OnSkip& on_skip,
                                 const std::atomic<bool>* stop, const OnStart& on_start,
                                 const OnTimed& on_timed);
   // Decides on a frame just read: builds the pipeline on the first readable frame (on_start
   // runs then). Returns why the frame is skipped, or nullopt when it is to be processed.
-  std::optional<std::string> Admit(io::SourceStatus status, const io::FrameInfo& frame,
-                                   const io::StereoImages& images, std::string reason,
+  std::optional<std::string> Admit(common::SourceStatus status, const common::FrameInfo& frame,
+                                   const common::StereoImages& images, std::string reason,
                                    const OnStart& on_start);
 
   PipelineConfig config_;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "detector/box_overlap.h"
+#include "common/box_overlap.h"
 #include "stereo/matcher_pair.h"
 #include "stereo/matcher_resolution.h"
 
@@ -14,7 +14,7 @@ using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::common;       // NOLINT(google-build-using-namespace)
 
 std::string CandidateSourceName(CandidateSource source) {
   switch (source) {
@@ -270,7 +270,7 @@ void FramePipeline::Decide(BackEnd* back, const StereoImages& images, FrameOutpu
     for (size_t i = 0; i < templates && !duplicate; ++i) {
       const FrameDetection& t = out->candidates[i];
       duplicate = t.decision != pipeline::Decision::kRejectedByDepth &&
-                  detector::IoU(t.full_body_raw, fd.full_body_raw) > config.proposals.duplicate_iou;
+                  common::IoU(t.full_body_raw, fd.full_body_raw) > config.proposals.duplicate_iou;
     }
     if (duplicate) continue;
     fd.depth_score = rule.proposal_depth_score;
@@ -309,8 +309,7 @@ void FramePipeline::Decide(BackEnd* back, const StereoImages& images, FrameOutpu
       if (k.source == CandidateSource::kTemplate && fd->source == CandidateSource::kTemplate) {
         continue;
       }
-      duplicate = duplicate ||
-                  detector::IoU(k.full_body_raw, fd->full_body_raw) > po.duplicate_iou ||
+      duplicate = duplicate || common::IoU(k.full_body_raw, fd->full_body_raw) > po.duplicate_iou ||
                   same_person(k.detection, fd->detection);
     }
     if (!duplicate) out->detections.push_back(*fd);

@@ -6,13 +6,13 @@
 #include <vector>
 
 #include "calib/stereo_rig.h"
+#include "common/stereo_frame.h"
 #include "detector/person_proposals.h"
 #include "detector/roi_extractor.h"
 #include "detector/template_bank.h"
 #include "detector/upper_body_detector.h"
 #include "groundplane/ground_plane_estimator.h"
 #include "groundplane/structure_labeler.h"
-#include "io/sequence.h"
 #include "pipeline/back_end.h"
 #include "pipeline/decision_rule.h"
 #include "pipeline/people_tracking.h"
@@ -97,7 +97,7 @@ class FramePipeline {
   // `timing` may be null.
   // `time`: when the pair was taken and where the camera was, for the tracking step (default:
   // frames tracking.frame_interval_s apart, no pose).
-  const FrameOutput& Process(const io::StereoImages& images, TimingRecorder* timing,
+  const FrameOutput& Process(const common::StereoImages& images, TimingRecorder* timing,
                              const FrameTime& time = {});
   // Process in two halves, into a caller's `out` (its buffers reused from frame to frame like
   // the pipeline's own): the front-end (rectify to ROIs; the ground plane tracks from frame to
@@ -108,8 +108,9 @@ class FramePipeline {
   // The two may run at once on two threads, into two outputs (FrameLoopOptions::
   // overlap_front_end): they share no state but the rectifier, which they only read. Each half
   // serves one thread at a time.
-  void ProcessFrontEnd(const io::StereoImages& images, TimingRecorder* timing, FrameOutput* out);
-  const FrameOutput& ProcessBackEnd(BackEnd* back, const io::StereoImages& images,
+  void ProcessFrontEnd(const common::StereoImages& images, TimingRecorder* timing,
+                       FrameOutput* out);
+  const FrameOutput& ProcessBackEnd(BackEnd* back, const common::StereoImages& images,
                                     TimingRecorder* timing, FrameOutput* out,
                                     const FrameTime& time = {});
   // The front-end's timing columns (the first of StageNames), and the back-end's.
@@ -148,7 +149,7 @@ class FramePipeline {
   void Track(BackEnd* back, const FrameTime& time, TimingRecorder* timing, FrameOutput* out);
   // Decides the candidates (back's decision rule and verifier), fills out->candidates and
   // detections.
-  void Decide(BackEnd* back, const io::StereoImages& images, FrameOutput* out);
+  void Decide(BackEnd* back, const common::StereoImages& images, FrameOutput* out);
   // Rectifies the gray pair for the matcher into `matcher_pair`.
   void RectifyForMatcher(stereo::RectifiedPair* matcher_pair);
   cv::Mat gray_[2];

@@ -11,7 +11,7 @@ using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::common;       // NOLINT(google-build-using-namespace)
 namespace {
 
 // JSON has no NaN; a non-finite number (never expected) is written as null, not as garbage.
@@ -71,7 +71,7 @@ nlohmann::json TracksJson(const std::vector<FrameTrack>& tracks) {
   return list;
 }
 
-nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out) {
+nlohmann::json FrameRecord(const common::FrameInfo& frame, const FrameOutput& out) {
   nlohmann::json detections = nlohmann::json::array();
   for (const FrameDetection& d : out.detections) detections.push_back(DetectionJson(d));
   nlohmann::json rois = nlohmann::json::array();
@@ -139,7 +139,7 @@ std::string TracksCsvHeader() {
          "ground_z_m,x1,y1,x2,y2,detected";
 }
 
-std::vector<std::string> TracksCsvRows(const io::FrameInfo& frame, const FrameOutput& out) {
+std::vector<std::string> TracksCsvRows(const common::FrameInfo& frame, const FrameOutput& out) {
   std::vector<std::string> rows;
   auto n = [](double v) { return std::isfinite(v) ? fmt::format("{:.4f}", v) : std::string(); };
   for (const FrameTrack& t : out.tracks) {

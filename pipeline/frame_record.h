@@ -5,12 +5,12 @@
 #include <string>
 #include <vector>
 
-#include "io/frame_source.h"
+#include "common/stereo_frame.h"
 #include "pipeline/frame_pipeline.h"
 
 namespace stereoped::pipeline {
 
-nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out);
+nlohmann::json FrameRecord(const common::FrameInfo& frame, const FrameOutput& out);
 
 // tracks.csv: a row per live track per frame. Columns: frame (its name), index, timestamp_s,
 // track_id, state (tentative | confirmed | coasting), reference (ground | world: the frame x, z
@@ -18,6 +18,6 @@ nlohmann::json FrameRecord(const io::FrameInfo& frame, const FrameOutput& out);
 // ground coordinates), x1, y1, x2, y2 (the raw left-image box: the detection's, or predicted
 // when coasting; empty when it cannot be drawn), detected (1: a detection this frame).
 std::string TracksCsvHeader();
-std::vector<std::string> TracksCsvRows(const io::FrameInfo& frame, const FrameOutput& out);
+std::vector<std::string> TracksCsvRows(const common::FrameInfo& frame, const FrameOutput& out);
 
 }  // namespace stereoped::pipeline

@@ -8,7 +8,7 @@
 #include <mutex>
 #include <thread>
 
-#include "io/sequence.h"
+#include "common/stereo_frame.h"
 #include "pipeline/frame_pipeline.h"
 #include "pipeline/timing.h"
 
@@ -17,7 +17,7 @@ namespace stereoped::pipeline {
 // One frame's front-end work. The caller fills `images` and owns the job; from Submit to Wait
 // it belongs to the worker.
 struct FrontEndJob {
-  io::StereoImages images;
+  common::StereoImages images;
   FrameOutput out;  // the front-end's part of it; its buffers serve the job's next frame
   TimingRecorder timing{FramePipeline::FrontEndStageNames()};  // one row: this frame's
   std::exception_ptr error;  // what ProcessFrontEnd threw; null when it did not

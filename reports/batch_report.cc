@@ -91,7 +91,7 @@ BatchReport PoolBatch(const io::Manifest& manifest, const eval::EvaluationOption
   BatchReport b;
   b.manifest = manifest.path;
   b.options = options;
-  std::vector<io::IdlFrame> all_annotations, all_detections;
+  std::vector<eval::FrameBoxes> all_annotations, all_detections;
   for (const io::ManifestRow& row : manifest.rows) {
     RecordingResult r;
     r.label = row.label;
@@ -112,11 +112,11 @@ BatchReport PoolBatch(const io::Manifest& manifest, const eval::EvaluationOption
       ++b.failed;
     }
     if (r.status == "finished" && !row.annotations.empty()) {
-      const std::vector<io::IdlFrame> annotations = io::ReadIdlFile(row.annotations);
+      const std::vector<eval::FrameBoxes> annotations = io::ReadIdlFile(row.annotations);
       std::set<std::string> annotated;
-      for (const io::IdlFrame& f : annotations) annotated.insert(f.name);
-      std::vector<io::IdlFrame> detections;
-      for (io::IdlFrame& f : io::ReadIdlFile((fs::path(row.out) / "detections.idl").string())) {
+      for (const eval::FrameBoxes& f : annotations) annotated.insert(f.name);
+      std::vector<eval::FrameBoxes> detections;
+      for (eval::FrameBoxes& f : io::ReadIdlFile((fs::path(row.out) / "detections.idl").string())) {
         if (annotated.count(f.name)) detections.push_back(std::move(f));
       }
       if (detections.empty()) {
@@ -130,12 +130,12 @@ BatchReport PoolBatch(const io::Manifest& manifest, const eval::EvaluationOption
       ++b.scored;
       // In the pool, a frame is "label/name": recordings of one sequence stay apart.
       std::set<std::string> scored;
-      for (io::IdlFrame f : detections) {
+      for (eval::FrameBoxes f : detections) {
         scored.insert(f.name);
         f.name = row.label + "/" + f.name;
         all_detections.push_back(std::move(f));
       }
-      for (io::IdlFrame f : annotations) {
+      for (eval::FrameBoxes f : annotations) {
         if (!scored.count(f.name)) continue;
         f.name = row.label + "/" + f.name;
         all_annotations.push_back(std::move(f));

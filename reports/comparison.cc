@@ -24,6 +24,7 @@ using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::common;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 namespace {
@@ -211,7 +212,7 @@ std::vector<VariantRun> RunDetectorVariants(const std::vector<DetectorVariant>& 
         const std::vector<Miss> m = AttributeMisses(frame.paths.index, frame.boxes, *out,
                                                     front->rectifier(), miss_matching);
         misses[v].insert(misses[v].end(), m.begin(), m.end());
-        IdlFrame idl;
+        eval::FrameBoxes idl;
         idl.name = name;
         for (const FrameDetection& d : out->detections) {
           idl.boxes.push_back({d.full_body_raw, d.detection.score, true});
@@ -260,7 +261,7 @@ VariantRun RunHogPeer(const std::string& label, const std::vector<AnnotatedFrame
     for (const AnnotatedFrame& frame : frames) {
       const StereoImages images = ReadStereoImages(frame.paths);
       timing.BeginFrame(frame.paths.annotation_name);
-      std::vector<IdlBox> boxes;
+      std::vector<eval::ScoredBox> boxes;
       {
         ScopedStageTimer t(&timing, "hog");
         boxes = detector.Detect(images.left);
@@ -273,7 +274,7 @@ VariantRun RunHogPeer(const std::string& label, const std::vector<AnnotatedFrame
   return run;
 }
 
-void EvaluateRun(const std::vector<IdlFrame>& annotations,
+void EvaluateRun(const std::vector<eval::FrameBoxes>& annotations,
                  const std::vector<double>& min_heights_px, const std::string& annotations_path,
                  VariantRun* run) {
   run->results.clear();

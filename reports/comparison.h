@@ -10,11 +10,11 @@
 #include "calib/stereo_rig.h"
 #include "detector/template_bank.h"
 #include "eval/evaluation.h"
-#include "eval/miss_attribution.h"
 #include "io/annotated_frames.h"
 #include "io/idl.h"
 #include "pipeline/pipeline_config.h"
 #include "reports/hog_people.h"
+#include "reports/miss_attribution.h"
 
 namespace stereoped::reports {
 
@@ -55,12 +55,12 @@ struct ComparisonRunOptions {
 // A variant's detections, per-stage mean times and evaluations.
 struct VariantRun {
   std::string label;
-  std::vector<io::IdlFrame> detections;  // one per frame, full-body boxes in the raw left image
-  std::vector<std::string> stages;       // timing columns, the last "total"
-  std::vector<double> mean_ms;           // per column of `stages`
+  std::vector<eval::FrameBoxes> detections;  // one per frame, full-body boxes in the raw left image
+  std::vector<std::string> stages;           // timing columns, the last "total"
+  std::vector<double> mean_ms;               // per column of `stages`
   int timed_frames = 0;
   bool has_verifier = false;     // false: the verifier column reads "-"
-  std::vector<int> miss_counts;  // per eval::LostAt (detector variants only; first pass)
+  std::vector<int> miss_counts;  // per reports::LostAt (detector variants only; first pass)
   std::vector<eval::EvaluationResult> results;  // one per min height of EvaluateRun
 
   double MeanMs(const std::string& stage) const;  // -1 when the variant has no such stage
@@ -95,7 +95,7 @@ VariantRun RunHogPeer(const std::string& label, const std::vector<io::AnnotatedF
                       const HogPeopleOptions& hog, const ComparisonRunOptions& options);
 
 // Fills run->results: eval::Evaluate per min height (other options at their defaults).
-void EvaluateRun(const std::vector<io::IdlFrame>& annotations,
+void EvaluateRun(const std::vector<eval::FrameBoxes>& annotations,
                  const std::vector<double>& min_heights_px, const std::string& annotations_path,
                  VariantRun* run);
 

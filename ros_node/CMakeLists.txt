@@ -32,23 +32,32 @@ if(NOT _found)
 endif()
 message(STATUS "stereoped: ROS 1 node stereoped_node enabled")
 
-stereoped_add_library(stereoped_ros_node NO_INSTALL
+# The node is a client of the public interface alone (stereoped::stereoped) and of cv_bridge.
+find_path(STEREOPED_CV_BRIDGE_INCLUDE cv_bridge/cv_bridge.h)
+find_library(STEREOPED_CV_BRIDGE_LIB cv_bridge)
+if(NOT STEREOPED_CV_BRIDGE_INCLUDE OR NOT STEREOPED_CV_BRIDGE_LIB)
+  message(STATUS "stereoped: no ROS node (install libcv-bridge-dev)")
+  return()
+endif()
+stereoped_add_library(stereoped_ros_node
   SOURCES node_logic.cc
-  PUBLIC_DEPS stereoped_pipeline stereoped_io ${_libs} ${STEREOPED_ROS_LIBRARIES}
-  PRIVATE_DEPS stereoped_reports spdlog::spdlog)
+  PUBLIC_DEPS stereoped::stereoped ${_libs} ${STEREOPED_ROS_LIBRARIES} ${STEREOPED_CV_BRIDGE_LIB}
+  PRIVATE_DEPS Eigen3::Eigen spdlog::spdlog)
 # SYSTEM: the ROS headers are not ours to warn about.
 target_include_directories(stereoped_ros_node SYSTEM PUBLIC ${STEREOPED_ROSCPP_INCLUDE}
     ${STEREOPED_MESSAGE_FILTERS_INCLUDE} ${STEREOPED_STD_MSGS_INCLUDE}
     ${STEREOPED_VISUALIZATION_MSGS_INCLUDE} ${STEREOPED_XMLRPCPP_INCLUDE}
-    ${STEREOPED_SENSOR_MSGS_INCLUDE})
+    ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_CV_BRIDGE_INCLUDE})
 
 add_executable(stereoped_node stereoped_node.cc)
-target_link_libraries(stereoped_node PRIVATE stereoped_ros_node stereoped_common stereoped_build_flags)
+target_link_libraries(stereoped_node PRIVATE stereoped_ros_node stereoped_build_flags)
 set_target_properties(stereoped_node PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 # As catkin lays a package out: the node in lib/stereoped/, package.xml and launch/ in
 # share/stereoped/, and catkin's marker file .catkin in PREFIX, which makes PREFIX a workspace
 # where roslaunch looks for lib/stereoped/stereoped_node (with PREFIX/share on ROS_PACKAGE_PATH
 # and PREFIX on CMAKE_PREFIX_PATH, as a catkin workspace's setup.bash sets them).
+# Installed beside libstereoped.so's folder: found through $ORIGIN/.. wherever the prefix is.
+set_target_properties(stereoped_node PROPERTIES INSTALL_RPATH "\$ORIGIN/..")
 install(TARGETS stereoped_node RUNTIME DESTINATION ${CMAKE_INSTALL_LIBDIR}/stereoped)
 install(FILES package.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/stereoped)
 install(DIRECTORY launch DESTINATION ${CMAKE_INSTALL_DATADIR}/stereoped)

@@ -1,17 +1,10 @@
 #include "ros_node/node_logic.h"
 
+#include <cv_bridge/cv_bridge.h>
 #include <fmt/format.h>
 
 #include <Eigen/Geometry>
-#include <cstdio>
 #include <stdexcept>
-
-#include "detector/template_bank_io.h"
-#include "io/data_dirs.h"
-#include "io/rig_io.h"
-#include "io/ros_image.h"
-#include "pipeline/frame_record.h"
-#include "reports/visualization.h"
 
 namespace stereoped::ros_node {
 namespace {
@@ -19,64 +12,68 @@ namespace {
 // A person's body as drawn: 0.6 m across, as deep.
 constexpr double kBodyWidthM = 0.6;
 
-std::string Size(const cv::Mat& m) { return std::to_string(m.cols) + "x" + std::to_string(m.rows); }
+std::string Size(const cv::Size& s) {
+  return std::to_string(s.width) + "x" + std::to_string(s.height);
+}
+
+Eigen::Vector3d Eig(const cv::Vec3d& v) { return {v[0], v[1], v[2]}; }
+
+// The message as 8-bit BGR (a copy: the message may go away), through cv_bridge. cv_bridge reads
+// height x step bytes and step must hold a row: a message whose data disagree is refused first.
+cv::Mat ToBgr(const sensor_msgs::Image& msg, const std::string& side) {
+  try {
+    const int type = cv_bridge::getCvType(msg.encoding);
+    const size_t row_bytes = static_cast<size_t>(msg.width) * CV_ELEM_SIZE(type);
+    if (msg.width == 0 || msg.height == 0 || msg.step < row_bytes ||
+        msg.data.size() < static_cast<size_t>(msg.step) * msg.height) {
+      throw std::invalid_argument(side + " image: " + std::to_string(msg.width) + "x" +
+                                  std::to_string(msg.height) + " with step " +
+                                  std::to_string(msg.step) + " does not fit its " +
+                                  std::to_string(msg.data.size()) + " data bytes");
+    }
+    return cv_bridge::toCvCopy(msg, "bgr8")->image;
+  } catch (const cv_bridge::Exception& e) {
+    throw std::invalid_argument(side + " image: encoding " + msg.encoding + ": " + e.what());
+  }
+}
 
 }  // namespace
 
 NodeLogic::NodeLogic(const NodeOptions& options) : options_(options) {
   if (options_.rig_file.empty()) throw std::invalid_argument("stereoped_node: ~rig is required");
-  config_ = options_.config_file.empty() ? pipeline::PipelineConfig{}
-                                         : pipeline::LoadPipelineConfig(options_.config_file);
-  rig_ = io::ReadStereoRig(options_.rig_file);
-  const std::string templates = options_.templates.empty()
-                                    ? io::ProjectDataDir() + "/templates/weighted.yaml"
-                                    : options_.templates;
-  const std::string weights = options_.verifier_weights.empty()
-                                  ? io::ProjectDataDir() + "/verifier/jointdeep.weights"
-                                  : options_.verifier_weights;
-  bank_ = detector::ReadAnyTemplateBank(templates);
-  weights_ = weights;
+  DetectorOptions detector_options =
+      options_.config_file.empty() ? DetectorOptions{} : LoadOptions(options_.config_file);
+  detector_options.templates_path = options_.templates;  // empty: the installed bank
+  detector_options.verifier_weights_path = options_.verifier_weights;
+  const StereoRig rig = ReadRig(options_.rig_file);
+  rig_size_ = rig.image_size;
   // A rig without an image size learns it from the first pair (as `run` does).
-  if (!rig_.image_size.empty()) {
-    pipeline_ = std::make_unique<pipeline::FramePipeline>(config_, rig_, bank_, weights_);
-  }
+  detector_ = std::make_unique<Detector>(rig, detector_options);
 }
 
 NodeLogic::~NodeLogic() = default;
 
 NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs::Image& right) {
-  io::StereoImages images;
-  std::string why;
-  images.left = io::RosImageToBgr(left, &why);
-  if (images.left.empty()) throw std::invalid_argument("left image: " + why);
-  images.right = io::RosImageToBgr(right, &why);
-  if (images.right.empty()) throw std::invalid_argument("right image: " + why);
-  if (images.left.size() != images.right.size()) {
-    throw std::invalid_argument("the left image is " + Size(images.left) + ", the right " +
-                                Size(images.right));
+  const cv::Mat left_bgr = ToBgr(left, "left");
+  const cv::Mat right_bgr = ToBgr(right, "right");
+  if (left_bgr.size() != right_bgr.size()) {
+    throw std::invalid_argument("the left image is " + Size(left_bgr.size()) + ", the right " +
+                                Size(right_bgr.size()));
   }
-  if (!pipeline_) {
-    calib::CheckImageSize(rig_, images.left.size(), "left image");
-    rig_.image_size = images.left.size();
-    pipeline_ = std::make_unique<pipeline::FramePipeline>(config_, rig_, bank_, weights_);
+  if (!rig_size_.empty() && left_bgr.size() != rig_size_) {
+    throw std::invalid_argument("the images are " + Size(left_bgr.size()) + ", the rig " +
+                                options_.rig_file + " is " + Size(rig_size_));
   }
-  if (images.left.size() != rig_.image_size) {
-    throw std::invalid_argument("the images are " + Size(images.left) + ", the rig " +
-                                options_.rig_file + " is " + std::to_string(rig_.image_size.width) +
-                                "x" + std::to_string(rig_.image_size.height));
-  }
-  io::FrameInfo frame;
-  frame.index = frames_++;
-  frame.name = "seq " + std::to_string(left.header.seq);
-  frame.timestamp_s = left.header.stamp.toSec();
-  frame.source_time = true;
-  pipeline::FrameTime time;
-  time.timestamp_s = frame.timestamp_s;
-  time.source_time = true;
-  const pipeline::FrameOutput& out = pipeline_->Process(images, nullptr, time);
+  FrameRequest request;
+  request.timestamp_s = left.header.stamp.toSec();
+  request.name = "seq " + std::to_string(left.header.seq);
+  request.record = true;  // the JSON output
+  const FrameResult r = detector_->Process(left_bgr, right_bgr, request);
+  rig_size_ = left_bgr.size();
+  ++frames_;
   NodeOutputs o;
-  o.people = static_cast<int>(out.detections.size());
-  o.json.data = pipeline::FrameRecord(frame, out).dump();
+  o.people = static_cast<int>(r.people.size());
+  o.json.data = r.record->json;
 
   std_msgs::Header header = left.header;
   header.frame_id = options_.frame_id;
@@ -84,12 +81,11 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
   clear.header = header;
   clear.action = visualization_msgs::Marker::DELETEALL;
   o.markers.markers.push_back(clear);
-  const double f_px = pipeline_->rectifier().geometry().f_px;
-  const Eigen::Vector3d up = out.ground.plane.normal;  // the plane's normal points up
-  for (size_t i = 0; i < out.detections.size(); ++i) {
-    const pipeline::FrameDetection& d = out.detections[i];
-    const double height_m = d.detection.full_body_box.height * d.detection.depth_m / f_px;
-    const Eigen::Vector3d centre = d.detection.ground_point + up * (height_m / 2);
+  const Eigen::Vector3d up = Eig(r.ground.normal);  // the plane's normal points up
+  for (size_t i = 0; i < r.people.size(); ++i) {
+    const Person& p = r.people[i];
+    const double height_m = p.height_m;
+    const Eigen::Vector3d centre = Eig(p.ground_point) + up * (height_m / 2);
     visualization_msgs::Marker body;
     body.header = header;
     body.ns = "people";
@@ -118,22 +114,21 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
     visualization_msgs::Marker label = body;
     label.ns = "scores";
     label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-    const Eigen::Vector3d top = d.detection.ground_point + up * (height_m + 0.2);
+    const Eigen::Vector3d top = Eig(p.ground_point) + up * (height_m + 0.2);
     label.pose.position.x = top.x();
     label.pose.position.y = top.y();
     label.pose.position.z = top.z();
     label.scale.x = label.scale.y = 0;
     label.scale.z = 0.25;  // text height, metres
     label.color.r = label.color.g = label.color.b = label.color.a = 1.0F;
-    label.text = (d.track_id >= 0 ? fmt::format("#{}  ", d.track_id) : std::string()) +
-                 fmt::format("{:.2f}  {:.1f} m", d.detection.score, d.detection.depth_m);
+    label.text = (p.track_id >= 0 ? fmt::format("#{}  ", p.track_id) : std::string()) +
+                 fmt::format("{:.2f}  {:.1f} m", p.score, p.depth_m);
     o.markers.markers.push_back(label);
-    if (d.track_id < 0) continue;
+    if (p.track_id < 0) continue;
     // The track's velocity over the ground: an arrow from the body's centre to where it will be
     // in one second.
-    Eigen::Vector3d ex, ez;
-    out.ground.plane.Axes(&ex, &ez);
-    const Eigen::Vector3d v = d.ground_velocity.x() * ex + d.ground_velocity.y() * ez;
+    const Eigen::Vector3d v =
+        p.velocity_x_mps * Eig(r.ground.x_axis) + p.velocity_z_mps * Eig(r.ground.z_axis);
     visualization_msgs::Marker arrow;
     arrow.header = header;
     arrow.ns = "velocities";
@@ -159,8 +154,8 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
     o.markers.markers.push_back(arrow);
   }
   if (options_.publish_image) {
-    o.annotated = io::BgrToRosImage(
-        reports::DrawDetections(images.left, out.detections, out.rois_raw), left.header);
+    cv_bridge::CvImage(left.header, "bgr8", detector_->DrawLastFrame(left_bgr))
+        .toImageMsg(o.annotated);
   }
   return o;
 }

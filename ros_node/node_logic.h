@@ -1,7 +1,8 @@
 #pragma once
 // What stereoped_node does with each synchronised left/right pair, without a ROS master (the
-// node's main only wires it to topics): convert the images, run the frame pipeline, and build the
-// three outputs. Tested with messages alone (tests/ros_node/node_logic_test.cc).
+// node's main only wires it to topics): convert the images (cv_bridge), run the detector through
+// the public interface (stereoped/stereoped.h), and build the three outputs. Tested with messages
+// alone (tests/ros_node/node_logic_test.cc).
 
 #include <sensor_msgs/Image.h>
 #include <std_msgs/String.h>
@@ -10,10 +11,7 @@
 #include <memory>
 #include <string>
 
-#include "calib/stereo_rig.h"
-#include "detector/template_bank.h"
-#include "pipeline/frame_pipeline.h"
-#include "pipeline/pipeline_config.h"
+#include "stereoped/stereoped.h"
 
 namespace stereoped::ros_node {
 
@@ -53,11 +51,8 @@ class NodeLogic {
 
  private:
   NodeOptions options_;
-  pipeline::PipelineConfig config_;
-  calib::StereoRig rig_;
-  detector::TemplateBank bank_;
-  std::string weights_;
-  std::unique_ptr<pipeline::FramePipeline> pipeline_;
+  cv::Size rig_size_;  // the rig's image size; empty until the first pair when it has none
+  std::unique_ptr<Detector> detector_;
   int frames_ = 0;
 };
 

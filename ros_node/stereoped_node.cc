@@ -19,7 +19,6 @@
 #include <exception>
 #include <memory>
 
-#include "common/memory_reuse.h"
 #include "ros_node/node_logic.h"
 
 namespace {
@@ -75,7 +74,7 @@ struct PairHandler {
 }  // namespace
 
 int main(int argc, char** argv) {
-  stereoped::common::KeepLargeBlocksForReuse();  // warm pages for per-frame buffers
+  stereoped::KeepLargeBlocksForReuse();  // warm pages for per-frame buffers
   // Line by line even into a file or a pipe (roslaunch's log, `> node.log`): a line per event.
   std::setvbuf(stdout, nullptr, _IOLBF, 0);
   std::setvbuf(stderr, nullptr, _IOLBF, 0);

@@ -17,11 +17,11 @@ packages=(
   # ROS 1 bags (`run --bag`): rosbag_storage and the headers its headers include
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev
   librcutils-dev libament-index-cpp-dev
-  # The ROS 1 node (stereoped_node), and the ROS tools the README's ROS commands and the
-  # node's tests use (ros-core: roscore, roslaunch, rostopic, rosbag, rosout; the message
-  # classes rostopic echo prints the node's outputs with)
-  libroscpp-dev libmessage-filters-dev libstd-msgs-dev libvisualization-msgs-dev python3-rosmaster
-  ros-core python3-std-msgs python3-visualization-msgs
+  # The ROS 1 node (stereoped_node; cv_bridge converts its images), and the ROS tools the
+  # README's ROS commands and the node's tests use (ros-core: roscore, roslaunch, rostopic,
+  # rosbag, rosout; the message classes rostopic echo prints the node's outputs with)
+  libroscpp-dev libmessage-filters-dev libstd-msgs-dev libvisualization-msgs-dev libcv-bridge-dev
+  python3-rosmaster ros-core python3-std-msgs python3-visualization-msgs
   # Batches (scripts/batch/): GNU parallel, and Slurm with munge (the batch/slurm test starts
   # a single-node Slurm of its own; nothing is started by installing)
   parallel slurm-wlm munge

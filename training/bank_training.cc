@@ -25,6 +25,7 @@ using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::common;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 
@@ -51,10 +52,10 @@ TemplateCrops CollectTemplateCrops(const std::vector<AnnotatedFrame>& frames,
   FrameLoop loop(config, *rig, std::nullopt);  // no bank: the loop stops after the ROIs
   size_t next = 0;  // every frame is processed (a skip throws), so frames[next] is this one
   loop.Run(
-      PathsOf(frames), nullptr,
+      *SourceOf(frames), nullptr,
       [&](const FrameInfo&, const StereoImages&, const FrameOutput& out) {
         const AnnotatedFrame& frame = frames[next++];
-        for (const IdlBox& box : frame.boxes) {
+        for (const eval::ScoredBox& box : frame.boxes) {
           if (box.box.height < options.min_height_px) {
             ++crops.skipped_small;
             continue;
@@ -96,10 +97,10 @@ std::string CalibrateBankScores(const std::vector<AnnotatedFrame>& frames,
   match_options.min_height_px = min_height_px;
   size_t next = 0;
   loop.Run(
-      PathsOf(frames), nullptr,
+      *SourceOf(frames), nullptr,
       [&](const FrameInfo&, const StereoImages&, const FrameOutput& out) {
         const AnnotatedFrame& frame = frames[next++];
-        std::vector<IdlBox> boxes;
+        std::vector<eval::ScoredBox> boxes;
         for (const FrameDetection& d : out.detections) {
           boxes.push_back({d.full_body_raw, d.detection.score, true});
         }

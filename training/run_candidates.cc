@@ -4,10 +4,10 @@
 #include <set>
 #include <stdexcept>
 
+#include "common/box_overlap.h"
 #include "common/options_check.h"
-#include "detector/box_overlap.h"
 #include "io/idl.h"
-#include "io/run_records.h"
+#include "training/run_records.h"
 
 namespace stereoped::training {
 
@@ -35,18 +35,18 @@ cv::Rect2d CandidateBox(const cv::Rect2d& full_body, const std::string& source,
 
 namespace {
 
-bool Verified(const io::RecordedCandidate& c) { return c.decided_by != "depth_reject"; }
+bool Verified(const training::RecordedCandidate& c) { return c.decided_by != "depth_reject"; }
 
 void Collect(const std::string& run, const std::map<std::string, std::vector<cv::Rect2d>>* people,
              const RunCandidateOptions& o, std::vector<RunCandidate>* out) {
-  for (const io::RecordedFrame& f : io::ReadRunRecords(run)) {
+  for (const training::RecordedFrame& f : training::ReadRunRecords(run)) {
     const std::vector<cv::Rect2d>* frame_people = nullptr;
     if (people) {
       const auto it = people->find(f.name);
       if (it == people->end()) continue;
       frame_people = &it->second;
     }
-    for (const io::RecordedCandidate& c : f.candidates) {
+    for (const training::RecordedCandidate& c : f.candidates) {
       if (o.verified_only && !Verified(c)) continue;
       RunCandidate rc;
       rc.left_image = f.left_image;
@@ -57,7 +57,7 @@ void Collect(const std::string& run, const std::map<std::string, std::vector<cv:
       double best = 0;
       if (frame_people) {
         for (const cv::Rect2d& p : *frame_people) {
-          const double iou = detector::IoU(c.box, p);
+          const double iou = common::IoU(c.box, p);
           if (iou > best) {
             best = iou;
             rc.person = p;
@@ -90,9 +90,9 @@ std::vector<RunCandidate> ReadAnnotatedCandidates(const std::vector<std::string>
   }
   std::map<std::string, std::vector<cv::Rect2d>> people;
   if (!annotations.empty()) {
-    for (const io::IdlFrame& f : io::ReadIdlFile(annotations)) {
+    for (const eval::FrameBoxes& f : io::ReadIdlFile(annotations)) {
       auto& list = people[f.name];  // a listed frame without people
-      for (const io::IdlBox& b : f.boxes) list.push_back(b.box);
+      for (const eval::ScoredBox& b : f.boxes) list.push_back(b.box);
     }
   }
   std::vector<RunCandidate> out;
@@ -112,7 +112,7 @@ std::vector<std::string> RunImages(const std::vector<std::string>& runs) {
   std::vector<std::string> images;
   std::set<std::string> seen;
   for (const std::string& run : runs) {
-    for (const io::RecordedFrame& f : io::ReadRunRecords(run)) {
+    for (const training::RecordedFrame& f : training::ReadRunRecords(run)) {
       if (seen.insert(f.left_image).second) images.push_back(f.left_image);
     }
   }

@@ -11,8 +11,8 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "common/box_overlap.h"
 #include "common/options_check.h"
-#include "detector/box_overlap.h"
 #include "io/idl.h"
 #include "io/image_file.h"
 #include "io/pascal_annotation.h"
@@ -23,8 +23,7 @@ namespace {
 
 bool AwayFromPeople(const cv::Rect2d& w, const std::vector<cv::Rect2d>& people, double max_iou) {
   for (const cv::Rect2d& p : people) {
-    if (detector::IoU(w, p) >= max_iou || detector::IoU(w, AtAspect(p, 3.0)) >= max_iou)
-      return false;
+    if (common::IoU(w, p) >= max_iou || common::IoU(w, AtAspect(p, 3.0)) >= max_iou) return false;
   }
   return true;
 }
@@ -214,9 +213,9 @@ class Builder {
   void AddEthFrames() {
     const std::string idl_path = (root_ / "eth_bahnhof/annotations/bahnhof-annot.idl").string();
     std::map<int, std::vector<cv::Rect2d>> people;
-    for (const io::IdlFrame& f : io::ReadIdlFile(idl_path)) {
+    for (const eval::FrameBoxes& f : io::ReadIdlFile(idl_path)) {
       const int index = io::FrameIndexFromName(f.name);
-      for (const io::IdlBox& b : f.boxes) people[index].push_back(b.box);
+      for (const eval::ScoredBox& b : f.boxes) people[index].push_back(b.box);
     }
     for (int frame = o_.eth_first_frame; frame <= o_.eth_last_frame; ++frame) {
       if (!people.count(frame)) {

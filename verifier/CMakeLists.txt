@@ -39,6 +39,8 @@ function(stereoped_kernel_object name source flags)
   string(REPLACE " " ";" flag_list "${flags}")
   set(lib stereoped_${name})
   add_library(${lib} OBJECT ${source})
+  # PIC as every library is: libstereoped.so links them all.
+  set_target_properties(${lib} PROPERTIES POSITION_INDEPENDENT_CODE ON)
   # GCC marks statics of inline functions STB_GNU_UNIQUE, which objcopy cannot make local.
   target_compile_options(${lib} PRIVATE -O3 -fvisibility=hidden -fvisibility-inlines-hidden
                          $<$<CXX_COMPILER_ID:GNU>:-fno-gnu-unique> ${flag_list})

@@ -10,8 +10,8 @@ int main(int argc, char** argv) {  // my_node RIG_FILE LEFT.png RIGHT.png
     return 2;
   }
   try {
-    stereoped::DetectorOptions options;  // the defaults of `stereoped run`
-    options.config.ground.mode = stereoped::groundplane::GroundMode::kEstimated;  // or kFixed
+    stereoped::DetectorOptions options;  // the defaults of `stereoped run`, or LoadOptions(yaml)
+    options.ground_mode = stereoped::GroundMode::kEstimated;  // or kFixed with camera_height_m
     stereoped::Detector detector = stereoped::Detector::FromRigFile(argv[1], options);
     const cv::Mat left = cv::imread(argv[2]), right = cv::imread(argv[3]);
     if (left.empty() || right.empty()) {

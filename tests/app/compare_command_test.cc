@@ -27,6 +27,7 @@ using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::common;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 using namespace stereoped::reports;      // NOLINT(google-build-using-namespace)
@@ -102,10 +103,10 @@ TEST_F(CompareCommand, TwoFramesThreeVariantsWriteTheReportPlotsAndSummaries) {
     }
   }
   // Each variant's summary agrees with an evaluation of its own detections file.
-  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
+  const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   for (const std::string stem : {"weighted", "weighted_hog", "hog-peer"}) {
     const std::string dir = out + "/variants/" + stem;
-    const std::vector<IdlFrame> detections = ReadIdlFile(dir + "/detections.idl");
+    const std::vector<eval::FrameBoxes> detections = ReadIdlFile(dir + "/detections.idl");
     ASSERT_EQ(detections.size(), 2u) << stem;
     EXPECT_EQ(detections[0].name, "left/image_00000001_0.png");
     std::ifstream in(dir + "/summary.json");
@@ -194,7 +195,7 @@ TEST_F(CompareCommand, BadVariantOrWeightsFailBeforeWritingAnything) {
 // The variants share one front-end per frame: each gets the detections of its own run alone,
 // in any order, and its miss attribution too; the front-end columns are the shared pass's.
 TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
-  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
+  const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   const std::vector<AnnotatedFrame> frames = FindAnnotatedFrames(
       DataPath(kBahnhofPairs), 1, 2, annotations, DataPath(kBahnhofAnnotations));
   const calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
@@ -241,7 +242,8 @@ TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
       EXPECT_EQ(run->timed_frames, 2);
       EXPECT_GT(run->MeanMs("disparity"), 0.0);
     }
-    for (const IdlFrame& f : alone.detections) detections += static_cast<int>(f.boxes.size());
+    for (const eval::FrameBoxes& f : alone.detections)
+      detections += static_cast<int>(f.boxes.size());
     // One front-end pass timed for all: the front-end columns agree across the variants.
     EXPECT_EQ(shared[v].MeanMs("disparity"), shared[0].MeanMs("disparity"));
   }
@@ -253,9 +255,9 @@ TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
     pipeline::FrameLoop loop(variants[v].config, rig, *variants[v].bank, weights);
     std::vector<std::string> lines;
     loop.Run(
-        PathsOf(frames), nullptr,
+        *SourceOf(frames), nullptr,
         [&](const FrameInfo&, const StereoImages&, const pipeline::FrameOutput& out) {
-          IdlFrame idl;
+          eval::FrameBoxes idl;
           idl.name = frames[lines.size()].paths.annotation_name;
           for (const pipeline::FrameDetection& d : out.detections) {
             idl.boxes.push_back({d.full_body_raw, d.detection.score, true});

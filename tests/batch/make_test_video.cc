@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
     std::vector<cv::Mat> frames;
     for (const stereoped::io::FramePaths& f :
          stereoped::io::FindFrames(argv[1], std::atoi(argv[2]), std::atoi(argv[3]))) {
-      const stereoped::io::StereoImages images = stereoped::io::ReadStereoImages(f);
+      const stereoped::common::StereoImages images = stereoped::io::ReadStereoImages(f);
       cv::Mat both;
       cv::hconcat(images.left, images.right, both);
       frames.push_back(both);

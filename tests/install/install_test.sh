@@ -21,6 +21,18 @@ cmake --install "$build" --prefix "$prefix" > "$tmp/install.log"
 # installed program looks for it: beside it, <bin>/../lib*/stereoped.
 ls "$prefix"/bin/../lib*/stereoped/libstereoped_opencv_extras.so > /dev/null ||
   { echo "libstereoped_opencv_extras.so is not installed under $prefix/lib*/stereoped"; exit 1; }
+# The installed interface is the public header alone, which includes only the standard library
+# and OpenCV, and the package asks its users for OpenCV core alone.
+headers=$(cd "$prefix/include" && find . -type f | sort)
+[ "$headers" = "./stereoped/stereoped.h" ] ||
+  { echo "installed headers other than stereoped/stereoped.h:"; echo "$headers"; exit 1; }
+if grep '^#include' "$prefix/include/stereoped/stereoped.h" | grep -v -E '<(memory|optional|string|vector|opencv2/core.hpp)>'; then
+  echo "the public header includes more than the standard library and OpenCV core"; exit 1
+fi
+config=$(find "$prefix" -path '*/cmake/stereoped/stereopedConfig.cmake' | head -1)
+deps=$(grep -o 'find_dependency([^)]*)' "$config")
+[ "$deps" = "find_dependency(OpenCV 4 COMPONENTS core)" ] ||
+  { echo "$config asks for more than OpenCV core: $deps"; exit 1; }
 work="$tmp/empty"
 mkdir -p "$work/seq"
 cd "$work"

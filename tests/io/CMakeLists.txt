@@ -2,7 +2,7 @@ stereoped_add_test(io rig_io SOURCES rig_io_test.cc DEPS stereoped_io opencv_cal
 stereoped_add_test(io kitti_calib SOURCES kitti_calib_test.cc DEPS stereoped_io stereoped_stereo opencv_imgproc)
 stereoped_add_test(io idl SOURCES idl_test.cc DEPS stereoped_io)
 stereoped_add_test(io frame_source SOURCES frame_source_test.cc DEPS stereoped_io stereoped_common)
-stereoped_add_test(io prefetching_source SOURCES prefetching_source_test.cc DEPS stereoped_io)
+
 if(STEREOPED_ROSBAG_FOUND)
   stereoped_add_test(io bag_source OWN_BINARY SOURCES bag_source_test.cc
       DEPS stereoped_io ${STEREOPED_ROS_LIBRARIES})

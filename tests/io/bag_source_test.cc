@@ -18,6 +18,7 @@
 #include "tests/support/test_data.h"
 
 namespace stereoped::io {
+using namespace stereoped::common;  // NOLINT(google-build-using-namespace)
 namespace {
 
 using stereoped::testing::BahnhofImage;

@@ -13,6 +13,7 @@
 #include "tests/support/test_files.h"
 
 namespace stereoped::io {
+using namespace stereoped::common;  // NOLINT(google-build-using-namespace)
 namespace {
 namespace fs = std::filesystem;
 using stereoped::testing::DataPath;

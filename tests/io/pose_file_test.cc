@@ -10,6 +10,7 @@
 #include "tests/support/test_data.h"
 
 namespace stereoped::io {
+using namespace stereoped::common;  // NOLINT(google-build-using-namespace)
 namespace {
 using stereoped::testing::MakeTempDir;
 using stereoped::testing::WriteText;

@@ -2,8 +2,11 @@ stereoped_add_test(pipeline config SOURCES config_test.cc DEPS stereoped_pipelin
 stereoped_add_test(pipeline timing SOURCES timing_test.cc DEPS stereoped_pipeline nlohmann_json::nlohmann_json)
 stereoped_add_test(pipeline decision_rule SOURCES decision_rule_test.cc DEPS stereoped_pipeline)
 stereoped_add_test(pipeline frame_loop SOURCES frame_loop_test.cc DEPS stereoped_pipeline stereoped_io)
+stereoped_add_test(pipeline prefetching_source SOURCES prefetching_source_test.cc
+    DEPS stereoped_pipeline stereoped_io)
 stereoped_add_test(pipeline detector_bahnhof SOURCES detector_bahnhof_test.cc DEPS stereoped_pipeline stereoped_eval)
-stereoped_add_test(pipeline public_api SOURCES public_api_test.cc DEPS stereoped::stereoped stereoped_io)
+stereoped_add_test(pipeline public_api OWN_BINARY SOURCES public_api_test.cc
+    DEPS stereoped::stereoped opencv_imgcodecs)
 # The whole detector on Bahnhof with the verifier's portable path: the same people found.
 add_test(NAME pipeline/detector_bahnhof_generic_cpu COMMAND test_pipeline
          --gtest_filter=DetectorOnBahnhof.VerifierLowersFalsePositives*)

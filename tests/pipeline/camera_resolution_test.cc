@@ -7,7 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "detector/box_overlap.h"
+#include "common/box_overlap.h"
 #include "detector/template_bank_io.h"
 #include "eval/evaluation.h"
 #include "io/data_dirs.h"
@@ -39,26 +39,26 @@ calib::StereoRig BahnhofRig(double scale) {
   return rig;
 }
 
-io::StereoImages Upscaled(const io::StereoImages& images, double scale) {
+common::StereoImages Upscaled(const common::StereoImages& images, double scale) {
   if (scale == 1.0) return images;
-  io::StereoImages up;
+  common::StereoImages up;
   cv::resize(images.left, up.left, cv::Size(), scale, scale, cv::INTER_CUBIC);
   cv::resize(images.right, up.right, cv::Size(), scale, scale, cv::INTER_CUBIC);
   return up;
 }
 
-std::vector<io::IdlFrame> Detect(double scale, std::vector<std::vector<cv::Rect2d>>* boxes) {
+std::vector<eval::FrameBoxes> Detect(double scale, std::vector<std::vector<cv::Rect2d>>* boxes) {
   const PipelineConfig config;  // rectifier.scale auto
   const std::string data = io::ProjectDataDir();
   FramePipeline pipeline(config, BahnhofRig(scale),
                          detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");
   EXPECT_EQ(pipeline.rectifier().geometry().size, cv::Size(640, 480)) << "scale " << scale;
-  std::vector<io::IdlFrame> detections;
+  std::vector<eval::FrameBoxes> detections;
   for (const io::FramePaths& frame : io::FindFrames(DataPath(kBahnhofPairs), 1, 5)) {
     const FrameOutput& out =
         pipeline.Process(Upscaled(io::ReadStereoImages(frame), scale), nullptr);
-    io::IdlFrame f;
+    eval::FrameBoxes f;
     f.name = frame.annotation_name;
     boxes->emplace_back();
     for (const FrameDetection& d : out.detections) {
@@ -116,7 +116,7 @@ TEST(CameraResolution, RectifiedIntoTheSameCameraWhateverTheResolution) {
 
 TEST(CameraResolution, UpscaledPairsFindTheSamePeople) {
   STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
-  const std::vector<io::IdlFrame> annotations = io::ReadIdlFile(DataPath(kBahnhofAnnotations));
+  const std::vector<eval::FrameBoxes> annotations = io::ReadIdlFile(DataPath(kBahnhofAnnotations));
   eval::EvaluationOptions options;
   options.min_height_px = 50;
   std::vector<std::vector<cv::Rect2d>> vga_boxes;
@@ -135,7 +135,7 @@ TEST(CameraResolution, UpscaledPairsFindTheSamePeople) {
       for (const cv::Rect2d& a : vga_boxes[f]) {
         ++kept;
         for (const cv::Rect2d& b : boxes[f]) {
-          if (detector::IoU(a, b) >= 0.7) {
+          if (common::IoU(a, b) >= 0.7) {
             ++found;
             break;
           }

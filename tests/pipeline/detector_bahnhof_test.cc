@@ -34,16 +34,16 @@ struct Recall {
   double at_100, at_50;
 };
 
-std::vector<IdlFrame> Detect(const std::string& bank_path, const PipelineConfig& config,
-                             const std::string& verifier_weights = "") {
+std::vector<eval::FrameBoxes> Detect(const std::string& bank_path, const PipelineConfig& config,
+                                     const std::string& verifier_weights = "") {
   calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   FramePipeline pipeline(config, rig, detector::ReadAnyTemplateBank(bank_path), verifier_weights);
   TimingRecorder timing(FramePipeline::StageNames());
-  std::vector<IdlFrame> detections;
+  std::vector<eval::FrameBoxes> detections;
   for (const FramePaths& frame : FindFrames(DataPath(kBahnhofPairs), 1, 5)) {
     const FrameOutput& out = pipeline.Process(ReadStereoImages(frame), &timing);
-    IdlFrame f;
+    eval::FrameBoxes f;
     f.name = frame.annotation_name;
     for (const FrameDetection& d : out.detections)
       f.boxes.push_back({d.full_body_raw, d.detection.score, true});
@@ -56,8 +56,8 @@ Recall Evaluate(const std::string& bank_path) {
   PipelineConfig config;
   config.verifier.kind = verifier::VerifierKind::kNone;  // the depth detector alone
   config.decision.th_hard = 0.05;
-  const std::vector<IdlFrame> detections = Detect(bank_path, config);
-  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
+  const std::vector<eval::FrameBoxes> detections = Detect(bank_path, config);
+  const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   EvaluationOptions options;
   options.min_height_px = 100;
   const double at_100 = eval::Evaluate(annotations, detections, options).RecallAtFppi(1.0);
@@ -109,7 +109,7 @@ TEST(DetectorOnBahnhof, PredecessorTemplate) {
 TEST(DetectorOnBahnhof, VerifierLowersFalsePositivesAtEqualRecall) {
   STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
   const std::string data = stereoped::io::ProjectDataDir();
-  const std::vector<IdlFrame> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
+  const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   EvaluationOptions options;  // >= 50 px
   PipelineConfig config;
   config.verifier.kind = verifier::VerifierKind::kNone;

@@ -12,6 +12,7 @@
 
 #include "detector/template_bank_io.h"
 #include "io/data_dirs.h"
+#include "io/frame_source.h"
 #include "io/rig_io.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -24,19 +25,19 @@ using stereoped::testing::kBahnhofCalib;
 using stereoped::testing::kBahnhofPairs;
 
 // Pairs from memory, each a frame, a skip or an error, in order; each read can be logged.
-class ListedSource final : public io::FrameSource {
+class ListedSource final : public common::FrameSource {
  public:
   struct Entry {
-    io::StereoImages images;
+    common::StereoImages images;
     std::string skip;   // non-empty: the source cannot read this frame
     bool fail = false;  // Next throws (a broken video, a reader thread's error)
   };
   explicit ListedSource(std::vector<Entry> entries, std::vector<std::string>* log = nullptr)
       : entries_(std::move(entries)), log_(log) {}
   std::string Describe() const override { return "listed frames"; }
-  io::SourceStatus Next(io::FrameInfo* frame, io::StereoImages* images,
-                        std::string* reason) override {
-    if (next_ == entries_.size()) return io::SourceStatus::kEnd;
+  common::SourceStatus Next(common::FrameInfo* frame, common::StereoImages* images,
+                            std::string* reason) override {
+    if (next_ == entries_.size()) return common::SourceStatus::kEnd;
     const Entry& e = entries_[next_];
     frame->index = static_cast<int>(next_++);
     frame->name = "frame" + std::to_string(frame->index);
@@ -46,12 +47,12 @@ class ListedSource final : public io::FrameSource {
     if (e.fail) throw std::runtime_error(frame->name + ": the source broke");
     if (!e.skip.empty()) {
       *reason = e.skip;
-      return io::SourceStatus::kSkip;  // like a bag's skip: no right path
+      return common::SourceStatus::kSkip;  // like a bag's skip: no right path
     }
     frame->right = frame->name + "_right.png";
     images->left = e.images.left.clone();
     images->right = e.images.right.clone();
-    return io::SourceStatus::kFrame;
+    return common::SourceStatus::kFrame;
   }
   bool Rewind() override {
     next_ = 0;
@@ -65,8 +66,8 @@ class ListedSource final : public io::FrameSource {
   size_t next_ = 0;
 };
 
-std::vector<io::StereoImages> BahnhofPairs() {
-  std::vector<io::StereoImages> pairs;
+std::vector<common::StereoImages> BahnhofPairs() {
+  std::vector<common::StereoImages> pairs;
   for (const io::FramePaths& f : io::FindFrames(DataPath(kBahnhofPairs), 0, 5)) {
     pairs.push_back(io::ReadStereoImages(f));
   }
@@ -93,7 +94,7 @@ struct Seen {
   }()};
 };
 
-std::string Describe(const io::FrameInfo& frame, const FrameOutput& out) {
+std::string Describe(const common::FrameInfo& frame, const FrameOutput& out) {
   std::ostringstream s;
   s.precision(17);
   s << frame.name << ": valid " << out.disparity.valid_count << ", ground " << out.ground.plane.d
@@ -105,15 +106,16 @@ std::string Describe(const io::FrameInfo& frame, const FrameOutput& out) {
   return s.str();
 }
 
-FrameLoopResult RunOnce(FrameLoop* loop, io::FrameSource* source, Seen* seen,
+FrameLoopResult RunOnce(FrameLoop* loop, common::FrameSource* source, Seen* seen,
                         std::vector<std::string>* lines) {
   return loop->Run(
       *source, &seen->timing,
-      [&](const io::FrameInfo& frame, const io::StereoImages& images, const FrameOutput& out) {
+      [&](const common::FrameInfo& frame, const common::StereoImages& images,
+          const FrameOutput& out) {
         EXPECT_EQ(images.left.cols, 640);
         lines->push_back(Describe(frame, out));
       },
-      [&](const io::FrameInfo& frame, const std::string& reason) {
+      [&](const common::FrameInfo& frame, const std::string& reason) {
         lines->push_back(frame.name + " [" + frame.right + "] skipped: " + reason);
       },
       nullptr,
@@ -122,7 +124,7 @@ FrameLoopResult RunOnce(FrameLoop* loop, io::FrameSource* source, Seen* seen,
       });
 }
 
-void RunLoop(bool overlap, io::FrameSource* source, Seen* seen, int passes = 1) {
+void RunLoop(bool overlap, common::FrameSource* source, Seen* seen, int passes = 1) {
   FrameLoop loop = MakeLoop(overlap);
   for (int pass = 0; pass < passes; ++pass) {
     ASSERT_TRUE(source->Rewind());
@@ -131,7 +133,7 @@ void RunLoop(bool overlap, io::FrameSource* source, Seen* seen, int passes = 1) 
 }
 
 TEST(FrameLoop, OverlappedFrontEndGivesTheSameOutputsSkipsAndTimingRows) {
-  const std::vector<io::StereoImages> pairs = BahnhofPairs();
+  const std::vector<common::StereoImages> pairs = BahnhofPairs();
   // A skip before the first readable frame: reported before the pipeline is built.
   std::vector<ListedSource::Entry> entries = {{{}, "frame_0.png: no such file"}};
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -139,10 +141,10 @@ TEST(FrameLoop, OverlappedFrontEndGivesTheSameOutputsSkipsAndTimingRows) {
     if (i == 1) entries.push_back({{}, "frame_x.png: cannot be decoded"});
     if (i == 2) {
       // One frame the front-end cannot process (a one-channel right image), one of another size.
-      io::StereoImages gray = pairs[i];
+      common::StereoImages gray = pairs[i];
       cv::cvtColor(pairs[i].right, gray.right, cv::COLOR_BGR2GRAY);
       entries.push_back({gray, ""});
-      io::StereoImages small;
+      common::StereoImages small;
       cv::resize(pairs[i].left, small.left, cv::Size(320, 240));
       cv::resize(pairs[i].right, small.right, cv::Size(320, 240));
       entries.push_back({small, ""});
@@ -180,7 +182,7 @@ TEST(FrameLoop, OverlappedFrontEndGivesTheSameOutputsSkipsAndTimingRows) {
 
 TEST(FrameLoop, OverlappedReadsAheadAndStopsWhereFrameByFrameStops) {
   std::vector<ListedSource::Entry> entries;
-  for (const io::StereoImages& p : BahnhofPairs()) entries.push_back({p, ""});
+  for (const common::StereoImages& p : BahnhofPairs()) entries.push_back({p, ""});
   for (const bool overlap : {false, true}) {
     SCOPED_TRACE(overlap ? "overlapped" : "in turn");
     std::vector<std::string> log;
@@ -189,7 +191,7 @@ TEST(FrameLoop, OverlappedReadsAheadAndStopsWhereFrameByFrameStops) {
     std::atomic<bool> stop{false};
     const FrameLoopResult r = loop.Run(
         source, nullptr,
-        [&](const io::FrameInfo& frame, const io::StereoImages&, const FrameOutput&) {
+        [&](const common::FrameInfo& frame, const common::StereoImages&, const FrameOutput&) {
           log.push_back("deliver " + frame.name);
           if (frame.index == 1) stop = true;
         },
@@ -208,7 +210,7 @@ TEST(FrameLoop, OverlappedReadsAheadAndStopsWhereFrameByFrameStops) {
 }
 
 TEST(FrameLoop, SourceErrorComesAfterTheFramesReadBeforeIt) {
-  const std::vector<io::StereoImages> pairs = BahnhofPairs();
+  const std::vector<common::StereoImages> pairs = BahnhofPairs();
   const std::vector<ListedSource::Entry> entries = {
       {pairs[0], ""}, {pairs[1], ""}, {pairs[2], ""}, {{}, "", true}, {pairs[3], ""}};
   std::vector<std::string> lines[2];
@@ -230,7 +232,7 @@ TEST(FrameLoop, SourceErrorComesAfterTheFramesReadBeforeIt) {
 
 TEST(FrameLoop, OverlappedCallerErrorStopsTheWorkerAndReachesTheCaller) {
   std::vector<ListedSource::Entry> entries;
-  for (const io::StereoImages& p : BahnhofPairs()) entries.push_back({p, ""});
+  for (const common::StereoImages& p : BahnhofPairs()) entries.push_back({p, ""});
   ListedSource source(entries);
   // The robot's fixed plane: the frames whose front-end ran beyond the error (the estimated
   // plane's track saw them) cannot change the next run's outputs.
@@ -238,11 +240,12 @@ TEST(FrameLoop, OverlappedCallerErrorStopsTheWorkerAndReachesTheCaller) {
   fixed.ground.mode = groundplane::GroundMode::kFixed;
   FrameLoop loop = MakeLoop(true, fixed);
   int frames = 0;
-  EXPECT_THROW(loop.Run(source, nullptr,
-                        [&](const io::FrameInfo&, const io::StereoImages&, const FrameOutput&) {
-                          if (++frames == 2) throw std::runtime_error("disk full");
-                        }),
-               std::runtime_error);
+  EXPECT_THROW(
+      loop.Run(source, nullptr,
+               [&](const common::FrameInfo&, const common::StereoImages&, const FrameOutput&) {
+                 if (++frames == 2) throw std::runtime_error("disk full");
+               }),
+      std::runtime_error);
   // The loop is usable again: a second run gives what a frame-by-frame loop gives.
   ASSERT_TRUE(source.Rewind());
   Seen again, in_turn;

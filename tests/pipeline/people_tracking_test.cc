@@ -133,10 +133,10 @@ TEST(PeopleTracking, BahnhofPeopleKeepTheirIds) {
     hypotheses.push_back(f);
   }
   std::vector<eval::TrackFrame> annotations;
-  for (const io::IdlFrame& f : io::ReadIdlFile(DataPath(kBahnhofAnnotations))) {
+  for (const eval::FrameBoxes& f : io::ReadIdlFile(DataPath(kBahnhofAnnotations))) {
     eval::TrackFrame t;
     t.name = f.name;
-    for (const io::IdlBox& b : f.boxes) t.boxes.push_back({b.box, -1});
+    for (const eval::ScoredBox& b : f.boxes) t.boxes.push_back({b.box, -1});
     annotations.push_back(t);
   }
   const eval::MotResult r =

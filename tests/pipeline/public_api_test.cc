@@ -1,11 +1,12 @@
-// The public interface (stereoped/stereoped.h) on real Bahnhof pairs: what an embedding program
-// gets is what `stereoped run` writes.
+// The public interface (stereoped/stereoped.h) on real Bahnhof pairs, used as an embedder uses it
+// (the header and OpenCV alone): what an embedding program gets is what `stereoped run` writes.
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <opencv2/imgcodecs.hpp>
+#include <string>
 
-#include "io/sequence.h"
 #include "stereoped/stereoped.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -17,18 +18,32 @@ using stereoped::testing::DataPath;
 using stereoped::testing::kBahnhofCalib;
 using stereoped::testing::kBahnhofPairs;
 
-TEST(PublicApi, FindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
+struct Pair {
+  cv::Mat left, right;
+};
+
+Pair ReadPair(int frame) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "/image_%08d_", frame);
+  const std::string stem = DataPath(kBahnhofPairs) + name;
+  return {cv::imread(stem + "0.png"), cv::imread(stem + "1.png")};
+}
+
+// A regression snapshot on frames the models were fitted on (the count is today's, not a
+// quality claim; docs/evaluation.md has the out-of-sample figures).
+TEST(PublicApi, SnapshotFindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
   STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   Detector detector = Detector::FromRigFile(DataPath(kBahnhofCalib));
   int people = 0;
-  for (const io::FramePaths& f : io::FindFrames(DataPath(kBahnhofPairs), 1, 2)) {
-    const io::StereoImages images = io::ReadStereoImages(f);
-    const FrameResult untimed = detector.Process(images.left, images.right, f.index * 0.1);
+  for (const int index : {1, 2}) {
+    const Pair images = ReadPair(index);
+    const FrameResult untimed = detector.Process(images.left, images.right, index * 0.1);
     EXPECT_TRUE(untimed.timing.empty());
-    EXPECT_DOUBLE_EQ(untimed.timestamp_s, f.index * 0.1);
-    const FrameResult r = detector.Process(images.left, images.right, f.index * 0.1, true);
+    EXPECT_FALSE(untimed.record.has_value());
+    EXPECT_DOUBLE_EQ(untimed.timestamp_s, index * 0.1);
+    const FrameResult r = detector.Process(images.left, images.right, index * 0.1, true);
     EXPECT_EQ(r.timing.size(), 9u);
-    EXPECT_NEAR(r.camera_height_m, 0.964, 0.06);
+    EXPECT_NEAR(r.ground.camera_height_m, 0.964, 0.06);
     for (size_t i = 0; i < r.people.size(); ++i) {
       const Person& p = r.people[i];
       EXPECT_GE(p.score, 0.5);
@@ -38,11 +53,62 @@ TEST(PublicApi, FindsTheBahnhofPeopleWithTimingAndNoTimingRecorder) {
       EXPECT_GT(p.depth_m, 3.0);
       EXPECT_LT(p.depth_m, 20.0);
       EXPECT_GT(p.box.height, 40.0);
+      EXPECT_GT(p.height_m, 1.2) << "a person's box is a person's height";
+      EXPECT_LT(p.height_m, 2.2);
+      // The feet lie on the result's ground plane.
+      EXPECT_NEAR(r.ground.normal.dot(p.ground_point) + r.ground.d, 0.0, 1e-6);
     }
     people += static_cast<int>(r.people.size());
   }
   // Frames 1-2 hold three people >= 50 px each that the default run finds (README).
   EXPECT_EQ(people, 6);
+}
+
+TEST(PublicApi, RecordHoldsTheCandidatesAndTheRunsJsonLine) {
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
+  Detector detector(ReadRig(DataPath(kBahnhofCalib)));
+  EXPECT_THROW(detector.DrawLastFrame(cv::Mat()), std::logic_error);
+  const Pair images = ReadPair(1);
+  FrameRequest request;
+  request.timestamp_s = 0.1;
+  request.name = "left/image_00000001_0.png";
+  request.record = true;
+  const FrameResult r = detector.Process(images.left, images.right, request);
+  ASSERT_TRUE(r.record.has_value());
+  EXPECT_FALSE(r.record->rois.empty());
+  EXPECT_GE(r.record->candidates.size(), r.people.size());
+  size_t kept = 0;
+  for (const Candidate& c : r.record->candidates) {
+    EXPECT_TRUE(c.source == "template" || c.source == "proposal") << c.source;
+    EXPECT_FALSE(c.decision.empty());
+    if (c.decision.find("reject") == std::string::npos) ++kept;
+  }
+  EXPECT_GE(kept, r.people.size());
+  EXPECT_NE(r.record->json.find("\"left/image_00000001_0.png\""), std::string::npos);
+  const cv::Mat drawn = detector.DrawLastFrame(images.left);
+  EXPECT_EQ(drawn.size(), images.left.size());
+  EXPECT_GT(cv::norm(drawn, images.left, cv::NORM_L1), 0) << "people and ROIs drawn";
+}
+
+TEST(PublicApi, OptionsOverTheConfig) {
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
+  DetectorOptions options =
+      LoadOptions(stereoped::testing::ProjectDataPath("config/eth_bahnhof_fixed_ground.yaml"));
+  options.ground_mode = GroundMode::kFixed;
+  options.camera_height_m = 1.3;
+  options.camera_pitch_deg = 2.0;
+  options.tracking = false;
+  Detector detector = Detector::FromRigFile(DataPath(kBahnhofCalib), options);
+  const Pair images = ReadPair(1);
+  const FrameResult r = detector.Process(images.left, images.right);
+  EXPECT_FALSE(r.ground.estimated);
+  EXPECT_NEAR(r.ground.camera_height_m, 1.3, 1e-9);
+  EXPECT_NEAR(r.ground.pitch_deg, 2.0, 1e-9);
+  for (const Person& p : r.people) EXPECT_EQ(p.track_id, -1);
+  EXPECT_THROW(LoadOptions("/nonexistent/config.yaml"), std::invalid_argument);
+  DetectorOptions bad;
+  bad.min_score = 1.5;
+  EXPECT_THROW(Detector::FromRigFile(DataPath(kBahnhofCalib), bad), std::invalid_argument);
 }
 
 TEST(PublicApi, BadInputIsAClearError) {

@@ -1,4 +1,5 @@
 stereoped_add_test(reports plots SOURCES plots_test.cc DEPS stereoped_reports stereoped_io nlohmann_json::nlohmann_json)
+stereoped_add_test(reports miss_attribution SOURCES miss_attribution_test.cc DEPS stereoped_reports)
 # The plot script's own rules (series styles; a bad spec), with Debian's python3 (which has
 # python3-matplotlib) before one on the PATH.
 find_program(STEREOPED_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)

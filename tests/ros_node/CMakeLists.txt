@@ -1,8 +1,11 @@
-stereoped_add_test(ros_node node_logic SOURCES node_logic_test.cc DEPS stereoped_ros_node)
+# The node's outputs against the frame pipeline's own (the internals, linked beside the node's
+# libstereoped.so, whose copies are hidden).
+stereoped_add_test(ros_node node_logic SOURCES node_logic_test.cc
+    DEPS stereoped_ros_node stereoped_pipeline stereoped_io Eigen3::Eigen nlohmann_json::nlohmann_json)
 # The node on a ROS graph: runs rosmaster (python3-rosmaster); without it the test fails under
 # CI=true and skips elsewhere.
 stereoped_add_test(ros_node node_integration OWN_BINARY SOURCES node_integration_test.cc
-    DEPS stereoped_ros_node)
+    DEPS stereoped_ros_node stereoped_io)
 target_include_directories(test_ros_node_node_integration SYSTEM PRIVATE
     ${STEREOPED_ROSBAG_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE} ${STEREOPED_CLASS_LOADER_INCLUDE}
     ${STEREOPED_RCPPUTILS_INCLUDE} ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})

@@ -119,7 +119,7 @@ TEST(StereopedNode, PublishesEveryPairOfAPlayedBag) {
   {
     rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
     for (const io::FramePaths& f : frames) {
-      const io::StereoImages images = io::ReadStereoImages(f);
+      const common::StereoImages images = io::ReadStereoImages(f);
       std_msgs::Header h;
       h.stamp = ros::Time(1000.0 + 0.1 * f.index);
       h.seq = static_cast<uint32_t>(f.index);

@@ -54,7 +54,7 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
       data + "/verifier/jointdeep.weights");
   int people = 0;
   for (const io::FramePaths& f : io::FindFrames(DataPath(kBahnhofPairs), 1, 3)) {
-    const io::StereoImages images = io::ReadStereoImages(f);
+    const common::StereoImages images = io::ReadStereoImages(f);
     const NodeOutputs out = logic.Process(Message(images.left, 100.0 + f.index, f.index),
                                           Message(images.right, 100.0 + f.index, f.index));
     const nlohmann::json record = nlohmann::json::parse(out.json.data);
@@ -62,7 +62,7 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
     EXPECT_EQ(record["timestamp_source"], "source");
     ASSERT_EQ(record["detections"].size(), static_cast<size_t>(out.people));
     // The message round trip changes nothing: the pipeline's own people for these images.
-    io::FrameInfo info;
+    common::FrameInfo info;
     pipeline::FrameTime time;  // the messages' stamps, for the tracker's velocities
     time.timestamp_s = 100.0 + f.index;
     time.source_time = true;
@@ -123,7 +123,7 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
 TEST(NodeLogic, Mono8PairsAreReadToo) {
   STEREOPED_REQUIRE_DATA(kBahnhofCalib);
   NodeLogic logic(Options());
-  const io::StereoImages images =
+  const common::StereoImages images =
       io::ReadStereoImages(io::FindFrames(DataPath(kBahnhofPairs), 1, 1)[0]);
   cv::Mat gl, gr;
   cv::cvtColor(images.left, gl, cv::COLOR_BGR2GRAY);

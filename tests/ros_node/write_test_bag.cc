@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
         stereoped::io::FindFrames(argv[1], std::atoi(argv[2]), std::atoi(argv[3]));
     rosbag::Bag bag(argv[4], rosbag::bagmode::Write);
     for (const stereoped::io::FramePaths& f : frames) {
-      const stereoped::io::StereoImages images = stereoped::io::ReadStereoImages(f);
+      const stereoped::common::StereoImages images = stereoped::io::ReadStereoImages(f);
       std_msgs::Header h;
       h.stamp = ros::Time(1000.0 + 0.1 * f.index);
       h.seq = static_cast<uint32_t>(f.index);

@@ -14,11 +14,11 @@
 #include "io/idl.h"
 #include "io/image_file.h"
 #include "io/pascal_annotation.h"
-#include "io/run_records.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 #include "training/jointdeep_trainer.h"
 #include "training/run_candidates.h"
+#include "training/run_records.h"
 #include "training/verifier_figures.h"
 #include "training/verifier_training_set.h"
 #include "verifier/jointdeep_verifier.h"
@@ -135,9 +135,10 @@ TEST(VerifierTrainingSet, DisjointSplitAwayFromPeople) {
   }
   // ETH negatives overlap no annotated person.
   std::vector<cv::Rect2d> people;
-  for (const IdlFrame& f : ReadIdlFile(DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"))) {
+  for (const eval::FrameBoxes& f :
+       ReadIdlFile(DataPath("eth_bahnhof/annotations/bahnhof-annot.idl"))) {
     if (FrameIndexFromName(f.name) != 3) continue;
-    for (const IdlBox& b : f.boxes) people.push_back(b.box);
+    for (const eval::ScoredBox& b : f.boxes) people.push_back(b.box);
   }
   ASSERT_FALSE(people.empty());
   for (const VerifierSample& s : set.train) {
@@ -211,10 +212,10 @@ TEST(VerifierTrainingSet, CandidateCropIsTheFrameLoops) {
       verifier::MakeVerifier(co.verifier, &weights);
   const verifier::JointDeepNetwork network(weights.arch, weights.params);
   std::set<std::string> sources;
-  for (const io::RecordedFrame& f : io::ReadRunRecords(out)) {
+  for (const training::RecordedFrame& f : training::ReadRunRecords(out)) {
     const cv::Mat image = io::ReadImage(f.left_image);
     size_t k = 0;
-    for (const io::RecordedCandidate& c : f.candidates) {
+    for (const training::RecordedCandidate& c : f.candidates) {
       if (c.decided_by == "depth_reject") continue;
       ASSERT_LT(k, candidates.size());
       const RunCandidate& rc = candidates[k++];

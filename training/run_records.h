@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace stereoped::io {
+namespace stereoped::training {
 
 struct RecordedCandidate {
   cv::Rect2d box;      // full-body box, raw left image px
@@ -33,4 +33,4 @@ struct RecordedFrame {
 // line for a missing file, a line that is not JSON, or a record without the fields above.
 std::vector<RecordedFrame> ReadRunRecords(const std::string& run_dir);
 
-}  // namespace stereoped::io
+}  // namespace stereoped::training

@@ -1,7 +1,7 @@
 // Reading ahead on a second thread changes nothing the caller sees: the same frames, skips, end
 // and errors in the same order, rewinding works, and it can be dropped mid-stream.
 
-#include "io/prefetching_source.h"
+#include "pipeline/prefetching_source.h"
 
 #include <gtest/gtest.h>
 
@@ -10,10 +10,16 @@
 #include <string>
 #include <vector>
 
+#include "io/frame_source.h"
 #include "tests/support/test_data.h"
 
-namespace stereoped::io {
+namespace stereoped::pipeline {
 namespace {
+using common::FrameInfo;
+using common::FrameSource;
+using common::SourceStatus;
+using common::StereoImages;
+using io::OpenSequence;
 
 // Frames 0..n-1 whose pixels hold the index; `skip_at` is skipped, `throw_at` throws.
 class ScriptedSource final : public FrameSource {
@@ -157,4 +163,4 @@ TEST(PrefetchingSource, RejectsNoSourceAndABadDepth) {
 }
 
 }  // namespace
-}  // namespace stereoped::io
+}  // namespace stereoped::pipeline

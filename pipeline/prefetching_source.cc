@@ -1,4 +1,4 @@
-#include "io/prefetching_source.h"
+#include "pipeline/prefetching_source.h"
 
 #include <chrono>
 #include <condition_variable>
@@ -10,20 +10,20 @@
 #include <thread>
 #include <utility>
 
-namespace stereoped::io {
+namespace stereoped::pipeline {
 namespace {
 
 struct Item {
-  SourceStatus status = SourceStatus::kEnd;
-  FrameInfo frame;
-  StereoImages images;
+  common::SourceStatus status = common::SourceStatus::kEnd;
+  common::FrameInfo frame;
+  common::StereoImages images;
   std::string reason;
   std::exception_ptr error;
 };
 
-class PrefetchingSource final : public FrameSource {
+class PrefetchingSource final : public common::FrameSource {
  public:
-  PrefetchingSource(std::unique_ptr<FrameSource> inner, int depth)
+  PrefetchingSource(std::unique_ptr<common::FrameSource> inner, int depth)
       : inner_(std::move(inner)),
         depth_(static_cast<size_t>(depth)),
         describe_(inner_->Describe()),
@@ -39,13 +39,14 @@ class PrefetchingSource final : public FrameSource {
   int size() const override { return size_; }
   std::string CalibrationHint() const override { return calibration_hint_; }
 
-  SourceStatus Next(FrameInfo* frame, StereoImages* images, std::string* reason) override {
+  common::SourceStatus Next(common::FrameInfo* frame, common::StereoImages* images,
+                            std::string* reason) override {
     Item item;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       changed_.wait(lock, [&] { return !queue_.empty() || worker_done_; });
       // After the end (or an error) the worker has stopped: an empty queue stays empty.
-      if (queue_.empty()) return SourceStatus::kEnd;
+      if (queue_.empty()) return common::SourceStatus::kEnd;
       item = std::move(queue_.front());
       queue_.pop_front();
     }
@@ -98,7 +99,7 @@ class PrefetchingSource final : public FrameSource {
       item.frame.read_ms =
           std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
               .count();
-      const bool last = item.error != nullptr || item.status == SourceStatus::kEnd;
+      const bool last = item.error != nullptr || item.status == common::SourceStatus::kEnd;
       {
         const std::lock_guard<std::mutex> lock(mutex_);
         queue_.push_back(std::move(item));
@@ -111,7 +112,7 @@ class PrefetchingSource final : public FrameSource {
     worker_done_ = true;
   }
 
-  std::unique_ptr<FrameSource> inner_;
+  std::unique_ptr<common::FrameSource> inner_;
   const size_t depth_;
   const std::string describe_;
   const int size_;
@@ -126,11 +127,12 @@ class PrefetchingSource final : public FrameSource {
 
 }  // namespace
 
-std::unique_ptr<FrameSource> Prefetch(std::unique_ptr<FrameSource> inner, int depth) {
+std::unique_ptr<common::FrameSource> Prefetch(std::unique_ptr<common::FrameSource> inner,
+                                              int depth) {
   if (!inner) throw std::invalid_argument("Prefetch: no source");
   if (depth < 1)
     throw std::invalid_argument("Prefetch: depth must be >= 1, got " + std::to_string(depth));
   return std::make_unique<PrefetchingSource>(std::move(inner), depth);
 }
 
-}  // namespace stereoped::io
+}  // namespace stereoped::pipeline

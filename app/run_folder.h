@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace stereoped::io {
+namespace stereoped::app {
 
 class RunFolder {
  public:
@@ -59,4 +59,4 @@ class LineFile {
   std::FILE* file_ = nullptr;
 };
 
-}  // namespace stereoped::io
+}  // namespace stereoped::app

@@ -1,11 +1,11 @@
-#include "io/run_records.h"
+#include "training/run_records.h"
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
-namespace stereoped::io {
+namespace stereoped::training {
 
 std::vector<RecordedFrame> ReadRunRecords(const std::string& run_dir) {
   const std::string path = (std::filesystem::path(run_dir) / "detections.jsonl").string();
@@ -54,4 +54,4 @@ std::vector<RecordedFrame> ReadRunRecords(const std::string& run_dir) {
   return frames;
 }
 
-}  // namespace stereoped::io
+}  // namespace stereoped::training

@@ -7,11 +7,10 @@
 #include <vector>
 
 #include "eval/evaluation.h"
-#include "io/idl.h"
 #include "pipeline/frame_pipeline.h"
 #include "stereo/rectifier.h"
 
-namespace stereoped::eval {
+namespace stereoped::reports {
 
 // The stages, in frame-loop order; a person is attributed to the first that lost them.
 enum class LostAt {
@@ -49,10 +48,10 @@ struct Miss {
 // The annotated people of one frame (`ground_truth`, raw image boxes) that the kept detections
 // of `out` leave unmatched under `evaluation` (ignore boxes and people below its min height
 // are not misses), each with the stage that lost them.
-std::vector<Miss> AttributeMisses(int frame, const std::vector<io::IdlBox>& ground_truth,
+std::vector<Miss> AttributeMisses(int frame, const std::vector<eval::ScoredBox>& ground_truth,
                                   const pipeline::FrameOutput& out,
                                   const stereo::Rectifier& rectifier,
-                                  const EvaluationOptions& evaluation,
+                                  const eval::EvaluationOptions& evaluation,
                                   const MissAttributionOptions& options = {});
 
 // "frame,x1,y1,x2,y2,height_px,lost_at" and one row per miss.
@@ -60,4 +59,4 @@ std::string MissesCsv(const std::vector<Miss>& misses);
 // Counts per stage, indexed by LostAt.
 std::vector<int> CountMisses(const std::vector<Miss>& misses);
 
-}  // namespace stereoped::eval
+}  // namespace stereoped::reports

@@ -1,4 +1,4 @@
-#include "io/run_folder.h"
+#include "app/run_folder.h"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace stereoped::io {
+namespace stereoped::app {
 namespace fs = std::filesystem;
 namespace {
 
@@ -126,4 +126,4 @@ void LineFile::Close() {
   file_ = nullptr;
 }
 
-}  // namespace stereoped::io
+}  // namespace stereoped::app

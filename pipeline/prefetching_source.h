@@ -6,14 +6,15 @@
 
 #include <memory>
 
-#include "io/frame_source.h"
+#include "common/stereo_frame.h"
 
-namespace stereoped::io {
+namespace stereoped::pipeline {
 
 // Takes over `inner`. Describe(), size() and CalibrationHint() are the inner source's, read
 // once here (the worker owns the inner source from now on). An exception thrown by the inner
 // Next() is rethrown by the Next() that would have returned that frame; the worker stops there.
 // `depth` >= 1 pairs are held at most (a pair of 640x480 BGR images is 1.8 MB).
-std::unique_ptr<FrameSource> Prefetch(std::unique_ptr<FrameSource> inner, int depth = 2);
+std::unique_ptr<common::FrameSource> Prefetch(std::unique_ptr<common::FrameSource> inner,
+                                              int depth = 2);
 
-}  // namespace stereoped::io
+}  // namespace stereoped::pipeline

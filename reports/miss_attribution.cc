@@ -1,18 +1,18 @@
-#include "eval/miss_attribution.h"
+#include "reports/miss_attribution.h"
 
 #include <algorithm>
 #include <cstdio>
 
-#include "detector/box_overlap.h"
+#include "common/box_overlap.h"
 #include "pipeline/decision_rule.h"
 
-namespace stereoped::eval {
+namespace stereoped::reports {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 namespace {
 
@@ -38,14 +38,14 @@ LostAt Attribute(const cv::Rect2d& person, const FrameOutput& out,
   if (cover < o.min_roi_cover) return LostAt::kRoi;
   bool on_person = false, past_depth = false, kept = false;
   for (const FrameDetection& c : out.candidates) {
-    if (detector::IoU(c.full_body_raw, person) < o.candidate_iou) continue;
+    if (common::IoU(c.full_body_raw, person) < o.candidate_iou) continue;
     on_person = true;
     past_depth = past_depth || c.decision != pipeline::Decision::kRejectedByDepth;
     kept = kept || pipeline::IsKept(c.decision);
   }
   if (!on_person) {
     for (const FrameDetection& d : out.detections) {
-      if (detector::IoU(d.full_body_raw, person) >= o.overlap_iou) return LostAt::kBox;
+      if (common::IoU(d.full_body_raw, person) >= o.overlap_iou) return LostAt::kBox;
     }
     return LostAt::kDetector;
   }
@@ -76,11 +76,11 @@ std::string LostAtName(LostAt stage) {
   return "unknown";
 }
 
-std::vector<Miss> AttributeMisses(int frame, const std::vector<IdlBox>& ground_truth,
+std::vector<Miss> AttributeMisses(int frame, const std::vector<eval::ScoredBox>& ground_truth,
                                   const FrameOutput& out, const stereo::Rectifier& rectifier,
                                   const EvaluationOptions& evaluation,
                                   const MissAttributionOptions& options) {
-  std::vector<IdlBox> kept;
+  std::vector<eval::ScoredBox> kept;
   for (const FrameDetection& d : out.detections)
     kept.push_back({d.full_body_raw, d.detection.score, true});
   const FrameMatchResult match = MatchFrame(ground_truth, kept, evaluation);
@@ -111,4 +111,4 @@ std::vector<int> CountMisses(const std::vector<Miss>& misses) {
   return counts;
 }
 
-}  // namespace stereoped::eval
+}  // namespace stereoped::reports

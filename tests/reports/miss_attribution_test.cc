@@ -1,17 +1,17 @@
 // Each stage of the miss attribution, in order, on a synthetic frame: an ideal rig (no
 // distortion, parallel cameras) so that raw and rectified boxes coincide.
 
-#include "eval/miss_attribution.h"
+#include "reports/miss_attribution.h"
 
 #include <gtest/gtest.h>
 
-namespace stereoped::eval {
+namespace stereoped::reports {
 using namespace stereoped::calib;        // NOLINT(google-build-using-namespace)
 using namespace stereoped::stereo;       // NOLINT(google-build-using-namespace)
 using namespace stereoped::groundplane;  // NOLINT(google-build-using-namespace)
 using namespace stereoped::detector;     // NOLINT(google-build-using-namespace)
 using namespace stereoped::verifier;     // NOLINT(google-build-using-namespace)
-using namespace stereoped::io;           // NOLINT(google-build-using-namespace)
+using namespace stereoped::eval;         // NOLINT(google-build-using-namespace)
 using namespace stereoped::pipeline;     // NOLINT(google-build-using-namespace)
 namespace {
 
@@ -125,4 +125,4 @@ TEST(MissAttribution, CsvRows) {
 }
 
 }  // namespace
-}  // namespace stereoped::eval
+}  // namespace stereoped::reports

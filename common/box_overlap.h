@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <opencv2/core.hpp>
 
-namespace stereoped::detector {
+namespace stereoped::common {
 
 inline double BoxArea(const cv::Rect2d& r) {
   return r.width > 0 && r.height > 0 ? r.width * r.height : 0.0;
@@ -25,4 +25,4 @@ inline double IoU(const cv::Rect2d& a, const cv::Rect2d& b) {
   return uni > 0 ? inter / uni : 0.0;
 }
 
-}  // namespace stereoped::detector
+}  // namespace stereoped::common
