@@ -298,8 +298,7 @@ int Compare(CompareArgs args, const std::string& command_line) {
         io::SharedDataDir() + "/rwth_upper_body_detector/strands/upper_body_template.yaml";
   }
   // Everything that can fail on input is read and checked before any output is written.
-  const PipelineConfig config =
-      args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  const PipelineConfig config = ConfigOrDefaults(args.config);
   const calib::StereoRig rig = io::ReadStereoRig(args.calib);
   const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(args.annotations);
   const std::vector<AnnotatedFrame> frames =

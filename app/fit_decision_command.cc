@@ -100,7 +100,8 @@ int Fit(const FitDecisionArgs& args) {
   }
   std::ostringstream yaml;
   char line[256];
-  yaml << "# stereoped fit-decision: the fused rule's weights (pipeline/decision_rule.h)\n"
+  yaml << "# stereoped fit-decision: the fused rule's weights; as data/config/decision_fit.yaml "
+          "every program reads it at start (pipeline::DefaultPipelineConfig)\n"
        << "# command: " << args.command_line << "\n";
   std::snprintf(line, sizeof(line),
                 "# %d verified candidates (%d people) from %d annotated + %d people-free frames; "

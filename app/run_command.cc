@@ -253,9 +253,9 @@ int RunFrames(RunArgs args, const std::string& command_line) {
   }
   // Everything that can fail on input is read and checked before the output folder is touched.
   PipelineConfig config = !args.config_text.empty()
-                              ? ParsePipelineConfig(args.config_text, args.replay + " (config)")
-                          : args.config.empty() ? PipelineConfig{}
-                                                : LoadPipelineConfig(args.config);
+                              ? ParsePipelineConfig(args.config_text, args.replay + " (config)",
+                                                    DefaultPipelineConfig(io::ProjectDataDir()))
+                              : ConfigOrDefaults(args.config);
   if (!args.ground.empty()) config.ground.mode = groundplane::ParseGroundMode(args.ground);
   if (config.ground.mode == groundplane::GroundMode::kFixed) {
     const std::string text = !args.config_text.empty() ? args.config_text

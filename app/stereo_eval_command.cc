@@ -201,8 +201,7 @@ stereo::DisparityOptions ResolvedDisparity(const PipelineConfig& config,
 }
 
 int EvaluatePairs(const StereoEvalArgs& args) {
-  const PipelineConfig config =
-      args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  const PipelineConfig config = ConfigOrDefaults(args.config);
   const stereo::DisparityOptions disparity_options = ResolvedDisparity(config, args);
   spdlog::info("matcher at scale {:.3f}, {} px search range at full resolution",
                disparity_options.processing_scale, disparity_options.num_disparities_px);

@@ -6,6 +6,7 @@
 
 #include "app/commands.h"
 #include "app/logging.h"
+#include "io/data_dirs.h"
 
 namespace stereoped::app {
 
@@ -13,6 +14,11 @@ void AddLogLevelOption(CLI::App& cli, std::string* log_level) {
   cli.add_option("--log-level", *log_level, "trace|debug|info|warn|error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
+}
+
+pipeline::PipelineConfig ConfigOrDefaults(const std::string& path) {
+  pipeline::PipelineConfig defaults = pipeline::DefaultPipelineConfig(io::ProjectDataDir());
+  return path.empty() ? defaults : pipeline::LoadPipelineConfig(path, defaults);
 }
 
 void WarnIfNotDrawn(const reports::PlotsDrawn& plots) {

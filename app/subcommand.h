@@ -7,11 +7,17 @@
 #include <functional>
 #include <string>
 
+#include "pipeline/pipeline_config.h"
 #include "reports/matplotlib_plots.h"
 
 namespace stereoped::app {
 
 void AddLogLevelOption(CLI::App& cli, std::string* log_level);
+
+// The configuration a subcommand runs with: the defaults (pipeline::DefaultPipelineConfig of the
+// installed share/stereoped, which holds the fused rule's committed fit) with the YAML file at
+// `path` over them; the defaults alone when `path` is empty. Throws naming the file and field.
+pipeline::PipelineConfig ConfigOrDefaults(const std::string& path);
 
 // "stereoped <subcommand> <arguments>", for the records a command writes (argv[0] is the
 // subcommand's name).

@@ -45,7 +45,7 @@ struct TrainArgs {
 };
 
 int Train(const TrainArgs& args, const std::string& command_line) {
-  PipelineConfig config = args.config.empty() ? PipelineConfig{} : LoadPipelineConfig(args.config);
+  PipelineConfig config = ConfigOrDefaults(args.config);
   calib::StereoRig rig = io::ReadStereoRig(args.calib);
   const std::vector<AnnotatedFrame> frames = FindAnnotatedFrames(
       args.sequence, args.first, args.last, ReadIdlFile(args.annotations), args.annotations);

@@ -28,7 +28,8 @@ stereoped_add_library(stereoped_io
   PRIVATE_DEPS opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp
     Threads::Threads)
 
-# ROS 1 bags (`run --bag`), when Debian's librosbag-dev and libsensor-msgs-dev are installed.
+# ROS 1 bags (`run --bag`), when Debian's librosbag-dev, libsensor-msgs-dev and libcv-bridge-dev
+# (the images' conversion) are installed.
 # Its headers include pluginlib, class_loader, rcpputils, rcutils and ament_index_cpp, each
 # installed under its own folder of /usr/include.
 find_path(STEREOPED_ROSBAG_INCLUDE rosbag/bag.h)
@@ -40,12 +41,13 @@ find_path(STEREOPED_RCPPUTILS_INCLUDE rcpputils/shared_library.hpp PATH_SUFFIXES
 find_path(STEREOPED_RCUTILS_INCLUDE rcutils/shared_library.h PATH_SUFFIXES rcutils)
 find_path(STEREOPED_AMENT_INDEX_INCLUDE ament_index_cpp/get_package_prefix.hpp
     PATH_SUFFIXES ament_index_cpp)
+find_path(STEREOPED_CV_BRIDGE_INCLUDE cv_bridge/cv_bridge.h)
 set(_stereoped_ros_libraries rosbag_storage roscpp_serialization rostime cpp_common
-    console_bridge boost_filesystem class_loader)
+    console_bridge boost_filesystem class_loader cv_bridge)
 set(STEREOPED_ROSBAG_FOUND ON)
 foreach(v STEREOPED_ROSBAG_INCLUDE STEREOPED_SENSOR_MSGS_INCLUDE STEREOPED_PLUGINLIB_INCLUDE
           STEREOPED_CLASS_LOADER_INCLUDE STEREOPED_RCPPUTILS_INCLUDE STEREOPED_RCUTILS_INCLUDE
-          STEREOPED_AMENT_INDEX_INCLUDE)
+          STEREOPED_AMENT_INDEX_INCLUDE STEREOPED_CV_BRIDGE_INCLUDE)
   if(NOT ${v})
     set(STEREOPED_ROSBAG_FOUND OFF)
   endif()
@@ -62,14 +64,15 @@ set(STEREOPED_ROSBAG_FOUND ${STEREOPED_ROSBAG_FOUND} PARENT_SCOPE)
 set(STEREOPED_ROS_LIBRARIES ${_stereoped_ros_library_paths} PARENT_SCOPE)
 if(STEREOPED_ROSBAG_FOUND)
   message(STATUS "stereoped: ROS 1 bag source enabled (rosbag_storage)")
-  target_sources(stereoped_io PRIVATE bag_source.cc ros_image.cc)
+  target_sources(stereoped_io PRIVATE bag_source.cc)
   # SYSTEM: the ROS headers are not ours to warn about.
   target_include_directories(stereoped_io SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
       ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}
       ${STEREOPED_CLASS_LOADER_INCLUDE} ${STEREOPED_RCPPUTILS_INCLUDE}
-      ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})
+      ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE} ${STEREOPED_CV_BRIDGE_INCLUDE})
   target_link_libraries(stereoped_io PRIVATE ${_stereoped_ros_library_paths})
 else()
-  message(STATUS "stereoped: no ROS 1 bag source (install librosbag-dev libsensor-msgs-dev)")
+  message(STATUS "stereoped: no ROS 1 bag source (install librosbag-dev libsensor-msgs-dev "
+                 "libcv-bridge-dev)")
   target_sources(stereoped_io PRIVATE bag_source_unavailable.cc)
 endif()

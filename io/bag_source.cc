@@ -1,6 +1,7 @@
 // The ROS 1 bag source (io/frame_source.h: OpenBag). Built when rosbag_storage is found;
 // otherwise io/bag_source_unavailable.cc says so.
 
+#include <cv_bridge/cv_bridge.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/CompressedImage.h>
@@ -17,7 +18,6 @@
 
 #include "io/frame_source.h"
 #include "io/image_codec.h"
-#include "io/ros_image.h"
 
 namespace stereoped::io {
 namespace {
@@ -46,7 +46,23 @@ cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* w
     return {};
   }
   *stamp_s = raw->header.stamp.toSec();
-  return RosImageToBgr(*raw, why);
+  // cv_bridge reads height x step bytes and step must hold a row: a message whose data disagree
+  // is refused first.
+  try {
+    const int type = cv_bridge::getCvType(raw->encoding);
+    const size_t row_bytes = static_cast<size_t>(raw->width) * CV_ELEM_SIZE(type);
+    if (raw->width == 0 || raw->height == 0 || raw->step < row_bytes ||
+        raw->data.size() < static_cast<size_t>(raw->step) * raw->height) {
+      *why = "image " + std::to_string(raw->width) + "x" + std::to_string(raw->height) +
+             " with step " + std::to_string(raw->step) + " does not fit its " +
+             std::to_string(raw->data.size()) + " data bytes";
+      return {};
+    }
+    return cv_bridge::toCvCopy(*raw, "bgr8")->image;
+  } catch (const cv_bridge::Exception& e) {
+    *why = "encoding " + raw->encoding + ": " + e.what();
+    return {};
+  }
 }
 
 class BagSource : public common::FrameSource {

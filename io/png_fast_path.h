@@ -5,7 +5,8 @@
 // and the rows are unfiltered a pixel at a time in SSE2 lanes; the pixels are libpng's (tests
 // compare them). Any other PNG, and any file in which this path finds anything amiss (a critical
 // chunk's CRC, the inflated size, a filter type, an unknown critical chunk), is left to libpng,
-// which decodes it or says what is wrong, as before.
+// which decodes it or says what is wrong, as before. A Bahnhof PNG: 2.75 ms, cv::imdecode 5.44 ms
+// (benchmarks/opencv_restated_benchmark.cc, docs/performance.md).
 
 #include <opencv2/core.hpp>
 #include <string>

@@ -41,14 +41,14 @@ struct DecisionOptions {
   double th_hard = 0.3;
   // Paper rule only: depth scores >= th_soft are accepted without verification (its best, 0.8).
   double th_soft = 0.8;
-  // Fused rule: the logistic's weights, per evidence in logit units: the fit of
-  // data/config/decision_fit.yaml (scripts/train_models.sh: Bahnhof 1-5 and the KITTI road
-  // pairs 0-9, the committed bank and jointDeep weights; a test keeps the two equal). With them
-  // a candidate needs an appearance probability of ~0.51 at depth score 0.5, ~0.50 at 0.9: the
-  // verifier decides (docs/evaluation.md has the cross-validation folds' fits).
-  double fused_bias = -0.0787206;
-  double fused_depth_weight = 0.0336241;
-  double fused_appearance_weight = 1.44453;
+  // Fused rule: the logistic's weights, per evidence in logit units. These are the unfitted
+  // rule (the evidences' logits added); every program starts from the committed fit instead,
+  // data/config/decision_fit.yaml read at run time (DefaultPipelineConfig; written by
+  // scripts/train_models.sh from Bahnhof 1-5 and the KITTI road pairs 0-9). docs/evaluation.md
+  // has the cross-validation folds' fits.
+  double fused_bias = 0.0;
+  double fused_depth_weight = 1.0;
+  double fused_appearance_weight = 1.0;
   // The weight of a second appearance evidence (verifier jointdeep+hog: HOG's probability,
   // logit(final) += fused_hog_weight * logit(hog)); 0 ignores it. Fitted by fit-decision on runs
   // with that verifier.

@@ -306,12 +306,17 @@ ConfigFields BindFields(PipelineConfig* c) {
   };
 }
 
-PipelineConfig LoadPipelineConfig(const std::string& path) {
-  return ParsePipelineConfig(common::ReadTextFile(path), path);
+PipelineConfig DefaultPipelineConfig(const std::string& share_dir) {
+  return LoadPipelineConfig(share_dir + "/config/decision_fit.yaml", PipelineConfig{});
 }
 
-PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source) {
-  PipelineConfig config;
+PipelineConfig LoadPipelineConfig(const std::string& path, const PipelineConfig& base) {
+  return ParsePipelineConfig(common::ReadTextFile(path), path, base);
+}
+
+PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source,
+                                   const PipelineConfig& base) {
+  PipelineConfig config = base;
   ApplyYaml(yaml_text, source, BindFields(&config));
   try {
     config.Check();

@@ -39,10 +39,17 @@ struct PipelineConfig {
 // The (section, key) bindings of every option; the single source for load and save.
 ConfigFields BindFields(PipelineConfig* config);
 
-// Defaults overridden by the YAML file at `path`; throws naming the file and field.
-PipelineConfig LoadPipelineConfig(const std::string& path);
+// The defaults every program starts from: PipelineConfig{} with the committed fit of the fused
+// rule read over it, `share_dir`/config/decision_fit.yaml (written by `stereoped fit-decision`,
+// scripts/train_models.sh), so a refit takes effect without a copy in the code. Throws
+// std::invalid_argument naming the file when it is missing or broken.
+PipelineConfig DefaultPipelineConfig(const std::string& share_dir);
+// `base` (the defaults: DefaultPipelineConfig) overridden by the YAML file at `path`; throws
+// naming the file and field.
+PipelineConfig LoadPipelineConfig(const std::string& path, const PipelineConfig& base);
 // The same from YAML text; `source` names it in errors.
-PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source);
+PipelineConfig ParsePipelineConfig(const std::string& yaml_text, const std::string& source,
+                                   const PipelineConfig& base);
 std::string PipelineConfigToYaml(const PipelineConfig& config);
 
 }  // namespace stereoped::pipeline

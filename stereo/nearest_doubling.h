@@ -1,6 +1,7 @@
 #pragma once
 // The matcher's disparity back at the full resolution: cv::resize's INTER_NEAREST at exactly 2x,
-// restated without its per-call buffer (issue 17: no allocation per frame).
+// restated without its per-call buffer (no allocation per frame), and 3.8x faster: 27 against
+// 103 us for Bahnhof's 320x240 (benchmarks/opencv_restated_benchmark.cc, docs/performance.md).
 
 #include <opencv2/core.hpp>
 

@@ -70,9 +70,22 @@ verifier::VerifierKind ToInternal(VerifierKind kind) {
   throw std::invalid_argument("DetectorOptions::verifier: not a VerifierKind");
 }
 
-// The options' fields over the config's (or the defaults), checked.
+std::string ShareDirBesideLibrary();
+
+// The installed models' folder: $STEREOPED_SHARE_DIR, share/stereoped beside the program, or the
+// one beside this library. Throws std::runtime_error naming the places looked at.
+std::string ShareDir() {
+  if (const std::string beside = ShareDirBesideLibrary(); !beside.empty()) {
+    io::RegisterPackageDataDir(beside);
+  }
+  return io::ProjectDataDir();
+}
+
+// The options' fields over the config's (or the defaults, with the fused rule's committed fit),
+// checked.
 pipeline::PipelineConfig ConfigOf(const DetectorOptions& o) {
-  pipeline::PipelineConfig c = o.config ? o.config->pipeline : pipeline::PipelineConfig{};
+  pipeline::PipelineConfig c =
+      o.config ? o.config->pipeline : pipeline::DefaultPipelineConfig(ShareDir());
   if (o.ground_mode) {
     c.ground.mode = *o.ground_mode == GroundMode::kFixed ? groundplane::GroundMode::kFixed
                                                          : groundplane::GroundMode::kEstimated;
@@ -113,7 +126,8 @@ StereoRig ReadRig(const std::string& path) { return FromInternal(io::ReadStereoR
 
 DetectorOptions LoadOptions(const std::string& config_yaml_path) {
   auto config = std::make_shared<Config>();
-  config->pipeline = pipeline::LoadPipelineConfig(config_yaml_path);
+  config->pipeline =
+      pipeline::LoadPipelineConfig(config_yaml_path, pipeline::DefaultPipelineConfig(ShareDir()));
   DetectorOptions options;
   options.config = std::move(config);
   return options;
@@ -134,13 +148,8 @@ struct Detector::Impl {
 
 Detector::Impl::Impl(calib::StereoRig internal_rig, const DetectorOptions& options)
     : rig(std::move(internal_rig)), config(ConfigOf(options)) {
-  std::string data;
-  if (options.templates_path.empty() || options.verifier_weights_path.empty()) {
-    if (const std::string beside = ShareDirBesideLibrary(); !beside.empty()) {
-      io::RegisterPackageDataDir(beside);
-    }
-    data = io::ProjectDataDir();
-  }
+  const std::string data =
+      options.templates_path.empty() || options.verifier_weights_path.empty() ? ShareDir() : "";
   const std::string templates =
       options.templates_path.empty() ? data + "/templates/weighted.yaml" : options.templates_path;
   verifier_weights_path = options.verifier_weights_path.empty()

@@ -204,7 +204,9 @@ TEST_F(CompareCommand, VariantsOnASharedFrontEndDetectAsAlone) {
   const detector::TemplateBank orientation = detector::ReadAnyTemplateBank(
       stereoped::testing::ProjectDataPath("templates/orientation.yaml"));
   const std::string weights = stereoped::testing::ProjectDataPath("verifier/jointdeep.weights");
-  pipeline::PipelineConfig none, jointdeep, paper_low, paper_high;
+  pipeline::PipelineConfig none =
+      pipeline::DefaultPipelineConfig(stereoped::testing::ProjectDataPath(""));
+  pipeline::PipelineConfig jointdeep = none, paper_low, paper_high;
   none.verifier.kind = verifier::VerifierKind::kNone;
   jointdeep.verifier.kind = verifier::VerifierKind::kJointDeep;
   // Two that differ only in the decision rule's options (the soft-threshold study's variants).

@@ -5,11 +5,11 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   stereoped::fuzz::ExpectParsedOrRejected([&] {
-    const stereoped::pipeline::PipelineConfig config =
-        stereoped::pipeline::ParsePipelineConfig(stereoped::fuzz::AsText(data, size), "fuzz.yaml");
+    const stereoped::pipeline::PipelineConfig config = stereoped::pipeline::ParsePipelineConfig(
+        stereoped::fuzz::AsText(data, size), "fuzz.yaml", stereoped::pipeline::PipelineConfig{});
     // What was accepted must be written and read back.
     stereoped::pipeline::ParsePipelineConfig(stereoped::pipeline::PipelineConfigToYaml(config),
-                                             "again");
+                                             "again", stereoped::pipeline::PipelineConfig{});
   });
   return 0;
 }

@@ -48,8 +48,8 @@ common::StereoImages Upscaled(const common::StereoImages& images, double scale) 
 }
 
 std::vector<eval::FrameBoxes> Detect(double scale, std::vector<std::vector<cv::Rect2d>>* boxes) {
-  const PipelineConfig config;  // rectifier.scale auto
   const std::string data = io::ProjectDataDir();
+  const PipelineConfig config = DefaultPipelineConfig(data);  // rectifier.scale auto
   FramePipeline pipeline(config, BahnhofRig(scale),
                          detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");

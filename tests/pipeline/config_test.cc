@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "io/data_dirs.h"
 #include "pipeline/pipeline_config.h"
 #include "tests/support/test_data.h"
@@ -20,7 +22,7 @@ std::string ErrorOf(const std::string& yaml) {
   const std::string path = MakeTempDir("config") + "/config.yaml";
   WriteText(path, yaml);
   try {
-    LoadPipelineConfig(path);
+    LoadPipelineConfig(path, PipelineConfig{});
   } catch (const std::invalid_argument& e) {
     std::string msg = e.what();
     EXPECT_NE(msg.find(path), std::string::npos) << "the message must name the file: " << msg;
@@ -37,28 +39,54 @@ TEST(PipelineConfig, RoundTripKeepsEveryValue) {
   config.depth.max_depth_m = 22.5;
   const std::string path = MakeTempDir("config") + "/config.yaml";
   WriteText(path, PipelineConfigToYaml(config));
-  const PipelineConfig back = LoadPipelineConfig(path);
+  const PipelineConfig back = LoadPipelineConfig(path, PipelineConfig{});
   EXPECT_EQ(back.disparity.block_size_px, 7);
   EXPECT_EQ(back.disparity.mode, SgbmMode::kSgbm);
   EXPECT_DOUBLE_EQ(back.depth.max_depth_m, 22.5);
   EXPECT_EQ(PipelineConfigToYaml(back), PipelineConfigToYaml(config));
 }
 
-// The fused rule's defaults are the committed fit (scripts/train_models.sh writes it): a refit
-// that is not copied into DecisionOptions fails here.
-TEST(PipelineConfig, DecisionDefaultsAreTheCommittedFit) {
-  const PipelineConfig fitted =
-      LoadPipelineConfig(stereoped::io::ProjectDataDir() + "/config/decision_fit.yaml");
-  const pipeline::DecisionOptions defaults;
-  EXPECT_EQ(fitted.decision.rule, defaults.rule);
-  EXPECT_NEAR(fitted.decision.fused_bias, defaults.fused_bias, 1e-5);
-  EXPECT_NEAR(fitted.decision.fused_depth_weight, defaults.fused_depth_weight, 1e-5);
-  EXPECT_NEAR(fitted.decision.fused_appearance_weight, defaults.fused_appearance_weight, 1e-5);
+// Every program's defaults read the fused rule's fit from the share folder at run time: a refit
+// (fit-decision writes config/decision_fit.yaml) takes effect with no copy in the code.
+TEST(PipelineConfig, DefaultsReadTheDecisionFitAtRunTime) {
+  const std::string share = MakeTempDir("share");
+  std::filesystem::create_directories(share + "/config");
+  WriteText(share + "/config/decision_fit.yaml",
+            "decision:\n  rule: fused\n  fused_bias: -0.25\n  fused_depth_weight: 0.5\n"
+            "  fused_appearance_weight: 2.5\n");
+  const PipelineConfig defaults = DefaultPipelineConfig(share);
+  EXPECT_DOUBLE_EQ(defaults.decision.fused_bias, -0.25);
+  EXPECT_DOUBLE_EQ(defaults.decision.fused_depth_weight, 0.5);
+  EXPECT_DOUBLE_EQ(defaults.decision.fused_appearance_weight, 2.5);
+  // Everything else is PipelineConfig{}'s, and a user's file goes over the fit.
+  EXPECT_EQ(PipelineConfigToYaml([&] {
+              PipelineConfig c = defaults;
+              c.decision = PipelineConfig{}.decision;
+              return c;
+            }()),
+            PipelineConfigToYaml(PipelineConfig{}));
+  const std::string user = share + "/user.yaml";
+  WriteText(user, "decision:\n  fused_bias: 1.0\n");
+  const PipelineConfig over = LoadPipelineConfig(user, defaults);
+  EXPECT_DOUBLE_EQ(over.decision.fused_bias, 1.0);
+  EXPECT_DOUBLE_EQ(over.decision.fused_appearance_weight, 2.5);
+  // Without the fit, a clear error naming the file, not the unfitted rule.
+  try {
+    DefaultPipelineConfig(MakeTempDir("empty_share"));
+    ADD_FAILURE() << "a missing decision_fit.yaml must fail";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("decision_fit.yaml"), std::string::npos) << e.what();
+  }
+  // The committed fit is read as it is written.
+  const PipelineConfig committed = DefaultPipelineConfig(stereoped::io::ProjectDataDir());
+  EXPECT_EQ(committed.decision.rule, pipeline::DecisionRule::kFused);
+  EXPECT_NE(committed.decision.fused_appearance_weight,
+            PipelineConfig{}.decision.fused_appearance_weight);
 }
 
 TEST(PipelineConfig, EnumsAreParsedOnceAndNamedInTheFile) {
-  const PipelineConfig c =
-      ParsePipelineConfig("verifier:\n  kind: hog\ndecision:\n  rule: paper\n", "test.yaml");
+  const PipelineConfig c = ParsePipelineConfig("verifier:\n  kind: hog\ndecision:\n  rule: paper\n",
+                                               "test.yaml", PipelineConfig{});
   EXPECT_EQ(c.verifier.kind, verifier::VerifierKind::kHog);
   EXPECT_EQ(c.decision.rule, pipeline::DecisionRule::kPaper);
   const std::string yaml = PipelineConfigToYaml(c);
@@ -72,7 +100,7 @@ TEST(PipelineConfig, EnumsAreParsedOnceAndNamedInTheFile) {
 TEST(PipelineConfig, PartialFileKeepsDefaults) {
   const std::string path = MakeTempDir("config") + "/config.yaml";
   WriteText(path, "disparity:\n  block_size_px: 9\n");
-  const PipelineConfig c = LoadPipelineConfig(path);
+  const PipelineConfig c = LoadPipelineConfig(path, PipelineConfig{});
   EXPECT_EQ(c.disparity.block_size_px, 9);
   EXPECT_EQ(c.disparity.num_disparities_px, stereo::DisparityOptions{}.num_disparities_px);
 }
@@ -80,15 +108,18 @@ TEST(PipelineConfig, PartialFileKeepsDefaults) {
 // The matcher's scale and range are numbers or auto (resolved per rig by the pipeline); auto
 // is written back as auto.
 TEST(PipelineConfig, MatcherScaleAndRangeAreAutoOrNumbers) {
-  const PipelineConfig given = ParsePipelineConfig(
-      "disparity:\n  processing_scale: 0.25\n  num_disparities_px: 96\n", "test.yaml");
+  const PipelineConfig given =
+      ParsePipelineConfig("disparity:\n  processing_scale: 0.25\n  num_disparities_px: 96\n",
+                          "test.yaml", PipelineConfig{});
   EXPECT_DOUBLE_EQ(given.disparity.processing_scale, 0.25);
   EXPECT_EQ(given.disparity.num_disparities_px, 96);
-  const PipelineConfig again = ParsePipelineConfig(PipelineConfigToYaml(given), "again.yaml");
+  const PipelineConfig again =
+      ParsePipelineConfig(PipelineConfigToYaml(given), "again.yaml", PipelineConfig{});
   EXPECT_DOUBLE_EQ(again.disparity.processing_scale, 0.25);
   EXPECT_EQ(again.disparity.num_disparities_px, 96);
-  const PipelineConfig back = ParsePipelineConfig(
-      "disparity:\n  processing_scale: auto\n  num_disparities_px: auto\n", "test.yaml");
+  const PipelineConfig back =
+      ParsePipelineConfig("disparity:\n  processing_scale: auto\n  num_disparities_px: auto\n",
+                          "test.yaml", PipelineConfig{});
   EXPECT_FALSE(back.disparity.IsResolved());
   const std::string yaml = PipelineConfigToYaml(back);
   EXPECT_NE(yaml.find("processing_scale: auto"), std::string::npos) << yaml;
@@ -111,14 +142,15 @@ TEST(PipelineConfig, GroundNoiseAndRangeAreAutoOrNumbers) {
   const std::string yaml = PipelineConfigToYaml(defaults);
   EXPECT_NE(yaml.find("max_range_m: auto"), std::string::npos) << yaml;
   EXPECT_NE(yaml.find("depth_noise_per_m2: auto"), std::string::npos) << yaml;
-  EXPECT_FALSE(ParsePipelineConfig(yaml, "again.yaml").ground.IsResolved());
+  EXPECT_FALSE(ParsePipelineConfig(yaml, "again.yaml", PipelineConfig{}).ground.IsResolved());
   const PipelineConfig old_file = ParsePipelineConfig(
-      "ground:\n  max_range_m: 12\n  depth_noise_per_m2: 0.00125\n", "old.yaml");
+      "ground:\n  max_range_m: 12\n  depth_noise_per_m2: 0.00125\n", "old.yaml", PipelineConfig{});
   const groundplane::GroundPlaneOptions resolved =
       groundplane::ResolveForMatcher(old_file.ground, 193.0);  // any matcher: both given
   EXPECT_EQ(resolved.max_range_m, 12.0);
   EXPECT_EQ(resolved.depth_noise_per_m2, 0.00125);
-  const PipelineConfig again = ParsePipelineConfig(PipelineConfigToYaml(old_file), "again.yaml");
+  const PipelineConfig again =
+      ParsePipelineConfig(PipelineConfigToYaml(old_file), "again.yaml", PipelineConfig{});
   EXPECT_EQ(again.ground.max_range_m, 12.0);
   EXPECT_EQ(again.ground.depth_noise_per_m2, 0.00125);
   EXPECT_NE(ErrorOf("ground:\n  max_range_m: far\n").find("ground.max_range_m"), std::string::npos);
@@ -132,7 +164,7 @@ TEST(PipelineConfig, GroundNoiseAndRangeAreAutoOrNumbers) {
 // it; neither is written again.
 TEST(PipelineConfig, RetiredMaxWidthReadsAsFullScale) {
   const PipelineConfig old_file =
-      ParsePipelineConfig("rectifier:\n  max_width_px: 0\n", "old.yaml");
+      ParsePipelineConfig("rectifier:\n  max_width_px: 0\n", "old.yaml", PipelineConfig{});
   EXPECT_DOUBLE_EQ(old_file.rectifier.scale, 1.0);
   EXPECT_EQ(PipelineConfigToYaml(old_file).find("max_width_px"), std::string::npos);
   EXPECT_NE(PipelineConfigToYaml(old_file).find("scale: 1.0"), std::string::npos);
@@ -185,9 +217,9 @@ TEST(PipelineConfig, OptionsOfTwoStagesAreCheckedTogether) {
   // Both moved together is a valid configuration.
   const std::string path = MakeTempDir("config") + "/config.yaml";
   WriteText(path, "labeling:\n  object_max_m: 2.4\nroi:\n  min_top_height_m: 1.2\n");
-  EXPECT_DOUBLE_EQ(LoadPipelineConfig(path).roi.min_top_height_m, 1.2);
+  EXPECT_DOUBLE_EQ(LoadPipelineConfig(path, PipelineConfig{}).roi.min_top_height_m, 1.2);
   WriteText(path, "decision:\n  fused_hog_weight: 0.2\nverifier:\n  kind: jointdeep+hog\n");
-  EXPECT_DOUBLE_EQ(LoadPipelineConfig(path).decision.fused_hog_weight, 0.2);
+  EXPECT_DOUBLE_EQ(LoadPipelineConfig(path, PipelineConfig{}).decision.fused_hog_weight, 0.2);
 }
 
 }  // namespace

@@ -1,5 +1,8 @@
-// The committed template banks on the annotated Bahnhof frames 1-5: recall at 1 FPPI for the
-// people at least 100 px and at least 50 px tall (EVALUATION.md matching, no aspect resize).
+// Regression snapshots (ctest label `snapshot`): the committed template banks on the annotated
+// Bahnhof frames 1-5, which the models were fitted on, so these are today's figures minus a
+// margin, not quality claims (those are out of sample: scripts/crossval.sh, docs/evaluation.md).
+// Recall at 1 FPPI for the people at least 100 px and at least 50 px tall (EVALUATION.md
+// matching, no aspect resize).
 
 #include <gtest/gtest.h>
 
@@ -53,7 +56,7 @@ std::vector<eval::FrameBoxes> Detect(const std::string& bank_path, const Pipelin
 }
 
 Recall Evaluate(const std::string& bank_path) {
-  PipelineConfig config;
+  PipelineConfig config = DefaultPipelineConfig(io::ProjectDataDir());
   config.verifier.kind = verifier::VerifierKind::kNone;  // the depth detector alone
   config.decision.th_hard = 0.05;
   const std::vector<eval::FrameBoxes> detections = Detect(bank_path, config);
@@ -71,9 +74,9 @@ struct BankCase {
   double min_at_100, min_at_50;  // measured minus a margin of about one person
 };
 
-class DetectorOnBahnhof : public ::testing::TestWithParam<BankCase> {};
+class BahnhofSnapshot : public ::testing::TestWithParam<BankCase> {};
 
-TEST_P(DetectorOnBahnhof, RecallAtOneFppi) {
+TEST_P(BahnhofSnapshot, RecallAtOneFppi) {
   STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
   const BankCase& c = GetParam();
   const std::string bank = stereoped::io::ProjectDataDir() + "/templates/" + c.bank + ".yaml";
@@ -89,12 +92,12 @@ TEST_P(DetectorOnBahnhof, RecallAtOneFppi) {
 // Measured (10 people >= 100 px, 19 >= 50 px): single, weighted, distance 1.00 and 0.737;
 // orientation (K = 5 chosen by silhouette from 24 crops, so clusters of 2) 0.90 and 0.684.
 INSTANTIATE_TEST_SUITE_P(
-    CommittedBanks, DetectorOnBahnhof,
+    CommittedBanks, BahnhofSnapshot,
     ::testing::Values(BankCase{"single", 0.9, 0.68}, BankCase{"weighted", 0.9, 0.68},
                       BankCase{"orientation", 0.8, 0.63}, BankCase{"distance", 0.9, 0.68}),
     [](const ::testing::TestParamInfo<BankCase>& info) { return info.param.bank; });
 
-TEST(DetectorOnBahnhof, PredecessorTemplate) {
+TEST(BahnhofSnapshot, PredecessorTemplate) {
   const char* kTemplate = "rwth_upper_body_detector/strands/upper_body_template.yaml";
   STEREOPED_REQUIRE_DATA(kTemplate);
   const Recall r = Evaluate(DataPath(kTemplate));
@@ -106,12 +109,12 @@ TEST(DetectorOnBahnhof, PredecessorTemplate) {
 }
 
 // The paper's claim for the verifier: fewer false positives per image at equal recall.
-TEST(DetectorOnBahnhof, VerifierLowersFalsePositivesAtEqualRecall) {
+TEST(BahnhofSnapshot, VerifierLowersFalsePositivesAtEqualRecall) {
   STEREOPED_REQUIRE_DATA(kBahnhofAnnotations);
   const std::string data = stereoped::io::ProjectDataDir();
   const std::vector<eval::FrameBoxes> annotations = ReadIdlFile(DataPath(kBahnhofAnnotations));
   EvaluationOptions options;  // >= 50 px
-  PipelineConfig config;
+  PipelineConfig config = DefaultPipelineConfig(io::ProjectDataDir());
   config.verifier.kind = verifier::VerifierKind::kNone;
   const EvaluationResult without =
       eval::Evaluate(annotations, Detect(data + "/templates/weighted.yaml", config), options);

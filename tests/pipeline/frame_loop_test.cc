@@ -74,7 +74,8 @@ std::vector<common::StereoImages> BahnhofPairs() {
   return pairs;
 }
 
-FrameLoop MakeLoop(bool overlap, const PipelineConfig& config = {}) {
+FrameLoop MakeLoop(bool overlap,
+                   const PipelineConfig& config = DefaultPipelineConfig(io::ProjectDataDir())) {
   const std::string data = io::ProjectDataDir();
   FrameLoopOptions options;
   options.overlap_front_end = overlap;
@@ -236,7 +237,7 @@ TEST(FrameLoop, OverlappedCallerErrorStopsTheWorkerAndReachesTheCaller) {
   ListedSource source(entries);
   // The robot's fixed plane: the frames whose front-end ran beyond the error (the estimated
   // plane's track saw them) cannot change the next run's outputs.
-  PipelineConfig fixed;
+  PipelineConfig fixed = DefaultPipelineConfig(io::ProjectDataDir());
   fixed.ground.mode = groundplane::GroundMode::kFixed;
   FrameLoop loop = MakeLoop(true, fixed);
   int frames = 0;

@@ -118,7 +118,7 @@ TEST(PeopleTracking, BahnhofPeopleKeepTheirIds) {
   calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   const std::string data = stereoped::testing::ProjectDataPath("");
-  FramePipeline pipeline(PipelineConfig{}, rig,
+  FramePipeline pipeline(DefaultPipelineConfig(data), rig,
                          detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
                          data + "/verifier/jointdeep.weights");
   std::vector<eval::TrackFrame> hypotheses;

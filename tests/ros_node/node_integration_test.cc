@@ -3,6 +3,7 @@
 // onto the node's input topics. The node must publish, for every pair, the detections.jsonl
 // object its frame logic gives for the same images, and the markers.
 
+#include <cv_bridge/cv_bridge.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
@@ -22,7 +23,6 @@
 #include <thread>
 #include <vector>
 
-#include "io/ros_image.h"
 #include "io/sequence.h"
 #include "ros_node/node_logic.h"
 #include "tests/support/test_data.h"
@@ -123,8 +123,8 @@ TEST(StereopedNode, PublishesEveryPairOfAPlayedBag) {
       std_msgs::Header h;
       h.stamp = ros::Time(1000.0 + 0.1 * f.index);
       h.seq = static_cast<uint32_t>(f.index);
-      bag.write("/cam/left", h.stamp, io::BgrToRosImage(images.left, h));
-      bag.write("/cam/right", h.stamp, io::BgrToRosImage(images.right, h));
+      bag.write("/cam/left", h.stamp, *cv_bridge::CvImage(h, "bgr8", images.left).toImageMsg());
+      bag.write("/cam/right", h.stamp, *cv_bridge::CvImage(h, "bgr8", images.right).toImageMsg());
     }
   }
   // What the node must say for each pair: its frame logic on the same messages.

@@ -4,6 +4,7 @@
 
 #include "ros_node/node_logic.h"
 
+#include <cv_bridge/cv_bridge.h>
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -15,7 +16,6 @@
 #include "detector/template_bank_io.h"
 #include "io/data_dirs.h"
 #include "io/rig_io.h"
-#include "io/ros_image.h"
 #include "io/sequence.h"
 #include "pipeline/frame_record.h"
 #include "tests/support/test_data.h"
@@ -32,7 +32,7 @@ sensor_msgs::Image Message(const cv::Mat& bgr, double stamp_s, uint32_t seq) {
   h.stamp = ros::Time(stamp_s);
   h.seq = seq;
   h.frame_id = "left";
-  return io::BgrToRosImage(bgr, h);
+  return *cv_bridge::CvImage(h, bgr.channels() == 1 ? "mono8" : "bgr8", bgr).toImageMsg();
 }
 
 NodeOptions Options() {
@@ -49,7 +49,7 @@ TEST(NodeLogic, BahnhofPairsGiveThePipelinesPeopleStandingOnTheGround) {
   calib::StereoRig rig = io::ReadStereoRig(DataPath(kBahnhofCalib));
   rig.image_size = cv::Size(640, 480);
   pipeline::FramePipeline reference(
-      pipeline::PipelineConfig{}, rig,
+      pipeline::DefaultPipelineConfig(data), rig,
       detector::ReadAnyTemplateBank(data + "/templates/weighted.yaml"),
       data + "/verifier/jointdeep.weights");
   int people = 0;

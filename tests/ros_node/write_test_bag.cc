@@ -2,6 +2,7 @@
 // camera driver records them (sensor_msgs/Image bgr8, stamps 1000 s + 0.1 s per frame index),
 // for the tests that play a bag to the installed node with `rosbag play`.
 
+#include <cv_bridge/cv_bridge.h>
 #include <rosbag/bag.h>
 
 #include <cstdio>
@@ -10,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "io/ros_image.h"
 #include "io/sequence.h"
 
 int main(int argc, char** argv) {
@@ -28,8 +28,8 @@ int main(int argc, char** argv) {
       std_msgs::Header h;
       h.stamp = ros::Time(1000.0 + 0.1 * f.index);
       h.seq = static_cast<uint32_t>(f.index);
-      bag.write(argv[5], h.stamp, stereoped::io::BgrToRosImage(images.left, h));
-      bag.write(argv[6], h.stamp, stereoped::io::BgrToRosImage(images.right, h));
+      bag.write(argv[5], h.stamp, *cv_bridge::CvImage(h, "bgr8", images.left).toImageMsg());
+      bag.write(argv[6], h.stamp, *cv_bridge::CvImage(h, "bgr8", images.right).toImageMsg());
     }
     std::printf("%zu pairs written to %s\n", frames.size(), argv[4]);
   } catch (const std::exception& e) {
