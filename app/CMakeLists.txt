@@ -7,6 +7,7 @@ stereoped_add_library(stereoped_app
     run_command.cc
     run_health.cc
     run_folder.cc
+    shared_data.cc
     train_templates_command.cc
     calibrate_command.cc
     eval_command.cc

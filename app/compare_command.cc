@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "app/commands.h"
+#include "app/shared_data.h"
 #include "app/subcommand.h"
 #include "detector/template_bank_io.h"
 #include "eval/evaluation.h"
@@ -56,7 +57,7 @@ struct CompareArgs {
   double min_height_px = 50;
   std::vector<std::string> variants;  // empty: all
   // Empty: the installed ones (io::ProjectDataDir), and the predecessor's template from the
-  // shared data (io::SharedDataDir).
+  // shared data (SharedDataDir).
   std::string templates_dir;
   std::string rwth_template;
   std::string verifier_weights;
@@ -293,9 +294,9 @@ int Compare(CompareArgs args, const std::string& command_line) {
   if (args.verifier_weights.empty()) {
     args.verifier_weights = io::ProjectDataDir() + "/verifier/jointdeep.weights";
   }
-  if (args.rwth_template.empty() && !io::SharedDataDir().empty()) {
+  if (args.rwth_template.empty() && !SharedDataDir().empty()) {
     args.rwth_template =
-        io::SharedDataDir() + "/rwth_upper_body_detector/strands/upper_body_template.yaml";
+        SharedDataDir() + "/rwth_upper_body_detector/strands/upper_body_template.yaml";
   }
   // Everything that can fail on input is read and checked before any output is written.
   const PipelineConfig config = ConfigOrDefaults(args.config);

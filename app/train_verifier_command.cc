@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "app/commands.h"
+#include "app/shared_data.h"
 #include "app/subcommand.h"
 #include "eval/binary_metrics.h"
 #include "io/data_dirs.h"
@@ -241,7 +242,7 @@ int RunTrainVerifier(int argc, char** argv) {
       "stereoped train-verifier"};
   TrainVerifierArgs args;
   std::string eth_frames;
-  args.data = io::SharedDataDir();
+  args.data = SharedDataDir();
   // Measured on fold A's validation split (scripts/crossval.sh, INRIA + MIT held out): two
   // presentations of each positive per epoch and a step shrinking by 0.75 an epoch reach a
   // validation loss of 0.108 in 10 epochs (0.159 with one presentation at a constant step).

@@ -14,20 +14,6 @@ std::string FromEnv(const char* name) {
   return value && *value ? value : "";
 }
 
-// PREFIX/<relative> for a program in PREFIX/bin, or in PREFIX/lib/<package> (where catkin puts
-// a ROS node: lib/stereoped/stereoped_node).
-std::string BesideProgram(const std::string& relative) {
-  const std::string dir = ProgramDir();
-  if (dir.empty()) return "";
-  std::error_code ec;
-  for (const fs::path& prefix :
-       {fs::path(dir).parent_path(), fs::path(dir).parent_path().parent_path()}) {
-    const fs::path candidate = prefix / relative;
-    if (fs::is_directory(candidate, ec)) return fs::weakly_canonical(candidate, ec).string();
-  }
-  return "";
-}
-
 std::string& PackageDataDir() {
   static std::string dir;
   return dir;
@@ -38,6 +24,18 @@ std::string& PackageDataDir() {
 bool RegisterPackageDataDir(const std::string& dir) {
   if (PackageDataDir().empty()) PackageDataDir() = dir;
   return true;
+}
+
+std::string BesideProgram(const std::string& relative) {
+  const std::string dir = ProgramDir();
+  if (dir.empty()) return "";
+  std::error_code ec;
+  for (const fs::path& prefix :
+       {fs::path(dir).parent_path(), fs::path(dir).parent_path().parent_path()}) {
+    const fs::path candidate = prefix / relative;
+    if (fs::is_directory(candidate, ec)) return fs::weakly_canonical(candidate, ec).string();
+  }
+  return "";
 }
 
 std::string ProgramDir() {
@@ -56,11 +54,6 @@ std::string ProjectDataDir() {
       "install it under PREFIX/share/stereoped beside PREFIX/bin or PREFIX/lib/stereoped "
       "(looked beside " +
       ProgramDir() + ")");
-}
-
-std::string SharedDataDir() {
-  if (std::string env = FromEnv("STEREOPED_DATA_DIR"); !env.empty()) return env;
-  return BesideProgram("share/stereoped-shared-data");
 }
 
 }  // namespace stereoped::io
