@@ -66,6 +66,7 @@ void GroundPlaneOptions::Check() const {
   if (!(max_cell_density > 0)) violated("max_cell_density", max_cell_density, "> 0");
   if (ransac_iterations < 1) violated("ransac_iterations", ransac_iterations, ">= 1");
   if (!(ransac_threshold_m > 0)) violated("ransac_threshold_m", ransac_threshold_m, "> 0");
+  if (!(ransac_below_weight >= 0)) violated("ransac_below_weight", ransac_below_weight, ">= 0");
   if (!(max_tilt_from_prior_deg > 0 && max_tilt_from_prior_deg <= 90)) {
     violated("max_tilt_from_prior_deg", max_tilt_from_prior_deg, "in (0, 90]");
   }
@@ -295,6 +296,7 @@ GroundPlaneResult GroundPlaneEstimator::Estimate(const GroundPlaneInput& input) 
   RansacPlaneOptions ransac;
   ransac.iterations = options_.ransac_iterations;
   ransac.inlier_threshold_m = options_.ransac_threshold_m;
+  ransac.below_weight = options_.ransac_below_weight;
   ransac.max_angle_to_reference_deg = options_.max_tilt_from_prior_deg;
   ransac.reference_normal = prior_.normal;
   ransac.seed = static_cast<std::uint32_t>(options_.seed) + static_cast<std::uint32_t>(frame_);

@@ -65,6 +65,11 @@ struct GroundPlaneOptions {
   // RANSAC: 3-point planes whose normal is within max_tilt_from_prior_deg of the prior's.
   int ransac_iterations = 100;
   double ransac_threshold_m = 0.05;
+  // A candidate point farther than ransac_threshold_m below a model counts this much against it
+  // (RansacPlaneOptions::below_weight: the ground is the lowest extended surface); 0: off. With
+  // 1 (a point below cancels an inlier) the KITTI road plane no longer tilts up to the kerb:
+  // docs/tracking.md, "The ground on KITTI".
+  double ransac_below_weight = 1.0;
   double max_tilt_from_prior_deg = 12.0;
   int seed = 1;  // RANSAC seed; frame n uses seed + n, so a run is reproducible
 

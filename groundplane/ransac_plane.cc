@@ -25,7 +25,8 @@ void FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacPlan
     for (int i = 0; i < options.max_scoring_points; ++i) scoring.push_back(pick(rng));
   }
   const double cos_max = std::cos(options.max_angle_to_reference_deg * M_PI / 180.0);
-  int best_score = -1;
+  double best_score = 0;
+  int best_inliers = -1;  // of the best model; -1: none scored
   for (int trial = 0; trial < options.iterations; ++trial) {
     ++report.trials;
     const Eigen::Vector3d& a = points[pick(rng)];
@@ -38,15 +39,21 @@ void FitPlaneRansac(const std::vector<Eigen::Vector3d>& points, const RansacPlan
     if (normal.dot(options.reference_normal) < 0) normal = -normal;
     if (normal.dot(options.reference_normal) < cos_max) continue;
     const double d = -normal.dot(a);
-    int score = 0;
-    for (int i : scoring) score += std::abs(normal.dot(points[i]) + d) < options.inlier_threshold_m;
-    if (score > best_score) {
+    int inliers = 0, below = 0;
+    for (int i : scoring) {
+      const double h = normal.dot(points[i]) + d;
+      inliers += std::abs(h) < options.inlier_threshold_m;
+      below += h <= -options.inlier_threshold_m;
+    }
+    const double score = inliers - options.below_weight * below;
+    if (best_inliers < 0 || score > best_score) {
       best_score = score;
+      best_inliers = inliers;
       report.plane.normal = normal;
       report.plane.d = d;
     }
   }
-  if (best_score < 3) return;
+  if (best_inliers < 3) return;
   report.inlier_mask.assign(n, false);
   for (int i = 0; i < n; ++i) {
     if (std::abs(report.plane.HeightOf(points[i])) < options.inlier_threshold_m) {

@@ -17,6 +17,10 @@ struct RansacPlaneOptions {
   double max_angle_to_reference_deg = 90.0;
   Eigen::Vector3d reference_normal = Eigen::Vector3d(0, -1, 0);
   int max_scoring_points = 2000;  // models are scored on a fixed random subset
+  // The ground is the lowest extended surface: a point farther than inlier_threshold_m below a
+  // model counts this much against it (0: plain RANSAC, inliers only). A plane tilted from the
+  // road up to a kerb keeps road points below it on the kerb's side; the road's plane has none.
+  double below_weight = 0.0;
   std::uint32_t seed = 1;
 };
 

@@ -138,6 +138,8 @@ ConfigFields BindFields(PipelineConfig* c) {
       {"ground", "ransac_iterations", &c->ground.ransac_iterations, "3-point planes tried"},
       {"ground", "ransac_threshold_m", &c->ground.ransac_threshold_m,
        "point-to-plane distance of a RANSAC inlier"},
+      {"ground", "ransac_below_weight", &c->ground.ransac_below_weight,
+       "a candidate this far below a RANSAC plane counts this much against it, 0 = off"},
       {"ground", "max_tilt_from_prior_deg", &c->ground.max_tilt_from_prior_deg,
        "RANSAC planes tilted more than this from the prior are skipped"},
       {"ground", "robust_loss_scale_m", &c->ground.robust_loss_scale_m, "Cauchy scale"},

@@ -7,3 +7,4 @@ stereoped_add_test(groundplane bahnhof_ground SOURCES bahnhof_ground_test.cc
     DEPS stereoped_groundplane stereoped_stereo stereoped_io)
 stereoped_add_test(groundplane plane_refinement SOURCES plane_refinement_test.cc
     DEPS stereoped_groundplane Ceres::ceres)
+stereoped_add_test(groundplane ransac_plane SOURCES ransac_plane_test.cc DEPS stereoped_groundplane)
