@@ -75,9 +75,13 @@ std::string ShareDirBesideLibrary();
 // The installed models' folder: $STEREOPED_SHARE_DIR, share/stereoped beside the program, or the
 // one beside this library. Throws std::runtime_error naming the places looked at.
 std::string ShareDir() {
-  if (const std::string beside = ShareDirBesideLibrary(); !beside.empty()) {
-    io::RegisterPackageDataDir(beside);
-  }
+  // Once per process, and safe when detectors are built on several threads at once (a
+  // function-local static is initialised once; afterwards the place is only read).
+  static const bool registered = [] {
+    const std::string beside = ShareDirBesideLibrary();
+    return beside.empty() || io::RegisterPackageDataDir(beside);
+  }();
+  (void)registered;
   return io::ProjectDataDir();
 }
 
