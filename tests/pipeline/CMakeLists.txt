@@ -6,7 +6,7 @@ stereoped_add_test(pipeline prefetching_source SOURCES prefetching_source_test.c
     DEPS stereoped_pipeline stereoped_io)
 stereoped_add_test(pipeline detector_bahnhof SOURCES detector_bahnhof_test.cc DEPS stereoped_pipeline stereoped_eval)
 stereoped_add_test(pipeline public_api OWN_BINARY SOURCES public_api_test.cc
-    DEPS stereoped::stereoped opencv_imgcodecs)
+    DEPS stereoped::stereoped opencv_imgcodecs Threads::Threads)
 # The whole detector on Bahnhof with the verifier's portable path: the same people found.
 add_test(NAME pipeline/detector_bahnhof_generic_cpu COMMAND test_pipeline
          --gtest_filter=BahnhofSnapshot.VerifierLowersFalsePositives*)

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "stereoped/stereoped.h"
 #include "tests/support/test_data.h"
@@ -109,6 +111,30 @@ TEST(PublicApi, OptionsOverTheConfig) {
   DetectorOptions bad;
   bad.min_score = 1.5;
   EXPECT_THROW(Detector::FromRigFile(DataPath(kBahnhofCalib), bad), std::invalid_argument);
+}
+
+// One Detector per thread, built at the same time (the ctest tsan preset runs this under
+// ThreadSanitizer): each finds the models and gives the people a single-threaded one gives.
+TEST(PublicApi, DetectorsBuiltOnTwoThreadsAtOnce) {
+  STEREOPED_REQUIRE_DATA(kBahnhofCalib);
+  const Pair images = ReadPair(1);
+  std::vector<std::vector<cv::Rect2d>> boxes(2);
+  std::vector<std::thread> threads;
+  for (size_t t = 0; t < boxes.size(); ++t) {
+    threads.emplace_back([&, t] {
+      Detector detector = Detector::FromRigFile(DataPath(kBahnhofCalib));
+      for (const Person& p : detector.Process(images.left, images.right).people) {
+        boxes[t].push_back(p.box);
+      }
+    });
+  }
+  for (std::thread& thread : threads) thread.join();
+  Detector alone = Detector::FromRigFile(DataPath(kBahnhofCalib));
+  std::vector<cv::Rect2d> expected;
+  for (const Person& p : alone.Process(images.left, images.right).people) expected.push_back(p.box);
+  ASSERT_FALSE(expected.empty());
+  EXPECT_EQ(boxes[0], expected);
+  EXPECT_EQ(boxes[1], expected);
 }
 
 TEST(PublicApi, BadInputIsAClearError) {
