@@ -21,9 +21,8 @@ std::string& PackageDataDir() {
 
 }  // namespace
 
-bool RegisterPackageDataDir(const std::string& dir) {
+void RegisterPackageDataDir(const std::string& dir) {
   if (PackageDataDir().empty()) PackageDataDir() = dir;
-  return true;
 }
 
 std::string BesideProgram(const std::string& relative) {

@@ -20,7 +20,7 @@ std::string ProjectDataDir();
 std::string BesideProgram(const std::string& relative);
 // The folder of the running program (/proc/self/exe); empty when it cannot be read.
 std::string ProgramDir();
-// Adds a place ProjectDataDir() looks at after the two above; returns true.
-bool RegisterPackageDataDir(const std::string& dir);
+// Adds a place ProjectDataDir() looks at after the two above (the first registered stays).
+void RegisterPackageDataDir(const std::string& dir);
 
 }  // namespace stereoped::io

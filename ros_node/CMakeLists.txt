@@ -32,16 +32,12 @@ if(NOT _found)
 endif()
 message(STATUS "stereoped: ROS 1 node stereoped_node enabled")
 
-# The node is a client of the public interface alone (stereoped::stereoped) and of cv_bridge.
-find_path(STEREOPED_CV_BRIDGE_INCLUDE cv_bridge/cv_bridge.h)
-find_library(STEREOPED_CV_BRIDGE_LIB cv_bridge)
-if(NOT STEREOPED_CV_BRIDGE_INCLUDE OR NOT STEREOPED_CV_BRIDGE_LIB)
-  message(STATUS "stereoped: no ROS node (install libcv-bridge-dev)")
-  return()
-endif()
+# The node is a client of the public interface alone (stereoped::stereoped) and of cv_bridge,
+# which the bag support found (STEREOPED_CV_BRIDGE_INCLUDE; its library is among
+# STEREOPED_ROS_LIBRARIES).
 stereoped_add_library(stereoped_ros_node
   SOURCES node_logic.cc
-  PUBLIC_DEPS stereoped::stereoped ${_libs} ${STEREOPED_ROS_LIBRARIES} ${STEREOPED_CV_BRIDGE_LIB}
+  PUBLIC_DEPS stereoped::stereoped ${_libs} ${STEREOPED_ROS_LIBRARIES}
   PRIVATE_DEPS Eigen3::Eigen spdlog::spdlog)
 # SYSTEM: the ROS headers are not ours to warn about.
 target_include_directories(stereoped_ros_node SYSTEM PUBLIC ${STEREOPED_ROSCPP_INCLUDE}

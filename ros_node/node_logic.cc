@@ -84,8 +84,7 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
   const Eigen::Vector3d up = Eig(r.ground.normal);  // the plane's normal points up
   for (size_t i = 0; i < r.people.size(); ++i) {
     const Person& p = r.people[i];
-    const double height_m = p.height_m;
-    const Eigen::Vector3d centre = Eig(p.ground_point) + up * (height_m / 2);
+    const Eigen::Vector3d centre = Eig(p.ground_point) + up * (p.height_m / 2);
     visualization_msgs::Marker body;
     body.header = header;
     body.ns = "people";
@@ -104,7 +103,7 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
     body.pose.orientation.z = upright.z();
     body.pose.orientation.w = upright.w();
     body.scale.x = kBodyWidthM;
-    body.scale.y = height_m;
+    body.scale.y = p.height_m;
     body.scale.z = kBodyWidthM;
     body.color.r = 0.1F;
     body.color.g = 0.8F;
@@ -114,7 +113,7 @@ NodeOutputs NodeLogic::Process(const sensor_msgs::Image& left, const sensor_msgs
     visualization_msgs::Marker label = body;
     label.ns = "scores";
     label.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-    const Eigen::Vector3d top = Eig(p.ground_point) + up * (height_m + 0.2);
+    const Eigen::Vector3d top = Eig(p.ground_point) + up * (p.height_m + 0.2);
     label.pose.position.x = top.x();
     label.pose.position.y = top.y();
     label.pose.position.z = top.z();

@@ -70,18 +70,34 @@ verifier::VerifierKind ToInternal(VerifierKind kind) {
   throw std::invalid_argument("DetectorOptions::verifier: not a VerifierKind");
 }
 
-std::string ShareDirBesideLibrary();
+// The installed banks and weights beside this library (STEREOPED_SHARE_FROM_LIB: DATADIR/stereoped
+// relative to LIBDIR, as installed; the build tree has lib/ and share/ side by side), or "".
+std::string ShareDirBesideLibrary() {
+  Dl_info info;
+  if (dladdr(reinterpret_cast<const void*>(&ShareDirBesideLibrary), &info) == 0 ||
+      info.dli_fname == nullptr) {
+    return "";
+  }
+  std::error_code ec;
+  const std::filesystem::path lib = std::filesystem::canonical(info.dli_fname, ec).parent_path();
+  if (ec) return "";
+  for (const char* relative : {STEREOPED_SHARE_FROM_LIB, "../share/stereoped"}) {
+    const std::filesystem::path share = lib / relative;
+    if (std::filesystem::is_directory(share, ec)) return share.lexically_normal().string();
+  }
+  return "";
+}
 
 // The installed models' folder: $STEREOPED_SHARE_DIR, share/stereoped beside the program, or the
 // one beside this library. Throws std::runtime_error naming the places looked at.
 std::string ShareDir() {
   // Once per process, and safe when detectors are built on several threads at once (a
   // function-local static is initialised once; afterwards the place is only read).
-  static const bool registered = [] {
-    const std::string beside = ShareDirBesideLibrary();
-    return beside.empty() || io::RegisterPackageDataDir(beside);
+  static const std::string beside = [] {
+    std::string dir = ShareDirBesideLibrary();
+    if (!dir.empty()) io::RegisterPackageDataDir(dir);
+    return dir;
   }();
-  (void)registered;
   return io::ProjectDataDir();
 }
 
@@ -104,24 +120,6 @@ pipeline::PipelineConfig ConfigOf(const DetectorOptions& o) {
   if (o.tracking) c.tracking.enabled = *o.tracking;
   c.Check();
   return c;
-}
-
-// The installed banks and weights beside this library (STEREOPED_SHARE_FROM_LIB: DATADIR/stereoped
-// relative to LIBDIR, as installed; the build tree has lib/ and share/ side by side), or "".
-std::string ShareDirBesideLibrary() {
-  Dl_info info;
-  if (dladdr(reinterpret_cast<const void*>(&ShareDirBesideLibrary), &info) == 0 ||
-      info.dli_fname == nullptr) {
-    return "";
-  }
-  std::error_code ec;
-  const std::filesystem::path lib = std::filesystem::canonical(info.dli_fname, ec).parent_path();
-  if (ec) return "";
-  for (const char* relative : {STEREOPED_SHARE_FROM_LIB, "../share/stereoped"}) {
-    const std::filesystem::path share = lib / relative;
-    if (std::filesystem::is_directory(share, ec)) return share.lexically_normal().string();
-  }
-  return "";
 }
 
 }  // namespace
