@@ -2,10 +2,9 @@
 // otherwise io/bag_source_unavailable.cc says so.
 
 #include <cv_bridge/cv_bridge.h>
+#include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
-#include <sensor_msgs/CameraInfo.h>
-#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 
 #include <algorithm>
@@ -22,48 +21,70 @@
 #include "io/frame_range.h"
 #include "io/frame_source.h"
 #include "io/image_codec.h"
+#include "io/ros2_image_msgs.h"
 #include "io/ros_stereo_output.h"
 #include "io/stamp_pairing.h"
 
 namespace stereoped::io {
 namespace {
 
+// The message's bytes as the bag stores them (ROS 1's serialization), read by our own checked
+// parser (io/ros2_image_msgs.h) rather than by rosbag's instantiate: roscpp sizes every array by
+// its length field before it checks the bytes are there, so a corrupt length would allocate up
+// to 4 GB, and CameraInfo's double arrays overflow its byte count.
+std::vector<uint8_t> MessageBytes(const rosbag::MessageInstance& m) {
+  std::vector<uint8_t> bytes(m.size());
+  ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  m.write(stream);
+  return bytes;
+}
+
 // The image of one message as 8-bit BGR; empty with `why` set when it cannot be used.
 cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* why) {
-  if (const auto compressed = m.instantiate<sensor_msgs::CompressedImage>()) {
-    *stamp_s = compressed->header.stamp.toSec();
-    try {
-      return DecodeImage(std::string(compressed->data.begin(), compressed->data.end()),
-                         ImageMode::kColor, "compressed image (" + compressed->format + ")");
-    } catch (const std::invalid_argument& e) {
-      *why = e.what();
-      return {};
-    }
-  }
-  const auto raw = m.instantiate<sensor_msgs::Image>();
-  if (!raw) {
-    *why = "message type " + m.getDataType() +
-           ", expected sensor_msgs/Image or sensor_msgs/CompressedImage";
+  const std::string& type = m.getDataType();
+  if (type != "sensor_msgs/Image" && type != "sensor_msgs/CompressedImage") {
+    *why = "message type " + type + ", expected sensor_msgs/Image or sensor_msgs/CompressedImage";
     return {};
   }
-  *stamp_s = raw->header.stamp.toSec();
-  // cv_bridge reads height x step bytes and step must hold a row: a message whose data disagree
-  // is refused first.
+  const std::vector<uint8_t> bytes = MessageBytes(m);
   try {
-    const int type = cv_bridge::getCvType(raw->encoding);
-    const size_t row_bytes = static_cast<size_t>(raw->width) * CV_ELEM_SIZE(type);
-    if (raw->width == 0 || raw->height == 0 || raw->step < row_bytes ||
-        raw->data.size() < static_cast<size_t>(raw->step) * raw->height) {
-      *why = "image " + std::to_string(raw->width) + "x" + std::to_string(raw->height) +
-             " with step " + std::to_string(raw->step) + " does not fit its " +
-             std::to_string(raw->data.size()) + " data bytes";
-      return {};
+    if (type == "sensor_msgs/CompressedImage") {
+      const Ros2CompressedImage compressed = ParseRos1CompressedImage(bytes.data(), bytes.size());
+      *stamp_s = compressed.header.stamp_s();
+      return Ros2CompressedImageToBgr(compressed);
     }
-    return cv_bridge::toCvCopy(*raw, "bgr8")->image;
+    const Ros2Image raw = ParseRos1Image(bytes.data(), bytes.size());
+    *stamp_s = raw.header.stamp_s();
+    try {
+      return Ros2ImageToBgr(raw);  // the size checks, and mono8, bgr8, rgb8, bgra8, rgba8
+    } catch (const UnsupportedEncoding&) {
+      // Another encoding (Bayer, 16 bits) through cv_bridge, as before: the sizes are those
+      // Ros2ImageToBgr would check, checked here the same way.
+      const int cv_type = cv_bridge::getCvType(raw.encoding);
+      const size_t row_bytes = static_cast<size_t>(raw.width) * CV_ELEM_SIZE(cv_type);
+      if (raw.width == 0 || raw.height == 0 || raw.width > kMaxRos2ImageSide ||
+          raw.height > kMaxRos2ImageSide || raw.step < row_bytes ||
+          raw.size < static_cast<size_t>(raw.step) * raw.height) {
+        *why = "image " + std::to_string(raw.width) + "x" + std::to_string(raw.height) +
+               " with step " + std::to_string(raw.step) + " does not fit its " +
+               std::to_string(raw.size) + " data bytes";
+        return {};
+      }
+      sensor_msgs::Image msg;
+      msg.height = raw.height;
+      msg.width = raw.width;
+      msg.encoding = raw.encoding;
+      msg.is_bigendian = raw.is_bigendian;
+      msg.step = raw.step;
+      msg.data.assign(raw.data, raw.data + raw.size);
+      return cv_bridge::toCvCopy(msg, "bgr8")->image;
+    }
   } catch (const cv_bridge::Exception& e) {
-    *why = "encoding " + raw->encoding + ": " + e.what();
-    return {};
+    *why = e.what();
+  } catch (const std::invalid_argument& e) {  // CdrError, a size that does not fit, bad data
+    *why = e.what();
   }
+  return {};
 }
 
 class BagSource : public common::FrameSource {
@@ -205,21 +226,17 @@ calib::StereoRig ReadBagRig(const std::string& path, const std::string& left_top
        rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{left, right}))) {
     std::optional<CameraInfo>& slot = m.getTopic() == left ? l : r;
     if (slot) continue;
-    const auto info = m.instantiate<sensor_msgs::CameraInfo>();
-    if (!info) {
+    if (m.getDataType() != "sensor_msgs/CameraInfo") {
       throw std::invalid_argument(path + ": topic " + m.getTopic() + " holds " + m.getDataType() +
                                   ", expected sensor_msgs/CameraInfo");
     }
+    const std::vector<uint8_t> bytes = MessageBytes(m);
     CameraInfo c;
-    c.width = static_cast<int>(std::min<uint32_t>(info->width, 1u << 30));
-    c.height = static_cast<int>(std::min<uint32_t>(info->height, 1u << 30));
-    c.distortion_model = info->distortion_model;
-    c.D = info->D;
-    for (int i = 0; i < 9; ++i) {
-      c.K.val[i] = info->K[i];
-      c.R.val[i] = info->R[i];
+    try {
+      c = ParseRos1CameraInfo(bytes.data(), bytes.size()).info;
+    } catch (const CdrError& e) {
+      throw std::invalid_argument(path + ": topic " + m.getTopic() + ": " + e.what());
     }
-    for (int i = 0; i < 12; ++i) c.P.val[i] = info->P[i];
     slot = c;
     if (l && r) break;
   }

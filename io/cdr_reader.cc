@@ -22,9 +22,14 @@ CdrReader::CdrReader(const uint8_t* data, size_t size) : data_(data), size_(size
   little_endian_ = data[1] == 1;
 }
 
+CdrReader::CdrReader(const uint8_t* data, size_t size, bool ros1)
+    : data_(data), size_(size), pos_(0), start_(0), ros1_(ros1) {}
+
+CdrReader CdrReader::Ros1(const uint8_t* data, size_t size) { return {data, size, true}; }
+
 void CdrReader::Fail(const std::string& why, const char* what) const {
-  throw CdrError("CDR: " + std::string(what) + " at byte " + std::to_string(pos_) + " of " +
-                 std::to_string(size_) + ": " + why);
+  throw CdrError(std::string(ros1_ ? "ROS 1 message: " : "CDR: ") + what + " at byte " +
+                 std::to_string(pos_) + " of " + std::to_string(size_) + ": " + why);
 }
 
 void CdrReader::Need(size_t n, const char* what) const {
@@ -34,7 +39,8 @@ void CdrReader::Need(size_t n, const char* what) const {
 }
 
 void CdrReader::Align(size_t n, const char* what) {
-  const size_t rel = pos_ - kHeaderBytes;
+  if (ros1_) return;
+  const size_t rel = pos_ - start_;
   const size_t pad = (n - rel % n) % n;
   Need(pad, what);
   pos_ += pad;
@@ -95,6 +101,10 @@ std::string CdrReader::String(const char* what) {
          what);
   }
   const char* p = reinterpret_cast<const char*>(data_ + pos_);
+  if (ros1_) {
+    pos_ += n;
+    return std::string(p, n);
+  }
   if (p[n - 1] != '\0') Fail("a string of " + std::to_string(n) + " bytes without its NUL", what);
   pos_ += n;
   return std::string(p, n - 1);
@@ -103,8 +113,12 @@ std::string CdrReader::String(const char* what) {
 uint32_t CdrReader::SequenceCount(const char* what, size_t element_bytes) {
   const uint32_t n = U32(what);
   if (n == 0) return 0;
-  const size_t align = element_bytes >= 8 ? 8 : element_bytes >= 4 ? 4 : element_bytes >= 2 ? 2 : 1;
-  const size_t rel = pos_ - kHeaderBytes;
+  const size_t align = ros1_                ? 1
+                       : element_bytes >= 8 ? 8
+                       : element_bytes >= 4 ? 4
+                       : element_bytes >= 2 ? 2
+                                            : 1;
+  const size_t rel = pos_ - start_;
   const size_t pad = (align - rel % align) % align;
   const size_t left = size_ - pos_;
   // n * element_bytes + pad <= left, without overflow.

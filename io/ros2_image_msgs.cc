@@ -1,5 +1,7 @@
 #include "io/ros2_image_msgs.h"
 
+#include <algorithm>
+#include <climits>
 #include <opencv2/imgproc.hpp>
 
 #include "io/image_codec.h"
@@ -15,6 +17,62 @@ Ros2Header ReadHeader(CdrReader* r) {
   return h;
 }
 
+// ROS 1's std_msgs/Header: a sequence number first, the seconds unsigned.
+Ros2Header ReadRos1Header(CdrReader* r) {
+  r->U32("header.seq");
+  Ros2Header h;
+  const uint32_t sec = r->U32("header.stamp.secs");
+  h.sec = static_cast<int32_t>(std::min<uint32_t>(sec, INT32_MAX));
+  h.nanosec = r->U32("header.stamp.nsecs");
+  h.frame_id = r->String("header.frame_id");
+  return h;
+}
+
+// Every field after the header: ROS 1 and ROS 2 agree on them.
+Ros2Image ReadImage(CdrReader* r, const Ros2Header& header) {
+  Ros2Image m;
+  m.header = header;
+  m.height = r->U32("height");
+  m.width = r->U32("width");
+  m.encoding = r->String("encoding");
+  m.is_bigendian = r->U8("is_bigendian");
+  m.step = r->U32("step");
+  m.size = r->SequenceCount("data", 1);
+  m.data = r->Bytes(m.size, "data");
+  return m;
+}
+
+Ros2CompressedImage ReadCompressedImage(CdrReader* r, const Ros2Header& header) {
+  Ros2CompressedImage m;
+  m.header = header;
+  m.format = r->String("format");
+  m.size = r->SequenceCount("data", 1);
+  m.data = r->Bytes(m.size, "data");
+  return m;
+}
+
+Ros2CameraInfo ReadCameraInfo(CdrReader* r, const Ros2Header& header) {
+  Ros2CameraInfo m;
+  m.header = header;
+  const uint32_t height = r->U32("height");
+  const uint32_t width = r->U32("width");
+  if (height > kMaxRos2ImageSide || width > kMaxRos2ImageSide) {
+    throw CdrError("camera_info " + std::to_string(width) + "x" + std::to_string(height) +
+                   ", more than " + std::to_string(kMaxRos2ImageSide) + " px a side");
+  }
+  m.info.height = static_cast<int>(height);
+  m.info.width = static_cast<int>(width);
+  m.info.distortion_model = r->String("distortion_model");
+  const uint32_t n = r->SequenceCount("d", 8);
+  m.info.D.resize(n);
+  for (uint32_t i = 0; i < n; ++i) m.info.D[i] = r->F64("d");
+  for (int i = 0; i < 9; ++i) m.info.K.val[i] = r->F64("k");
+  for (int i = 0; i < 9; ++i) m.info.R.val[i] = r->F64("r");
+  for (int i = 0; i < 12; ++i) m.info.P.val[i] = r->F64("p");
+  // binning_x, binning_y and roi follow; a rig needs none of them.
+  return m;
+}
+
 // The pixel bytes of an encoding this reader takes, 0 for another.
 int BytesPerPixel(const std::string& encoding) {
   if (encoding == "mono8") return 1;
@@ -27,49 +85,32 @@ int BytesPerPixel(const std::string& encoding) {
 
 Ros2Image ParseRos2Image(const uint8_t* data, size_t size) {
   CdrReader r(data, size);
-  Ros2Image m;
-  m.header = ReadHeader(&r);
-  m.height = r.U32("height");
-  m.width = r.U32("width");
-  m.encoding = r.String("encoding");
-  m.is_bigendian = r.U8("is_bigendian");
-  m.step = r.U32("step");
-  m.size = r.SequenceCount("data", 1);
-  m.data = r.Bytes(m.size, "data");
-  return m;
+  return ReadImage(&r, ReadHeader(&r));
 }
 
 Ros2CompressedImage ParseRos2CompressedImage(const uint8_t* data, size_t size) {
   CdrReader r(data, size);
-  Ros2CompressedImage m;
-  m.header = ReadHeader(&r);
-  m.format = r.String("format");
-  m.size = r.SequenceCount("data", 1);
-  m.data = r.Bytes(m.size, "data");
-  return m;
+  return ReadCompressedImage(&r, ReadHeader(&r));
 }
 
 Ros2CameraInfo ParseRos2CameraInfo(const uint8_t* data, size_t size) {
   CdrReader r(data, size);
-  Ros2CameraInfo m;
-  m.header = ReadHeader(&r);
-  const uint32_t height = r.U32("height");
-  const uint32_t width = r.U32("width");
-  if (height > kMaxRos2ImageSide || width > kMaxRos2ImageSide) {
-    throw CdrError("CDR: camera_info " + std::to_string(width) + "x" + std::to_string(height) +
-                   ", more than " + std::to_string(kMaxRos2ImageSide) + " px a side");
-  }
-  m.info.height = static_cast<int>(height);
-  m.info.width = static_cast<int>(width);
-  m.info.distortion_model = r.String("distortion_model");
-  const uint32_t n = r.SequenceCount("d", 8);
-  m.info.D.resize(n);
-  for (uint32_t i = 0; i < n; ++i) m.info.D[i] = r.F64("d");
-  for (int i = 0; i < 9; ++i) m.info.K.val[i] = r.F64("k");
-  for (int i = 0; i < 9; ++i) m.info.R.val[i] = r.F64("r");
-  for (int i = 0; i < 12; ++i) m.info.P.val[i] = r.F64("p");
-  // binning_x, binning_y and roi follow; a rig needs none of them.
-  return m;
+  return ReadCameraInfo(&r, ReadHeader(&r));
+}
+
+Ros2Image ParseRos1Image(const uint8_t* data, size_t size) {
+  CdrReader r = CdrReader::Ros1(data, size);
+  return ReadImage(&r, ReadRos1Header(&r));
+}
+
+Ros2CompressedImage ParseRos1CompressedImage(const uint8_t* data, size_t size) {
+  CdrReader r = CdrReader::Ros1(data, size);
+  return ReadCompressedImage(&r, ReadRos1Header(&r));
+}
+
+Ros2CameraInfo ParseRos1CameraInfo(const uint8_t* data, size_t size) {
+  CdrReader r = CdrReader::Ros1(data, size);
+  return ReadCameraInfo(&r, ReadRos1Header(&r));
 }
 
 std::string ParseRos2String(const uint8_t* data, size_t size) {

@@ -1,9 +1,9 @@
 #pragma once
 // The ROS 2 messages a stereo recording holds, decoded from their CDR bytes (io/cdr_reader.h) as
 // Humble and Jazzy lay them out: sensor_msgs/msg/Image, CompressedImage and CameraInfo, and
-// std_msgs/msg/String. The bytes are untrusted: a message that does not hold what it says throws
-// CdrError (a skipped frame for the caller), an image whose step or size does not fit its data
-// std::invalid_argument, before anything is copied.
+// std_msgs/msg/String; and the first three as a ROS 1 bag holds them. The bytes are untrusted: a
+// message that does not hold what it says throws CdrError (a skipped frame for the caller), an
+// image whose step or size does not fit its data std::invalid_argument, before anything is copied.
 
 #include <cstddef>
 #include <cstdint>
@@ -50,6 +50,13 @@ Ros2Image ParseRos2Image(const uint8_t* data, size_t size);
 Ros2CompressedImage ParseRos2CompressedImage(const uint8_t* data, size_t size);
 Ros2CameraInfo ParseRos2CameraInfo(const uint8_t* data, size_t size);
 std::string ParseRos2String(const uint8_t* data, size_t size);  // std_msgs/msg/String
+
+// The same three messages as a ROS 1 bag stores them (ROS 1's serialization, CdrReader::Ros1):
+// the fields are ROS 2's but for the header's leading seq, so they decode into the same views,
+// and the same checks and conversions apply. The same errors (CdrError).
+Ros2Image ParseRos1Image(const uint8_t* data, size_t size);
+Ros2CompressedImage ParseRos1CompressedImage(const uint8_t* data, size_t size);
+Ros2CameraInfo ParseRos1CameraInfo(const uint8_t* data, size_t size);
 
 // The largest image side taken (pixels): beyond a 32K sensor, a size field is corrupt.
 inline constexpr uint32_t kMaxRos2ImageSide = 32768;

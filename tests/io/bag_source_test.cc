@@ -4,16 +4,20 @@
 // pipeline's detections on them equal the folder's.
 
 #include <gtest/gtest.h>
+#include <ros/serialization.h>
 #include <rosbag/bag.h>
+#include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 
+#include <cstring>
 #include <string>
 #include <vector>
 
 #include "io/frame_source.h"
 #include "io/image_codec.h"
 #include "io/image_file.h"
+#include "io/ros2_image_msgs.h"
 #include "tests/stereo/bahnhof_fixture.h"
 #include "tests/support/test_data.h"
 
@@ -143,6 +147,145 @@ TEST(BagSource, BadBagsNameTheFileAndTheProblem) {
   const std::string msg = ErrorOf([&] { OpenBag(dir + "/one.bag", "/cam/left", "/cam/right"); });
   EXPECT_NE(msg.find("no topic /cam/right in the bag (it has: /cam/left)"), std::string::npos)
       << msg;
+}
+
+// A message in ROS 1's serialization, by roscpp: what a bag stores.
+template <class M>
+std::vector<uint8_t> Serialized(const M& m) {
+  std::vector<uint8_t> bytes(ros::serialization::serializationLength(m));
+  ros::serialization::OStream out(bytes.data(), static_cast<uint32_t>(bytes.size()));
+  ros::serialization::serialize(out, m);
+  return bytes;
+}
+
+std::string CdrErrorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const CdrError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// The bag source reads its messages' bytes with our checked parser, not roscpp's instantiate:
+// it reads what roscpp writes, field for field, and a length that does not fit is an error
+// naming the field before anything is allocated (roscpp would size the array first).
+TEST(BagSource, ReadsRoscppsBytesAndRefusesLengthsThatDoNotFit) {
+  sensor_msgs::Image image = RawMessage(cv::Mat(2, 3, CV_8UC3, cv::Scalar(1, 2, 3)), 1.25);
+  image.header.seq = 7;
+  image.header.frame_id = "stereo_left";
+  image.step = 10;           // a padded row
+  image.data.assign(20, 9);  // two rows of 10 bytes
+  const std::vector<uint8_t> image_bytes = Serialized(image);
+  const Ros2Image parsed = ParseRos1Image(image_bytes.data(), image_bytes.size());
+  EXPECT_EQ(parsed.header.frame_id, "stereo_left");
+  EXPECT_DOUBLE_EQ(parsed.header.stamp_s(), 1.25);
+  EXPECT_EQ(parsed.width, 3u);
+  EXPECT_EQ(parsed.height, 2u);
+  EXPECT_EQ(parsed.encoding, "bgr8");
+  EXPECT_EQ(parsed.step, 10u);
+  ASSERT_EQ(parsed.size, 20u);
+  EXPECT_EQ(std::memcmp(parsed.data, image.data.data(), 20), 0);
+  const cv::Mat bgr = Ros2ImageToBgr(parsed);
+  EXPECT_EQ(bgr.at<cv::Vec3b>(1, 2), cv::Vec3b(9, 9, 9));
+
+  sensor_msgs::CompressedImage png = PngMessage(cv::Mat(2, 2, CV_8UC3, cv::Scalar(4, 5, 6)), 2.0);
+  const std::vector<uint8_t> png_bytes = Serialized(png);
+  const Ros2CompressedImage parsed_png =
+      ParseRos1CompressedImage(png_bytes.data(), png_bytes.size());
+  EXPECT_EQ(parsed_png.format, "png");
+  EXPECT_EQ(Ros2CompressedImageToBgr(parsed_png).at<cv::Vec3b>(1, 1), cv::Vec3b(4, 5, 6));
+
+  sensor_msgs::CameraInfo info;
+  info.width = 640;
+  info.height = 480;
+  info.distortion_model = "plumb_bob";
+  info.D = {-0.1, 0.01, 0.001, 0.002, 0.0};
+  for (int i = 0; i < 9; ++i) info.K[i] = i + 0.5;
+  for (int i = 0; i < 9; ++i) info.R[i] = -i;
+  for (int i = 0; i < 12; ++i) info.P[i] = 10 * i;
+  info.roi.do_rectify = true;
+  const std::vector<uint8_t> info_bytes = Serialized(info);
+  const CameraInfo c = ParseRos1CameraInfo(info_bytes.data(), info_bytes.size()).info;
+  EXPECT_EQ(c.width, 640);
+  EXPECT_EQ(c.height, 480);
+  EXPECT_EQ(c.distortion_model, "plumb_bob");
+  EXPECT_EQ(c.D, info.D);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(c.K.val[i], info.K[i]);
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(c.R.val[i], info.R[i]);
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(c.P.val[i], info.P[i]);
+
+  // The image's data length (the u32 before its bytes) set to 4 GB - 16.
+  std::vector<uint8_t> long_data = image_bytes;
+  const size_t data_length_at = long_data.size() - 20 - 4;
+  const uint32_t huge = 0xFFFFFFF0u;
+  std::memcpy(long_data.data() + data_length_at, &huge, 4);
+  EXPECT_NE(CdrErrorOf([&] { ParseRos1Image(long_data.data(), long_data.size()); })
+                .find("ROS 1 message: data at byte " + std::to_string(data_length_at + 4) + " of " +
+                      std::to_string(long_data.size()) + ": a sequence of 4294967280"),
+            std::string::npos);
+  // CameraInfo's D count set so that 8 bytes each overflow 32 bits (roscpp copies 8 bytes of a
+  // 2^29 + 1 element array).
+  std::vector<uint8_t> long_d = info_bytes;
+  const size_t d_count_at = 12 + 4 + info.header.frame_id.size() + 8 + 4 + 9;
+  uint32_t count = 0;
+  std::memcpy(&count, long_d.data() + d_count_at, 4);
+  ASSERT_EQ(count, 5u);  // the offset is D's count
+  const uint32_t wraps = (1u << 29) + 1;
+  std::memcpy(long_d.data() + d_count_at, &wraps, 4);
+  EXPECT_NE(CdrErrorOf([&] {
+              ParseRos1CameraInfo(long_d.data(), long_d.size());
+            }).find("ROS 1 message: d at byte"),
+            std::string::npos);
+  // Cut anywhere, each message is an error, never a crash or a read past its end (CameraInfo's
+  // last 25 bytes, binning and roi, are not read: a rig needs none of them).
+  for (const std::vector<uint8_t>* bytes : {&image_bytes, &png_bytes, &info_bytes}) {
+    const size_t unread = bytes == &info_bytes ? 25 : 0;
+    for (size_t n = 0; n + unread < bytes->size(); ++n) {
+      const std::vector<uint8_t> cut(bytes->begin(), bytes->begin() + n);
+      EXPECT_NE(CdrErrorOf([&] {
+                  if (bytes == &image_bytes) ParseRos1Image(cut.data(), cut.size());
+                  if (bytes == &png_bytes) ParseRos1CompressedImage(cut.data(), cut.size());
+                  if (bytes == &info_bytes) ParseRos1CameraInfo(cut.data(), cut.size());
+                }),
+                "no error")
+          << n << " of " << bytes->size() << " bytes";
+    }
+  }
+}
+
+// An image message whose step does not fit its data is a skipped frame that names the topic and
+// the sizes; the next pair is read.
+TEST(BagSource, AnImageThatDoesNotFitItsDataIsASkippedFrame) {
+  const std::string bag_path = MakeTempDir("bag-bad-image") + "/bad.bag";
+  const cv::Mat bgr(4, 4, CV_8UC3, cv::Scalar(1, 2, 3));
+  {
+    rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
+    sensor_msgs::Image bad = RawMessage(bgr, 1.0);
+    bad.step = 100;  // 4 rows of 100 bytes, from 48 bytes
+    bag.write("/l", ros::Time(1.0), bad);
+    bag.write("/r", ros::Time(1.0), RawMessage(bgr, 1.0));
+    bag.write("/l", ros::Time(2.0), RawMessage(bgr, 2.0));
+    bag.write("/r", ros::Time(2.0), RawMessage(bgr, 2.0));
+  }
+  auto source = OpenBag(bag_path, "/l", "/r");
+  common::FrameInfo info;
+  common::StereoImages images;
+  std::string reason;
+  std::vector<std::string> reasons;
+  int frames = 0;
+  for (common::SourceStatus s;
+       (s = source->Next(&info, &images, &reason)) != common::SourceStatus::kEnd;) {
+    if (s == common::SourceStatus::kSkip) reasons.push_back(reason);
+    if (s == common::SourceStatus::kFrame) ++frames;
+  }
+  EXPECT_EQ(frames, 1);
+  ASSERT_FALSE(reasons.empty());
+  EXPECT_NE(reasons.front().find(bag_path + ": /l message at 1"), std::string::npos)
+      << reasons.front();
+  EXPECT_NE(reasons.front().find("step x height = 400 bytes, the message holds 48"),
+            std::string::npos)
+      << reasons.front();
 }
 
 }  // namespace
