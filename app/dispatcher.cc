@@ -1,3 +1,4 @@
+#include <csignal>
 #include <cstring>
 #include <functional>
 #include <iostream>
@@ -65,6 +66,9 @@ void PrintUsage(std::ostream& out) {
 
 int Main(int argc, char** argv) {
   common::KeepLargeBlocksForReuse();  // per-frame buffers reuse warm pages (common/memory_reuse.h)
+  // A file-size limit (ulimit -f, a scheduler's) then fails the write with EFBIG, which names the
+  // file, instead of killing the process with SIGXFSZ and a half-written line.
+  std::signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) {
     PrintUsage(std::cerr);
     return kExitUsage;

@@ -85,6 +85,9 @@ LineFile::LineFile(const std::string& path, Mode mode) : path_(path) {
   // Appending opens for update at the end, not with "a": CloseReplacingLastChar writes before it.
   file_ = std::fopen(path.c_str(), mode == Mode::kAppend ? "r+b" : "wb");
   if (!file_) throw std::runtime_error(path + ": cannot be written (" + std::strerror(errno) + ")");
+  // Unbuffered: each line is one write(2) (WriteLine flushed every line anyway), so a failed
+  // write leaves nothing in a buffer that closing would later add after the cut.
+  std::setvbuf(file_, nullptr, _IONBF, 0);
   if (mode == Mode::kAppend && std::fseek(file_, 0, SEEK_END) != 0) {
     const std::string why = std::strerror(errno);
     Close();
@@ -112,9 +115,16 @@ void LineFile::WriteLine(const std::string& line) {
   if (!file_) throw std::runtime_error(path_ + ": written after it was closed");
   std::string whole = line;
   whole += '\n';
+  const long before = std::ftell(file_);
   if (std::fwrite(whole.data(), 1, whole.size(), file_) != whole.size() ||
       std::fflush(file_) != 0) {
-    throw std::runtime_error(path_ + ": write failed (" + std::strerror(errno) + "; disk full?)");
+    const std::string why = std::strerror(errno);
+    // A full disk or a file-size limit takes part of the line: it is cut off again, so that the
+    // file still ends with its last whole line (what eval and --resume read).
+    const bool cut = before >= 0 && ::ftruncate(::fileno(file_), before) == 0 &&
+                     std::fseek(file_, before, SEEK_SET) == 0;
+    throw std::runtime_error(path_ + ": write failed (" + why + "; disk full?)" +
+                             (cut ? "" : "; its last line may be partial"));
   }
 }
 

@@ -29,6 +29,7 @@ class RunFolder {
   std::string Path(const std::string& name) const;
   // The run has produced something: its files stay whatever happens next.
   void Keep() { keep_ = true; }
+  bool kept() const { return keep_; }
   // How many files of an earlier run were removed.
   int removed() const { return removed_; }
 
@@ -43,8 +44,9 @@ class RunFolder {
   int removed_ = 0;
 };
 
-// A text file written a whole line at a time: each line is one write, flushed at once, so that a
-// reader (or a crash) only ever sees complete lines. Throws std::runtime_error naming the path.
+// A text file written a whole line at a time: each line is one write, so that a reader (or a
+// crash) only ever sees complete lines; a write that fails part-way (a full disk, a file-size
+// limit) is cut off again. Throws std::runtime_error naming the path.
 class LineFile {
  public:
   enum class Mode {

@@ -142,7 +142,8 @@ struct RunOutputs {
   int idl_lines = 0;
 };
 
-// `out` holds a run that did not finish (run.json says running or interrupted) and left frames.
+// `out` holds a run that did not finish (run.json says running, interrupted or failed) and left
+// frames.
 bool Interrupted(const std::string& out) {
   std::error_code ec;
   const fs::path run_json = fs::path(out) / "run.json";
@@ -153,7 +154,7 @@ bool Interrupted(const std::string& out) {
   try {
     const std::string status =
         nlohmann::json::parse(common::ReadTextFile(run_json.string())).value("status", "");
-    return status == "running" || status == "interrupted";
+    return status == "running" || status == "interrupted" || status == "failed";
   } catch (const std::exception&) {
     return false;
   }
@@ -206,10 +207,17 @@ class RunSession {
     OpenInputs();
   }
 
-  // The exit code: kExitOk, kExitFramesSkipped, kExitInterrupted or kExitError.
+  // The exit code: kExitOk, kExitFramesSkipped, kExitInterrupted or kExitError. An error after
+  // the first frame was kept (a full disk, an unwritable picture, memory) is recorded in run.json
+  // as status "failed" with its message, then thrown on.
   int Run();
 
  private:
+  // The frame loop and Finish.
+  int RunFrames();
+  // run.json says "failed" and why, if it can still be written (on a full disk it may not: it
+  // then keeps "running", which --resume continues as well).
+  void RecordFailure(const std::string& why) noexcept;
   // run --resume: the arguments and configuration of the run in that folder, which must not
   // have finished.
   void ReadResumedRun();
@@ -567,6 +575,31 @@ void RunSession::RecordGeometry(const pipeline::FramePipeline& p, const calib::S
 
 int RunSession::Run() {
   StartOutputs();
+  try {
+    return RunFrames();
+  } catch (const std::exception& e) {
+    RecordFailure(e.what());
+    throw;
+  }
+}
+
+void RunSession::RecordFailure(const std::string& why) noexcept {
+  if (!folder_ || !folder_->kept()) return;  // nothing of the run stays
+  try {
+    run_["status"] = "failed";
+    run_["error"] = why;
+    run_["ended"] = LocalTime(std::time(nullptr));
+    run_["frames_done"] = outputs_ ? outputs_->timing.frame_count() : 0;
+    WriteFileAtomically(folder_->Path("run.json"), run_.dump(2) + "\n");
+  } catch (const std::exception& e) {
+    spdlog::warn(
+        "{}: the failure could not be recorded ({}); it still says running, and "
+        "run --resume continues it as well",
+        folder_->Path("run.json"), e.what());
+  }
+}
+
+int RunSession::RunFrames() {
   RunOutputs& o = *outputs_;
   int skipped = 0;
   double reader_ms = 0;  // --threads 3+: the reader thread's reading and decoding

@@ -114,6 +114,7 @@ BatchReport PoolBatch(const io::Manifest& manifest, const eval::EvaluationOption
       r.status = j.value("status", std::string("running"));
       r.frames_done = j.value("frames_done", 0);
       r.frames_skipped = j.value("frames_skipped", 0);
+      r.error = j.value("error", std::string());
       if (j.contains("rig_check") && j.at("rig_check").is_object()) {
         r.rig_fit = j.at("rig_check").value("fit", std::string());
         r.rig_check_overridden = j.at("rig_check").value("overridden", false);
@@ -193,6 +194,7 @@ std::string BatchReportJson(const BatchReport& report) {
         {"rig_fit", r.rig_fit.empty() ? nlohmann::json() : nlohmann::json(r.rig_fit)},
         {"rig_check_overridden", r.rig_check_overridden},
         {"quality", r.annotated ? QualityJson(r.quality) : nlohmann::json()}};
+    if (!r.error.empty()) j["error"] = r.error;
     recordings.push_back(j);
   }
   const nlohmann::json j = {
@@ -296,7 +298,7 @@ std::string BatchReportMarkdown(const BatchReport& report) {
               (r.status == "missing" ? ": never ran, or stopped before writing anything (a rig "
                                        "that does not fit, a bad input: see its log)"
                                      : "") +
-              "\n";
+              (r.error.empty() ? "" : ": " + r.error) + "\n";
       }
     }
   }

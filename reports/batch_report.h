@@ -19,10 +19,12 @@ namespace stereoped::reports {
 struct RecordingResult {
   std::string label, out;
   std::string source_kind;
-  // run.json's status: "finished" (complete), "interrupted", "running" (the run died), or
-  // "missing" (no run.json: never ran, or failed before writing anything).
+  // run.json's status: "finished" (complete), "interrupted", "failed" (an error after frames
+  // were written: run.json's "error"), "running" (the run died), or "missing" (no run.json:
+  // never ran, or failed before writing anything).
   std::string status = "missing";
   int frames_done = 0, frames_skipped = 0;  // frames run (run.json's frames_done)
+  std::string error;                        // run.json's error, for a failed run
   // run.json's rig check: its verdict ("fits", "swapped", "does_not_fit", "not_measured"; empty
   // for runs before the check was recorded), and whether the run was told to ignore a failure.
   // A failed check that was not overridden leaves no run at all (status "missing").

@@ -114,6 +114,44 @@ TEST_F(RunSafety, InterruptKeepsEveryFinishedFrameComplete) {
   EXPECT_TRUE(fs::exists(out_ + "/timing.json"));
 }
 
+// A file-size limit (ulimit -f; here util-linux's prlimit, 30 KB a file) stops the run part-way
+// through detections.jsonl (about 10 KB a frame) as a full disk would: exit 1 naming the file,
+// every line whole (the cut line is taken back), run.json "failed" with the error, and
+// --resume without the limit ends as a run never stopped.
+TEST_F(RunSafety, AFileSizeLimitFailsTheRunWithWholeLinesAndResumeFinishesIt) {
+  std::vector<std::string> limited = {"/usr/bin/prlimit", "--fsize=30720", STEREOPED_BINARY};
+  for (const std::string& a : Args({"--threads", "1"})) limited.push_back(a);
+  ASSERT_TRUE(fs::exists(limited[0])) << "util-linux's prlimit (Essential in Debian)";
+  const ProcessOutcome cut = RunProcess(limited);
+  ASSERT_EQ(cut.code, kExitError) << cut.log();
+  EXPECT_NE(cut.err.find(out_ + "/detections.jsonl: write failed (File too large"),
+            std::string::npos)
+      << cut.log();
+  const std::string jsonl = ReadText(out_ + "/detections.jsonl");
+  ASSERT_FALSE(jsonl.empty());
+  EXPECT_EQ(jsonl.back(), '\n') << "the last line is whole";
+  const std::vector<std::string> lines = ReadLines(out_ + "/detections.jsonl");
+  EXPECT_GE(lines.size(), 1u);
+  EXPECT_LT(lines.size(), 6u);
+  for (const std::string& line : lines) EXPECT_TRUE(nlohmann::json::accept(line)) << line;
+  const nlohmann::json run = nlohmann::json::parse(ReadText(out_ + "/run.json"));
+  EXPECT_EQ(run["status"], "failed");
+  EXPECT_NE(run["error"].get<std::string>().find("detections.jsonl: write failed"),
+            std::string::npos)
+      << run.dump(2);
+
+  const ProcessOutcome resumed = RunStereoped({"run", "--resume", out_});
+  ASSERT_EQ(resumed.code, kExitOk) << resumed.log();
+  const std::string whole_out = out_ + "-whole";
+  const ProcessOutcome whole =
+      RunStereoped({"run", "--sequence", DataPath(kBahnhofPairs), "--calib",
+                    DataPath(kBahnhofCalib), "--out", whole_out, "--threads", "1"});
+  ASSERT_EQ(whole.code, kExitOk) << whole.log();
+  EXPECT_EQ(ReadText(out_ + "/detections.idl"), ReadText(whole_out + "/detections.idl"));
+  EXPECT_EQ(ReadLines(out_ + "/detections.jsonl").size(), 6u);
+  EXPECT_EQ(nlohmann::json::parse(ReadText(out_ + "/run.json"))["status"], "finished");
+}
+
 TEST_F(RunSafety, SecondRunIntoAFolderInUseFailsAtOnceAndTheFirstIsUntouched) {
   ChildProcess first(Stereoped(Args({"--first", "1", "--last", "2", "--repeat", "100000"})));
   ASSERT_TRUE(WaitFor([&] { return fs::exists(out_ + "/detections.jsonl"); })) << first.log();
