@@ -50,8 +50,9 @@ stereoped_add_library(stereoped_io
   PRIVATE_DEPS stereoped_stereo opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp
     Threads::Threads SQLite::SQLite3 PkgConfig::LIBZSTD PkgConfig::LIBLZ4 ZLIB::ZLIB)
 
-# ROS 1 bags (`run --bag`, `convert --bag`), when Debian's librosbag-dev, libsensor-msgs-dev and libcv-bridge-dev
-# (the images' conversion) are installed.
+# ROS 1 bags (`run --bag`, `convert --bag`), when Debian's librosbag-dev and libsensor-msgs-dev
+# are installed. The messages are read and the images converted by our own code (bag_source.cc),
+# not by cv_bridge.
 # Its headers include pluginlib, class_loader, rcpputils, rcutils and ament_index_cpp, each
 # installed under its own folder of /usr/include.
 find_path(STEREOPED_ROSBAG_INCLUDE rosbag/bag.h)
@@ -63,13 +64,12 @@ find_path(STEREOPED_RCPPUTILS_INCLUDE rcpputils/shared_library.hpp PATH_SUFFIXES
 find_path(STEREOPED_RCUTILS_INCLUDE rcutils/shared_library.h PATH_SUFFIXES rcutils)
 find_path(STEREOPED_AMENT_INDEX_INCLUDE ament_index_cpp/get_package_prefix.hpp
     PATH_SUFFIXES ament_index_cpp)
-find_path(STEREOPED_CV_BRIDGE_INCLUDE cv_bridge/cv_bridge.h)
 set(_stereoped_ros_libraries rosbag_storage roscpp_serialization rostime cpp_common
-    console_bridge boost_filesystem class_loader cv_bridge)
+    console_bridge boost_filesystem class_loader)
 set(STEREOPED_ROSBAG_FOUND ON)
 foreach(v STEREOPED_ROSBAG_INCLUDE STEREOPED_SENSOR_MSGS_INCLUDE STEREOPED_PLUGINLIB_INCLUDE
           STEREOPED_CLASS_LOADER_INCLUDE STEREOPED_RCPPUTILS_INCLUDE STEREOPED_RCUTILS_INCLUDE
-          STEREOPED_AMENT_INDEX_INCLUDE STEREOPED_CV_BRIDGE_INCLUDE)
+          STEREOPED_AMENT_INDEX_INCLUDE)
   if(NOT ${v})
     set(STEREOPED_ROSBAG_FOUND OFF)
   endif()
@@ -88,15 +88,14 @@ if(STEREOPED_ROSBAG_FOUND)
   message(STATUS "stereoped: ROS 1 bag source and writer enabled (rosbag_storage)")
   target_sources(stereoped_io PRIVATE bag_source.cc ros1_bag_writer.cc)
   # An object of its own, not in a unity unit with other readers: only the programs that open
-  # bags (the subcommands) link it and load rosbag_storage and cv_bridge, which bring OpenCV's
-  # imgcodecs and GDAL with them (about 130 more libraries, ~0.1 s at every start).
+  # bags (the subcommands) link it and load rosbag_storage (13 more libraries).
   set_source_files_properties(bag_source.cc ros1_bag_writer.cc
       PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   # SYSTEM: the ROS headers are not ours to warn about.
   target_include_directories(stereoped_io SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
       ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}
       ${STEREOPED_CLASS_LOADER_INCLUDE} ${STEREOPED_RCPPUTILS_INCLUDE}
-      ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE} ${STEREOPED_CV_BRIDGE_INCLUDE})
+      ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})
   target_link_libraries(stereoped_io PRIVATE ${_stereoped_ros_library_paths})
 else()
   message(STATUS "stereoped: no ROS 1 bag source (install librosbag-dev libsensor-msgs-dev "

@@ -1,10 +1,11 @@
 // The ROS 1 bag source (io/frame_source.h: OpenBag). Built when rosbag_storage is found;
 // otherwise io/bag_source_unavailable.cc says so.
 
-#include <cv_bridge/cv_bridge.h>
 #include <ros/serialization.h>
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/CompressedImage.h>
 #include <sensor_msgs/Image.h>
 
 #include <algorithm>
@@ -31,56 +32,57 @@ namespace {
 // The message's bytes as the bag stores them (ROS 1's serialization), read by our own checked
 // parser (io/ros2_image_msgs.h) rather than by rosbag's instantiate: roscpp sizes every array by
 // its length field before it checks the bytes are there, so a corrupt length would allocate up
-// to 4 GB, and CameraInfo's double arrays overflow its byte count.
-std::vector<uint8_t> MessageBytes(const rosbag::MessageInstance& m) {
-  std::vector<uint8_t> bytes(m.size());
+// to 4 GB, and CameraInfo's double arrays overflow its byte count. The images are converted as
+// a rosbag2 bag's are (no cv_bridge, which brings OpenCV's imgcodecs, GDAL and about 110 more
+// libraries into every start of the program).
+// A message longer than `max_bytes` (its record's length field is trusted by rosbag) is refused
+// before anything is allocated.
+std::vector<uint8_t> MessageBytes(const rosbag::MessageInstance& m, uint32_t max_bytes) {
+  const uint32_t size = m.size();
+  if (size > max_bytes) {
+    throw std::invalid_argument("a " + m.getDataType() + " message of " + std::to_string(size) +
+                                " bytes, more than the " + std::to_string(max_bytes) +
+                                " taken (a corrupt record?)");
+  }
+  std::vector<uint8_t> bytes(size);
   ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
   m.write(stream);
   return bytes;
 }
 
+// The largest image message taken: a 16384 x 16384 BGRA image and its header.
+constexpr uint32_t kMaxImageMessageBytes = (1u << 30) + (1u << 16);
+// The largest CameraInfo: its fixed fields, a frame id, a model name and 16 distortion terms.
+constexpr uint32_t kMaxCameraInfoBytes = 1u << 16;
+
+// `m` is of message type T: its name and its definition's MD5 (a type of that name with other
+// fields is not read as T).
+template <class T>
+bool IsType(const rosbag::MessageInstance& m) {
+  return m.getDataType() == ros::message_traits::DataType<T>::value() &&
+         m.getMD5Sum() == ros::message_traits::MD5Sum<T>::value();
+}
+
 // The image of one message as 8-bit BGR; empty with `why` set when it cannot be used.
 cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* why) {
-  const std::string& type = m.getDataType();
-  if (type != "sensor_msgs/Image" && type != "sensor_msgs/CompressedImage") {
-    *why = "message type " + type + ", expected sensor_msgs/Image or sensor_msgs/CompressedImage";
+  const bool compressed = IsType<sensor_msgs::CompressedImage>(m);
+  if (!compressed && !IsType<sensor_msgs::Image>(m)) {
+    *why = "message type " + m.getDataType() + " (md5 " + m.getMD5Sum() +
+           "), expected sensor_msgs/Image or sensor_msgs/CompressedImage";
     return {};
   }
-  const std::vector<uint8_t> bytes = MessageBytes(m);
+  const std::vector<uint8_t> bytes = MessageBytes(m, kMaxImageMessageBytes);
   try {
-    if (type == "sensor_msgs/CompressedImage") {
-      const Ros2CompressedImage compressed = ParseRos1CompressedImage(bytes.data(), bytes.size());
-      *stamp_s = compressed.header.stamp_s();
-      return Ros2CompressedImageToBgr(compressed);
+    if (compressed) {
+      const Ros2CompressedImage image = ParseRos1CompressedImage(bytes.data(), bytes.size());
+      *stamp_s = image.header.stamp_s();
+      return Ros2CompressedImageToBgr(image);
     }
     const Ros2Image raw = ParseRos1Image(bytes.data(), bytes.size());
     *stamp_s = raw.header.stamp_s();
-    try {
-      return Ros2ImageToBgr(raw);  // the size checks, and mono8, bgr8, rgb8, bgra8, rgba8
-    } catch (const UnsupportedEncoding&) {
-      // Another encoding (Bayer, 16 bits) through cv_bridge, as before: the sizes are those
-      // Ros2ImageToBgr would check, checked here the same way.
-      const int cv_type = cv_bridge::getCvType(raw.encoding);
-      const size_t row_bytes = static_cast<size_t>(raw.width) * CV_ELEM_SIZE(cv_type);
-      if (raw.width == 0 || raw.height == 0 || raw.width > kMaxRos2ImageSide ||
-          raw.height > kMaxRos2ImageSide || raw.step < row_bytes ||
-          raw.size < static_cast<size_t>(raw.step) * raw.height) {
-        *why = "image " + std::to_string(raw.width) + "x" + std::to_string(raw.height) +
-               " with step " + std::to_string(raw.step) + " does not fit its " +
-               std::to_string(raw.size) + " data bytes";
-        return {};
-      }
-      sensor_msgs::Image msg;
-      msg.height = raw.height;
-      msg.width = raw.width;
-      msg.encoding = raw.encoding;
-      msg.is_bigendian = raw.is_bigendian;
-      msg.step = raw.step;
-      msg.data.assign(raw.data, raw.data + raw.size);
-      return cv_bridge::toCvCopy(msg, "bgr8")->image;
-    }
-  } catch (const cv_bridge::Exception& e) {
-    *why = e.what();
+    return Ros2ImageToBgr(raw);
+  } catch (const UnsupportedEncoding&) {
+    throw;  // every image of the topic would be skipped: the caller stops with an error
   } catch (const std::invalid_argument& e) {  // CdrError, a size that does not fit, bad data
     *why = e.what();
   }
@@ -168,7 +170,9 @@ class BagSource : public common::FrameSource {
     std::string why;
     try {
       p.image.image = Decode(m, &p.image.stamp_s, &why);
-    } catch (const std::exception& e) {  // rosbag's deserialisation of a corrupt message
+    } catch (const UnsupportedEncoding& e) {
+      throw std::invalid_argument(path_ + ": " + m.getTopic() + ": " + e.what());
+    } catch (const std::exception& e) {  // rosbag's reading of a corrupt message
       why = e.what();
     }
     if (p.image.image.empty()) {
@@ -226,15 +230,15 @@ calib::StereoRig ReadBagRig(const std::string& path, const std::string& left_top
        rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{left, right}))) {
     std::optional<CameraInfo>& slot = m.getTopic() == left ? l : r;
     if (slot) continue;
-    if (m.getDataType() != "sensor_msgs/CameraInfo") {
+    if (!IsType<sensor_msgs::CameraInfo>(m)) {
       throw std::invalid_argument(path + ": topic " + m.getTopic() + " holds " + m.getDataType() +
-                                  ", expected sensor_msgs/CameraInfo");
+                                  " (md5 " + m.getMD5Sum() + "), expected sensor_msgs/CameraInfo");
     }
-    const std::vector<uint8_t> bytes = MessageBytes(m);
     CameraInfo c;
     try {
+      const std::vector<uint8_t> bytes = MessageBytes(m, kMaxCameraInfoBytes);
       c = ParseRos1CameraInfo(bytes.data(), bytes.size()).info;
-    } catch (const CdrError& e) {
+    } catch (const std::invalid_argument& e) {  // CdrError, a message too long
       throw std::invalid_argument(path + ": topic " + m.getTopic() + ": " + e.what());
     }
     slot = c;

@@ -1,7 +1,7 @@
 #include "io/ros2_image_msgs.h"
 
 #include <algorithm>
-#include <climits>
+#include <cstdint>
 #include <opencv2/imgproc.hpp>
 
 #include "io/image_codec.h"
@@ -73,9 +73,19 @@ Ros2CameraInfo ReadCameraInfo(CdrReader* r, const Ros2Header& header) {
   return m;
 }
 
+// OpenCV's demosaicing code for an 8-bit Bayer encoding, -1 for another. OpenCV names a pattern
+// by its second row's second and third pixels: ROS's rggb is OpenCV's BG (as cv_bridge maps them).
+int BayerToBgr(const std::string& encoding) {
+  if (encoding == "bayer_rggb8") return cv::COLOR_BayerBG2BGR;
+  if (encoding == "bayer_bggr8") return cv::COLOR_BayerRG2BGR;
+  if (encoding == "bayer_gbrg8") return cv::COLOR_BayerGR2BGR;
+  if (encoding == "bayer_grbg8") return cv::COLOR_BayerGB2BGR;
+  return -1;
+}
+
 // The pixel bytes of an encoding this reader takes, 0 for another.
 int BytesPerPixel(const std::string& encoding) {
-  if (encoding == "mono8") return 1;
+  if (encoding == "mono8" || BayerToBgr(encoding) >= 0) return 1;
   if (encoding == "bgr8" || encoding == "rgb8") return 3;
   if (encoding == "bgra8" || encoding == "rgba8") return 4;
   return 0;
@@ -126,7 +136,7 @@ cv::Mat Ros2ImageToBgr(const Ros2Image& image) {
     throw UnsupportedEncoding(
         "encoding '" + m.encoding + "'" +
         (wide ? " (16 bits a channel; this detector reads 8-bit images)" : "") +
-        ": this reader takes mono8, bgr8, rgb8, bgra8 and rgba8");
+        ": this reader takes mono8, bgr8, rgb8, bgra8, rgba8 and the 8-bit Bayer encodings");
   }
   const std::string size_text = std::to_string(m.width) + "x" + std::to_string(m.height) + " " +
                                 m.encoding + " image with step " + std::to_string(m.step);
@@ -155,6 +165,8 @@ cv::Mat Ros2ImageToBgr(const Ros2Image& image) {
     cv::cvtColor(view, bgr, cv::COLOR_RGB2BGR);
   } else if (m.encoding == "mono8") {
     cv::cvtColor(view, bgr, cv::COLOR_GRAY2BGR);
+  } else if (const int bayer = BayerToBgr(m.encoding); bayer >= 0) {
+    cv::cvtColor(view, bgr, bayer);
   } else if (m.encoding == "bgra8") {
     cv::cvtColor(view, bgr, cv::COLOR_BGRA2BGR);
   } else {

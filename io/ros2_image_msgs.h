@@ -61,7 +61,8 @@ Ros2CameraInfo ParseRos1CameraInfo(const uint8_t* data, size_t size);
 // The largest image side taken (pixels): beyond a 32K sensor, a size field is corrupt.
 inline constexpr uint32_t kMaxRos2ImageSide = 32768;
 
-// The image as 8-bit BGR (a copy). Encodings mono8, bgr8, rgb8, bgra8, rgba8. Throws
+// The image as 8-bit BGR (a copy). Encodings mono8, bgr8, rgb8, bgra8, rgba8 and bayer_rggb8,
+// bayer_bggr8, bayer_gbrg8, bayer_grbg8 (demosaiced as cv_bridge does). Throws
 // UnsupportedEncoding for another encoding (16-bit ones included: this detector reads 8-bit
 // images only), std::invalid_argument for a size, step or data length that do not fit.
 cv::Mat Ros2ImageToBgr(const Ros2Image& image);

@@ -9,16 +9,18 @@ find_path(STEREOPED_MESSAGE_FILTERS_INCLUDE message_filters/synchronizer.h)
 find_path(STEREOPED_STD_MSGS_INCLUDE std_msgs/String.h)
 find_path(STEREOPED_VISUALIZATION_MSGS_INCLUDE visualization_msgs/MarkerArray.h)
 find_path(STEREOPED_XMLRPCPP_INCLUDE XmlRpcValue.h PATH_SUFFIXES xmlrpcpp)
+find_path(STEREOPED_CV_BRIDGE_INCLUDE cv_bridge/cv_bridge.h)
 set(_found ${STEREOPED_ROSBAG_FOUND})
 foreach(v STEREOPED_ROSCPP_INCLUDE STEREOPED_MESSAGE_FILTERS_INCLUDE STEREOPED_STD_MSGS_INCLUDE
-          STEREOPED_VISUALIZATION_MSGS_INCLUDE STEREOPED_XMLRPCPP_INCLUDE)
+          STEREOPED_VISUALIZATION_MSGS_INCLUDE STEREOPED_XMLRPCPP_INCLUDE
+          STEREOPED_CV_BRIDGE_INCLUDE)
   if(NOT ${v})
     set(_found OFF)
   endif()
 endforeach()
 set(_libs)
 foreach(lib roscpp rosconsole xmlrpcpp message_filters roscpp_serialization rostime cpp_common
-            boost_system boost_thread)
+            boost_system boost_thread cv_bridge)
   find_library(STEREOPED_ROS_NODE_LIB_${lib} ${lib})
   if(NOT STEREOPED_ROS_NODE_LIB_${lib})
     set(_found OFF)
@@ -27,14 +29,14 @@ foreach(lib roscpp rosconsole xmlrpcpp message_filters roscpp_serialization rost
 endforeach()
 if(NOT _found)
   message(STATUS "stereoped: no ROS node (install libroscpp-dev libmessage-filters-dev "
-                 "libstd-msgs-dev libvisualization-msgs-dev and the bag packages)")
+                 "libstd-msgs-dev libvisualization-msgs-dev libcv-bridge-dev and the bag "
+                 "packages)")
   return()
 endif()
 message(STATUS "stereoped: ROS 1 node stereoped_node enabled")
 
-# The node is a client of the public interface alone (stereoped::stereoped) and of cv_bridge,
-# which the bag support found (STEREOPED_CV_BRIDGE_INCLUDE; its library is among
-# STEREOPED_ROS_LIBRARIES).
+# The node is a client of the public interface alone (stereoped::stereoped) and of cv_bridge
+# (its images' conversion).
 stereoped_add_library(stereoped_ros_node
   SOURCES node_logic.cc
   PUBLIC_DEPS stereoped::stereoped ${_libs} ${STEREOPED_ROS_LIBRARIES}

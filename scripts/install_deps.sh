@@ -31,7 +31,7 @@ ros=(
   # ROS 1 bags (`run --bag`): rosbag_storage and the headers its headers include
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev
   librcutils-dev libament-index-cpp-dev
-  # The ROS 1 node (stereoped_node; cv_bridge converts its images, and the bag source's)
+  # The ROS 1 node (stereoped_node; cv_bridge converts its images)
   libroscpp-dev libmessage-filters-dev libstd-msgs-dev libvisualization-msgs-dev libcv-bridge-dev
   # The ROS tools the README's ROS commands and the node's tests use (ros-core: roscore,
   # roslaunch, rostopic, rosbag, rosout; the message classes rostopic echo prints with)

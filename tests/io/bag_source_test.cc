@@ -288,5 +288,29 @@ TEST(BagSource, AnImageThatDoesNotFitItsDataIsASkippedFrame) {
       << reasons.front();
 }
 
+// A 16-bit topic would skip every pair: the source stops with an error naming the bag, the topic
+// and the encoding, as a rosbag2 bag's does.
+TEST(BagSource, SixteenBitEncodingIsAnErrorNamingFileTopicAndEncoding) {
+  const std::string bag_path = MakeTempDir("bag-16") + "/wide.bag";
+  {
+    rosbag::Bag bag(bag_path, rosbag::bagmode::Write);
+    sensor_msgs::Image wide;
+    wide.header.stamp = ros::Time(1.0);
+    wide.width = 2;
+    wide.height = 2;
+    wide.encoding = "mono16";
+    wide.step = 4;
+    wide.data.assign(8, 0);
+    bag.write("/l", ros::Time(1.0), wide);
+    bag.write("/r", ros::Time(1.01), wide);  // after the left one in the bag's order
+  }
+  auto source = OpenBag(bag_path, "/l", "/r");
+  common::FrameInfo info;
+  common::StereoImages images;
+  std::string reason;
+  const std::string msg = ErrorOf([&] { source->Next(&info, &images, &reason); });
+  EXPECT_NE(msg.find(bag_path + ": /l: encoding 'mono16'"), std::string::npos) << msg;
+}
+
 }  // namespace
 }  // namespace stereoped::io

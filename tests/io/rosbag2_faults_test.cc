@@ -104,6 +104,31 @@ TEST(Ros2Image, DecodesEveryEncodingLittleAndBigEndian) {
             cv::Vec3b(9, 9, 9));
 }
 
+// A camera's raw mosaic (ROS's bayer_* encodings name the pattern's first 2x2 block): a red
+// scene lights only the red sites, and every demosaiced pixel comes out red, whichever pattern.
+TEST(Ros2Image, BayerMosaicsOfARedSceneDemosaicToRed) {
+  struct Pattern {
+    const char* encoding;
+    int red_row, red_col;  // the red site in each 2x2 block
+  };
+  for (const Pattern& p : {Pattern{"bayer_rggb8", 0, 0}, Pattern{"bayer_bggr8", 1, 1},
+                           Pattern{"bayer_gbrg8", 1, 0}, Pattern{"bayer_grbg8", 0, 1}}) {
+    std::vector<uint8_t> mosaic(8 * 8, 0);
+    for (int y = p.red_row; y < 8; y += 2) {
+      for (int x = p.red_col; x < 8; x += 2) mosaic[y * 8 + x] = 200;
+    }
+    const std::vector<uint8_t> cdr = ImageCdr(0, 0, 8, 8, p.encoding, 8, mosaic);
+    const cv::Mat bgr = Ros2ImageToBgr(ParseRos2Image(cdr.data(), cdr.size()));
+    ASSERT_EQ(bgr.size(), cv::Size(8, 8)) << p.encoding;
+    for (int y = 2; y < 6; ++y) {
+      for (int x = 2; x < 6; ++x) {
+        EXPECT_EQ(bgr.at<cv::Vec3b>(y, x), cv::Vec3b(0, 0, 200))
+            << p.encoding << " at " << x << "," << y;
+      }
+    }
+  }
+}
+
 TEST(Ros2Image, StepTimesHeightBeyondTheDataIsRefusedBeforeCopying) {
   const std::vector<uint8_t> data(100, 0);
   // 10x10 bgr8 with step 30 needs 300 bytes; the message holds 100.
