@@ -142,6 +142,13 @@ struct RunOutputs {
   int idl_lines = 0;
 };
 
+// run.json's text. A path or message that is not UTF-8 (a Latin-1 file name) is written with
+// U+FFFD for its bad bytes rather than failing the run with nlohmann's type_error 316 (--resume
+// and --replay of that run then name the path they cannot find).
+std::string RunJsonText(const nlohmann::json& run) {
+  return run.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 // `out` holds a run that did not finish (run.json says running, interrupted or failed) and left
 // frames.
 bool Interrupted(const std::string& out) {
@@ -427,7 +434,7 @@ void RunSession::StartOutputs() {
                        {"lines_cut_off", resume_.dropped_lines},
                        {"first_started", resumed_started_}};
   }
-  WriteFileAtomically(folder_->Path("run.json"), run_.dump(2) + "\n");
+  WriteFileAtomically(folder_->Path("run.json"), RunJsonText(run_));
   WriteFileAtomically(folder_->Path("config.yaml"), pipeline::PipelineConfigToYaml(config_));
 
   std::vector<std::string> stages = {"read"};
@@ -590,7 +597,7 @@ void RunSession::RecordFailure(const std::string& why) noexcept {
     run_["error"] = why;
     run_["ended"] = LocalTime(std::time(nullptr));
     run_["frames_done"] = outputs_ ? outputs_->timing.frame_count() : 0;
-    WriteFileAtomically(folder_->Path("run.json"), run_.dump(2) + "\n");
+    WriteFileAtomically(folder_->Path("run.json"), RunJsonText(run_));
   } catch (const std::exception& e) {
     spdlog::warn(
         "{}: the failure could not be recorded ({}); it still says running, and "
@@ -719,7 +726,7 @@ int RunSession::Finish(int skipped, bool interrupted, double wall_s, double read
   run_["frames_done"] = o.timing.frame_count();
   run_["frames_skipped"] = skipped;
   run_["wall_s"] = wall_s;
-  WriteFileAtomically(folder_->Path("run.json"), run_.dump(2) + "\n");
+  WriteFileAtomically(folder_->Path("run.json"), RunJsonText(run_));
 
   std::cout << o.timing.Table();
   std::cout << "wall clock: " << o.timing.frame_count() << " frames in "

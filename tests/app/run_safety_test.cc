@@ -152,6 +152,19 @@ TEST_F(RunSafety, AFileSizeLimitFailsTheRunWithWholeLinesAndResumeFinishesIt) {
   EXPECT_EQ(nlohmann::json::parse(ReadText(out_ + "/run.json"))["status"], "finished");
 }
 
+// A folder name in Latin-1 ("caf\xe9", not UTF-8) failed every run at the start with nlohmann's
+// type_error 316: run.json is written with U+FFFD for the byte.
+TEST_F(RunSafety, AnOutputPathThatIsNotUtf8IsRecordedWithAReplacementCharacter) {
+  const std::string latin1 = out_ + "-caf\xe9";
+  const ProcessOutcome r = RunStereoped({"run", "--sequence", DataPath(kBahnhofPairs), "--calib",
+                                         DataPath(kBahnhofCalib), "--out", latin1, "--last", "0"});
+  ASSERT_EQ(r.code, kExitOk) << r.log();
+  const nlohmann::json run = nlohmann::json::parse(ReadText(latin1 + "/run.json"));
+  EXPECT_EQ(run["status"], "finished");
+  EXPECT_NE(run["command"].get<std::string>().find("-caf\xef\xbf\xbd"), std::string::npos)
+      << run["command"];
+}
+
 TEST_F(RunSafety, SecondRunIntoAFolderInUseFailsAtOnceAndTheFirstIsUntouched) {
   ChildProcess first(Stereoped(Args({"--first", "1", "--last", "2", "--repeat", "100000"})));
   ASSERT_TRUE(WaitFor([&] { return fs::exists(out_ + "/detections.jsonl"); })) << first.log();
