@@ -43,6 +43,9 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 find_package(SQLite3 REQUIRED)
 pkg_check_modules(LIBZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LIBLZ4 REQUIRED IMPORTED_TARGET liblz4)
+# ROS 1 bags (io/ros1_bag_reader.h), always built: bz2 for their bz2 chunks (lz4 above for the
+# others).
+find_package(BZip2 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Ceres 2 REQUIRED)
 find_package(spdlog REQUIRED)

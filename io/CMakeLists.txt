@@ -1,6 +1,6 @@
 # Every file format and source: rig files (ETH proto / cam*.cal, KITTI calib.txt, OpenCV YAML),
-# rosbag2 bags (MCAP over zstd and lz4, sqlite3; always built, no ROS needed), MCAP files of
-# ROS 2 messages (`run --mcap`),
+# rosbag2 bags (MCAP over zstd and lz4, sqlite3) and ROS 1 bags (plain, lz4 and bz2 chunks), both
+# always built with no ROS needed, MCAP files of ROS 2 messages (`run --mcap`),
 # stereo sequences, .idl and PASCAL annotations, KITTI disparity PNGs, an ONNX model's input,
 # atomic output files, and the writers of converted pairs (a side-by-side video, a ROS bag with
 # CameraInfo from the rig's rectification, hence stereo/). The template bank and the jointDeep weights files are read beside their
@@ -46,13 +46,16 @@ stereoped_add_library(stereoped_io
     ros2_output_msgs.cc
     camera_info_rig.cc
     rosbag2_source.cc
+    decompress.cc
+    ros1_bag_reader.cc
+    bag_source.cc
   PUBLIC_DEPS stereoped_calib stereoped_common opencv_core
   PRIVATE_DEPS stereoped_stereo opencv_imgproc PNG::PNG JPEG::JPEG PkgConfig::LIBDEFLATE yaml-cpp
-    Threads::Threads SQLite::SQLite3 PkgConfig::LIBZSTD PkgConfig::LIBLZ4 ZLIB::ZLIB)
+    Threads::Threads SQLite::SQLite3 PkgConfig::LIBZSTD PkgConfig::LIBLZ4 ZLIB::ZLIB BZip2::BZip2)
 
-# ROS 1 bags (`run --bag`, `convert --bag`), when Debian's librosbag-dev and libsensor-msgs-dev
-# are installed. The messages are read and the images converted by our own code (bag_source.cc),
-# not by cv_bridge.
+# Writing ROS 1 bags (`convert --bag`, and the tests' bags), when Debian's librosbag-dev and
+# libsensor-msgs-dev are installed: rosbag_storage writes them. Reading needs neither
+# (bag_source.cc, ros1_bag_reader.cc).
 # Its headers include pluginlib, class_loader, rcpputils, rcutils and ament_index_cpp, each
 # installed under its own folder of /usr/include.
 find_path(STEREOPED_ROSBAG_INCLUDE rosbag/bag.h)
@@ -85,12 +88,11 @@ endforeach()
 set(STEREOPED_ROSBAG_FOUND ${STEREOPED_ROSBAG_FOUND} PARENT_SCOPE)
 set(STEREOPED_ROS_LIBRARIES ${_stereoped_ros_library_paths} PARENT_SCOPE)
 if(STEREOPED_ROSBAG_FOUND)
-  message(STATUS "stereoped: ROS 1 bag source and writer enabled (rosbag_storage)")
-  target_sources(stereoped_io PRIVATE bag_source.cc ros1_bag_writer.cc)
-  # An object of its own, not in a unity unit with other readers: only the programs that open
+  message(STATUS "stereoped: ROS 1 bag writer enabled (rosbag_storage)")
+  target_sources(stereoped_io PRIVATE ros1_bag_writer.cc)
+  # An object of its own, not in a unity unit with other writers: only the programs that write
   # bags (the subcommands) link it and load rosbag_storage (13 more libraries).
-  set_source_files_properties(bag_source.cc ros1_bag_writer.cc
-      PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+  set_source_files_properties(ros1_bag_writer.cc PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
   # SYSTEM: the ROS headers are not ours to warn about.
   target_include_directories(stereoped_io SYSTEM PRIVATE ${STEREOPED_ROSBAG_INCLUDE}
       ${STEREOPED_SENSOR_MSGS_INCLUDE} ${STEREOPED_PLUGINLIB_INCLUDE}
@@ -98,7 +100,6 @@ if(STEREOPED_ROSBAG_FOUND)
       ${STEREOPED_RCUTILS_INCLUDE} ${STEREOPED_AMENT_INDEX_INCLUDE})
   target_link_libraries(stereoped_io PRIVATE ${_stereoped_ros_library_paths})
 else()
-  message(STATUS "stereoped: no ROS 1 bag source (install librosbag-dev libsensor-msgs-dev "
-                 "libcv-bridge-dev)")
-  target_sources(stereoped_io PRIVATE bag_source_unavailable.cc ros1_bag_writer_unavailable.cc)
+  message(STATUS "stereoped: no ROS 1 bag writer (install librosbag-dev libsensor-msgs-dev)")
+  target_sources(stereoped_io PRIVATE ros1_bag_writer_unavailable.cc)
 endif()

@@ -1,12 +1,5 @@
-// The ROS 1 bag source (io/frame_source.h: OpenBag). Built when rosbag_storage is found;
-// otherwise io/bag_source_unavailable.cc says so.
-
-#include <ros/serialization.h>
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
-#include <sensor_msgs/CameraInfo.h>
-#include <sensor_msgs/CompressedImage.h>
-#include <sensor_msgs/Image.h>
+// The ROS 1 bag source (io/frame_source.h: OpenBag), on our own bag reader (io/ros1_bag_reader.h):
+// always built, no ROS needed.
 
 #include <algorithm>
 #include <cmath>
@@ -22,6 +15,7 @@
 #include "io/frame_range.h"
 #include "io/frame_source.h"
 #include "io/image_codec.h"
+#include "io/ros1_bag_reader.h"
 #include "io/ros2_image_msgs.h"
 #include "io/ros_stereo_output.h"
 #include "io/stamp_pairing.h"
@@ -29,49 +23,41 @@
 namespace stereoped::io {
 namespace {
 
-// The message's bytes as the bag stores them (ROS 1's serialization), read by our own checked
-// parser (io/ros2_image_msgs.h) rather than by rosbag's instantiate: roscpp sizes every array by
-// its length field before it checks the bytes are there, so a corrupt length would allocate up
-// to 4 GB, and CameraInfo's double arrays overflow its byte count. The images are converted as
-// a rosbag2 bag's are (no cv_bridge, which brings OpenCV's imgcodecs, GDAL and about 110 more
-// libraries into every start of the program).
-// A message longer than `max_bytes` (its record's length field is trusted by rosbag) is refused
-// before anything is allocated.
-std::vector<uint8_t> MessageBytes(const rosbag::MessageInstance& m, uint32_t max_bytes) {
-  const uint32_t size = m.size();
-  if (size > max_bytes) {
-    throw std::invalid_argument("a " + m.getDataType() + " message of " + std::to_string(size) +
-                                " bytes, more than the " + std::to_string(max_bytes) +
-                                " taken (a corrupt record?)");
+// The message types read, by name and by their definitions' MD5 (sensor_msgs' message_traits):
+// a type of that name with other fields is not read as it.
+struct MessageType {
+  const char* name;
+  const char* md5;
+};
+constexpr MessageType kImage{"sensor_msgs/Image", "060021388200f6f0f447d0fcd9c64743"};
+constexpr MessageType kCompressedImage{"sensor_msgs/CompressedImage",
+                                       "8f7a12909da2c9d3332d540a0977563f"};
+constexpr MessageType kCameraInfo{"sensor_msgs/CameraInfo", "c9a58c1b0b154e0e6da7578cb991d214"};
+
+bool IsType(const Ros1Connection& c, const MessageType& t) {
+  return c.type == t.name && (c.md5sum == t.md5 || c.md5sum == "*");
+}
+
+std::string TypeOf(const Ros1Connection& c) { return c.type + " (md5 " + c.md5sum + ")"; }
+
+std::unique_ptr<Ros1BagReader> OpenReader(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw std::invalid_argument(path + ": no such file");
   }
-  std::vector<uint8_t> bytes(size);
-  ros::serialization::OStream stream(bytes.data(), static_cast<uint32_t>(bytes.size()));
-  m.write(stream);
-  return bytes;
+  return std::make_unique<Ros1BagReader>(path);
 }
 
-// The largest image message taken: a 16384 x 16384 BGRA image and its header.
-constexpr uint32_t kMaxImageMessageBytes = (1u << 30) + (1u << 16);
-// The largest CameraInfo: its fixed fields, a frame id, a model name and 16 distortion terms.
-constexpr uint32_t kMaxCameraInfoBytes = 1u << 16;
-
-// `m` is of message type T: its name and its definition's MD5 (a type of that name with other
-// fields is not read as T).
-template <class T>
-bool IsType(const rosbag::MessageInstance& m) {
-  return m.getDataType() == ros::message_traits::DataType<T>::value() &&
-         m.getMD5Sum() == ros::message_traits::MD5Sum<T>::value();
-}
-
-// The image of one message as 8-bit BGR; empty with `why` set when it cannot be used.
-cv::Mat Decode(const rosbag::MessageInstance& m, double* stamp_s, std::string* why) {
-  const bool compressed = IsType<sensor_msgs::CompressedImage>(m);
-  if (!compressed && !IsType<sensor_msgs::Image>(m)) {
-    *why = "message type " + m.getDataType() + " (md5 " + m.getMD5Sum() +
-           "), expected sensor_msgs/Image or sensor_msgs/CompressedImage";
+// The image of one message (the bytes of a message on connection `c`) as 8-bit BGR; empty with
+// `why` set when it cannot be used. Throws UnsupportedEncoding for an encoding not taken.
+cv::Mat Decode(const Ros1Connection& c, const std::vector<uint8_t>& bytes, double* stamp_s,
+               std::string* why) {
+  const bool compressed = IsType(c, kCompressedImage);
+  if (!compressed && !IsType(c, kImage)) {
+    *why = "message type " + TypeOf(c) + ", expected sensor_msgs/Image or " +
+           "sensor_msgs/CompressedImage";
     return {};
   }
-  const std::vector<uint8_t> bytes = MessageBytes(m, kMaxImageMessageBytes);
   try {
     if (compressed) {
       const Ros2CompressedImage image = ParseRos1CompressedImage(bytes.data(), bytes.size());
@@ -98,21 +84,9 @@ class BagSource : public common::FrameSource {
         right_(std::move(right)),
         first_(first),
         last_(last),
-        pairing_({path_, left_, right_, tolerance_s, first, last}) {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path_, ec)) {
-      throw std::invalid_argument(path_ + ": no such file");
-    }
-    try {
-      bag_.open(path_, rosbag::bagmode::Read);
-    } catch (const rosbag::BagException& e) {
-      throw std::invalid_argument(path_ + ": not a readable ROS 1 bag (" + e.what() + ")");
-    }
-    std::set<std::string> topics;
-    {
-      rosbag::View all(bag_);
-      for (const rosbag::ConnectionInfo* c : all.getConnections()) topics.insert(c->topic);
-    }
+        pairing_({path_, left_, right_, tolerance_s, first, last}),
+        bag_(OpenReader(path_)) {
+    const std::set<std::string> topics = bag_->topics();
     for (const std::string& t : {left_, right_}) {
       if (topics.count(t) == 0) {
         std::string have;
@@ -122,9 +96,15 @@ class BagSource : public common::FrameSource {
       }
     }
     if (left_ == right_) throw std::invalid_argument(path_ + ": the two topics are the same");
+    messages_ = bag_->Messages({left_, right_});
+    if (messages_.empty()) {
+      throw std::invalid_argument(path_ + ": topics " + left_ + " and " + right_ +
+                                  " hold no messages");
+    }
     // The bag's index knows how many images each topic holds: at most that many pairs.
-    pairs_ = static_cast<int>(std::min(rosbag::View(bag_, rosbag::TopicQuery(left_)).size(),
-                                       rosbag::View(bag_, rosbag::TopicQuery(right_)).size()));
+    int left_count = 0;
+    for (const Ros1MessageRef& m : messages_) left_count += Topic(m) == left_;
+    pairs_ = std::min(left_count, static_cast<int>(messages_.size()) - left_count);
     if (pairs_ > 0 && first_ >= pairs_) {
       std::vector<int> present(pairs_);
       for (int i = 0; i < pairs_; ++i) present[i] = i;
@@ -149,40 +129,37 @@ class BagSource : public common::FrameSource {
   }
 
   bool Rewind() override {
-    view_ = std::make_unique<rosbag::View>(
-        bag_, rosbag::TopicQuery(std::vector<std::string>{left_, right_}));
-    if (view_->size() == 0) {
-      throw std::invalid_argument(path_ + ": topics " + left_ + " and " + right_ +
-                                  " hold no messages");
-    }
-    it_ = view_->begin();
+    next_ = 0;
     pairing_.Reset();
     return true;
   }
 
  private:
+  const std::string& Topic(const Ros1MessageRef& m) const {
+    return bag_->connections().at(m.conn).topic;
+  }
+
   // The bag's next image of either topic, or the message that could not be used.
   PulledImage Pull() {
     PulledImage p;
-    if (it_ == view_->end()) return p;
-    const rosbag::MessageInstance m = *it_;
-    ++it_;
+    if (next_ >= messages_.size()) return p;
+    const Ros1MessageRef& m = messages_[next_++];
+    const std::string& topic = Topic(m);
     std::string why;
     try {
-      p.image.image = Decode(m, &p.image.stamp_s, &why);
+      p.image.image = Decode(bag_->connections().at(m.conn), bag_->Read(m), &p.image.stamp_s, &why);
     } catch (const UnsupportedEncoding& e) {
-      throw std::invalid_argument(path_ + ": " + m.getTopic() + ": " + e.what());
-    } catch (const std::exception& e) {  // rosbag's reading of a corrupt message
+      throw std::invalid_argument(path_ + ": " + topic + ": " + e.what());
+    } catch (const std::invalid_argument& e) {  // a chunk or record that does not fit
       why = e.what();
     }
     if (p.image.image.empty()) {
       p.kind = PulledImage::Kind::kBad;
-      p.time_s = m.getTime().toSec();
-      p.why =
-          path_ + ": " + m.getTopic() + " message at " + std::to_string(p.time_s) + " s: " + why;
+      p.time_s = m.time_s();
+      p.why = path_ + ": " + topic + " message at " + std::to_string(p.time_s) + " s: " + why;
       return p;
     }
-    p.kind = m.getTopic() == left_ ? PulledImage::Kind::kLeft : PulledImage::Kind::kRight;
+    p.kind = topic == left_ ? PulledImage::Kind::kLeft : PulledImage::Kind::kRight;
     return p;
   }
 
@@ -190,14 +167,12 @@ class BagSource : public common::FrameSource {
   int first_, last_;
   StampPairing pairing_;
   int pairs_ = 0;
-  rosbag::Bag bag_;
-  std::unique_ptr<rosbag::View> view_;
-  rosbag::View::iterator it_;
+  std::unique_ptr<Ros1BagReader> bag_;
+  std::vector<Ros1MessageRef> messages_;  // both topics, in time order
+  size_t next_ = 0;
 };
 
 }  // namespace
-
-bool BagSupportBuiltIn() { return true; }
 
 std::unique_ptr<common::FrameSource> OpenBag(const std::string& path, const std::string& left_topic,
                                              const std::string& right_topic, double tolerance_s,
@@ -208,16 +183,7 @@ std::unique_ptr<common::FrameSource> OpenBag(const std::string& path, const std:
 
 calib::StereoRig ReadBagRig(const std::string& path, const std::string& left_topic,
                             const std::string& right_topic) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw std::invalid_argument(path + ": no such file");
-  }
-  rosbag::Bag bag;
-  try {
-    bag.open(path, rosbag::bagmode::Read);
-  } catch (const rosbag::BagException& e) {
-    throw std::invalid_argument(path + ": not a readable ROS 1 bag (" + e.what() + ")");
-  }
+  const std::unique_ptr<Ros1BagReader> bag = OpenReader(path);
   const std::string left = CameraInfoTopic(left_topic);
   const std::string right = CameraInfoTopic(right_topic);
   if (left == right) {
@@ -226,22 +192,20 @@ calib::StereoRig ReadBagRig(const std::string& path, const std::string& left_top
                                 "); give the rig with --calib");
   }
   std::optional<CameraInfo> l, r;
-  for (const rosbag::MessageInstance& m :
-       rosbag::View(bag, rosbag::TopicQuery(std::vector<std::string>{left, right}))) {
-    std::optional<CameraInfo>& slot = m.getTopic() == left ? l : r;
+  for (const Ros1MessageRef& m : bag->Messages({left, right})) {
+    const Ros1Connection& c = bag->connections().at(m.conn);
+    std::optional<CameraInfo>& slot = c.topic == left ? l : r;
     if (slot) continue;
-    if (!IsType<sensor_msgs::CameraInfo>(m)) {
-      throw std::invalid_argument(path + ": topic " + m.getTopic() + " holds " + m.getDataType() +
-                                  " (md5 " + m.getMD5Sum() + "), expected sensor_msgs/CameraInfo");
+    if (!IsType(c, kCameraInfo)) {
+      throw std::invalid_argument(path + ": topic " + c.topic + " holds " + TypeOf(c) +
+                                  ", expected sensor_msgs/CameraInfo");
     }
-    CameraInfo c;
     try {
-      const std::vector<uint8_t> bytes = MessageBytes(m, kMaxCameraInfoBytes);
-      c = ParseRos1CameraInfo(bytes.data(), bytes.size()).info;
-    } catch (const std::invalid_argument& e) {  // CdrError, a message too long
-      throw std::invalid_argument(path + ": topic " + m.getTopic() + ": " + e.what());
+      const std::vector<uint8_t> bytes = bag->Read(m);
+      slot = ParseRos1CameraInfo(bytes.data(), bytes.size()).info;
+    } catch (const std::invalid_argument& e) {  // CdrError, a chunk that does not fit
+      throw std::invalid_argument(path + ": topic " + c.topic + ": " + e.what());
     }
-    slot = c;
     if (l && r) break;
   }
   if (!l || !r) {

@@ -49,17 +49,15 @@ std::unique_ptr<common::FrameSource> OpenStereoCamera(int device, StereoLayout l
 std::unique_ptr<common::FrameSource> OpenCameraPair(int left_device, int right_device,
                                                     int last = -1);
 
-// A ROS 1 bag (read with rosbag_storage, no ROS master): sensor_msgs/Image (mono8, bgr8, rgb8,
-// bgra8, rgba8) or sensor_msgs/CompressedImage on the two topics, paired by header stamp
-// within `tolerance_s`; an image without a partner in time is skipped and named. Throws
-// std::invalid_argument naming the file for a missing or unreadable bag, a topic not in it, or
-// topics without messages; and for every bag when this build has no ROS support
-// (BagSupportBuiltIn()).
+// A ROS 1 bag (io/ros1_bag_reader.h: our own reader, no ROS needed): sensor_msgs/Image (mono8,
+// bgr8, rgb8, bgra8, rgba8, 8-bit Bayer) or sensor_msgs/CompressedImage on the two topics, paired
+// by header stamp within `tolerance_s`; an image without a partner in time is skipped and named.
+// Throws std::invalid_argument naming the file for a missing or unreadable bag, a topic not in
+// it, topics without messages, or an image encoding not taken.
 std::unique_ptr<common::FrameSource> OpenBag(const std::string& path, const std::string& left_topic,
                                              const std::string& right_topic,
                                              double tolerance_s = 0.005, int first = 0,
                                              int last = -1);
-bool BagSupportBuiltIn();
 // The rig of a ROS 1 bag's sensor_msgs/CameraInfo pair beside the image topics (the first
 // message of each camera_info topic, io/camera_info_rig.h's reading), as `convert --bag` and
 // camera drivers write them. Throws std::invalid_argument naming the bag and the topic for a

@@ -1,6 +1,5 @@
 #include "io/mcap_reader.h"
 
-#include <lz4frame.h>
 #include <zstd.h>
 
 #include <cstdio>
@@ -10,6 +9,7 @@
 
 #include "common/options_check.h"
 #include "io/crc32.h"
+#include "io/decompress.h"
 
 namespace stereoped::io {
 namespace {
@@ -82,18 +82,6 @@ std::string Hex(uint32_t v) {
   return s;
 }
 
-struct Lz4Context {
-  LZ4F_dctx* ctx = nullptr;
-  Lz4Context() {
-    if (LZ4F_isError(LZ4F_createDecompressionContext(&ctx, LZ4F_VERSION))) ctx = nullptr;
-  }
-  ~Lz4Context() {
-    if (ctx != nullptr) LZ4F_freeDecompressionContext(ctx);
-  }
-  Lz4Context(const Lz4Context&) = delete;
-  Lz4Context& operator=(const Lz4Context&) = delete;
-};
-
 // Decompresses `src` into exactly `dst_size` bytes; the error says how it did not.
 void Decompress(const std::string& compression, const uint8_t* src, size_t n, uint8_t* dst,
                 size_t dst_size) {
@@ -124,27 +112,8 @@ void Decompress(const std::string& compression, const uint8_t* src, size_t n, ui
     return;
   }
   if (compression == "lz4") {
-    const Lz4Context lz4;
-    if (lz4.ctx == nullptr) throw FieldError("lz4: no decompression context");
-    size_t in = 0, out = 0;
-    while (true) {
-      size_t dst_n = dst_size - out, src_n = n - in;
-      const size_t r = LZ4F_decompress(lz4.ctx, dst + out, &dst_n, src + in, &src_n, nullptr);
-      if (LZ4F_isError(r)) throw FieldError(std::string("lz4: ") + LZ4F_getErrorName(r));
-      in += src_n;
-      out += dst_n;
-      if (r == 0) break;  // the frame is complete
-      if (src_n == 0 && dst_n == 0) {
-        throw FieldError(out == dst_size ? "its lz4 frame holds more than the " +
-                                               std::to_string(dst_size) + " bytes the chunk says"
-                                         : "its lz4 frame ends after " + std::to_string(out) +
-                                               " of " + std::to_string(dst_size) + " bytes");
-      }
-    }
-    if (out != dst_size) {
-      throw FieldError("lz4 gives " + std::to_string(out) + " bytes, the chunk says " +
-                       std::to_string(dst_size));
-    }
+    const std::string why = DecompressLz4Frame(src, n, dst, dst_size);
+    if (!why.empty()) throw FieldError(why);
     return;
   }
   throw FieldError("compression '" + compression + "' (this reader knows '', zstd and lz4)");

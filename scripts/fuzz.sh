@@ -18,7 +18,7 @@ targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   targets=(eth_proto_rig eth_cal_rig opencv_yaml_rig idl config template_bank predecessor_template
            jointdeep_weights image kitti_calib_rig kitti_times pose_file manifest mcap
-           ros2_messages ros1_messages rosbag2_sqlite rosbag2_metadata)
+           ros2_messages ros1_messages ros1_bag rosbag2_sqlite rosbag2_metadata)
 fi
 data="${STEREOPED_DATA_DIR:-$(pwd)/../shared/data}"
 # The shared data's files of each target's format (globs; those missing are left out).

@@ -22,13 +22,14 @@ core=(
   libpng-dev libjpeg62-turbo-dev zlib1g-dev   # io/image_codec.h decodes PNG and JPEG itself
   libdeflate-dev   # the fast path for 8-bit RGB PNGs (io/png_fast_path.h)
   libdlib-dev   # the tracker's one-to-one assignment (dlib's Hungarian method, header only)
-  # rosbag2 bags (`run --bag` on MCAP or sqlite3, no ROS install): the sqlite3 storage and the
-  # MCAP chunks' zstd and lz4 (frame) compression
-  libsqlite3-dev libzstd-dev liblz4-dev
+  # rosbag2 and ROS 1 bags (`run --bag`, no ROS install): the sqlite3 storage, the MCAP chunks'
+  # zstd and lz4 (frame) compression, ROS 1 chunks' lz4 and bz2
+  libsqlite3-dev libzstd-dev liblz4-dev libbz2-dev
 )
 # shellcheck disable=SC2034
 ros=(
-  # ROS 1 bags (`run --bag`): rosbag_storage and the headers its headers include
+  # Writing ROS 1 bags (`convert --bag`, the tests' bags): rosbag_storage and the headers its
+  # headers include
   librosbag-dev libsensor-msgs-dev pluginlib-dev libclass-loader-dev librcpputils-dev
   librcutils-dev libament-index-cpp-dev
   # The ROS 1 node (stereoped_node; cv_bridge converts its images)

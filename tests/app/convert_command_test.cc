@@ -12,6 +12,7 @@
 
 #include "app/commands.h"
 #include "io/frame_source.h"
+#include "io/ros1_bag_writer.h"
 #include "tests/support/cli_capture.h"
 #include "tests/support/test_data.h"
 #include "tests/support/test_files.h"
@@ -85,7 +86,7 @@ TEST_F(ConvertCommand, VideoAndBagGiveTheFoldersDetections) {
   for (const nlohmann::json& f : folder) people += f.size();
   ASSERT_GT(people, 10u);
   EXPECT_EQ(People(dir_ + "/video"), folder) << "FFV1 is lossless: the same boxes and scores";
-  if (io::BagSupportBuiltIn()) {
+  if (io::Ros1BagWriterBuiltIn()) {
     const Outcome bag = RunOnConverted(
         {"--bag", dir_ + "/recording.bag", "--left-topic", "/stereo/left/image_raw",
          "--right-topic", "/stereo/right/image_raw", "--calib", calib, "--out", dir_ + "/bag"});

@@ -4,11 +4,12 @@
 set(STEREOPED_FUZZ_TARGETS
     eth_proto_rig eth_cal_rig opencv_yaml_rig idl config template_bank predecessor_template
     jointdeep_weights image kitti_calib_rig kitti_times pose_file manifest mcap ros2_messages
-    ros1_messages rosbag2_sqlite rosbag2_metadata)
+    ros1_messages ros1_bag rosbag2_sqlite rosbag2_metadata)
 set(STEREOPED_FUZZ_DEPS_eth_proto_rig stereoped_io)
 set(STEREOPED_FUZZ_DEPS_mcap stereoped_io)
 set(STEREOPED_FUZZ_DEPS_ros2_messages stereoped_io)
 set(STEREOPED_FUZZ_DEPS_ros1_messages stereoped_io)
+set(STEREOPED_FUZZ_DEPS_ros1_bag stereoped_io)
 set(STEREOPED_FUZZ_DEPS_rosbag2_sqlite stereoped_io)
 set(STEREOPED_FUZZ_DEPS_rosbag2_metadata stereoped_io)
 set(STEREOPED_FUZZ_DEPS_image stereoped_io)

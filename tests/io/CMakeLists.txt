@@ -32,3 +32,9 @@ stereoped_add_test(io rosbag2_fixtures SOURCES rosbag2_fixtures_test.cc DEPS ste
 stereoped_add_test(io mcap_writer SOURCES mcap_writer_test.cc DEPS stereoped_io)
 stereoped_add_test(io rosbag2_faults SOURCES rosbag2_faults_test.cc
     DEPS stereoped_io stereoped_calib SQLite::SQLite3)
+# ROS 1 bags read by our own reader: always built, on the bags rosbag_storage wrote for the fuzz
+# corpus (plain, lz4 and bz2 chunks) and the inputs that once broke a reader.
+stereoped_add_test(io ros1_bag_reader OWN_BINARY SOURCES ros1_bag_reader_test.cc
+    DEPS stereoped_io stereoped_calib)
+target_compile_definitions(test_io_ros1_bag_reader PRIVATE
+    STEREOPED_ROS1_BAGS_DIR="${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/ros1_bag")

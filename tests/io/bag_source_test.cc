@@ -58,7 +58,6 @@ std::string ErrorOf(const std::function<void()>& f) {
 
 TEST(BagSource, PairsByStampAndSkipsTheUnmatched) {
   STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
-  ASSERT_TRUE(BagSupportBuiltIn());
   const std::string bag_path = MakeTempDir("bag") + "/bahnhof.bag";
   std::vector<cv::Mat> left, right;
   {
@@ -124,7 +123,6 @@ TEST(BagSource, PairsByStampAndSkipsTheUnmatched) {
 }
 
 TEST(BagSource, BadBagsNameTheFileAndTheProblem) {
-  ASSERT_TRUE(BagSupportBuiltIn());
   const std::string dir = MakeTempDir("bad-bags");
   EXPECT_NE(ErrorOf([&] {
               OpenBag(dir + "/none.bag", "/l", "/r");
