@@ -35,7 +35,7 @@ constexpr MessageType kCompressedImage{"sensor_msgs/CompressedImage",
 constexpr MessageType kCameraInfo{"sensor_msgs/CameraInfo", "c9a58c1b0b154e0e6da7578cb991d214"};
 
 bool IsType(const Ros1Connection& c, const MessageType& t) {
-  return c.type == t.name && (c.md5sum == t.md5 || c.md5sum == "*");
+  return c.type == t.name && c.md5sum == t.md5;
 }
 
 std::string TypeOf(const Ros1Connection& c) { return c.type + " (md5 " + c.md5sum + ")"; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <memory>
 #include <optional>
 
 #include "io/decompress.h"
@@ -184,6 +185,9 @@ Ros1BagReader::Ros1BagReader(std::string path, Ros1BagReaderOptions options)
     uint32_t data_len = 0;
     const HeaderFields bag = f.Header(at, &data_pos, &data_len);
     if (OpOf(bag) != kBagHeader) Fail("the first record is not the bag header");
+    if (bag.count("encryptor") > 0) {
+      Fail("is encrypted (" + bag.at("encryptor") + "): this reader takes unencrypted bags");
+    }
     const uint64_t index_pos = FieldInt(bag, "index_pos", 8);
     const uint64_t conn_count = FieldInt(bag, "conn_count", 4);
     const uint64_t chunk_count = FieldInt(bag, "chunk_count", 4);
@@ -200,6 +204,9 @@ Ros1BagReader::Ros1BagReader(std::string path, Ros1BagReaderOptions options)
       const HeaderFields h = f.Header(at, &data_pos, &data_len);
       const uint8_t op = OpOf(h);
       if (op == kConnection) {
+        if (data_len > kMaxHeaderBytes) {
+          Fail("a connection header of " + std::to_string(data_len) + " bytes");
+        }
         std::vector<uint8_t> data(data_len);
         f.ReadAt(data_pos, data.data(), data_len);
         const Ros1Connection c = ConnectionOf(h, data.data(), data.size());
@@ -217,8 +224,15 @@ Ros1BagReader::Ros1BagReader(std::string path, Ros1BagReaderOptions options)
       }
       at = data_pos + data_len;
     }
-    // Each chunk's index records follow it: the time and offset of every message in it.
+    // Each chunk's index records follow it: the time and offset of every message in it. The
+    // chunks come in file order and do not overlap (chunk records nested in another's data
+    // would each repeat the same index records: entries quadratic in the file's size).
+    uint64_t previous_end = kMagicBytes;
     for (const uint64_t chunk_pos : chunks) {
+      if (chunk_pos < previous_end) {
+        Fail("the chunk at byte " + std::to_string(chunk_pos) +
+             " lies inside the chunk or index before it");
+      }
       at = chunk_pos;
       const HeaderFields chunk = f.Header(at, &data_pos, &data_len);
       if (OpOf(chunk) != kChunk) Fail("a chunk info names a record that is not a chunk");
@@ -249,15 +263,18 @@ Ros1BagReader::Ros1BagReader(std::string path, Ros1BagReaderOptions options)
         }
         at = data_pos + data_len;
       }
+      previous_end = at;
     }
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path_ + ": not a readable ROS 1 bag (at byte " +
                                 std::to_string(at) + ": " + e.what() + ")");
   }
-  std::stable_sort(index_.begin(), index_.end(),
-                   [](const Ros1MessageRef& a, const Ros1MessageRef& b) {
-                     return a.sec != b.sec ? a.sec < b.sec : a.nsec < b.nsec;
-                   });
+  // Time order; equal times in file order (rosbag's View leaves their order open).
+  std::sort(index_.begin(), index_.end(), [](const Ros1MessageRef& a, const Ros1MessageRef& b) {
+    if (a.sec != b.sec) return a.sec < b.sec;
+    if (a.nsec != b.nsec) return a.nsec < b.nsec;
+    return a.chunk_pos != b.chunk_pos ? a.chunk_pos < b.chunk_pos : a.offset < b.offset;
+  });
 }
 
 std::set<std::string> Ros1BagReader::topics() const {
@@ -275,42 +292,60 @@ std::vector<Ros1MessageRef> Ros1BagReader::Messages(const std::set<std::string>&
 }
 
 void Ros1BagReader::ReadChunkData(uint64_t chunk_pos) {
-  if (cached_chunk_ == chunk_pos) return;
-  cached_chunk_ = UINT64_MAX;
-  Ros1BagFile f(&file_, file_size_);
-  uint64_t data_pos = 0;
-  uint32_t data_len = 0;
-  const HeaderFields h = f.Header(chunk_pos, &data_pos, &data_len);
-  const std::string& compression = Field(h, "compression");
-  const uint64_t size = FieldInt(h, "size", 4);
-  if (size > options_.max_chunk_bytes) {
-    Fail("a chunk of " + std::to_string(size) + " bytes uncompressed, more than the " +
-         std::to_string(options_.max_chunk_bytes) + " taken");
+  if (cached_chunk_ == chunk_pos) {
+    if (!chunk_error_.empty()) Fail(chunk_error_);  // each broken chunk is decompressed once
+    return;
   }
-  std::vector<uint8_t> stored(data_len);
-  f.ReadAt(data_pos, stored.data(), data_len);
-  if (compression == "none") {
-    if (size != data_len) {
+  cached_chunk_ = chunk_pos;
+  chunk_error_.clear();
+  try {
+    Ros1BagFile f(&file_, file_size_);
+    uint64_t data_pos = 0;
+    uint32_t data_len = 0;
+    const HeaderFields h = f.Header(chunk_pos, &data_pos, &data_len);
+    const std::string& compression = Field(h, "compression");
+    const uint64_t size = FieldInt(h, "size", 4);
+    if (size > options_.max_chunk_bytes) {
+      Fail("a chunk of " + std::to_string(size) + " bytes uncompressed, more than the " +
+           std::to_string(options_.max_chunk_bytes) + " taken");
+    }
+    if (data_len > options_.max_chunk_bytes) {
+      Fail("a chunk of " + std::to_string(data_len) + " bytes stored, more than the " +
+           std::to_string(options_.max_chunk_bytes) + " taken");
+    }
+    if (compression != "none" && compression != "lz4" && compression != "bz2") {
+      Fail("compression '" + compression + "' (this reader knows none, lz4 and bz2)");
+    }
+    if (compression == "none" && size != data_len) {
       Fail("an uncompressed chunk of " + std::to_string(data_len) + " bytes says " +
            std::to_string(size));
     }
-    chunk_ = std::move(stored);
-  } else if (compression == "lz4" || compression == "bz2") {
-    chunk_.assign(size, 0);  // a size that lies is bounded by the option
-    const std::string why =
-        compression == "lz4" ? DecompressLz4Frame(stored.data(), stored.size(), chunk_.data(), size)
-                             : DecompressBz2(stored.data(), stored.size(), chunk_.data(), size);
-    if (!why.empty()) Fail(why);
-  } else {
-    Fail("compression '" + compression + "' (this reader knows none, lz4 and bz2)");
+    // Not zeroed first: a size that lies costs the allocation's address space, not its pages.
+    chunk_.reset(new uint8_t[size]);
+    chunk_size_ = size;
+    if (compression == "none") {
+      f.ReadAt(data_pos, chunk_.get(), data_len);
+    } else {
+      std::vector<uint8_t> stored(data_len);
+      f.ReadAt(data_pos, stored.data(), data_len);
+      const std::string why =
+          compression == "lz4"
+              ? DecompressLz4Frame(stored.data(), stored.size(), chunk_.get(), size)
+              : DecompressBz2(stored.data(), stored.size(), chunk_.get(), size);
+      if (!why.empty()) Fail(why);
+    }
+  } catch (const std::invalid_argument& e) {
+    chunk_.reset();
+    chunk_size_ = 0;
+    chunk_error_ = e.what();
+    throw;
   }
-  cached_chunk_ = chunk_pos;
 }
 
 std::vector<uint8_t> Ros1BagReader::Read(const Ros1MessageRef& m) {
   try {
     ReadChunkData(m.chunk_pos);
-    const SpanRecord r = RecordAt(chunk_.data(), chunk_.size(), m.offset);
+    const SpanRecord r = RecordAt(chunk_.get(), chunk_size_, m.offset);
     if (OpOf(r.fields) != kMessageData) Fail("the index points at a record that is no message");
     if (FieldInt(r.fields, "conn", 4) != m.conn) {
       Fail("the index and the message disagree on its connection");

@@ -5,12 +5,13 @@
 // untrusted: every length is checked against the file, the record and the chunk before anything
 // is allocated (rosbag_storage trusts them: a corrupt connection record made it allocate 2.3 GB,
 // tests/fuzz/corpus/ros1_bag). Messages come in time order, as rosbag's View gives them (equal
-// times in the order they were written). A bag whose recording was killed before it wrote its
-// index is refused with rosbag's own remedy (`rosbag reindex`).
+// times in file order, which View leaves open). A bag whose recording was killed before it wrote
+// its index is refused with rosbag's own remedy (`rosbag reindex`).
 
 #include <cstdint>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <set>
 #include <stdexcept>
 #include <string>
@@ -48,7 +49,7 @@ class Ros1BagReader {
   const std::map<uint32_t, Ros1Connection>& connections() const { return connections_; }
   std::set<std::string> topics() const;
 
-  // The messages on `topics`, in time order (ties in file order).
+  // The messages on `topics`, in time order (equal times in file order).
   std::vector<Ros1MessageRef> Messages(const std::set<std::string>& topics) const;
   // A message's serialized bytes (ROS 1's serialization). Throws std::invalid_argument naming
   // the file, the chunk and the problem.
@@ -63,8 +64,10 @@ class Ros1BagReader {
   uint64_t file_size_ = 0;
   std::map<uint32_t, Ros1Connection> connections_;
   std::vector<Ros1MessageRef> index_;   // every message of every connection, in time order
-  uint64_t cached_chunk_ = UINT64_MAX;  // the chunk whose data `chunk_` holds
-  std::vector<uint8_t> chunk_;
+  uint64_t cached_chunk_ = UINT64_MAX;  // the chunk last read: its data, or why it has none
+  std::unique_ptr<uint8_t[]> chunk_;
+  size_t chunk_size_ = 0;
+  std::string chunk_error_;
 };
 
 }  // namespace stereoped::io

@@ -1,5 +1,5 @@
-// libFuzzer target: a ROS 1 bag file (run --bag): its records, chunks and index through
-// rosbag_storage, then every message through the bag source's checks.
+// libFuzzer target: a ROS 1 bag file (run --bag): its records, chunks and index through our
+// reader (io/ros1_bag_reader.h), then every message through the bag source's checks.
 #include "io/frame_source.h"
 #include "tests/fuzz/fuzz_support.h"
 

@@ -43,35 +43,41 @@ std::string ErrorOf(const std::function<void()>& f) {
 
 TEST(Ros1BagReader, ReadsRosbagsBagsInEveryCompression) {
   std::vector<std::vector<uint8_t>> first_messages;
-  for (const char* name : {"two_pairs.bag", "two_pairs_lz4.bag", "two_pairs_bz2.bag"}) {
+  for (const char* name :
+       {"two_pairs.bag", "two_pairs_lz4.bag", "two_pairs_bz2.bag", "two_pairs_chunk_each.bag"}) {
     SCOPED_TRACE(name);
     Ros1BagReader bag(kDir + "/" + name);
     EXPECT_EQ(bag.topics(), (std::set<std::string>{"/l", "/l/camera_info", "/l/image_raw",
                                                    "/r/camera_info", "/r/image_raw"}));
     const std::vector<Ros1MessageRef> images = bag.Messages({"/l/image_raw", "/r/image_raw"});
     ASSERT_EQ(images.size(), 4u);
+    // Time order; the second pair was written right image first, and equal times come back in
+    // file order (not by connection, where the left one is connection 0).
+    const char* order[] = {"/l/image_raw", "/r/image_raw", "/r/image_raw", "/l/image_raw"};
     for (size_t i = 0; i < images.size(); ++i) {
       const Ros1MessageRef& m = images[i];
-      EXPECT_EQ(m.sec, 1 + i / 2);  // in time order; equal times in the order written
-      EXPECT_EQ(bag.connections().at(m.conn).topic, i % 2 == 0 ? "/l/image_raw" : "/r/image_raw");
+      EXPECT_EQ(m.sec, 1 + i / 2);
+      const std::string& topic = bag.connections().at(m.conn).topic;
+      EXPECT_EQ(topic, order[i]) << i;
       EXPECT_EQ(bag.connections().at(m.conn).type, "sensor_msgs/Image");
       const std::vector<uint8_t> bytes = bag.Read(m);
       const Ros2Image image = ParseRos1Image(bytes.data(), bytes.size());
       EXPECT_EQ(image.width, 4u);
       EXPECT_EQ(image.height, 2u);
-      EXPECT_EQ(image.encoding, i % 2 == 0 ? "mono8" : "bayer_rggb8");
+      EXPECT_EQ(image.encoding, topic == "/l/image_raw" ? "mono8" : "bayer_rggb8");
       ASSERT_EQ(image.size, 8u);
       EXPECT_EQ(image.data[0], 7 * (i / 2));
       if (i == 0) first_messages.push_back(bytes);
     }
   }
-  ASSERT_EQ(first_messages.size(), 3u);
-  EXPECT_EQ(first_messages[0], first_messages[1]);
-  EXPECT_EQ(first_messages[0], first_messages[2]);
+  ASSERT_EQ(first_messages.size(), 4u);
+  for (size_t i = 1; i < first_messages.size(); ++i)
+    EXPECT_EQ(first_messages[0], first_messages[i]);
 }
 
 TEST(Ros1BagReader, TheSourceAndTheRigOfABagRosbagWrote) {
-  auto source = OpenBag(kDir + "/two_pairs_lz4.bag", "/l/image_raw", "/r/image_raw");
+  // One chunk per message: the reader moves from chunk to chunk.
+  auto source = OpenBag(kDir + "/two_pairs_chunk_each.bag", "/l/image_raw", "/r/image_raw");
   EXPECT_EQ(source->size(), 2);
   common::FrameInfo info;
   common::StereoImages images;
@@ -100,6 +106,15 @@ TEST(Ros1BagReader, AHeaderLengthBeyondTheFileIsNamedNotAllocated) {
   EXPECT_NE(msg.find("a record header of"), std::string::npos) << msg;
 }
 
+// Found in review: chunk records nested inside one another's data, all ending where one index
+// record starts, made every chunk read the same index again (entries quadratic in the file:
+// 6000 x 40000 from 1 MB). The chunks must come one after another.
+TEST(Ros1BagReader, NestedChunksAreRefused) {
+  const std::string path = kDir + "/nested-chunks";
+  const std::string msg = ErrorOf([&] { Ros1BagReader bag(path); });
+  EXPECT_NE(msg.find("lies inside the chunk or index before it"), std::string::npos) << msg;
+}
+
 TEST(Ros1BagReader, BrokenBagsAreNamedErrors) {
   const std::string dir = testing::MakeTempDir("ros1-bags");
   const std::string good = Bytes(kDir + "/two_pairs_lz4.bag");
@@ -110,9 +125,9 @@ TEST(Ros1BagReader, BrokenBagsAreNamedErrors) {
             std::string::npos);
   // A recording killed before its index: the bag header's index_pos is 0.
   std::string unindexed = good;
-  const size_t index_pos_at = unindexed.find("index_pos=") + std::strlen("index_pos=");
-  ASSERT_NE(index_pos_at, std::string::npos);
-  std::memset(&unindexed[index_pos_at], 0, 8);
+  const size_t index_pos_field = unindexed.find("index_pos=");
+  ASSERT_NE(index_pos_field, std::string::npos);
+  std::memset(&unindexed[index_pos_field + std::strlen("index_pos=")], 0, 8);
   EXPECT_NE(ErrorOf([&] {
               Ros1BagReader bag(Write(dir, "unindexed.bag", unindexed));
             }).find("run `rosbag reindex` on it"),
@@ -126,10 +141,26 @@ TEST(Ros1BagReader, BrokenBagsAreNamedErrors) {
     });
     EXPECT_NE(msg.find(path), std::string::npos) << n << " bytes: " << msg;
   }
+  // Bytes of the chunk's compressed data changed: the bag opens (its index is intact), and
+  // reading a message is an error naming the chunk, the same error every time it is read.
+  std::string flipped = good;
+  const size_t compression_field = flipped.find("compression=lz4");
+  ASSERT_NE(compression_field, std::string::npos);
+  for (size_t i = 200; i < 260; ++i) flipped[compression_field + i] ^= 0x5a;
+  const std::string flipped_path = Write(dir, "flipped.bag", flipped);
+  Ros1BagReader flipped_bag(flipped_path);
+  const std::vector<Ros1MessageRef> in_chunk = flipped_bag.Messages(flipped_bag.topics());
+  ASSERT_GE(in_chunk.size(), 2u);
+  const std::string first = ErrorOf([&] { flipped_bag.Read(in_chunk[0]); });
+  EXPECT_NE(first.find(flipped_path + ": the chunk at byte"), std::string::npos) << first;
+  EXPECT_NE(first.find("lz4"), std::string::npos) << first;
+  EXPECT_EQ(ErrorOf([&] { flipped_bag.Read(in_chunk[1]); }), first);
   // A chunk whose uncompressed size lies.
   std::string lying = good;
-  const size_t size_at = lying.find("size=") + std::strlen("size=");
-  lying[size_at + 3] = '\x7f';  // about 2 GB
+  const size_t size_field = lying.find("size=");
+  ASSERT_NE(size_field, std::string::npos);
+  ASSERT_LT(size_field, compression_field + 100) << "the chunk header's size field";
+  lying[size_field + std::strlen("size=") + 3] = '\x7f';  // about 2 GB
   const std::string path = Write(dir, "lying.bag", lying);
   Ros1BagReader bag(path);
   const std::vector<Ros1MessageRef> all = bag.Messages(bag.topics());
