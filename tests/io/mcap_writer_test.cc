@@ -257,7 +257,9 @@ TEST(Ros2OutputMsgs, Detection2DArrayHasVisionMsgs4Layout) {
     EXPECT_EQ(r.String("frame_id"), "cam");
     ASSERT_EQ(r.SequenceCount("results", 8), 1u);
     EXPECT_EQ(r.String("class_id"), "person");
-    if (k == 0) EXPECT_EQ(r.offset(), 4u + 51u);  // the research notes' example: score at 56
+    if (k == 0) {
+      EXPECT_EQ(r.offset(), 4u + 51u);  // the research notes' example: score at 56
+    }
     EXPECT_EQ(r.F64("score"), 0.75);
     ExpectPose(&r, Ros2Pose{});
     for (int i = 0; i < 36; ++i) EXPECT_EQ(r.F64("covariance"), 0.0);
