@@ -47,14 +47,7 @@ sensor_msgs::CompressedImage PngMessage(const cv::Mat& bgr, double stamp) {
   return m;
 }
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no error";
-}
+using stereoped::testing::InvalidArgumentOf;
 
 TEST(BagSource, PairsByStampAndSkipsTheUnmatched) {
   STEREOPED_REQUIRE_DATA(stereoped::testing::kBahnhofCalib);
@@ -124,17 +117,17 @@ TEST(BagSource, PairsByStampAndSkipsTheUnmatched) {
 
 TEST(BagSource, BadBagsNameTheFileAndTheProblem) {
   const std::string dir = MakeTempDir("bad-bags");
-  EXPECT_NE(ErrorOf([&] {
+  EXPECT_NE(InvalidArgumentOf([&] {
               OpenBag(dir + "/none.bag", "/l", "/r");
             }).find(dir + "/none.bag: no such file"),
             std::string::npos);
   stereoped::testing::WriteText(dir + "/text.bag", "not a bag at all");
-  EXPECT_NE(ErrorOf([&] {
+  EXPECT_NE(InvalidArgumentOf([&] {
               OpenBag(dir + "/text.bag", "/l", "/r");
             }).find(dir + "/text.bag: not a readable ROS 1 bag"),
             std::string::npos);
   { rosbag::Bag empty(dir + "/empty.bag", rosbag::bagmode::Write); }
-  EXPECT_NE(ErrorOf([&] {
+  EXPECT_NE(InvalidArgumentOf([&] {
               OpenBag(dir + "/empty.bag", "/l", "/r");
             }).find("no topic /l in the bag (it has: no topics at all)"),
             std::string::npos);
@@ -142,7 +135,8 @@ TEST(BagSource, BadBagsNameTheFileAndTheProblem) {
     rosbag::Bag bag(dir + "/one.bag", rosbag::bagmode::Write);
     bag.write("/cam/left", ros::Time(1.0), RawMessage(cv::Mat(4, 4, CV_8UC3, cv::Scalar(1)), 1.0));
   }
-  const std::string msg = ErrorOf([&] { OpenBag(dir + "/one.bag", "/cam/left", "/cam/right"); });
+  const std::string msg =
+      InvalidArgumentOf([&] { OpenBag(dir + "/one.bag", "/cam/left", "/cam/right"); });
   EXPECT_NE(msg.find("no topic /cam/right in the bag (it has: /cam/left)"), std::string::npos)
       << msg;
 }
@@ -306,7 +300,7 @@ TEST(BagSource, SixteenBitEncodingIsAnErrorNamingFileTopicAndEncoding) {
   common::FrameInfo info;
   common::StereoImages images;
   std::string reason;
-  const std::string msg = ErrorOf([&] { source->Next(&info, &images, &reason); });
+  const std::string msg = InvalidArgumentOf([&] { source->Next(&info, &images, &reason); });
   EXPECT_NE(msg.find(bag_path + ": /l: encoding 'mono16'"), std::string::npos) << msg;
 }
 

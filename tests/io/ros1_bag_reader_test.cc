@@ -8,37 +8,24 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "io/frame_source.h"
 #include "io/ros2_image_msgs.h"
 #include "tests/support/test_data.h"
+#include "tests/support/test_files.h"
 
 namespace stereoped::io {
 namespace {
 
 const std::string kDir = STEREOPED_ROS1_BAGS_DIR;
 
-std::string Bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
+// `bytes` as DIR/NAME; its path.
 std::string Write(const std::string& dir, const std::string& name, const std::string& bytes) {
   const std::string path = dir + "/" + name;
-  std::ofstream(path, std::ios::binary) << bytes;
+  testing::WriteText(path, bytes);
   return path;
-}
-
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 TEST(Ros1BagReader, ReadsRosbagsBagsInEveryCompression) {
@@ -101,7 +88,7 @@ TEST(Ros1BagReader, TheSourceAndTheRigOfABagRosbagWrote) {
 // 2.3 GB made it allocate that much. Our reader names the record and allocates nothing.
 TEST(Ros1BagReader, AHeaderLengthBeyondTheFileIsNamedNotAllocated) {
   const std::string path = kDir + "/oom-rosbag-storage-connection-header";
-  const std::string msg = ErrorOf([&] { Ros1BagReader bag(path); });
+  const std::string msg = testing::InvalidArgumentOf([&] { Ros1BagReader bag(path); });
   EXPECT_NE(msg.find(path + ": not a readable ROS 1 bag (at byte "), std::string::npos) << msg;
   EXPECT_NE(msg.find("a record header of"), std::string::npos) << msg;
 }
@@ -111,15 +98,15 @@ TEST(Ros1BagReader, AHeaderLengthBeyondTheFileIsNamedNotAllocated) {
 // 6000 x 40000 from 1 MB). The chunks must come one after another.
 TEST(Ros1BagReader, NestedChunksAreRefused) {
   const std::string path = kDir + "/nested-chunks";
-  const std::string msg = ErrorOf([&] { Ros1BagReader bag(path); });
+  const std::string msg = testing::InvalidArgumentOf([&] { Ros1BagReader bag(path); });
   EXPECT_NE(msg.find("lies inside the chunk or index before it"), std::string::npos) << msg;
 }
 
 TEST(Ros1BagReader, BrokenBagsAreNamedErrors) {
   const std::string dir = testing::MakeTempDir("ros1-bags");
-  const std::string good = Bytes(kDir + "/two_pairs_lz4.bag");
+  const std::string good = testing::ReadText(kDir + "/two_pairs_lz4.bag");
   ASSERT_GT(good.size(), 1000u);
-  EXPECT_NE(ErrorOf([&] {
+  EXPECT_NE(testing::InvalidArgumentOf([&] {
               Ros1BagReader bag(Write(dir, "text.bag", "not a bag, only a line of text"));
             }).find("does not start with '#ROSBAG V2.0'"),
             std::string::npos);
@@ -128,14 +115,14 @@ TEST(Ros1BagReader, BrokenBagsAreNamedErrors) {
   const size_t index_pos_field = unindexed.find("index_pos=");
   ASSERT_NE(index_pos_field, std::string::npos);
   std::memset(&unindexed[index_pos_field + std::strlen("index_pos=")], 0, 8);
-  EXPECT_NE(ErrorOf([&] {
+  EXPECT_NE(testing::InvalidArgumentOf([&] {
               Ros1BagReader bag(Write(dir, "unindexed.bag", unindexed));
             }).find("run `rosbag reindex` on it"),
             std::string::npos);
   // Cut anywhere: an error at opening, or when a message is read; never a crash.
   for (size_t n = 0; n < good.size(); n += 97) {
     const std::string path = Write(dir, "cut.bag", good.substr(0, n));
-    const std::string msg = ErrorOf([&] {
+    const std::string msg = testing::InvalidArgumentOf([&] {
       Ros1BagReader bag(path);
       for (const Ros1MessageRef& m : bag.Messages(bag.topics())) bag.Read(m);
     });
@@ -151,10 +138,10 @@ TEST(Ros1BagReader, BrokenBagsAreNamedErrors) {
   Ros1BagReader flipped_bag(flipped_path);
   const std::vector<Ros1MessageRef> in_chunk = flipped_bag.Messages(flipped_bag.topics());
   ASSERT_GE(in_chunk.size(), 2u);
-  const std::string first = ErrorOf([&] { flipped_bag.Read(in_chunk[0]); });
+  const std::string first = testing::InvalidArgumentOf([&] { flipped_bag.Read(in_chunk[0]); });
   EXPECT_NE(first.find(flipped_path + ": the chunk at byte"), std::string::npos) << first;
   EXPECT_NE(first.find("lz4"), std::string::npos) << first;
-  EXPECT_EQ(ErrorOf([&] { flipped_bag.Read(in_chunk[1]); }), first);
+  EXPECT_EQ(testing::InvalidArgumentOf([&] { flipped_bag.Read(in_chunk[1]); }), first);
   // A chunk whose uncompressed size lies.
   std::string lying = good;
   const size_t size_field = lying.find("size=");
@@ -165,7 +152,7 @@ TEST(Ros1BagReader, BrokenBagsAreNamedErrors) {
   Ros1BagReader bag(path);
   const std::vector<Ros1MessageRef> all = bag.Messages(bag.topics());
   ASSERT_FALSE(all.empty());
-  const std::string msg = ErrorOf([&] { bag.Read(all.front()); });
+  const std::string msg = testing::InvalidArgumentOf([&] { bag.Read(all.front()); });
   EXPECT_NE(msg.find(path + ": the chunk at byte"), std::string::npos) << msg;
   EXPECT_NE(msg.find("more than the 1073741824 taken"), std::string::npos) << msg;
 }

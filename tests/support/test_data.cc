@@ -74,6 +74,15 @@ std::string MakeTempDir(const std::string& tag) {
   return dir.string();
 }
 
+std::string InvalidArgumentOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
 void WriteText(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   if (!out) throw std::runtime_error("cannot write " + path);

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <string>
 
 namespace stereoped::testing {
@@ -24,6 +25,8 @@ void ExpectPlotDrawn(const std::string& png_path);
 // A fresh empty folder under the system temp dir, unique per call.
 std::string MakeTempDir(const std::string& tag);
 void WriteText(const std::string& path, const std::string& text);
+// The message of the std::invalid_argument `f` throws, or "no error".
+std::string InvalidArgumentOf(const std::function<void()>& f);
 
 }  // namespace stereoped::testing
 
